@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.18...3.31)
+project(hri_intent LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+option(HRI_INTENT_BUILD_PYTHON "Build the pybind11 module hri_intent._core" ON)
+option(HRI_INTENT_BUILD_TESTS "Build the C++ unit tests" OFF)
+
+# Eigen: the system copy (Debian libeigen3-dev) first, else the headers of the
+# cmeel-eigen wheel that pyproject.toml lists as a build requirement.
+find_package(Eigen3 3.3 CONFIG QUIET)
+if(NOT Eigen3_FOUND)
+  find_package(Python COMPONENTS Interpreter REQUIRED)
+  execute_process(
+    COMMAND "${Python_EXECUTABLE}" -c
+      "import sysconfig, os; print(os.path.join(sysconfig.get_paths()['purelib'], 'cmeel.prefix'))"
+    OUTPUT_VARIABLE _cmeel_prefix OUTPUT_STRIP_TRAILING_WHITESPACE)
+  find_package(Eigen3 3.3 CONFIG REQUIRED PATHS "${_cmeel_prefix}" NO_DEFAULT_PATH)
+endif()
+message(STATUS "Eigen3 ${Eigen3_VERSION} from ${Eigen3_DIR}")
+
+# The core: pure C++17 + Eigen, no Python.
+add_library(hri_intent_core STATIC
+  cpp/src/rotation.cpp
+  cpp/src/head_pose.cpp
+  cpp/src/gaze.cpp
+  cpp/src/posture.cpp
+  cpp/src/classifiers.cpp
+  cpp/src/intent.cpp)
+target_include_directories(hri_intent_core PUBLIC cpp/include)
+target_link_libraries(hri_intent_core PUBLIC Eigen3::Eigen)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(hri_intent_core PRIVATE -Wall -Wextra)
+endif()
+
+if(HRI_INTENT_BUILD_TESTS)
+  enable_testing()
+  add_executable(core_tests cpp/tests/core_tests.cpp)
+  target_link_libraries(core_tests PRIVATE hri_intent_core)
+  add_test(NAME core_tests COMMAND core_tests)
+endif()
+
+if(HRI_INTENT_BUILD_PYTHON)
+  find_package(Python REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG REQUIRED)
+  pybind11_add_module(_core MODULE bindings/module.cpp bindings/bind_geometry.cpp
+  bindings/bind_classifiers.cpp bindings/bind_intent.cpp)
+  target_link_libraries(_core PRIVATE hri_intent_core)
+  install(TARGETS _core DESTINATION hri_intent)
+endif()

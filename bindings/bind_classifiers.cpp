@@ -1,0 +1,90 @@
+// KNN / SVC inference; batch calls release the GIL.
+#include "common.hpp"
+#include "hri_intent/classifiers.hpp"
+
+namespace hri_intent::bind {
+
+namespace {
+
+template <typename C>
+py::array_t<double> proba_batch(const C& c, const DArray& X) {
+  const py::ssize_t n = rows_of(X, c.n_features(), "X");
+  py::array_t<double> out({n, py::ssize_t(c.n_classes())});
+  const double* x = X.data();
+  double* o = out.mutable_data();
+  const int d = c.n_features(), k = c.n_classes();
+  {
+    py::gil_scoped_release release;
+    for (py::ssize_t i = 0; i < n; ++i) c.predict_proba(x + i * d, o + i * k);
+  }
+  return out;
+}
+
+template <typename C>
+py::array_t<int> predict_batch(const C& c, const DArray& X) {
+  const py::ssize_t n = rows_of(X, c.n_features(), "X");
+  py::array_t<int> out(n);
+  const double* x = X.data();
+  int* o = out.mutable_data();
+  const int d = c.n_features();
+  {
+    py::gil_scoped_release release;
+    for (py::ssize_t i = 0; i < n; ++i) o[i] = c.predict(x + i * d);
+  }
+  return out;
+}
+
+}  // namespace
+
+void bind_classifiers(py::module_& m) {
+  py::class_<KnnClassifier>(m, "KnnClassifier", "k-NN, uniform votes, identical to sklearn's KNeighborsClassifier")
+      .def(py::init([](const DArray& X, const std::vector<int>& y, int k) { return KnnClassifier(matrix(X, "X"), y, k); }),
+           py::arg("X"), py::arg("labels"), py::arg("k"))
+      .def_property_readonly("n_features", &KnnClassifier::n_features)
+      .def_property_readonly("k", &KnnClassifier::k)
+      .def_property_readonly("classes", &KnnClassifier::classes)
+      .def("predict_proba", &proba_batch<KnnClassifier>, py::arg("X"))
+      .def("predict", &predict_batch<KnnClassifier>, py::arg("X"));
+
+  py::class_<SvcClassifier>(m, "SvcClassifier", "RBF SVC (libsvm one-vs-one, Platt), identical to sklearn's SVC")
+      .def(py::init([](const DArray& sv, const std::vector<int>& n_support, const DArray& dual_coef,
+                       const std::vector<double>& intercept, const std::vector<double>& prob_a,
+                       const std::vector<double>& prob_b, const std::vector<int>& classes, double gamma) {
+             SvcParams p;
+             p.support_vectors = matrix(sv, "support_vectors");
+             p.n_support = n_support;
+             p.dual_coef = matrix(dual_coef, "dual_coef");
+             p.intercept = intercept;
+             p.prob_a = prob_a;
+             p.prob_b = prob_b;
+             p.classes = classes;
+             p.gamma = gamma;
+             return SvcClassifier(std::move(p));
+           }),
+           py::arg("support_vectors"), py::arg("n_support"), py::arg("dual_coef"), py::arg("intercept"),
+           py::arg("prob_a"), py::arg("prob_b"), py::arg("classes"), py::arg("gamma"),
+           "Parameters in libsvm's internal convention (sklearn's _dual_coef_ / _intercept_).")
+      .def_property_readonly("n_features", &SvcClassifier::n_features)
+      .def_property_readonly("classes", &SvcClassifier::classes)
+      .def_property_readonly("has_probability", &SvcClassifier::has_probability)
+      .def("predict_proba", &proba_batch<SvcClassifier>, py::arg("X"))
+      .def("predict", &predict_batch<SvcClassifier>, py::arg("X"))
+      .def("decision_function",
+           [](const SvcClassifier& c, const DArray& X) {
+             const py::ssize_t n = rows_of(X, c.n_features(), "X");
+             const int nc = c.n_classes(), npair = nc * (nc - 1) / 2, d = c.n_features();
+             // Two classes: sklearn's 1-D decision_function; more: libsvm's ovo values.
+             py::array_t<double> out = nc == 2 ? py::array_t<double>(n) : py::array_t<double>({n, py::ssize_t(npair)});
+             double* o = out.mutable_data();
+             const double* x = X.data();
+             py::gil_scoped_release release;
+             for (py::ssize_t i = 0; i < n; ++i) {
+               if (nc == 2) o[i] = c.decision_function_binary(x + i * d);
+               else c.decision_values(x + i * d, o + i * npair);
+             }
+             return out;
+           },
+           py::arg("X"));
+}
+
+}  // namespace hri_intent::bind

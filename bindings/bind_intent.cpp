@@ -1,0 +1,181 @@
+// The potential-intent model: feature extraction, scoring and fusion in batch.
+#include "common.hpp"
+#include "hri_intent/intent.hpp"
+
+namespace hri_intent::bind {
+
+Alignment parse_alignment(const std::string& s);
+
+namespace {
+
+HeadRepresentation parse_head(const std::string& s) {
+  if (s == "thesis_euler") return HeadRepresentation::ThesisEuler;
+  if (s == "face_direction") return HeadRepresentation::FaceDirection;
+  throw InvalidArgument("head_representation must be 'thesis_euler' or 'face_direction', got '" + s + "'");
+}
+PostureFeature parse_posture(const std::string& s) {
+  if (s == "shoulder_width_px") return PostureFeature::ShoulderWidthPx;
+  if (s == "shoulder_width_ratio") return PostureFeature::ShoulderWidthRatio;
+  throw InvalidArgument("posture_feature must be 'shoulder_width_px' or 'shoulder_width_ratio', got '" + s + "'");
+}
+MissingPolicy parse_missing(const std::string& s) {
+  if (s == "renormalize") return MissingPolicy::Renormalize;
+  if (s == "zero") return MissingPolicy::CountAsZero;
+  throw InvalidArgument("missing policy must be 'renormalize' or 'zero', got '" + s + "'");
+}
+
+Classifier to_classifier(const py::object& o, const char* name) {
+  if (py::isinstance<KnnClassifier>(o)) return o.cast<KnnClassifier>();
+  if (py::isinstance<SvcClassifier>(o)) return o.cast<SvcClassifier>();
+  throw InvalidArgument(std::string(name) + " must be a KnnClassifier or SvcClassifier");
+}
+
+py::ssize_t check_len(const DArray& a, py::ssize_t n, const char* name) {
+  require(a.ndim() == 1 && a.shape(0) == n, std::string(name) + ": expected shape (" + std::to_string(n) + ",)");
+  return n;
+}
+
+struct ScoreArrays {
+  py::array_t<double> gaze, head, posture, fused;
+  py::array_t<bool> intent;
+  py::array_t<std::uint8_t> measured;
+  explicit ScoreArrays(py::ssize_t n) : gaze(n), head(n), posture(n), fused(n), intent(n), measured(n) {}
+  void set(py::ssize_t i, const IntentScores& s) {
+    gaze.mutable_data()[i] = s.gaze;
+    head.mutable_data()[i] = s.head;
+    posture.mutable_data()[i] = s.posture;
+    fused.mutable_data()[i] = s.fused;
+    intent.mutable_data()[i] = s.potential_intent;
+    measured.mutable_data()[i] = s.measured;
+  }
+  py::dict to_dict() const {
+    py::dict d;
+    d["gaze"] = gaze;
+    d["head"] = head;
+    d["posture"] = posture;
+    d["fused"] = fused;
+    d["potential_intent"] = intent;
+    d["measured"] = measured;
+    return d;
+  }
+};
+
+}  // namespace
+
+void bind_intent(py::module_& m) {
+  m.attr("MEASURED_GAZE") = int(kGaze);
+  m.attr("MEASURED_HEAD") = int(kHead);
+  m.attr("MEASURED_POSTURE") = int(kPosture);
+
+  m.def("fuse_scores",
+        [](const DArray& gaze, const DArray& head, const DArray& posture, double w_gaze, double w_posture,
+           double w_head, double threshold, const std::string& missing) {
+          FusionConfig cfg{w_gaze, w_posture, w_head, threshold, parse_missing(missing)};
+          const py::ssize_t n = check_len(gaze, gaze.ndim() == 1 ? gaze.shape(0) : -1, "gaze");
+          check_len(head, n, "head");
+          check_len(posture, n, "posture");
+          ScoreArrays out(n);
+          for (py::ssize_t i = 0; i < n; ++i)
+            out.set(i, fuse_scores(cfg, gaze.data()[i], head.data()[i], posture.data()[i]));
+          return out.to_dict();
+        },
+        py::arg("gaze"), py::arg("head"), py::arg("posture"), py::arg("w_gaze") = 0.47, py::arg("w_posture") = 0.38,
+        py::arg("w_head") = 0.15, py::arg("threshold") = 0.45, py::arg("missing") = "renormalize",
+        "Score-level fusion of (n,) arrays; NaN = modality not measured.");
+
+  py::class_<IntentModel>(m, "IntentModel", "Everything the potential-intent detector needs at inference")
+      .def(py::init([](const py::object& head, const std::string& head_rep, const std::string& alignment,
+                       const py::object& posture, const std::string& posture_feature, double gaze_threshold_m,
+                       bool use_eye_gaze, double eye_max_m, double min_conf, double w_gaze, double w_posture,
+                       double w_head, double threshold, const std::string& missing) {
+             IntentModel im{to_classifier(head, "head_classifier"),
+                            parse_head(head_rep),
+                            parse_alignment(alignment),
+                            to_classifier(posture, "posture_classifier"),
+                            parse_posture(posture_feature),
+                            gaze_threshold_m,
+                            use_eye_gaze,
+                            eye_max_m,
+                            min_conf,
+                            FusionConfig{w_gaze, w_posture, w_head, threshold, parse_missing(missing)},
+                            1};
+             im.validate();
+             return im;
+           }),
+           py::arg("head_classifier"), py::arg("head_representation"), py::arg("alignment"),
+           py::arg("posture_classifier"), py::arg("posture_feature"), py::arg("gaze_threshold_m"),
+           py::arg("use_eye_gaze"), py::arg("eye_gaze_max_distance_m"), py::arg("min_joint_confidence"),
+           py::arg("w_gaze"), py::arg("w_posture"), py::arg("w_head"), py::arg("threshold"), py::arg("missing"))
+      .def_property_readonly("head_feature_count", &IntentModel::head_feature_count)
+      .def("score_features",
+           [](const IntentModel& im, const DArray& head, const DArray& gaze_d, const DArray& posture) {
+             const int hf = im.head_feature_count();
+             const py::ssize_t n = rows_of(head, hf, "head_features");
+             require(head.ndim() == 2, "head_features: expected shape (n, " + std::to_string(hf) + ")");
+             check_len(gaze_d, n, "gaze_distance_m");
+             check_len(posture, n, "posture_feature");
+             ScoreArrays out(n);
+             {
+               py::gil_scoped_release release;
+               for (py::ssize_t i = 0; i < n; ++i) {
+                 PersonFeatures f{{0, 0, 0}, gaze_d.data()[i], posture.data()[i]};
+                 for (int j = 0; j < hf; ++j) f.head[j] = head.data()[i * hf + j];
+                 out.set(i, score_features(im, f));
+               }
+             }
+             return out.to_dict();
+           },
+           py::arg("head_features"), py::arg("gaze_distance_m"), py::arg("posture_feature"),
+           "Scores from features (n people); NaN rows/values = modality not measured.")
+      .def("score_people",
+           [](const IntentModel& im, const py::array_t<bool, py::array::c_style | py::array::forcecast>& face_present,
+              const DArray& head_position_m, const DArray& head_rotation, const DArray& gaze_left,
+              const DArray& gaze_right, const py::array_t<bool, py::array::c_style | py::array::forcecast>& eyes_valid,
+              const DArray& joints, const py::array_t<bool, py::array::c_style | py::array::forcecast>& body_present) {
+             require(face_present.ndim() == 1, "face_present: expected shape (n,)");
+             const py::ssize_t n = face_present.shape(0);
+             require(head_position_m.ndim() == 2 && head_position_m.shape(0) == n && head_position_m.shape(1) == 3,
+                     "head_position_m: expected shape (n, 3)");
+             require(head_rotation.ndim() == 3 && head_rotation.shape(0) == n && head_rotation.shape(1) == 3 &&
+                         head_rotation.shape(2) == 3,
+                     "head_rotation: expected shape (n, 3, 3)");
+             for (const DArray* g : {&gaze_left, &gaze_right})
+               require(g->ndim() == 2 && g->shape(0) == n && g->shape(1) == 3, "gaze vectors: expected shape (n, 3)");
+             require(eyes_valid.ndim() == 1 && eyes_valid.shape(0) == n, "eyes_valid: expected shape (n,)");
+             require(joints.ndim() == 3 && joints.shape(0) == n && joints.shape(1) == 25 && joints.shape(2) == 3,
+                     "joints: expected shape (n, 25, 3)");
+             require(body_present.ndim() == 1 && body_present.shape(0) == n, "body_present: expected shape (n,)");
+             ScoreArrays out(n);
+             py::array_t<double> head_feat({n, py::ssize_t(3)}), gaze_d(n), posture(n);
+             {
+               py::gil_scoped_release release;
+               for (py::ssize_t i = 0; i < n; ++i) {
+                 FaceObservation fo;
+                 const double* p = head_position_m.data() + 3 * i;
+                 fo.head_position_m = Vec3(p[0], p[1], p[2]);
+                 fo.head_rotation = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(head_rotation.data() + 9 * i);
+                 const double* gl = gaze_left.data() + 3 * i;
+                 const double* gr = gaze_right.data() + 3 * i;
+                 fo.gaze_left = Vec3(gl[0], gl[1], gl[2]);
+                 fo.gaze_right = Vec3(gr[0], gr[1], gr[2]);
+                 fo.eyes_valid = eyes_valid.data()[i];
+                 const PersonFeatures f = extract_features(im, face_present.data()[i] ? &fo : nullptr,
+                                                           body_present.data()[i] ? joints.data() + 75 * i : nullptr);
+                 for (int j = 0; j < 3; ++j) head_feat.mutable_data()[3 * i + j] = j < im.head_feature_count() ? f.head[j] : NAN;
+                 gaze_d.mutable_data()[i] = f.gaze_distance_m;
+                 posture.mutable_data()[i] = f.posture;
+                 out.set(i, score_features(im, f));
+               }
+             }
+             py::dict d = out.to_dict();
+             d["head_features"] = head_feat;
+             d["gaze_distance_m"] = gaze_d;
+             d["posture_feature"] = posture;
+             return d;
+           },
+           py::arg("face_present"), py::arg("head_position_m"), py::arg("head_rotation"), py::arg("gaze_left"),
+           py::arg("gaze_right"), py::arg("eyes_valid"), py::arg("joints"), py::arg("body_present"),
+           "One frame, n people: features, three scores, fused score and decision per person.");
+}
+
+}  // namespace hri_intent::bind

@@ -1,0 +1,52 @@
+// Helpers shared by the binding files: numpy <-> Eigen without surprises.
+#pragma once
+
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <string>
+
+#include "hri_intent/common.hpp"
+
+namespace py = pybind11;
+
+namespace hri_intent::bind {
+
+// C-contiguous float64 view (converts other dtypes / layouts once, never per element).
+using DArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+inline void require(bool ok, const std::string& msg) {
+  if (!ok) throw InvalidArgument(msg);
+}
+
+/// Accept (d,) or (n, d); return n, check d.
+inline py::ssize_t rows_of(const DArray& a, py::ssize_t d, const char* name) {
+  if (a.ndim() == 1 && a.shape(0) == d) return 1;
+  require(a.ndim() == 2 && a.shape(1) == d,
+          std::string(name) + ": expected shape (" + std::to_string(d) + ",) or (n, " + std::to_string(d) + "), got ndim=" +
+              std::to_string(a.ndim()) + (a.ndim() >= 1 ? " shape[-1]=" + std::to_string(a.shape(a.ndim() - 1)) : ""));
+  return a.shape(0);
+}
+
+inline Vec3 vec3(const DArray& a, const char* name) {
+  require(a.ndim() == 1 && a.shape(0) == 3, std::string(name) + ": expected a 3-vector");
+  return Vec3(a.data()[0], a.data()[1], a.data()[2]);
+}
+
+inline Mat3 mat3(const DArray& a, const char* name) {
+  require(a.ndim() == 2 && a.shape(0) == 3 && a.shape(1) == 3, std::string(name) + ": expected a 3x3 matrix");
+  return Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(a.data());
+}
+
+inline RowMatrixXd matrix(const DArray& a, const char* name) {
+  require(a.ndim() == 2, std::string(name) + ": expected a 2-D array");
+  return Eigen::Map<const RowMatrixXd>(a.data(), a.shape(0), a.shape(1));
+}
+
+void bind_geometry(py::module_& m);
+void bind_classifiers(py::module_& m);
+void bind_intent(py::module_& m);
+
+}  // namespace hri_intent::bind

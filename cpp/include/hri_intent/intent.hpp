@@ -1,0 +1,91 @@
+// Potential-intent detector (thesis Sec. 3.3.4): three modality scores in
+// [0, 1] fused as p = w_gaze * gaze + w_posture * posture + w_head * head.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+
+#include "hri_intent/classifiers.hpp"
+#include "hri_intent/head_pose.hpp"
+
+namespace hri_intent {
+
+enum class HeadRepresentation {
+  ThesisEuler,    ///< 3 features: thesis_head_angles (radians, near the +-pi wrap when frontal)
+  FaceDirection,  ///< 2 features: face_direction_angles (yaw, pitch; radians, 0 = frontal)
+};
+enum class PostureFeature {
+  ShoulderWidthPx,     ///< thesis: |x_RShoulder - x_LShoulder| in pixels (valid at about 1 m)
+  ShoulderWidthRatio,  ///< shoulder width / torso length (any distance and image size)
+};
+/// What a modality that could not be measured contributes to the fusion.
+enum class MissingPolicy {
+  Renormalize,  ///< drop it: p = sum(w_i s_i) / sum(w_i) over the measured modalities
+  CountAsZero,  ///< score 0 (e.g. no face found although the source sees faces = not looking)
+};
+
+struct FusionConfig {
+  double w_gaze = 0.47;     ///< survey weights of the thesis (32 people)
+  double w_posture = 0.38;
+  double w_head = 0.15;
+  double threshold = 0.45;  ///< potential intent when p >= threshold (Bayes risk, 20 bins)
+  MissingPolicy missing = MissingPolicy::Renormalize;
+};
+
+/// Bit flags of the modalities that were measured.
+enum Modality : std::uint8_t { kGaze = 1, kHead = 2, kPosture = 4 };
+
+struct IntentScores {
+  double gaze = 0, head = 0, posture = 0;  ///< NaN where not measured
+  double fused = 0;                        ///< NaN when no modality was measured
+  bool potential_intent = false;
+  std::uint8_t measured = 0;               ///< Modality bits
+};
+
+/// Fuse three scores (NaN = not measured). @throws InvalidArgument on bad weights/threshold.
+IntentScores fuse_scores(const FusionConfig& cfg, double gaze, double head, double posture);
+
+/// Everything inference needs; built from a model bundle.
+struct IntentModel {
+  Classifier head;
+  HeadRepresentation head_representation = HeadRepresentation::ThesisEuler;
+  Alignment alignment = Alignment::Published;
+  Classifier posture;
+  PostureFeature posture_feature = PostureFeature::ShoulderWidthPx;
+  double gaze_threshold_m = 0.37;
+  bool use_eye_gaze = false;          ///< published code: face direction only
+  double eye_gaze_max_distance_m = 1.0;
+  double min_joint_confidence = 0.0;
+  FusionConfig fusion;
+  int positive_label = 1;
+
+  /// @throws InvalidArgument if the classifiers do not fit the representations.
+  void validate() const;
+  int head_feature_count() const { return head_representation == HeadRepresentation::ThesisEuler ? 3 : 2; }
+};
+
+/// One person's face as a front end sees it (camera frame, metres).
+struct FaceObservation {
+  Vec3 head_position_m;
+  Mat3 head_rotation;   ///< OpenFace convention (rotation.hpp)
+  Vec3 gaze_left;       ///< eye vectors, camera frame ((0, 0, -1) looks at the camera)
+  Vec3 gaze_right;
+  bool eyes_valid = false;
+};
+
+/// The per-person features the classifiers read; NaN where not measurable.
+struct PersonFeatures {
+  double head[3];
+  double gaze_distance_m;
+  double posture;
+};
+
+/// Features from raw observations. `face` may be null (not seen); `joints`
+/// (25 x 3, row-major) may be null. Invalid geometry (z <= 0, non-rotation,
+/// non-finite) makes that modality NaN instead of throwing.
+PersonFeatures extract_features(const IntentModel& model, const FaceObservation* face, const double* joints);
+
+/// Scores from features.
+IntentScores score_features(const IntentModel& model, const PersonFeatures& f);
+
+}  // namespace hri_intent

@@ -1,0 +1,23 @@
+// Posture (thesis Sec. 3.3.3): how square the shoulders are to the camera.
+// Body joints: BODY_25 rows of (x_px, y_px, confidence); a missing joint is (0, 0, 0).
+#pragma once
+
+#include "hri_intent/common.hpp"
+
+namespace hri_intent {
+
+/// A joint is present when x, y, c are finite, (x, y) != (0, 0) and c >= min_confidence.
+bool joint_present(const double* xyc, double min_confidence);
+
+/// Thesis feature (eq. 3.26): |x_RShoulder - x_LShoulder| in pixels; NaN when a shoulder is missing.
+/// `joints` points at 25 * 3 doubles (row-major).
+double shoulder_width_px(const double* joints, double min_confidence = 0.0);
+
+/// Distance- and image-size-independent variant: horizontal shoulder width
+/// divided by the torso length |Neck - MidHip| (MidHip from the two hips when
+/// missing; Neck from the mid-shoulders when missing). Torso length does not
+/// shrink when the person turns about the vertical axis, so the ratio keeps
+/// the thesis feature's meaning at any distance. NaN when undefined.
+double shoulder_width_ratio(const double* joints, double min_confidence = 0.0);
+
+}  // namespace hri_intent

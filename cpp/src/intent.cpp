@@ -1,0 +1,104 @@
+#include "hri_intent/intent.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "hri_intent/gaze.hpp"
+#include "hri_intent/posture.hpp"
+#include "hri_intent/rotation.hpp"
+
+namespace hri_intent {
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+}
+
+IntentScores fuse_scores(const FusionConfig& cfg, double gaze, double head, double posture) {
+  const double w[3] = {cfg.w_gaze, cfg.w_head, cfg.w_posture};
+  for (double v : w)
+    if (!(v >= 0) || !std::isfinite(v)) throw InvalidArgument("fusion weights must be finite and >= 0");
+  if (!(w[0] + w[1] + w[2] > 0)) throw InvalidArgument("fusion weights must not all be 0");
+  if (!(cfg.threshold >= 0 && cfg.threshold <= 1)) throw InvalidArgument("fusion threshold must be in [0, 1]");
+  IntentScores out;
+  out.gaze = gaze;
+  out.head = head;
+  out.posture = posture;
+  const double s[3] = {gaze, head, posture};
+  const std::uint8_t bit[3] = {kGaze, kHead, kPosture};
+  double num = 0, den = 0;
+  for (int i = 0; i < 3; ++i) {
+    if (std::isfinite(s[i])) {
+      out.measured |= bit[i];
+      num += w[i] * s[i];
+      den += w[i];
+    } else if (cfg.missing == MissingPolicy::CountAsZero) {
+      den += w[i];
+    }
+  }
+  if (out.measured == 0) {
+    out.fused = kNaN;
+    out.potential_intent = false;
+    return out;
+  }
+  if (cfg.missing == MissingPolicy::CountAsZero) den = w[0] + w[1] + w[2];
+  out.fused = den > 0 ? num / den : kNaN;
+  out.potential_intent = std::isfinite(out.fused) && out.fused >= cfg.threshold;
+  return out;
+}
+
+void IntentModel::validate() const {
+  if (classifier_n_features(head) != head_feature_count())
+    throw InvalidArgument("head-pose classifier expects " + std::to_string(classifier_n_features(head)) +
+                          " features but the head representation gives " + std::to_string(head_feature_count()));
+  if (classifier_n_features(posture) != 1) throw InvalidArgument("posture classifier must take exactly 1 feature");
+  for (const Classifier* c : {&head, &posture}) {
+    const auto& cls = classifier_classes(*c);
+    if (std::find(cls.begin(), cls.end(), positive_label) == cls.end())
+      throw InvalidArgument("classifier has no positive class " + std::to_string(positive_label));
+    if (std::holds_alternative<SvcClassifier>(*c) && !std::get<SvcClassifier>(*c).has_probability())
+      throw InvalidArgument("an SVC used for a modality score must carry Platt probabilities");
+  }
+  if (!(gaze_threshold_m > 0 && gaze_threshold_m < 1)) throw InvalidArgument("gaze threshold must be in (0, 1) m");
+  if (!(eye_gaze_max_distance_m >= 0)) throw InvalidArgument("eye_gaze_max_distance_m must be >= 0");
+  fuse_scores(fusion, 0.5, 0.5, 0.5);  // validates weights and threshold
+}
+
+PersonFeatures extract_features(const IntentModel& m, const FaceObservation* face, const double* joints) {
+  PersonFeatures f{{kNaN, kNaN, kNaN}, kNaN, kNaN};
+  if (face != nullptr) {
+    const Vec3& p = face->head_position_m;
+    const bool geometry_ok = p.allFinite() && p.z() > 0 && is_rotation(face->head_rotation, 1e-5);
+    if (geometry_ok) {
+      const Vec3 forward = face_forward(face->head_rotation);
+      if (m.head_representation == HeadRepresentation::ThesisEuler) {
+        const Vec3 a = thesis_head_angles(p, face->head_rotation, m.alignment);
+        f.head[0] = a.x();
+        f.head[1] = a.y();
+        f.head[2] = a.z();
+      } else {
+        const Vec2 a = face_direction_angles(p, forward);
+        f.head[0] = a.x();
+        f.head[1] = a.y();
+      }
+      const Vec3 sight = line_of_sight(p, forward, face->gaze_left, face->gaze_right, face->eyes_valid,
+                                       m.use_eye_gaze, m.eye_gaze_max_distance_m);
+      f.gaze_distance_m = gaze_point(p, sight).distance_m;
+    }
+  }
+  if (joints != nullptr) {
+    f.posture = m.posture_feature == PostureFeature::ShoulderWidthPx
+                    ? shoulder_width_px(joints, m.min_joint_confidence)
+                    : shoulder_width_ratio(joints, m.min_joint_confidence);
+  }
+  return f;
+}
+
+IntentScores score_features(const IntentModel& m, const PersonFeatures& f) {
+  const double gaze = std::isnan(f.gaze_distance_m) ? kNaN : gaze_score(f.gaze_distance_m, m.gaze_threshold_m);
+  const double head = classifier_positive_score(m.head, f.head, m.positive_label);
+  const double posture = classifier_positive_score(m.posture, &f.posture, m.positive_label);
+  return fuse_scores(m.fusion, gaze, head, posture);
+}
+
+}  // namespace hri_intent

@@ -1,0 +1,45 @@
+#include "hri_intent/posture.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace hri_intent {
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+bool joint_xy(const double* joints, int j, double min_conf, Vec2& out) {
+  const double* p = joints + 3 * j;
+  if (!joint_present(p, min_conf)) return false;
+  out = Vec2(p[0], p[1]);
+  return true;
+}
+}  // namespace
+
+bool joint_present(const double* p, double min_conf) {
+  return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]) && !(p[0] == 0.0 && p[1] == 0.0) &&
+         p[2] >= min_conf;
+}
+
+double shoulder_width_px(const double* joints, double min_conf) {
+  Vec2 r, l;
+  if (!joint_xy(joints, body25::kRShoulder, min_conf, r) || !joint_xy(joints, body25::kLShoulder, min_conf, l))
+    return kNaN;
+  return std::abs(r.x() - l.x());
+}
+
+double shoulder_width_ratio(const double* joints, double min_conf) {
+  Vec2 r, l, neck, hip, rh, lh;
+  if (!joint_xy(joints, body25::kRShoulder, min_conf, r) || !joint_xy(joints, body25::kLShoulder, min_conf, l))
+    return kNaN;
+  if (!joint_xy(joints, body25::kNeck, min_conf, neck)) neck = 0.5 * (r + l);
+  if (!joint_xy(joints, body25::kMidHip, min_conf, hip)) {
+    if (!joint_xy(joints, body25::kRHip, min_conf, rh) || !joint_xy(joints, body25::kLHip, min_conf, lh)) return kNaN;
+    hip = 0.5 * (rh + lh);
+  }
+  const double torso = (neck - hip).norm();
+  if (!(torso > 1e-9)) return kNaN;
+  return std::abs(r.x() - l.x()) / torso;
+}
+
+}  // namespace hri_intent
