@@ -100,17 +100,17 @@ void bind_geometry(py::module_& m) {
         py::arg("pose_T_mm"), py::arg("pose_R_rad"), py::arg("alignment") = "published",
         "Thesis head features from OpenFace pose_T (mm) and pose_R (rad); (3,) or (n, 3).");
   m.def("face_direction_angles",
-        [](const DArray& p, const DArray& f) {
-          return Vec2(face_direction_angles(vec3(p, "head_position_m"), vec3(f, "face_forward")));
+        [](const DArray& p, const DArray& R) {
+          return Vec3(face_direction_angles(vec3(p, "head_position_m"), mat3(R, "head_rotation")));
         },
-        py::arg("head_position_m"), py::arg("face_forward"), "Wrap-safe (yaw, pitch) in rad.");
+        py::arg("head_position_m"), py::arg("head_rotation"), "Wrap-safe (yaw, pitch, roll) in rad, 0 = frontal.");
   m.def("face_direction_angles_from_thesis",
         [](const DArray& a) {
-          return map_rows<2>(a, 3, "thesis_angles", [](const double* v) {
+          return map_rows<3>(a, 3, "thesis_angles", [](const double* v) {
             return face_direction_angles_from_thesis(Vec3(v[0], v[1], v[2]));
           });
         },
-        py::arg("thesis_angles"), "Wrap-safe (yaw, pitch) from thesis features; (3,) or (n, 3).");
+        py::arg("thesis_angles"), "Wrap-safe (yaw, pitch, roll) from thesis features; (3,) or (n, 3).");
 
   m.def("gaze_point",
         [](const DArray& p, const DArray& g) {

@@ -161,7 +161,7 @@ void bind_intent(py::module_& m) {
                  fo.eyes_valid = eyes_valid.data()[i];
                  const PersonFeatures f = extract_features(im, face_present.data()[i] ? &fo : nullptr,
                                                            body_present.data()[i] ? joints.data() + 75 * i : nullptr);
-                 for (int j = 0; j < 3; ++j) head_feat.mutable_data()[3 * i + j] = j < im.head_feature_count() ? f.head[j] : NAN;
+                 for (int j = 0; j < 3; ++j) head_feat.mutable_data()[3 * i + j] = f.head[j];
                  gaze_d.mutable_data()[i] = f.gaze_distance_m;
                  posture.mutable_data()[i] = f.posture;
                  out.set(i, score_features(im, f));

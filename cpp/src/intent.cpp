@@ -77,9 +77,10 @@ PersonFeatures extract_features(const IntentModel& m, const FaceObservation* fac
         f.head[1] = a.y();
         f.head[2] = a.z();
       } else {
-        const Vec2 a = face_direction_angles(p, forward);
+        const Vec3 a = face_direction_angles(p, face->head_rotation);
         f.head[0] = a.x();
         f.head[1] = a.y();
+        f.head[2] = a.z();
       }
       const Vec3 sight = line_of_sight(p, forward, face->gaze_left, face->gaze_right, face->eyes_valid,
                                        m.use_eye_gaze, m.eye_gaze_max_distance_m);

@@ -12,7 +12,7 @@ namespace hri_intent {
 
 enum class HeadRepresentation {
   ThesisEuler,    ///< 3 features: thesis_head_angles (radians, near the +-pi wrap when frontal)
-  FaceDirection,  ///< 2 features: face_direction_angles (yaw, pitch; radians, 0 = frontal)
+  FaceDirection,  ///< 3 features: face_direction_angles (yaw, pitch, roll; radians, 0 = frontal)
 };
 enum class PostureFeature {
   ShoulderWidthPx,     ///< thesis: |x_RShoulder - x_LShoulder| in pixels (valid at about 1 m)
@@ -61,7 +61,7 @@ struct IntentModel {
 
   /// @throws InvalidArgument if the classifiers do not fit the representations.
   void validate() const;
-  int head_feature_count() const { return head_representation == HeadRepresentation::ThesisEuler ? 3 : 2; }
+  int head_feature_count() const { return 3; }
 };
 
 /// One person's face as a front end sees it (camera frame, metres).

@@ -1,0 +1,40 @@
+"""hri_intent: visual intention of interaction for HRI.
+
+Potential intent from eye gaze, head pose and posture (thesis Sec. 3.3) with
+a C++17/Eigen core; see README.md.
+"""
+
+from __future__ import annotations
+
+__version__ = "0.1.0"
+
+from . import _core  # noqa: E402
+from .bundle import BundleError, default_bundle_path, load_bundle, save_bundle  # noqa: E402
+from .config import ConfigError, IntentConfig, load_config  # noqa: E402
+from .detector import (  # noqa: E402
+    FaceObservation,
+    IntentResult,
+    PersonObservation,
+    PotentialIntentDetector,
+    face_from_openface,
+)
+from .recordings import Recording, RecordingError, read_thesis_recording  # noqa: E402
+
+__all__ = [
+    "__version__",
+    "BundleError",
+    "ConfigError",
+    "FaceObservation",
+    "IntentConfig",
+    "IntentResult",
+    "PersonObservation",
+    "PotentialIntentDetector",
+    "Recording",
+    "RecordingError",
+    "default_bundle_path",
+    "face_from_openface",
+    "load_bundle",
+    "load_config",
+    "read_thesis_recording",
+    "save_bundle",
+]

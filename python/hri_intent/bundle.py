@@ -1,0 +1,257 @@
+"""Model bundles: one versioned, human-readable JSON file with every trained
+classifier and threshold plus the configuration used to train them.
+
+Loading never runs code (no pickle): the JSON is parsed, checked field by
+field (version, schema, shapes, sizes, finite numbers) and turned into core
+objects, which check their own invariants again.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from . import _core
+
+__all__ = [
+    "BUNDLE_FORMAT",
+    "BUNDLE_VERSION",
+    "BundleError",
+    "classifier_to_json",
+    "classifier_from_json",
+    "validate_bundle",
+    "load_bundle",
+    "save_bundle",
+    "default_bundle_path",
+]
+
+BUNDLE_FORMAT = "hri_intent-bundle"
+BUNDLE_VERSION = 1
+MAX_TRAINING_POINTS = 200_000  # bound on KNN points / support vectors read from a file
+MAX_FEATURES = 64
+MAX_BUNDLE_BYTES = 64 * 1024 * 1024
+_INNER_LIST = re.compile(r"\[([^\[\]{}\"]*)\]")
+
+
+class BundleError(ValueError):
+    """A model bundle is missing, malformed or does not fit this version."""
+
+
+# --------------------------------------------------------------- classifiers
+
+
+def classifier_to_json(clf: Any) -> dict[str, Any]:
+    """Serialise a fitted sklearn KNeighborsClassifier or SVC (RBF)."""
+    name = type(clf).__name__
+    if name == "KNeighborsClassifier":
+        if clf.weights != "uniform" or clf.effective_metric_ != "euclidean":
+            raise BundleError("only uniform-weight Euclidean KNN is supported")
+        return {
+            "type": "knn",
+            "k": int(clf.n_neighbors),
+            "X": np.asarray(clf._fit_X, dtype=float).tolist(),
+            "labels": np.asarray(clf.classes_)[clf._y].astype(int).tolist(),
+        }
+    if name == "SVC":
+        if clf.kernel != "rbf":
+            raise BundleError("only the RBF kernel is supported")
+        # libsvm's internal convention (sklearn negates the public attributes for 2 classes).
+        return {
+            "type": "svc",
+            "kernel": "rbf",
+            "C": float(clf.C),
+            "gamma": float(clf._gamma),
+            "classes": np.asarray(clf.classes_).astype(int).tolist(),
+            "n_support": np.asarray(clf.n_support_).astype(int).tolist(),
+            "support_vectors": np.asarray(clf.support_vectors_, dtype=float).tolist(),
+            "dual_coef": np.asarray(clf._dual_coef_, dtype=float).tolist(),
+            "intercept": np.asarray(clf._intercept_, dtype=float).tolist(),
+            "prob_a": np.asarray(clf._probA, dtype=float).tolist(),
+            "prob_b": np.asarray(clf._probB, dtype=float).tolist(),
+        }
+    raise BundleError(f"cannot serialise a {name}")
+
+
+def _matrix(obj: dict, key: str, where: str, cols: int | None = None) -> np.ndarray:
+    v = obj.get(key)
+    if not isinstance(v, list) or not v or not all(isinstance(r, list) for r in v):
+        raise BundleError(f"{where}.{key}: expected a non-empty list of rows")
+    if len(v) > MAX_TRAINING_POINTS:
+        raise BundleError(f"{where}.{key}: {len(v)} rows exceeds the limit of {MAX_TRAINING_POINTS}")
+    widths = {len(r) for r in v}
+    if len(widths) != 1:
+        raise BundleError(f"{where}.{key}: rows of different lengths {sorted(widths)}")
+    (w,) = widths
+    if cols is not None and w != cols:
+        raise BundleError(f"{where}.{key}: rows have {w} values, expected {cols}")
+    if cols is None and not 1 <= w <= MAX_FEATURES:
+        raise BundleError(f"{where}.{key}: rows have {w} values, expected 1..{MAX_FEATURES} features")
+    a = _numbers(v, f"{where}.{key}")
+    return a.reshape(len(v), w)
+
+
+def _numbers(v: Any, where: str) -> np.ndarray:
+    try:
+        a = np.asarray(v, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise BundleError(f"{where}: expected numbers") from None
+    if a.dtype != np.float64 or not np.all(np.isfinite(a)):
+        raise BundleError(f"{where}: values must be finite numbers")
+    return a
+
+
+def _int_list(obj: dict, key: str, where: str, length: int | None = None) -> list[int]:
+    v = obj.get(key)
+    if not isinstance(v, list) or not all(isinstance(x, int) and not isinstance(x, bool) for x in v):
+        raise BundleError(f"{where}.{key}: expected a list of integers")
+    if length is not None and len(v) != length:
+        raise BundleError(f"{where}.{key}: expected {length} values, got {len(v)}")
+    return v
+
+
+def _float_list(obj: dict, key: str, where: str, length: int) -> list[float]:
+    v = obj.get(key)
+    if not isinstance(v, list) or len(v) != length:
+        raise BundleError(f"{where}.{key}: expected a list of {length} numbers")
+    return _numbers(v, f"{where}.{key}").tolist()
+
+
+def classifier_from_json(obj: Any, where: str = "classifier") -> Any:
+    """Build a core KnnClassifier / SvcClassifier from its JSON form (validated)."""
+    if not isinstance(obj, dict):
+        raise BundleError(f"{where}: expected an object")
+    kind = obj.get("type")
+    try:
+        if kind == "knn":
+            X = _matrix(obj, "X", where)
+            labels = _int_list(obj, "labels", where, len(X))
+            k = obj.get("k")
+            if not isinstance(k, int) or isinstance(k, bool):
+                raise BundleError(f"{where}.k: expected an integer")
+            return _core.KnnClassifier(X, labels, k)
+        if kind == "svc":
+            if obj.get("kernel", "rbf") != "rbf":
+                raise BundleError(f"{where}.kernel: only 'rbf' is supported")
+            classes = _int_list(obj, "classes", where)
+            nc = len(classes)
+            if not 2 <= nc <= 16 or len(set(classes)) != nc:
+                raise BundleError(f"{where}.classes: expected 2..16 distinct labels")
+            n_support = _int_list(obj, "n_support", where, nc)
+            sv = _matrix(obj, "support_vectors", where)
+            dual = _matrix(obj, "dual_coef", where, cols=len(sv))
+            npair = nc * (nc - 1) // 2
+            intercept = _float_list(obj, "intercept", where, npair)
+            prob_a = _float_list(obj, "prob_a", where, npair)
+            prob_b = _float_list(obj, "prob_b", where, npair)
+            gamma = obj.get("gamma")
+            if not isinstance(gamma, (int, float)) or isinstance(gamma, bool) or not math.isfinite(gamma) or gamma <= 0:
+                raise BundleError(f"{where}.gamma: expected a finite number > 0")
+            return _core.SvcClassifier(sv, n_support, dual, intercept, prob_a, prob_b, classes, float(gamma))
+    except BundleError:
+        raise
+    except ValueError as e:  # the core's own checks
+        raise BundleError(f"{where}: {e}") from None
+    raise BundleError(f"{where}.type: expected 'knn' or 'svc', got {kind!r}")
+
+
+# --------------------------------------------------------------- bundles
+
+_HEAD_REPS = ("thesis_euler", "face_direction")
+_POSTURE_FEATURES = ("shoulder_width_px", "shoulder_width_ratio")
+
+
+def _section(obj: Any, key: str, where: str) -> dict:
+    v = obj.get(key) if isinstance(obj, dict) else None
+    if not isinstance(v, dict):
+        raise BundleError(f"{where}.{key}: missing or not an object")
+    return v
+
+
+def _threshold(obj: dict, key: str, where: str, lo: float, hi: float) -> float:
+    v = obj.get(key)
+    if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v) or not lo <= v <= hi:
+        raise BundleError(f"{where}.{key}: expected a number in [{lo}, {hi}], got {v!r}")
+    return float(v)
+
+
+def validate_bundle(data: Any) -> dict[str, Any]:
+    """Check a parsed bundle and return the core objects it describes.
+
+    Returns ``{"head_pose": {rep: classifier}, "posture": {feature: classifier},
+    "gaze_threshold_m": float, "intent_threshold": float, "config": dict}``.
+    """
+    if not isinstance(data, dict):
+        raise BundleError("bundle: expected a JSON object")
+    if data.get("format") != BUNDLE_FORMAT:
+        raise BundleError(f"bundle.format: expected {BUNDLE_FORMAT!r}, got {data.get('format')!r}")
+    version = data.get("version")
+    if version != BUNDLE_VERSION:
+        raise BundleError(f"bundle.version: this hri_intent reads version {BUNDLE_VERSION}, the file is {version!r}; retrain with `hri-intent train`")
+    models = _section(data, "models", "bundle")
+    head = _section(models, "head_pose", "bundle.models")
+    posture = _section(models, "posture", "bundle.models")
+    out: dict[str, Any] = {"head_pose": {}, "posture": {}}
+    for rep, n_feat in zip(_HEAD_REPS, (3, 3)):
+        if rep in head:
+            clf = classifier_from_json(_section(head, rep, "bundle.models.head_pose").get("classifier"), f"bundle.models.head_pose.{rep}.classifier")
+            if clf.n_features != n_feat:
+                raise BundleError(f"bundle.models.head_pose.{rep}: classifier takes {clf.n_features} features, expected {n_feat}")
+            out["head_pose"][rep] = clf
+    for feat in _POSTURE_FEATURES:
+        if feat in posture:
+            clf = classifier_from_json(_section(posture, feat, "bundle.models.posture").get("classifier"), f"bundle.models.posture.{feat}.classifier")
+            if clf.n_features != 1:
+                raise BundleError(f"bundle.models.posture.{feat}: classifier takes {clf.n_features} features, expected 1")
+            out["posture"][feat] = clf
+    if not out["head_pose"] or not out["posture"]:
+        raise BundleError("bundle.models: needs at least one head_pose and one posture model")
+    for part in (*out["head_pose"].values(), *out["posture"].values()):
+        if 1 not in part.classes:
+            raise BundleError("bundle.models: every modality classifier needs the positive class 1")
+    out["gaze_threshold_m"] = _threshold(_section(models, "gaze", "bundle.models"), "threshold_m", "bundle.models.gaze", 1e-6, 1 - 1e-6)
+    out["intent_threshold"] = _threshold(_section(models, "intent", "bundle.models"), "threshold", "bundle.models.intent", 0.0, 1.0)
+    cfg = data.get("config", {})
+    if not isinstance(cfg, dict):
+        raise BundleError("bundle.config: expected an object")
+    out["config"] = cfg
+    out["gestures"] = models.get("gestures")
+    return out
+
+
+def load_bundle(path: str | Path | None = None) -> dict[str, Any]:
+    """Read and validate a bundle file (default: the one shipped with the package)."""
+    p = Path(path) if path is not None else default_bundle_path()
+    try:
+        size = p.stat().st_size
+    except FileNotFoundError:
+        raise BundleError(f"model bundle not found: {p}") from None
+    if size > MAX_BUNDLE_BYTES:
+        raise BundleError(f"{p}: {size} bytes exceeds the bundle size limit of {MAX_BUNDLE_BYTES}")
+    try:
+        data = json.loads(p.read_text(encoding="utf-8"))
+    except (json.JSONDecodeError, UnicodeDecodeError) as e:
+        raise BundleError(f"{p}: not valid JSON: {e}") from None
+    try:
+        result = validate_bundle(data)
+    except BundleError as e:
+        raise BundleError(f"{p}: {e}") from None
+    result["raw"] = data
+    result["path"] = str(p)
+    return result
+
+
+def save_bundle(data: dict[str, Any], path: str | Path) -> None:
+    validate_bundle(data)  # never write a file we could not read back
+    text = json.dumps(data, indent=1, allow_nan=False)
+    # One line per innermost list of numbers: readable without a line per value.
+    text = _INNER_LIST.sub(lambda m: "[" + ", ".join(v.strip() for v in m.group(1).split(",")) + "]", text)
+    Path(path).write_text(text + "\n", encoding="utf-8")
+
+
+def default_bundle_path() -> Path:
+    return Path(__file__).parent / "data" / "default_bundle.json"

@@ -1,0 +1,138 @@
+"""Command line: ``hri-intent train | demo | info``."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from . import __version__, _core
+from .bundle import BundleError, load_bundle, save_bundle
+from .config import ConfigError, IntentConfig, load_config
+from .recordings import RecordingError
+
+__all__ = ["main"]
+
+
+def _cmd_train(args: argparse.Namespace) -> int:
+    from .thesis_data import bundled_feature_tables_path, extract_feature_tables, load_feature_tables
+    from .training import train_intent_models
+
+    if args.data is None:
+        tables = load_feature_tables(bundled_feature_tables_path())
+        source = "bundled thesis feature tables"
+    else:
+        tables = extract_feature_tables(args.data)
+        source = str(args.data)
+    print(f"training on {source} ...", file=sys.stderr)
+    bundle, report = train_intent_models(tables, n_jobs=args.jobs, pooled=not args.no_pooled)
+    report["data"] = source
+    save_bundle(bundle, args.out)
+    print(f"wrote {args.out}", file=sys.stderr)
+    if args.report:
+        Path(args.report).write_text(json.dumps(report, indent=1) + "\n", encoding="utf-8")
+        print(f"wrote {args.report}", file=sys.stderr)
+    h, p = report["head_pose"], report["posture"]
+    print(f"head_pose: {h['chosen']} cv_accuracy={h['cv_accuracy']:.3f} (fit_headpose15)"
+          + (f", {h['cv_accuracy_pooled']:.3f} pooled over all sessions" if "cv_accuracy_pooled" in h else ""))
+    print(f"head_pose face_direction: {h['face_direction']['chosen']} cv_accuracy={h['face_direction']['cv_accuracy']:.3f}")
+    print(f"posture: {p['chosen']} cv_accuracy={p['cv_accuracy']:.3f}; ratio feature: "
+          f"{p['shoulder_width_ratio']['chosen']} cv_accuracy={p['shoulder_width_ratio']['cv_accuracy']:.3f}")
+    print(f"gaze threshold: {report['gaze']['threshold_m']:.2f} m; fused threshold: {report['intent']['threshold']:.2f}")
+    return 0
+
+
+def _demo_scene(tables: dict[str, np.ndarray], rng: np.random.Generator, frames: int):
+    """A scripted scene assembled from real thesis measurements, phase by phase:
+    (name, expected potential intent, gaze label, head label, posture label)."""
+    phases = [
+        ("facing the robot, looking at it", True, 1, 1, 1),
+        ("looking away, body still facing", False, 0, 0, 1),
+        ("turned sideways, not looking", False, 0, 0, 0),
+        ("back, looking at the robot again", True, 1, 1, 1),
+    ]
+    head15 = tables["head_session"] == "fit_headpose15"
+    gaze12 = tables["gaze_session"] == "12"
+    for name, expect, g, h, p in phases:
+        gi = rng.choice(np.where(gaze12 & (tables["gaze_label"] == g))[0], frames)
+        hi = rng.choice(np.where(head15 & (tables["head_label"] == h))[0], frames)
+        pi = rng.choice(np.where((tables["posture_label"] == p) & np.isfinite(tables["posture_ratio"]))[0], frames)
+        yield name, expect, tables["gaze_distance_m"][gi], tables["head_angles"][hi], tables["posture_width_px"][pi], tables["posture_ratio"][pi]
+
+
+def _cmd_demo(args: argparse.Namespace) -> int:
+    from .detector import PotentialIntentDetector
+    from .thesis_data import bundled_feature_tables_path, load_feature_tables
+
+    cfg = load_config(args.config) if args.config else IntentConfig.for_mode(args.mode)
+    det = PotentialIntentDetector(args.model, cfg)
+    tables = load_feature_tables(bundled_feature_tables_path())
+    rng = np.random.default_rng(args.seed)
+    print(f"hri-intent {__version__} demo: potential intent ({cfg.mode} mode; head={cfg.head_pose.representation}, "
+          f"posture={cfg.posture.feature}) on a scene assembled from real thesis measurements")
+    print(f"{'phase':36s} {'frames':>6s} {'gaze':>5s} {'head':>5s} {'post.':>5s} {'fused':>5s} {'intent':>7s} expected")
+    correct = total = 0
+    for name, expect, d, angles, width, ratio in _demo_scene(tables, rng, args.frames):
+        head = angles if cfg.head_pose.representation == "thesis_euler" else np.asarray(_core.face_direction_angles_from_thesis(angles))
+        posture = width if cfg.posture.feature == "shoulder_width_px" else ratio
+        r = det.score_features(head, d, posture)
+        frac = float(np.mean(r["potential_intent"]))
+        correct += int(np.sum(r["potential_intent"] == expect))
+        total += len(d)
+        print(f"{name:36s} {len(d):6d} {np.mean(r['gaze']):5.2f} {np.mean(r['head']):5.2f} {np.mean(r['posture']):5.2f} "
+              f"{np.mean(r['fused']):5.2f} {frac:6.0%} {'yes' if expect else 'no'}")
+    print(f"frames decided as expected: {correct}/{total} ({correct / total:.1%}); "
+          f"gaze threshold {det.gaze_threshold_m:.2f} m, fused threshold {det.intent_threshold:.2f}")
+    return 0
+
+
+def _cmd_info(args: argparse.Namespace) -> int:
+    b = load_bundle(args.model)
+    raw = b["raw"]
+    print(f"bundle {b['path']}: {raw['format']} v{raw['version']}, {raw.get('created_by', '?')}")
+    for rep, m in raw["models"]["head_pose"].items():
+        print(f"  head_pose.{rep}: {m.get('chosen')} cv_accuracy={m.get('cv_accuracy')}")
+    for feat, m in raw["models"]["posture"].items():
+        print(f"  posture.{feat}: {m.get('chosen')} cv_accuracy={m.get('cv_accuracy')}")
+    print(f"  gaze.threshold_m={b['gaze_threshold_m']}  intent.threshold={b['intent_threshold']}")
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="hri-intent", description="Visual intention of interaction for HRI")
+    ap.add_argument("--version", action="version", version=f"hri-intent {__version__}")
+    sub = ap.add_subparsers(dest="cmd", required=True)
+
+    t = sub.add_parser("train", help="train every model from the thesis data into a bundle")
+    t.add_argument("--data", type=Path, help="thesis data folder (default: the feature tables shipped with the package)")
+    t.add_argument("--out", type=Path, required=True, help="bundle JSON to write")
+    t.add_argument("--report", type=Path, help="JSON report with the cross-validation tables")
+    t.add_argument("--jobs", type=int, default=-1, help="parallel CV jobs (default: all cores)")
+    t.add_argument("--no-pooled", action="store_true", help="skip the pooled-sessions head-pose figure (faster)")
+    t.set_defaults(fn=_cmd_train)
+
+    d = sub.add_parser("demo", help="run the detector on bundled real thesis data")
+    d.add_argument("--model", type=Path, help="bundle JSON (default: shipped)")
+    d.add_argument("--mode", choices=("default", "thesis"), default="default")
+    d.add_argument("--config", type=Path, help="TOML configuration (overrides --mode)")
+    d.add_argument("--frames", type=int, default=50, help="frames per phase")
+    d.add_argument("--seed", type=int, default=0)
+    d.set_defaults(fn=_cmd_demo)
+
+    i = sub.add_parser("info", help="describe a model bundle")
+    i.add_argument("--model", type=Path)
+    i.set_defaults(fn=_cmd_info)
+
+    args = ap.parse_args(argv)
+    try:
+        return args.fn(args)
+    except (BundleError, ConfigError, RecordingError, FileNotFoundError, ValueError) as e:
+        print(f"hri-intent: error: {e}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

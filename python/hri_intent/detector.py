@@ -1,0 +1,151 @@
+"""The potential-intent detector: per person, three modality scores fused
+into one (thesis Sec. 3.3), computed in the C++ core.
+
+Missing data (documented fallback): a modality that cannot be measured (no
+face, a shoulder not found, head behind the camera, NaN) is reported as NaN
+with its bit cleared in ``measured``; the fusion then follows
+``config.fusion.missing``: ``"renormalize"`` (default) takes the weighted mean
+of the measured modalities, ``"zero"`` scores the missing ones 0. A person
+with nothing measured gets ``fused = NaN`` and ``potential_intent = False``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+
+from . import _core
+from .bundle import BundleError, load_bundle
+from .config import IntentConfig
+
+__all__ = ["FaceObservation", "PersonObservation", "IntentResult", "PotentialIntentDetector", "face_from_openface"]
+
+
+@dataclass(frozen=True)
+class FaceObservation:
+    """A face in the camera frame (x right, y down, z forward, metres)."""
+
+    head_position_m: np.ndarray  # (3,)
+    head_rotation: np.ndarray  # (3, 3), OpenFace convention: frontal = identity, forward = -R[:, 2]
+    gaze_left: np.ndarray | None = None  # unit eye vectors, camera frame; (0, 0, -1) looks at the camera
+    gaze_right: np.ndarray | None = None
+
+
+@dataclass(frozen=True)
+class PersonObservation:
+    face: FaceObservation | None = None
+    joints: np.ndarray | None = None  # (25, 3) BODY_25 x_px, y_px, confidence; missing joint = (0, 0, 0)
+
+
+@dataclass(frozen=True)
+class IntentResult:
+    gaze: float  # score in [0, 1], NaN if not measured
+    head: float
+    posture: float
+    fused: float
+    potential_intent: bool
+    measured: frozenset[str] = field(default_factory=frozenset)  # subset of {"gaze", "head", "posture"}
+    gaze_distance_m: float = float("nan")
+
+
+def face_from_openface(pose_T_mm: Sequence[float], pose_R_rad: Sequence[float],
+                       gaze_0: Sequence[float] | None = None, gaze_1: Sequence[float] | None = None) -> FaceObservation:
+    """A FaceObservation from one OpenFace 2 CSV row (pose_Tx/Ty/Tz mm, pose_Rx/Ry/Rz rad, gaze_0_*, gaze_1_*)."""
+    T = np.asarray(pose_T_mm, dtype=float)
+    R = np.asarray(pose_R_rad, dtype=float)
+    if T.shape != (3,) or R.shape != (3,):
+        raise ValueError("pose_T_mm and pose_R_rad must have 3 values each")
+    return FaceObservation(T / 1000.0, _core.openface_rotation(*R),
+                           None if gaze_0 is None else np.asarray(gaze_0, float),
+                           None if gaze_1 is None else np.asarray(gaze_1, float))
+
+
+def _measured(bits: int) -> frozenset[str]:
+    names = []
+    if bits & _core.MEASURED_GAZE:
+        names.append("gaze")
+    if bits & _core.MEASURED_HEAD:
+        names.append("head")
+    if bits & _core.MEASURED_POSTURE:
+        names.append("posture")
+    return frozenset(names)
+
+
+class PotentialIntentDetector:
+    """Scores people from a model bundle and a configuration.
+
+    >>> det = PotentialIntentDetector()            # shipped bundle, default config
+    >>> det = PotentialIntentDetector(config=IntentConfig.thesis())
+    """
+
+    def __init__(self, bundle: str | Path | dict | None = None, config: IntentConfig | None = None):
+        b = bundle if isinstance(bundle, dict) else load_bundle(bundle)
+        self.config = (config or IntentConfig()).validate()
+        rep, feat = self.config.head_pose.representation, self.config.posture.feature
+        if rep not in b["head_pose"]:
+            raise BundleError(f"the bundle has no head-pose model for representation {rep!r} (has {sorted(b['head_pose'])})")
+        if feat not in b["posture"]:
+            raise BundleError(f"the bundle has no posture model for feature {feat!r} (has {sorted(b['posture'])})")
+        f = self.config.fusion
+        self.gaze_threshold_m = b["gaze_threshold_m"]
+        self.intent_threshold = b["intent_threshold"] if f.threshold is None else float(f.threshold)
+        self.bundle = b
+        self.model = _core.IntentModel(
+            b["head_pose"][rep], rep, self.config.head_pose.alignment, b["posture"][feat], feat,
+            self.gaze_threshold_m, self.config.gaze.use_eye_gaze, self.config.gaze.eye_max_distance_m,
+            self.config.posture.min_joint_confidence, f.w_gaze, f.w_posture, f.w_head, self.intent_threshold, f.missing,
+        )
+
+    @property
+    def head_feature_count(self) -> int:
+        return self.model.head_feature_count
+
+    def score_features(self, head_features: np.ndarray, gaze_distance_m: np.ndarray, posture_feature: np.ndarray) -> dict[str, np.ndarray]:
+        """Batch scores from features: head (n, 2|3) rad, gaze distance (n,) m, posture (n,). NaN = not measured."""
+        head = np.atleast_2d(np.asarray(head_features, dtype=float))
+        return self.model.score_features(head, np.atleast_1d(np.asarray(gaze_distance_m, float)),
+                                         np.atleast_1d(np.asarray(posture_feature, float)))
+
+    def score_arrays(self, face_present, head_position_m, head_rotation, gaze_left, gaze_right, eyes_valid,
+                     joints, body_present) -> dict[str, np.ndarray]:
+        """One frame, n people, as arrays (see _core.IntentModel.score_people)."""
+        return self.model.score_people(face_present, head_position_m, head_rotation, gaze_left, gaze_right,
+                                       eyes_valid, joints, body_present)
+
+    def score(self, people: Sequence[PersonObservation]) -> list[IntentResult]:
+        """Score every person of one frame."""
+        n = len(people)
+        face_present = np.zeros(n, bool)
+        body_present = np.zeros(n, bool)
+        eyes_valid = np.zeros(n, bool)
+        pos = np.zeros((n, 3))
+        pos[:, 2] = 1.0
+        rot = np.tile(np.eye(3), (n, 1, 1))
+        gl = np.zeros((n, 3))
+        gr = np.zeros((n, 3))
+        joints = np.zeros((n, 25, 3))
+        for i, person in enumerate(people):
+            if person.face is not None:
+                face_present[i] = True
+                pos[i] = np.asarray(person.face.head_position_m, float).reshape(3)
+                rot[i] = np.asarray(person.face.head_rotation, float).reshape(3, 3)
+                if person.face.gaze_left is not None and person.face.gaze_right is not None:
+                    gl[i] = np.asarray(person.face.gaze_left, float).reshape(3)
+                    gr[i] = np.asarray(person.face.gaze_right, float).reshape(3)
+                    eyes_valid[i] = bool(np.all(np.isfinite(gl[i])) and np.all(np.isfinite(gr[i])) and
+                                         np.linalg.norm(gl[i]) > 0 and np.linalg.norm(gr[i]) > 0)
+            if person.joints is not None:
+                j = np.asarray(person.joints, float)
+                if j.shape != (25, 3):
+                    raise ValueError(f"person {i}: joints must have shape (25, 3) (BODY_25), got {j.shape}")
+                body_present[i] = True
+                joints[i] = j
+        r = self.score_arrays(face_present, pos, rot, gl, gr, eyes_valid, joints, body_present)
+        return [
+            IntentResult(float(r["gaze"][i]), float(r["head"][i]), float(r["posture"][i]), float(r["fused"][i]),
+                         bool(r["potential_intent"][i]), _measured(int(r["measured"][i])), float(r["gaze_distance_m"][i]))
+            for i in range(n)
+        ]

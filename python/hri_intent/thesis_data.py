@@ -1,0 +1,132 @@
+"""Feature tables from the thesis datasets (``shared/data/thesis``).
+
+:func:`extract_feature_tables` reads the thesis folder once into compact
+arrays; :func:`save_feature_tables` / :func:`load_feature_tables` keep them as
+an ``.npz`` (no pickle). The package ships such a file so the default bundle
+can be retrained without the thesis folder.
+"""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import numpy as np
+
+from . import _core
+from .recordings import read_thesis_recording
+
+__all__ = [
+    "THESIS_HEAD_SESSION",
+    "THESIS_POSTURE_SESSIONS",
+    "THESIS_GAZE_SESSION",
+    "THESIS_INTENT_SESSION",
+    "extract_feature_tables",
+    "save_feature_tables",
+    "load_feature_tables",
+    "bundled_feature_tables_path",
+]
+
+# The sessions the published training scripts used.
+THESIS_HEAD_SESSION = "fit_headpose15"
+THESIS_POSTURE_SESSIONS = ("posture1", "posture2", "pose3", "posture4", "posture5")
+THESIS_GAZE_SESSION = "12"
+THESIS_INTENT_SESSION = "3"
+
+
+def _read_columns(path: Path, names: list[str]) -> list[np.ndarray]:
+    with path.open(newline="", encoding="utf-8") as f:
+        reader = csv.DictReader(f)
+        missing = [n for n in names if reader.fieldnames is None or n not in reader.fieldnames]
+        if missing:
+            raise ValueError(f"{path}: missing columns {missing}")
+        cols: list[list[float]] = [[] for _ in names]
+        for line_no, row in enumerate(reader, start=2):
+            try:
+                for c, n in zip(cols, names):
+                    c.append(float(row[n]))
+            except (TypeError, ValueError) as e:
+                raise ValueError(f"{path}:{line_no}: bad value: {e}") from None
+    return [np.asarray(c, dtype=np.float64) for c in cols]
+
+
+def _sessions(folder: Path, pattern: str) -> list[Path]:
+    files = sorted(folder.glob(pattern))
+    if not files:
+        raise FileNotFoundError(f"no files {pattern} in {folder}")
+    return files
+
+
+def extract_feature_tables(data_dir: str | Path) -> dict[str, np.ndarray]:
+    """Read every labelled thesis table/recording into flat arrays.
+
+    Keys: ``head_angles`` (n, 3) rad, ``head_label``, ``head_session``;
+    ``posture_width_px``, ``posture_ratio``, ``posture_label``, ``posture_session``;
+    ``gaze_distance_m``, ``gaze_label``, ``gaze_session``; ``intent_score``,
+    ``intent_label``, ``intent_session``. Sessions are strings (file stems).
+    """
+    root = Path(data_dir)
+    if not root.is_dir():
+        raise FileNotFoundError(f"thesis data folder not found: {root}")
+    t: dict[str, list] = {k: [] for k in ("head_angles", "head_label", "head_session")}
+
+    for f in _sessions(root / "head_pose", "fit_headpose*.csv"):
+        x, y, z, c = _read_columns(f, ["x_angle", "y_angle", "z_angle", "classification"])
+        t["head_angles"].append(np.stack([x, y, z], axis=1))
+        t["head_label"].append(c.astype(np.int64))
+        t["head_session"].append(np.full(len(c), f.stem))
+
+    posture: dict[str, list] = {k: [] for k in ("posture_width_px", "posture_ratio", "posture_label", "posture_session")}
+    for f in _sessions(root / "pose", "*.csv"):
+        rec = read_thesis_recording(f)
+        if rec.target is None:
+            continue
+        width = np.asarray(_core.shoulder_width_px(rec.joints))
+        ratio = np.asarray(_core.shoulder_width_ratio(rec.joints))
+        keep = np.isfinite(width)
+        posture["posture_width_px"].append(width[keep])
+        posture["posture_ratio"].append(ratio[keep])
+        posture["posture_label"].append(rec.target[keep])
+        posture["posture_session"].append(np.full(int(keep.sum()), f.stem))
+
+    gaze: dict[str, list] = {k: [] for k in ("gaze_distance_m", "gaze_label", "gaze_session")}
+    for f in _sessions(root / "eye_gaze_distances", "distances*_yes.csv"):
+        session = f.stem[len("distances") : -len("_yes")]
+        for label, name in ((1, f), (0, f.with_name(f.name.replace("_yes", "_no")))):
+            (d,) = _read_columns(name, ["Distances"])
+            gaze["gaze_distance_m"].append(d)
+            gaze["gaze_label"].append(np.full(len(d), label))
+            gaze["gaze_session"].append(np.full(len(d), session))
+
+    intent: dict[str, list] = {k: [] for k in ("intent_score", "intent_label", "intent_session")}
+    for label, pattern in ((1, "intent_yes*.csv"), (0, "intent_no*.csv")):
+        for f in _sessions(root / "intent_interaction", pattern):
+            (s,) = _read_columns(f, ["Intent_prob"])
+            intent["intent_score"].append(s)
+            intent["intent_label"].append(np.full(len(s), label))
+            intent["intent_session"].append(np.full(len(s), f.stem.split("_")[1][len("yes") if label else len("no") :]))
+
+    out: dict[str, np.ndarray] = {}
+    for group in (t, posture, gaze, intent):
+        for k, parts in group.items():
+            out[k] = np.concatenate(parts)
+    for k in list(out):
+        if k.endswith("_session"):
+            out[k] = out[k].astype(str)
+        elif k.endswith("_label"):
+            out[k] = out[k].astype(np.int64)
+    return out
+
+
+def save_feature_tables(tables: dict[str, np.ndarray], path: str | Path) -> None:
+    np.savez_compressed(path, **tables)
+
+
+def load_feature_tables(path: str | Path) -> dict[str, np.ndarray]:
+    """Load tables written by :func:`save_feature_tables` (``allow_pickle=False``)."""
+    with np.load(path, allow_pickle=False) as z:
+        return {k: z[k] for k in z.files}
+
+
+def bundled_feature_tables_path() -> Path:
+    return Path(__file__).parent / "data" / "thesis_features.npz"

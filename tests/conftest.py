@@ -1,0 +1,60 @@
+from __future__ import annotations
+
+import json
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+THESIS = ROOT.parent / "shared" / "data" / "thesis"
+
+
+def pytest_report_header(config):
+    return f"thesis data: {THESIS} ({'found' if THESIS.is_dir() else 'MISSING'})"
+
+
+@pytest.fixture(scope="session")
+def thesis_dir() -> Path:
+    assert THESIS.is_dir(), f"the thesis data must sit beside the project: {THESIS}"
+    return THESIS
+
+
+@pytest.fixture(scope="session")
+def tables(thesis_dir):
+    from hri_intent.thesis_data import extract_feature_tables
+
+    return extract_feature_tables(thesis_dir)
+
+
+@pytest.fixture(scope="session")
+def trained(tmp_path_factory, thesis_dir):
+    """Run the training CLI once on the thesis folder; (bundle path, report dict)."""
+    from hri_intent.cli import main
+
+    out = tmp_path_factory.mktemp("train")
+    bundle, report = out / "bundle.json", out / "report.json"
+    assert main(["train", "--data", str(thesis_dir), "--out", str(bundle), "--report", str(report), "--jobs", "2"]) == 0
+    return bundle, json.loads(report.read_text())
+
+
+def quiet_svc(**kw):
+    """sklearn >= 1.9 warns that SVC(probability=True) is deprecated."""
+    from sklearn.svm import SVC
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", FutureWarning)
+        return SVC(**kw)
+
+
+def fit_quiet(est, X, y):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", FutureWarning)
+        return est.fit(X, y)
+
+
+def random_rotations(n: int, seed: int) -> np.ndarray:
+    from scipy.spatial.transform import Rotation
+
+    return Rotation.random(n, random_state=seed).as_matrix()

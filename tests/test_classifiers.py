@@ -1,0 +1,126 @@
+"""Core KNN / SVC inference against scikit-learn on the thesis datasets."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from sklearn.neighbors import KNeighborsClassifier
+
+from hri_intent import _core
+from hri_intent.bundle import classifier_from_json, classifier_to_json
+
+from .conftest import fit_quiet, quiet_svc
+
+
+def head15(tables):
+    sel = tables["head_session"] == "fit_headpose15"
+    return tables["head_angles"][sel], tables["head_label"][sel]
+
+
+def segments(thesis_dir):
+    a = np.genfromtxt(thesis_dir / "gestures_detection" / "data.csv", delimiter=",", skip_header=1)
+    return a[:, :5], a[:, 5].astype(int)
+
+
+def queries(X, seed, n=400):
+    rng = np.random.default_rng(seed)
+    lo, hi = X.min(0), X.max(0)
+    return np.vstack([X, rng.uniform(lo - 0.1 * (hi - lo), hi + 0.1 * (hi - lo), (n, X.shape[1]))])
+
+
+@pytest.mark.parametrize(("C", "gamma"), [(1.0, 10.0), (100.0, 0.1), (0.1, 1.0)])
+def test_svc_binary_identical_to_sklearn_on_head_pose(tables, C, gamma):
+    X, y = head15(tables)
+    ref = fit_quiet(quiet_svc(C=C, gamma=gamma, probability=True, random_state=0), X, y)
+    core = classifier_from_json(classifier_to_json(ref))
+    Q = queries(X, 1)
+    np.testing.assert_allclose(core.predict_proba(Q), ref.predict_proba(Q), rtol=0, atol=1e-9)
+    np.testing.assert_allclose(core.decision_function(Q), ref.decision_function(Q), rtol=0, atol=1e-9)
+    np.testing.assert_array_equal(core.predict(Q), ref.predict(Q))
+
+
+def test_svc_multiclass_identical_to_sklearn_on_segments(thesis_dir):
+    X, y = segments(thesis_dir)
+    ref = fit_quiet(quiet_svc(C=10, gamma=0.01, probability=True, random_state=0, decision_function_shape="ovo"), X, y)
+    core = classifier_from_json(classifier_to_json(ref))
+    Q = queries(X, 2)
+    np.testing.assert_allclose(core.predict_proba(Q), ref.predict_proba(Q), rtol=0, atol=1e-9)
+    np.testing.assert_allclose(core.decision_function(Q), ref.decision_function(Q), rtol=0, atol=1e-9)
+    np.testing.assert_array_equal(core.predict(Q), ref.predict(Q))
+
+
+def kth_distance_tied(X, q, k):
+    d = np.sort(np.sum((X - q) ** 2, axis=1))
+    return k < len(d) and d[k - 1] == d[k]
+
+
+def check_knn(X, y, k, Q):
+    ref = KNeighborsClassifier(n_neighbors=k).fit(X, y)
+    core = classifier_from_json(classifier_to_json(ref))
+    P, R = core.predict_proba(Q), ref.predict_proba(Q)
+    tied = np.array([kth_distance_tied(X, q, k) for q in Q])
+    # Identical wherever the k nearest neighbours are defined (no distance tie at
+    # the k-th place): probabilities and labels, vote ties included.
+    np.testing.assert_array_equal(P[~tied], R[~tied])
+    np.testing.assert_array_equal(core.predict(Q)[~tied], ref.predict(Q)[~tied])
+    # Where sklearn's tree breaks a distance tie by its traversal order, ours takes
+    # the lower training index: both must be a valid k-neighbour set, i.e. all
+    # strictly nearer points plus some of the points at the k-th distance.
+    classes = np.unique(y)
+    for qi in np.flatnonzero(tied):
+        d = np.sum((X - Q[qi]) ** 2, axis=1)
+        kth = np.sort(d)[k - 1]
+        strict = np.bincount(np.searchsorted(classes, y[d < kth]), minlength=len(classes))
+        boundary = np.bincount(np.searchsorted(classes, y[d == kth]), minlength=len(classes))
+        free = k - strict.sum()
+        lo, hi = strict / k, (strict + np.minimum(boundary, free)) / k
+        for probs in (P[qi], R[qi]):
+            assert np.all(probs >= lo - 1e-12) and np.all(probs <= hi + 1e-12)
+            assert probs.sum() == pytest.approx(1.0)
+        # ours: the lowest-index points at the boundary
+        chosen = np.flatnonzero(d == kth)[:free]
+        expect = (strict + np.bincount(np.searchsorted(classes, y[chosen]), minlength=len(classes))) / k
+        np.testing.assert_array_equal(P[qi], expect)
+    return int(np.sum(np.any(P != R, axis=1)))
+
+
+@pytest.mark.parametrize("k", [1, 2, 5, 9, 10])
+def test_knn_identical_to_sklearn_on_posture(tables, k):
+    sel = np.isin(tables["posture_session"], ["posture1", "posture2", "pose3", "posture4", "posture5"])
+    X = tables["posture_width_px"][sel, None]
+    y = tables["posture_label"][sel]
+    Q = queries(X, 3)
+    n_differ = check_knn(X, y, k, Q)
+    assert n_differ <= 0.005 * len(Q)  # only where sklearn's own tie order decides
+
+
+@pytest.mark.parametrize("k", [1, 2, 3])
+def test_knn_identical_to_sklearn_on_head_pose_and_segments(tables, thesis_dir, k):
+    check_knn(*head15(tables), k, queries(head15(tables)[0], 4, 200))
+    X, y = segments(thesis_dir)
+    check_knn(X, y, k, queries(X, 5, 200))
+
+
+def test_knn_vote_tie_goes_to_the_smaller_class():
+    X = np.array([[0.0], [1.0], [10.0]])
+    knn = _core.KnnClassifier(X, [7, 3, 3], 2)
+    np.testing.assert_array_equal(knn.predict_proba(np.array([[0.4]])), [[0.5, 0.5]])
+    assert knn.predict(np.array([[0.4]]))[0] == 3
+    ref = KNeighborsClassifier(2).fit(X, [7, 3, 3])
+    assert ref.predict([[0.4]])[0] == 3
+
+
+def test_classifier_bad_input():
+    with pytest.raises(ValueError, match="k must be"):
+        _core.KnnClassifier(np.zeros((3, 1)), [0, 1, 0], 4)
+    with pytest.raises(ValueError, match="labels"):
+        _core.KnnClassifier(np.zeros((3, 1)), [0, 1], 1)
+    with pytest.raises(ValueError, match="finite"):
+        _core.KnnClassifier(np.array([[np.nan]]), [0], 1)
+    knn = _core.KnnClassifier(np.zeros((3, 2)), [0, 1, 0], 1)
+    with pytest.raises(ValueError, match="shape"):
+        knn.predict_proba(np.zeros((4, 3)))
+    with pytest.raises(ValueError, match="n_support"):
+        _core.SvcClassifier(np.zeros((2, 1)), [1, 2], np.zeros((1, 2)), [0.0], [1.0], [0.0], [0, 1], 1.0)
+    with pytest.raises(ValueError, match="gamma"):
+        _core.SvcClassifier(np.zeros((2, 1)), [1, 1], np.zeros((1, 2)), [0.0], [1.0], [0.0], [0, 1], -1.0)

@@ -1,0 +1,44 @@
+from __future__ import annotations
+
+import subprocess
+import sys
+
+from hri_intent.cli import main
+
+
+def _phase_rates(out):
+    rates = {}
+    for line in out.splitlines():
+        if "%" in line and not line.startswith("frames"):
+            name = line[:36].strip()
+            rates[name] = float(line.split("%")[0].split()[-1]) / 100
+    return rates
+
+
+def test_demo_runs_and_decides_the_clear_phases(capsys):
+    assert main(["demo", "--frames", "40"]) == 0
+    rates = _phase_rates(capsys.readouterr().out)
+    assert rates["facing the robot, looking at it"] >= 0.9
+    assert rates["back, looking at the robot again"] >= 0.9
+    assert rates["turned sideways, not looking"] <= 0.1
+    # Square shoulders while looking away sits near the fused threshold: the
+    # thesis reports the same weakness (Sec. 5.5, scores around 0.4).
+    assert "looking away, body still facing" in rates
+
+
+def test_demo_thesis_mode():
+    assert main(["demo", "--mode", "thesis", "--frames", "20"]) == 0
+
+
+def test_console_script_entry_point():
+    r = subprocess.run([sys.executable, "-m", "hri_intent.cli", "info"], capture_output=True, text=True, check=False)
+    assert r.returncode == 0, r.stderr
+    assert "gaze.threshold_m=0.37" in r.stdout
+
+
+def test_errors_are_reported_not_raised(tmp_path, capsys):
+    bad = tmp_path / "bad.json"
+    bad.write_text("{}")
+    assert main(["info", "--model", str(bad)]) == 2
+    assert "bundle.format" in capsys.readouterr().err
+    assert main(["demo", "--config", str(tmp_path / "missing.toml")]) == 2

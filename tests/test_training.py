@@ -1,0 +1,68 @@
+"""Training reproduces the thesis model selection on the thesis data."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from hri_intent import PotentialIntentDetector, load_bundle
+from hri_intent.bundle import default_bundle_path
+
+
+def test_report_has_the_contract_keys_and_thesis_choices(trained):
+    _, r = trained
+    assert r["head_pose"]["chosen"] == {"model": "svc", "C": 1.0, "gamma": 10.0}
+    assert r["head_pose"]["cv_accuracy"] == pytest.approx(0.876, abs=0.002)
+    assert 0.6 < r["head_pose"]["cv_accuracy_pooled"] < r["head_pose"]["cv_accuracy"]
+    assert r["posture"]["chosen"] == {"model": "knn", "k": 9}
+    assert r["posture"]["cv_accuracy"] > 0.95
+    assert r["gaze"]["threshold_m"] == pytest.approx(0.37)
+    assert r["intent"]["threshold"] == pytest.approx(0.45)
+    # every grid point is in the table: 25 SVC + 10 KNN
+    for part in (r["head_pose"]["thesis_euler"], r["posture"]["shoulder_width_px"]):
+        assert len(part["table"]) == 35
+        best = max(row["cv_accuracy"] for row in part["table"])
+        assert part["cv_accuracy"] == best
+    # the distance-independent posture feature is at least as good as pixels
+    assert r["posture"]["shoulder_width_ratio"]["cv_accuracy"] >= r["posture"]["cv_accuracy"]
+    assert r["head_pose"]["face_direction"]["cv_accuracy"] > 0.8
+
+
+def test_trained_bundle_loads_and_matches_the_shipped_one(trained):
+    path, _ = trained
+    fresh, shipped = load_bundle(path), load_bundle(default_bundle_path())
+    assert fresh["raw"]["models"] == shipped["raw"]["models"]
+
+
+def test_chosen_models_reproduce_sklearn_on_thesis_data(trained, tables):
+    import warnings
+
+    from sklearn.neighbors import KNeighborsClassifier
+    from sklearn.svm import SVC
+
+    det = PotentialIntentDetector(trained[0], _thesis())
+    sel = tables["head_session"] == "fit_headpose15"
+    X, y = tables["head_angles"][sel], tables["head_label"][sel]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", FutureWarning)
+        svc = SVC(C=1, gamma=10, probability=True, random_state=0).fit(X, y)
+    r = det.score_features(X, np.full(len(X), np.nan), np.full(len(X), np.nan))
+    np.testing.assert_allclose(r["head"], svc.predict_proba(X)[:, 1], atol=1e-9)
+    ps = np.concatenate([np.flatnonzero(tables["posture_session"] == s) for s in ("posture1", "posture2", "pose3", "posture4", "posture5")])
+    w, yp = tables["posture_width_px"][ps], tables["posture_label"][ps]
+    knn = KNeighborsClassifier(9).fit(w[:, None], yp)
+    r = det.score_features(np.full((len(w), 3), np.nan), np.full(len(w), np.nan), w)
+    agree = np.mean(r["posture"] == knn.predict_proba(w[:, None])[:, 1])
+    assert agree > 0.995  # the rest: sklearn's arbitrary order among equidistant neighbours
+
+
+def _thesis():
+    from hri_intent import IntentConfig
+
+    return IntentConfig.thesis()
+
+
+def test_report_is_json_serialisable(trained):
+    json.dumps(trained[1])
