@@ -15,8 +15,9 @@ if(NOT Eigen3_FOUND)
   find_package(Python COMPONENTS Interpreter REQUIRED)
   execute_process(
     COMMAND "${Python_EXECUTABLE}" -c
-      "import sysconfig, os; print(os.path.join(sysconfig.get_paths()['purelib'], 'cmeel.prefix'))"
+      "import os, sys; print(next((os.path.join(p, 'cmeel.prefix') for p in sys.path if os.path.isdir(os.path.join(p, 'cmeel.prefix'))), ''))"
     OUTPUT_VARIABLE _cmeel_prefix OUTPUT_STRIP_TRAILING_WHITESPACE)
+  # (pip's isolated build puts build requirements on sys.path, not in the venv.)
   find_package(Eigen3 3.3 CONFIG REQUIRED PATHS "${_cmeel_prefix}" NO_DEFAULT_PATH)
 endif()
 message(STATUS "Eigen3 ${Eigen3_VERSION} from ${Eigen3_DIR}")
