@@ -48,5 +48,6 @@ inline RowMatrixXd matrix(const DArray& a, const char* name) {
 void bind_geometry(py::module_& m);
 void bind_classifiers(py::module_& m);
 void bind_intent(py::module_& m);
+void bind_gesture(py::module_& m);
 
 }  // namespace hri_intent::bind

@@ -8,4 +8,5 @@ PYBIND11_MODULE(_core, m) {
   hri_intent::bind::bind_geometry(m);
   hri_intent::bind::bind_classifiers(m);
   hri_intent::bind::bind_intent(m);
+  hri_intent::bind::bind_gesture(m);
 }

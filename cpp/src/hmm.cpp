@@ -1,0 +1,108 @@
+#include "hri_intent/hmm.hpp"
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+namespace hri_intent {
+
+namespace {
+constexpr double kNegInf = -std::numeric_limits<double>::infinity();
+
+double safe_log(double p) { return p > 0 ? std::log(p) : kNegInf; }
+
+double logsumexp(const double* v, int n) {
+  double m = kNegInf;
+  for (int i = 0; i < n; ++i) m = std::max(m, v[i]);
+  if (m == kNegInf) return kNegInf;
+  double s = 0;
+  for (int i = 0; i < n; ++i) s += std::exp(v[i] - m);
+  return m + std::log(s);
+}
+
+void check_rows(const RowMatrixXd& M, const char* name, bool allow_zero_rows) {
+  for (Eigen::Index r = 0; r < M.rows(); ++r) {
+    double s = 0;
+    for (Eigen::Index c = 0; c < M.cols(); ++c) {
+      const double v = M(r, c);
+      if (!std::isfinite(v) || v < 0) throw InvalidArgument(std::string(name) + ": probabilities must be finite and >= 0");
+      s += v;
+    }
+    if (!(std::abs(s - 1.0) < 1e-6 || (allow_zero_rows && s == 0.0)))
+      throw InvalidArgument(std::string(name) + ": row " + std::to_string(r) + " sums to " + std::to_string(s) + ", not 1");
+  }
+}
+}  // namespace
+
+DiscreteHmm::DiscreteHmm(const std::vector<double>& start, const RowMatrixXd& trans, const RowMatrixXd& emission) {
+  const Eigen::Index S = static_cast<Eigen::Index>(start.size());
+  if (S == 0) throw InvalidArgument("HMM: needs at least one state");
+  if (trans.rows() != S || trans.cols() != S) throw InvalidArgument("HMM: transmat must be n_states x n_states");
+  if (emission.rows() != S || emission.cols() == 0) throw InvalidArgument("HMM: emissionprob must be n_states x n_symbols");
+  RowMatrixXd sp(1, S);
+  for (Eigen::Index i = 0; i < S; ++i) sp(0, i) = start[i];
+  check_rows(sp, "HMM startprob", false);
+  check_rows(trans, "HMM transmat", true);
+  check_rows(emission, "HMM emissionprob", true);
+  log_start_.resize(S);
+  for (Eigen::Index i = 0; i < S; ++i) log_start_[i] = safe_log(start[i]);
+  log_trans_ = trans.unaryExpr([](double p) { return safe_log(p); });
+  log_emit_ = emission.unaryExpr([](double p) { return safe_log(p); });
+}
+
+void DiscreteHmm::check(const int* obs, int T) const {
+  if (T <= 0) throw InvalidArgument("HMM: empty observation sequence");
+  for (int t = 0; t < T; ++t)
+    if (obs[t] < 0 || obs[t] >= n_symbols())
+      throw InvalidArgument("HMM: symbol " + std::to_string(obs[t]) + " outside 0.." + std::to_string(n_symbols() - 1));
+}
+
+double DiscreteHmm::log_likelihood(const int* obs, int T) const {
+  check(obs, T);
+  const int S = n_states();
+  std::vector<double> alpha(S), next(S), tmp(S);
+  for (int i = 0; i < S; ++i) alpha[i] = log_start_[i] + log_emit_(i, obs[0]);
+  for (int t = 1; t < T; ++t) {
+    for (int j = 0; j < S; ++j) {
+      for (int i = 0; i < S; ++i) tmp[i] = alpha[i] + log_trans_(i, j);
+      next[j] = logsumexp(tmp.data(), S) + log_emit_(j, obs[t]);
+    }
+    alpha.swap(next);
+  }
+  return logsumexp(alpha.data(), S);
+}
+
+double DiscreteHmm::viterbi(const int* obs, int T, int* path) const {
+  check(obs, T);
+  const int S = n_states();
+  std::vector<double> delta(S), next(S);
+  std::vector<int> back(static_cast<size_t>(T) * S, 0);
+  for (int i = 0; i < S; ++i) delta[i] = log_start_[i] + log_emit_(i, obs[0]);
+  for (int t = 1; t < T; ++t) {
+    for (int j = 0; j < S; ++j) {
+      int arg = 0;
+      double best = kNegInf;
+      for (int i = 0; i < S; ++i) {
+        const double v = delta[i] + log_trans_(i, j);
+        if (v > best) {
+          best = v;
+          arg = i;
+        }
+      }
+      next[j] = best + log_emit_(j, obs[t]);
+      back[static_cast<size_t>(t) * S + j] = arg;
+    }
+    delta.swap(next);
+  }
+  int s = 0;
+  for (int i = 1; i < S; ++i)
+    if (delta[i] > delta[s]) s = i;
+  const double logp = delta[s];
+  for (int t = T - 1; t >= 0; --t) {
+    path[t] = s;
+    if (t > 0) s = back[static_cast<size_t>(t) * S + s];
+  }
+  return logp;
+}
+
+}  // namespace hri_intent
