@@ -124,3 +124,17 @@ def test_classifier_bad_input():
         _core.SvcClassifier(np.zeros((2, 1)), [1, 2], np.zeros((1, 2)), [0.0], [1.0], [0.0], [0, 1], 1.0)
     with pytest.raises(ValueError, match="gamma"):
         _core.SvcClassifier(np.zeros((2, 1)), [1, 1], np.zeros((1, 2)), [0.0], [1.0], [0.0], [0, 1], -1.0)
+
+
+@pytest.mark.parametrize("k", [1, 2, 3, 9, 20])
+def test_knn_1d_fast_path_equals_brute_force_scan(k):
+    # Many duplicates and exact ties: the sorted 1-D path must pick the same
+    # neighbours as the scan used for d > 1 (a zero second column).
+    rng = np.random.default_rng(k)
+    x = rng.integers(0, 30, 300).astype(float)
+    y = rng.integers(0, 3, 300)
+    fast = _core.KnnClassifier(x[:, None], list(y), k)
+    scan = _core.KnnClassifier(np.c_[x, np.zeros_like(x)], list(y), k)
+    q = np.r_[np.arange(-2, 33, 0.5), rng.uniform(-5, 35, 200)]
+    np.testing.assert_array_equal(fast.predict_proba(q[:, None]), scan.predict_proba(np.c_[q, np.zeros_like(q)]))
+    np.testing.assert_array_equal(fast.predict(q[:, None]), scan.predict(np.c_[q, np.zeros_like(q)]))

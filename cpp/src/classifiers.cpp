@@ -24,9 +24,58 @@ KnnClassifier::KnnClassifier(RowMatrixXd X, const std::vector<int>& labels, int 
   class_index_.reserve(labels.size());
   for (int l : labels)
     class_index_.push_back(static_cast<int>(std::lower_bound(classes_.begin(), classes_.end(), l) - classes_.begin()));
+  if (X_.cols() == 1) {
+    sorted_index_.resize(X_.rows());
+    for (Eigen::Index i = 0; i < X_.rows(); ++i) sorted_index_[i] = static_cast<int>(i);
+    std::stable_sort(sorted_index_.begin(), sorted_index_.end(), [&](int a, int b) { return X_(a, 0) < X_(b, 0); });
+    sorted_value_.resize(X_.rows());
+    for (Eigen::Index i = 0; i < X_.rows(); ++i) sorted_value_[i] = X_(sorted_index_[i], 0);
+  }
+}
+
+// Same neighbours as the brute-force scan (all points nearer than the k-th
+// distance D, then the lowest training indices among those exactly at D),
+// found by bisection in the sorted values.
+void KnnClassifier::predict_proba_1d(double x, double* probs) const {
+  const int n = static_cast<int>(sorted_value_.size());
+  auto dist = [&](int pos) {
+    const double diff = sorted_value_[pos] - x;
+    return diff * diff;
+  };
+  const int pos = static_cast<int>(std::lower_bound(sorted_value_.begin(), sorted_value_.end(), x) - sorted_value_.begin());
+  int l = pos - 1, r = pos;
+  double D = 0;
+  for (int taken = 0; taken < k_; ++taken) {  // merge outwards by distance
+    if (r >= n || (l >= 0 && dist(l) <= dist(r))) D = dist(l--);
+    else D = dist(r++);
+  }
+  // [a, b): every point with distance <= D (contiguous in sorted order).
+  int a = l + 1, b = r;
+  while (a > 0 && dist(a - 1) <= D) --a;
+  while (b < n && dist(b) <= D) ++b;
+  const int nc = n_classes();
+  std::fill(probs, probs + nc, 0.0);
+  int strict = 0;
+  int lo_run_end = a, hi_run_begin = b;  // boundary runs [a, lo_run_end) and [hi_run_begin, b)
+  while (lo_run_end < b && dist(lo_run_end) == D) ++lo_run_end;
+  while (hi_run_begin > lo_run_end && dist(hi_run_begin - 1) == D) --hi_run_begin;
+  for (int p = lo_run_end; p < hi_run_begin; ++p) {
+    probs[class_index_[sorted_index_[p]]] += 1.0;
+    ++strict;
+  }
+  // Both runs hold equal values, so their indices ascend: merge the lowest.
+  int i = a, j = hi_run_begin;
+  for (int free = k_ - strict; free > 0; --free) {
+    int pick;
+    if (j >= b || (i < lo_run_end && sorted_index_[i] < sorted_index_[j])) pick = sorted_index_[i++];
+    else pick = sorted_index_[j++];
+    probs[class_index_[pick]] += 1.0;
+  }
+  for (int c = 0; c < nc; ++c) probs[c] /= k_;
 }
 
 void KnnClassifier::predict_proba(const double* x, double* probs) const {
+  if (!sorted_value_.empty()) return predict_proba_1d(x[0], probs);
   // Keep the k best (squared distance, index) pairs sorted; strict '<' keeps
   // the earlier training point among equal distances.
   std::array<double, kMaxK> best_d;

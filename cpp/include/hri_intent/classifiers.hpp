@@ -30,10 +30,14 @@ class KnnClassifier {
   int predict(const double* x) const;
 
  private:
+  void predict_proba_1d(double x, double* probs) const;
   RowMatrixXd X_;
   std::vector<int> class_index_;  // per training point, index into classes_
   std::vector<int> classes_;      // sorted unique labels
   int k_;
+  // 1-D fast path: training values sorted by (value, index), O(log n + k) per query.
+  std::vector<double> sorted_value_;
+  std::vector<int> sorted_index_;
 };
 
 /// libsvm / sklearn SVC with the RBF kernel, one-vs-one, Platt scaling.
