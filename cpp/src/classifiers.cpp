@@ -55,22 +55,28 @@ void KnnClassifier::predict_proba_1d(double x, double* probs) const {
   while (b < n && dist(b) <= D) ++b;
   const int nc = n_classes();
   std::fill(probs, probs + nc, 0.0);
+  // Points exactly at D sit at the two ends of [a, b); the rest are nearer.
+  int lo_end = a, hi_begin = b;  // boundary: [a, lo_end) and [hi_begin, b)
+  while (lo_end < b && dist(lo_end) == D) ++lo_end;
+  while (hi_begin > lo_end && dist(hi_begin - 1) == D) --hi_begin;
   int strict = 0;
-  int lo_run_end = a, hi_run_begin = b;  // boundary runs [a, lo_run_end) and [hi_run_begin, b)
-  while (lo_run_end < b && dist(lo_run_end) == D) ++lo_run_end;
-  while (hi_run_begin > lo_run_end && dist(hi_run_begin - 1) == D) --hi_run_begin;
-  for (int p = lo_run_end; p < hi_run_begin; ++p) {
-    probs[class_index_[sorted_index_[p]]] += 1.0;
-    ++strict;
-  }
-  // Both runs hold equal values, so their indices ascend: merge the lowest.
-  int i = a, j = hi_run_begin;
-  for (int free = k_ - strict; free > 0; --free) {
-    int pick;
-    if (j >= b || (i < lo_run_end && sorted_index_[i] < sorted_index_[j])) pick = sorted_index_[i++];
-    else pick = sorted_index_[j++];
-    probs[class_index_[pick]] += 1.0;
-  }
+  for (int p = lo_end; p < hi_begin; ++p, ++strict) probs[class_index_[sorted_index_[p]]] += 1.0;
+  // Of the boundary points, the `free` lowest training indices (kept sorted).
+  const int free = k_ - strict;
+  std::array<int, kMaxK> low;
+  int held = 0;
+  auto offer = [&](int idx) {
+    if (free <= 0 || (held == free && idx >= low[free - 1])) return;
+    int q = held < free ? held++ : free - 1;
+    while (q > 0 && low[q - 1] > idx) {
+      low[q] = low[q - 1];
+      --q;
+    }
+    low[q] = idx;
+  };
+  for (int p = a; p < lo_end; ++p) offer(sorted_index_[p]);
+  for (int p = hi_begin; p < b; ++p) offer(sorted_index_[p]);
+  for (int q = 0; q < held; ++q) probs[class_index_[low[q]]] += 1.0;
   for (int c = 0; c < nc; ++c) probs[c] /= k_;
 }
 
