@@ -111,3 +111,18 @@ def test_no_pickle_in_the_package():
     for f in src.rglob("*.py"):
         text = f.read_text()
         assert "import pickle" not in text and "allow_pickle=True" not in text, f
+
+
+@pytest.mark.parametrize(
+    ("path", "value", "match"),
+    [
+        (("models", "gestures", "hmm", "bow", "transmat"), [[1.0]], "transmat|rows"),
+        (("models", "gestures", "hmm", "bow", "startprob"), [0.5] * 11, "sums to"),
+        (("models", "gestures", "hmm", "pray"), KeyError, "pray"),
+        (("models", "gestures", "hmm", "none", "type"), "gaussian", "categorical_hmm"),
+        (("models", "gestures", "segment_classifier", "classifier", "X"), [[1.0, 2.0]], "labels|features"),
+    ],
+)
+def test_bad_gesture_sections(raw, path, value, match):
+    with pytest.raises(BundleError, match=match):
+        validate_bundle(mutate(raw, path, value))

@@ -66,3 +66,28 @@ def _thesis():
 
 def test_report_is_json_serialisable(trained):
     json.dumps(trained[1])
+
+
+def test_gesture_models_reproduce_the_thesis_selection(trained):
+    path, r = trained
+    assert r["segments"]["chosen"] == {"model": "knn", "k": 2}
+    assert r["segments"]["cv_accuracy"] == pytest.approx(0.873, abs=0.002)
+    assert r["hmm"]["cv_accuracy"] > 0.95
+    assert r["hmm"]["n_states"] == 11
+    assert r["hmm"]["sources"]["pray"] == "pray_gesture/pray_sequences.csv"
+    g = load_bundle(path)["gestures"]
+    assert set(g["hmm"]) == {"handshake_right", "handshake_left", "wave_right", "wave_left", "bow", "pray", "none"}
+    assert g["segment_classifier"].n_features == 5
+
+
+def test_end_symbol_fixes_the_prefix_problem(trained):
+    # A lone "raise right arm" is a handshake, not the start of a wave.
+    from hri_intent.gesture_training import with_end
+
+    g = load_bundle(trained[0])["gestures"]
+    scores = {n: h.score(np.asarray(with_end([1]))) for n, h in g["hmm"].items()}
+    assert max(scores, key=scores.get) == "handshake_right"
+    scores = {n: h.score(np.asarray(with_end([1, 4, 5, 4, 0]))) for n, h in g["hmm"].items()}
+    assert max(scores, key=scores.get) == "wave_right"
+    scores = {n: h.score(np.asarray(with_end([9, 10]))) for n, h in g["hmm"].items()}
+    assert max(scores, key=scores.get) == "bow"

@@ -219,8 +219,54 @@ def validate_bundle(data: Any) -> dict[str, Any]:
     if not isinstance(cfg, dict):
         raise BundleError("bundle.config: expected an object")
     out["config"] = cfg
-    out["gestures"] = models.get("gestures")
+    out["gestures"] = _validate_gestures(models["gestures"]) if "gestures" in models else None
     return out
+
+
+MAX_HMM_STATES = 64
+MAX_HMM_SYMBOLS = 64
+
+
+def hmm_from_json(obj: Any, where: str) -> Any:
+    """A core DiscreteHmm from its JSON form (validated)."""
+    if not isinstance(obj, dict) or obj.get("type") != "categorical_hmm":
+        raise BundleError(f"{where}: expected an object with type 'categorical_hmm'")
+    start = obj.get("startprob")
+    if not isinstance(start, list) or not 1 <= len(start) <= MAX_HMM_STATES:
+        raise BundleError(f"{where}.startprob: expected 1..{MAX_HMM_STATES} numbers")
+    n = len(start)
+    start_a = _numbers(start, f"{where}.startprob")
+    trans = _matrix(obj, "transmat", where, cols=n)
+    emit = _matrix(obj, "emissionprob", where)
+    if trans.shape[0] != n or emit.shape[0] != n:
+        raise BundleError(f"{where}: transmat and emissionprob need one row per state ({n})")
+    try:
+        return _core.DiscreteHmm(start_a.tolist(), trans, emit)
+    except ValueError as e:
+        raise BundleError(f"{where}: {e}") from None
+
+
+def _validate_gestures(g: Any) -> dict[str, Any]:
+    where = "bundle.models.gestures"
+    if not isinstance(g, dict):
+        raise BundleError(f"{where}: expected an object")
+    seg = classifier_from_json(_section(g, "segment_classifier", where).get("classifier"), f"{where}.segment_classifier.classifier")
+    if seg.n_features != 5:
+        raise BundleError(f"{where}.segment_classifier: takes {seg.n_features} features, expected the 5 segment angles")
+    labels = g.get("labels")
+    if not isinstance(labels, list) or not labels or not all(isinstance(x, str) for x in labels):
+        raise BundleError(f"{where}.labels: expected a list of gesture names")
+    none = g.get("no_gesture")
+    hmm_section = _section(g, "hmm", where)
+    hmms = {}
+    for name in [*labels, none]:
+        if name not in hmm_section:
+            raise BundleError(f"{where}.hmm: no model for {name!r}")
+        hmms[name] = hmm_from_json(hmm_section[name], f"{where}.hmm.{name}")
+    symbols = {h.n_symbols for h in hmms.values()}
+    if len(symbols) != 1:
+        raise BundleError(f"{where}.hmm: models disagree on the number of symbols {sorted(symbols)}")
+    return {"segment_classifier": seg, "hmm": hmms, "labels": labels, "no_gesture": none}
 
 
 def load_bundle(path: str | Path | None = None) -> dict[str, Any]:

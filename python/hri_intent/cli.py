@@ -18,6 +18,7 @@ __all__ = ["main"]
 
 
 def _cmd_train(args: argparse.Namespace) -> int:
+    from .gesture_training import train_gesture_models
     from .thesis_data import bundled_feature_tables_path, extract_feature_tables, load_feature_tables
     from .training import train_intent_models
 
@@ -29,6 +30,9 @@ def _cmd_train(args: argparse.Namespace) -> int:
         source = str(args.data)
     print(f"training on {source} ...", file=sys.stderr)
     bundle, report = train_intent_models(tables, n_jobs=args.jobs, pooled=not args.no_pooled)
+    gestures, gesture_report = train_gesture_models(None, tables, n_jobs=args.jobs)
+    bundle["models"]["gestures"] = gestures
+    report.update(gesture_report)
     report["data"] = source
     save_bundle(bundle, args.out)
     print(f"wrote {args.out}", file=sys.stderr)
@@ -42,6 +46,8 @@ def _cmd_train(args: argparse.Namespace) -> int:
     print(f"posture: {p['chosen']} cv_accuracy={p['cv_accuracy']:.3f}; ratio feature: "
           f"{p['shoulder_width_ratio']['chosen']} cv_accuracy={p['shoulder_width_ratio']['cv_accuracy']:.3f}")
     print(f"gaze threshold: {report['gaze']['threshold_m']:.2f} m; fused threshold: {report['intent']['threshold']:.2f}")
+    print(f"segments: {report['segments']['chosen']} cv_accuracy={report['segments']['cv_accuracy']:.3f}; "
+          f"HMM bank cv_accuracy={report['hmm']['cv_accuracy']:.3f}")
     return 0
 
 

@@ -63,7 +63,9 @@ def extract_feature_tables(data_dir: str | Path) -> dict[str, np.ndarray]:
     Keys: ``head_angles`` (n, 3) rad, ``head_label``, ``head_session``;
     ``posture_width_px``, ``posture_ratio``, ``posture_label``, ``posture_session``;
     ``gaze_distance_m``, ``gaze_label``, ``gaze_session``; ``intent_score``,
-    ``intent_label``, ``intent_session``. Sessions are strings (file stems).
+    ``intent_label``, ``intent_session``; ``segment_angles_deg`` (n, 5) and
+    ``segment_label`` (gesture segments); ``hmm_seq_<gesture>`` (sequences, each
+    ended by -1) and ``hmm_src_<gesture>``. Sessions are strings (file stems).
     """
     root = Path(data_dir)
     if not root.is_dir():
@@ -107,6 +109,18 @@ def extract_feature_tables(data_dir: str | Path) -> dict[str, np.ndarray]:
             intent["intent_session"].append(np.full(len(s), f.stem.split("_")[1][len("yes") if label else len("no") :]))
 
     out: dict[str, np.ndarray] = {}
+    # Gesture tables: the segment features and the HMM training sequences.
+    from .gesture_training import load_gesture_sequences, pack_sequences
+
+    seg = np.genfromtxt(root / "gestures_detection" / "data.csv", delimiter=",", skip_header=1)
+    if seg.ndim != 2 or seg.shape[1] != 6 or not np.all(np.isfinite(seg)):
+        raise ValueError(f"{root / 'gestures_detection' / 'data.csv'}: expected 6 numeric columns")
+    out["segment_angles_deg"] = seg[:, :5]
+    out["segment_label"] = seg[:, 5].astype(np.int64)
+    seqs, source = load_gesture_sequences(root)
+    for name, ss in seqs.items():
+        out[f"hmm_seq_{name}"] = pack_sequences(ss)
+        out[f"hmm_src_{name}"] = np.array(source[name])
     for group in (t, posture, gaze, intent):
         for k, parts in group.items():
             out[k] = np.concatenate(parts)

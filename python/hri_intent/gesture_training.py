@@ -1,0 +1,207 @@
+"""Training of the gesture models (thesis Sec. 3.4.2, Experiences 6-7).
+
+* Segment classifier: 5-fold CV over the thesis grid (SVC C, gamma in
+  {0.01, ..., 100}, KNN k 1..10) on ``gestures_detection/data.csv``
+  (thesis choice: KNN k = 2).
+* One discrete HMM per gesture plus a no-gesture model, hmmlearn's
+  CategoricalHMM with 11 hidden states (as the published code) over the 11
+  segment labels, fitted on the ``*_sequences.csv`` files with fixed seeds.
+  Each file holds one extra column listing every label once (so every symbol
+  gets an emission probability); it is kept, as the thesis did.
+"""
+
+from __future__ import annotations
+
+import csv
+import warnings
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .training import select_model
+
+__all__ = [
+    "GESTURES",
+    "SEQUENCE_FILES",
+    "N_SYMBOLS",
+    "read_sequences",
+    "load_gesture_sequences",
+    "fit_hmm",
+    "hmm_to_json",
+    "train_gesture_models",
+]
+
+# Gesture labels in the order of the published code; "Right" = the subject's right arm.
+GESTURES = ("handshake_right", "handshake_left", "wave_right", "wave_left", "bow", "pray")
+NO_GESTURE = "none"
+SEQUENCE_FILES = {
+    "handshake_right": "handshake_rigth_gesture/handshake_r_sequences.csv",
+    "handshake_left": "handshake_left_gesture/handshake_l_sequences.csv",
+    "wave_right": "hi_rigth_gesture/hi_r_sequences.csv",
+    "wave_left": "hi_left_gesture/hi_l_sequences.csv",
+    "bow": "bow_gesture/bow_sequences.csv",
+    "pray": "pray_gesture/pray_sequences.csv",
+    NO_GESTURE: "gestures_detection/nogest_sequences.csv",
+}
+N_SEGMENT_LABELS = 11  # segment labels 0..10 (3 is unused)
+# An HMM has no end state, so a prefix ([1] of a wave [1 4 5 4 0]) scores as
+# well as the whole; the published bank therefore took handshakes for waves.
+# Every sequence gets an end symbol appended, so the models also score where a
+# gesture stops.
+END_SYMBOL = 11
+N_SYMBOLS = 12
+N_STATES = 11
+
+
+def read_sequences(path: str | Path) -> list[list[int]]:
+    """Each column is one sequence read top to bottom; an empty cell ends it."""
+    p = Path(path)
+    with p.open(newline="", encoding="utf-8") as f:
+        rows = list(csv.reader(f))
+    if len(rows) < 2:
+        raise ValueError(f"{p}: no sequences")
+    width = len(rows[0])
+    seqs: list[list[int]] = [[] for _ in range(width)]
+    ended = [False] * width
+    for line_no, row in enumerate(rows[1:], start=2):
+        for c in range(width):
+            cell = row[c].strip() if c < len(row) else ""
+            if not cell:
+                ended[c] = True
+                continue
+            if ended[c]:
+                raise ValueError(f"{p}:{line_no}: sequence {c + 1} continues after an empty cell")
+            try:
+                v = int(float(cell))
+            except ValueError:
+                raise ValueError(f"{p}:{line_no}: not a segment label: {cell!r}") from None
+            if not 0 <= v < N_SEGMENT_LABELS:
+                raise ValueError(f"{p}:{line_no}: segment label {v} outside 0..{N_SEGMENT_LABELS - 1}")
+            seqs[c].append(v)
+    return [s for s in seqs if s]
+
+
+def load_gesture_sequences(data_dir: str | Path) -> tuple[dict[str, list[list[int]]], dict[str, str]]:
+    """Sequences per gesture (+ "none") and where each set came from."""
+    root = Path(data_dir)
+    out, source = {}, {}
+    for name, rel in SEQUENCE_FILES.items():
+        f = root / rel
+        if not f.is_file():
+            raise FileNotFoundError(f"missing HMM training sequences: {f}")
+        out[name] = read_sequences(f)
+        source[name] = rel
+    return out, source
+
+
+def with_end(seq: list[int]) -> list[int]:
+    return [*seq, END_SYMBOL]
+
+
+def fit_hmm(seqs: list[list[int]], seed: int = 0, n_states: int = N_STATES) -> Any:
+    """CategoricalHMM over the segment labels plus the end symbol."""
+    import logging
+
+    from hmmlearn.hmm import CategoricalHMM
+
+    ended = [with_end(s) for s in seqs]
+    X = np.concatenate(ended)[:, None]
+    lengths = [len(s) for s in ended]
+    m = CategoricalHMM(n_components=n_states, n_features=N_SYMBOLS, n_iter=100, tol=1e-4, random_state=seed)
+    log = logging.getLogger("hmmlearn")
+    level = log.level
+    log.setLevel(logging.ERROR)  # "degenerate solution" / "zero-sum rows" chatter on tiny data
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            m.fit(X, lengths)
+    finally:
+        log.setLevel(level)
+    return m
+
+
+def hmm_to_json(m: Any) -> dict[str, Any]:
+    return {
+        "type": "categorical_hmm",
+        "startprob": np.asarray(m.startprob_, float).tolist(),
+        "transmat": np.asarray(m.transmat_, float).tolist(),
+        "emissionprob": np.asarray(m.emissionprob_, float).tolist(),
+    }
+
+
+def _bank_predict(models: dict[str, Any], seq: list[int]) -> str:
+    from . import _core
+
+    best, best_ll = None, -np.inf
+    for name, m in models.items():
+        h = _core.DiscreteHmm(list(m.startprob_), m.transmat_, m.emissionprob_)
+        ll = h.score(np.asarray(with_end(seq)))
+        if ll > best_ll:
+            best, best_ll = name, ll
+    return best if best is not None else NO_GESTURE
+
+
+def hmm_cross_validation(seqs: dict[str, list[list[int]]], folds: int = 5, seed: int = 0) -> dict[str, Any]:
+    """k-fold over each gesture's sequences: fit the bank on the rest, classify the held-out ones."""
+    rng = np.random.default_rng(seed)
+    fold_of = {name: rng.permutation(len(s)) % folds for name, s in seqs.items()}
+    correct = total = 0
+    per: dict[str, list[int]] = {name: [0, 0] for name in seqs}
+    for k in range(folds):
+        models = {name: fit_hmm([s for s, f in zip(ss, fold_of[name]) if f != k], seed) for name, ss in seqs.items()}
+        for name, ss in seqs.items():
+            for s, f in zip(ss, fold_of[name]):
+                if f == k:
+                    ok = _bank_predict(models, s) == name
+                    correct += ok
+                    total += 1
+                    per[name][0] += ok
+                    per[name][1] += 1
+    return {"cv_accuracy": correct / total, "folds": folds, "per_gesture": {n: c / t for n, (c, t) in per.items()}}
+
+
+def train_gesture_models(data_dir: str | Path | None, tables: dict[str, np.ndarray] | None = None,
+                         n_jobs: int | None = -1) -> tuple[dict, dict]:
+    """Segment classifier + HMM bank; returns (bundle section, report section)."""
+    from .bundle import classifier_to_json
+
+    if tables is not None and "segment_angles_deg" in tables:
+        X, y = tables["segment_angles_deg"], tables["segment_label"]
+        seqs = {name: _unpack(tables[f"hmm_seq_{name}"]) for name in (*GESTURES, NO_GESTURE)}
+        source = {name: str(tables[f"hmm_src_{name}"]) for name in (*GESTURES, NO_GESTURE)}
+    else:
+        a = np.genfromtxt(Path(data_dir) / "gestures_detection" / "data.csv", delimiter=",", skip_header=1)
+        X, y = a[:, :5], a[:, 5].astype(np.int64)
+        seqs, source = load_gesture_sequences(data_dir)
+    sel = select_model(X, y, n_jobs)
+    models = {name: fit_hmm(ss, seed=0) for name, ss in seqs.items()}
+    cv = hmm_cross_validation(seqs)
+    section = {
+        "segment_classifier": {"classifier": classifier_to_json(sel["classifier"]), "chosen": sel["chosen"],
+                               "cv_accuracy": sel["cv_accuracy"]},
+        "hmm": {name: {**hmm_to_json(m), "source": source[name], "n_sequences": len(seqs[name])} for name, m in models.items()},
+        "labels": list(GESTURES),
+        "no_gesture": NO_GESTURE,
+    }
+    report = {
+        "segments": {"table": sel["table"], "chosen": sel["chosen"], "cv_accuracy": sel["cv_accuracy"], "n_segments": int(len(y))},
+        "hmm": {**cv, "n_states": N_STATES, "sources": source},
+    }
+    return section, report
+
+
+def pack_sequences(seqs: list[list[int]]) -> np.ndarray:
+    """Sequences as one int array: each followed by -1 (for the .npz tables)."""
+    return np.concatenate([np.r_[np.asarray(s, np.int64), -1] for s in seqs])
+
+
+def _unpack(a: np.ndarray) -> list[list[int]]:
+    out, cur = [], []
+    for v in a.tolist():
+        if v < 0:
+            out.append(cur)
+            cur = []
+        else:
+            cur.append(int(v))
+    return out
