@@ -31,7 +31,9 @@ add_library(hri_intent_core STATIC
   cpp/src/classifiers.cpp
   cpp/src/intent.cpp
   cpp/src/signal.cpp
-  cpp/src/hmm.cpp)
+  cpp/src/hmm.cpp
+  cpp/src/segment_angles.cpp
+  cpp/src/gesture.cpp)
 target_include_directories(hri_intent_core PUBLIC cpp/include)
 target_link_libraries(hri_intent_core PUBLIC Eigen3::Eigen)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")

@@ -1,5 +1,6 @@
 // Gesture kernels: smoothing, extrema, segments, discrete HMMs.
 #include "common.hpp"
+#include "hri_intent/gesture.hpp"
 #include "hri_intent/hmm.hpp"
 #include "hri_intent/signal.hpp"
 
@@ -15,6 +16,50 @@ std::vector<int> to_symbols(const py::array_t<long long, py::array::c_style | py
   require(a.ndim() == 1 || (a.ndim() == 2 && a.shape(1) == 1), "observations: expected shape (T,) or (T, 1)");
   std::vector<int> out(a.data(), a.data() + a.shape(0));
   return out;
+}
+AngleConvention parse_angles(const std::string& s) {
+  if (s == "published") return AngleConvention::Published;
+  if (s == "geometric") return AngleConvention::Geometric;
+  throw InvalidArgument("angle convention must be 'published' or 'geometric', got '" + s + "'");
+}
+
+std::vector<BodyFrame> to_frames(const DArray& t, const DArray& joints) {
+  require(t.ndim() == 1, "t: expected shape (n,)");
+  require(joints.ndim() == 3 && joints.shape(0) == t.shape(0) && joints.shape(1) == 25 && joints.shape(2) == 3,
+          "joints: expected shape (n, 25, 3) matching t");
+  std::vector<BodyFrame> f(t.shape(0));
+  for (py::ssize_t i = 0; i < t.shape(0); ++i) {
+    f[i].t = t.data()[i];
+    std::copy(joints.data() + 75 * i, joints.data() + 75 * (i + 1), f[i].joints);
+  }
+  return f;
+}
+
+py::dict result_dict(const GestureResult& r) {
+  py::dict d;
+  d["model"] = r.model;
+  d["start_s"] = r.start_s;
+  d["end_s"] = r.end_s;
+  d["log_likelihoods"] = r.log_likelihoods;
+  d["margin"] = r.margin;
+  py::list segs;
+  for (const auto& s : r.segments) {
+    py::dict g;
+    g["begin"] = s.begin;
+    g["end"] = s.end;
+    g["parts"] = s.parts;
+    g["angles_deg"] = std::vector<double>(s.angles, s.angles + 5);
+    g["label"] = s.label;
+    segs.append(g);
+  }
+  d["segments"] = segs;
+  return d;
+}
+
+Classifier to_classifier(const py::object& o) {
+  if (py::isinstance<KnnClassifier>(o)) return o.cast<KnnClassifier>();
+  if (py::isinstance<SvcClassifier>(o)) return o.cast<SvcClassifier>();
+  throw InvalidArgument("segment classifier must be a KnnClassifier or SvcClassifier");
 }
 }  // namespace
 
@@ -54,6 +99,97 @@ void bind_gesture(py::module_& m) {
              return py::make_tuple(lp, py::array_t<int>(path.size(), path.data()));
            },
            py::arg("obs"), "(log probability of the best path, state path) (hmmlearn decode, viterbi).");
+
+  m.def("segment_angles",
+        [](const DArray& jb, const DArray& je, unsigned parts, const std::string& conv) {
+          require(jb.ndim() == 2 && jb.shape(0) == 25 && jb.shape(1) == 3 && je.ndim() == 2 && je.shape(0) == 25 &&
+                      je.shape(1) == 3,
+                  "joints: expected two (25, 3) arrays");
+          std::vector<double> out(5);
+          segment_angles(jb.data(), je.data(), parts, parse_angles(conv), out.data());
+          return out;
+        },
+        py::arg("joints_begin"), py::arg("joints_end"), py::arg("parts"), py::arg("convention") = "published",
+        "[theta1, theta2, phi1, phi2, lambda] in degrees; parts: 1 right arm, 2 left arm, 4 trunk.");
+  m.attr("PART_RIGHT_ARM") = int(kRightArm);
+  m.attr("PART_LEFT_ARM") = int(kLeftArm);
+  m.attr("PART_TRUNK") = int(kTrunk);
+
+  py::class_<GestureConfig>(m, "GestureConfig")
+      .def(py::init<>())
+      .def_readwrite("thesis_compatible", &GestureConfig::thesis_compatible)
+      .def_readwrite("gate_px", &GestureConfig::gate_px)
+      .def_readwrite("trunk_gate_px", &GestureConfig::trunk_gate_px)
+      .def_readwrite("thesis_dt_s", &GestureConfig::thesis_dt_s)
+      .def_readwrite("gate_bw_per_s", &GestureConfig::gate_bw_per_s)
+      .def_readwrite("trunk_gate_bw_per_s", &GestureConfig::trunk_gate_bw_per_s)
+      .def_readwrite("still_end_s", &GestureConfig::still_end_s)
+      .def_readwrite("max_gesture_s", &GestureConfig::max_gesture_s)
+      .def_readwrite("max_frames", &GestureConfig::max_frames)
+      .def_property("window", [](const GestureConfig&) { return py::none(); },
+                    [](GestureConfig& c, const std::string& w) { c.window = parse_window(w); })
+      .def_readwrite("window_s", &GestureConfig::window_s)
+      .def_readwrite("window_frames", &GestureConfig::window_frames)
+      .def_readwrite("min_segment_bw", &GestureConfig::min_segment_bw)
+      .def_property("angles", [](const GestureConfig&) { return py::none(); },
+                    [](GestureConfig& c, const std::string& a) { c.angles = parse_angles(a); })
+      .def_readwrite("reject_margin", &GestureConfig::reject_margin)
+      .def_readwrite("min_loglik_per_symbol", &GestureConfig::min_loglik_per_symbol);
+
+  py::class_<GestureClassifier>(m, "GestureClassifier", "Segment classifier + HMM bank for finished gestures")
+      .def(py::init([](const py::object& seg, const std::vector<DiscreteHmm>& models, int none, int end_symbol,
+                       const GestureConfig& cfg) { return GestureClassifier(to_classifier(seg), models, none, end_symbol, cfg); }),
+           py::arg("segment_classifier"), py::arg("models"), py::arg("no_gesture_index"), py::arg("end_symbol"),
+           py::arg("config"))
+      .def("classify", [](const GestureClassifier& c, const DArray& t, const DArray& j) {
+             const auto f = to_frames(t, j);
+             GestureResult r;
+             {
+               py::gil_scoped_release release;
+               r = c.classify(f);
+             }
+             return result_dict(r);
+           }, py::arg("t"), py::arg("joints"), "Classify one finished gesture (frames in time order).")
+      .def("classify_labels", [](const GestureClassifier& c, const std::vector<int>& labels) {
+             return result_dict(c.classify_labels(labels));
+           }, py::arg("labels"));
+
+  py::class_<GestureStream>(m, "GestureStream", "Per-person streaming gesture detector")
+      .def(py::init<const GestureClassifier*>(), py::arg("classifier"), py::keep_alive<1, 2>())
+      .def("feed",
+           [](GestureStream& s, double t, const DArray& joints) -> py::object {
+             require(joints.ndim() == 2 && joints.shape(0) == 25 && joints.shape(1) == 3, "joints: expected shape (25, 3)");
+             BodyFrame f;
+             f.t = t;
+             std::copy(joints.data(), joints.data() + 75, f.joints);
+             GestureResult r;
+             if (s.feed(f, r)) return result_dict(r);
+             return py::none();
+           },
+           py::arg("t"), py::arg("joints"), "Feed one frame; returns a result dict when a gesture ended, else None.")
+      .def("feed_many",
+           [](GestureStream& s, const DArray& t, const DArray& joints) {
+             const auto frames = to_frames(t, joints);
+             std::vector<GestureResult> found;
+             {
+               py::gil_scoped_release release;
+               GestureResult r;
+               for (const auto& f : frames)
+                 if (s.feed(f, r)) found.push_back(r);
+             }
+             py::list out;
+             for (const auto& r : found) out.append(result_dict(r));
+             return out;
+           },
+           py::arg("t"), py::arg("joints"), "Feed a whole recording; returns the gestures that ended.")
+      .def("flush", [](GestureStream& s) -> py::object {
+             GestureResult r;
+             if (s.flush(r)) return result_dict(r);
+             return py::none();
+           })
+      .def("reset", &GestureStream::reset)
+      .def_property_readonly("recording", &GestureStream::recording)
+      .def_property_readonly("skipped_frames", &GestureStream::skipped_frames);
 }
 
 }  // namespace hri_intent::bind

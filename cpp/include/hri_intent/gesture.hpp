@@ -1,0 +1,116 @@
+// The dynamic gesture detector (thesis Sec. 3.4): gated motion, segmentation
+// by acceleration extrema, segment angles, segment labels, HMM bank, and a
+// per-person streaming detector.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "hri_intent/classifiers.hpp"
+#include "hri_intent/hmm.hpp"
+#include "hri_intent/segment_angles.hpp"
+#include "hri_intent/signal.hpp"
+
+namespace hri_intent {
+
+struct GestureConfig {
+  /// true: the thesis's pixel gates per frame and a 0.1 s frame period
+  /// (reproduces the 10 FPS / 640x480 behaviour); false: speeds in body
+  /// widths (shoulder width) per second from the frames' timestamps, so the
+  /// detector does not depend on image size, distance or frame rate.
+  bool thesis_compatible = false;
+  double gate_px = 30.0;             ///< thesis: per-frame move that counts (px)
+  double trunk_gate_px = 20.0;       ///< thesis: same for the trunk reference joint (px)
+  double thesis_dt_s = 0.1;          ///< thesis: frame period (s)
+  double gate_bw_per_s = 1.5;        ///< default: joint speed that counts (shoulder widths / s)
+  double trunk_gate_bw_per_s = 1.0;  ///< default: same for the trunk (neck, nose)
+  double still_end_s = 2.0;          ///< a gesture ends after this long without gated movement (s)
+  double max_gesture_s = 15.0;       ///< longer movements are cut and classified (bounded memory)
+  int max_frames = 1024;             ///< hard bound on buffered frames per person
+  Window window = Window::Bartlett;  ///< smoothing window (thesis choice)
+  double window_s = 0.5;             ///< smoothing window length (s); thesis mode: window_frames
+  int window_frames = 5;
+  double min_segment_bw = 0.2;       ///< a segment must move its joint at least this far (shoulder widths)
+  AngleConvention angles = AngleConvention::Published;
+  double reject_margin = 0.0;        ///< best minus second log-likelihood below this -> no gesture
+  double min_loglik_per_symbol = -12.0;  ///< mean log-likelihood per symbol below this -> no gesture
+};
+
+/// One frame of one person: time (s) and 25 BODY_25 joints (x_px, y_px, c).
+struct BodyFrame {
+  double t;
+  double joints[75];
+};
+
+struct GestureSegment {
+  int begin, end;    ///< frame indices within the gesture
+  unsigned parts;    ///< SegmentPart bits
+  double angles[5];  ///< theta1, theta2, phi1, phi2, lambda (deg)
+  int label;         ///< segment label (Table 5.1)
+};
+
+struct GestureResult {
+  int model = -1;                 ///< index of the winning model, -1 = no gesture
+  double start_s = 0, end_s = 0;
+  std::vector<double> log_likelihoods;  ///< per model
+  std::vector<GestureSegment> segments;
+  double margin = 0;              ///< best minus second log-likelihood
+};
+
+/// Segment classifier + HMM bank: classifies one finished gesture.
+class GestureClassifier {
+ public:
+  /// @param models one HMM per gesture, then the no-gesture model at `no_gesture_index`
+  /// @param end_symbol symbol appended to every sequence (-1: none, as the thesis)
+  GestureClassifier(Classifier segment_classifier, std::vector<DiscreteHmm> models, int no_gesture_index,
+                    int end_symbol, GestureConfig config);
+
+  const GestureConfig& config() const { return cfg_; }
+  int n_models() const { return static_cast<int>(models_.size()); }
+
+  /// The segments of a finished gesture (frames in time order).
+  std::vector<GestureSegment> segment(const std::vector<BodyFrame>& frames) const;
+  /// Segments -> labels -> HMM bank -> decision.
+  GestureResult classify(const std::vector<BodyFrame>& frames) const;
+  /// The bank alone on a label sequence (end symbol appended here).
+  GestureResult classify_labels(const std::vector<int>& labels) const;
+
+ private:
+  Classifier seg_;
+  std::vector<DiscreteHmm> models_;
+  int none_;
+  int end_symbol_;
+  GestureConfig cfg_;
+};
+
+/// Per-person streaming detector: feed one frame at a time.
+class GestureStream {
+ public:
+  explicit GestureStream(const GestureClassifier* classifier);
+  /// Returns true and fills `out` when a gesture just ended (after
+  /// still_end_s without movement, or cut at max_gesture_s / max_frames).
+  /// Frames with a repeated or earlier timestamp are skipped (counted).
+  bool feed(const BodyFrame& frame, GestureResult& out);
+  /// Ends the current movement now (end of a recording).
+  bool flush(GestureResult& out);
+  void reset();
+  bool recording() const { return recording_; }
+  long skipped_frames() const { return skipped_; }
+
+ private:
+  bool moved(const BodyFrame& a, const BodyFrame& b) const;
+  bool finish(GestureResult& out);
+  const GestureClassifier* clf_;
+  std::vector<BodyFrame> buf_;
+  bool has_prev_ = false;
+  BodyFrame prev_{};
+  bool recording_ = false;
+  double last_move_t_ = 0;
+  double scale_px_ = 0;  // last known shoulder width (px)
+  long skipped_ = 0;
+};
+
+/// Shoulder width (px, Euclidean) of one frame; NaN if a shoulder is missing.
+double body_scale_px(const double* joints);
+
+}  // namespace hri_intent

@@ -1,0 +1,261 @@
+#include "hri_intent/gesture.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "hri_intent/posture.hpp"
+
+namespace hri_intent {
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// The joints the gesture detector watches (thesis: 0..8).
+constexpr int kWatched = 9;
+
+bool present(const double* j, int i) { return joint_present(j + 3 * i, 0.0); }
+Vec2 xy(const double* j, int i) { return Vec2(j[3 * i], j[3 * i + 1]); }
+
+double median(std::vector<double> v) {
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
+  if (v.empty()) return kNaN;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+// A part's reference vector per frame (missing -> held from the nearest valid frame).
+std::vector<Vec2> track(const std::vector<BodyFrame>& f, int a, int b) {
+  const size_t n = f.size();
+  std::vector<Vec2> out(n, Vec2(kNaN, kNaN));
+  for (size_t i = 0; i < n; ++i)
+    if (present(f[i].joints, a) && present(f[i].joints, b)) out[i] = xy(f[i].joints, a) - xy(f[i].joints, b);
+  for (size_t i = 1; i < n; ++i)
+    if (!out[i].allFinite()) out[i] = out[i - 1];
+  for (size_t i = n - 1; i-- > 0;)
+    if (!out[i].allFinite()) out[i] = out[i + 1];
+  return out;
+}
+
+struct PartSpec {
+  unsigned part;
+  int a, b;        // vector a - b
+  bool vertical;   // only the y component moves the part (trunk)
+};
+}  // namespace
+
+double body_scale_px(const double* j) {
+  if (!present(j, body25::kRShoulder) || !present(j, body25::kLShoulder)) return kNaN;
+  return (xy(j, body25::kRShoulder) - xy(j, body25::kLShoulder)).norm();
+}
+
+GestureClassifier::GestureClassifier(Classifier seg, std::vector<DiscreteHmm> models, int none, int end_symbol,
+                                     GestureConfig cfg)
+    : seg_(std::move(seg)), models_(std::move(models)), none_(none), end_symbol_(end_symbol), cfg_(cfg) {
+  if (classifier_n_features(seg_) != 5) throw InvalidArgument("segment classifier must take the 5 segment angles");
+  if (models_.empty()) throw InvalidArgument("gesture classifier needs at least one HMM");
+  if (none_ < -1 || none_ >= static_cast<int>(models_.size())) throw InvalidArgument("no-gesture model index out of range");
+  const int symbols = models_[0].n_symbols();
+  for (const auto& m : models_)
+    if (m.n_symbols() != symbols) throw InvalidArgument("all HMMs must have the same number of symbols");
+  for (int c : classifier_classes(seg_))
+    if (c < 0 || c >= symbols) throw InvalidArgument("segment label " + std::to_string(c) + " is not an HMM symbol");
+  if (end_symbol_ >= symbols) throw InvalidArgument("end symbol is not an HMM symbol");
+  if (!(cfg_.still_end_s > 0) || !(cfg_.max_gesture_s > cfg_.still_end_s) || cfg_.max_frames < 8)
+    throw InvalidArgument("gesture config: need still_end_s > 0, max_gesture_s > still_end_s, max_frames >= 8");
+  if (!(cfg_.window_s >= 0) || cfg_.window_frames < 1) throw InvalidArgument("gesture config: bad smoothing window");
+}
+
+std::vector<GestureSegment> GestureClassifier::segment(const std::vector<BodyFrame>& f) const {
+  std::vector<GestureSegment> segs;
+  const size_t n = f.size();
+  if (n < 3) return segs;
+  std::vector<double> widths(n);
+  for (size_t i = 0; i < n; ++i) widths[i] = body_scale_px(f[i].joints);
+  const double scale = median(widths);
+  if (!(scale > 0)) return segs;
+  std::vector<double> dts(n - 1);
+  for (size_t i = 1; i < n; ++i) dts[i - 1] = cfg_.thesis_compatible ? cfg_.thesis_dt_s : f[i].t - f[i - 1].t;
+  const double dt_med = median(dts);
+  if (!(dt_med > 0)) return segs;
+  int win = cfg_.thesis_compatible ? cfg_.window_frames : static_cast<int>(std::lround(cfg_.window_s / dt_med));
+
+  const PartSpec parts[3] = {{kRightArm, body25::kRWrist, body25::kRShoulder, false},
+                             {kLeftArm, body25::kLWrist, body25::kLShoulder, false},
+                             {kTrunk, body25::kNose, body25::kMidHip, true}};  // nose: see segment_angles.hpp
+  std::vector<GestureSegment> per_part;
+  for (const PartSpec& ps : parts) {
+    const std::vector<Vec2> rel = track(f, ps.a, ps.b);
+    if (!rel[0].allFinite()) continue;
+    std::vector<double> motion(n, 0.0);
+    for (size_t i = 1; i < n; ++i) {
+      Vec2 d = rel[i] - rel[i - 1];
+      if (ps.vertical) d.x() = 0;
+      const double dt = dts[i - 1] > 0 ? dts[i - 1] : dt_med;
+      if (cfg_.thesis_compatible) {
+        const double gate = ps.vertical ? cfg_.trunk_gate_px : cfg_.gate_px;
+        motion[i] = d.norm() > gate ? d.norm() / dt / dt : 0.0;  // thesis: dx / dt / dt
+      } else {
+        const double speed = d.norm() / scale / dt;  // shoulder widths per second
+        const double gate = ps.vertical ? cfg_.trunk_gate_bw_per_s : cfg_.gate_bw_per_s;
+        motion[i] = speed > gate ? speed : 0.0;
+      }
+    }
+    const std::vector<double> smooth = smooth_centered(motion, win, cfg_.window);
+    for (const auto& be : segments_from_extrema(smooth)) {
+      Vec2 disp = rel[be.second] - rel[be.first];
+      if (ps.vertical) disp.x() = 0;
+      if (disp.norm() / scale < cfg_.min_segment_bw) continue;
+      GestureSegment g{be.first, be.second, ps.part, {0, 0, 0, 0, 0}, 0};
+      per_part.push_back(g);
+    }
+  }
+  std::sort(per_part.begin(), per_part.end(), [](const GestureSegment& a, const GestureSegment& b) {
+    return a.begin < b.begin || (a.begin == b.begin && a.parts < b.parts);
+  });
+  // Both arms moving together (hands to the chest) make one two-arm segment.
+  std::vector<bool> used(per_part.size(), false);
+  for (size_t i = 0; i < per_part.size(); ++i) {
+    if (used[i]) continue;
+    GestureSegment s = per_part[i];
+    if (s.parts & (kRightArm | kLeftArm)) {
+      for (size_t j = i + 1; j < per_part.size() && per_part[j].begin < s.end; ++j) {
+        const GestureSegment& o = per_part[j];
+        if (used[j] || !(o.parts & (kRightArm | kLeftArm)) || (o.parts & s.parts)) continue;
+        const int overlap = std::min(s.end, o.end) - std::max(s.begin, o.begin);
+        const int shorter = std::min(s.end - s.begin, o.end - o.begin);
+        if (shorter > 0 && 2 * overlap > shorter) {
+          s.parts |= o.parts;
+          s.begin = std::min(s.begin, o.begin);
+          s.end = std::max(s.end, o.end);
+          used[j] = true;
+          break;
+        }
+      }
+    }
+    used[i] = true;
+    segment_angles(f[s.begin].joints, f[s.end].joints, s.parts, cfg_.angles, s.angles);
+    bool all_zero = true;
+    for (double a : s.angles) all_zero = all_zero && a == 0.0;
+    s.label = all_zero ? 0 : classifier_predict(seg_, s.angles);  // thesis: an all-zero row is label 0
+    segs.push_back(s);
+  }
+  return segs;
+}
+
+GestureResult GestureClassifier::classify_labels(const std::vector<int>& labels) const {
+  GestureResult r;
+  if (labels.empty()) return r;
+  std::vector<int> obs(labels);
+  if (end_symbol_ >= 0) obs.push_back(end_symbol_);
+  r.log_likelihoods.resize(models_.size());
+  int best = -1, second = -1;
+  for (int m = 0; m < n_models(); ++m) {
+    r.log_likelihoods[m] = models_[m].log_likelihood(obs.data(), static_cast<int>(obs.size()));
+    if (best < 0 || r.log_likelihoods[m] > r.log_likelihoods[best]) {
+      second = best;
+      best = m;
+    } else if (second < 0 || r.log_likelihoods[m] > r.log_likelihoods[second]) {
+      second = m;
+    }
+  }
+  const double lb = r.log_likelihoods[best];
+  r.margin = second >= 0 ? lb - r.log_likelihoods[second] : std::numeric_limits<double>::infinity();
+  const bool plausible = std::isfinite(lb) && lb / static_cast<double>(obs.size()) >= cfg_.min_loglik_per_symbol;
+  r.model = (best == none_ || !plausible || r.margin < cfg_.reject_margin) ? -1 : best;
+  return r;
+}
+
+GestureResult GestureClassifier::classify(const std::vector<BodyFrame>& frames) const {
+  std::vector<GestureSegment> segs = segment(frames);
+  std::vector<int> labels;
+  labels.reserve(segs.size());
+  for (const auto& s : segs) labels.push_back(s.label);
+  GestureResult r = classify_labels(labels);
+  r.segments = std::move(segs);
+  if (!frames.empty()) {
+    r.start_s = frames.front().t;
+    r.end_s = frames.back().t;
+  }
+  return r;
+}
+
+// ---------------------------------------------------------------- streaming
+
+GestureStream::GestureStream(const GestureClassifier* c) : clf_(c) {
+  if (c == nullptr) throw InvalidArgument("GestureStream needs a classifier");
+  buf_.reserve(c->config().max_frames);
+}
+
+void GestureStream::reset() {
+  buf_.clear();
+  has_prev_ = recording_ = false;
+}
+
+bool GestureStream::moved(const BodyFrame& a, const BodyFrame& b) const {
+  const GestureConfig& cfg = clf_->config();
+  const double dt = cfg.thesis_compatible ? cfg.thesis_dt_s : b.t - a.t;
+  for (int j = 0; j < kWatched; ++j) {
+    if (!present(a.joints, j) || !present(b.joints, j)) continue;  // a missing joint gives 0
+    const double d = (xy(b.joints, j) - xy(a.joints, j)).norm();
+    const bool trunk = j == body25::kNose || j == body25::kNeck;
+    if (cfg.thesis_compatible) {
+      if (d > (trunk ? cfg.trunk_gate_px : cfg.gate_px)) return true;
+    } else if (scale_px_ > 0 && dt > 0) {
+      if (d / scale_px_ / dt > (trunk ? cfg.trunk_gate_bw_per_s : cfg.gate_bw_per_s)) return true;
+    }
+  }
+  return false;
+}
+
+bool GestureStream::finish(GestureResult& out) {
+  bool got = false;
+  if (buf_.size() >= 3) {
+    out = clf_->classify(buf_);
+    out.end_s = std::min(out.end_s, last_move_t_);
+    got = out.model >= 0;
+  }
+  buf_.clear();
+  recording_ = false;
+  return got;
+}
+
+bool GestureStream::feed(const BodyFrame& fr, GestureResult& out) {
+  const GestureConfig& cfg = clf_->config();
+  if (!std::isfinite(fr.t) || (has_prev_ && !(fr.t > prev_.t))) {
+    ++skipped_;
+    return false;
+  }
+  const double w = body_scale_px(fr.joints);
+  if (w > 0) scale_px_ = scale_px_ > 0 ? 0.9 * scale_px_ + 0.1 * w : w;  // slow: a body length, not a pose
+  bool ended = false;
+  if (has_prev_) {
+    const bool mv = moved(prev_, fr);
+    if (!recording_) {
+      if (mv) {
+        recording_ = true;
+        buf_.clear();
+        buf_.push_back(prev_);
+        buf_.push_back(fr);
+        last_move_t_ = fr.t;
+      }
+    } else {
+      buf_.push_back(fr);
+      if (mv) last_move_t_ = fr.t;
+      const bool still = fr.t - last_move_t_ >= cfg.still_end_s;
+      const bool too_long = fr.t - buf_.front().t >= cfg.max_gesture_s || static_cast<int>(buf_.size()) >= cfg.max_frames;
+      if (still || too_long) ended = finish(out);
+    }
+  }
+  prev_ = fr;
+  has_prev_ = true;
+  return ended;
+}
+
+bool GestureStream::flush(GestureResult& out) {
+  if (!recording_) return false;
+  return finish(out);
+}
+
+}  // namespace hri_intent

@@ -1,0 +1,110 @@
+"""The dynamic gesture detector (thesis Sec. 3.4), streaming per person.
+
+A movement starts when a watched joint (BODY_25 0..8) moves faster than the
+gate, ends after ``still_end_s`` without such movement, and is then segmented
+(acceleration extrema per body part), described by the five segment angles,
+labelled by the segment classifier and scored by the HMM bank (one model per
+gesture plus a no-gesture model; the best wins unless it is the no-gesture
+model or the evidence is too weak).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from . import _core
+from .bundle import BundleError, load_bundle
+
+__all__ = ["GestureEvent", "GestureSettings", "GestureDetector"]
+
+
+@dataclass(frozen=True)
+class GestureSettings:
+    thesis_compatible: bool = False  # thesis pixel gates / 10 FPS instead of body widths per second
+    gate_bw_per_s: float = 1.5  # joint speed that counts as movement (shoulder widths / s)
+    trunk_gate_bw_per_s: float = 1.0
+    gate_px: float = 30.0  # thesis mode: per-frame move (px)
+    trunk_gate_px: float = 20.0
+    still_end_s: float = 2.0  # a gesture ends after this long without movement (s)
+    max_gesture_s: float = 15.0  # longer movements are cut and classified (s)
+    max_frames: int = 1024  # per-person frame buffer bound
+    window: str = "bartlett"
+    window_s: float = 0.5  # smoothing window (s)
+    window_frames: int = 5  # thesis mode: smoothing window (frames)
+    min_segment_bw: float = 0.2  # minimum joint travel of a segment (shoulder widths)
+    angles: str = "published"  # segment-angle formulas of the training table ("published" | "geometric")
+    reject_margin: float = 0.0  # log-likelihood margin over the runner-up below which nothing is reported
+    min_loglik_per_symbol: float = -12.0
+
+    def core(self) -> Any:
+        c = _core.GestureConfig()
+        for name, value in self.__dict__.items():
+            setattr(c, name, value)
+        return c
+
+
+@dataclass(frozen=True)
+class GestureEvent:
+    person: int
+    label: str  # handshake_right, handshake_left, wave_right, wave_left, bow, pray ("right" = subject's right arm)
+    start_s: float
+    end_s: float
+    score: float  # log-likelihood margin of the winner over the runner-up
+    log_likelihoods: dict[str, float] = field(default_factory=dict)
+    segment_labels: tuple[int, ...] = ()
+
+    def to_json(self) -> dict[str, Any]:
+        return {"person": self.person, "start_s": round(self.start_s, 3), "end_s": round(self.end_s, 3), "label": self.label,
+                "score": round(self.score, 4), "segment_labels": list(self.segment_labels),
+                "log_likelihoods": {k: (round(v, 4) if np.isfinite(v) else None) for k, v in self.log_likelihoods.items()}}
+
+
+class GestureDetector:
+    """One streaming detector per person id, sharing one classifier."""
+
+    def __init__(self, bundle: str | Path | dict | None = None, settings: GestureSettings | None = None):
+        b = bundle if isinstance(bundle, dict) else load_bundle(bundle)
+        g = b.get("gestures")
+        if g is None:
+            raise BundleError("the bundle has no gesture models; retrain with `hri-intent train`")
+        self.settings = settings or GestureSettings()
+        self.names = list(g["labels"]) + [g["no_gesture"]]
+        models = [g["hmm"][n] for n in self.names]
+        end_symbol = models[0].n_symbols - 1 if models[0].n_symbols > 11 else -1
+        self.classifier = _core.GestureClassifier(g["segment_classifier"], models, len(self.names) - 1, end_symbol,
+                                                  self.settings.core())
+        self._streams: dict[int, Any] = {}
+
+    def _stream(self, person: int):
+        s = self._streams.get(person)
+        if s is None:
+            s = self._streams[person] = _core.GestureStream(self.classifier)
+        return s
+
+    def _event(self, person: int, r: dict) -> GestureEvent:
+        return GestureEvent(person, self.names[r["model"]], r["start_s"], r["end_s"], float(r["margin"]),
+                            dict(zip(self.names, r["log_likelihoods"])), tuple(s["label"] for s in r["segments"]))
+
+    def feed(self, person: int, t: float, joints: np.ndarray) -> GestureEvent | None:
+        r = self._stream(person).feed(float(t), np.asarray(joints, float))
+        return None if r is None else self._event(person, r)
+
+    def feed_recording(self, t: np.ndarray, joints: np.ndarray, person: int = 0, flush: bool = True) -> list[GestureEvent]:
+        s = self._stream(person)
+        out = [self._event(person, r) for r in s.feed_many(np.asarray(t, float), np.asarray(joints, float))]
+        if flush:
+            r = s.flush()
+            if r is not None:
+                out.append(self._event(person, r))
+        return out
+
+    def forget(self, person: int) -> None:
+        self._streams.pop(person, None)
+
+    def classify_labels(self, labels: list[int]) -> str | None:
+        r = self.classifier.classify_labels(list(labels))
+        return None if r["model"] < 0 else self.names[r["model"]]
