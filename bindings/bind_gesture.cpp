@@ -189,7 +189,8 @@ void bind_gesture(py::module_& m) {
            })
       .def("reset", &GestureStream::reset)
       .def_property_readonly("recording", &GestureStream::recording)
-      .def_property_readonly("skipped_frames", &GestureStream::skipped_frames);
+      .def_property_readonly("skipped_frames", &GestureStream::skipped_frames)
+      .def_property_readonly("peak_buffered_frames", &GestureStream::peak_buffered_frames);
 }
 
 }  // namespace hri_intent::bind

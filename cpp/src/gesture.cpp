@@ -242,6 +242,7 @@ bool GestureStream::feed(const BodyFrame& fr, GestureResult& out) {
       }
     } else {
       buf_.push_back(fr);
+      peak_ = std::max(peak_, static_cast<int>(buf_.size()));
       if (mv) last_move_t_ = fr.t;
       const bool still = fr.t - last_move_t_ >= cfg.still_end_s;
       const bool too_long = fr.t - buf_.front().t >= cfg.max_gesture_s || static_cast<int>(buf_.size()) >= cfg.max_frames;

@@ -96,6 +96,8 @@ class GestureStream {
   void reset();
   bool recording() const { return recording_; }
   long skipped_frames() const { return skipped_; }
+  /// Largest number of frames ever buffered (bounded by max_frames).
+  int peak_buffered_frames() const { return peak_; }
 
  private:
   bool moved(const BodyFrame& a, const BodyFrame& b) const;
@@ -108,6 +110,7 @@ class GestureStream {
   double last_move_t_ = 0;
   double scale_px_ = 0;  // last known shoulder width (px)
   long skipped_ = 0;
+  int peak_ = 0;
 };
 
 /// Shoulder width (px, Euclidean) of one frame; NaN if a shoulder is missing.
