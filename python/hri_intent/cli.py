@@ -95,6 +95,37 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     return 0
 
 
+def _load_people(path: Path, fps: float) -> tuple[dict[int, tuple[np.ndarray, np.ndarray]], list[str]]:
+    from .openpose import read_openpose_folder, track_people
+    from .recordings import read_thesis_recording
+
+    if path.is_dir():
+        frames, errors = read_openpose_folder(path, fps=fps, on_error="skip")
+        return track_people(frames), errors
+    rec = read_thesis_recording(path)
+    return {0: (rec.time_s, rec.joints)}, []
+
+
+def _cmd_gestures(args: argparse.Namespace) -> int:
+    from .gestures import GestureDetector, GestureSettings
+
+    people, errors = _load_people(args.recording, args.fps)
+    for e in errors:
+        print(f"hri-intent: skipped {e}", file=sys.stderr)
+    det = GestureDetector(args.model, GestureSettings(thesis_compatible=args.thesis))
+    events = []
+    for pid, (t, j) in sorted(people.items()):
+        events.extend(det.feed_recording(t, j, person=pid))
+    events.sort(key=lambda e: (e.start_s, e.person))
+    for e in events:
+        if args.json:
+            print(json.dumps(e.to_json()))
+        else:
+            print(f"person {e.person}  {e.start_s:7.2f}-{e.end_s:7.2f} s  {e.label:16s} score {e.score:.2f}  segments {list(e.segment_labels)}")
+    print(f"{len(events)} gesture(s), {len(people)} person(s), {len(errors)} unreadable frame file(s)", file=sys.stderr)
+    return 0
+
+
 def _cmd_info(args: argparse.Namespace) -> int:
     b = load_bundle(args.model)
     raw = b["raw"]
@@ -127,6 +158,14 @@ def main(argv: list[str] | None = None) -> int:
     d.add_argument("--frames", type=int, default=50, help="frames per phase")
     d.add_argument("--seed", type=int, default=0)
     d.set_defaults(fn=_cmd_demo)
+
+    g = sub.add_parser("gestures", help="detect greeting gestures in a recording (potential-intent gate open)")
+    g.add_argument("recording", type=Path, help="thesis CSV recording or OpenPose --write_json folder")
+    g.add_argument("--model", type=Path, help="bundle JSON (default: shipped)")
+    g.add_argument("--json", action="store_true", help="one JSON object per line")
+    g.add_argument("--fps", type=float, default=10.0, help="frame rate of an OpenPose folder (no timestamps there)")
+    g.add_argument("--thesis", action="store_true", help="thesis-compatible pixel gates and 10 FPS timing")
+    g.set_defaults(fn=_cmd_gestures)
 
     i = sub.add_parser("info", help="describe a model bundle")
     i.add_argument("--model", type=Path)

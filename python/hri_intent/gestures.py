@@ -53,13 +53,14 @@ class GestureEvent:
     label: str  # handshake_right, handshake_left, wave_right, wave_left, bow, pray ("right" = subject's right arm)
     start_s: float
     end_s: float
-    score: float  # log-likelihood margin of the winner over the runner-up
+    score: float  # posterior of the winning model among all models (equal priors), in [0, 1]
     log_likelihoods: dict[str, float] = field(default_factory=dict)
     segment_labels: tuple[int, ...] = ()
+    margin: float = float("inf")  # log-likelihood of the winner minus the runner-up
 
     def to_json(self) -> dict[str, Any]:
         return {"person": self.person, "start_s": round(self.start_s, 3), "end_s": round(self.end_s, 3), "label": self.label,
-                "score": round(self.score, 4), "segment_labels": list(self.segment_labels),
+                "score": round(self.score, 4), "margin": round(self.margin, 4) if np.isfinite(self.margin) else None, "segment_labels": list(self.segment_labels),
                 "log_likelihoods": {k: (round(v, 4) if np.isfinite(v) else None) for k, v in self.log_likelihoods.items()}}
 
 
@@ -86,8 +87,12 @@ class GestureDetector:
         return s
 
     def _event(self, person: int, r: dict) -> GestureEvent:
-        return GestureEvent(person, self.names[r["model"]], r["start_s"], r["end_s"], float(r["margin"]),
-                            dict(zip(self.names, r["log_likelihoods"])), tuple(s["label"] for s in r["segments"]))
+        ll = np.asarray(r["log_likelihoods"], float)
+        finite = ll[np.isfinite(ll)]
+        top = finite.max()
+        posterior = float(np.exp(ll[r["model"]] - top) / np.exp(finite - top).sum())
+        return GestureEvent(person, self.names[r["model"]], r["start_s"], r["end_s"], posterior,
+                            dict(zip(self.names, ll.tolist())), tuple(s["label"] for s in r["segments"]), float(r["margin"]))
 
     def feed(self, person: int, t: float, joints: np.ndarray) -> GestureEvent | None:
         r = self._stream(person).feed(float(t), np.asarray(joints, float))

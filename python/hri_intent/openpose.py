@@ -1,0 +1,155 @@
+"""OpenPose ``--write_json`` folders and a tracker that gives people stable ids.
+
+OpenPose writes one JSON file per frame with ``people[]``, each with
+``pose_keypoints_2d`` = 25 x (x, y, confidence) for BODY_25, and no identity
+across frames (``person_id`` is -1). :class:`PersonTracker` assigns ids by the
+position of the upper body, in shoulder widths, greedily nearest first; an id
+retires after ``max_unseen_s`` without a match.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .recordings import RecordingError
+
+__all__ = ["OpenPoseFrame", "read_openpose_folder", "PersonTracker", "track_people"]
+
+
+@dataclass(frozen=True)
+class OpenPoseFrame:
+    index: int
+    t: float  # seconds (index / fps)
+    path: str
+    people: list[np.ndarray]  # each (25, 3): x_px, y_px, confidence
+
+
+def _parse(path: Path, data: object) -> list[np.ndarray]:
+    if not isinstance(data, dict) or not isinstance(data.get("people"), list):
+        raise RecordingError(f"{path}: not an OpenPose frame (no 'people' list)")
+    people = []
+    for k, person in enumerate(data["people"]):
+        kp = person.get("pose_keypoints_2d") if isinstance(person, dict) else None
+        if not isinstance(kp, list) or len(kp) != 75:
+            raise RecordingError(f"{path}: person {k}: pose_keypoints_2d must hold 75 numbers (BODY_25), got "
+                                 f"{len(kp) if isinstance(kp, list) else type(kp).__name__}")
+        try:
+            a = np.asarray(kp, dtype=np.float64).reshape(25, 3)
+        except (TypeError, ValueError):
+            raise RecordingError(f"{path}: person {k}: pose_keypoints_2d holds non-numbers") from None
+        a[~np.isfinite(a).all(axis=1)] = 0.0  # a non-finite joint counts as missing
+        people.append(a)
+    return people
+
+
+def read_openpose_folder(folder: str | Path, fps: float = 10.0, on_error: str = "raise") -> tuple[list[OpenPoseFrame], list[str]]:
+    """All ``*.json`` frames of a folder in name order.
+
+    ``on_error="skip"`` skips unreadable files (truncated, garbled, wrong
+    schema) and returns their messages; ``"raise"`` raises RecordingError.
+    Time is ``frame index / fps`` (OpenPose writes no timestamps).
+    """
+    root = Path(folder)
+    if not root.is_dir():
+        raise RecordingError(f"OpenPose folder not found: {root}")
+    if not (fps > 0):
+        raise RecordingError("fps must be > 0")
+    files = sorted(root.glob("*.json"))
+    if not files:
+        raise RecordingError(f"{root}: no OpenPose *.json files")
+    frames, errors = [], []
+    for i, f in enumerate(files):
+        try:
+            try:
+                data = json.loads(f.read_text(encoding="utf-8"))
+            except (json.JSONDecodeError, UnicodeDecodeError) as e:
+                raise RecordingError(f"{f}: not valid JSON: {e}") from None
+            frames.append(OpenPoseFrame(i, i / fps, str(f), _parse(f, data)))
+        except RecordingError as e:
+            if on_error != "skip":
+                raise
+            errors.append(str(e))
+    return frames, errors
+
+
+def _anchor(j: np.ndarray) -> tuple[np.ndarray | None, float]:
+    """Upper-body centre (px) and shoulder width (px) of one skeleton."""
+    present = ~((j[:, 0] == 0) & (j[:, 1] == 0))
+    idx = [i for i in (0, 1, 2, 5, 8) if present[i]]
+    if not idx:
+        return None, float("nan")
+    centre = j[idx, :2].mean(axis=0)
+    width = float(np.hypot(*(j[2, :2] - j[5, :2]))) if present[2] and present[5] else float("nan")
+    return centre, width
+
+
+@dataclass
+class _Track:
+    pid: int
+    centre: np.ndarray
+    width: float
+    last_t: float
+
+
+@dataclass
+class PersonTracker:
+    """Greedy nearest-first assignment of skeletons to person ids."""
+
+    max_jump_bw: float = 1.5  # largest move between frames, in shoulder widths
+    max_unseen_s: float = 1.0  # an id retires after this long unseen (s)
+    _tracks: list[_Track] = field(default_factory=list)
+    _next: int = 0
+
+    def update(self, t: float, people: list[np.ndarray]) -> list[int]:
+        """Ids for this frame's people (same order); -1 for a skeleton with no usable joint."""
+        self._tracks = [tr for tr in self._tracks if t - tr.last_t <= self.max_unseen_s]
+        anchors = [_anchor(p) for p in people]
+        pairs = []
+        for i, (c, w) in enumerate(anchors):
+            if c is None:
+                continue
+            for k, tr in enumerate(self._tracks):
+                scale = np.nanmean([w, tr.width]) if np.isfinite(w) or np.isfinite(tr.width) else np.nan
+                if not np.isfinite(scale) or scale <= 0:
+                    continue
+                d = float(np.hypot(*(c - tr.centre))) / scale
+                if d <= self.max_jump_bw:
+                    pairs.append((d, i, k))
+        ids = [-1] * len(people)
+        used_tracks = set()
+        for d, i, k in sorted(pairs):
+            if ids[i] >= 0 or k in used_tracks:
+                continue
+            ids[i] = self._tracks[k].pid
+            used_tracks.add(k)
+        for i, (c, w) in enumerate(anchors):
+            if c is None:
+                continue
+            if ids[i] < 0:
+                ids[i] = self._next
+                self._next += 1
+                self._tracks.append(_Track(ids[i], c, w, t))
+            else:
+                tr = next(tr for tr in self._tracks if tr.pid == ids[i])
+                tr.centre, tr.last_t = c, t
+                if np.isfinite(w):
+                    tr.width = w if not np.isfinite(tr.width) else 0.8 * tr.width + 0.2 * w
+        return ids
+
+
+def track_people(frames: list[OpenPoseFrame], tracker: PersonTracker | None = None) -> dict[int, tuple[np.ndarray, np.ndarray]]:
+    """Per person id: (times (n,), joints (n, 25, 3)) over the frames it was seen in."""
+    tr = tracker or PersonTracker()
+    per: dict[int, tuple[list[float], list[np.ndarray]]] = {}
+    for f in frames:
+        for pid, j in zip(tr.update(f.t, f.people), f.people):
+            if pid < 0:
+                continue
+            ts, js = per.setdefault(pid, ([], []))
+            ts.append(f.t)
+            js.append(j)
+    return {pid: (np.asarray(ts), np.stack(js)) for pid, (ts, js) in per.items()}
