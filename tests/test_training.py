@@ -77,7 +77,7 @@ def test_gesture_models_reproduce_the_thesis_selection(trained):
     assert r["hmm"]["sources"]["pray"] == "pray_gesture/pray_sequences.csv"
     g = load_bundle(path)["gestures"]
     assert set(g["hmm"]) == {"handshake_right", "handshake_left", "wave_right", "wave_left", "bow", "pray", "none"}
-    assert g["segment_classifier"].n_features == 5
+    assert g["segment_classifier"]["published"].n_features == 5 and g["segment_classifier"]["geometric"].n_features == 5
 
 
 def test_end_symbol_fixes_the_prefix_problem(trained):

@@ -147,7 +147,13 @@ std::vector<GestureSegment> GestureClassifier::segment(const std::vector<BodyFra
 GestureResult GestureClassifier::classify_labels(const std::vector<int>& labels) const {
   GestureResult r;
   if (labels.empty()) return r;
-  std::vector<int> obs(labels);
+  std::vector<int> obs;
+  obs.reserve(labels.size() + 1);
+  for (size_t i = 0; i < labels.size(); ++i) {
+    // With an end symbol (our models), immediate repeats are one movement: collapse them.
+    if (end_symbol_ >= 0 && i > 0 && labels[i] == labels[i - 1]) continue;
+    obs.push_back(labels[i]);
+  }
   if (end_symbol_ >= 0) obs.push_back(end_symbol_);
   r.log_likelihoods.resize(models_.size());
   int best = -1, second = -1;

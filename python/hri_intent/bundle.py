@@ -250,9 +250,16 @@ def _validate_gestures(g: Any) -> dict[str, Any]:
     where = "bundle.models.gestures"
     if not isinstance(g, dict):
         raise BundleError(f"{where}: expected an object")
-    seg = classifier_from_json(_section(g, "segment_classifier", where).get("classifier"), f"{where}.segment_classifier.classifier")
-    if seg.n_features != 5:
-        raise BundleError(f"{where}.segment_classifier: takes {seg.n_features} features, expected the 5 segment angles")
+    segs = {}
+    for key, conv in (("segment_classifier", "published"), ("segment_classifier_geometric", "geometric")):
+        if key not in g:
+            continue
+        seg = classifier_from_json(_section(g, key, where).get("classifier"), f"{where}.{key}.classifier")
+        if seg.n_features != 5:
+            raise BundleError(f"{where}.{key}: takes {seg.n_features} features, expected the 5 segment angles")
+        segs[conv] = seg
+    if not segs:
+        raise BundleError(f"{where}: no segment classifier")
     labels = g.get("labels")
     if not isinstance(labels, list) or not labels or not all(isinstance(x, str) for x in labels):
         raise BundleError(f"{where}.labels: expected a list of gesture names")
@@ -266,7 +273,7 @@ def _validate_gestures(g: Any) -> dict[str, Any]:
     symbols = {h.n_symbols for h in hmms.values()}
     if len(symbols) != 1:
         raise BundleError(f"{where}.hmm: models disagree on the number of symbols {sorted(symbols)}")
-    return {"segment_classifier": seg, "hmm": hmms, "labels": labels, "no_gesture": none}
+    return {"segment_classifier": segs, "hmm": hmms, "labels": labels, "no_gesture": none}
 
 
 def load_bundle(path: str | Path | None = None) -> dict[str, Any]:

@@ -47,6 +47,8 @@ def _cmd_train(args: argparse.Namespace) -> int:
           f"{p['shoulder_width_ratio']['chosen']} cv_accuracy={p['shoulder_width_ratio']['cv_accuracy']:.3f}")
     print(f"gaze threshold: {report['gaze']['threshold_m']:.2f} m; fused threshold: {report['intent']['threshold']:.2f}")
     print(f"segments: {report['segments']['chosen']} cv_accuracy={report['segments']['cv_accuracy']:.3f}; "
+          f"geometric (real recordings): {report['segments']['geometric']['chosen']} "
+          f"cv_accuracy={report['segments']['geometric']['cv_accuracy']:.3f}; "
           f"HMM bank cv_accuracy={report['hmm']['cv_accuracy']:.3f}")
     return 0
 
@@ -112,7 +114,7 @@ def _cmd_gestures(args: argparse.Namespace) -> int:
     people, errors = _load_people(args.recording, args.fps)
     for e in errors:
         print(f"hri-intent: skipped {e}", file=sys.stderr)
-    det = GestureDetector(args.model, GestureSettings(thesis_compatible=args.thesis))
+    det = GestureDetector(args.model, GestureSettings.thesis() if args.thesis else GestureSettings())
     events = []
     for pid, (t, j) in sorted(people.items()):
         events.extend(det.feed_recording(t, j, person=pid))

@@ -95,8 +95,27 @@ def load_gesture_sequences(data_dir: str | Path) -> tuple[dict[str, list[list[in
     return out, source
 
 
+# Probability mass mixed uniformly into every HMM distribution after fitting:
+# the training sequences are few and nearly identical, so EM leaves exact
+# zeros (unseen transitions, a state with an all-zero row) that make any
+# slightly different real sequence impossible (-inf) under every model.
+HMM_SMOOTHING = 1e-3
+
+
+def collapse_repeats(seq: list[int]) -> list[int]:
+    """One raise split by a dip in speed is still one raise: drop immediate repeats."""
+    return [v for i, v in enumerate(seq) if i == 0 or v != seq[i - 1]]
+
+
 def with_end(seq: list[int]) -> list[int]:
-    return [*seq, END_SYMBOL]
+    return [*collapse_repeats(seq), END_SYMBOL]
+
+
+def _smooth_rows(p: np.ndarray, eps: float) -> np.ndarray:
+    p = np.atleast_2d(np.asarray(p, float)).copy()
+    sums = p.sum(axis=1, keepdims=True)
+    p = np.where(sums > 0, p / np.where(sums > 0, sums, 1), 1.0 / p.shape[1])
+    return (1 - eps) * p + eps / p.shape[1]
 
 
 def fit_hmm(seqs: list[list[int]], seed: int = 0, n_states: int = N_STATES) -> Any:
@@ -118,6 +137,9 @@ def fit_hmm(seqs: list[list[int]], seed: int = 0, n_states: int = N_STATES) -> A
             m.fit(X, lengths)
     finally:
         log.setLevel(level)
+    m.startprob_ = _smooth_rows(m.startprob_, HMM_SMOOTHING)[0]
+    m.transmat_ = _smooth_rows(m.transmat_, HMM_SMOOTHING)
+    m.emissionprob_ = _smooth_rows(m.emissionprob_, HMM_SMOOTHING)
     return m
 
 
@@ -166,26 +188,33 @@ def train_gesture_models(data_dir: str | Path | None, tables: dict[str, np.ndarr
     """Segment classifier + HMM bank; returns (bundle section, report section)."""
     from .bundle import classifier_to_json
 
-    if tables is not None and "segment_angles_deg" in tables:
-        X, y = tables["segment_angles_deg"], tables["segment_label"]
-        seqs = {name: _unpack(tables[f"hmm_seq_{name}"]) for name in (*GESTURES, NO_GESTURE)}
-        source = {name: str(tables[f"hmm_src_{name}"]) for name in (*GESTURES, NO_GESTURE)}
-    else:
-        a = np.genfromtxt(Path(data_dir) / "gestures_detection" / "data.csv", delimiter=",", skip_header=1)
-        X, y = a[:, :5], a[:, 5].astype(np.int64)
-        seqs, source = load_gesture_sequences(data_dir)
+    if tables is None:
+        from .thesis_data import extract_feature_tables
+
+        tables = extract_feature_tables(data_dir)
+    X, y = tables["segment_angles_deg"], tables["segment_label"]
+    seqs = {name: _unpack(tables[f"hmm_seq_{name}"]) for name in (*GESTURES, NO_GESTURE)}
+    source = {name: str(tables[f"hmm_src_{name}"]) for name in (*GESTURES, NO_GESTURE)}
     sel = select_model(X, y, n_jobs)
+    Xg, yg = tables["segment_geometric_angles_deg"], tables["segment_geometric_label"]
+    sel_g = select_model(Xg, yg, n_jobs)
     models = {name: fit_hmm(ss, seed=0) for name, ss in seqs.items()}
     cv = hmm_cross_validation(seqs)
     section = {
+        # thesis mode: the published segment table and angle convention
         "segment_classifier": {"classifier": classifier_to_json(sel["classifier"]), "chosen": sel["chosen"],
-                               "cv_accuracy": sel["cv_accuracy"]},
+                               "cv_accuracy": sel["cv_accuracy"], "angles": "published"},
+        # default mode: segments of the real recordings, geometric angles (segment_annotation)
+        "segment_classifier_geometric": {"classifier": classifier_to_json(sel_g["classifier"]), "chosen": sel_g["chosen"],
+                                         "cv_accuracy": sel_g["cv_accuracy"], "angles": "geometric"},
         "hmm": {name: {**hmm_to_json(m), "source": source[name], "n_sequences": len(seqs[name])} for name, m in models.items()},
         "labels": list(GESTURES),
         "no_gesture": NO_GESTURE,
     }
     report = {
-        "segments": {"table": sel["table"], "chosen": sel["chosen"], "cv_accuracy": sel["cv_accuracy"], "n_segments": int(len(y))},
+        "segments": {"table": sel["table"], "chosen": sel["chosen"], "cv_accuracy": sel["cv_accuracy"], "n_segments": int(len(y)),
+                     "geometric": {"table": sel_g["table"], "chosen": sel_g["chosen"], "cv_accuracy": sel_g["cv_accuracy"],
+                                   "n_segments": int(len(yg)), "label_counts": {int(k): int(v) for k, v in zip(*np.unique(yg, return_counts=True))}}},
         "hmm": {**cv, "n_states": N_STATES, "sources": source},
     }
     return section, report

@@ -25,8 +25,8 @@ __all__ = ["GestureEvent", "GestureSettings", "GestureDetector"]
 @dataclass(frozen=True)
 class GestureSettings:
     thesis_compatible: bool = False  # thesis pixel gates / 10 FPS instead of body widths per second
-    gate_bw_per_s: float = 1.5  # joint speed that counts as movement (shoulder widths / s)
-    trunk_gate_bw_per_s: float = 1.0
+    gate_bw_per_s: float = 1.0  # joint speed that counts as movement (shoulder widths / s)
+    trunk_gate_bw_per_s: float = 0.3  # trunk reference (nose, neck) and the trunk's bending
     gate_px: float = 30.0  # thesis mode: per-frame move (px)
     trunk_gate_px: float = 20.0
     still_end_s: float = 2.0  # a gesture ends after this long without movement (s)
@@ -36,7 +36,7 @@ class GestureSettings:
     window_s: float = 0.5  # smoothing window (s)
     window_frames: int = 5  # thesis mode: smoothing window (frames)
     min_segment_bw: float = 0.2  # minimum joint travel of a segment (shoulder widths)
-    angles: str = "published"  # segment-angle formulas of the training table ("published" | "geometric")
+    angles: str = "geometric"  # segment-angle formulas: "geometric" (default) or "published" (thesis mode)
     reject_margin: float = 0.0  # log-likelihood margin over the runner-up below which nothing is reported
     min_loglik_per_symbol: float = -12.0
 
@@ -45,6 +45,12 @@ class GestureSettings:
         for name, value in self.__dict__.items():
             setattr(c, name, value)
         return c
+
+
+    @staticmethod
+    def thesis() -> GestureSettings:
+        """Thesis-compatible: pixel gates per frame, 10 FPS timing, published angles and segment table."""
+        return GestureSettings(thesis_compatible=True, angles="published")
 
 
 @dataclass(frozen=True)
@@ -76,8 +82,10 @@ class GestureDetector:
         self.names = list(g["labels"]) + [g["no_gesture"]]
         models = [g["hmm"][n] for n in self.names]
         end_symbol = models[0].n_symbols - 1 if models[0].n_symbols > 11 else -1
-        self.classifier = _core.GestureClassifier(g["segment_classifier"], models, len(self.names) - 1, end_symbol,
-                                                  self.settings.core())
+        if self.settings.angles not in g["segment_classifier"]:
+            raise BundleError(f"the bundle has no segment classifier for {self.settings.angles!r} angles")
+        self.classifier = _core.GestureClassifier(g["segment_classifier"][self.settings.angles], models, len(self.names) - 1,
+                                                  end_symbol, self.settings.core())
         self._streams: dict[int, Any] = {}
 
     def _stream(self, person: int):

@@ -64,7 +64,8 @@ def extract_feature_tables(data_dir: str | Path) -> dict[str, np.ndarray]:
     ``posture_width_px``, ``posture_ratio``, ``posture_label``, ``posture_session``;
     ``gaze_distance_m``, ``gaze_label``, ``gaze_session``; ``intent_score``,
     ``intent_label``, ``intent_session``; ``segment_angles_deg`` (n, 5) and
-    ``segment_label`` (gesture segments); ``hmm_seq_<gesture>`` (sequences, each
+    ``segment_label`` (the published segment table); ``segment_geometric_*``
+    (segments of the real recordings, annotated: see segment_annotation); ``hmm_seq_<gesture>`` (sequences, each
     ended by -1) and ``hmm_src_<gesture>``. Sessions are strings (file stems).
     """
     root = Path(data_dir)
@@ -117,6 +118,12 @@ def extract_feature_tables(data_dir: str | Path) -> dict[str, np.ndarray]:
         raise ValueError(f"{root / 'gestures_detection' / 'data.csv'}: expected 6 numeric columns")
     out["segment_angles_deg"] = seg[:, :5]
     out["segment_label"] = seg[:, 5].astype(np.int64)
+    from .segment_annotation import annotated_segment_table, segmentation_only
+
+    Xg, yg, src = annotated_segment_table(root, segmentation_only())
+    out["segment_geometric_angles_deg"] = Xg
+    out["segment_geometric_label"] = yg
+    out["segment_geometric_source"] = np.asarray(src)
     seqs, source = load_gesture_sequences(root)
     for name, ss in seqs.items():
         out[f"hmm_seq_{name}"] = pack_sequences(ss)

@@ -72,7 +72,9 @@ class GestureClassifier {
   std::vector<GestureSegment> segment(const std::vector<BodyFrame>& frames) const;
   /// Segments -> labels -> HMM bank -> decision.
   GestureResult classify(const std::vector<BodyFrame>& frames) const;
-  /// The bank alone on a label sequence (end symbol appended here).
+  /// The bank alone on a label sequence. With an end symbol, immediate
+  /// repeats are collapsed (a raise split by a dip in speed is one raise) and
+  /// the end symbol is appended, as the models were trained.
   GestureResult classify_labels(const std::vector<int>& labels) const;
 
  private:

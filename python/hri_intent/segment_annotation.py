@@ -1,0 +1,113 @@
+"""Segments derived from the real thesis recordings, annotated by the meaning
+of the thesis's segment labels (Table 5.1), to train the default-mode segment
+classifier.
+
+The published segment table (``gestures_detection/data.csv``) was computed
+with the published code's angle quirks and segmentation, which this
+detector's default mode does not reproduce; its angles therefore do not
+describe our segments. Instead, every movement of the recordings
+``hi_rigth_gesture/hi_r1..5.csv``, ``handshake_rigth_gesture/handshake_r1..4.csv``
+and ``bow_gesture/bow.csv`` and of their mirror images (left arm) is
+segmented by the detector itself, and each segment is annotated from its
+geometric angles (degrees) by these rules:
+
+* trunk: lambda > 0 -> 9 (trunk down), else 10 (trunk up);
+* both arms together: both wrists rise (theta1, theta2 < -20) -> 8 (hands to
+  the chest), else 0;
+* one arm: a mostly horizontal forearm turn (|phi| >= 15 and |phi| > |theta|)
+  -> 4 / 5 (right forearm, phi > 0 / < 0) or 6 / 7 (left); else a rise
+  (theta < -30) -> 1 / 2 (raise right / left arm); anything else -> 0.
+
+The classifier is then selected with the same grid as the thesis's (SVC C,
+gamma; KNN k) by 5-fold CV.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from . import _core
+from .recordings import read_thesis_recording
+
+__all__ = ["ANNOTATED_RECORDINGS", "annotate", "mirror_joints", "recording_segments", "annotated_segment_table"]
+
+ANNOTATED_RECORDINGS = ("hi_rigth_gesture/hi_r[0-9].csv", "handshake_rigth_gesture/handshake_r[0-9].csv", "bow_gesture/bow.csv")
+_SWAP = {2: 5, 3: 6, 4: 7, 9: 12, 10: 13, 11: 14, 15: 16, 17: 18, 19: 22, 20: 23, 21: 24}
+
+
+def annotate(parts: int, angles: list[float]) -> int:
+    th1, th2, ph1, ph2, lam = angles
+    if parts == _core.PART_TRUNK:
+        return 9 if lam > 0 else 10
+    if parts == _core.PART_RIGHT_ARM | _core.PART_LEFT_ARM:
+        return 8 if th1 < -20 and th2 < -20 else 0
+    right = parts == _core.PART_RIGHT_ARM
+    th, ph = (th1, ph1) if right else (th2, ph2)
+    if abs(ph) >= 15 and abs(ph) > abs(th):
+        return (4 if ph > 0 else 5) if right else (6 if ph > 0 else 7)
+    if th < -30:
+        return 1 if right else 2
+    return 0
+
+
+def mirror_joints(joints: np.ndarray, width: float = 640.0) -> np.ndarray:
+    """x -> width - x with left and right joints swapped; missing joints stay (0, 0, 0)."""
+    j = np.asarray(joints, float)
+    present = ~((j[..., 0] == 0) & (j[..., 1] == 0))
+    m = j.copy()
+    m[..., 0] = np.where(present, width - j[..., 0], 0.0)
+    out = m.copy()
+    for a, b in _SWAP.items():
+        out[:, a], out[:, b] = m[:, b], m[:, a]
+    return out
+
+
+def recording_segments(classifier, t: np.ndarray, joints: np.ndarray) -> list[dict]:
+    """Every segment of every movement the streaming detector finds in a recording."""
+    stream = _core.GestureStream(classifier)
+    spans, start, was = [], None, False
+    for k in range(len(t)):
+        stream.feed(float(t[k]), joints[k])
+        if stream.recording and not was:
+            start = max(0, k - 1)
+        if was and not stream.recording:
+            spans.append((start, k))
+        was = stream.recording
+    if was:
+        spans.append((start, len(t) - 1))
+    out = []
+    for a, b in spans:
+        res = classifier.classify(t[a : b + 1], joints[a : b + 1])
+        out.extend(res["segments"])
+    return out
+
+
+def annotated_segment_table(data_dir: str | Path, classifier) -> tuple[np.ndarray, np.ndarray, list[str]]:
+    """(angles (n, 5) deg, labels (n,), source per row) from the recordings and their mirrors."""
+    root = Path(data_dir)
+    X, y, src = [], [], []
+    for pattern in ANNOTATED_RECORDINGS:
+        files = sorted(root.glob(pattern))
+        if not files:
+            raise FileNotFoundError(f"no recordings {pattern} in {root}")
+        for f in files:
+            rec = read_thesis_recording(f)
+            for mirrored in (False, True):
+                j = mirror_joints(rec.joints) if mirrored else rec.joints
+                for s in recording_segments(classifier, rec.time_s, j):
+                    X.append(s["angles_deg"])
+                    y.append(annotate(s["parts"], s["angles_deg"]))
+                    src.append(f"{f.relative_to(root)}{' (mirrored)' if mirrored else ''}")
+    return np.asarray(X, float), np.asarray(y, np.int64), src
+
+
+def segmentation_only(settings=None):
+    """A GestureClassifier whose segmentation is real and whose labels are not
+    used (a one-point segment classifier and a one-state HMM): for annotation."""
+    from .gestures import GestureSettings
+
+    knn = _core.KnnClassifier(np.zeros((1, 5)), [0], 1)
+    hmm = _core.DiscreteHmm([1.0], np.ones((1, 1)), np.full((1, 12), 1 / 12))
+    return _core.GestureClassifier(knn, [hmm], -1, 11, (settings or GestureSettings()).core())
