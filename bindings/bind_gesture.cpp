@@ -134,7 +134,8 @@ void bind_gesture(py::module_& m) {
       .def_property("angles", [](const GestureConfig&) { return py::none(); },
                     [](GestureConfig& c, const std::string& a) { c.angles = parse_angles(a); })
       .def_readwrite("reject_margin", &GestureConfig::reject_margin)
-      .def_readwrite("min_loglik_per_symbol", &GestureConfig::min_loglik_per_symbol);
+      .def_readwrite("min_loglik_per_symbol", &GestureConfig::min_loglik_per_symbol)
+      .def_readwrite("split_penalty", &GestureConfig::split_penalty);
 
   py::class_<GestureClassifier>(m, "GestureClassifier", "Segment classifier + HMM bank for finished gestures")
       .def(py::init([](const py::object& seg, const std::vector<DiscreteHmm>& models, int none, int end_symbol,
@@ -150,6 +151,17 @@ void bind_gesture(py::module_& m) {
              }
              return result_dict(r);
            }, py::arg("t"), py::arg("joints"), "Classify one finished gesture (frames in time order).")
+      .def("classify_all", [](const GestureClassifier& c, const DArray& t, const DArray& j) {
+             const auto f = to_frames(t, j);
+             std::vector<GestureResult> rs;
+             {
+               py::gil_scoped_release release;
+               rs = c.classify_all(f);
+             }
+             py::list out;
+             for (const auto& r : rs) out.append(result_dict(r));
+             return out;
+           }, py::arg("t"), py::arg("joints"), "All gestures of one finished movement (label sequence split by the bank).")
       .def("classify_labels", [](const GestureClassifier& c, const std::vector<int>& labels) {
              return result_dict(c.classify_labels(labels));
            }, py::arg("labels"));
@@ -157,35 +169,39 @@ void bind_gesture(py::module_& m) {
   py::class_<GestureStream>(m, "GestureStream", "Per-person streaming gesture detector")
       .def(py::init<const GestureClassifier*>(), py::arg("classifier"), py::keep_alive<1, 2>())
       .def("feed",
-           [](GestureStream& s, double t, const DArray& joints) -> py::object {
+           [](GestureStream& s, double t, const DArray& joints) {
              require(joints.ndim() == 2 && joints.shape(0) == 25 && joints.shape(1) == 3, "joints: expected shape (25, 3)");
              BodyFrame f;
              f.t = t;
              std::copy(joints.data(), joints.data() + 75, f.joints);
-             GestureResult r;
-             if (s.feed(f, r)) return result_dict(r);
-             return py::none();
+             std::vector<GestureResult> rs;
+             py::list out;
+             if (s.feed(f, rs))
+               for (const auto& r : rs) out.append(result_dict(r));
+             return out;
            },
-           py::arg("t"), py::arg("joints"), "Feed one frame; returns a result dict when a gesture ended, else None.")
+           py::arg("t"), py::arg("joints"), "Feed one frame; returns the gestures of a movement that just ended (often []).")
       .def("feed_many",
            [](GestureStream& s, const DArray& t, const DArray& joints) {
              const auto frames = to_frames(t, joints);
              std::vector<GestureResult> found;
              {
                py::gil_scoped_release release;
-               GestureResult r;
+               std::vector<GestureResult> rs;
                for (const auto& f : frames)
-                 if (s.feed(f, r)) found.push_back(r);
+                 if (s.feed(f, rs)) found.insert(found.end(), rs.begin(), rs.end());
              }
              py::list out;
              for (const auto& r : found) out.append(result_dict(r));
              return out;
            },
            py::arg("t"), py::arg("joints"), "Feed a whole recording; returns the gestures that ended.")
-      .def("flush", [](GestureStream& s) -> py::object {
-             GestureResult r;
-             if (s.flush(r)) return result_dict(r);
-             return py::none();
+      .def("flush", [](GestureStream& s) {
+             std::vector<GestureResult> rs;
+             py::list out;
+             if (s.flush(rs))
+               for (const auto& r : rs) out.append(result_dict(r));
+             return out;
            })
       .def("reset", &GestureStream::reset)
       .def_property_readonly("recording", &GestureStream::recording)

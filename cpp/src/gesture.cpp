@@ -187,6 +187,64 @@ GestureResult GestureClassifier::classify(const std::vector<BodyFrame>& frames) 
   return r;
 }
 
+std::vector<GestureResult> GestureClassifier::classify_all(const std::vector<BodyFrame>& frames) const {
+  std::vector<GestureResult> out;
+  const std::vector<GestureSegment> segs = segment(frames);
+  // Collapse immediate repeats first (as classify_labels does), keeping the segments.
+  std::vector<int> labels;
+  std::vector<std::pair<int, int>> span;  // segment index range per collapsed label
+  for (int k = 0; k < static_cast<int>(segs.size()); ++k) {
+    if (end_symbol_ >= 0 && !labels.empty() && labels.back() == segs[k].label) {
+      span.back().second = k;
+      continue;
+    }
+    labels.push_back(segs[k].label);
+    span.emplace_back(k, k);
+  }
+  const int n = static_cast<int>(labels.size());
+  if (n == 0) return out;
+  if (!std::isfinite(cfg_.split_penalty) || n > 64) {
+    GestureResult r = classify_labels(labels);
+    r.segments = segs;
+    r.start_s = frames.front().t;
+    r.end_s = frames.back().t;
+    if (r.model >= 0) out.push_back(std::move(r));
+    return out;
+  }
+  // best[i]: best score of labels[0, i) cut into chunks; a chunk scores its best model.
+  constexpr double kNegInf = -std::numeric_limits<double>::infinity();
+  std::vector<double> best(n + 1, kNegInf);
+  std::vector<int> cut(n + 1, 0);
+  best[0] = 0;
+  for (int i = 1; i <= n; ++i) {
+    for (int j = 0; j < i; ++j) {
+      if (best[j] == kNegInf) continue;
+      const GestureResult r = classify_labels(std::vector<int>(labels.begin() + j, labels.begin() + i));
+      double top = kNegInf;
+      for (double v : r.log_likelihoods) top = std::max(top, v);
+      const double v = best[j] + top - (j > 0 ? cfg_.split_penalty : 0.0);
+      if (v > best[i]) {
+        best[i] = v;
+        cut[i] = j;
+      }
+    }
+  }
+  std::vector<std::pair<int, int>> chunks;
+  for (int i = n; i > 0; i = cut[i]) chunks.emplace_back(cut[i], i);
+  if (best[n] == kNegInf) chunks.assign(1, {0, n});
+  std::reverse(chunks.begin(), chunks.end());
+  for (const auto& c : chunks) {
+    GestureResult r = classify_labels(std::vector<int>(labels.begin() + c.first, labels.begin() + c.second));
+    if (r.model < 0) continue;
+    const int s0 = span[c.first].first, s1 = span[c.second - 1].second;
+    r.segments.assign(segs.begin() + s0, segs.begin() + s1 + 1);
+    r.start_s = frames[segs[s0].begin].t;
+    r.end_s = frames[segs[s1].end].t;
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
 // ---------------------------------------------------------------- streaming
 
 GestureStream::GestureStream(const GestureClassifier* c) : clf_(c) {
@@ -215,19 +273,18 @@ bool GestureStream::moved(const BodyFrame& a, const BodyFrame& b) const {
   return false;
 }
 
-bool GestureStream::finish(GestureResult& out) {
-  bool got = false;
+bool GestureStream::finish(std::vector<GestureResult>& out) {
+  out.clear();
   if (buf_.size() >= 3) {
-    out = clf_->classify(buf_);
-    out.end_s = std::min(out.end_s, last_move_t_);
-    got = out.model >= 0;
+    out = clf_->classify_all(buf_);
+    for (auto& r : out) r.end_s = std::min(r.end_s, last_move_t_);
   }
   buf_.clear();
   recording_ = false;
-  return got;
+  return !out.empty();
 }
 
-bool GestureStream::feed(const BodyFrame& fr, GestureResult& out) {
+bool GestureStream::feed(const BodyFrame& fr, std::vector<GestureResult>& out) {
   const GestureConfig& cfg = clf_->config();
   if (!std::isfinite(fr.t) || (has_prev_ && !(fr.t > prev_.t))) {
     ++skipped_;
@@ -260,7 +317,7 @@ bool GestureStream::feed(const BodyFrame& fr, GestureResult& out) {
   return ended;
 }
 
-bool GestureStream::flush(GestureResult& out) {
+bool GestureStream::flush(std::vector<GestureResult>& out) {
   if (!recording_) return false;
   return finish(out);
 }

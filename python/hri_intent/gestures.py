@@ -29,7 +29,10 @@ class GestureSettings:
     trunk_gate_bw_per_s: float = 0.3  # trunk reference (nose, neck) and the trunk's bending
     gate_px: float = 30.0  # thesis mode: per-frame move (px)
     trunk_gate_px: float = 20.0
-    still_end_s: float = 2.0  # a gesture ends after this long without movement (s)
+    # A gesture ends after this long without movement (s). The thesis used 2 s;
+    # 1 s separates the ~30 bows of bow.csv (2 s merges pauses shorter than that)
+    # and keeps every wave of hi_r*.csv labelled as a wave where 2 s did.
+    still_end_s: float = 1.0
     max_gesture_s: float = 15.0  # longer movements are cut and classified (s)
     max_frames: int = 1024  # per-person frame buffer bound
     window: str = "bartlett"
@@ -39,6 +42,7 @@ class GestureSettings:
     angles: str = "geometric"  # segment-angle formulas: "geometric" (default) or "published" (thesis mode)
     reject_margin: float = 0.0  # log-likelihood margin over the runner-up below which nothing is reported
     min_loglik_per_symbol: float = -12.0
+    split_penalty: float = float("inf")  # nats per extra gesture to split one movement's labels (inf: never)
 
     def core(self) -> Any:
         c = _core.GestureConfig()
@@ -50,7 +54,7 @@ class GestureSettings:
     @staticmethod
     def thesis() -> GestureSettings:
         """Thesis-compatible: pixel gates per frame, 10 FPS timing, published angles and segment table."""
-        return GestureSettings(thesis_compatible=True, angles="published")
+        return GestureSettings(thesis_compatible=True, angles="published", still_end_s=2.0)
 
 
 @dataclass(frozen=True)
@@ -102,17 +106,15 @@ class GestureDetector:
         return GestureEvent(person, self.names[r["model"]], r["start_s"], r["end_s"], posterior,
                             dict(zip(self.names, ll.tolist())), tuple(s["label"] for s in r["segments"]), float(r["margin"]))
 
-    def feed(self, person: int, t: float, joints: np.ndarray) -> GestureEvent | None:
-        r = self._stream(person).feed(float(t), np.asarray(joints, float))
-        return None if r is None else self._event(person, r)
+    def feed(self, person: int, t: float, joints: np.ndarray) -> list[GestureEvent]:
+        """Feed one frame of one person; returns the gestures that just ended (usually none)."""
+        return [self._event(person, r) for r in self._stream(person).feed(float(t), np.asarray(joints, float))]
 
     def feed_recording(self, t: np.ndarray, joints: np.ndarray, person: int = 0, flush: bool = True) -> list[GestureEvent]:
         s = self._stream(person)
         out = [self._event(person, r) for r in s.feed_many(np.asarray(t, float), np.asarray(joints, float))]
         if flush:
-            r = s.flush()
-            if r is not None:
-                out.append(self._event(person, r))
+            out.extend(self._event(person, r) for r in s.flush())
         return out
 
     def forget(self, person: int) -> None:

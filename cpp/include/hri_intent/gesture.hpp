@@ -3,6 +3,7 @@
 // per-person streaming detector.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,10 @@ struct GestureConfig {
   AngleConvention angles = AngleConvention::Published;
   double reject_margin = 0.0;        ///< best minus second log-likelihood below this -> no gesture
   double min_loglik_per_symbol = -12.0;  ///< mean log-likelihood per symbol below this -> no gesture
+  /// One movement may hold several gestures (bows in a row): its label
+  /// sequence is split where that raises the summed log-likelihood by more
+  /// than this per extra gesture (nats); +inf keeps one gesture per movement.
+  double split_penalty = std::numeric_limits<double>::infinity();
 };
 
 /// One frame of one person: time (s) and 25 BODY_25 joints (x_px, y_px, c).
@@ -70,8 +75,12 @@ class GestureClassifier {
 
   /// The segments of a finished gesture (frames in time order).
   std::vector<GestureSegment> segment(const std::vector<BodyFrame>& frames) const;
-  /// Segments -> labels -> HMM bank -> decision.
+  /// Segments -> labels -> HMM bank -> decision (one gesture per movement).
   GestureResult classify(const std::vector<BodyFrame>& frames) const;
+  /// The same, with the movement's label sequence split into consecutive
+  /// gestures by dynamic programming over the bank (split_penalty); only
+  /// recognised gestures are returned, in time order.
+  std::vector<GestureResult> classify_all(const std::vector<BodyFrame>& frames) const;
   /// The bank alone on a label sequence. With an end symbol, immediate
   /// repeats are collapsed (a raise split by a dip in speed is one raise) and
   /// the end symbol is appended, as the models were trained.
@@ -89,12 +98,13 @@ class GestureClassifier {
 class GestureStream {
  public:
   explicit GestureStream(const GestureClassifier* classifier);
-  /// Returns true and fills `out` when a gesture just ended (after
-  /// still_end_s without movement, or cut at max_gesture_s / max_frames).
-  /// Frames with a repeated or earlier timestamp are skipped (counted).
-  bool feed(const BodyFrame& frame, GestureResult& out);
+  /// Returns true and fills `out` (cleared first) with the gestures of a
+  /// movement that just ended (after still_end_s without movement, or cut at
+  /// max_gesture_s / max_frames). Frames with a repeated or earlier timestamp
+  /// are skipped (counted).
+  bool feed(const BodyFrame& frame, std::vector<GestureResult>& out);
   /// Ends the current movement now (end of a recording).
-  bool flush(GestureResult& out);
+  bool flush(std::vector<GestureResult>& out);
   void reset();
   bool recording() const { return recording_; }
   long skipped_frames() const { return skipped_; }
@@ -103,7 +113,7 @@ class GestureStream {
 
  private:
   bool moved(const BodyFrame& a, const BodyFrame& b) const;
-  bool finish(GestureResult& out);
+  bool finish(std::vector<GestureResult>& out);
   const GestureClassifier* clf_;
   std::vector<BodyFrame> buf_;
   bool has_prev_ = false;
