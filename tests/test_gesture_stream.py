@@ -65,7 +65,6 @@ def test_shape_errors(det):
 
 
 def test_bow_recording_yields_only_bows(det, thesis_dir):
-    # Measured, not yet at target: the detector reports few of the ~30 bows (see issue 3).
     r = read_thesis_recording(thesis_dir / "bow_gesture" / "bow.csv")
     events = GestureDetector().feed_recording(r.time_s, r.joints)
     assert events, "no gesture found in the bow recording"
