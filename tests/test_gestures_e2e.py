@@ -51,7 +51,7 @@ def test_bow_recording_holds_thirty_bows(runs):
 def test_waves(runs):
     right = [any(e.label == "wave_right" for e in runs[rel]["right"]) for rel in WAVES]
     left = [any(e.label == "wave_left" for e in runs[rel]["mirror"]) for rel in WAVES]
-    assert sum(right) >= 4 and sum(left) >= 3, (right, left)
+    assert sum(right) >= 4 and sum(left) >= 4, (right, left)
     # never the other arm's gesture
     for rel in WAVES:
         assert not any(e.label.endswith("_left") for e in runs[rel]["right"])
@@ -67,7 +67,7 @@ def test_label_precision_over_all_recordings(runs):
             for e in runs[rel][side]:
                 total += 1
                 right += e.label == exp
-    assert right / total > 0.9, f"{right}/{total}"
+    assert right / total > 0.93, f"{right}/{total}"
 
 
 @pytest.mark.parametrize("rel", [*WAVES, *HANDSHAKES, BOW])

@@ -273,6 +273,17 @@ bool GestureStream::moved(const BodyFrame& a, const BodyFrame& b) const {
   return false;
 }
 
+// An arm counts as raised when its wrist is less than half a shoulder width
+// below its shoulder (hanging arms are about 0.7 widths below).
+bool GestureStream::arm_raised(const BodyFrame& f) const {
+  if (!(scale_px_ > 0)) return false;
+  const int arms[2][2] = {{body25::kRWrist, body25::kRShoulder}, {body25::kLWrist, body25::kLShoulder}};
+  for (const auto& a : arms)
+    if (present(f.joints, a[0]) && present(f.joints, a[1]) && f.joints[3 * a[0] + 1] - f.joints[3 * a[1] + 1] < 0.5 * scale_px_)
+      return true;
+  return false;
+}
+
 bool GestureStream::finish(std::vector<GestureResult>& out) {
   out.clear();
   if (buf_.size() >= 3) {
@@ -307,7 +318,8 @@ bool GestureStream::feed(const BodyFrame& fr, std::vector<GestureResult>& out) {
       buf_.push_back(fr);
       peak_ = std::max(peak_, static_cast<int>(buf_.size()));
       if (mv) last_move_t_ = fr.t;
-      const bool still = fr.t - last_move_t_ >= cfg.still_end_s;
+      const double still_needed = arm_raised(fr) ? std::max(cfg.still_end_s, cfg.still_end_raised_s) : cfg.still_end_s;
+      const bool still = fr.t - last_move_t_ >= still_needed;
       const bool too_long = fr.t - buf_.front().t >= cfg.max_gesture_s || static_cast<int>(buf_.size()) >= cfg.max_frames;
       if (still || too_long) ended = finish(out);
     }

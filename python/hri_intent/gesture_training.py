@@ -5,9 +5,12 @@
   (thesis choice: KNN k = 2).
 * One discrete HMM per gesture plus a no-gesture model, hmmlearn's
   CategoricalHMM with 11 hidden states (as the published code) over the 11
-  segment labels, fitted on the ``*_sequences.csv`` files with fixed seeds.
-  Each file holds one extra column listing every label once (so every symbol
-  gets an emission probability); it is kept, as the thesis did.
+  segment labels and an end symbol, fitted on the ``*_sequences.csv`` files
+  with fixed seeds. Each file holds one extra column listing every label once
+  (the original author's way to give every symbol an emission probability);
+  it is dropped here, because it also teaches e.g. the right-handshake model
+  that a lone forearm swing is a handshake; the uniform smoothing below gives
+  every symbol its small probability instead.
 """
 
 from __future__ import annotations
@@ -90,7 +93,8 @@ def load_gesture_sequences(data_dir: str | Path) -> tuple[dict[str, list[list[in
         f = root / rel
         if not f.is_file():
             raise FileNotFoundError(f"missing HMM training sequences: {f}")
-        out[name] = read_sequences(f)
+        seqs = read_sequences(f)
+        out[name] = [s for s in seqs if s != list(range(N_SEGMENT_LABELS))]
         source[name] = rel
     return out, source
 

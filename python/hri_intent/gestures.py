@@ -33,6 +33,7 @@ class GestureSettings:
     # 1 s separates the ~30 bows of bow.csv (2 s merges pauses shorter than that)
     # and keeps every wave of hi_r*.csv labelled as a wave where 2 s did.
     still_end_s: float = 1.0
+    still_end_raised_s: float = 2.0  # the same while an arm is raised (a wave pausing, a hand held out)
     max_gesture_s: float = 15.0  # longer movements are cut and classified (s)
     max_frames: int = 1024  # per-person frame buffer bound
     window: str = "bartlett"

@@ -26,6 +26,9 @@ struct GestureConfig {
   double gate_bw_per_s = 1.5;        ///< default: joint speed that counts (shoulder widths / s)
   double trunk_gate_bw_per_s = 1.0;  ///< default: same for the trunk (neck, nose)
   double still_end_s = 2.0;          ///< a gesture ends after this long without gated movement (s)
+  /// ... or after this long while an arm is still raised (a wave pausing, a
+  /// hand held out for a handshake); <= still_end_s means the same rule.
+  double still_end_raised_s = 2.0;
   double max_gesture_s = 15.0;       ///< longer movements are cut and classified (bounded memory)
   int max_frames = 1024;             ///< hard bound on buffered frames per person
   Window window = Window::Bartlett;  ///< smoothing window (thesis choice)
@@ -113,6 +116,7 @@ class GestureStream {
 
  private:
   bool moved(const BodyFrame& a, const BodyFrame& b) const;
+  bool arm_raised(const BodyFrame& f) const;
   bool finish(std::vector<GestureResult>& out);
   const GestureClassifier* clf_;
   std::vector<BodyFrame> buf_;
