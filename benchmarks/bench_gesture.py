@@ -9,12 +9,11 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import statistics
-import time
 from pathlib import Path
 
 import numpy as np
 
+from _timing import median_us
 from hri_intent import load_bundle, read_thesis_recording
 from hri_intent.gesture_training import with_end
 from hri_intent.gestures import GestureDetector
@@ -22,15 +21,6 @@ from hri_intent.gestures import GestureDetector
 THESIS = Path(__file__).resolve().parents[2] / "shared" / "data" / "thesis"
 
 
-def median_us(fn, number, repeat):
-    fn()
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        for _ in range(number):
-            fn()
-        times.append((time.perf_counter() - t0) / number * 1e6)
-    return statistics.median(times)
 
 
 def reference_pipeline(t, joints, knn, hmms):

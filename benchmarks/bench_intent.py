@@ -14,25 +14,15 @@ import argparse
 import json
 import math
 import platform
-import statistics
-import time
 import warnings
 
 import numpy as np
 
+from _timing import median_us
 from hri_intent import PotentialIntentDetector, _core, load_bundle
 from hri_intent.thesis_data import bundled_feature_tables_path, load_feature_tables
 
 
-def median_us(fn, number: int, repeat: int) -> float:
-    fn()  # warm up
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        for _ in range(number):
-            fn()
-        times.append((time.perf_counter() - t0) / number * 1e6)
-    return statistics.median(times)
 
 
 def sklearn_models(tables):

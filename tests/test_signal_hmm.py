@@ -65,9 +65,11 @@ def test_segments_on_hand_built_signals():
     assert _core.segments_from_extrema(np.array([0, 2, 5, 2, 0.0])) == [(0, 4)]
     # monotone: no maximum, no segment
     assert _core.segments_from_extrema(np.arange(6.0)) == []
-    # three bumps with a shallow and a deep valley
+    # four bumps: one segment per maximum, cut at each valley, however shallow
     x = np.array([0, 3, 1, 3, 2.5, 3.5, 0.2, 4, 0], float)
-    assert _core.segments_from_extrema(x) == [(0, 2), (2, 6), (6, 8)] or _core.segments_from_extrema(x) == [(0, 2), (2, 4), (4, 6), (6, 8)]
+    assert _core.segments_from_extrema(x) == [(0, 2), (2, 4), (4, 6), (6, 8)]
+    # a plateau between two maxima has no strict minimum: one movement
+    assert _core.segments_from_extrema(np.array([0, 2, 1, 1, 2, 0.0])) == [(0, 5)]
 
 
 # ------------------------------------------------------------------ HMMs
