@@ -125,6 +125,7 @@ void bind_gesture(py::module_& m) {
       .def_readwrite("trunk_gate_bw_per_s", &GestureConfig::trunk_gate_bw_per_s)
       .def_readwrite("still_end_s", &GestureConfig::still_end_s)
       .def_readwrite("still_end_raised_s", &GestureConfig::still_end_raised_s)
+      .def_readwrite("ignore_lowering", &GestureConfig::ignore_lowering)
       .def_readwrite("max_gesture_s", &GestureConfig::max_gesture_s)
       .def_readwrite("max_frames", &GestureConfig::max_frames)
       .def_property("window", [](const GestureConfig&) { return py::none(); },

@@ -286,7 +286,8 @@ bool GestureStream::arm_raised(const BodyFrame& f) const {
 
 bool GestureStream::finish(std::vector<GestureResult>& out) {
   out.clear();
-  if (buf_.size() >= 3) {
+  const bool lowering = clf_->config().ignore_lowering && started_raised_ && !buf_.empty() && !arm_raised(buf_.back());
+  if (buf_.size() >= 3 && !lowering) {
     out = clf_->classify_all(buf_);
     for (auto& r : out) r.end_s = std::min(r.end_s, last_move_t_);
   }
@@ -309,6 +310,7 @@ bool GestureStream::feed(const BodyFrame& fr, std::vector<GestureResult>& out) {
     if (!recording_) {
       if (mv) {
         recording_ = true;
+        started_raised_ = arm_raised(prev_);
         buf_.clear();
         buf_.push_back(prev_);
         buf_.push_back(fr);

@@ -34,6 +34,7 @@ class GestureSettings:
     # and keeps every wave of hi_r*.csv labelled as a wave where 2 s did.
     still_end_s: float = 1.0
     still_end_raised_s: float = 2.0  # the same while an arm is raised (a wave pausing, a hand held out)
+    ignore_lowering: bool = True  # a movement from an arm raised to both arms down ends an earlier gesture
     max_gesture_s: float = 15.0  # longer movements are cut and classified (s)
     max_frames: int = 1024  # per-person frame buffer bound
     window: str = "bartlett"
@@ -55,7 +56,7 @@ class GestureSettings:
     @staticmethod
     def thesis() -> GestureSettings:
         """Thesis-compatible: pixel gates per frame, 10 FPS timing, published angles and segment table."""
-        return GestureSettings(thesis_compatible=True, angles="published", still_end_s=2.0)
+        return GestureSettings(thesis_compatible=True, angles="published", still_end_s=2.0, ignore_lowering=False)
 
 
 @dataclass(frozen=True)

@@ -29,6 +29,9 @@ struct GestureConfig {
   /// ... or after this long while an arm is still raised (a wave pausing, a
   /// hand held out for a handshake); <= still_end_s means the same rule.
   double still_end_raised_s = 2.0;
+  /// A movement that starts with an arm already raised and ends with both arms
+  /// down is the end of an earlier gesture (lowering a held hand), not a new one.
+  bool ignore_lowering = false;
   double max_gesture_s = 15.0;       ///< longer movements are cut and classified (bounded memory)
   int max_frames = 1024;             ///< hard bound on buffered frames per person
   Window window = Window::Bartlett;  ///< smoothing window (thesis choice)
@@ -123,6 +126,7 @@ class GestureStream {
   bool has_prev_ = false;
   BodyFrame prev_{};
   bool recording_ = false;
+  bool started_raised_ = false;
   double last_move_t_ = 0;
   double scale_px_ = 0;  // last known shoulder width (px)
   long skipped_ = 0;
