@@ -1,4 +1,6 @@
 // KNN / SVC inference; batch calls release the GIL.
+#include <cmath>
+
 #include "common.hpp"
 #include "hri_intent/classifiers.hpp"
 
@@ -36,7 +38,27 @@ py::array_t<int> predict_batch(const C& c, const DArray& X) {
 
 }  // namespace
 
+Classifier to_classifier(const py::object& o, const char* name) {
+  if (py::isinstance<KnnClassifier>(o)) return o.cast<KnnClassifier>();
+  if (py::isinstance<SvcClassifier>(o)) return o.cast<SvcClassifier>();
+  throw InvalidArgument(std::string(name) + " must be a KnnClassifier or SvcClassifier");
+}
+
 void bind_classifiers(py::module_& m) {
+  py::class_<BayesThreshold>(m, "BayesThreshold", "1-D Bayes-risk threshold: positive at <= (or >=) threshold")
+      .def(py::init([](double t, bool below) {
+             require(std::isfinite(t), "threshold must be finite");
+             return BayesThreshold{t, below};
+           }),
+           py::arg("threshold"), py::arg("positive_below"))
+      .def_readonly("threshold", &BayesThreshold::threshold)
+      .def_readonly("positive_below", &BayesThreshold::positive_below)
+      .def("classify", [](const BayesThreshold& b, const DArray& v) {
+             py::array_t<bool> out(v.size());
+             for (py::ssize_t i = 0; i < v.size(); ++i) out.mutable_data()[i] = b.classify(v.data()[i]);
+             return out;
+           }, py::arg("values"));
+
   py::class_<KnnClassifier>(m, "KnnClassifier", "k-NN, uniform votes, identical to sklearn's KNeighborsClassifier")
       .def(py::init([](const DArray& X, const std::vector<int>& y, int k) { return KnnClassifier(matrix(X, "X"), y, k); }),
            py::arg("X"), py::arg("labels"), py::arg("k"))

@@ -56,11 +56,6 @@ py::dict result_dict(const GestureResult& r) {
   return d;
 }
 
-Classifier to_classifier(const py::object& o) {
-  if (py::isinstance<KnnClassifier>(o)) return o.cast<KnnClassifier>();
-  if (py::isinstance<SvcClassifier>(o)) return o.cast<SvcClassifier>();
-  throw InvalidArgument("segment classifier must be a KnnClassifier or SvcClassifier");
-}
 }  // namespace
 
 void bind_gesture(py::module_& m) {
@@ -141,7 +136,7 @@ void bind_gesture(py::module_& m) {
 
   py::class_<GestureClassifier>(m, "GestureClassifier", "Segment classifier + HMM bank for finished gestures")
       .def(py::init([](const py::object& seg, const std::vector<DiscreteHmm>& models, int none, int end_symbol,
-                       const GestureConfig& cfg) { return GestureClassifier(to_classifier(seg), models, none, end_symbol, cfg); }),
+                       const GestureConfig& cfg) { return GestureClassifier(to_classifier(seg, "segment_classifier"), models, none, end_symbol, cfg); }),
            py::arg("segment_classifier"), py::arg("models"), py::arg("no_gesture_index"), py::arg("end_symbol"),
            py::arg("config"))
       .def("classify", [](const GestureClassifier& c, const DArray& t, const DArray& j) {

@@ -24,11 +24,6 @@ MissingPolicy parse_missing(const std::string& s) {
   throw InvalidArgument("missing policy must be 'renormalize' or 'zero', got '" + s + "'");
 }
 
-Classifier to_classifier(const py::object& o, const char* name) {
-  if (py::isinstance<KnnClassifier>(o)) return o.cast<KnnClassifier>();
-  if (py::isinstance<SvcClassifier>(o)) return o.cast<SvcClassifier>();
-  throw InvalidArgument(std::string(name) + " must be a KnnClassifier or SvcClassifier");
-}
 
 py::ssize_t check_len(const DArray& a, py::ssize_t n, const char* name) {
   require(a.ndim() == 1 && a.shape(0) == n, std::string(name) + ": expected shape (" + std::to_string(n) + ",)");

@@ -8,6 +8,7 @@
 
 #include <string>
 
+#include "hri_intent/classifiers.hpp"
 #include "hri_intent/common.hpp"
 
 namespace py = pybind11;
@@ -44,6 +45,9 @@ inline RowMatrixXd matrix(const DArray& a, const char* name) {
   require(a.ndim() == 2, std::string(name) + ": expected a 2-D array");
   return Eigen::Map<const RowMatrixXd>(a.data(), a.shape(0), a.shape(1));
 }
+
+/// A core KnnClassifier / SvcClassifier held by a Python object.
+Classifier to_classifier(const py::object& o, const char* name);
 
 void bind_geometry(py::module_& m);
 void bind_classifiers(py::module_& m);

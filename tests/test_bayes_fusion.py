@@ -94,3 +94,11 @@ def test_fusion_bad_config():
         _core.fuse_scores(one, one, one, missing="guess")
     with pytest.raises(ValueError, match="shape"):
         _core.fuse_scores(one, np.array([0.5, 0.5]), one)
+
+
+def test_core_threshold_classifies_both_sides():
+    v = np.array([0.1, 0.37, 0.370001, 0.9])
+    np.testing.assert_array_equal(_core.BayesThreshold(0.37, True).classify(v), [True, True, False, False])
+    np.testing.assert_array_equal(_core.BayesThreshold(0.45, False).classify(np.array([0.44, 0.45, 0.8])), [False, True, True])
+    with pytest.raises(ValueError):
+        _core.BayesThreshold(float("nan"), True)

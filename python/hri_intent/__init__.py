@@ -8,7 +8,7 @@ from __future__ import annotations
 
 __version__ = "0.1.0"
 
-from . import _core  # noqa: E402
+from . import _core  # noqa: E402, F401  (the low-level kernels: hri_intent._core)
 from .bundle import BundleError, default_bundle_path, load_bundle, save_bundle  # noqa: E402
 from .config import ConfigError, IntentConfig, load_config  # noqa: E402
 from .detector import (  # noqa: E402
