@@ -73,6 +73,8 @@ def test_gesture_models_reproduce_the_thesis_selection(trained):
     assert r["segments"]["chosen"] == {"model": "knn", "k": 2}
     assert r["segments"]["cv_accuracy"] == pytest.approx(0.873, abs=0.002)
     assert r["hmm"]["cv_accuracy"] > 0.95
+    geo = r["segments"]["geometric"]
+    assert geo["cv_accuracy"] > 0.95 and 0.8 < geo["cv_accuracy_leave_one_recording_out"] <= geo["cv_accuracy"]
     assert r["hmm"]["n_states"] == 11
     assert r["hmm"]["sources"]["pray"] == "pray_gesture/pray_sequences.csv"
     g = load_bundle(path)["gestures"]

@@ -202,6 +202,7 @@ def train_gesture_models(data_dir: str | Path | None, tables: dict[str, np.ndarr
     sel = select_model(X, y, n_jobs)
     Xg, yg = tables["segment_geometric_angles_deg"], tables["segment_geometric_label"]
     sel_g = select_model(Xg, yg, n_jobs)
+    loro = _leave_one_recording_out(sel_g["chosen"], Xg, yg, tables["segment_geometric_source"])
     models = {name: fit_hmm(ss, seed=0) for name, ss in seqs.items()}
     cv = hmm_cross_validation(seqs)
     section = {
@@ -218,10 +219,31 @@ def train_gesture_models(data_dir: str | Path | None, tables: dict[str, np.ndarr
     report = {
         "segments": {"table": sel["table"], "chosen": sel["chosen"], "cv_accuracy": sel["cv_accuracy"], "n_segments": int(len(y)),
                      "geometric": {"table": sel_g["table"], "chosen": sel_g["chosen"], "cv_accuracy": sel_g["cv_accuracy"],
+                                   "cv_accuracy_leave_one_recording_out": loro,
                                    "n_segments": int(len(yg)), "label_counts": {int(k): int(v) for k, v in zip(*np.unique(yg, return_counts=True))}}},
         "hmm": {**cv, "n_states": N_STATES, "sources": source},
     }
     return section, report
+
+
+def _leave_one_recording_out(chosen: dict, X: np.ndarray, y: np.ndarray, source: np.ndarray) -> float:
+    """Accuracy on each wave / handshake recording (with its mirror image) of a
+    model fitted on all the other segments. bow.csv is never held out: it is
+    the only recording with trunk segments (labels 9, 10)."""
+    from sklearn.neighbors import KNeighborsClassifier
+    from sklearn.svm import SVC
+
+    groups = np.array([str(s).replace(" (mirrored)", "") for s in source])
+    right = total = 0
+    for g in np.unique(groups):
+        if "bow" in g:
+            continue
+        test = groups == g
+        est = SVC(C=chosen["C"], gamma=chosen["gamma"]) if chosen["model"] == "svc" else KNeighborsClassifier(chosen["k"])
+        est.fit(X[~test], y[~test])
+        right += int(np.sum(est.predict(X[test]) == y[test]))
+        total += int(test.sum())
+    return right / total
 
 
 def pack_sequences(seqs: list[list[int]]) -> np.ndarray:
