@@ -110,3 +110,14 @@ def test_thesis_mode_runs_on_the_recordings(runs):
     rec = runs[BOW]["rec"]
     events = detect(rec.time_s, rec.joints, GestureSettings.thesis())
     assert all(e.label in {"bow", "handshake_right", "handshake_left", "wave_right", "wave_left", "pray"} for e in events)
+
+
+def test_splitting_a_movement_recovers_bows_merged_by_a_long_stillness_rule(runs):
+    # With the thesis's 2 s stillness rule bows done in a row merge into one
+    # movement ("9 10 9 10"); the optional split over the HMM bank separates them.
+    rec = runs[BOW]["rec"]
+    merged = detect(rec.time_s, rec.joints, GestureSettings(still_end_s=2.0))
+    split = detect(rec.time_s, rec.joints, GestureSettings(still_end_s=2.0, split_penalty=6.0))
+    assert {e.label for e in merged} == {e.label for e in split} == {"bow"}
+    assert len(split) > len(merged)
+    assert all(a.end_s <= b.start_s for a, b in zip(split, split[1:]))

@@ -203,12 +203,14 @@ std::vector<GestureResult> GestureClassifier::classify_all(const std::vector<Bod
   }
   const int n = static_cast<int>(labels.size());
   if (n == 0) return out;
-  if (!std::isfinite(cfg_.split_penalty) || n > 64) {
+  if (!std::isfinite(cfg_.split_penalty) || n > 64) {  // one gesture per movement (the DP is O(n^2))
     GestureResult r = classify_labels(labels);
-    r.segments = segs;
-    r.start_s = frames.front().t;
-    r.end_s = frames.back().t;
-    if (r.model >= 0) out.push_back(std::move(r));
+    if (r.model >= 0) {
+      r.segments = segs;
+      r.start_s = frames.front().t;
+      r.end_s = frames.back().t;
+      out.push_back(std::move(r));
+    }
     return out;
   }
   // best[i]: best score of labels[0, i) cut into chunks; a chunk scores its best model.

@@ -156,13 +156,18 @@ def hmm_to_json(m: Any) -> dict[str, Any]:
     }
 
 
-def _bank_predict(models: dict[str, Any], seq: list[int]) -> str:
+def _core_hmm(m: Any) -> Any:
     from . import _core
 
+    return _core.DiscreteHmm(list(m.startprob_), m.transmat_, m.emissionprob_)
+
+
+def _bank_predict(bank: dict[str, Any], seq: list[int]) -> str:
+    """The model (core HMMs) with the highest forward log-likelihood."""
     best, best_ll = None, -np.inf
-    for name, m in models.items():
-        h = _core.DiscreteHmm(list(m.startprob_), m.transmat_, m.emissionprob_)
-        ll = h.score(np.asarray(with_end(seq)))
+    obs = np.asarray(with_end(seq))
+    for name, h in bank.items():
+        ll = h.score(obs)
         if ll > best_ll:
             best, best_ll = name, ll
     return best if best is not None else NO_GESTURE
@@ -175,11 +180,11 @@ def hmm_cross_validation(seqs: dict[str, list[list[int]]], folds: int = 5, seed:
     correct = total = 0
     per: dict[str, list[int]] = {name: [0, 0] for name in seqs}
     for k in range(folds):
-        models = {name: fit_hmm([s for s, f in zip(ss, fold_of[name]) if f != k], seed) for name, ss in seqs.items()}
+        bank = {name: _core_hmm(fit_hmm([s for s, f in zip(ss, fold_of[name]) if f != k], seed)) for name, ss in seqs.items()}
         for name, ss in seqs.items():
             for s, f in zip(ss, fold_of[name]):
                 if f == k:
-                    ok = _bank_predict(models, s) == name
+                    ok = _bank_predict(bank, s) == name
                     correct += ok
                     total += 1
                     per[name][0] += ok

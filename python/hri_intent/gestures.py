@@ -18,6 +18,7 @@ import numpy as np
 
 from . import _core
 from .bundle import BundleError, load_bundle
+from .gesture_training import END_SYMBOL
 
 __all__ = ["GestureEvent", "GestureSettings", "GestureDetector"]
 
@@ -87,7 +88,8 @@ class GestureDetector:
         self.settings = settings or GestureSettings()
         self.names = list(g["labels"]) + [g["no_gesture"]]
         models = [g["hmm"][n] for n in self.names]
-        end_symbol = models[0].n_symbols - 1 if models[0].n_symbols > 11 else -1
+        # Models with one symbol beyond the segment labels were trained with the end symbol.
+        end_symbol = END_SYMBOL if models[0].n_symbols == END_SYMBOL + 1 else -1
         if self.settings.angles not in g["segment_classifier"]:
             raise BundleError(f"the bundle has no segment classifier for {self.settings.angles!r} angles")
         self.classifier = _core.GestureClassifier(g["segment_classifier"][self.settings.angles], models, len(self.names) - 1,
