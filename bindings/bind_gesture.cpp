@@ -1,4 +1,6 @@
 // Gesture kernels: smoothing, extrema, segments, discrete HMMs.
+#include <array>
+
 #include "common.hpp"
 #include "hri_intent/gesture.hpp"
 #include "hri_intent/hmm.hpp"
@@ -42,6 +44,7 @@ py::dict result_dict(const GestureResult& r) {
   d["end_s"] = r.end_s;
   d["log_likelihoods"] = r.log_likelihoods;
   d["margin"] = r.margin;
+  d["hmm_model"] = r.hmm_model;
   py::list segs;
   for (const auto& s : r.segments) {
     py::dict g;
@@ -70,8 +73,10 @@ void bind_gesture(py::module_& m) {
         py::arg("x"), py::arg("window_len"), py::arg("window") = "bartlett", "Smoothing aligned with x (len(x) samples).");
   m.def("local_maxima", [](const DArray& x) { return local_maxima(to_vec(x, "x")); }, py::arg("x"));
   m.def("local_minima", [](const DArray& x) { return local_minima(to_vec(x, "x")); }, py::arg("x"));
-  m.def("segments_from_extrema", [](const DArray& x) { return segments_from_extrema(to_vec(x, "x")); }, py::arg("x"),
-        "(start, end) frame pairs, one per local maximum, split at the deepest minimum between maxima.");
+  m.def("segments_from_extrema", [](const DArray& x, bool split_at_rest) { return segments_from_extrema(to_vec(x, "x"), split_at_rest); },
+        py::arg("x"), py::arg("split_at_rest") = false,
+        "(start, end) frame pairs, one per local maximum, split at the deepest minimum between maxima "
+        "(or, with split_at_rest, in the middle of a run of exact zeros between them).");
 
   py::class_<DiscreteHmm>(m, "DiscreteHmm", "Categorical HMM in log space (hmmlearn CategoricalHMM parameters)")
       .def(py::init([](const std::vector<double>& start, const DArray& trans, const DArray& emission) {
@@ -121,6 +126,7 @@ void bind_gesture(py::module_& m) {
       .def_readwrite("still_end_s", &GestureConfig::still_end_s)
       .def_readwrite("still_end_raised_s", &GestureConfig::still_end_raised_s)
       .def_readwrite("ignore_lowering", &GestureConfig::ignore_lowering)
+      .def_readwrite("wave_hand_above_shoulder_bw", &GestureConfig::wave_hand_above_shoulder_bw)
       .def_readwrite("max_gesture_s", &GestureConfig::max_gesture_s)
       .def_readwrite("max_frames", &GestureConfig::max_frames)
       .def_property("window", [](const GestureConfig&) { return py::none(); },
@@ -136,9 +142,15 @@ void bind_gesture(py::module_& m) {
 
   py::class_<GestureClassifier>(m, "GestureClassifier", "Segment classifier + HMM bank for finished gestures")
       .def(py::init([](const py::object& seg, const std::vector<DiscreteHmm>& models, int none, int end_symbol,
-                       const GestureConfig& cfg) { return GestureClassifier(to_classifier(seg, "segment_classifier"), models, none, end_symbol, cfg); }),
+                       const GestureConfig& cfg, const std::vector<std::array<int, 3>>& rules) {
+             std::vector<HighHandRule> hr;
+             for (const auto& r : rules) hr.push_back({r[0], r[1], r[2]});
+             return GestureClassifier(to_classifier(seg, "segment_classifier"), models, none, end_symbol, cfg, hr);
+           }),
            py::arg("segment_classifier"), py::arg("models"), py::arg("no_gesture_index"), py::arg("end_symbol"),
-           py::arg("config"))
+           py::arg("config"), py::arg("high_hand_rules") = std::vector<std::array<int, 3>>{},
+           "high_hand_rules: (from_model, to_model, arm 0=right 1=left) applied when the arm's hand rose above "
+           "config.wave_hand_above_shoulder_bw")
       .def("classify", [](const GestureClassifier& c, const DArray& t, const DArray& j) {
              const auto f = to_frames(t, j);
              GestureResult r;

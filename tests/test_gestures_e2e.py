@@ -1,8 +1,9 @@
 """End to end on the real thesis recordings (potential-intent gate open).
 
 Every recording yields exactly one gesture per repetition with the right
-label, on the recording and on its mirror image, except hi_r4: its one swing
-happens during the raise, so its label sequence is a handshake's (README).
+label, on the recording and on its mirror image. hi_r4's one swing happens
+during the raise, so its label sequence is a handshake's; the hand-height rule
+(GestureSettings.wave_hand_above_shoulder_bw) makes it the wave it is.
 """
 
 from __future__ import annotations
@@ -48,10 +49,59 @@ def test_bow_recording_holds_thirty_bows(runs):
         assert np.all(np.diff(starts) > 2.0)  # one event per bow, not fragments
 
 
-@pytest.mark.parametrize("rel", [w for w in WAVES if not w.endswith("hi_r4.csv")])
+@pytest.mark.parametrize("rel", WAVES)
 def test_waves_right_and_mirrored_left(runs, rel):
     assert [e.label for e in runs[rel]["right"]] == ["wave_right"]
     assert [e.label for e in runs[rel]["mirror"]] == ["wave_left"]
+
+
+def test_hand_height_rule_is_what_fixes_the_fast_wave(runs):
+    # At 30 FPS hi_r4's swing falls inside the raise: its labels are a
+    # handshake's, and only the hand rising above the shoulder tells the wave.
+    rec = runs[WAVES[3]]["rec"]
+    t, j = resample(rec.time_s, rec.joints, 30)
+    on, off = detect(t, j), detect(t, j, GestureSettings(wave_hand_above_shoulder_bw=float("inf")))
+    assert [e.label for e in off] == ["handshake_right"]
+    assert [(e.label, e.rule) for e in on] == [("wave_right", "hand_above_shoulder")]
+    assert on[0].score == pytest.approx(off[0].score)  # the score stays the bank's evidence
+    # the rule never touches a real handshake (their hands stay below the shoulder)
+    for rel in HANDSHAKES:
+        assert all(e.rule is None for e in runs[rel]["right"] + runs[rel]["mirror"])
+
+
+def test_held_out_recordings(thesis_dir, tables):
+    # The default segment classifier is trained on segments of these very
+    # recordings; refit it without each wave / handshake recording (and its
+    # mirror) and detect on the held-out one.
+    import copy
+    import json
+
+    from sklearn.neighbors import KNeighborsClassifier
+
+    from hri_intent.bundle import classifier_to_json, default_bundle_path
+
+    raw = json.loads(default_bundle_path().read_text())
+    chosen = raw["models"]["gestures"]["segment_classifier_geometric"]["chosen"]
+    assert chosen["model"] == "knn"
+    src = np.array([str(s).replace(" (mirrored)", "") for s in tables["segment_geometric_source"]])
+    X, y = tables["segment_geometric_angles_deg"], tables["segment_geometric_label"]
+    wrong = []
+    for rel in [*WAVES, *HANDSHAKES]:
+        keep = src != rel
+        assert (~keep).sum() >= 2
+        b = copy.deepcopy(raw)
+        b["models"]["gestures"]["segment_classifier_geometric"]["classifier"] = classifier_to_json(
+            KNeighborsClassifier(chosen["k"]).fit(X[keep], y[keep]))
+        from hri_intent.bundle import validate_bundle
+
+        det = GestureDetector(validate_bundle(b))
+        rec = read_thesis_recording(thesis_dir / rel)
+        kind = "wave" if "hi_r" in rel else "handshake"
+        got = ([e.label for e in det.feed_recording(rec.time_s, rec.joints, person=0)],
+               [e.label for e in det.feed_recording(rec.time_s, mirror_joints(rec.joints), person=1)])
+        if got != ([f"{kind}_right"], [f"{kind}_left"]):
+            wrong.append((rel, got))
+    assert not wrong
 
 
 def test_waves_never_the_other_arm(runs):
@@ -96,7 +146,7 @@ def resample(t, joints, fps):
 
 
 def test_thirty_fps_gives_the_same_gestures(runs):
-    for rel in [*HANDSHAKES, *(w for w in WAVES if not w.endswith("hi_r4.csv"))]:
+    for rel in [*HANDSHAKES, *WAVES]:
         rec = runs[rel]["rec"]
         t, j = resample(rec.time_s, rec.joints, 30)
         assert [e.label for e in detect(t, j)] == [e.label for e in runs[rel]["right"]], rel

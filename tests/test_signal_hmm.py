@@ -70,6 +70,12 @@ def test_segments_on_hand_built_signals():
     assert _core.segments_from_extrema(x) == [(0, 2), (2, 4), (4, 6), (6, 8)]
     # a plateau between two maxima has no strict minimum: one movement
     assert _core.segments_from_extrema(np.array([0, 2, 1, 1, 2, 0.0])) == [(0, 5)]
+    # ... unless it is a rest (exact zeros of the gated motion) and split_at_rest:
+    # cut in the middle of the rest (a slow raise, a pause, the lowering)
+    rest = np.array([0, 2, 3, 2, 0, 0, 0, 0, 1, 3, 1, 0.0])
+    assert _core.segments_from_extrema(rest) == [(0, 11)]
+    assert _core.segments_from_extrema(rest, split_at_rest=True) == [(0, 5), (5, 11)]
+    assert _core.segments_from_extrema(np.array([0, 2, 1, 1, 2, 0.0]), split_at_rest=True) == [(0, 5)]
 
 
 # ------------------------------------------------------------------ HMMs

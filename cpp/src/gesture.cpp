@@ -51,8 +51,9 @@ double body_scale_px(const double* j) {
 }
 
 GestureClassifier::GestureClassifier(Classifier seg, std::vector<DiscreteHmm> models, int none, int end_symbol,
-                                     GestureConfig cfg)
-    : seg_(std::move(seg)), models_(std::move(models)), none_(none), end_symbol_(end_symbol), cfg_(cfg) {
+                                     GestureConfig cfg, std::vector<HighHandRule> rules)
+    : seg_(std::move(seg)), models_(std::move(models)), none_(none), end_symbol_(end_symbol), cfg_(cfg),
+      rules_(std::move(rules)) {
   if (classifier_n_features(seg_) != 5) throw InvalidArgument("segment classifier must take the 5 segment angles");
   if (models_.empty()) throw InvalidArgument("gesture classifier needs at least one HMM");
   if (none_ < -1 || none_ >= static_cast<int>(models_.size())) throw InvalidArgument("no-gesture model index out of range");
@@ -65,6 +66,34 @@ GestureClassifier::GestureClassifier(Classifier seg, std::vector<DiscreteHmm> mo
   if (!(cfg_.still_end_s > 0) || !(cfg_.max_gesture_s > cfg_.still_end_s) || cfg_.max_frames < 8)
     throw InvalidArgument("gesture config: need still_end_s > 0, max_gesture_s > still_end_s, max_frames >= 8");
   if (!(cfg_.window_s >= 0) || cfg_.window_frames < 1) throw InvalidArgument("gesture config: bad smoothing window");
+  for (const auto& h : rules_)
+    if (h.from < 0 || h.from >= n_models() || h.to < 0 || h.to >= n_models() || h.arm < 0 || h.arm > 1)
+      throw InvalidArgument("high-hand rule: model index or arm out of range");
+}
+
+void GestureClassifier::apply_high_hand_rules(GestureResult& r, const std::vector<BodyFrame>& f, int first,
+                                              int last) const {
+  r.hmm_model = r.model;
+  if (r.model < 0 || !std::isfinite(cfg_.wave_hand_above_shoulder_bw)) return;
+  for (const auto& h : rules_) {
+    if (h.from != r.model) continue;
+    const int wrist = h.arm == 0 ? body25::kRWrist : body25::kLWrist;
+    const int shoulder = h.arm == 0 ? body25::kRShoulder : body25::kLShoulder;
+    double top = -std::numeric_limits<double>::infinity(), second = top;  // the two highest hands (widths)
+    for (int i = first; i <= last; ++i) {
+      const double w = body_scale_px(f[i].joints);
+      if (!(w > 0) || !present(f[i].joints, wrist) || !present(f[i].joints, shoulder)) continue;
+      const double above = (f[i].joints[3 * shoulder + 1] - f[i].joints[3 * wrist + 1]) / w;  // image y points down
+      if (above > top) {
+        second = top;
+        top = above;
+      } else if (above > second) {
+        second = above;
+      }
+    }
+    if (second > cfg_.wave_hand_above_shoulder_bw) r.model = h.to;
+    return;
+  }
 }
 
 std::vector<GestureSegment> GestureClassifier::segment(const std::vector<BodyFrame>& f) const {
@@ -103,7 +132,7 @@ std::vector<GestureSegment> GestureClassifier::segment(const std::vector<BodyFra
       }
     }
     const std::vector<double> smooth = smooth_centered(motion, win, cfg_.window);
-    for (const auto& be : segments_from_extrema(smooth)) {
+    for (const auto& be : segments_from_extrema(smooth, !cfg_.thesis_compatible)) {
       Vec2 disp = rel[be.second] - rel[be.first];
       if (ps.vertical) disp.x() = 0;
       if (disp.norm() / scale < cfg_.min_segment_bw) continue;
@@ -180,6 +209,7 @@ GestureResult GestureClassifier::classify(const std::vector<BodyFrame>& frames) 
   for (const auto& s : segs) labels.push_back(s.label);
   GestureResult r = classify_labels(labels);
   r.segments = std::move(segs);
+  if (!frames.empty()) apply_high_hand_rules(r, frames, 0, static_cast<int>(frames.size()) - 1);
   if (!frames.empty()) {
     r.start_s = frames.front().t;
     r.end_s = frames.back().t;
@@ -205,6 +235,7 @@ std::vector<GestureResult> GestureClassifier::classify_all(const std::vector<Bod
   if (n == 0) return out;
   if (!std::isfinite(cfg_.split_penalty) || n > 64) {  // one gesture per movement (the DP is O(n^2))
     GestureResult r = classify_labels(labels);
+    apply_high_hand_rules(r, frames, 0, static_cast<int>(frames.size()) - 1);
     if (r.model >= 0) {
       r.segments = segs;
       r.start_s = frames.front().t;
@@ -239,6 +270,7 @@ std::vector<GestureResult> GestureClassifier::classify_all(const std::vector<Bod
     GestureResult r = classify_labels(std::vector<int>(labels.begin() + c.first, labels.begin() + c.second));
     if (r.model < 0) continue;
     const int s0 = span[c.first].first, s1 = span[c.second - 1].second;
+    apply_high_hand_rules(r, frames, segs[s0].begin, segs[s1].end);
     r.segments.assign(segs.begin() + s0, segs.begin() + s1 + 1);
     r.start_s = frames[segs[s0].begin].t;
     r.end_s = frames[segs[s1].end].t;

@@ -85,7 +85,7 @@ std::vector<int> local_minima(const std::vector<double>& x) {
   return out;
 }
 
-std::vector<std::pair<int, int>> segments_from_extrema(const std::vector<double>& x) {
+std::vector<std::pair<int, int>> segments_from_extrema(const std::vector<double>& x, bool split_at_rest) {
   std::vector<std::pair<int, int>> out;
   const std::vector<int> maxima = local_maxima(x);
   if (maxima.empty()) return out;
@@ -99,7 +99,20 @@ std::vector<std::pair<int, int>> segments_from_extrema(const std::vector<double>
       int best = -1;
       for (; mi < minima.size() && minima[mi] < maxima[k + 1]; ++mi)
         if (minima[mi] > maxima[k] && (best < 0 || x[minima[mi]] < x[best])) best = minima[mi];
-      if (best < 0) continue;  // plateau between maxima: same movement
+      if (best < 0 && split_at_rest) {
+        // No strict minimum: a run at rest (exactly 0, the gate's floor)
+        // still separates two movements; cut in its middle.
+        int z0 = -1, z1 = -1;
+        for (int i = maxima[k] + 1; i < maxima[k + 1]; ++i)
+          if (x[i] == 0.0) {
+            if (z0 < 0) z0 = i;
+            z1 = i;
+          } else if (z0 >= 0) {
+            break;
+          }
+        if (z0 >= 0) best = (z0 + z1) / 2;
+      }
+      if (best < 0) continue;  // plateau above rest between maxima: same movement
       end = best;
     }
     out.emplace_back(start, end);

@@ -46,6 +46,11 @@ class GestureSettings:
     reject_margin: float = 0.0  # log-likelihood margin over the runner-up below which nothing is reported
     min_loglik_per_symbol: float = -12.0
     split_penalty: float = float("inf")  # nats per extra gesture to split one movement's labels (inf: never)
+    # A handshake whose hand rose this far above its shoulder (shoulder widths)
+    # is that arm's wave (a fast wave swings during the raise and segments like
+    # a handshake; thesis Fig. 5.11). Waves in the thesis recordings reach
+    # 0.8-1.0, handshakes at most 0.45. inf disables (thesis mode).
+    wave_hand_above_shoulder_bw: float = 0.6
 
     def core(self) -> Any:
         c = _core.GestureConfig()
@@ -57,7 +62,8 @@ class GestureSettings:
     @staticmethod
     def thesis() -> GestureSettings:
         """Thesis-compatible: pixel gates per frame, 10 FPS timing, published angles and segment table."""
-        return GestureSettings(thesis_compatible=True, angles="published", still_end_s=2.0, ignore_lowering=False)
+        return GestureSettings(thesis_compatible=True, angles="published", still_end_s=2.0, ignore_lowering=False,
+                               wave_hand_above_shoulder_bw=float("inf"))
 
 
 @dataclass(frozen=True)
@@ -70,10 +76,11 @@ class GestureEvent:
     log_likelihoods: dict[str, float] = field(default_factory=dict)
     segment_labels: tuple[int, ...] = ()
     margin: float = float("inf")  # log-likelihood of the winner minus the runner-up
+    rule: str | None = None  # "hand_above_shoulder": the bank said handshake, the hand height says wave
 
     def to_json(self) -> dict[str, Any]:
         return {"person": self.person, "start_s": round(self.start_s, 3), "end_s": round(self.end_s, 3), "label": self.label,
-                "score": round(self.score, 4), "margin": round(self.margin, 4) if np.isfinite(self.margin) else None, "segment_labels": list(self.segment_labels),
+                "score": round(self.score, 4), "margin": round(self.margin, 4) if np.isfinite(self.margin) else None, "segment_labels": list(self.segment_labels), "rule": self.rule,
                 "log_likelihoods": {k: (round(v, 4) if np.isfinite(v) else None) for k, v in self.log_likelihoods.items()}}
 
 
@@ -92,8 +99,10 @@ class GestureDetector:
         end_symbol = END_SYMBOL if models[0].n_symbols == END_SYMBOL + 1 else -1
         if self.settings.angles not in g["segment_classifier"]:
             raise BundleError(f"the bundle has no segment classifier for {self.settings.angles!r} angles")
+        rules = [(self.names.index(f"handshake_{side}"), self.names.index(f"wave_{side}"), arm)
+                 for arm, side in enumerate(("right", "left")) if f"handshake_{side}" in self.names and f"wave_{side}" in self.names]
         self.classifier = _core.GestureClassifier(g["segment_classifier"][self.settings.angles], models, len(self.names) - 1,
-                                                  end_symbol, self.settings.core())
+                                                  end_symbol, self.settings.core(), rules)
         self._streams: dict[int, Any] = {}
 
     def _stream(self, person: int):
@@ -106,9 +115,12 @@ class GestureDetector:
         ll = np.asarray(r["log_likelihoods"], float)
         finite = ll[np.isfinite(ll)]
         top = finite.max()
-        posterior = float(np.exp(ll[r["model"]] - top) / np.exp(finite - top).sum())
+        # Score: the bank's posterior of its own winner (equal priors); after a
+        # hand-height relabel that is the evidence for "a greeting with this arm".
+        posterior = float(np.exp(ll[r["hmm_model"]] - top) / np.exp(finite - top).sum())
+        rule = "hand_above_shoulder" if r["hmm_model"] != r["model"] else None
         return GestureEvent(person, self.names[r["model"]], r["start_s"], r["end_s"], posterior,
-                            dict(zip(self.names, ll.tolist())), tuple(s["label"] for s in r["segments"]), float(r["margin"]))
+                            dict(zip(self.names, ll.tolist())), tuple(s["label"] for s in r["segments"]), float(r["margin"]), rule)
 
     def feed(self, person: int, t: float, joints: np.ndarray) -> list[GestureEvent]:
         """Feed one frame of one person; returns the gestures that just ended (usually none)."""

@@ -45,6 +45,17 @@ struct GestureConfig {
   /// sequence is split where that raises the summed log-likelihood by more
   /// than this per extra gesture (nats); +inf keeps one gesture per movement.
   double split_penalty = std::numeric_limits<double>::infinity();
+  /// A handshake whose hand rose more than this far above its shoulder
+  /// (shoulder widths, second-highest frame) is that arm's wave: a wave done
+  /// fast swings during the raise and segments like a handshake (the confusion
+  /// thesis Fig. 5.11 reports). +inf disables (thesis mode).
+  double wave_hand_above_shoulder_bw = std::numeric_limits<double>::infinity();
+};
+
+/// Relabel rule for wave_hand_above_shoulder_bw: model `from` becomes model
+/// `to` when the wrist of `arm` (0 right, 1 left) rose high.
+struct HighHandRule {
+  int from, to, arm;
 };
 
 /// One frame of one person: time (s) and 25 BODY_25 joints (x_px, y_px, c).
@@ -66,6 +77,7 @@ struct GestureResult {
   std::vector<double> log_likelihoods;  ///< per model
   std::vector<GestureSegment> segments;
   double margin = 0;              ///< best minus second log-likelihood
+  int hmm_model = -1;             ///< the bank's own winner (differs from model after a HighHandRule)
 };
 
 /// Segment classifier + HMM bank: classifies one finished gesture.
@@ -74,7 +86,7 @@ class GestureClassifier {
   /// @param models one HMM per gesture, then the no-gesture model at `no_gesture_index`
   /// @param end_symbol symbol appended to every sequence (-1: none, as the thesis)
   GestureClassifier(Classifier segment_classifier, std::vector<DiscreteHmm> models, int no_gesture_index,
-                    int end_symbol, GestureConfig config);
+                    int end_symbol, GestureConfig config, std::vector<HighHandRule> high_hand_rules = {});
 
   const GestureConfig& config() const { return cfg_; }
   int n_models() const { return static_cast<int>(models_.size()); }
@@ -93,11 +105,13 @@ class GestureClassifier {
   GestureResult classify_labels(const std::vector<int>& labels) const;
 
  private:
+  void apply_high_hand_rules(GestureResult& r, const std::vector<BodyFrame>& frames, int first, int last) const;
   Classifier seg_;
   std::vector<DiscreteHmm> models_;
   int none_;
   int end_symbol_;
   GestureConfig cfg_;
+  std::vector<HighHandRule> rules_;
 };
 
 /// Per-person streaming detector: feed one frame at a time.

@@ -36,6 +36,9 @@ std::vector<int> local_minima(const std::vector<double>& x);
 /// (eq. 3.30: one local maximum per segment, consecutive segments meet at the
 /// local minimum between their maxima). Returns the (start, end) frame pairs,
 /// one per local maximum; a signal with no maximum gives no segment.
-std::vector<std::pair<int, int>> segments_from_extrema(const std::vector<double>& x);
+/// Two maxima with no strict minimum between them are one movement, unless
+/// `split_at_rest` and the signal rests at exactly 0 between them (the gated
+/// motion of a still joint): then they split in the middle of that rest.
+std::vector<std::pair<int, int>> segments_from_extrema(const std::vector<double>& x, bool split_at_rest = false);
 
 }  // namespace hri_intent
