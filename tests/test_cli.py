@@ -16,7 +16,7 @@ def _phase_rates(out):
 
 
 def test_demo_runs_and_decides_the_clear_phases(capsys):
-    assert main(["demo", "--frames", "40"]) == 0
+    assert main(["intent-demo", "--frames", "40"]) == 0
     rates = _phase_rates(capsys.readouterr().out)
     assert rates["facing the robot, looking at it"] >= 0.9
     assert rates["back, looking at the robot again"] >= 0.9
@@ -27,7 +27,7 @@ def test_demo_runs_and_decides_the_clear_phases(capsys):
 
 
 def test_demo_thesis_mode():
-    assert main(["demo", "--mode", "thesis", "--frames", "20"]) == 0
+    assert main(["intent-demo", "--mode", "thesis", "--frames", "20"]) == 0
 
 
 def test_console_script_entry_point():
@@ -41,4 +41,4 @@ def test_errors_are_reported_not_raised(tmp_path, capsys):
     bad.write_text("{}")
     assert main(["info", "--model", str(bad)]) == 2
     assert "bundle.format" in capsys.readouterr().err
-    assert main(["demo", "--config", str(tmp_path / "missing.toml")]) == 2
+    assert main(["intent-demo", "--config", str(tmp_path / "missing.toml")]) == 2

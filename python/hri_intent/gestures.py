@@ -133,6 +133,11 @@ class GestureDetector:
             out.extend(self._event(person, r) for r in s.flush())
         return out
 
+    def flush(self, person: int) -> list[GestureEvent]:
+        """End the movement in progress of one person now (end of a source)."""
+        s = self._streams.get(person)
+        return [] if s is None else [self._event(person, r) for r in s.flush()]
+
     def forget(self, person: int) -> None:
         self._streams.pop(person, None)
 

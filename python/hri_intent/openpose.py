@@ -104,6 +104,10 @@ class PersonTracker:
     _tracks: list[_Track] = field(default_factory=list)
     _next: int = 0
 
+    def active_ids(self) -> set[int]:
+        """Ids not yet retired (as of the last update)."""
+        return {tr.pid for tr in self._tracks}
+
     def update(self, t: float, people: list[np.ndarray]) -> list[int]:
         """Ids for this frame's people (same order); -1 for a skeleton with no usable joint."""
         self._tracks = [tr for tr in self._tracks if t - tr.last_t <= self.max_unseen_s]

@@ -1,0 +1,73 @@
+"""Engagement: potential intent smoothed over time with hysteresis.
+
+The per-frame potential intent (thesis Sec. 3.3) flickers near the fused
+threshold. As ROS4HRI's engagement node does, a person's state only changes
+after the evidence has held for a while. Here the evidence is a level
+``e`` in [0, 1] integrated over time (seconds, so independent of frame rate):
+it rises by ``dt / engage_after_s`` on a frame with potential intent and
+falls by ``dt / disengage_after_s`` on one without. A person becomes
+``ENGAGED`` when ``e`` reaches 1 and ``DISENGAGED`` when it reaches 0; in
+between the state is ``ENGAGING`` (rising, not yet engaged) or
+``DISENGAGING`` (engaged, evidence falling). A frame gap longer than
+``max_gap_s`` counts only ``max_gap_s``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from enum import Enum
+
+__all__ = ["EngagementConfig", "EngagementState", "Engagement"]
+
+
+class EngagementState(str, Enum):
+    UNKNOWN = "unknown"
+    DISENGAGED = "disengaged"
+    ENGAGING = "engaging"
+    ENGAGED = "engaged"
+    DISENGAGING = "disengaging"
+
+
+@dataclass(frozen=True)
+class EngagementConfig:
+    engage_after_s: float = 1.0  # potential intent held this long -> engaged (s)
+    disengage_after_s: float = 1.5  # its absence held this long -> disengaged (s)
+    max_gap_s: float = 0.5  # a longer gap between frames counts this much (s)
+
+    def validate(self) -> EngagementConfig:
+        for name in ("engage_after_s", "disengage_after_s", "max_gap_s"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and v > 0 and v < 1e6):
+                raise ValueError(f"engagement.{name} must be a positive number of seconds, got {v!r}")
+        return self
+
+
+class Engagement:
+    """One person's engagement; feed it each frame's potential intent."""
+
+    def __init__(self, config: EngagementConfig | None = None):
+        self.config = (config or EngagementConfig()).validate()
+        self.level = 0.0
+        self.engaged = False
+        self.state = EngagementState.UNKNOWN
+        self._last_t: float | None = None
+
+    def update(self, t: float, potential_intent: bool) -> bool:
+        """Advance to time ``t`` (s); returns True when ``engaged`` changed."""
+        c = self.config
+        dt = 0.0 if self._last_t is None else min(max(t - self._last_t, 0.0), c.max_gap_s)
+        self._last_t = t if self._last_t is None else max(t, self._last_t)
+        if potential_intent:
+            self.level = min(1.0, self.level + dt / c.engage_after_s)
+        else:
+            self.level = max(0.0, self.level - dt / c.disengage_after_s)
+        was = self.engaged
+        if self.level >= 1.0:
+            self.engaged = True
+        elif self.level <= 0.0:
+            self.engaged = False
+        if self.engaged:
+            self.state = EngagementState.ENGAGED if potential_intent or self.level >= 1.0 else EngagementState.DISENGAGING
+        else:
+            self.state = EngagementState.ENGAGING if potential_intent else EngagementState.DISENGAGED
+        return self.engaged != was

@@ -1,0 +1,77 @@
+"""Running the system over a source: events out as JSON lines, an optional
+annotated video or window, a progress line and a summary."""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+from typing import Any, Iterable, TextIO
+
+from .sources import Frame
+from .system import InteractionSystem
+
+__all__ = ["Progress", "run_system"]
+
+
+class Progress:
+    """One self-overwriting stderr line: frames done and processing rate."""
+
+    def __init__(self, stream: TextIO, every_s: float = 0.5):
+        self.stream, self.every_s = stream, every_s
+        self._t0 = self._last = time.perf_counter()
+
+    def update(self, frames: int, t_s: float, force: bool = False) -> None:
+        now = time.perf_counter()
+        if not force and now - self._last < self.every_s:
+            return
+        self._last = now
+        rate = frames / max(now - self._t0, 1e-9)
+        self.stream.write(f"\r{frames} frames, source time {t_s:7.1f} s, {rate:8.1f} frames/s")
+        self.stream.flush()
+
+    def close(self) -> None:
+        self.stream.write("\n")
+        self.stream.flush()
+
+
+def run_system(system: InteractionSystem, frames: Iterable[Frame], out: TextIO, progress: Progress | None = None,
+               save_video: Path | None = None, show: bool = False) -> dict[str, Any]:
+    writer = None
+    counts = {"events": 0, "gestures": 0, "robot_actions": 0}
+    last_events: list[dict] = []
+
+    def emit(events: list[dict]) -> None:
+        for e in events:
+            out.write(json.dumps(e) + "\n")
+            counts["events"] += 1
+            counts["gestures"] += e["type"] == "gesture"
+            counts["robot_actions"] += e["type"] == "robot_action"
+        out.flush()
+
+    t0 = time.perf_counter()
+    n = 0
+    try:
+        for f in frames:
+            ev = system.step(f)
+            emit(ev)
+            n += 1
+            if save_video is not None or show:
+                from .annotate import FrameWriter, draw_frame
+
+                last_events = (last_events + ev)[-6:]
+                img = draw_frame(f, system, last_events)
+                if writer is None:
+                    writer = FrameWriter(save_video, show, f.image_size)
+                writer.write(img)
+            if progress is not None:
+                progress.update(n, f.t_s)
+        emit(system.finish())
+    finally:
+        if writer is not None:
+            writer.close()
+        if progress is not None:
+            progress.update(n, system.t, force=True)
+            progress.close()
+    wall = time.perf_counter() - t0
+    return {"frames": n, "wall_s": wall, "fps": n / wall if wall > 0 else 0.0, **counts}
