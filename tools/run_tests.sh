@@ -7,7 +7,10 @@ cd "$(dirname "$0")/.."
 PY=${PYTHON:-python3}
 "$PY" -m venv .venv
 .venv/bin/python -m pip install --quiet --upgrade pip
-.venv/bin/python -m pip install --quiet ".[test]"
+# vision: the MediaPipe front end is tested too (HRI_INTENT_REQUIRE_VISION
+# turns a missing extra into a failure instead of a skip).
+.venv/bin/python -m pip install --quiet ".[test,vision]"
+export HRI_INTENT_REQUIRE_VISION=1
 
 # The core alone, without Python bindings.
 build=$(mktemp -d)

@@ -1,0 +1,100 @@
+"""Annotated frames for ``--save-video`` / ``--show`` (OpenCV, vision extra):
+skeleton, gaze direction, the three scores and the fused one, engagement
+state and the last gesture per person, and the latest events."""
+
+from __future__ import annotations
+
+import math
+import os
+from pathlib import Path
+
+import numpy as np
+
+from .sources import Frame
+
+__all__ = ["draw_frame", "FrameWriter"]
+
+_BONES = [(0, 1), (1, 2), (2, 3), (3, 4), (1, 5), (5, 6), (6, 7), (1, 8), (8, 9), (9, 10), (10, 11), (8, 12),
+          (12, 13), (13, 14), (0, 15), (0, 16), (15, 17), (16, 18)]
+
+
+def _cv2():
+    try:
+        import cv2
+    except ImportError as e:
+        from .vision import VisionUnavailable
+
+        raise VisionUnavailable("--save-video / --show need OpenCV: pip install 'hri_intent[vision]'") from e
+    return cv2
+
+
+def _fmt(x: float) -> str:
+    return "  - " if not math.isfinite(x) else f"{x:4.2f}"
+
+
+def draw_frame(frame: Frame, system, recent_events: list[dict]) -> np.ndarray:
+    cv2 = _cv2()
+    w, h = frame.image_size
+    img = frame.image.copy() if frame.image is not None else np.zeros((h, w, 3), np.uint8)
+    K = np.array([[(w / 2) / math.tan(math.radians(30)), 0, w / 2], [0, (w / 2) / math.tan(math.radians(30)), h / 2], [0, 0, 1]])
+    for pid, st in sorted(system.people.items()):
+        if st.last_t != frame.t_s or st.joints is None:
+            continue
+        j = st.joints
+        ok = (j[:, 0] != 0) | (j[:, 1] != 0)
+        colour = (0, 200, 0) if st.engagement.engaged or system.config.gate == "open" else (0, 160, 255)
+        for a, b in _BONES:
+            if ok[a] and ok[b]:
+                cv2.line(img, (int(j[a, 0]), int(j[a, 1])), (int(j[b, 0]), int(j[b, 1])), colour, 2)
+        anchor = j[1] if ok[1] else j[ok][0] if ok.any() else np.array([10, 20])
+        r = st.intent
+        lines = [f"id {pid} {st.engagement.state.value}"]
+        if r is not None:
+            lines.append(f"gaze {_fmt(r.gaze)} head {_fmt(r.head)} post {_fmt(r.posture)} fused {_fmt(r.fused)}")
+        if st.last_gesture is not None:
+            lines.append(f"gesture {st.last_gesture.label}")
+        for k, text in enumerate(lines):
+            cv2.putText(img, text, (int(anchor[0]) - 80, int(anchor[1]) - 90 + 16 * k), cv2.FONT_HERSHEY_SIMPLEX, 0.45, colour, 1)
+    # the gaze of each face: from the eyes' midpoint, 0.3 m along the mean eye direction
+    for p in frame.people:
+        f = p.face
+        if f is None or f.gaze_left is None:
+            continue
+        g = (np.asarray(f.gaze_left) + np.asarray(f.gaze_right)) / 2
+        a, b = f.head_position_m, f.head_position_m + 0.3 * g
+        if a[2] > 0 and b[2] > 0:
+            pa, pb = (K @ a)[:2] / a[2], (K @ b)[:2] / b[2]
+            cv2.arrowedLine(img, tuple(int(v) for v in pa), tuple(int(v) for v in pb), (255, 0, 255), 2)
+    for k, e in enumerate(recent_events[-4:]):
+        text = e["type"] + " " + " ".join(f"{key}={e[key]}" for key in ("person", "label", "action", "intent") if e.get(key) is not None)
+        cv2.putText(img, text, (8, h - 10 - 16 * k), cv2.FONT_HERSHEY_SIMPLEX, 0.45, (255, 255, 255), 1)
+    cv2.putText(img, f"t {frame.t_s:6.2f} s  robot {system.behaviour.state}", (8, 18), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (255, 255, 255), 1)
+    return img
+
+
+class FrameWriter:
+    def __init__(self, path: Path | None, show: bool, size: tuple[int, int], fps: float = 15.0):
+        cv2 = _cv2()
+        self.writer = None
+        if path is not None:
+            self.writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"mp4v"), fps, tuple(int(v) for v in size))
+            if not self.writer.isOpened():
+                raise ValueError(f"{path}: OpenCV cannot write this video")
+        self.show = show and bool(os.environ.get("DISPLAY") or os.name == "nt")
+        self.size = tuple(int(v) for v in size)
+
+    def write(self, img: np.ndarray) -> None:
+        cv2 = _cv2()
+        if img.shape[1] != self.size[0] or img.shape[0] != self.size[1]:
+            img = cv2.resize(img, self.size)
+        if self.writer is not None:
+            self.writer.write(img)
+        if self.show:
+            cv2.imshow("hri-intent", img)
+            cv2.waitKey(1)
+
+    def close(self) -> None:
+        if self.writer is not None:
+            self.writer.release()
+        if self.show:
+            _cv2().destroyAllWindows()

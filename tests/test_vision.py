@@ -1,0 +1,155 @@
+"""The MediaPipe front end (vision extra): landmark mapping, head pose, gaze,
+and a real photo (skimage's astronaut) through the whole system.
+
+Skipped when the vision extra is missing, except when
+HRI_INTENT_REQUIRE_VISION=1 (tools/run_tests.sh and CI set it): then a
+missing extra is a failure, not a skip.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+
+import numpy as np
+import pytest
+
+if os.environ.get("HRI_INTENT_REQUIRE_VISION") == "1":
+    import cv2
+    import mediapipe  # noqa: F401
+else:
+    cv2 = pytest.importorskip("cv2")
+    pytest.importorskip("mediapipe")
+
+from hri_intent import _core  # noqa: E402
+from hri_intent.robot import RecordingRobot  # noqa: E402
+from hri_intent.system import InteractionSystem  # noqa: E402
+from hri_intent.vision import (FACE_MODEL_MM, MediaPipeFrontEnd, camera_matrix, eye_gaze,  # noqa: E402
+                               head_pose_from_points, load_camera_calib, to_body25, video_frames)
+
+
+def test_mediapipe_to_body25_mapping():
+    lm = np.column_stack([np.arange(33) * 10.0 + 5, np.arange(33) * 5.0 + 3])
+    vis = np.ones(33)
+    vis[25] = 0.2  # left knee not visible
+    b = to_body25(lm, vis, (640, 480))
+    assert np.allclose(b[0, :2], lm[0]) and np.allclose(b[2, :2], lm[12]) and np.allclose(b[5, :2], lm[11])
+    assert np.allclose(b[4, :2], lm[16]) and np.allclose(b[7, :2], lm[15])  # subject's right wrist = landmark 16
+    assert np.allclose(b[1, :2], (lm[11] + lm[12]) / 2) and np.allclose(b[8, :2], (lm[23] + lm[24]) / 2)
+    assert np.allclose(b[15, :2], lm[5]) and np.allclose(b[18, :2], lm[7])
+    assert np.all(b[13] == 0) and np.all(b[20] == 0) and np.all(b[23] == 0)  # invisible / no MediaPipe landmark
+    lm[16] = (700, 10)  # outside the image: missing
+    assert np.all(to_body25(lm, vis, (640, 480))[4] == 0)
+
+
+def _project(R, t_m, K):
+    X = (R @ FACE_MODEL_MM.T).T / 1000.0 + t_m
+    uv = (K @ X.T).T
+    return uv[:, :2] / uv[:, 2:]
+
+
+@pytest.mark.parametrize("angles_deg", [(0, 0, 0), (10, -20, 5), (-15, 30, -10), (25, 5, 0)])
+def test_solvepnp_recovers_a_known_head_pose(angles_deg):
+    K = camera_matrix((640, 480), 60.0)
+    R = np.asarray(_core.openface_rotation(*np.radians(angles_deg)))
+    t = np.array([0.1, -0.05, 1.2])
+    R_est, t_est = head_pose_from_points(_project(R, t, K), K)
+    err = np.degrees(np.linalg.norm(_core.matrix_to_axis_angle(R_est.T @ R)))
+    assert err < 2.0 and np.allclose(t_est, t, atol=0.01)
+
+
+def test_eye_gaze_geometry():
+    a, b, up, down = np.array([100.0, 200]), np.array([130.0, 200]), np.array([115.0, 195]), np.array([115.0, 205])
+    centred = eye_gaze(a, b, up, down, np.array([115.0, 200]), np.eye(3))
+    assert np.allclose(centred, [0, 0, -1], atol=1e-9)  # looks back along the camera axis
+    right = eye_gaze(a, b, up, down, np.array([121.0, 200]), np.eye(3))
+    assert right[0] > 0.2 and right[2] < 0  # iris toward the image right: gaze toward +x
+    down_g = eye_gaze(a, b, up, down, np.array([115.0, 203]), np.eye(3))
+    assert down_g[1] > 0.1
+    turned = eye_gaze(a, b, up, down, np.array([115.0, 200]), np.asarray(_core.rot_y(0.3)))
+    assert np.allclose(turned, np.asarray(_core.rot_y(0.3)) @ [0, 0, -1])  # the head turns the eye
+
+
+def test_camera_calibration_files(tmp_path):
+    K = np.array([[500.0, 0, 320], [0, 500, 240], [0, 0, 1]])
+    (tmp_path / "c.json").write_text(json.dumps({"camera_matrix": K.tolist()}))
+    assert np.allclose(load_camera_calib(tmp_path / "c.json"), K)
+    fs = cv2.FileStorage(str(tmp_path / "c.yaml"), cv2.FILE_STORAGE_WRITE)
+    fs.write("camera_matrix", K)
+    fs.release()
+    assert np.allclose(load_camera_calib(tmp_path / "c.yaml"), K)
+    (tmp_path / "bad.json").write_text(json.dumps({"camera_matrix": [[0, 0, 0]] * 3}))
+    from hri_intent.recordings import RecordingError
+
+    with pytest.raises(RecordingError, match="positive focal"):
+        load_camera_calib(tmp_path / "bad.json")
+
+
+@pytest.fixture(scope="module")
+def astronaut_videos(tmp_path_factory):
+    from skimage import data
+
+    img = cv2.cvtColor(data.astronaut(), cv2.COLOR_RGB2BGR)
+    out = tmp_path_factory.mktemp("astro")
+    paths = {}
+    for name, im in (("photo", img), ("mirror", np.ascontiguousarray(img[:, ::-1])), ("no_face", np.ascontiguousarray(img[200:]))):
+        p = out / f"{name}.mp4"
+        w = cv2.VideoWriter(str(p), cv2.VideoWriter_fourcc(*"mp4v"), 15, (im.shape[1], im.shape[0]))
+        for _ in range(45):  # 3 s
+            w.write(im)
+        w.release()
+        paths[name] = p
+    return paths
+
+
+@pytest.mark.parametrize("name", ["photo", "mirror"])
+def test_astronaut_one_frontal_person_engaged_after_the_hysteresis(astronaut_videos, name):
+    frames = list(video_frames(astronaut_videos[name], front_end=MediaPipeFrontEnd(max_people=2)))
+    assert len(frames) == 45
+    for f in frames[5:]:
+        assert len(f.people) == 1
+        p = f.people[0]
+        assert p.face is not None and p.joints[2, 2] > 0 and p.joints[5, 2] > 0  # face and both shoulders
+        yaw, pitch, roll = np.degrees(_core.face_direction_angles(p.face.head_position_m, p.face.head_rotation))
+        assert abs(yaw) < 10 and abs(pitch) < 12 and abs(roll) < 10  # frontal
+        assert 0.3 < p.face.head_position_m[2] < 1.5  # a person about an arm's length away
+    s = InteractionSystem(robot=RecordingRobot())
+    events = [e for f in frames for e in s.step(f)]
+    changed = [e for e in events if e["type"] == "intent_changed"]
+    assert len(changed) == 1 and changed[0]["intent"] is True
+    assert 0.9 <= changed[0]["t"] <= 1.5  # engage_after_s = 1 s of held evidence
+
+
+def test_astronaut_face_cropped_away_uses_the_fallback(astronaut_videos):
+    # Documented limit (README): MediaPipe's pose detector finds a body from
+    # its face, so with the face cropped away the built-in front end sees
+    # nobody, and nobody gets potential intent (never a guess). A face-less
+    # body from OpenPose takes the posture-only fallback instead.
+    frames = list(video_frames(astronaut_videos["no_face"], front_end=MediaPipeFrontEnd()))
+    assert len(frames) == 45 and all(len(f.people) == 0 for f in frames)
+    s = InteractionSystem(robot=RecordingRobot())
+    assert [e for f in frames for e in s.step(f)] == [] and s.finish() == []
+
+
+def test_a_body_without_a_face_scores_posture_only():
+    from hri_intent.detector import PersonObservation, PotentialIntentDetector
+
+    j = np.zeros((25, 3))
+    j[[1, 2, 5, 8], :] = [[320, 200, 0.9], [270, 200, 0.9], [370, 200, 0.9], [320, 350, 0.9]]
+    r = PotentialIntentDetector().score([PersonObservation(joints=j)])[0]
+    assert r.measured == frozenset({"posture"}) and r.fused == pytest.approx(r.posture)
+
+
+def test_run_cli_on_a_video(astronaut_videos, tmp_path, capsys):
+    from hri_intent.cli import main
+
+    ev = tmp_path / "ev.jsonl"
+    assert main(["run", "--source", str(astronaut_videos["photo"]), "--events", str(ev), "--no-progress",
+                 "--save-video", str(tmp_path / "out.mp4")]) == 0
+    events = [json.loads(x) for x in ev.read_text().splitlines()]
+    assert [e["type"] for e in events][:2] == ["person_appeared", "intent_changed"]
+    cap = cv2.VideoCapture(str(tmp_path / "out.mp4"))
+    n = 0
+    while cap.read()[0]:
+        n += 1
+    assert n == 45
