@@ -113,16 +113,19 @@ class PersonTracker:
         self._tracks = [tr for tr in self._tracks if t - tr.last_t <= self.max_unseen_s]
         anchors = [_anchor(p) for p in people]
         pairs = []
-        for i, (c, w) in enumerate(anchors):
-            if c is None:
-                continue
-            for k, tr in enumerate(self._tracks):
-                scale = np.nanmean([w, tr.width]) if np.isfinite(w) or np.isfinite(tr.width) else np.nan
-                if not np.isfinite(scale) or scale <= 0:
-                    continue
-                d = float(np.hypot(*(c - tr.centre))) / scale
-                if d <= self.max_jump_bw:
-                    pairs.append((d, i, k))
+        live = [i for i, (c, _) in enumerate(anchors) if c is not None]
+        if live and self._tracks:
+            C = np.array([anchors[i][0] for i in live])  # (n, 2) px
+            W = np.array([anchors[i][1] for i in live])  # (n,) shoulder widths, NaN unknown
+            TC = np.array([tr.centre for tr in self._tracks])
+            TW = np.array([tr.width for tr in self._tracks])
+            w, tw = np.broadcast_arrays(W[:, None], TW[None, :])
+            scale = np.where(np.isnan(w), tw, np.where(np.isnan(tw), w, (w + tw) / 2))  # mean of the known widths
+            with np.errstate(invalid="ignore", divide="ignore"):
+                d = np.hypot(C[:, None, 0] - TC[None, :, 0], C[:, None, 1] - TC[None, :, 1]) / scale
+            ok = np.isfinite(d) & (scale > 0) & (d <= self.max_jump_bw)
+            for a, k in zip(*np.nonzero(ok)):
+                pairs.append((float(d[a, k]), live[a], int(k)))
         ids = [-1] * len(people)
         used_tracks = set()
         for d, i, k in sorted(pairs):

@@ -1,0 +1,153 @@
+"""End-to-end benchmarks of the streaming system, measured in one run.
+
+* replay_per_person_frame: every thesis recording (``../shared/data/thesis``:
+  hi_r*, handshake_r*, bow) through InteractionSystem (tracking, potential
+  intent, engagement, gesture streams, behaviour), microseconds per
+  person-frame, against the thesis-style Python path over the same frames
+  (the per-frame scipy/scikit-learn intent step, and the numpy/scipy/
+  scikit-learn/hmmlearn classification of each movement the system found).
+* system_step_{1,4,16}_people: per-frame latency p50 / p99 with that many
+  synthetic people in view.
+* live_frame: the MediaPipe front end + system on a 640x480 video (vision
+  extra), per stage; ours only.
+"""
+
+from __future__ import annotations
+
+import resource
+import statistics
+import tempfile
+import time
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+from bench_gesture import THESIS, reference_pipeline, sklearn_models as gesture_models
+from bench_intent import sklearn_models as intent_models, thesis_python_frame
+from hri_intent import load_bundle
+from hri_intent.detector import PersonObservation
+from hri_intent.robot import RecordingRobot
+from hri_intent.sources import Frame, thesis_csv_frames
+from hri_intent.system import InteractionSystem, SystemConfig
+
+RECORDINGS = [*(f"hi_rigth_gesture/hi_r{i}.csv" for i in range(1, 6)),
+              *(f"handshake_rigth_gesture/handshake_r{i}.csv" for i in range(1, 5)), "bow_gesture/bow.csv"]
+
+
+def _replay(quick: bool) -> list[dict]:
+    from hri_intent.thesis_data import bundled_feature_tables_path, load_feature_tables
+
+    recs = RECORDINGS[:3] if quick else RECORDINGS
+    frames = {rel: list(thesis_csv_frames(THESIS / rel)) for rel in recs}
+    n_pf = sum(len(f.people) for fs in frames.values() for f in fs)
+    movements = []
+    best = float("inf")
+    for _ in range(1 if quick else 3):
+        t0 = time.perf_counter()
+        movements = []
+        for rel, fs in frames.items():
+            s = InteractionSystem(config=SystemConfig(gate="open"), robot=RecordingRobot())
+            ev = [e for f in fs for e in s.step(f)] + s.finish()
+            movements.extend((rel, e) for e in ev if e["type"] == "gesture")
+        best = min(best, time.perf_counter() - t0)
+    ours = best / n_pf * 1e6
+    # the reference: the thesis's Python per-frame intent step on every person-frame, and its
+    # Python gesture classification on every movement found
+    tables = load_feature_tables(bundled_feature_tables_path())
+    svc, knn = intent_models(tables)
+    gknn, hmms = gesture_models(load_bundle()["raw"])
+    T, R = np.array([40.0, -80.0, 1000.0]), np.array([0.05, -0.1, 0.02])
+    t0 = time.perf_counter()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for fs in frames.values():
+            for f in fs:
+                for p in f.people:
+                    thesis_python_frame(svc, knn, T, R, float(np.hypot(*(p.joints[2, :2] - p.joints[5, :2]))))
+        for rel, fs in frames.items():
+            t = np.array([f.t_s for f in fs])
+            j = np.stack([f.people[0].joints if f.people else np.zeros((25, 3)) for f in fs])
+            for _, e in (m for m in movements if m[0] == rel):
+                sel = (t >= e["start_s"]) & (t <= e["end_s"])
+                if sel.sum() >= 6:
+                    reference_pipeline(t[sel], j[sel], gknn, hmms)
+    ref = (time.perf_counter() - t0) / n_pf * 1e6
+    return [{"name": "replay_per_person_frame", "ours_us": ours, "reference_us": ref, "ratio": ref / ours,
+             "reference": f"thesis-style Python path over the same {n_pf} person-frames ({len(frames)} recordings, "
+                          f"{len(movements)} gestures); ours = {1e6 / ours:,.0f} person-frames/s"}]
+
+
+def _skeleton(cx, cy, phase):
+    j = np.zeros((25, 3))
+    j[:9, 2] = 0.9
+    j[0, :2], j[1, :2] = (cx, cy - 60), (cx, cy)
+    j[2, :2], j[5, :2], j[8, :2] = (cx - 50, cy), (cx + 50, cy), (cx, cy + 150)
+    j[3, :2], j[6, :2] = (cx - 60, cy + 60), (cx + 60, cy + 60)
+    j[4, :2] = (cx - 60 + 40 * np.sin(phase), cy + 40 * np.cos(phase))
+    j[7, :2] = (cx + 60, cy + 120)
+    return j
+
+
+def _latency(quick: bool) -> list[dict]:
+    rows = []
+    n_frames = 300 if quick else 1500
+    for people in (1, 4, 16):
+        s = InteractionSystem(config=SystemConfig(gate="open"), robot=RecordingRobot())
+        xs = np.linspace(60, 1800, people)
+        lat = []
+        for i in range(n_frames):
+            obs = tuple(PersonObservation(joints=_skeleton(x, 300 + 20 * (k % 3), i * 0.3 + k)) for k, x in enumerate(xs))
+            f = Frame(i / 30, (1920, 1080), obs, i)
+            t0 = time.perf_counter()
+            s.step(f)
+            lat.append((time.perf_counter() - t0) * 1e6)
+        lat = np.asarray(lat[50:])
+        rows.append({"name": f"system_step_{people}_people", "ours_us": float(np.median(lat)), "reference_us": None,
+                     "ratio": None, "reference": f"p50 per frame; p99 {np.percentile(lat, 99):.0f} us; "
+                                                 f"{people} people, 30 FPS synthetic waving"})
+    return rows
+
+
+def _live(quick: bool) -> list[dict]:
+    try:
+        import cv2
+        from skimage import data
+
+        from hri_intent.vision import MediaPipeFrontEnd, video_frames
+    except ImportError:
+        return [{"name": "live_frame", "ours_us": None, "reference_us": None, "ratio": None,
+                 "reference": "skipped: the vision extra is not installed"}]
+    img = cv2.resize(cv2.cvtColor(data.astronaut(), cv2.COLOR_RGB2BGR), (640, 480))
+    n = 30 if quick else 90
+    with tempfile.TemporaryDirectory() as d:
+        p = Path(d) / "v.mp4"
+        w = cv2.VideoWriter(str(p), cv2.VideoWriter_fourcc(*"mp4v"), 30, (640, 480))
+        for _ in range(n):
+            w.write(img)
+        w.release()
+        fe = MediaPipeFrontEnd(max_people=1)
+        s = InteractionSystem(robot=RecordingRobot())
+        per, sys_us = [], []
+        it = video_frames(p, front_end=fe)
+        t0 = time.perf_counter()
+        for f in it:
+            t1 = time.perf_counter()
+            s.step(f)
+            sys_us.append((time.perf_counter() - t1) * 1e6)
+            per.append(time.perf_counter())
+        total = (per[-1] - t0) / len(per) * 1e6
+    ms = fe.times.per_frame_ms()
+    return [{"name": "live_frame", "ours_us": total, "reference_us": None, "ratio": None,
+             "reference": f"MediaPipe front end + system, 640x480, sequential; {1e6 / total:.1f} FPS; per frame: "
+                          f"face mesh {ms['face_mesh']:.1f} ms, pose {ms['pose']:.1f} ms, geometry {ms['geometry']:.2f} ms, "
+                          f"system {statistics.median(sys_us) / 1e3:.2f} ms, decode+rest "
+                          f"{total / 1e3 - ms['face_mesh'] - ms['pose'] - ms['geometry'] - statistics.median(sys_us) / 1e3:.1f} ms"}]
+
+
+def run(quick: bool) -> list[dict]:
+    rows = _replay(quick) + _latency(quick) + _live(quick)
+    peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    rows.append({"name": "peak_rss_mb", "ours_us": None, "reference_us": None, "ratio": None,
+                 "reference": f"peak resident memory of the benchmark process: {peak_mb:.0f} MB"})
+    return rows
