@@ -30,10 +30,27 @@ def test_report_has_the_contract_keys_and_thesis_choices(trained):
     assert r["head_pose"]["face_direction"]["cv_accuracy"] > 0.8
 
 
+def _assert_same(a, b, where="models"):
+    """Equal structure and values; floats to 1e-9 relative (EM in hmmlearn
+    differs in the last digits between numpy 1.x and 2.x)."""
+    if isinstance(a, dict):
+        assert isinstance(b, dict) and sorted(a) == sorted(b), where
+        for k in a:
+            _assert_same(a[k], b[k], f"{where}.{k}")
+    elif isinstance(a, list):
+        assert isinstance(b, list) and len(a) == len(b), where
+        for i, (x, y) in enumerate(zip(a, b)):
+            _assert_same(x, y, f"{where}[{i}]")
+    elif isinstance(a, float) or isinstance(b, float):
+        assert a == pytest.approx(b, rel=1e-9, abs=1e-12), where
+    else:
+        assert a == b, where
+
+
 def test_trained_bundle_loads_and_matches_the_shipped_one(trained):
     path, _ = trained
     fresh, shipped = load_bundle(path), load_bundle(default_bundle_path())
-    assert fresh["raw"]["models"] == shipped["raw"]["models"]
+    _assert_same(fresh["raw"]["models"], shipped["raw"]["models"])
 
 
 def test_chosen_models_reproduce_sklearn_on_thesis_data(trained, tables):

@@ -153,3 +153,22 @@ def test_run_cli_on_a_video(astronaut_videos, tmp_path, capsys):
     while cap.read()[0]:
         n += 1
     assert n == 45
+
+
+def test_two_people_side_by_side_get_two_stable_ids():
+    from skimage import data
+
+    img = cv2.cvtColor(data.astronaut(), cv2.COLOR_RGB2BGR)
+    two = np.ascontiguousarray(np.hstack([img, img[:, ::-1]]))  # 1024x512, two faces
+    fe = MediaPipeFrontEnd(max_people=2)
+    s = InteractionSystem(robot=RecordingRobot())
+    events = []
+    for i in range(24):
+        f = fe.process(two, i / 15, i)
+        events += s.step(f)
+        if i >= 3:
+            assert len(f.people) == 2 and all(p.face is not None for p in f.people)
+            assert f.people[0].joints[1, 0] < 512 < f.people[1].joints[1, 0]  # each body from its own crop
+    assert [e["person"] for e in events if e["type"] == "person_appeared"] == [0, 1]
+    assert sorted(e["person"] for e in events if e["type"] == "intent_changed" and e["intent"]) == [0, 1]
+    assert not any(e["type"] == "person_left" for e in events)

@@ -221,18 +221,24 @@ class MediaPipeFrontEnd:
         self.max_people, self.fov_deg, self.min_visibility = max_people, fov_deg, min_visibility
         self.K_file = load_camera_calib(camera_calib) if camera_calib is not None else None
         self._mp = mp
-        self._face = mp.solutions.face_mesh.FaceMesh(static_image_mode=False, max_num_faces=max_people,
-                                                     refine_landmarks=True, min_detection_confidence=0.5)
+        self._meshes = [self._new_mesh()]  # one face mesh per person slot
         self._poses = [self._new_pose()]
+        # several people: the full-range face detector (faces up to ~5 m, any
+        # image shape) finds them; mesh and pose then run on a crop per face
+        self._detector = (mp.solutions.face_detection.FaceDetection(model_selection=1, min_detection_confidence=0.5)
+                          if max_people > 1 else None)
         self.times = StageTimes()
 
     def _new_pose(self):
         return self._mp.solutions.pose.Pose(static_image_mode=False, model_complexity=1, min_detection_confidence=0.5)
 
+    def _new_mesh(self):
+        return self._mp.solutions.face_mesh.FaceMesh(static_image_mode=False, max_num_faces=1, refine_landmarks=True,
+                                                     min_detection_confidence=0.5)
+
     def close(self) -> None:
-        self._face.close()
-        for p in self._poses:
-            p.close()
+        for m in (*self._meshes, *self._poses, *([self._detector] if self._detector else [])):
+            m.close()
 
     def intrinsics(self, image_size: tuple[int, int]) -> np.ndarray:
         return self.K_file if self.K_file is not None else camera_matrix(image_size, self.fov_deg)
@@ -247,6 +253,31 @@ class MediaPipeFrontEnd:
         lm = np.array([(p.x * w + x0, p.y * h + y0) for p in r.pose_landmarks.landmark])
         vis = np.array([p.visibility for p in r.pose_landmarks.landmark])
         return to_body25(lm, vis, size, self.min_visibility)
+
+    def _face_boxes(self, rgb: np.ndarray) -> list[tuple[int, int, int, int]] | None:
+        """Face crops (x0, y0, x1, y1) px, left to right, at most max_people;
+        None when fewer than two faces (the one-person path is used)."""
+        h, w = rgb.shape[:2]
+        r = self._detector.process(rgb)
+        boxes = []
+        for d in r.detections or []:
+            b = d.location_data.relative_bounding_box
+            cx, cy = (b.xmin + b.width / 2) * w, (b.ymin + b.height / 2) * h
+            half = 1.0 * max(b.width * w, b.height * h)  # a square twice the face's size
+            box = (int(max(0, cx - half)), int(max(0, cy - half)), int(min(w, cx + half)), int(min(h, cy + half)))
+            if box[2] - box[0] >= 16 and box[3] - box[1] >= 16:
+                boxes.append((d.score[0] if d.score else 0.0, box))
+        boxes = [b for _, b in sorted(boxes, reverse=True)[: self.max_people]]
+        return sorted(boxes) if len(boxes) >= 2 else None
+
+    def _mesh(self, k: int, rgb: np.ndarray, x0: int, y0: int) -> np.ndarray | None:
+        while len(self._meshes) <= k:
+            self._meshes.append(self._new_mesh())
+        h, w = rgb.shape[:2]
+        r = self._meshes[k].process(rgb)
+        if not r.multi_face_landmarks:
+            return None
+        return np.array([(p.x * w + x0, p.y * h + y0) for p in r.multi_face_landmarks[0].landmark])
 
     def _face_obs(self, pts: np.ndarray, K: np.ndarray) -> FaceObservation | None:
         try:
@@ -269,12 +300,16 @@ class MediaPipeFrontEnd:
         rgb = cv2.cvtColor(image_bgr, cv2.COLOR_BGR2RGB)
         rgb.flags.writeable = False
         t0 = time.perf_counter()
-        fr = self._face.process(rgb)
+        faces: list[np.ndarray] = []  # face-mesh points (px), left to right
+        boxes = self._face_boxes(rgb) if self._detector is not None else None
+        if boxes is None:  # one person: the face mesh on the whole frame
+            faces = [f for f in [self._mesh(0, rgb, 0, 0)] if f is not None]
+        else:
+            for k, (x0, y0, x1, y1) in enumerate(boxes):
+                f = self._mesh(k, np.ascontiguousarray(rgb[y0:y1, x0:x1]), x0, y0)
+                if f is not None:
+                    faces.append(f)
         t1 = time.perf_counter()
-        faces = []
-        for f in fr.multi_face_landmarks or []:
-            faces.append(np.array([(p.x * w, p.y * h) for p in f.landmark]))
-        faces.sort(key=lambda p: p[1, 0])  # left to right: the pose slots follow
         bodies: list[np.ndarray | None] = []
         if len(faces) <= 1:
             bodies.append(self._pose(0, rgb, 0, 0, size))
