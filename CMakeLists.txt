@@ -7,6 +7,11 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(HRI_INTENT_BUILD_PYTHON "Build the pybind11 module hri_intent._core" ON)
 option(HRI_INTENT_BUILD_TESTS "Build the C++ unit tests" OFF)
+# Off by default so that a wheel runs on any x86-64 / aarch64 CPU. On the
+# robot's own computer, `pip install . -Ccmake.define.HRI_INTENT_NATIVE=ON`
+# lets the compiler use its vector units (AVX2 / AVX-512): the SVM kernels
+# run about twice as fast (README, Speed).
+option(HRI_INTENT_NATIVE "Optimise for the building machine's CPU (-march=native)" OFF)
 
 # Eigen: the system copy (Debian libeigen3-dev) first, else the headers of the
 # cmeel-eigen wheel that pyproject.toml lists as a build requirement.
@@ -38,6 +43,9 @@ target_include_directories(hri_intent_core PUBLIC cpp/include)
 target_link_libraries(hri_intent_core PUBLIC Eigen3::Eigen)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(hri_intent_core PRIVATE -Wall -Wextra)
+  if(HRI_INTENT_NATIVE)
+    target_compile_options(hri_intent_core PUBLIC -march=native)
+  endif()
 endif()
 
 if(HRI_INTENT_BUILD_TESTS)

@@ -62,6 +62,15 @@ py::dict result_dict(const GestureResult& r) {
 }  // namespace
 
 void bind_gesture(py::module_& m) {
+  m.def("_bench_gesture_classify",
+        [](const GestureClassifier& c, const DArray& t, const DArray& j, int number, int repeat) {
+          const auto f = to_frames(t, j);
+          py::gil_scoped_release release;
+          volatile int sink = 0;
+          return bench_median_us([&] { sink = sink + c.classify(f).model; }, number, repeat);
+        },
+        py::arg("classifier"), py::arg("t"), py::arg("joints"), py::arg("number") = 1000, py::arg("repeat") = 7,
+        "Benchmark: median microseconds of GestureClassifier.classify timed in C++.");
   m.def("window_weights", [](const std::string& w, int n) { return window_weights(parse_window(w), n); },
         py::arg("window"), py::arg("n"));
   m.def("smooth_cookbook",

@@ -58,6 +58,23 @@ struct ScoreArrays {
 }  // namespace
 
 void bind_intent(py::module_& m) {
+  m.def("_bench_intent_person",
+        [](const IntentModel& im, const DArray& head_position_m, const DArray& head_rotation, const DArray& joints,
+           int number, int repeat) {
+          FaceObservation fo;
+          fo.head_position_m = vec3(head_position_m, "head_position_m");
+          fo.head_rotation = mat3(head_rotation, "head_rotation");
+          fo.eyes_valid = false;
+          require(joints.ndim() == 2 && joints.shape(0) == 25 && joints.shape(1) == 3, "joints: expected shape (25, 3)");
+          const double* jp = joints.data();
+          py::gil_scoped_release release;
+          volatile double sink = 0;
+          return bench_median_us([&] { sink = sink + score_features(im, extract_features(im, &fo, jp)).fused; },
+                                 number, repeat);
+        },
+        py::arg("model"), py::arg("head_position_m"), py::arg("head_rotation"), py::arg("joints"),
+        py::arg("number") = 10000, py::arg("repeat") = 7,
+        "Benchmark: median microseconds of one person's potential intent (features + scores) timed in C++.");
   m.attr("MEASURED_GAZE") = int(kGaze);
   m.attr("MEASURED_HEAD") = int(kHead);
   m.attr("MEASURED_POSTURE") = int(kPosture);

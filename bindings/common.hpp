@@ -6,6 +6,10 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
+#include <chrono>
+#include <vector>
+
 #include <string>
 
 #include "hri_intent/classifiers.hpp"
@@ -44,6 +48,22 @@ inline Mat3 mat3(const DArray& a, const char* name) {
 inline RowMatrixXd matrix(const DArray& a, const char* name) {
   require(a.ndim() == 2, std::string(name) + ": expected a 2-D array");
   return Eigen::Map<const RowMatrixXd>(a.data(), a.shape(0), a.shape(1));
+}
+
+/// Benchmark hook: median over `repeat` runs of the mean microseconds per
+/// call of `number` calls of f, timed in C++ (no Python in the loop).
+template <class F>
+double bench_median_us(F&& f, int number, int repeat) {
+  require(number >= 1 && repeat >= 1 && number <= 10000000 && repeat <= 1000, "bench: number / repeat out of range");
+  f();  // warm-up
+  std::vector<double> us;
+  for (int r = 0; r < repeat; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < number; ++i) f();
+    us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() / number);
+  }
+  std::nth_element(us.begin(), us.begin() + us.size() / 2, us.end());
+  return us[us.size() / 2];
 }
 
 /// A core KnnClassifier / SvcClassifier held by a Python object.

@@ -24,12 +24,66 @@ KnnClassifier::KnnClassifier(RowMatrixXd X, const std::vector<int>& labels, int 
   class_index_.reserve(labels.size());
   for (int l : labels)
     class_index_.push_back(static_cast<int>(std::lower_bound(classes_.begin(), classes_.end(), l) - classes_.begin()));
+  if (X_.cols() > 1) build_tree();
   if (X_.cols() == 1) {
     sorted_index_.resize(X_.rows());
     for (Eigen::Index i = 0; i < X_.rows(); ++i) sorted_index_[i] = static_cast<int>(i);
     std::stable_sort(sorted_index_.begin(), sorted_index_.end(), [&](int a, int b) { return X_(a, 0) < X_(b, 0); });
     sorted_value_.resize(X_.rows());
     for (Eigen::Index i = 0; i < X_.rows(); ++i) sorted_value_[i] = X_(sorted_index_[i], 0);
+  }
+}
+
+void KnnClassifier::build_tree() {
+  const Eigen::Index n = X_.rows(), d = X_.cols();
+  std::vector<int> idx(n);
+  for (Eigen::Index i = 0; i < n; ++i) idx[i] = static_cast<int>(i);
+  nodes_.clear();
+  // Build by explicit recursion on index ranges; nodes_ in creation order.
+  struct Range {
+    int begin, end, node;
+  };
+  std::vector<Range> todo;
+  nodes_.push_back({0, static_cast<int>(n), -1, -1});
+  todo.push_back({0, static_cast<int>(n), 0});
+  while (!todo.empty()) {
+    const Range rg = todo.back();
+    todo.pop_back();
+    if (rg.end - rg.begin <= kLeaf) continue;
+    Eigen::Index axis = 0;
+    double widest = -1;
+    for (Eigen::Index c = 0; c < d; ++c) {
+      double mn = std::numeric_limits<double>::infinity(), mx = -mn;
+      for (int i = rg.begin; i < rg.end; ++i) {
+        mn = std::min(mn, X_(idx[i], c));
+        mx = std::max(mx, X_(idx[i], c));
+      }
+      if (mx - mn > widest) {
+        widest = mx - mn;
+        axis = c;
+      }
+    }
+    if (!(widest > 0)) continue;  // all points equal: a leaf, however many
+    const int mid = rg.begin + (rg.end - rg.begin) / 2;
+    std::nth_element(idx.begin() + rg.begin, idx.begin() + mid, idx.begin() + rg.end,
+                     [&](int a, int b) { return X_(a, axis) < X_(b, axis); });
+    const int l = static_cast<int>(nodes_.size());
+    nodes_.push_back({rg.begin, mid, -1, -1});
+    nodes_.push_back({mid, rg.end, -1, -1});
+    nodes_[rg.node].left = l;
+    nodes_[rg.node].right = l + 1;
+    todo.push_back({rg.begin, mid, l});
+    todo.push_back({mid, rg.end, l + 1});
+  }
+  xp_.resize(n, d);
+  orig_ = idx;
+  for (Eigen::Index i = 0; i < n; ++i) xp_.row(i) = X_.row(idx[i]);
+  const Eigen::Index nn = static_cast<Eigen::Index>(nodes_.size());
+  box_lo_.resize(nn, d);
+  box_hi_.resize(nn, d);
+  for (Eigen::Index k = 0; k < nn; ++k) {
+    box_lo_.row(k) = xp_.middleRows(nodes_[k].begin, nodes_[k].end - nodes_[k].begin).colwise().minCoeff();
+    box_hi_.row(k) = xp_.middleRows(nodes_[k].begin, nodes_[k].end - nodes_[k].begin).colwise().maxCoeff();
   }
 }
 
@@ -84,26 +138,60 @@ void KnnClassifier::predict_proba(const double* x, double* probs) const {
   if (!sorted_value_.empty()) return predict_proba_1d(x[0], probs);
   // Keep the k best (squared distance, index) pairs sorted; strict '<' keeps
   // the earlier training point among equal distances.
+  // The k smallest (squared distance, training index) pairs, kept sorted.
   std::array<double, kMaxK> best_d;
   std::array<int, kMaxK> best_i;
   int filled = 0;
-  const Eigen::Index n = X_.rows(), d = X_.cols();
-  for (Eigen::Index r = 0; r < n; ++r) {
-    const double* row = X_.data() + r * d;
-    double s = 0.0;
-    for (Eigen::Index c = 0; c < d; ++c) {
-      const double diff = row[c] - x[c];
-      s += diff * diff;
-    }
-    if (filled == k_ && !(s < best_d[k_ - 1])) continue;
+  const Eigen::Index d = xp_.cols();
+  auto offer = [&](double s, int idx) {
+    if (filled == k_ && !(s < best_d[k_ - 1] || (s == best_d[k_ - 1] && idx < best_i[k_ - 1]))) return;
     int pos = filled < k_ ? filled++ : k_ - 1;
-    while (pos > 0 && s < best_d[pos - 1]) {
+    while (pos > 0 && (s < best_d[pos - 1] || (s == best_d[pos - 1] && idx < best_i[pos - 1]))) {
       best_d[pos] = best_d[pos - 1];
       best_i[pos] = best_i[pos - 1];
       --pos;
     }
     best_d[pos] = s;
-    best_i[pos] = static_cast<int>(r);
+    best_i[pos] = idx;
+  };
+  auto box_dist = [&](int node) {
+    double s = 0.0;
+    for (Eigen::Index c = 0; c < d; ++c) {
+      const double lo = box_lo_(node, c), hi = box_hi_(node, c);
+      const double gap = x[c] < lo ? lo - x[c] : (x[c] > hi ? x[c] - hi : 0.0);
+      s += gap * gap;
+    }
+    return s;
+  };
+  // Depth-first, nearer child first; a node whose box is farther than the
+  // current k-th distance cannot hold a neighbour (equal: it may, by index).
+  std::array<int, 64> stack;
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const int ni = stack[--top];
+    const KdNode& nd = nodes_[ni];
+    if (filled == k_ && box_dist(ni) > best_d[k_ - 1]) continue;
+    if (nd.left < 0) {
+      for (int r = nd.begin; r < nd.end; ++r) {
+        const double* row = xp_.data() + static_cast<Eigen::Index>(r) * d;
+        double s = 0.0;
+        for (Eigen::Index c = 0; c < d; ++c) {
+          const double diff = row[c] - x[c];
+          s += diff * diff;
+        }
+        offer(s, orig_[r]);
+      }
+      continue;
+    }
+    const double dl = box_dist(nd.left), dr = box_dist(nd.right);
+    if (dl <= dr) {
+      stack[top++] = nd.right;
+      stack[top++] = nd.left;
+    } else {
+      stack[top++] = nd.left;
+      stack[top++] = nd.right;
+    }
   }
   const int nc = n_classes();
   std::fill(probs, probs + nc, 0.0);
@@ -151,32 +239,105 @@ SvcClassifier::SvcClassifier(SvcParams p) : p_(std::move(p)) {
     if (!std::isfinite(p_.prob_a[i]) || !std::isfinite(p_.prob_b[i])) throw InvalidArgument("SVC: non-finite probA/probB");
   sv_class_.reserve(total);
   for (int c = 0; c < nc; ++c) sv_class_.insert(sv_class_.end(), p_.n_support[c], c);
+  build_blocks();
 }
 
 static int pair_index(int i, int j, int nc) {  // i < j, libsvm order
   return i * nc - i * (i + 1) / 2 + (j - i - 1);
 }
 
+namespace {
+// Orders support vectors so that each block of kSvBlock is spatially compact:
+// recursive median splits along the widest feature (a k-d tree's leaf order).
+void kd_order(const RowMatrixXd& X, std::vector<Eigen::Index>& idx, size_t lo, size_t hi, size_t leaf) {
+  if (hi - lo <= leaf) return;
+  const Eigen::Index d = X.cols();
+  Eigen::Index axis = 0;
+  double widest = -1;
+  for (Eigen::Index c = 0; c < d; ++c) {
+    double mn = std::numeric_limits<double>::infinity(), mx = -mn;
+    for (size_t i = lo; i < hi; ++i) {
+      mn = std::min(mn, X(idx[i], c));
+      mx = std::max(mx, X(idx[i], c));
+    }
+    if (mx - mn > widest) {
+      widest = mx - mn;
+      axis = c;
+    }
+  }
+  // split on a multiple of the leaf size so that leaves stay whole blocks
+  const size_t mid = lo + ((hi - lo) / 2 + leaf - 1) / leaf * leaf;
+  if (mid >= hi) return;
+  std::nth_element(idx.begin() + lo, idx.begin() + mid, idx.begin() + hi,
+                   [&](Eigen::Index a, Eigen::Index b) { return X(a, axis) < X(b, axis); });
+  kd_order(X, idx, lo, mid, leaf);
+  kd_order(X, idx, mid, hi, leaf);
+}
+}  // namespace
+
+void SvcClassifier::build_blocks() {
+  const Eigen::Index nsv = p_.support_vectors.rows(), d = p_.support_vectors.cols();
+  std::vector<Eigen::Index> idx(nsv);
+  for (Eigen::Index i = 0; i < nsv; ++i) idx[i] = i;
+  kd_order(p_.support_vectors, idx, 0, idx.size(), kSvBlock);
+  order_.assign(idx.begin(), idx.end());
+  sv_t_.resize(d, nsv);
+  coef_t_.resize(std::max(1, n_classes() - 1), nsv);
+  for (Eigen::Index k = 0; k < nsv; ++k) {
+    sv_t_.col(k) = p_.support_vectors.row(idx[k]).transpose();
+    coef_t_.col(k) = p_.dual_coef.col(idx[k]);
+  }
+  const Eigen::Index nb = (nsv + kSvBlock - 1) / kSvBlock;
+  box_lo_.resize(d, nb);
+  box_hi_.resize(d, nb);
+  block_coef_l1_.assign(nb, 0.0);
+  for (Eigen::Index b = 0; b < nb; ++b) {
+    const Eigen::Index s0 = b * kSvBlock, n = std::min<Eigen::Index>(kSvBlock, nsv - s0);
+    box_lo_.col(b) = sv_t_.middleCols(s0, n).rowwise().minCoeff();
+    box_hi_.col(b) = sv_t_.middleCols(s0, n).rowwise().maxCoeff();
+    block_coef_l1_[b] = coef_t_.middleCols(s0, n).cwiseAbs().colwise().sum().sum();
+  }
+}
+
 void SvcClassifier::decision_values(const double* x, double* dec) const {
   const int nc = n_classes();
   const int npair = nc * (nc - 1) / 2;
   for (int q = 0; q < npair; ++q) dec[q] = 0.0;
-  const Eigen::Index nsv = p_.support_vectors.rows(), d = p_.support_vectors.cols();
-  for (Eigen::Index s = 0; s < nsv; ++s) {
-    const double* sv = p_.support_vectors.data() + s * d;
-    double sum = 0.0;
+  const Eigen::Index nsv = sv_t_.cols(), d = sv_t_.rows();
+  // RBF kernel values one spatially compact block of support vectors at a
+  // time, feature-major so the distances and exp vectorise, on the stack (no
+  // heap allocation per call). A block whose bounding box is so far from x
+  // that all its terms together are below kSkip (absolute, on the decision
+  // values) is skipped: exp(-gamma * d_min^2) * sum |coef| < kSkip.
+  constexpr double kSkip = 1e-15;
+  Eigen::Array<double, kSvBlock, 1> kv;
+  for (Eigen::Index b = 0, s0 = 0; s0 < nsv; ++b, s0 += kSvBlock) {
+    double dmin2 = 0.0;
     for (Eigen::Index c = 0; c < d; ++c) {
-      const double diff = x[c] - sv[c];
-      sum += diff * diff;
+      const double lo = box_lo_(c, b), hi = box_hi_(c, b);
+      const double gap = x[c] < lo ? lo - x[c] : (x[c] > hi ? x[c] - hi : 0.0);
+      dmin2 += gap * gap;
     }
-    const double kv = std::exp(-p_.gamma * sum);
-    const int ci = sv_class_[s];
-    // libsvm layout: an SV of class i holds the coefficient of pair (i, j) in
-    // row j - 1 when j > i and in row j when j < i.
-    for (int j = 0; j < nc; ++j) {
-      if (j == ci) continue;
-      const double coef = j > ci ? p_.dual_coef(j - 1, s) : p_.dual_coef(j, s);
-      dec[j > ci ? pair_index(ci, j, nc) : pair_index(j, ci, nc)] += coef * kv;
+    if (std::exp(-p_.gamma * dmin2) * block_coef_l1_[b] < kSkip) continue;
+    const Eigen::Index n = std::min<Eigen::Index>(kSvBlock, nsv - s0);
+    auto k = kv.head(n);
+    k.setZero();
+    for (Eigen::Index c = 0; c < d; ++c) k += (sv_t_.row(c).segment(s0, n).transpose().array() - x[c]).square();
+    k = (k * -p_.gamma).exp();
+    if (nc == 2) {
+      dec[0] += (coef_t_.row(0).segment(s0, n).transpose().array() * k).sum();
+      continue;
+    }
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const Eigen::Index s = s0 + i;
+      const int ci = sv_class_[order_[s]];
+      // libsvm layout: an SV of class i holds the coefficient of pair (i, j) in
+      // row j - 1 when j > i and in row j when j < i.
+      for (int j = 0; j < nc; ++j) {
+        if (j == ci) continue;
+        const double coef = j > ci ? coef_t_(j - 1, s) : coef_t_(j, s);
+        dec[j > ci ? pair_index(ci, j, nc) : pair_index(j, ci, nc)] += coef * k[i];
+      }
     }
   }
   for (int q = 0; q < npair; ++q) dec[q] += p_.intercept[q];

@@ -11,15 +11,6 @@ constexpr double kNegInf = -std::numeric_limits<double>::infinity();
 
 double safe_log(double p) { return p > 0 ? std::log(p) : kNegInf; }
 
-double logsumexp(const double* v, int n) {
-  double m = kNegInf;
-  for (int i = 0; i < n; ++i) m = std::max(m, v[i]);
-  if (m == kNegInf) return kNegInf;
-  double s = 0;
-  for (int i = 0; i < n; ++i) s += std::exp(v[i] - m);
-  return m + std::log(s);
-}
-
 void check_rows(const RowMatrixXd& M, const char* name, bool allow_zero_rows) {
   for (Eigen::Index r = 0; r < M.rows(); ++r) {
     double s = 0;
@@ -48,6 +39,9 @@ DiscreteHmm::DiscreteHmm(const std::vector<double>& start, const RowMatrixXd& tr
   for (Eigen::Index i = 0; i < S; ++i) log_start_[i] = safe_log(start[i]);
   log_trans_ = trans.unaryExpr([](double p) { return safe_log(p); });
   log_emit_ = emission.unaryExpr([](double p) { return safe_log(p); });
+  start_ = start;
+  trans_ = trans;
+  emit_t_ = emission.transpose();
 }
 
 void DiscreteHmm::check(const int* obs, int T) const {
@@ -57,19 +51,56 @@ void DiscreteHmm::check(const int* obs, int T) const {
       throw InvalidArgument("HMM: symbol " + std::to_string(obs[t]) + " outside 0.." + std::to_string(n_symbols() - 1));
 }
 
+// The forward algorithm with per-step normalisation (Rabiner's scaling):
+// alpha is kept as a distribution over states and log P(obs) is the sum of
+// the logs of the normalisers, so nothing underflows however long the
+// sequence, with no exp/log per transition (the log-space recursion needs
+// S^2 of each per step). Small models use a stack buffer: no heap allocation.
 double DiscreteHmm::log_likelihood(const int* obs, int T) const {
   check(obs, T);
   const int S = n_states();
-  std::vector<double> alpha(S), next(S), tmp(S);
-  for (int i = 0; i < S; ++i) alpha[i] = log_start_[i] + log_emit_(i, obs[0]);
-  for (int t = 1; t < T; ++t) {
-    for (int j = 0; j < S; ++j) {
-      for (int i = 0; i < S; ++i) tmp[i] = alpha[i] + log_trans_(i, j);
-      next[j] = logsumexp(tmp.data(), S) + log_emit_(j, obs[t]);
-    }
-    alpha.swap(next);
+  constexpr int kStack = 32;
+  double stack_buf[2 * kStack];
+  std::vector<double> heap_buf;
+  double* buf = stack_buf;
+  if (S > kStack) {
+    heap_buf.resize(2 * static_cast<size_t>(S));
+    buf = heap_buf.data();
   }
-  return logsumexp(alpha.data(), S);
+  double* alpha = buf;
+  double* next = buf + S;
+  // log P = sum of the logs of the normalisers; they are multiplied and the
+  // log taken only when the product nears underflow (and at the end).
+  double ll = 0.0, prod = 1.0;
+  double c = 0.0;
+  const double* e = emit_t_.data() + static_cast<Eigen::Index>(obs[0]) * S;
+  for (int i = 0; i < S; ++i) c += (alpha[i] = start_[i] * e[i]);
+  if (!(c > 0)) return kNegInf;
+  prod = c;
+  for (int i = 0; i < S; ++i) alpha[i] /= c;
+  for (int t = 1; t < T; ++t) {
+    e = emit_t_.data() + static_cast<Eigen::Index>(obs[t]) * S;
+    // next_j = sum_i alpha_i P(i -> j), summed over i in order as a row
+    // update (vectorises over j; the same arithmetic as a dot product per j).
+    for (int j = 0; j < S; ++j) next[j] = 0.0;
+    for (int i = 0; i < S; ++i) {
+      const double a = alpha[i];
+      const double* row = trans_.data() + static_cast<Eigen::Index>(i) * S;
+      for (int j = 0; j < S; ++j) next[j] += a * row[j];
+    }
+    c = 0.0;
+    for (int j = 0; j < S; ++j) c += (next[j] *= e[j]);
+    if (!(c > 0)) return kNegInf;
+    prod *= c;
+    if (prod < 1e-200) {
+      ll += std::log(prod);
+      prod = 1.0;
+    }
+    const double inv = 1.0 / c;
+    for (int j = 0; j < S; ++j) alpha[j] = next[j] * inv;
+  }
+  ll += std::log(prod);
+  return ll;
 }
 
 double DiscreteHmm::viterbi(const int* obs, int T, int* path) const {

@@ -16,11 +16,6 @@ bool joint_xy(const double* joints, int j, double min_conf, Vec2& out) {
 }
 }  // namespace
 
-bool joint_present(const double* p, double min_conf) {
-  return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]) && !(p[0] == 0.0 && p[1] == 0.0) &&
-         p[2] >= min_conf;
-}
-
 double shoulder_width_px(const double* joints, double min_conf) {
   Vec2 r, l;
   if (!joint_xy(joints, body25::kRShoulder, min_conf, r) || !joint_xy(joints, body25::kLShoulder, min_conf, l))

@@ -31,7 +31,21 @@ class KnnClassifier {
 
  private:
   void predict_proba_1d(double x, double* probs) const;
+  void build_tree();
   RowMatrixXd X_;
+  // Multi-dimensional queries: a k-d tree over the training points (leaves of
+  // kLeaf points, rows of xp_ in leaf order, orig_ = their training index),
+  // searched for the k smallest (distance, training index): the same
+  // neighbours as the brute-force scan in index order, ties included.
+  static constexpr int kLeaf = 8;
+  struct KdNode {
+    int begin, end;    // rows of xp_
+    int left, right;   // children (-1: leaf)
+  };
+  RowMatrixXd xp_;                 // training points in leaf order
+  std::vector<int> orig_;          // leaf order -> training index
+  std::vector<KdNode> nodes_;
+  RowMatrixXd box_lo_, box_hi_;    // per node bounding box (n_nodes x d)
   std::vector<int> class_index_;  // per training point, index into classes_
   std::vector<int> classes_;      // sorted unique labels
   int k_;
@@ -76,8 +90,16 @@ class SvcClassifier {
   void predict_proba(const double* x, double* probs) const;
 
  private:
+  static constexpr int kSvBlock = 32;
+  void build_blocks();
   SvcParams p_;
-  std::vector<int> sv_class_;  // class index of each support vector
+  std::vector<int> sv_class_;  // class index of each support vector (original order)
+  // Evaluation layout: support vectors in k-d leaf order, transposed (d x n_sv,
+  // one contiguous row per feature), their coefficients likewise, and per block
+  // of kSvBlock the bounding box and the L1 norm of the coefficients.
+  std::vector<Eigen::Index> order_;  // evaluation position -> original index
+  RowMatrixXd sv_t_, coef_t_, box_lo_, box_hi_;
+  std::vector<double> block_coef_l1_;
 };
 
 /// Any classifier of the thesis's model selection.

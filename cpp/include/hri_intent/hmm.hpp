@@ -1,5 +1,6 @@
-// Discrete-emission hidden Markov models in log space (thesis Sec. 3.4.2,
-// "Gesture sequence classifier"): forward log-likelihood and Viterbi.
+// Discrete-emission hidden Markov models (thesis Sec. 3.4.2, "Gesture
+// sequence classifier"): forward log-likelihood (scaled, underflow-free) and
+// Viterbi (log space).
 #pragma once
 
 #include <vector>
@@ -29,7 +30,9 @@ class DiscreteHmm {
  private:
   void check(const int* obs, int T) const;
   std::vector<double> log_start_;
-  RowMatrixXd log_trans_, log_emit_;
+  RowMatrixXd log_trans_, log_emit_;  // Viterbi (log space)
+  std::vector<double> start_;
+  RowMatrixXd trans_, emit_t_;        // forward (scaled, linear); emissions transposed: one row per symbol
 };
 
 }  // namespace hri_intent

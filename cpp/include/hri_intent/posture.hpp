@@ -2,12 +2,17 @@
 // Body joints: BODY_25 rows of (x_px, y_px, confidence); a missing joint is (0, 0, 0).
 #pragma once
 
+#include <cmath>
+
 #include "hri_intent/common.hpp"
 
 namespace hri_intent {
 
 /// A joint is present when x, y, c are finite, (x, y) != (0, 0) and c >= min_confidence.
-bool joint_present(const double* xyc, double min_confidence);
+inline bool joint_present(const double* p, double min_confidence) {
+  return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]) && !(p[0] == 0.0 && p[1] == 0.0) &&
+         p[2] >= min_confidence;
+}
 
 /// Thesis feature (eq. 3.26): |x_RShoulder - x_LShoulder| in pixels; NaN when a shoulder is missing.
 /// `joints` points at 25 * 3 doubles (row-major).
