@@ -38,7 +38,8 @@ add_library(hri_intent_core STATIC
   cpp/src/signal.cpp
   cpp/src/hmm.cpp
   cpp/src/segment_angles.cpp
-  cpp/src/gesture.cpp)
+  cpp/src/gesture.cpp
+  cpp/src/pipeline.cpp)
 target_include_directories(hri_intent_core PUBLIC cpp/include)
 target_link_libraries(hri_intent_core PUBLIC Eigen3::Eigen)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
@@ -59,7 +60,7 @@ if(HRI_INTENT_BUILD_PYTHON)
   find_package(Python REQUIRED COMPONENTS Interpreter Development.Module)
   find_package(pybind11 CONFIG REQUIRED)
   pybind11_add_module(_core MODULE bindings/module.cpp bindings/bind_geometry.cpp
-  bindings/bind_classifiers.cpp bindings/bind_intent.cpp bindings/bind_gesture.cpp)
+  bindings/bind_classifiers.cpp bindings/bind_intent.cpp bindings/bind_gesture.cpp bindings/bind_pipeline.cpp)
   target_link_libraries(_core PRIVATE hri_intent_core)
   install(TARGETS _core DESTINATION hri_intent)
 endif()

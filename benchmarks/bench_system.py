@@ -41,6 +41,25 @@ def _replay(quick: bool) -> list[dict]:
     recs = RECORDINGS[:3] if quick else RECORDINGS
     frames = {rel: list(thesis_csv_frames(THESIS / rel)) for rel in recs}
     n_pf = sum(len(f.people) for fs in frames.values() for f in fs)
+    # ours, core: the streaming pipeline (potential intent, engagement, gestures) over whole recordings
+    from hri_intent import _core
+
+    arrays = {}
+    for rel, fs in frames.items():
+        t = np.array([f.t_s for f in fs])
+        j = np.stack([f.people[0].joints if f.people else np.zeros((25, 3)) for f in fs])[:, None].copy()
+        ids = np.array([[0 if f.people else -1] for f in fs], np.int32)
+        arrays[rel] = (t, ids, j)
+    probe = InteractionSystem(config=SystemConfig(gate="open"), robot=RecordingRobot())
+    core_best = float("inf")
+    for _ in range(1 if quick else 5):
+        t0 = time.perf_counter()
+        for t, ids, j in arrays.values():
+            p = _core.Pipeline(probe.intent.model, probe.gestures.classifier, gate_open=True)
+            p.replay(t, ids, j)
+        core_best = min(core_best, time.perf_counter() - t0)
+    core_us = core_best / n_pf * 1e6
+    # ours, Python: InteractionSystem (tracker, events, behaviour in Python around the core pipeline)
     movements = []
     best = float("inf")
     for _ in range(1 if quick else 3):
@@ -73,9 +92,12 @@ def _replay(quick: bool) -> list[dict]:
                 if sel.sum() >= 6:
                     reference_pipeline(t[sel], j[sel], gknn, hmms)
     ref = (time.perf_counter() - t0) / n_pf * 1e6
-    return [{"name": "replay_per_person_frame", "ours_us": ours, "reference_us": ref, "ratio": ref / ours,
-             "reference": f"thesis-style Python path over the same {n_pf} person-frames ({len(frames)} recordings, "
-                          f"{len(movements)} gestures); ours = {1e6 / ours:,.0f} person-frames/s"}]
+    what = f"thesis-style Python path over the same {n_pf} person-frames ({len(frames)} recordings, {len(movements)} gestures)"
+    return [{"name": "replay_per_person_frame", "ours_us": core_us, "reference_us": ref, "ratio": ref / core_us,
+             "reference": f"{what}; ours = core Pipeline.replay, {1e6 / core_us:,.0f} person-frames/s on one core"},
+            {"name": "replay_python_system_per_person_frame", "ours_us": ours, "reference_us": ref, "ratio": ref / ours,
+             "reference": f"the same; ours = InteractionSystem.step per frame (Python tracker, events, behaviour), "
+                          f"{1e6 / ours:,.0f} person-frames/s"}]
 
 
 def _skeleton(cx, cy, phase):

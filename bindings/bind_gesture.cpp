@@ -37,7 +37,10 @@ std::vector<BodyFrame> to_frames(const DArray& t, const DArray& joints) {
   return f;
 }
 
-py::dict result_dict(const GestureResult& r) {
+
+}  // namespace
+
+py::dict gesture_result_dict(const GestureResult& r) {
   py::dict d;
   d["model"] = r.model;
   d["start_s"] = r.start_s;
@@ -59,7 +62,6 @@ py::dict result_dict(const GestureResult& r) {
   return d;
 }
 
-}  // namespace
 
 void bind_gesture(py::module_& m) {
   m.def("_bench_gesture_classify",
@@ -167,7 +169,7 @@ void bind_gesture(py::module_& m) {
                py::gil_scoped_release release;
                r = c.classify(f);
              }
-             return result_dict(r);
+             return gesture_result_dict(r);
            }, py::arg("t"), py::arg("joints"), "Classify one finished gesture (frames in time order).")
       .def("classify_all", [](const GestureClassifier& c, const DArray& t, const DArray& j) {
              const auto f = to_frames(t, j);
@@ -177,11 +179,11 @@ void bind_gesture(py::module_& m) {
                rs = c.classify_all(f);
              }
              py::list out;
-             for (const auto& r : rs) out.append(result_dict(r));
+             for (const auto& r : rs) out.append(gesture_result_dict(r));
              return out;
            }, py::arg("t"), py::arg("joints"), "All gestures of one finished movement (label sequence split by the bank).")
       .def("classify_labels", [](const GestureClassifier& c, const std::vector<int>& labels) {
-             return result_dict(c.classify_labels(labels));
+             return gesture_result_dict(c.classify_labels(labels));
            }, py::arg("labels"));
 
   py::class_<GestureStream>(m, "GestureStream", "Per-person streaming gesture detector")
@@ -195,7 +197,7 @@ void bind_gesture(py::module_& m) {
              std::vector<GestureResult> rs;
              py::list out;
              if (s.feed(f, rs))
-               for (const auto& r : rs) out.append(result_dict(r));
+               for (const auto& r : rs) out.append(gesture_result_dict(r));
              return out;
            },
            py::arg("t"), py::arg("joints"), "Feed one frame; returns the gestures of a movement that just ended (often []).")
@@ -210,7 +212,7 @@ void bind_gesture(py::module_& m) {
                  if (s.feed(f, rs)) found.insert(found.end(), rs.begin(), rs.end());
              }
              py::list out;
-             for (const auto& r : found) out.append(result_dict(r));
+             for (const auto& r : found) out.append(gesture_result_dict(r));
              return out;
            },
            py::arg("t"), py::arg("joints"), "Feed a whole recording; returns the gestures that ended.")
@@ -218,7 +220,7 @@ void bind_gesture(py::module_& m) {
              std::vector<GestureResult> rs;
              py::list out;
              if (s.flush(rs))
-               for (const auto& r : rs) out.append(result_dict(r));
+               for (const auto& r : rs) out.append(gesture_result_dict(r));
              return out;
            })
       .def("reset", &GestureStream::reset)

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "hri_intent/classifiers.hpp"
+#include "hri_intent/gesture.hpp"
 #include "hri_intent/common.hpp"
 
 namespace py = pybind11;
@@ -66,6 +67,9 @@ double bench_median_us(F&& f, int number, int repeat) {
   return us[us.size() / 2];
 }
 
+/// A finished gesture as a dict (model, start_s, end_s, log_likelihoods, margin, hmm_model, segments).
+py::dict gesture_result_dict(const GestureResult& r);
+
 /// A core KnnClassifier / SvcClassifier held by a Python object.
 Classifier to_classifier(const py::object& o, const char* name);
 
@@ -73,5 +77,6 @@ void bind_geometry(py::module_& m);
 void bind_classifiers(py::module_& m);
 void bind_intent(py::module_& m);
 void bind_gesture(py::module_& m);
+void bind_pipeline(py::module_& m);
 
 }  // namespace hri_intent::bind

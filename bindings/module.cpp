@@ -9,4 +9,5 @@ PYBIND11_MODULE(_core, m) {
   hri_intent::bind::bind_classifiers(m);
   hri_intent::bind::bind_intent(m);
   hri_intent::bind::bind_gesture(m);
+  hri_intent::bind::bind_pipeline(m);
 }

@@ -235,3 +235,31 @@ def test_demo_runs_the_whole_system(tmp_path, capsys):
 def test_run_cli_errors_cleanly(tmp_path, capsys):
     assert main(["run", "--source", str(tmp_path / "nothing.csv")]) == 2
     assert "source not found" in capsys.readouterr().err
+
+
+def test_core_replay_gives_the_systems_gestures(thesis_dir):
+    # The core pipeline over whole recordings (the replay benchmark's path)
+    # finds the same gestures at the same times as InteractionSystem.
+    from hri_intent import _core
+    from hri_intent.recordings import read_thesis_recording
+
+    for rel in ("hi_rigth_gesture/hi_r1.csv", "handshake_rigth_gesture/handshake_r2.csv", "bow_gesture/bow.csv"):
+        rec = read_thesis_recording(thesis_dir / rel)
+        s = InteractionSystem(config=SystemConfig(gate="open"), robot=RecordingRobot())
+        events = list(s.run(thesis_csv_frames(thesis_dir / rel)))
+        want = [(e["label"], e["start_s"]) for e in events if e["type"] == "gesture"]
+        ids = np.where((rec.joints[..., :2] != 0).any(axis=(1, 2)), 0, -1)[:, None].astype(np.int32)
+        p = _core.Pipeline(s.intent.model, s.gestures.classifier, gate_open=True)
+        got = [(s.gestures.names[e["gesture"]["model"]], round(e["gesture"]["start_s"], 3))
+               for e in p.replay(rec.time_s, ids, rec.joints[:, None].copy()) if e["type"] == "gesture"]
+        assert got == want and len(got) >= 1, rel
+
+
+def test_core_pipeline_rejects_bad_arrays():
+    from hri_intent import _core
+
+    s = InteractionSystem(robot=RecordingRobot())
+    with pytest.raises(ValueError, match="joints: expected shape"):
+        s.pipeline.replay(np.zeros(3), np.zeros((3, 1), np.int32), np.zeros((3, 1, 24, 3)))
+    with pytest.raises(ValueError, match="engagement times"):
+        _core.Pipeline(s.intent.model, s.gestures.classifier, engage_after_s=0.0)

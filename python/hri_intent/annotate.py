@@ -42,13 +42,13 @@ def draw_frame(frame: Frame, system, recent_events: list[dict]) -> np.ndarray:
             continue
         j = st.joints
         ok = (j[:, 0] != 0) | (j[:, 1] != 0)
-        colour = (0, 200, 0) if st.engagement.engaged or system.config.gate == "open" else (0, 160, 255)
+        colour = (0, 200, 0) if st.engaged or system.config.gate == "open" else (0, 160, 255)
         for a, b in _BONES:
             if ok[a] and ok[b]:
                 cv2.line(img, (int(j[a, 0]), int(j[a, 1])), (int(j[b, 0]), int(j[b, 1])), colour, 2)
         anchor = j[1] if ok[1] else j[ok][0] if ok.any() else np.array([10, 20])
         r = st.intent
-        lines = [f"id {pid} {st.engagement.state.value}"]
+        lines = [f"id {pid} {st.state.value}"]
         if r is not None:
             lines.append(f"gaze {_fmt(r.gaze)} head {_fmt(r.head)} post {_fmt(r.posture)} fused {_fmt(r.fused)}")
         if st.last_gesture is not None:

@@ -21,7 +21,8 @@ from . import _core
 from .bundle import BundleError, load_bundle
 from .config import IntentConfig
 
-__all__ = ["FaceObservation", "PersonObservation", "IntentResult", "PotentialIntentDetector", "face_from_openface"]
+__all__ = ["FaceObservation", "PersonObservation", "IntentResult", "PotentialIntentDetector", "face_from_openface",
+           "observation_arrays", "results_from_arrays"]
 
 
 @dataclass(frozen=True)
@@ -117,35 +118,47 @@ class PotentialIntentDetector:
 
     def score(self, people: Sequence[PersonObservation]) -> list[IntentResult]:
         """Score every person of one frame."""
-        n = len(people)
-        face_present = np.zeros(n, bool)
-        body_present = np.zeros(n, bool)
-        eyes_valid = np.zeros(n, bool)
-        pos = np.zeros((n, 3))
-        pos[:, 2] = 1.0
-        rot = np.tile(np.eye(3), (n, 1, 1))
-        gl = np.zeros((n, 3))
-        gr = np.zeros((n, 3))
-        joints = np.zeros((n, 25, 3))
-        for i, person in enumerate(people):
-            if person.face is not None:
-                face_present[i] = True
-                pos[i] = np.asarray(person.face.head_position_m, float).reshape(3)
-                rot[i] = np.asarray(person.face.head_rotation, float).reshape(3, 3)
-                if person.face.gaze_left is not None and person.face.gaze_right is not None:
-                    gl[i] = np.asarray(person.face.gaze_left, float).reshape(3)
-                    gr[i] = np.asarray(person.face.gaze_right, float).reshape(3)
-                    eyes_valid[i] = bool(np.all(np.isfinite(gl[i])) and np.all(np.isfinite(gr[i])) and
-                                         np.linalg.norm(gl[i]) > 0 and np.linalg.norm(gr[i]) > 0)
-            if person.joints is not None:
-                j = np.asarray(person.joints, float)
-                if j.shape != (25, 3):
-                    raise ValueError(f"person {i}: joints must have shape (25, 3) (BODY_25), got {j.shape}")
-                body_present[i] = True
-                joints[i] = j
-        r = self.score_arrays(face_present, pos, rot, gl, gr, eyes_valid, joints, body_present)
-        return [
-            IntentResult(float(r["gaze"][i]), float(r["head"][i]), float(r["posture"][i]), float(r["fused"][i]),
-                         bool(r["potential_intent"][i]), _measured(int(r["measured"][i])), float(r["gaze_distance_m"][i]))
-            for i in range(n)
-        ]
+        r = self.score_arrays(*observation_arrays(people))
+        return results_from_arrays(r, len(people))
+
+
+def observation_arrays(people: Sequence[PersonObservation]) -> tuple[np.ndarray, ...]:
+    """(face_present, head_position_m, head_rotation, gaze_left, gaze_right, eyes_valid, joints, body_present)
+    for the core's batch entry points (absent values are placeholders with their flag cleared)."""
+    n = len(people)
+    face_present = np.zeros(n, bool)
+    body_present = np.zeros(n, bool)
+    eyes_valid = np.zeros(n, bool)
+    pos = np.zeros((n, 3))
+    pos[:, 2] = 1.0
+    rot = np.tile(np.eye(3), (n, 1, 1))
+    gl = np.zeros((n, 3))
+    gr = np.zeros((n, 3))
+    joints = np.zeros((n, 25, 3))
+    for i, person in enumerate(people):
+        if person.face is not None:
+            face_present[i] = True
+            pos[i] = np.asarray(person.face.head_position_m, float).reshape(3)
+            rot[i] = np.asarray(person.face.head_rotation, float).reshape(3, 3)
+            if person.face.gaze_left is not None and person.face.gaze_right is not None:
+                gl[i] = np.asarray(person.face.gaze_left, float).reshape(3)
+                gr[i] = np.asarray(person.face.gaze_right, float).reshape(3)
+                eyes_valid[i] = bool(np.all(np.isfinite(gl[i])) and np.all(np.isfinite(gr[i])) and
+                                     np.linalg.norm(gl[i]) > 0 and np.linalg.norm(gr[i]) > 0)
+        if person.joints is not None:
+            j = np.asarray(person.joints, float)
+            if j.shape != (25, 3):
+                raise ValueError(f"person {i}: joints must have shape (25, 3) (BODY_25), got {j.shape}")
+            body_present[i] = True
+            joints[i] = j
+    return face_present, pos, rot, gl, gr, eyes_valid, joints, body_present
+
+
+def results_from_arrays(r: dict, n: int) -> list[IntentResult]:
+    gd = r.get("gaze_distance_m")
+    return [
+        IntentResult(float(r["gaze"][i]), float(r["head"][i]), float(r["posture"][i]), float(r["fused"][i]),
+                     bool(r["potential_intent"][i]), _measured(int(r["measured"][i])),
+                     float(gd[i]) if gd is not None else float("nan"))
+        for i in range(n)
+    ]

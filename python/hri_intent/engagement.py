@@ -17,7 +17,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 from enum import Enum
 
-__all__ = ["EngagementConfig", "EngagementState", "Engagement"]
+from . import _core
+
+__all__ = ["EngagementConfig", "EngagementState", "Engagement", "state_from_core"]
 
 
 class EngagementState(str, Enum):
@@ -42,32 +44,34 @@ class EngagementConfig:
         return self
 
 
+_STATES = [EngagementState.UNKNOWN, EngagementState.DISENGAGED, EngagementState.ENGAGING, EngagementState.ENGAGED,
+           EngagementState.DISENGAGING]
+
+
+def state_from_core(code: int) -> EngagementState:
+    return _STATES[code]
+
+
 class Engagement:
-    """One person's engagement; feed it each frame's potential intent."""
+    """One person's engagement (the core's, hri_intent._core.Engagement); feed it each frame's potential intent."""
 
     def __init__(self, config: EngagementConfig | None = None):
         self.config = (config or EngagementConfig()).validate()
-        self.level = 0.0
-        self.engaged = False
-        self.state = EngagementState.UNKNOWN
-        self._last_t: float | None = None
+        self._core = _core.Engagement()
+
+    @property
+    def level(self) -> float:
+        return self._core.level
+
+    @property
+    def engaged(self) -> bool:
+        return self._core.engaged
+
+    @property
+    def state(self) -> EngagementState:
+        return state_from_core(self._core.state)
 
     def update(self, t: float, potential_intent: bool) -> bool:
         """Advance to time ``t`` (s); returns True when ``engaged`` changed."""
         c = self.config
-        dt = 0.0 if self._last_t is None else min(max(t - self._last_t, 0.0), c.max_gap_s)
-        self._last_t = t if self._last_t is None else max(t, self._last_t)
-        if potential_intent:
-            self.level = min(1.0, self.level + dt / c.engage_after_s)
-        else:
-            self.level = max(0.0, self.level - dt / c.disengage_after_s)
-        was = self.engaged
-        if self.level >= 1.0:
-            self.engaged = True
-        elif self.level <= 0.0:
-            self.engaged = False
-        if self.engaged:
-            self.state = EngagementState.ENGAGED if potential_intent or self.level >= 1.0 else EngagementState.DISENGAGING
-        else:
-            self.state = EngagementState.ENGAGING if potential_intent else EngagementState.DISENGAGED
-        return self.engaged != was
+        return self._core.update(c.engage_after_s, c.disengage_after_s, c.max_gap_s, float(t), bool(potential_intent))

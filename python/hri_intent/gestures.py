@@ -111,7 +111,8 @@ class GestureDetector:
             s = self._streams[person] = _core.GestureStream(self.classifier)
         return s
 
-    def _event(self, person: int, r: dict) -> GestureEvent:
+    def event_from_result(self, person: int, r: dict) -> GestureEvent:
+        """A GestureEvent from a core result dict (GestureStream / Pipeline)."""
         ll = np.asarray(r["log_likelihoods"], float)
         finite = ll[np.isfinite(ll)]
         top = finite.max()
@@ -124,19 +125,19 @@ class GestureDetector:
 
     def feed(self, person: int, t: float, joints: np.ndarray) -> list[GestureEvent]:
         """Feed one frame of one person; returns the gestures that just ended (usually none)."""
-        return [self._event(person, r) for r in self._stream(person).feed(float(t), np.asarray(joints, float))]
+        return [self.event_from_result(person, r) for r in self._stream(person).feed(float(t), np.asarray(joints, float))]
 
     def feed_recording(self, t: np.ndarray, joints: np.ndarray, person: int = 0, flush: bool = True) -> list[GestureEvent]:
         s = self._stream(person)
-        out = [self._event(person, r) for r in s.feed_many(np.asarray(t, float), np.asarray(joints, float))]
+        out = [self.event_from_result(person, r) for r in s.feed_many(np.asarray(t, float), np.asarray(joints, float))]
         if flush:
-            out.extend(self._event(person, r) for r in s.flush())
+            out.extend(self.event_from_result(person, r) for r in s.flush())
         return out
 
     def flush(self, person: int) -> list[GestureEvent]:
         """End the movement in progress of one person now (end of a source)."""
         s = self._streams.get(person)
-        return [] if s is None else [self._event(person, r) for r in s.flush()]
+        return [] if s is None else [self.event_from_result(person, r) for r in s.flush()]
 
     def forget(self, person: int) -> None:
         self._streams.pop(person, None)

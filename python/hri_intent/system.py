@@ -25,10 +25,11 @@ from typing import Any, Iterable, Iterator
 
 import numpy as np
 
+from . import _core
 from .bundle import load_bundle
 from .config import IntentConfig
-from .detector import IntentResult, PersonObservation, PotentialIntentDetector
-from .engagement import Engagement, EngagementConfig
+from .detector import IntentResult, PotentialIntentDetector, observation_arrays, results_from_arrays
+from .engagement import EngagementConfig, EngagementState, state_from_core
 from .gestures import GestureDetector, GestureEvent, GestureSettings
 from .openpose import PersonTracker
 from .robot import Behaviour, BehaviourConfig, ConsoleRobot, Robot
@@ -60,9 +61,10 @@ class SystemConfig:
 @dataclass
 class PersonState:
     pid: int
-    engagement: Engagement
     first_t: float
     last_t: float
+    engaged: bool = False
+    state: EngagementState = EngagementState.UNKNOWN
     intent: IntentResult | None = None
     joints: np.ndarray | None = None
     last_gesture: GestureEvent | None = None
@@ -73,7 +75,12 @@ def _num(x: float) -> float | None:
 
 
 class InteractionSystem:
-    """Feed it :class:`~hri_intent.sources.Frame` objects in time order."""
+    """Feed it :class:`~hri_intent.sources.Frame` objects in time order.
+
+    The per-person work (potential intent, engagement, gesture streams) runs
+    in the core (``hri_intent._core.Pipeline``); ids come from the tracker
+    here and the behaviour runs here.
+    """
 
     def __init__(self, bundle: str | Path | dict | None = None, config: SystemConfig | None = None,
                  robot: Robot | None = None):
@@ -81,6 +88,10 @@ class InteractionSystem:
         b = bundle if isinstance(bundle, dict) else load_bundle(bundle)
         self.intent = PotentialIntentDetector(b, self.config.intent)
         self.gestures = GestureDetector(b, self.config.gestures)
+        e = self.config.engagement
+        self.pipeline = _core.Pipeline(self.intent.model, self.gestures.classifier, e.engage_after_s, e.disengage_after_s,
+                                       e.max_gap_s, self.config.gate == "open", self.config.person_unseen_s,
+                                       self.config.max_people)
         self.robot = robot if robot is not None else ConsoleRobot()
         self.behaviour = Behaviour(self.robot, self.config.behaviour)
         self.tracker = PersonTracker(max_unseen_s=self.config.person_unseen_s)
@@ -91,7 +102,7 @@ class InteractionSystem:
 
     # ------------------------------------------------------------ helpers
     def _engaged(self, pid: int) -> bool:
-        return self.config.gate == "open" or self.people[pid].engagement.engaged
+        return self.config.gate == "open" or self.people[pid].engaged
 
     def partner(self) -> int | None:
         """The person the robot serves: the current one while engaged, else the best-scored engaged one."""
@@ -115,11 +126,30 @@ class InteractionSystem:
         return {"type": "gesture", "t": round(t, 3), "person": e.person, "label": e.label, "score": _num(e.score),
                 "start_s": round(e.start_s, 3), "end_s": round(e.end_s, 3), "rule": e.rule}
 
-    def _leave(self, pid: int, t: float, events: list) -> list[GestureEvent]:
-        st = self.people.pop(pid)
-        self.gestures.forget(pid)  # a half-seen movement is dropped with its person
-        events.append({"type": "person_left", "t": round(t, 3), "person": pid, "seen_s": round(st.last_t - st.first_t, 3)})
-        return []
+    def _core_events(self, evs: list[dict], gestures: list[GestureEvent]) -> list[dict[str, Any]]:
+        out: list[dict[str, Any]] = []
+        for e in evs:
+            kind, t, pid = e["type"], round(e["t"], 3), e["person"]
+            if kind == "person_appeared":
+                self.people[pid] = PersonState(pid, e["t"], e["t"])
+                out.append({"type": kind, "t": t, "person": pid})
+                if self.config.gate == "open":
+                    out.append({"type": "intent_changed", "t": t, "person": pid, "intent": True, "score": None,
+                                "state": "gate_open"})
+            elif kind == "person_left":
+                st = self.people.pop(pid, None)
+                out.append({"type": kind, "t": t, "person": pid,
+                            "seen_s": round(st.last_t - st.first_t, 3) if st is not None else None})
+            elif kind == "intent_changed":
+                out.append({"type": kind, "t": t, "person": pid, "intent": e["intent"], "score": _num(e["score"]),
+                            "state": state_from_core(e["state"]).value})
+            else:
+                g = self.gestures.event_from_result(pid, e["gesture"])
+                if g.label in self.gestures.names[:-1]:
+                    gestures.append(g)
+                    if pid in self.people:
+                        self.people[pid].last_gesture = g
+        return out
 
     # ------------------------------------------------------------ the loop
     def step(self, frame: Frame) -> list[dict[str, Any]]:
@@ -129,32 +159,21 @@ class InteractionSystem:
             self.skipped_frames += 1
             return []
         self.t, self.frames = t, self.frames + 1
-        events: list[dict[str, Any]] = []
         people = [p for p in frame.people if p.joints is not None][: self.config.max_people]
         ids = self.tracker.update(t, [np.asarray(p.joints, float) for p in people])
-        for pid in sorted(set(self.people) - self.tracker.active_ids()):
-            self._leave(pid, t, events)
-        seen = [(pid, p) for pid, p in zip(ids, people) if pid >= 0]
-        results = self.intent.score([p for _, p in seen]) if seen else []
+        arrays = observation_arrays(people)
+        scores, evs = self.pipeline.step(t, np.asarray(ids, np.int32), *arrays)
         gestures: list[GestureEvent] = []
-        for (pid, obs), r in zip(seen, results):
+        events = self._core_events(evs, gestures)
+        results = results_from_arrays(scores, len(people))
+        for pid, r, obs in zip(ids, results, people):
             st = self.people.get(pid)
             if st is None:
-                st = self.people[pid] = PersonState(pid, Engagement(self.config.engagement), t, t)
-                events.append({"type": "person_appeared", "t": round(t, 3), "person": pid})
-                if self.config.gate == "open":
-                    events.append({"type": "intent_changed", "t": round(t, 3), "person": pid, "intent": True,
-                                   "score": _num(r.fused), "state": "gate_open"})
+                continue
             st.last_t, st.intent, st.joints = t, r, obs.joints
-            if st.engagement.update(t, r.potential_intent) and self.config.gate != "open":
-                events.append({"type": "intent_changed", "t": round(t, 3), "person": pid, "intent": st.engagement.engaged,
-                               "score": _num(r.fused), "state": st.engagement.state.value})
-                if not st.engagement.engaged:
-                    self.gestures.forget(pid)  # the gate closed: drop the movement in progress
-            if self._engaged(pid):
-                for g in self.gestures.feed(pid, t, obs.joints):
-                    st.last_gesture = g
-                    gestures.append(g)
+            eng = self.pipeline.engagement(pid)
+            if eng is not None:
+                st.engaged, st.state = eng[0], state_from_core(eng[1])
         events.extend(self._gesture_event(g, t) for g in gestures)
         events.extend(self._drive(t, gestures))
         return events
@@ -162,21 +181,14 @@ class InteractionSystem:
     def _drive(self, t: float, gestures: list[GestureEvent]) -> list[dict[str, Any]]:
         partner = self.partner()
         mine = [g for g in gestures if g.person == partner]
-        out = []
         acts = self.behaviour.step(t, partner, mine[-1].label if mine else None)
-        out.extend(self._robot_events(t, acts))
-        return out
+        return self._robot_events(t, acts)
 
     def finish(self, settle_s: float | None = None) -> list[dict[str, Any]]:
         """End of the source: classify the movements in progress, then let the
         robot finish its behaviour (time advanced by at most ``settle_s``)."""
-        events: list[dict[str, Any]] = []
-        gestures = []
-        for pid in sorted(self.people):
-            if self._engaged(pid):
-                for g in self.gestures.flush(pid):
-                    self.people[pid].last_gesture = g
-                    gestures.append(g)
+        gestures: list[GestureEvent] = []
+        events = self._core_events(self.pipeline.finish(), gestures)
         events.extend(self._gesture_event(g, self.t) for g in gestures)
         events.extend(self._drive(self.t, gestures))
         c = self.config.behaviour

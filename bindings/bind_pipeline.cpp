@@ -1,0 +1,172 @@
+// The streaming pipeline (potential intent -> engagement -> gestures) and
+// engagement alone.
+#include "common.hpp"
+#include "hri_intent/pipeline.hpp"
+
+namespace hri_intent::bind {
+
+namespace {
+
+py::list events_list(const std::vector<PipelineEvent>& evs) {
+  static const char* kType[] = {"person_appeared", "person_left", "intent_changed", "gesture"};
+  py::list out;
+  for (const auto& e : evs) {
+    py::dict d;
+    d["type"] = kType[e.type];
+    d["t"] = e.t;
+    d["person"] = e.person;
+    if (e.type == PipelineEvent::kIntentChanged) {
+      d["intent"] = e.intent;
+      d["score"] = e.score;
+      d["state"] = e.state;
+    } else if (e.type == PipelineEvent::kGesture) {
+      d["gesture"] = gesture_result_dict(e.gesture);
+    }
+    out.append(d);
+  }
+  return out;
+}
+
+using BArray = py::array_t<bool, py::array::c_style | py::array::forcecast>;
+using IArray = py::array_t<int, py::array::c_style | py::array::forcecast>;
+
+}  // namespace
+
+void bind_pipeline(py::module_& m) {
+  py::class_<Engagement>(m, "Engagement", "Engagement hysteresis (evidence level in [0, 1], seconds)")
+      .def(py::init<>())
+      .def("update",
+           [](Engagement& e, double engage_after_s, double disengage_after_s, double max_gap_s, double t, bool pi) {
+             require(engage_after_s > 0 && disengage_after_s > 0 && max_gap_s > 0, "engagement times must be > 0");
+             return e.update(EngagementParams{engage_after_s, disengage_after_s, max_gap_s}, t, pi);
+           },
+           py::arg("engage_after_s"), py::arg("disengage_after_s"), py::arg("max_gap_s"), py::arg("t"),
+           py::arg("potential_intent"))
+      .def_readonly("level", &Engagement::level)
+      .def_readonly("engaged", &Engagement::engaged)
+      .def_property_readonly("state", [](const Engagement& e) { return static_cast<int>(e.state); });
+
+  py::class_<Pipeline>(m, "Pipeline", "Per-person potential intent, engagement and gestures over frames")
+      .def(py::init([](const IntentModel* im, const GestureClassifier* gc, double engage_after_s, double disengage_after_s,
+                       double max_gap_s, bool gate_open, double person_unseen_s, int max_people) {
+             PipelineConfig c;
+             c.engagement = {engage_after_s, disengage_after_s, max_gap_s};
+             c.gate_open = gate_open;
+             c.person_unseen_s = person_unseen_s;
+             c.max_people = max_people;
+             return Pipeline(im, gc, c);
+           }),
+           py::arg("intent_model"), py::arg("gesture_classifier"), py::arg("engage_after_s") = 1.0,
+           py::arg("disengage_after_s") = 1.5, py::arg("max_gap_s") = 0.5, py::arg("gate_open") = false,
+           py::arg("person_unseen_s") = 1.0, py::arg("max_people") = 16, py::keep_alive<1, 2>(), py::keep_alive<1, 3>())
+      .def("step",
+           [](Pipeline& p, double t, const IArray& ids, const BArray& face_present, const DArray& head_position_m,
+              const DArray& head_rotation, const DArray& gaze_left, const DArray& gaze_right, const BArray& eyes_valid,
+              const DArray& joints, const BArray& body_present) {
+             require(ids.ndim() == 1, "ids: expected shape (n,)");
+             const py::ssize_t n = ids.shape(0);
+             auto vec_ok = [&](const auto& a, int cols) {
+               return a.ndim() == 2 && a.shape(0) == n && a.shape(1) == cols;
+             };
+             require(face_present.ndim() == 1 && face_present.shape(0) == n && eyes_valid.ndim() == 1 &&
+                         eyes_valid.shape(0) == n && body_present.ndim() == 1 && body_present.shape(0) == n,
+                     "face_present, eyes_valid, body_present: expected shape (n,)");
+             require(vec_ok(head_position_m, 3) && vec_ok(gaze_left, 3) && vec_ok(gaze_right, 3),
+                     "head_position_m, gaze_left, gaze_right: expected shape (n, 3)");
+             require(head_rotation.ndim() == 3 && head_rotation.shape(0) == n && head_rotation.shape(1) == 3 &&
+                         head_rotation.shape(2) == 3, "head_rotation: expected shape (n, 3, 3)");
+             require(joints.ndim() == 3 && joints.shape(0) == n && joints.shape(1) == 25 && joints.shape(2) == 3,
+                     "joints: expected shape (n, 25, 3)");
+             std::vector<PersonInput> in(n);
+             for (py::ssize_t i = 0; i < n; ++i) {
+               PersonInput& q = in[i];
+               q.id = ids.data()[i];
+               q.has_face = face_present.data()[i];
+               const double* hp = head_position_m.data() + 3 * i;
+               q.face.head_position_m = Vec3(hp[0], hp[1], hp[2]);
+               q.face.head_rotation = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(head_rotation.data() + 9 * i);
+               const double* gl = gaze_left.data() + 3 * i;
+               const double* gr = gaze_right.data() + 3 * i;
+               q.face.gaze_left = Vec3(gl[0], gl[1], gl[2]);
+               q.face.gaze_right = Vec3(gr[0], gr[1], gr[2]);
+               q.face.eyes_valid = eyes_valid.data()[i];
+               q.has_body = body_present.data()[i];
+               q.joints = joints.data() + 75 * i;
+             }
+             std::vector<IntentScores> scores;
+             std::vector<PipelineEvent> evs;
+             {
+               py::gil_scoped_release release;
+               p.step(t, in.data(), static_cast<int>(n), scores, evs);
+             }
+             py::array_t<double> gaze(n), head(n), posture(n), fused(n);
+             py::array_t<bool> intent(n);
+             py::array_t<std::uint8_t> measured(n);
+             for (py::ssize_t i = 0; i < n; ++i) {
+               const IntentScores& s = scores[i];
+               gaze.mutable_data()[i] = s.gaze;
+               head.mutable_data()[i] = s.head;
+               posture.mutable_data()[i] = s.posture;
+               fused.mutable_data()[i] = s.fused;
+               intent.mutable_data()[i] = s.potential_intent;
+               measured.mutable_data()[i] = s.measured;
+             }
+             py::dict d;
+             d["gaze"] = gaze;
+             d["head"] = head;
+             d["posture"] = posture;
+             d["fused"] = fused;
+             d["potential_intent"] = intent;
+             d["measured"] = measured;
+             return py::make_tuple(d, events_list(evs));
+           },
+           py::arg("t"), py::arg("ids"), py::arg("face_present"), py::arg("head_position_m"), py::arg("head_rotation"),
+           py::arg("gaze_left"), py::arg("gaze_right"), py::arg("eyes_valid"), py::arg("joints"), py::arg("body_present"),
+           "One frame: (scores dict of arrays, events list).")
+      .def("replay",
+           [](Pipeline& p, const DArray& t, const IArray& ids, const DArray& joints) {
+             // Landmark recordings (no face): F frames, up to P people each (id -1 = nobody).
+             require(t.ndim() == 1, "t: expected shape (F,)");
+             const py::ssize_t F = t.shape(0);
+             require(ids.ndim() == 2 && ids.shape(0) == F, "ids: expected shape (F, P)");
+             const py::ssize_t P = ids.shape(1);
+             require(joints.ndim() == 4 && joints.shape(0) == F && joints.shape(1) == P && joints.shape(2) == 25 &&
+                         joints.shape(3) == 3, "joints: expected shape (F, P, 25, 3)");
+             std::vector<PipelineEvent> evs;
+             {
+               py::gil_scoped_release release;
+               std::vector<PersonInput> in(P);
+               std::vector<IntentScores> scores;
+               for (py::ssize_t f = 0; f < F; ++f) {
+                 int n = 0;
+                 for (py::ssize_t k = 0; k < P; ++k) {
+                   const int id = ids.data()[f * P + k];
+                   if (id < 0) continue;
+                   PersonInput& q = in[n++];
+                   q.id = id;
+                   q.has_face = false;
+                   q.has_body = true;
+                   q.joints = joints.data() + (f * P + k) * 75;
+                 }
+                 p.step(t.data()[f], in.data(), n, scores, evs);
+               }
+               p.finish(evs);
+             }
+             return events_list(evs);
+           },
+           py::arg("t"), py::arg("ids"), py::arg("joints"), "Whole landmark recordings through the pipeline; events.")
+      .def("finish", [](Pipeline& p) {
+             std::vector<PipelineEvent> evs;
+             p.finish(evs);
+             return events_list(evs);
+           })
+      .def("engagement", [](const Pipeline& p, int id) -> py::object {
+             const Engagement* e = p.engagement(id);
+             if (e == nullptr) return py::none();
+             return py::make_tuple(e->engaged, static_cast<int>(e->state), e->level);
+           }, py::arg("person"), "(engaged, state, level) of an active person, or None")
+      .def_property_readonly("n_active", &Pipeline::n_active)
+      .def_property_readonly("skipped_frames", &Pipeline::skipped_frames);
+}
+
+}  // namespace hri_intent::bind
