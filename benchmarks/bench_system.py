@@ -136,35 +136,39 @@ def _live(quick: bool) -> list[dict]:
         import cv2
         from skimage import data
 
-        from hri_intent.vision import MediaPipeFrontEnd, video_frames
+        from hri_intent.vision import MediaPipeFrontEnd, ParallelFrontEnd, video_frames
     except ImportError:
         return [{"name": "live_frame", "ours_us": None, "reference_us": None, "ratio": None,
                  "reference": "skipped: the vision extra is not installed"}]
     img = cv2.resize(cv2.cvtColor(data.astronaut(), cv2.COLOR_RGB2BGR), (640, 480))
-    n = 30 if quick else 90
+    n = 40 if quick else 150
+    rows = []
     with tempfile.TemporaryDirectory() as d:
         p = Path(d) / "v.mp4"
         w = cv2.VideoWriter(str(p), cv2.VideoWriter_fourcc(*"mp4v"), 30, (640, 480))
         for _ in range(n):
             w.write(img)
         w.release()
-        fe = MediaPipeFrontEnd(max_people=1)
-        s = InteractionSystem(robot=RecordingRobot())
-        per, sys_us = [], []
-        it = video_frames(p, front_end=fe)
-        t0 = time.perf_counter()
-        for f in it:
-            t1 = time.perf_counter()
-            s.step(f)
-            sys_us.append((time.perf_counter() - t1) * 1e6)
-            per.append(time.perf_counter())
-        total = (per[-1] - t0) / len(per) * 1e6
-    ms = fe.times.per_frame_ms()
-    return [{"name": "live_frame", "ours_us": total, "reference_us": None, "ratio": None,
-             "reference": f"MediaPipe front end + system, 640x480, sequential; {1e6 / total:.1f} FPS; per frame: "
-                          f"face mesh {ms['face_mesh']:.1f} ms, pose {ms['pose']:.1f} ms, geometry {ms['geometry']:.2f} ms, "
-                          f"system {statistics.median(sys_us) / 1e3:.2f} ms, decode+rest "
-                          f"{total / 1e3 - ms['face_mesh'] - ms['pose'] - ms['geometry'] - statistics.median(sys_us) / 1e3:.1f} ms"}]
+        for workers in (1, 2):
+            fe = MediaPipeFrontEnd(max_people=1) if workers == 1 else ParallelFrontEnd(2, max_people=1)
+            s = InteractionSystem(robot=RecordingRobot())
+            sys_us = []
+            t0 = time.perf_counter()
+            for f in video_frames(p, front_end=fe):
+                t1 = time.perf_counter()
+                s.step(f)
+                sys_us.append((time.perf_counter() - t1) * 1e6)
+            total = (time.perf_counter() - t0) / len(sys_us) * 1e6
+            ms = fe.times.per_frame_ms()
+            name = "live_frame" if workers == 2 else "live_frame_one_worker"
+            rows.append({"name": name, "ours_us": total, "reference_us": None, "ratio": None,
+                         "reference": f"MediaPipe front end ({workers} worker{'s' if workers > 1 else ''}) + system, 640x480 video, "
+                                      f"{1e6 / total:.1f} FPS wall; per frame (CPU side): face mesh {ms['face_mesh']:.1f} ms, "
+                                      f"pose {ms['pose']:.1f} ms, geometry {ms['geometry']:.2f} ms, "
+                                      f"system {statistics.median(sys_us) / 1e3:.2f} ms"})
+            if workers == 2:
+                fe.close()
+    return rows
 
 
 def run(quick: bool) -> list[dict]:

@@ -143,6 +143,7 @@ def _add_run_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--camera-calib", type=Path, help="camera intrinsics: OpenCV YAML/JSON with camera_matrix")
     p.add_argument("--fov-deg", type=float, default=60.0, help="assumed horizontal field of view without --camera-calib")
     p.add_argument("--max-people", type=int, default=2, help="MediaPipe front end: people per frame (faces found)")
+    p.add_argument("--workers", type=int, default=2, help="MediaPipe front end: frames processed in parallel (threads)")
     p.add_argument("--touch-timeout", type=float, default=5.0, help="seconds a raised hand waits for the touch sensor")
     p.add_argument("--no-progress", action="store_true", help="no progress line on stderr")
 
@@ -166,7 +167,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
     robot = ConsoleRobot() if args.robot == "console" else RecordingRobot()
     system = InteractionSystem(args.model, cfg, robot)
     stats = SourceStats()
-    vision = {"max_people": args.max_people, "camera_calib": args.camera_calib, "fov_deg": args.fov_deg}
+    vision = {"max_people": args.max_people, "camera_calib": args.camera_calib, "fov_deg": args.fov_deg,
+              "workers": args.workers}
     frames = open_source(source, fps=args.fps, openface_csv=args.openface, stats=stats, **vision)
     out = args.events.open("w", encoding="utf-8") if args.events else sys.stdout
     try:

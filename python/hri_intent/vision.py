@@ -36,7 +36,7 @@ from .recordings import RecordingError
 from .sources import IMAGE_SUFFIXES, Frame, SourceStats
 
 __all__ = ["VisionUnavailable", "to_body25", "camera_matrix", "load_camera_calib", "head_pose_from_points",
-           "eye_gaze", "FACE_MODEL_MM", "FACE_MESH_IDS", "MediaPipeFrontEnd", "video_frames", "camera_frames",
+           "eye_gaze", "FACE_MODEL_MM", "FACE_MESH_IDS", "MediaPipeFrontEnd", "ParallelFrontEnd", "video_frames", "camera_frames",
            "image_folder_frames"]
 
 
@@ -342,12 +342,70 @@ class MediaPipeFrontEnd:
         return Frame(float(t_s), size, tuple(people), index, image_bgr)
 
 
-def _front_end(max_people: int = 2, camera_calib=None, fov_deg: float = 60.0) -> MediaPipeFrontEnd:
+class ParallelFrontEnd:
+    """Frames round-robin over ``workers`` front ends, each run in its own
+    thread (MediaPipe releases the GIL while its graph runs): on two cores
+    close to twice the frame rate of one front end. Results come back in
+    order, with at most ``workers`` frames in flight (never an unbounded
+    queue). Each front end tracks its own every-``workers``-th frame."""
+
+    def __init__(self, workers: int = 2, **options):
+        from concurrent.futures import ThreadPoolExecutor
+
+        if not (1 <= workers <= 8):
+            raise ValueError("workers must be in 1..8")
+        self.front_ends = [MediaPipeFrontEnd(**options) for _ in range(workers)]
+        self._pool = ThreadPoolExecutor(workers, thread_name_prefix="hri-intent-vision")
+
+    @property
+    def times(self) -> StageTimes:
+        """Stage times summed over the workers (CPU-side time per frame, not wall time)."""
+        out = StageTimes()
+        for fe in self.front_ends:
+            out.frames += fe.times.frames
+            out.face_s += fe.times.face_s
+            out.pose_s += fe.times.pose_s
+            out.geometry_s += fe.times.geometry_s
+        return out
+
+    def map(self, images: Iterator[tuple[np.ndarray, float, int]]) -> Iterator[Frame]:
+        from collections import deque
+
+        pending: deque = deque()
+        n = len(self.front_ends)
+        try:
+            for k, (img, t, i) in enumerate(images):
+                # frame k goes to front end k % n, whose previous frame (k - n) is already done
+                pending.append(self._pool.submit(self.front_ends[k % n].process, img, t, i))
+                if len(pending) >= n:
+                    yield pending.popleft().result()
+            while pending:
+                yield pending.popleft().result()
+        finally:
+            for f in pending:
+                f.cancel()
+
+    def close(self) -> None:
+        self._pool.shutdown(wait=True)
+        for fe in self.front_ends:
+            fe.close()
+
+
+def _front_end(max_people: int = 2, camera_calib=None, fov_deg: float = 60.0, workers: int = 1):
+    if workers > 1:
+        return ParallelFrontEnd(workers, max_people=max_people, camera_calib=camera_calib, fov_deg=fov_deg)
     return MediaPipeFrontEnd(max_people=max_people, camera_calib=camera_calib, fov_deg=fov_deg)
 
 
-def video_frames(path: str | Path, stats: SourceStats | None = None, front_end: MediaPipeFrontEnd | None = None,
-                 **options) -> Iterator[Frame]:
+def _run(fe, images: Iterator[tuple[np.ndarray, float, int]]) -> Iterator[Frame]:
+    if isinstance(fe, ParallelFrontEnd):
+        yield from fe.map(images)
+    else:
+        for img, t, i in images:
+            yield fe.process(img, t, i)
+
+
+def video_frames(path: str | Path, stats: SourceStats | None = None, front_end=None, **options) -> Iterator[Frame]:
     """Every frame of a video file (or one image), time from the file's frame rate."""
     import cv2
 
@@ -358,7 +416,7 @@ def video_frames(path: str | Path, stats: SourceStats | None = None, front_end: 
         img = cv2.imread(str(p))
         if img is None:
             raise RecordingError(f"{p}: not a readable image")
-        yield fe.process(img, 0.0, 0)
+        yield from _run(fe, iter([(img, 0.0, 0)]))
         return
     cap = cv2.VideoCapture(str(p))
     if not cap.isOpened():
@@ -366,42 +424,50 @@ def video_frames(path: str | Path, stats: SourceStats | None = None, front_end: 
     fps = cap.get(cv2.CAP_PROP_FPS) or 30.0
     if not (0 < fps < 1000):
         fps = 30.0
-    i = 0
-    try:
+    read = [0]
+
+    def images():
         while True:
             ok, img = cap.read()
             if not ok:
-                break  # the end of the file (or a broken tail): stop cleanly
+                return  # the end of the file (or a broken tail): stop cleanly
             if stats is not None:
                 stats.frames += 1
-            yield fe.process(img, i / fps, i)
-            i += 1
+            yield img, read[0] / fps, read[0]
+            read[0] += 1
+
+    try:
+        yield from _run(fe, images())
     finally:
         cap.release()
-    if i == 0:
+    if read[0] == 0:
         raise RecordingError(f"{p}: the video has no readable frame")
 
 
 def image_folder_frames(folder: str | Path, fps: float = 30.0, stats: SourceStats | None = None,
-                        front_end: MediaPipeFrontEnd | None = None, **options) -> Iterator[Frame]:
+                        front_end=None, **options) -> Iterator[Frame]:
     """The images of a folder in name order, ``1 / fps`` seconds apart; unreadable ones skipped and counted."""
     import cv2
 
     _mediapipe()
     fe = front_end or _front_end(**options)
     files = sorted(f for f in Path(folder).iterdir() if f.suffix.lower() in IMAGE_SUFFIXES)
-    for i, f in enumerate(files):
-        img = cv2.imread(str(f))
-        if img is None:
+
+    def images():
+        for i, f in enumerate(files):
+            img = cv2.imread(str(f))
+            if img is None:
+                if stats is not None:
+                    stats.skipped.append(f"{f}: not a readable image")
+                continue
             if stats is not None:
-                stats.skipped.append(f"{f}: not a readable image")
-            continue
-        if stats is not None:
-            stats.frames += 1
-        yield fe.process(img, i / fps, i)
+                stats.frames += 1
+            yield img, i / fps, i
+
+    yield from _run(fe, images())
 
 
-def camera_frames(index: int, stats: SourceStats | None = None, front_end: MediaPipeFrontEnd | None = None,
+def camera_frames(index: int, stats: SourceStats | None = None, front_end=None,
                   max_s: float | None = None, **options) -> Iterator[Frame]:
     """A live camera. A grabber thread keeps only the newest image: when the
     processing falls behind, older images are dropped (counted in
@@ -432,8 +498,9 @@ def camera_frames(index: int, stats: SourceStats | None = None, front_end: Media
 
     th = threading.Thread(target=grab, daemon=True)
     th.start()
-    i = 0
-    try:
+
+    def images():
+        i = 0
         while max_s is None or time.monotonic() - t_start < max_s:
             with lock:
                 if slot["img"] is None and slot["alive"]:
@@ -441,11 +508,14 @@ def camera_frames(index: int, stats: SourceStats | None = None, front_end: Media
                 img, t = slot["img"], slot["t"]
                 slot["img"] = None
                 if img is None:
-                    break  # the camera disappeared or stalled
+                    return  # the camera disappeared or stalled
             if stats is not None:
                 stats.frames += 1
-            yield fe.process(img, t, i)
+            yield img, t, i
             i += 1
+
+    try:
+        yield from _run(fe, images())
     finally:
         slot["alive"] = False
         th.join(timeout=1.0)
