@@ -172,3 +172,17 @@ def test_two_people_side_by_side_get_two_stable_ids():
     assert [e["person"] for e in events if e["type"] == "person_appeared"] == [0, 1]
     assert sorted(e["person"] for e in events if e["type"] == "intent_changed" and e["intent"]) == [0, 1]
     assert not any(e["type"] == "person_left" for e in events)
+
+
+def test_parallel_front_end_keeps_the_order_and_the_people(astronaut_videos):
+    from hri_intent.vision import ParallelFrontEnd
+
+    fe = ParallelFrontEnd(2, max_people=1)
+    try:
+        frames = list(video_frames(astronaut_videos["photo"], front_end=fe))
+    finally:
+        fe.close()
+    assert [f.index for f in frames] == list(range(45))
+    assert all(np.diff([f.t_s for f in frames]) > 0)
+    assert all(len(f.people) == 1 and f.people[0].face is not None for f in frames[5:])
+    assert fe.times.frames == 45
