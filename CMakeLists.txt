@@ -12,6 +12,13 @@ option(HRI_INTENT_BUILD_TESTS "Build the C++ unit tests" OFF)
 # lets the compiler use its vector units (AVX2 / AVX-512): the SVM kernels
 # run about twice as fast (README, Speed).
 option(HRI_INTENT_NATIVE "Optimise for the building machine's CPU (-march=native)" OFF)
+# AddressSanitizer + UndefinedBehaviorSanitizer for the core, the C++ tests
+# and the Python module (tools/run_sanitized_tests.sh runs the suites).
+option(HRI_INTENT_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(HRI_INTENT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -O1 -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Eigen: the system copy (Debian libeigen3-dev) first, else the headers of the
 # cmeel-eigen wheel that pyproject.toml lists as a build requirement.

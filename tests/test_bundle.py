@@ -63,7 +63,7 @@ CASES = [
     (("models", "head_pose", "thesis_euler", "classifier", "intercept"), [float("nan")], "intercept"),
     (("models", "head_pose", "thesis_euler", "classifier", "n_support"), [1, 1], "n_support"),
     (("models", "head_pose", "thesis_euler", "classifier", "support_vectors"), [[0.0, 1.0]], "dual_coef|support"),
-    (("models", "posture", "shoulder_width_px", "classifier", "k"), 0, "k must be"),
+    (("models", "posture", "shoulder_width_px", "classifier", "k"), 0, "k: expected an integer in 1..64|k must be"),
     (("models", "posture", "shoulder_width_px", "classifier", "labels"), [0, 1], "labels"),
     (("models", "posture", "shoulder_width_px", "classifier", "X"), [[1.0, 2.0]], "X|labels|features"),
 ]
@@ -121,6 +121,14 @@ def test_no_pickle_in_the_package():
         (("models", "gestures", "hmm", "pray"), KeyError, "pray"),
         (("models", "gestures", "hmm", "none", "type"), "gaussian", "categorical_hmm"),
         (("models", "gestures", "segment_classifier", "classifier", "X"), [[1.0, 2.0]], "labels|features"),
+        # found by fuzz/fuzz_bundle.py: these raised TypeError (a huge integer; a non-string name)
+        (("models", "gestures", "segment_classifier", "classifier", "labels"), [2**40] * 3, "32-bit"),
+        (("models", "head_pose", "thesis_euler", "classifier", "n_support"), [418, 2**63], "32-bit"),
+        (("models", "head_pose", "thesis_euler", "classifier", "intercept"), [[]], "flat list"),
+        (("models", "gestures", "no_gesture"), [1], "no_gesture"),
+        (("models", "gestures", "no_gesture"), "bow", "no_gesture"),
+        (("models", "gestures", "labels"), ["bow", "bow"], "distinct"),
+        (("models", "gestures", "labels"), ["salute"], "distinct gesture names"),
     ],
 )
 def test_bad_gesture_sections(raw, path, value, match):

@@ -107,8 +107,8 @@ def _numbers(v: Any, where: str) -> np.ndarray:
 
 def _int_list(obj: dict, key: str, where: str, length: int | None = None) -> list[int]:
     v = obj.get(key)
-    if not isinstance(v, list) or not all(isinstance(x, int) and not isinstance(x, bool) for x in v):
-        raise BundleError(f"{where}.{key}: expected a list of integers")
+    if not isinstance(v, list) or not all(isinstance(x, int) and not isinstance(x, bool) and -2**31 < x < 2**31 for x in v):
+        raise BundleError(f"{where}.{key}: expected a list of 32-bit integers")
     if length is not None and len(v) != length:
         raise BundleError(f"{where}.{key}: expected {length} values, got {len(v)}")
     return v
@@ -118,7 +118,10 @@ def _float_list(obj: dict, key: str, where: str, length: int) -> list[float]:
     v = obj.get(key)
     if not isinstance(v, list) or len(v) != length:
         raise BundleError(f"{where}.{key}: expected a list of {length} numbers")
-    return _numbers(v, f"{where}.{key}").tolist()
+    a = _numbers(v, f"{where}.{key}")
+    if a.shape != (length,):
+        raise BundleError(f"{where}.{key}: expected a flat list of {length} numbers")
+    return a.tolist()
 
 
 def classifier_from_json(obj: Any, where: str = "classifier") -> Any:
@@ -131,8 +134,8 @@ def classifier_from_json(obj: Any, where: str = "classifier") -> Any:
             X = _matrix(obj, "X", where)
             labels = _int_list(obj, "labels", where, len(X))
             k = obj.get("k")
-            if not isinstance(k, int) or isinstance(k, bool):
-                raise BundleError(f"{where}.k: expected an integer")
+            if not isinstance(k, int) or isinstance(k, bool) or not 1 <= k <= 64:
+                raise BundleError(f"{where}.k: expected an integer in 1..64")
             return _core.KnnClassifier(X, labels, k)
         if kind == "svc":
             if obj.get("kernel", "rbf") != "rbf":
@@ -162,6 +165,8 @@ def classifier_from_json(obj: Any, where: str = "classifier") -> Any:
 # --------------------------------------------------------------- bundles
 
 _HEAD_REPS = ("thesis_euler", "face_direction")
+# The gestures a bundle may hold ("right" = the subject's right arm).
+GESTURE_LABELS = ("handshake_right", "handshake_left", "wave_right", "wave_left", "bow", "pray")
 _POSTURE_FEATURES = ("shoulder_width_px", "shoulder_width_ratio")
 
 
@@ -261,9 +266,12 @@ def _validate_gestures(g: Any) -> dict[str, Any]:
     if not segs:
         raise BundleError(f"{where}: no segment classifier")
     labels = g.get("labels")
-    if not isinstance(labels, list) or not labels or not all(isinstance(x, str) for x in labels):
-        raise BundleError(f"{where}.labels: expected a list of gesture names")
+    if (not isinstance(labels, list) or not labels or not all(isinstance(x, str) for x in labels)
+            or len(set(labels)) != len(labels) or not set(labels) <= set(GESTURE_LABELS)):
+        raise BundleError(f"{where}.labels: expected distinct gesture names from {list(GESTURE_LABELS)}, got {labels!r}"[:300])
     none = g.get("no_gesture")
+    if not isinstance(none, str) or not none or none in labels:
+        raise BundleError(f"{where}.no_gesture: expected the no-gesture model's name (a string not among the labels)")
     hmm_section = _section(g, "hmm", where)
     hmms = {}
     for name in [*labels, none]:

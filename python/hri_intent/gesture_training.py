@@ -36,7 +36,7 @@ __all__ = [
 ]
 
 # Gesture labels in the order of the published code; "Right" = the subject's right arm.
-GESTURES = ("handshake_right", "handshake_left", "wave_right", "wave_left", "bow", "pray")
+from .bundle import GESTURE_LABELS as GESTURES  # noqa: E402  (one list of gesture names)
 NO_GESTURE = "none"
 SEQUENCE_FILES = {
     "handshake_right": "handshake_rigth_gesture/handshake_r_sequences.csv",
