@@ -124,7 +124,7 @@ void bind_pipeline(py::module_& m) {
            py::arg("gaze_left"), py::arg("gaze_right"), py::arg("eyes_valid"), py::arg("joints"), py::arg("body_present"),
            "One frame: (scores dict of arrays, events list).")
       .def("replay",
-           [](Pipeline& p, const DArray& t, const IArray& ids, const DArray& joints) {
+           [](Pipeline& p, const DArray& t, const IArray& ids, const DArray& joints, bool finish) {
              // Landmark recordings (no face): F frames, up to P people each (id -1 = nobody).
              require(t.ndim() == 1, "t: expected shape (F,)");
              const py::ssize_t F = t.shape(0);
@@ -150,11 +150,13 @@ void bind_pipeline(py::module_& m) {
                  }
                  p.step(t.data()[f], in.data(), n, scores, evs);
                }
-               p.finish(evs);
+               if (finish) p.finish(evs);
              }
              return events_list(evs);
            },
-           py::arg("t"), py::arg("ids"), py::arg("joints"), "Whole landmark recordings through the pipeline; events.")
+           py::arg("t"), py::arg("ids"), py::arg("joints"), py::arg("finish") = true,
+           "Landmark frames (no faces) through the pipeline; events. finish=False keeps the movements in progress "
+           "(feed a long stream in chunks).")
       .def("finish", [](Pipeline& p) {
              std::vector<PipelineEvent> evs;
              p.finish(evs);

@@ -20,15 +20,29 @@ using namespace hri_intent;
 
 static int failures = 0;
 
-// Counting allocator: every heap allocation of the process goes through here.
+// Counting allocator: every heap allocation of the process goes through here
+// (all the replaceable forms, so that none pairs with another allocator's).
 static long g_allocs = 0;
-void* operator new(std::size_t n) {
+static void* counted_alloc(std::size_t n) {
   ++g_allocs;
-  if (void* p = std::malloc(n ? n : 1)) return p;
+  return std::malloc(n ? n : 1);
+}
+void* operator new(std::size_t n) {
+  if (void* p = counted_alloc(n)) return p;
   throw std::bad_alloc();
 }
+void* operator new[](std::size_t n) {
+  if (void* p = counted_alloc(n)) return p;
+  throw std::bad_alloc();
+}
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return counted_alloc(n); }
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return counted_alloc(n); }
 void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
 #define CHECK(cond)                                                   \
   do {                                                                \
     if (!(cond)) {                                                    \
