@@ -161,6 +161,17 @@ def test_openface_face_goes_to_the_nearest_person_and_failed_rows_count(tmp_path
     assert all(p.face is None for p in frames[1].people) and stats.faces_failed == 1
 
 
+def test_openface_rows_can_be_matched_by_timestamp(tmp_path):
+    csv = tmp_path / "of.csv"
+    # OpenFace started 0.2 s late: its frame 1 is OpenPose frame 2 (t = 0.2 s at 10 FPS)
+    csv.write_text(OPENFACE_HEADER + "\n"
+                   "1, 0, 0.2, 0.98, 1, 0, 0, -1, 0, 0, -1, 10, -50, 900, 0.05, 0.02, 0.0, 402, 141\n")
+    _write_openpose(tmp_path / "op", [[_skeleton(400, 200)]] * 4)
+    by_frame = [bool(f.people[0].face) for f in openpose_frames(tmp_path / "op", fps=10, openface_csv=csv)]
+    by_time = [bool(f.people[0].face) for f in openpose_frames(tmp_path / "op", fps=10, openface_csv=csv, match="timestamp")]
+    assert by_frame == [True, False, False, False] and by_time == [False, False, True, False]
+
+
 def test_openface_reader_errors_name_the_file(tmp_path):
     bad = tmp_path / "bad.csv"
     bad.write_text("frame, confidence\n1, 0.9\n")

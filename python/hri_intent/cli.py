@@ -137,6 +137,8 @@ def _add_run_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--mode", choices=("default", "thesis"), default="default", help="potential-intent configuration")
     p.add_argument("--config", type=Path, help="TOML potential-intent configuration (overrides --mode)")
     p.add_argument("--openface", type=Path, help="OpenFace 2 FeatureExtraction CSV for an OpenPose folder")
+    p.add_argument("--openface-match", choices=("frame", "timestamp"), default="frame",
+                   help="match OpenFace rows to OpenPose frames by frame number or by timestamp (index / --fps)")
     p.add_argument("--fps", type=float, default=30.0, help="frame rate of an OpenPose or image folder (no timestamps there)")
     p.add_argument("--save-video", type=Path, help="write the annotated frames to this video (needs the vision extra)")
     p.add_argument("--show", action="store_true", help="show the annotated frames in a window (needs a display)")
@@ -169,7 +171,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
     stats = SourceStats()
     vision = {"max_people": args.max_people, "camera_calib": args.camera_calib, "fov_deg": args.fov_deg,
               "workers": args.workers}
-    frames = open_source(source, fps=args.fps, openface_csv=args.openface, stats=stats, **vision)
+    frames = open_source(source, fps=args.fps, openface_csv=args.openface, openface_match=args.openface_match,
+                         stats=stats, **vision)
     out = args.events.open("w", encoding="utf-8") if args.events else sys.stdout
     try:
         progress = None if args.no_progress or not sys.stderr.isatty() else Progress(sys.stderr)

@@ -166,12 +166,29 @@ def _attach_face(people: list[np.ndarray], row: OpenFaceRow | None, fx: float, s
 
 def openpose_frames(folder: str | Path, fps: float = 30.0, openface_csv: str | Path | None = None,
                     image_size: tuple[int, int] = THESIS_IMAGE_SIZE, fx: float = 500.0,
-                    stats: SourceStats | None = None) -> Iterator[Frame]:
-    """An OpenPose folder as frames (unreadable files are skipped and counted in ``stats``)."""
+                    stats: SourceStats | None = None, match: str = "frame") -> Iterator[Frame]:
+    """An OpenPose folder as frames (unreadable files are skipped and counted in ``stats``).
+
+    ``match``: how OpenFace rows meet OpenPose frames: ``"frame"`` (OpenFace
+    frame number = file index + 1) or ``"timestamp"`` (the OpenFace row whose
+    ``timestamp`` is nearest the frame's time index / fps, within half a frame).
+    """
     from .openpose import read_openpose_folder
 
+    if match not in ("frame", "timestamp"):
+        raise ValueError(f"match must be 'frame' or 'timestamp', got {match!r}")
     frames, errors = read_openpose_folder(folder, fps=fps, on_error="skip")
     faces = read_openface_csv(openface_csv) if openface_csv is not None else {}
+    if match == "timestamp" and faces:
+        rows = sorted((r for r in faces.values() if np.isfinite(r.timestamp_s)), key=lambda r: r.timestamp_s)
+        ts = np.array([r.timestamp_s for r in rows])
+        by_index = {}
+        for f in frames:
+            k = int(np.clip(np.searchsorted(ts, f.t), 1, len(ts) - 1)) if len(ts) > 1 else 0
+            best = min((k - 1, k), key=lambda i: abs(ts[i] - f.t)) if len(ts) > 1 else 0
+            if len(ts) and abs(ts[best] - f.t) <= 0.5 / fps:
+                by_index[f.index + 1] = rows[best]
+        faces = by_index
     if stats is not None:
         stats.skipped.extend(errors)
         stats.faces_failed += sum(1 for r in faces.values() if r.face is None)
@@ -183,7 +200,7 @@ def openpose_frames(folder: str | Path, fps: float = 30.0, openface_csv: str | P
 
 
 def open_source(spec: str | Path, *, fps: float = 30.0, openface_csv: str | Path | None = None,
-                stats: SourceStats | None = None, **vision_options) -> Iterator[Frame]:
+                openface_match: str = "frame", stats: SourceStats | None = None, **vision_options) -> Iterator[Frame]:
     """Frames from whatever ``spec`` names: a camera index ("0"), a video
     file, a folder of images, an OpenPose JSON folder or a thesis CSV."""
     s = str(spec)
@@ -194,7 +211,7 @@ def open_source(spec: str | Path, *, fps: float = 30.0, openface_csv: str | Path
     p = Path(s)
     if p.is_dir():
         if any(p.glob("*.json")):
-            return openpose_frames(p, fps=fps, openface_csv=openface_csv, stats=stats)
+            return openpose_frames(p, fps=fps, openface_csv=openface_csv, stats=stats, match=openface_match)
         if any(f.suffix.lower() in IMAGE_SUFFIXES for f in p.iterdir()):
             from .vision import image_folder_frames
 
