@@ -79,6 +79,7 @@ def read_openpose_folder(folder: str | Path, fps: float = 10.0, on_error: str = 
 def _anchor(j: np.ndarray) -> tuple[np.ndarray | None, float]:
     """Upper-body centre (px) and shoulder width (px) of one skeleton."""
     present = ~((j[:, 0] == 0) & (j[:, 1] == 0))
+    present &= np.isfinite(j[:, :2]).all(axis=1) & (np.abs(j[:, :2]) < 1e7).all(axis=1)  # absurd positions: missing
     idx = [i for i in (0, 1, 2, 5, 8) if present[i]]
     if not idx:
         return None, float("nan")
@@ -101,6 +102,7 @@ class PersonTracker:
 
     max_jump_bw: float = 1.5  # largest move between frames, in shoulder widths
     max_unseen_s: float = 1.0  # an id retires after this long unseen (s)
+    fallback_width_px: float = 80.0  # the scale when neither skeleton shows both shoulders (px)
     _tracks: list[_Track] = field(default_factory=list)
     _next: int = 0
 
@@ -121,6 +123,7 @@ class PersonTracker:
             TW = np.array([tr.width for tr in self._tracks])
             w, tw = np.broadcast_arrays(W[:, None], TW[None, :])
             scale = np.where(np.isnan(w), tw, np.where(np.isnan(tw), w, (w + tw) / 2))  # mean of the known widths
+            scale = np.where(np.isnan(scale), self.fallback_width_px, scale)
             with np.errstate(invalid="ignore", divide="ignore"):
                 d = np.hypot(C[:, None, 0] - TC[None, :, 0], C[:, None, 1] - TC[None, :, 1]) / scale
             ok = np.isfinite(d) & (scale > 0) & (d <= self.max_jump_bw)
