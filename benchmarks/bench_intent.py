@@ -93,8 +93,13 @@ def run(quick: bool) -> list[dict]:
         joints[0, [1, 2, 5, 8]] = [[320, 200, 0.9], [235, 200, 0.9], [405, 200, 0.9], [320, 350, 0.9]]
         one = (np.ones(1, bool), T[None] / 1000, face_rot, np.zeros((1, 3)), np.zeros((1, 3)), np.zeros(1, bool), joints, np.ones(1, bool))
         ref_frame = median_us(lambda: thesis_python_frame(svc, knn, T, R, 170.0), number, repeat)
-        add("intent_per_person_frame", median_us(lambda: det.score_arrays(*one), number, repeat), ref_frame,
-            "thesis-style Python frame (scipy rotations + sklearn predict_proba), 1 person")
+        for mode, d in (("", PotentialIntentDetector()), ("_thesis_mode", det)):
+            core = _core._bench_intent_person(d.model, T / 1000, face_rot[0], joints[0], 2000 if quick else 20000, repeat)
+            add(f"intent_per_person_frame{mode}", core, ref_frame,
+                f"thesis-style Python frame (scipy rotations + sklearn predict_proba), 1 person; ours timed in C++ "
+                f"({'default' if not mode else 'thesis'} mode: features, SVM/KNN scores, fusion)")
+        add("intent_per_person_frame_python_call", median_us(lambda: det.score_arrays(*one), number, repeat), ref_frame,
+            "the same; ours through one Python call (thesis mode)")
         n = 16
         many = tuple(np.repeat(a, n, axis=0) for a in one)
         add("intent_per_person_frame_batch16", median_us(lambda: det.score_arrays(*many), number, repeat), ref_frame * n,
