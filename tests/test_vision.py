@@ -186,3 +186,32 @@ def test_parallel_front_end_keeps_the_order_and_the_people(astronaut_videos):
     assert all(np.diff([f.t_s for f in frames]) > 0)
     assert all(len(f.people) == 1 and f.people[0].face is not None for f in frames[5:])
     assert fe.times.frames == 45
+
+
+def test_live_source_drops_frames_instead_of_queueing(astronaut_videos):
+    # A stream read by the grabber thread (a video file stands in for the
+    # camera): when processing is slower than the stream, frames are dropped
+    # and counted, the source ends when the stream stops.
+    from hri_intent.sources import SourceStats
+    from hri_intent.vision import camera_frames
+
+    stats = SourceStats()
+    frames = list(camera_frames(str(astronaut_videos["photo"]), stats=stats, front_end=MediaPipeFrontEnd(max_people=1)))
+    assert 1 <= len(frames) == stats.frames <= 45
+    assert stats.frames + stats.dropped <= 45 and stats.dropped >= 1
+    assert all(np.diff([f.t_s for f in frames]) > 0)
+
+
+def test_image_folder_source(tmp_path):
+    from skimage import data
+
+    from hri_intent.sources import SourceStats, open_source
+
+    img = cv2.cvtColor(data.astronaut(), cv2.COLOR_RGB2BGR)
+    for i in range(4):
+        cv2.imwrite(str(tmp_path / f"img_{i:03d}.png"), img)
+    (tmp_path / "img_004.png").write_bytes(b"not a png")
+    stats = SourceStats()
+    frames = list(open_source(tmp_path, fps=10, stats=stats, max_people=1))
+    assert [f.t_s for f in frames] == [0.0, 0.1, 0.2, 0.3] and len(stats.skipped) == 1
+    assert all(len(f.people) == 1 for f in frames[1:])

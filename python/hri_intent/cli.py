@@ -147,6 +147,9 @@ def _add_run_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--max-people", type=int, default=2, help="MediaPipe front end: people per frame (faces found)")
     p.add_argument("--workers", type=int, default=2, help="MediaPipe front end: frames processed in parallel (threads)")
     p.add_argument("--touch-timeout", type=float, default=5.0, help="seconds a raised hand waits for the touch sensor")
+    p.add_argument("--engage-after", type=float, default=1.0, help="seconds of potential intent before a person is engaged")
+    p.add_argument("--disengage-after", type=float, default=1.5, help="seconds without it before a person disengages")
+    p.add_argument("--unseen", type=float, default=1.0, help="seconds unseen before a person has left (the id retires)")
     p.add_argument("--no-progress", action="store_true", help="no progress line on stderr")
 
 
@@ -164,8 +167,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
               "after another: a right wave, a right handshake, a left wave, bows); events on stdout, robot on stderr",
               file=sys.stderr)
     intent_cfg = load_config(args.config) if args.config else IntentConfig.for_mode(args.mode)
-    cfg = SystemConfig(intent=intent_cfg, engagement=EngagementConfig(), gate=args.gate,
-                       behaviour=BehaviourConfig(touch_timeout_s=args.touch_timeout))
+    cfg = SystemConfig(intent=intent_cfg, engagement=EngagementConfig(args.engage_after, args.disengage_after), gate=args.gate,
+                       behaviour=BehaviourConfig(touch_timeout_s=args.touch_timeout), person_unseen_s=args.unseen)
     robot = ConsoleRobot() if args.robot == "console" else RecordingRobot()
     system = InteractionSystem(args.model, cfg, robot)
     stats = SourceStats()

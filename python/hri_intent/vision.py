@@ -467,12 +467,13 @@ def image_folder_frames(folder: str | Path, fps: float = 30.0, stats: SourceStat
     yield from _run(fe, images())
 
 
-def camera_frames(index: int, stats: SourceStats | None = None, front_end=None,
+def camera_frames(index: int | str, stats: SourceStats | None = None, front_end=None,
                   max_s: float | None = None, **options) -> Iterator[Frame]:
-    """A live camera. A grabber thread keeps only the newest image: when the
-    processing falls behind, older images are dropped (counted in
-    ``stats.dropped``), never queued. A camera that stops delivering for 2 s
-    ends the source."""
+    """A live camera (device index) or stream (an OpenCV URL such as rtsp://...).
+    A grabber thread keeps only the newest image: when the processing falls
+    behind, older images are dropped (counted in ``stats.dropped``), never
+    queued. A camera that stops delivering for 2 s ends the source; time is
+    seconds since the source opened."""
     import cv2
 
     _mediapipe()
