@@ -1,7 +1,8 @@
 """hri_intent: visual intention of interaction for HRI.
 
-Potential intent from eye gaze, head pose and posture (thesis Sec. 3.3) with
-a C++17/Eigen core; see README.md.
+Potential intent from eye gaze, head pose and posture (thesis Sec. 3.3),
+greeting gestures (Sec. 3.4) and the robot loop (Ch. 4), with a C++17/Eigen
+core; see README.md.
 """
 
 from __future__ import annotations
@@ -19,9 +20,28 @@ from .detector import (  # noqa: E402
     face_from_openface,
 )
 from .recordings import Recording, RecordingError, read_thesis_recording  # noqa: E402
+from .engagement import EngagementConfig  # noqa: E402
+from .gestures import GestureDetector, GestureEvent, GestureSettings  # noqa: E402
+from .robot import Behaviour, BehaviourConfig, CallbackRobot, ConsoleRobot, RecordingRobot, Robot  # noqa: E402
+from .sources import Frame, open_source  # noqa: E402
+from .system import InteractionSystem, SystemConfig  # noqa: E402
 
 __all__ = [
     "__version__",
+    "Behaviour",
+    "BehaviourConfig",
+    "CallbackRobot",
+    "ConsoleRobot",
+    "EngagementConfig",
+    "Frame",
+    "GestureDetector",
+    "GestureEvent",
+    "GestureSettings",
+    "InteractionSystem",
+    "RecordingRobot",
+    "Robot",
+    "SystemConfig",
+    "open_source",
     "BundleError",
     "ConfigError",
     "FaceObservation",
