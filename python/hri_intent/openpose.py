@@ -10,6 +10,7 @@ retires after ``max_unseen_s`` without a match.
 from __future__ import annotations
 
 import json
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -76,23 +77,29 @@ def read_openpose_folder(folder: str | Path, fps: float = 10.0, on_error: str = 
     return frames, errors
 
 
-def _anchor(j: np.ndarray) -> tuple[np.ndarray | None, float]:
-    """Upper-body centre (px) and shoulder width (px) of one skeleton."""
-    present = ~((j[:, 0] == 0) & (j[:, 1] == 0))
-    present &= np.isfinite(j[:, :2]).all(axis=1) & (np.abs(j[:, :2]) < 1e7).all(axis=1)  # absurd positions: missing
-    idx = [i for i in (0, 1, 2, 5, 8) if present[i]]
-    if not idx:
+def _anchor(j: np.ndarray) -> tuple[tuple[float, float] | None, float]:
+    """Upper-body centre (px) and shoulder width (px) of one skeleton
+    (plain floats: this runs per person and frame, numpy's call overhead
+    would dominate)."""
+    pts = {}
+    for i in (0, 1, 2, 5, 8):
+        x, y = float(j[i, 0]), float(j[i, 1])
+        # missing: (0, 0), non-finite or absurd positions
+        if not (x == 0.0 and y == 0.0) and abs(x) < 1e7 and abs(y) < 1e7:
+            pts[i] = (x, y)
+    if not pts:
         return None, float("nan")
-    centre = j[idx, :2].mean(axis=0)
-    width = float(np.hypot(*(j[2, :2] - j[5, :2]))) if present[2] and present[5] else float("nan")
-    return centre, width
+    cx = sum(p[0] for p in pts.values()) / len(pts)
+    cy = sum(p[1] for p in pts.values()) / len(pts)
+    width = math.hypot(pts[2][0] - pts[5][0], pts[2][1] - pts[5][1]) if 2 in pts and 5 in pts else float("nan")
+    return (cx, cy), width
 
 
 @dataclass
 class _Track:
     pid: int
-    centre: np.ndarray
-    width: float
+    centre: tuple[float, float]  # px
+    width: float  # px, NaN unknown
     last_t: float
 
 
@@ -115,20 +122,17 @@ class PersonTracker:
         self._tracks = [tr for tr in self._tracks if t - tr.last_t <= self.max_unseen_s]
         anchors = [_anchor(p) for p in people]
         pairs = []
-        live = [i for i, (c, _) in enumerate(anchors) if c is not None]
-        if live and self._tracks:
-            C = np.array([anchors[i][0] for i in live])  # (n, 2) px
-            W = np.array([anchors[i][1] for i in live])  # (n,) shoulder widths, NaN unknown
-            TC = np.array([tr.centre for tr in self._tracks])
-            TW = np.array([tr.width for tr in self._tracks])
-            w, tw = np.broadcast_arrays(W[:, None], TW[None, :])
-            scale = np.where(np.isnan(w), tw, np.where(np.isnan(tw), w, (w + tw) / 2))  # mean of the known widths
-            scale = np.where(np.isnan(scale), self.fallback_width_px, scale)
-            with np.errstate(invalid="ignore", divide="ignore"):
-                d = np.hypot(C[:, None, 0] - TC[None, :, 0], C[:, None, 1] - TC[None, :, 1]) / scale
-            ok = np.isfinite(d) & (scale > 0) & (d <= self.max_jump_bw)
-            for a, k in zip(*np.nonzero(ok)):
-                pairs.append((float(d[a, k]), live[a], int(k)))
+        for i, (c, w) in enumerate(anchors):
+            if c is None:
+                continue
+            for k, tr in enumerate(self._tracks):
+                known = [v for v in (w, tr.width) if not math.isnan(v)]
+                scale = sum(known) / len(known) if known else self.fallback_width_px  # mean of the known widths
+                if not scale > 0:
+                    continue
+                d = math.hypot(c[0] - tr.centre[0], c[1] - tr.centre[1]) / scale
+                if d <= self.max_jump_bw:
+                    pairs.append((d, i, k))
         ids = [-1] * len(people)
         used_tracks = set()
         for d, i, k in sorted(pairs):
@@ -146,8 +150,8 @@ class PersonTracker:
             else:
                 tr = next(tr for tr in self._tracks if tr.pid == ids[i])
                 tr.centre, tr.last_t = c, t
-                if np.isfinite(w):
-                    tr.width = w if not np.isfinite(tr.width) else 0.8 * tr.width + 0.2 * w
+                if not math.isnan(w):
+                    tr.width = w if math.isnan(tr.width) else 0.8 * tr.width + 0.2 * w
         return ids
 
 
