@@ -1,5 +1,6 @@
 // The potential-intent model: feature extraction, scoring and fusion in batch.
 #include "common.hpp"
+#include "people_arrays.hpp"
 #include "hri_intent/intent.hpp"
 
 namespace hri_intent::bind {
@@ -30,30 +31,6 @@ py::ssize_t check_len(const DArray& a, py::ssize_t n, const char* name) {
   return n;
 }
 
-struct ScoreArrays {
-  py::array_t<double> gaze, head, posture, fused;
-  py::array_t<bool> intent;
-  py::array_t<std::uint8_t> measured;
-  explicit ScoreArrays(py::ssize_t n) : gaze(n), head(n), posture(n), fused(n), intent(n), measured(n) {}
-  void set(py::ssize_t i, const IntentScores& s) {
-    gaze.mutable_data()[i] = s.gaze;
-    head.mutable_data()[i] = s.head;
-    posture.mutable_data()[i] = s.posture;
-    fused.mutable_data()[i] = s.fused;
-    intent.mutable_data()[i] = s.potential_intent;
-    measured.mutable_data()[i] = s.measured;
-  }
-  py::dict to_dict() const {
-    py::dict d;
-    d["gaze"] = gaze;
-    d["head"] = head;
-    d["posture"] = posture;
-    d["fused"] = fused;
-    d["potential_intent"] = intent;
-    d["measured"] = measured;
-    return d;
-  }
-};
 
 }  // namespace
 
@@ -140,39 +117,22 @@ void bind_intent(py::module_& m) {
            py::arg("head_features"), py::arg("gaze_distance_m"), py::arg("posture_feature"),
            "Scores from features (n people); NaN rows/values = modality not measured.")
       .def("score_people",
-           [](const IntentModel& im, const py::array_t<bool, py::array::c_style | py::array::forcecast>& face_present,
-              const DArray& head_position_m, const DArray& head_rotation, const DArray& gaze_left,
-              const DArray& gaze_right, const py::array_t<bool, py::array::c_style | py::array::forcecast>& eyes_valid,
-              const DArray& joints, const py::array_t<bool, py::array::c_style | py::array::forcecast>& body_present) {
+           [](const IntentModel& im, const BArray& face_present, const DArray& head_position_m, const DArray& head_rotation,
+              const DArray& gaze_left, const DArray& gaze_right, const BArray& eyes_valid, const DArray& joints,
+              const BArray& body_present) {
              require(face_present.ndim() == 1, "face_present: expected shape (n,)");
              const py::ssize_t n = face_present.shape(0);
-             require(head_position_m.ndim() == 2 && head_position_m.shape(0) == n && head_position_m.shape(1) == 3,
-                     "head_position_m: expected shape (n, 3)");
-             require(head_rotation.ndim() == 3 && head_rotation.shape(0) == n && head_rotation.shape(1) == 3 &&
-                         head_rotation.shape(2) == 3,
-                     "head_rotation: expected shape (n, 3, 3)");
-             for (const DArray* g : {&gaze_left, &gaze_right})
-               require(g->ndim() == 2 && g->shape(0) == n && g->shape(1) == 3, "gaze vectors: expected shape (n, 3)");
-             require(eyes_valid.ndim() == 1 && eyes_valid.shape(0) == n, "eyes_valid: expected shape (n,)");
-             require(joints.ndim() == 3 && joints.shape(0) == n && joints.shape(1) == 25 && joints.shape(2) == 3,
-                     "joints: expected shape (n, 25, 3)");
-             require(body_present.ndim() == 1 && body_present.shape(0) == n, "body_present: expected shape (n,)");
+             const PeopleArrays people{face_present, head_position_m, head_rotation, gaze_left, gaze_right,
+                                       eyes_valid, joints, body_present};
+             people.check(n);
              ScoreArrays out(n);
              py::array_t<double> head_feat({n, py::ssize_t(3)}), gaze_d(n), posture(n);
              {
                py::gil_scoped_release release;
                for (py::ssize_t i = 0; i < n; ++i) {
-                 FaceObservation fo;
-                 const double* p = head_position_m.data() + 3 * i;
-                 fo.head_position_m = Vec3(p[0], p[1], p[2]);
-                 fo.head_rotation = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(head_rotation.data() + 9 * i);
-                 const double* gl = gaze_left.data() + 3 * i;
-                 const double* gr = gaze_right.data() + 3 * i;
-                 fo.gaze_left = Vec3(gl[0], gl[1], gl[2]);
-                 fo.gaze_right = Vec3(gr[0], gr[1], gr[2]);
-                 fo.eyes_valid = eyes_valid.data()[i];
-                 const PersonFeatures f = extract_features(im, face_present.data()[i] ? &fo : nullptr,
-                                                           body_present.data()[i] ? joints.data() + 75 * i : nullptr);
+                 const FaceObservation fo = people.face(i);
+                 const PersonFeatures f = extract_features(im, people.has_face(i) ? &fo : nullptr,
+                                                           people.has_body(i) ? people.joints_of(i) : nullptr);
                  for (int j = 0; j < 3; ++j) head_feat.mutable_data()[3 * i + j] = f.head[j];
                  gaze_d.mutable_data()[i] = f.gaze_distance_m;
                  posture.mutable_data()[i] = f.posture;

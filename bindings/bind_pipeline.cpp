@@ -1,6 +1,7 @@
 // The streaming pipeline (potential intent -> engagement -> gestures) and
 // engagement alone.
 #include "common.hpp"
+#include "people_arrays.hpp"
 #include "hri_intent/pipeline.hpp"
 
 namespace hri_intent::bind {
@@ -27,7 +28,6 @@ py::list events_list(const std::vector<PipelineEvent>& evs) {
   return out;
 }
 
-using BArray = py::array_t<bool, py::array::c_style | py::array::forcecast>;
 using IArray = py::array_t<int, py::array::c_style | py::array::forcecast>;
 
 }  // namespace
@@ -65,33 +65,17 @@ void bind_pipeline(py::module_& m) {
               const DArray& joints, const BArray& body_present) {
              require(ids.ndim() == 1, "ids: expected shape (n,)");
              const py::ssize_t n = ids.shape(0);
-             auto vec_ok = [&](const auto& a, int cols) {
-               return a.ndim() == 2 && a.shape(0) == n && a.shape(1) == cols;
-             };
-             require(face_present.ndim() == 1 && face_present.shape(0) == n && eyes_valid.ndim() == 1 &&
-                         eyes_valid.shape(0) == n && body_present.ndim() == 1 && body_present.shape(0) == n,
-                     "face_present, eyes_valid, body_present: expected shape (n,)");
-             require(vec_ok(head_position_m, 3) && vec_ok(gaze_left, 3) && vec_ok(gaze_right, 3),
-                     "head_position_m, gaze_left, gaze_right: expected shape (n, 3)");
-             require(head_rotation.ndim() == 3 && head_rotation.shape(0) == n && head_rotation.shape(1) == 3 &&
-                         head_rotation.shape(2) == 3, "head_rotation: expected shape (n, 3, 3)");
-             require(joints.ndim() == 3 && joints.shape(0) == n && joints.shape(1) == 25 && joints.shape(2) == 3,
-                     "joints: expected shape (n, 25, 3)");
+             const PeopleArrays people{face_present, head_position_m, head_rotation, gaze_left, gaze_right,
+                                       eyes_valid, joints, body_present};
+             people.check(n);
              std::vector<PersonInput> in(n);
              for (py::ssize_t i = 0; i < n; ++i) {
                PersonInput& q = in[i];
                q.id = ids.data()[i];
-               q.has_face = face_present.data()[i];
-               const double* hp = head_position_m.data() + 3 * i;
-               q.face.head_position_m = Vec3(hp[0], hp[1], hp[2]);
-               q.face.head_rotation = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(head_rotation.data() + 9 * i);
-               const double* gl = gaze_left.data() + 3 * i;
-               const double* gr = gaze_right.data() + 3 * i;
-               q.face.gaze_left = Vec3(gl[0], gl[1], gl[2]);
-               q.face.gaze_right = Vec3(gr[0], gr[1], gr[2]);
-               q.face.eyes_valid = eyes_valid.data()[i];
-               q.has_body = body_present.data()[i];
-               q.joints = joints.data() + 75 * i;
+               q.has_face = people.has_face(i);
+               q.face = people.face(i);
+               q.has_body = people.has_body(i);
+               q.joints = people.joints_of(i);
              }
              std::vector<IntentScores> scores;
              std::vector<PipelineEvent> evs;
@@ -99,26 +83,9 @@ void bind_pipeline(py::module_& m) {
                py::gil_scoped_release release;
                p.step(t, in.data(), static_cast<int>(n), scores, evs);
              }
-             py::array_t<double> gaze(n), head(n), posture(n), fused(n);
-             py::array_t<bool> intent(n);
-             py::array_t<std::uint8_t> measured(n);
-             for (py::ssize_t i = 0; i < n; ++i) {
-               const IntentScores& s = scores[i];
-               gaze.mutable_data()[i] = s.gaze;
-               head.mutable_data()[i] = s.head;
-               posture.mutable_data()[i] = s.posture;
-               fused.mutable_data()[i] = s.fused;
-               intent.mutable_data()[i] = s.potential_intent;
-               measured.mutable_data()[i] = s.measured;
-             }
-             py::dict d;
-             d["gaze"] = gaze;
-             d["head"] = head;
-             d["posture"] = posture;
-             d["fused"] = fused;
-             d["potential_intent"] = intent;
-             d["measured"] = measured;
-             return py::make_tuple(d, events_list(evs));
+             ScoreArrays out(n);
+             for (py::ssize_t i = 0; i < n; ++i) out.set(i, scores[i]);
+             return py::make_tuple(out.to_dict(), events_list(evs));
            },
            py::arg("t"), py::arg("ids"), py::arg("face_present"), py::arg("head_position_m"), py::arg("head_rotation"),
            py::arg("gaze_left"), py::arg("gaze_right"), py::arg("eyes_valid"), py::arg("joints"), py::arg("body_present"),

@@ -49,6 +49,9 @@ def run_system(system: InteractionSystem, frames: Iterable[Frame], out: TextIO, 
             counts["robot_actions"] += e["type"] == "robot_action"
         out.flush()
 
+    annotating = save_video is not None or show
+    if annotating:
+        from .annotate import FrameWriter, draw_frame
     t0 = time.perf_counter()
     n = 0
     try:
@@ -56,9 +59,7 @@ def run_system(system: InteractionSystem, frames: Iterable[Frame], out: TextIO, 
             ev = system.step(f)
             emit(ev)
             n += 1
-            if save_video is not None or show:
-                from .annotate import FrameWriter, draw_frame
-
+            if annotating:
                 last_events = (last_events + ev)[-6:]
                 img = draw_frame(f, system, last_events)
                 if writer is None:

@@ -184,9 +184,10 @@ def openpose_frames(folder: str | Path, fps: float = 30.0, openface_csv: str | P
         ts = np.array([r.timestamp_s for r in rows])
         by_index = {}
         for f in frames:
-            k = int(np.clip(np.searchsorted(ts, f.t), 1, len(ts) - 1)) if len(ts) > 1 else 0
-            best = min((k - 1, k), key=lambda i: abs(ts[i] - f.t)) if len(ts) > 1 else 0
-            if len(ts) and abs(ts[best] - f.t) <= 0.5 / fps:
+            k = int(np.searchsorted(ts, f.t))
+            near = [i for i in (k - 1, k) if 0 <= i < len(ts)]  # the rows on either side of t
+            best = min(near, key=lambda i: abs(ts[i] - f.t)) if near else None
+            if best is not None and abs(ts[best] - f.t) <= 0.5 / fps:
                 by_index[f.index + 1] = rows[best]
         faces = by_index
     if stats is not None:

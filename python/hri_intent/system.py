@@ -143,12 +143,11 @@ class InteractionSystem:
             elif kind == "intent_changed":
                 out.append({"type": kind, "t": t, "person": pid, "intent": e["intent"], "score": _num(e["score"]),
                             "state": state_from_core(e["state"]).value})
-            else:
+            else:  # the core reports recognised gestures only (never the no-gesture model)
                 g = self.gestures.event_from_result(pid, e["gesture"])
-                if g.label in self.gestures.names[:-1]:
-                    gestures.append(g)
-                    if pid in self.people:
-                        self.people[pid].last_gesture = g
+                gestures.append(g)
+                if pid in self.people:
+                    self.people[pid].last_gesture = g
         return out
 
     # ------------------------------------------------------------ the loop

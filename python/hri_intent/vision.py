@@ -25,7 +25,7 @@ from __future__ import annotations
 import json
 import threading
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterator
 
@@ -203,7 +203,6 @@ class StageTimes:
     face_s: float = 0.0
     pose_s: float = 0.0
     geometry_s: float = 0.0
-    extra: dict = field(default_factory=dict)
 
     def per_frame_ms(self) -> dict[str, float]:
         n = max(self.frames, 1)
