@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 #include <string>
 
@@ -212,7 +213,7 @@ int KnnClassifier::predict(const double* x) const {
 
 // ---------------------------------------------------------------- SVC
 
-SvcClassifier::SvcClassifier(SvcParams p) : p_(std::move(p)) {
+SvcClassifier::SvcClassifier(SvcParams p, RbfIsa max_isa) : p_(std::move(p)) {
   const int nc = static_cast<int>(p_.classes.size());
   const int npair = nc * (nc - 1) / 2;
   if (nc < 2 || nc > kMaxClasses) throw InvalidArgument("SVC: needs 2.." + std::to_string(kMaxClasses) + " classes");
@@ -240,6 +241,10 @@ SvcClassifier::SvcClassifier(SvcParams p) : p_(std::move(p)) {
   sv_class_.reserve(total);
   for (int c = 0; c < nc; ++c) sv_class_.insert(sv_class_.end(), p_.n_support[c], c);
   build_blocks();
+  for (RbfIsa isa : {RbfIsa::Avx512, RbfIsa::Avx2}) {
+    if (isa > max_isa || kernels_.available()) continue;
+    kernels_ = rbf_kernels(isa);
+  }
 }
 
 static int pair_index(int i, int j, int nc) {  // i < j, libsvm order
@@ -281,22 +286,40 @@ void SvcClassifier::build_blocks() {
   for (Eigen::Index i = 0; i < nsv; ++i) idx[i] = i;
   kd_order(p_.support_vectors, idx, 0, idx.size(), kSvBlock);
   order_.assign(idx.begin(), idx.end());
-  sv_t_.resize(d, nsv);
-  coef_t_.resize(std::max(1, n_classes() - 1), nsv);
-  for (Eigen::Index k = 0; k < nsv; ++k) {
-    sv_t_.col(k) = p_.support_vectors.row(idx[k]).transpose();
-    coef_t_.col(k) = p_.dual_coef.col(idx[k]);
-  }
-  const Eigen::Index nb = (nsv + kSvBlock - 1) / kSvBlock;
+  // Columns padded to whole blocks: copies of the last support vector with
+  // coefficient 0 (they leave the boxes and the sums unchanged).
+  const Eigen::Index nb = (nsv + kSvBlock - 1) / kSvBlock, padded = nb * kSvBlock;
+  sv_t_.resize(d, padded);
+  coef_t_ = RowMatrixXd::Zero(std::max(1, n_classes() - 1), padded);
+  for (Eigen::Index k = 0; k < padded; ++k) sv_t_.col(k) = p_.support_vectors.row(idx[std::min(k, nsv - 1)]).transpose();
+  for (Eigen::Index k = 0; k < nsv; ++k) coef_t_.col(k) = p_.dual_coef.col(idx[k]);
   box_lo_.resize(d, nb);
   box_hi_.resize(d, nb);
-  block_coef_l1_.assign(nb, 0.0);
+  skip_dist2_.assign(nb, 0.0);
   for (Eigen::Index b = 0; b < nb; ++b) {
-    const Eigen::Index s0 = b * kSvBlock, n = std::min<Eigen::Index>(kSvBlock, nsv - s0);
-    box_lo_.col(b) = sv_t_.middleCols(s0, n).rowwise().minCoeff();
-    box_hi_.col(b) = sv_t_.middleCols(s0, n).rowwise().maxCoeff();
-    block_coef_l1_[b] = coef_t_.middleCols(s0, n).cwiseAbs().colwise().sum().sum();
+    const Eigen::Index s0 = b * kSvBlock;
+    box_lo_.col(b) = sv_t_.middleCols(s0, kSvBlock).rowwise().minCoeff();
+    box_hi_.col(b) = sv_t_.middleCols(s0, kSvBlock).rowwise().maxCoeff();
+    // All terms of the block together stay below kSkipTerm (absolute, on the
+    // decision values) when exp(-gamma d_min^2) sum|coef| < kSkipTerm, i.e.
+    // d_min^2 > log(sum|coef| / kSkipTerm) / gamma.
+    const double l1 = coef_t_.middleCols(s0, kSvBlock).cwiseAbs().sum();
+    skip_dist2_[b] = l1 > kSkipTerm ? std::log(l1 / kSkipTerm) / p_.gamma : -1.0;
   }
+}
+
+// Kernel values exp(-gamma |sv - x|^2) of the block of support vectors
+// starting at s0, with the vector kernels or else Eigen's vectorised exp.
+void SvcClassifier::block_kernel_values(Eigen::Index s0, const double* x, double* kv) const {
+  const Eigen::Index d = sv_t_.rows();
+  if (kernels_.available()) {
+    kernels_.values(RbfSupport{sv_t_.data(), sv_t_.cols(), static_cast<int>(d)}, s0, s0 + kSvBlock, x, -p_.gamma, kv);
+    return;
+  }
+  Eigen::Map<Eigen::Array<double, kSvBlock, 1>> k(kv);
+  k.setZero();
+  for (Eigen::Index c = 0; c < d; ++c) k += (sv_t_.row(c).segment(s0, kSvBlock).transpose().array() - x[c]).square();
+  k = (k * -p_.gamma).exp();
 }
 
 void SvcClassifier::decision_values(const double* x, double* dec) const {
@@ -304,30 +327,43 @@ void SvcClassifier::decision_values(const double* x, double* dec) const {
   const int npair = nc * (nc - 1) / 2;
   for (int q = 0; q < npair; ++q) dec[q] = 0.0;
   const Eigen::Index nsv = sv_t_.cols(), d = sv_t_.rows();
-  // RBF kernel values one spatially compact block of support vectors at a
-  // time, feature-major so the distances and exp vectorise, on the stack (no
-  // heap allocation per call). A block whose bounding box is so far from x
-  // that all its terms together are below kSkip (absolute, on the decision
-  // values) is skipped: exp(-gamma * d_min^2) * sum |coef| < kSkip.
-  constexpr double kSkip = 1e-15;
-  Eigen::Array<double, kSvBlock, 1> kv;
-  for (Eigen::Index b = 0, s0 = 0; s0 < nsv; ++b, s0 += kSvBlock) {
+  // Blocks whose bounding box is too far from x to matter are skipped (see
+  // build_blocks).
+  auto far = [&](Eigen::Index b) {
     double dmin2 = 0.0;
     for (Eigen::Index c = 0; c < d; ++c) {
       const double lo = box_lo_(c, b), hi = box_hi_(c, b);
       const double gap = x[c] < lo ? lo - x[c] : (x[c] > hi ? x[c] - hi : 0.0);
       dmin2 += gap * gap;
     }
-    if (std::exp(-p_.gamma * dmin2) * block_coef_l1_[b] < kSkip) continue;
-    const Eigen::Index n = std::min<Eigen::Index>(kSvBlock, nsv - s0);
-    auto k = kv.head(n);
-    k.setZero();
-    for (Eigen::Index c = 0; c < d; ++c) k += (sv_t_.row(c).segment(s0, n).transpose().array() - x[c]).square();
-    k = (k * -p_.gamma).exp();
+    return dmin2 > skip_dist2_[b];
+  };
+  const Eigen::Index nb = nsv / kSvBlock;
+  if (nc == 2 && kernels_.available()) {  // runs of kept blocks in one call
+    const RbfSupport sv{sv_t_.data(), nsv, static_cast<int>(d)};
+    for (Eigen::Index b = 0; b < nb;) {
+      if (far(b)) {
+        ++b;
+        continue;
+      }
+      Eigen::Index e = b + 1;
+      while (e < nb && !far(e)) ++e;
+      dec[0] += kernels_.weighted_sum(sv, b * kSvBlock, e * kSvBlock, x, -p_.gamma, coef_t_.data());
+      b = e;
+    }
+    dec[0] += p_.intercept[0];
+    return;
+  }
+  alignas(64) std::array<double, kSvBlock> kv;
+  for (Eigen::Index b = 0; b < nb; ++b) {
+    if (far(b)) continue;
+    const Eigen::Index s0 = b * kSvBlock;
+    block_kernel_values(s0, x, kv.data());
     if (nc == 2) {
-      dec[0] += (coef_t_.row(0).segment(s0, n).transpose().array() * k).sum();
+      dec[0] += coef_t_.row(0).segment(s0, kSvBlock).dot(Eigen::Map<const Eigen::RowVectorXd>(kv.data(), kSvBlock));
       continue;
     }
+    const Eigen::Index n = std::min<Eigen::Index>(kSvBlock, static_cast<Eigen::Index>(order_.size()) - s0);
     for (Eigen::Index i = 0; i < n; ++i) {
       const Eigen::Index s = s0 + i;
       const int ci = sv_class_[order_[s]];
@@ -336,7 +372,7 @@ void SvcClassifier::decision_values(const double* x, double* dec) const {
       for (int j = 0; j < nc; ++j) {
         if (j == ci) continue;
         const double coef = j > ci ? coef_t_(j - 1, s) : coef_t_(j, s);
-        dec[j > ci ? pair_index(ci, j, nc) : pair_index(j, ci, nc)] += coef * k[i];
+        dec[j > ci ? pair_index(ci, j, nc) : pair_index(j, ci, nc)] += coef * kv[i];
       }
     }
   }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "hri_intent/common.hpp"
+#include "hri_intent/rbf_kernel.hpp"
 
 namespace hri_intent {
 
@@ -72,13 +73,17 @@ struct SvcParams {
 class SvcClassifier {
  public:
   static constexpr int kMaxClasses = 16;
+  /// @param max_isa the widest vector kernels to use if the CPU has them
+  ///   (Portable: the Eigen loop everywhere; tests compare the two)
   /// @throws InvalidArgument on inconsistent shapes, non-finite values or gamma <= 0
-  explicit SvcClassifier(SvcParams params);
+  explicit SvcClassifier(SvcParams params, RbfIsa max_isa = RbfIsa::Avx512);
 
   int n_features() const { return static_cast<int>(p_.support_vectors.cols()); }
   int n_classes() const { return static_cast<int>(p_.classes.size()); }
   const std::vector<int>& classes() const { return p_.classes; }
   bool has_probability() const { return !p_.prob_a.empty(); }
+  /// The kernel set the predictions use.
+  RbfIsa kernel_isa() const { return kernels_.isa; }
   /// libsvm one-vs-one decision values, n_classes (n_classes - 1) / 2 of them.
   void decision_values(const double* x, double* dec) const;
   /// sklearn's decision_function for two classes (= -libsvm value; > 0 means classes()[1]).
@@ -90,16 +95,20 @@ class SvcClassifier {
   void predict_proba(const double* x, double* probs) const;
 
  private:
-  static constexpr int kSvBlock = 32;
+  static constexpr int kSvBlock = 32;     // a multiple of kRbfLanes
+  static constexpr double kSkipTerm = 1e-15;
   void build_blocks();
+  void block_kernel_values(Eigen::Index s0, const double* x, double* kv) const;
   SvcParams p_;
   std::vector<int> sv_class_;  // class index of each support vector (original order)
-  // Evaluation layout: support vectors in k-d leaf order, transposed (d x n_sv,
-  // one contiguous row per feature), their coefficients likewise, and per block
-  // of kSvBlock the bounding box and the L1 norm of the coefficients.
+  // Evaluation layout: support vectors in k-d leaf order, transposed (d x n_sv
+  // padded to whole blocks, one contiguous row per feature), their
+  // coefficients likewise, and per block of kSvBlock the bounding box and the
+  // squared distance beyond which the whole block is negligible.
   std::vector<Eigen::Index> order_;  // evaluation position -> original index
   RowMatrixXd sv_t_, coef_t_, box_lo_, box_hi_;
-  std::vector<double> block_coef_l1_;
+  std::vector<double> skip_dist2_;
+  RbfKernels kernels_;
 };
 
 /// Any classifier of the thesis's model selection.

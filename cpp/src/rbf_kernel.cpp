@@ -1,0 +1,159 @@
+#include "hri_intent/rbf_kernel.hpp"
+
+#include <initializer_list>
+
+// Only intrinsics and file-local functions here: each function carries its
+// own target attribute, so no code compiled for AVX-512 can be shared with
+// (and picked by the linker for) the rest of the core.
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define HRI_INTENT_X86_KERNELS 1
+#include <immintrin.h>
+#endif
+
+namespace hri_intent {
+
+const char* rbf_isa_name(RbfIsa isa) {
+  switch (isa) {
+    case RbfIsa::Avx512: return "avx512f";
+    case RbfIsa::Avx2: return "avx2+fma";
+    default: return "portable";
+  }
+}
+
+#ifdef HRI_INTENT_X86_KERNELS
+namespace {
+
+// exp(t) for t <= 0: t = k ln2 + r with |r| <= ln2 / 2, exp(r) by its Taylor
+// polynomial of degree 12 (truncation < 2e-16 relative), times 2^k.
+constexpr double kLog2e = 1.4426950408889634074;
+constexpr double kLn2Hi = 6.93147180369123816490e-01;  // ln 2 split in two (fdlibm's)
+constexpr double kLn2Lo = 1.90821492927058770002e-10;
+constexpr double kMinArg = -708.0;  // 2^k stays a normal number above it
+constexpr double kTaylor[13] = {1.0 / 479001600.0, 1.0 / 39916800.0, 1.0 / 3628800.0, 1.0 / 362880.0, 1.0 / 40320.0,
+                                1.0 / 5040.0,      1.0 / 720.0,      1.0 / 120.0,     1.0 / 24.0,     1.0 / 6.0,
+                                0.5,               1.0,              1.0};  // highest degree first
+
+// ---- AVX-512F: 8 lanes; roundscale and scalef do the rounding and the 2^k.
+__attribute__((target("avx512f"))) inline __m512d exp_avx512(__m512d t) {
+  t = _mm512_max_pd(_mm512_set1_pd(kMinArg), t);  // NaN in t stays NaN
+  const __m512d k = _mm512_roundscale_pd(_mm512_mul_pd(t, _mm512_set1_pd(kLog2e)), _MM_FROUND_TO_NEAREST_INT);
+  __m512d r = _mm512_fnmadd_pd(k, _mm512_set1_pd(kLn2Hi), t);
+  r = _mm512_fnmadd_pd(k, _mm512_set1_pd(kLn2Lo), r);
+  __m512d p = _mm512_set1_pd(kTaylor[0]);
+  for (int i = 1; i < 13; ++i) p = _mm512_fmadd_pd(p, r, _mm512_set1_pd(kTaylor[i]));
+  return _mm512_scalef_pd(p, k);
+}
+
+__attribute__((target("avx512f"))) inline __m512d dist2_avx512(const RbfSupport& sv, std::ptrdiff_t i,
+                                                               const double* x) {
+  __m512d d2 = _mm512_setzero_pd();
+  for (int c = 0; c < sv.n_features; ++c) {
+    const __m512d diff = _mm512_sub_pd(_mm512_loadu_pd(sv.sv_t + c * sv.stride + i), _mm512_set1_pd(x[c]));
+    d2 = _mm512_fmadd_pd(diff, diff, d2);
+  }
+  return d2;
+}
+
+__attribute__((target("avx512f"))) double weighted_sum_avx512(const RbfSupport& sv, std::ptrdiff_t begin,
+                                                              std::ptrdiff_t end, const double* x, double neg_gamma,
+                                                              const double* coef) {
+  const __m512d ng = _mm512_set1_pd(neg_gamma);
+  __m512d acc = _mm512_setzero_pd();
+  for (std::ptrdiff_t i = begin; i < end; i += 8) {
+    const __m512d k = exp_avx512(_mm512_mul_pd(dist2_avx512(sv, i, x), ng));
+    acc = _mm512_fmadd_pd(_mm512_loadu_pd(coef + i), k, acc);
+  }
+  return _mm512_reduce_add_pd(acc);
+}
+
+__attribute__((target("avx512f"))) void values_avx512(const RbfSupport& sv, std::ptrdiff_t begin, std::ptrdiff_t end,
+                                                      const double* x, double neg_gamma, double* kv) {
+  const __m512d ng = _mm512_set1_pd(neg_gamma);
+  for (std::ptrdiff_t i = begin; i < end; i += 8)
+    _mm512_storeu_pd(kv + (i - begin), exp_avx512(_mm512_mul_pd(dist2_avx512(sv, i, x), ng)));
+}
+
+__attribute__((target("avx512f"))) double exp1_avx512(double t) {
+  return _mm512_cvtsd_f64(exp_avx512(_mm512_set1_pd(t)));
+}
+
+// ---- AVX2 + FMA: 4 lanes; 2^k built in the exponent bits.
+__attribute__((target("avx2,fma"))) inline __m256d exp_avx2(__m256d t) {
+  const __m256d shifter = _mm256_set1_pd(6755399441055744.0);  // 1.5 * 2^52: adding it rounds to an integer
+  t = _mm256_max_pd(_mm256_set1_pd(kMinArg), t);
+  const __m256d kd = _mm256_fmadd_pd(t, _mm256_set1_pd(kLog2e), shifter);
+  const __m256d k = _mm256_sub_pd(kd, shifter);
+  __m256d r = _mm256_fnmadd_pd(k, _mm256_set1_pd(kLn2Hi), t);
+  r = _mm256_fnmadd_pd(k, _mm256_set1_pd(kLn2Lo), r);
+  __m256d p = _mm256_set1_pd(kTaylor[0]);
+  for (int i = 1; i < 13; ++i) p = _mm256_fmadd_pd(p, r, _mm256_set1_pd(kTaylor[i]));
+  // the low bits of kd hold k in two's complement: k + 1023 into the exponent field
+  const __m256i bits = _mm256_slli_epi64(_mm256_add_epi64(_mm256_castpd_si256(kd), _mm256_set1_epi64x(1023)), 52);
+  return _mm256_mul_pd(p, _mm256_castsi256_pd(bits));
+}
+
+__attribute__((target("avx2,fma"))) inline __m256d dist2_avx2(const RbfSupport& sv, std::ptrdiff_t i, const double* x) {
+  __m256d d2 = _mm256_setzero_pd();
+  for (int c = 0; c < sv.n_features; ++c) {
+    const __m256d diff = _mm256_sub_pd(_mm256_loadu_pd(sv.sv_t + c * sv.stride + i), _mm256_set1_pd(x[c]));
+    d2 = _mm256_fmadd_pd(diff, diff, d2);
+  }
+  return d2;
+}
+
+__attribute__((target("avx2,fma"))) double weighted_sum_avx2(const RbfSupport& sv, std::ptrdiff_t begin,
+                                                             std::ptrdiff_t end, const double* x, double neg_gamma,
+                                                             const double* coef) {
+  const __m256d ng = _mm256_set1_pd(neg_gamma);
+  __m256d acc = _mm256_setzero_pd();
+  for (std::ptrdiff_t i = begin; i < end; i += 4) {
+    const __m256d k = exp_avx2(_mm256_mul_pd(dist2_avx2(sv, i, x), ng));
+    acc = _mm256_fmadd_pd(_mm256_loadu_pd(coef + i), k, acc);
+  }
+  const __m128d half = _mm_add_pd(_mm256_castpd256_pd128(acc), _mm256_extractf128_pd(acc, 1));
+  return _mm_cvtsd_f64(_mm_add_sd(half, _mm_unpackhi_pd(half, half)));
+}
+
+__attribute__((target("avx2,fma"))) void values_avx2(const RbfSupport& sv, std::ptrdiff_t begin, std::ptrdiff_t end,
+                                                     const double* x, double neg_gamma, double* kv) {
+  const __m256d ng = _mm256_set1_pd(neg_gamma);
+  for (std::ptrdiff_t i = begin; i < end; i += 4)
+    _mm256_storeu_pd(kv + (i - begin), exp_avx2(_mm256_mul_pd(dist2_avx2(sv, i, x), ng)));
+}
+
+__attribute__((target("avx2,fma"))) double exp1_avx2(double t) {
+  return _mm256_cvtsd_f64(exp_avx2(_mm256_set1_pd(t)));
+}
+
+}  // namespace
+
+RbfKernels rbf_kernels(RbfIsa isa) {
+  RbfKernels k;
+  __builtin_cpu_init();
+  if (isa == RbfIsa::Avx512 && __builtin_cpu_supports("avx512f")) {
+    k.isa = isa;
+    k.weighted_sum = weighted_sum_avx512;
+    k.values = values_avx512;
+    k.exp = exp1_avx512;
+  } else if (isa == RbfIsa::Avx2 && __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
+    k.isa = isa;
+    k.weighted_sum = weighted_sum_avx2;
+    k.values = values_avx2;
+    k.exp = exp1_avx2;
+  }
+  return k;
+}
+#else
+RbfKernels rbf_kernels(RbfIsa) { return RbfKernels{}; }
+#endif
+
+RbfKernels best_rbf_kernels() {
+  for (RbfIsa isa : {RbfIsa::Avx512, RbfIsa::Avx2}) {
+    const RbfKernels k = rbf_kernels(isa);
+    if (k.available()) return k;
+  }
+  return RbfKernels{};
+}
+
+}  // namespace hri_intent
