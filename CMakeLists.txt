@@ -41,7 +41,7 @@ add_library(hri_intent_core STATIC
   cpp/src/gaze.cpp
   cpp/src/posture.cpp
   cpp/src/classifiers.cpp
-  cpp/src/rbf_kernel.cpp
+  cpp/src/vector_kernels.cpp
   cpp/src/intent.cpp
   cpp/src/signal.cpp
   cpp/src/hmm.cpp

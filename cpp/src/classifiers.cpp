@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <initializer_list>
 #include <limits>
 #include <string>
 
@@ -213,7 +212,7 @@ int KnnClassifier::predict(const double* x) const {
 
 // ---------------------------------------------------------------- SVC
 
-SvcClassifier::SvcClassifier(SvcParams p, RbfIsa max_isa) : p_(std::move(p)) {
+SvcClassifier::SvcClassifier(SvcParams p, VectorIsa max_isa) : p_(std::move(p)) {
   const int nc = static_cast<int>(p_.classes.size());
   const int npair = nc * (nc - 1) / 2;
   if (nc < 2 || nc > kMaxClasses) throw InvalidArgument("SVC: needs 2.." + std::to_string(kMaxClasses) + " classes");
@@ -241,10 +240,7 @@ SvcClassifier::SvcClassifier(SvcParams p, RbfIsa max_isa) : p_(std::move(p)) {
   sv_class_.reserve(total);
   for (int c = 0; c < nc; ++c) sv_class_.insert(sv_class_.end(), p_.n_support[c], c);
   build_blocks();
-  for (RbfIsa isa : {RbfIsa::Avx512, RbfIsa::Avx2}) {
-    if (isa > max_isa || kernels_.available()) continue;
-    kernels_ = rbf_kernels(isa);
-  }
+  kernels_ = rbf_kernels(best_isa(max_isa));
 }
 
 static int pair_index(int i, int j, int nc) {  // i < j, libsvm order

@@ -45,6 +45,14 @@ struct PartSpec {
 };
 }  // namespace
 
+// The HMMs of a classifier, checked before the bank is built from them.
+static const std::vector<DiscreteHmm>& checked_models(const std::vector<DiscreteHmm>& models) {
+  if (models.empty()) throw InvalidArgument("gesture classifier needs at least one HMM");
+  for (const auto& m : models)
+    if (m.n_symbols() != models[0].n_symbols()) throw InvalidArgument("all HMMs must have the same number of symbols");
+  return models;
+}
+
 double body_scale_px(const double* j) {
   if (!present(j, body25::kRShoulder) || !present(j, body25::kLShoulder)) return kNaN;
   return (xy(j, body25::kRShoulder) - xy(j, body25::kLShoulder)).norm();
@@ -52,14 +60,11 @@ double body_scale_px(const double* j) {
 
 GestureClassifier::GestureClassifier(Classifier seg, std::vector<DiscreteHmm> models, int none, int end_symbol,
                                      GestureConfig cfg, std::vector<HighHandRule> rules)
-    : seg_(std::move(seg)), models_(std::move(models)), none_(none), end_symbol_(end_symbol), cfg_(cfg),
+    : seg_(std::move(seg)), models_(std::move(models)), bank_(checked_models(models_)), none_(none), end_symbol_(end_symbol), cfg_(cfg),
       rules_(std::move(rules)) {
   if (classifier_n_features(seg_) != 5) throw InvalidArgument("segment classifier must take the 5 segment angles");
-  if (models_.empty()) throw InvalidArgument("gesture classifier needs at least one HMM");
   if (none_ < -1 || none_ >= static_cast<int>(models_.size())) throw InvalidArgument("no-gesture model index out of range");
   const int symbols = models_[0].n_symbols();
-  for (const auto& m : models_)
-    if (m.n_symbols() != symbols) throw InvalidArgument("all HMMs must have the same number of symbols");
   for (int c : classifier_classes(seg_))
     if (c < 0 || c >= symbols) throw InvalidArgument("segment label " + std::to_string(c) + " is not an HMM symbol");
   if (end_symbol_ >= symbols) throw InvalidArgument("end symbol is not an HMM symbol");
@@ -185,9 +190,9 @@ GestureResult GestureClassifier::classify_labels(const std::vector<int>& labels)
   }
   if (end_symbol_ >= 0) obs.push_back(end_symbol_);
   r.log_likelihoods.resize(models_.size());
+  bank_.log_likelihoods(obs.data(), static_cast<int>(obs.size()), r.log_likelihoods.data());
   int best = -1, second = -1;
   for (int m = 0; m < n_models(); ++m) {
-    r.log_likelihoods[m] = models_[m].log_likelihood(obs.data(), static_cast<int>(obs.size()));
     if (best < 0 || r.log_likelihoods[m] > r.log_likelihoods[best]) {
       second = best;
       best = m;

@@ -1,5 +1,6 @@
 #include "hri_intent/hmm.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -23,6 +24,12 @@ void check_rows(const RowMatrixXd& M, const char* name, bool allow_zero_rows) {
       throw InvalidArgument(std::string(name) + ": row " + std::to_string(r) + " sums to " + std::to_string(s) + ", not 1");
   }
 }
+void check_observations(const int* obs, int T, int n_symbols) {
+  if (T <= 0) throw InvalidArgument("HMM: empty observation sequence");
+  for (int t = 0; t < T; ++t)
+    if (obs[t] < 0 || obs[t] >= n_symbols)
+      throw InvalidArgument("HMM: symbol " + std::to_string(obs[t]) + " outside 0.." + std::to_string(n_symbols - 1));
+}
 }  // namespace
 
 DiscreteHmm::DiscreteHmm(const std::vector<double>& start, const RowMatrixXd& trans, const RowMatrixXd& emission) {
@@ -44,12 +51,7 @@ DiscreteHmm::DiscreteHmm(const std::vector<double>& start, const RowMatrixXd& tr
   emit_t_ = emission.transpose();
 }
 
-void DiscreteHmm::check(const int* obs, int T) const {
-  if (T <= 0) throw InvalidArgument("HMM: empty observation sequence");
-  for (int t = 0; t < T; ++t)
-    if (obs[t] < 0 || obs[t] >= n_symbols())
-      throw InvalidArgument("HMM: symbol " + std::to_string(obs[t]) + " outside 0.." + std::to_string(n_symbols() - 1));
-}
+void DiscreteHmm::check(const int* obs, int T) const { check_observations(obs, T, n_symbols()); }
 
 // The forward algorithm with per-step normalisation (Rabiner's scaling):
 // alpha is kept as a distribution over states and log P(obs) is the sum of
@@ -134,6 +136,53 @@ double DiscreteHmm::viterbi(const int* obs, int T, int* path) const {
     if (t > 0) s = back[static_cast<size_t>(t) * S + s];
   }
   return logp;
+}
+
+HmmBank::HmmBank(const std::vector<DiscreteHmm>& models, VectorIsa max_isa) {
+  if (models.empty()) throw InvalidArgument("HMM bank: needs at least one model");
+  int s_max = 0;
+  const int M = static_cast<int>(models.size()), K = models[0].n_symbols();
+  for (const auto& h : models) {
+    if (h.n_symbols() != K) throw InvalidArgument("HMM bank: all models must have the same symbols");
+    s_max = std::max(s_max, h.n_states());
+  }
+  const int w = (s_max + 7) / 8 * 8;  // the kernels take columns 8 at a time
+  start_.assign(static_cast<size_t>(M) * w, 0.0);
+  trans_.assign(static_cast<size_t>(M) * w * w, 0.0);
+  emit_.assign(static_cast<size_t>(M) * K * w, 0.0);
+  for (int m = 0; m < M; ++m) {
+    const DiscreteHmm& h = models[m];
+    const int S = h.n_states();
+    n_states_.push_back(S);
+    for (int i = 0; i < S; ++i) {
+      start_[static_cast<size_t>(m) * w + i] = h.start_[i];
+      for (int j = 0; j < S; ++j) trans_[(static_cast<size_t>(m) * w + i) * w + j] = h.trans_(i, j);
+    }
+    for (int k = 0; k < K; ++k)
+      for (int i = 0; i < S; ++i) emit_[(static_cast<size_t>(m) * K + k) * w + i] = h.emit_t_(k, i);
+  }
+  view_.n_models = M;
+  view_.width = w;
+  view_.n_symbols = K;
+  view_.n_states = n_states_.data();
+  view_.start = start_.data();
+  view_.trans = trans_.data();
+  view_.emit = emit_.data();
+  forward_ = hmm_bank_forward(max_isa);
+}
+
+void HmmBank::log_likelihoods(const int* obs, int T, double* out) const {
+  check_observations(obs, T, view_.n_symbols);
+  constexpr size_t kStack = 17 * 32;
+  const size_t need = static_cast<size_t>(view_.n_models + 1) * view_.width;
+  alignas(64) double stack_buf[kStack];
+  std::vector<double> heap_buf;
+  double* scratch = stack_buf;
+  if (need > kStack) {
+    heap_buf.resize(need);
+    scratch = heap_buf.data();
+  }
+  forward_(view_, obs, T, scratch, out);
 }
 
 }  // namespace hri_intent

@@ -13,9 +13,10 @@
 #include "hri_intent/pipeline.hpp"
 #include "hri_intent/gaze.hpp"
 #include "hri_intent/head_pose.hpp"
+#include "hri_intent/hmm.hpp"
 #include "hri_intent/intent.hpp"
 #include "hri_intent/posture.hpp"
-#include "hri_intent/rbf_kernel.hpp"
+#include "hri_intent/vector_kernels.hpp"
 #include "hri_intent/rotation.hpp"
 
 using namespace hri_intent;
@@ -202,7 +203,7 @@ static void test_pipeline_no_heap_allocation_per_frame() {
 // and an SVC with them against the same SVC on the portable Eigen path.
 static void test_rbf_kernels() {
   int tested = 0;
-  for (RbfIsa isa : {RbfIsa::Avx2, RbfIsa::Avx512}) {
+  for (VectorIsa isa : {VectorIsa::Avx2, VectorIsa::Avx512}) {
     const RbfKernels k = rbf_kernels(isa);
     if (!k.available()) continue;
     ++tested;
@@ -236,7 +237,7 @@ static void test_rbf_kernels() {
     for (int i = 8; i < n; ++i) sum_kv += coef[i] * kv[i - 8];
     CHECK_NEAR(sum_kv, sum_ref, 1e-14);
   }
-  std::printf("vector kernels tested: %d (best here: %s)\n", tested, rbf_isa_name(best_rbf_kernels().isa));
+  std::printf("vector kernels tested: %d (best here: %s)\n", tested, isa_name(best_isa()));
   // A 2-class and a 3-class SVC, 70 support vectors in 2-D (not a whole number
   // of blocks), on both paths.
   for (int nc : {2, 3}) {
@@ -256,8 +257,8 @@ static void test_rbf_kernels() {
     p.prob_b.assign(nc * (nc - 1) / 2, 0.05);
     for (int c = 0; c < nc; ++c) p.classes.push_back(c);
     p.gamma = 0.4;
-    const SvcClassifier fast(p), portable(p, RbfIsa::Portable);
-    CHECK(portable.kernel_isa() == RbfIsa::Portable);
+    const SvcClassifier fast(p), portable(p, VectorIsa::Portable);
+    CHECK(portable.kernel_isa() == VectorIsa::Portable);
     for (int q = 0; q < 50; ++q) {
       const double x[2] = {std::sin(2.1 * q) * 4, std::cos(0.4 * q) * 3};
       double a[3], b[3];
@@ -268,7 +269,62 @@ static void test_rbf_kernels() {
   }
 }
 
+// The HMM bank on every instruction set against each model's own scaled
+// forward recursion: widths 8, 16, 32 and a run-time one, long sequences (the
+// rescaling path), a state that cannot be left and an impossible sequence.
+static void test_hmm_bank() {
+  std::vector<DiscreteHmm> models;
+  const int K = 5;
+  unsigned seed = 12345;
+  auto uniform = [&] {
+    seed = seed * 1103515245u + 12345u;
+    return 0.05 + ((seed >> 8) & 0xffff) / 65536.0;
+  };
+  for (int S : {3, 11, 20, 40, 7}) {
+    std::vector<double> start(S);
+    RowMatrixXd trans(S, S), emit(S, K);
+    double z = 0;
+    for (double& v : start) z += (v = uniform());
+    for (double& v : start) v /= z;
+    for (int i = 0; i < S; ++i) {
+      trans.row(i) = Eigen::RowVectorXd::NullaryExpr(S, [&](Eigen::Index) { return uniform(); });
+      trans.row(i) /= trans.row(i).sum();
+      emit.row(i) = Eigen::RowVectorXd::NullaryExpr(K, [&](Eigen::Index) { return uniform(); });
+      emit.row(i) /= emit.row(i).sum();
+    }
+    if (S == 7) {  // symbol 4 impossible in every state; state 6 cannot be left
+      emit.col(4).setZero();
+      for (int i = 0; i < S; ++i) emit.row(i) /= emit.row(i).sum();
+      trans.row(6).setZero();
+    }
+    models.emplace_back(start, trans, emit);
+  }
+  std::vector<int> obs(3000);
+  for (size_t t = 0; t < obs.size(); ++t) obs[t] = static_cast<int>((t * 7 + t / 3) % 4);
+  for (VectorIsa isa : {VectorIsa::Portable, VectorIsa::Avx2, VectorIsa::Avx512}) {
+    const HmmBank bank(models, isa);
+    for (int T : {1, 2, 10, 3000}) {
+      std::vector<double> out(models.size());
+      bank.log_likelihoods(obs.data(), T, out.data());
+      for (size_t m = 0; m < models.size(); ++m) {
+        const double ref = models[m].log_likelihood(obs.data(), T);
+        CHECK(std::isfinite(out[m]));
+        CHECK_NEAR(out[m], ref, 1e-12 * std::max(1.0, std::abs(ref)));
+      }
+    }
+    std::vector<int> bad = {0, 4, 1};
+    std::vector<double> out(models.size());
+    bank.log_likelihoods(bad.data(), 3, out.data());
+    CHECK(std::isinf(out[4]) && out[4] < 0 && std::isinf(models[4].log_likelihood(bad.data(), 3)));
+    CHECK(std::isfinite(out[0]));
+    CHECK(throws([&] { bank.log_likelihoods(bad.data(), 0, out.data()); }));
+    bad[1] = K;
+    CHECK(throws([&] { bank.log_likelihoods(bad.data(), 3, out.data()); }));
+  }
+}
+
 int main() {
+  test_hmm_bank();
   test_rbf_kernels();
   test_pipeline_no_heap_allocation_per_frame();
   test_rotations();

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "hri_intent/common.hpp"
-#include "hri_intent/rbf_kernel.hpp"
+#include "hri_intent/vector_kernels.hpp"
 
 namespace hri_intent {
 
@@ -76,14 +76,14 @@ class SvcClassifier {
   /// @param max_isa the widest vector kernels to use if the CPU has them
   ///   (Portable: the Eigen loop everywhere; tests compare the two)
   /// @throws InvalidArgument on inconsistent shapes, non-finite values or gamma <= 0
-  explicit SvcClassifier(SvcParams params, RbfIsa max_isa = RbfIsa::Avx512);
+  explicit SvcClassifier(SvcParams params, VectorIsa max_isa = VectorIsa::Avx512);
 
   int n_features() const { return static_cast<int>(p_.support_vectors.cols()); }
   int n_classes() const { return static_cast<int>(p_.classes.size()); }
   const std::vector<int>& classes() const { return p_.classes; }
   bool has_probability() const { return !p_.prob_a.empty(); }
   /// The kernel set the predictions use.
-  RbfIsa kernel_isa() const { return kernels_.isa; }
+  VectorIsa kernel_isa() const { return kernels_.isa; }
   /// libsvm one-vs-one decision values, n_classes (n_classes - 1) / 2 of them.
   void decision_values(const double* x, double* dec) const;
   /// sklearn's decision_function for two classes (= -libsvm value; > 0 means classes()[1]).

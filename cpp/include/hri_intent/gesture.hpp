@@ -108,6 +108,7 @@ class GestureClassifier {
   void apply_high_hand_rules(GestureResult& r, const std::vector<BodyFrame>& frames, int first, int last) const;
   Classifier seg_;
   std::vector<DiscreteHmm> models_;
+  HmmBank bank_;  // models_ laid out for scoring all at once
   int none_;
   int end_symbol_;
   GestureConfig cfg_;

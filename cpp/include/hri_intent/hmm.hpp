@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "hri_intent/common.hpp"
+#include "hri_intent/vector_kernels.hpp"
 
 namespace hri_intent {
 
@@ -33,6 +34,29 @@ class DiscreteHmm {
   RowMatrixXd log_trans_, log_emit_;  // Viterbi (log space)
   std::vector<double> start_;
   RowMatrixXd trans_, emit_t_;        // forward (scaled, linear); emissions transposed: one row per symbol
+  friend class HmmBank;
+};
+
+/// Several HMMs over the same symbols scored together: log_likelihoods(obs)
+/// equals each model's log_likelihood(obs) (up to rounding) at a fraction of
+/// the cost, through the vectorised bank kernel (vector_kernels.hpp).
+class HmmBank {
+ public:
+  /// @param max_isa the widest vector instructions to use if the CPU has them
+  /// @throws InvalidArgument if `models` is empty or their symbol counts differ
+  explicit HmmBank(const std::vector<DiscreteHmm>& models, VectorIsa max_isa = VectorIsa::Avx512);
+  int n_models() const { return view_.n_models; }
+  int n_symbols() const { return view_.n_symbols; }
+  /// out[m] = log P(obs | model m) for every model (n_models() values).
+  /// No heap allocation for banks up to 16 models of 32 states.
+  /// @throws InvalidArgument on an empty sequence or a symbol out of range
+  void log_likelihoods(const int* obs, int T, double* out) const;
+
+ private:
+  std::vector<int> n_states_;
+  std::vector<double> start_, trans_, emit_;
+  HmmBankView view_;
+  HmmBankForward forward_;
 };
 
 }  // namespace hri_intent

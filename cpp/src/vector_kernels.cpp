@@ -1,6 +1,8 @@
-#include "hri_intent/rbf_kernel.hpp"
+#include "hri_intent/vector_kernels.hpp"
 
-#include <initializer_list>
+#include <cmath>
+#include <cstddef>
+#include <cstring>
 
 // Only intrinsics and file-local functions here: each function carries its
 // own target attribute, so no code compiled for AVX-512 can be shared with
@@ -13,12 +15,121 @@
 
 namespace hri_intent {
 
-const char* rbf_isa_name(RbfIsa isa) {
+const char* isa_name(VectorIsa isa) {
   switch (isa) {
-    case RbfIsa::Avx512: return "avx512f";
-    case RbfIsa::Avx2: return "avx2+fma";
+    case VectorIsa::Avx512: return "avx512f";
+    case VectorIsa::Avx2: return "avx2+fma";
     default: return "portable";
   }
+}
+
+namespace {
+
+// ---- HMM bank forward. The recursion is plain C++ (bank_forward_impl); its
+// inner step na_j = (sum_i a_i P(i -> j)) P(obs | j) comes per instruction set.
+// Columns go in chunks of 8 (one zmm or two ymm accumulators held in
+// registers over the states i).
+struct PropagatePortable {
+  static void run(const double* a, const double* A, int S, int w, const double* e, double* na) {
+    for (int c = 0; c < w; c += 8) {
+      double acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+      for (int i = 0; i < S; ++i)
+        for (int j = 0; j < 8; ++j) acc[j] += a[i] * A[static_cast<std::ptrdiff_t>(i) * w + c + j];
+      for (int j = 0; j < 8; ++j) na[c + j] = acc[j] * e[c + j];
+    }
+  }
+};
+
+#ifdef HRI_INTENT_X86_KERNELS
+struct PropagateAvx2 {
+  __attribute__((target("avx2,fma"))) static void run(const double* a, const double* A, int S, int w,
+                                                      const double* e, double* na) {
+    for (int c = 0; c < w; c += 8) {
+      __m256d lo = _mm256_setzero_pd(), hi = _mm256_setzero_pd();
+      for (int i = 0; i < S; ++i) {
+        const __m256d ai = _mm256_set1_pd(a[i]);
+        const double* row = A + static_cast<std::ptrdiff_t>(i) * w + c;
+        lo = _mm256_fmadd_pd(ai, _mm256_loadu_pd(row), lo);
+        hi = _mm256_fmadd_pd(ai, _mm256_loadu_pd(row + 4), hi);
+      }
+      _mm256_storeu_pd(na + c, _mm256_mul_pd(lo, _mm256_loadu_pd(e + c)));
+      _mm256_storeu_pd(na + c + 4, _mm256_mul_pd(hi, _mm256_loadu_pd(e + c + 4)));
+    }
+  }
+};
+
+struct PropagateAvx512 {
+  __attribute__((target("avx512f"))) static void run(const double* a, const double* A, int S, int w,
+                                                     const double* e, double* na) {
+    for (int c = 0; c < w; c += 8) {
+      __m512d acc = _mm512_setzero_pd();
+      for (int i = 0; i < S; ++i)
+        acc = _mm512_fmadd_pd(_mm512_set1_pd(a[i]), _mm512_loadu_pd(A + static_cast<std::ptrdiff_t>(i) * w + c), acc);
+      _mm512_storeu_pd(na + c, _mm512_mul_pd(acc, _mm512_loadu_pd(e + c)));
+    }
+  }
+};
+#endif
+
+template <class Propagate>
+void bank_forward_impl(const HmmBankView& b, const int* obs, int T, double* scratch, double* out) {
+  constexpr double kRescaleBelow = 1e-100;  // far above underflow for every state's share
+  const int w = b.width, M = b.n_models;
+  double* alpha_all = scratch;  // M x w, unnormalised forward variables
+  double* na = scratch + static_cast<std::ptrdiff_t>(M) * w;
+  for (int m = 0; m < M; ++m) {
+    double* a = alpha_all + static_cast<std::ptrdiff_t>(m) * w;
+    const double* e = b.emit + (static_cast<std::ptrdiff_t>(m) * b.n_symbols + obs[0]) * w;
+    const double* st = b.start + static_cast<std::ptrdiff_t>(m) * w;
+    for (int j = 0; j < w; ++j) a[j] = st[j] * e[j];
+    out[m] = 0.0;  // log of the scale factors taken out so far
+  }
+  // Time outside, models inside: the models' recursions are independent, so
+  // consecutive ones overlap in the out-of-order core.
+  for (int t = 0; t < T; ++t) {
+    for (int m = 0; m < M; ++m) {
+      if (out[m] == -HUGE_VAL) continue;
+      double* a = alpha_all + static_cast<std::ptrdiff_t>(m) * w;
+      if (t > 0) {
+        Propagate::run(a, b.trans + static_cast<std::ptrdiff_t>(m) * w * w, b.n_states[m], w,
+                       b.emit + (static_cast<std::ptrdiff_t>(m) * b.n_symbols + obs[t]) * w, na);
+        std::memcpy(a, na, sizeof(double) * w);
+      }
+      double s = 0.0;
+      for (int j = 0; j < w; ++j) s += a[j];
+      if (!(s > 0)) {
+        out[m] = -HUGE_VAL;
+      } else if (t == T - 1) {
+        out[m] += std::log(s);
+      } else if (s < kRescaleBelow) {
+        const double inv = 1.0 / s;
+        for (int j = 0; j < w; ++j) a[j] *= inv;
+        out[m] += std::log(s);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+VectorIsa best_isa(VectorIsa max) {
+#ifdef HRI_INTENT_X86_KERNELS
+  __builtin_cpu_init();
+  if (max >= VectorIsa::Avx512 && __builtin_cpu_supports("avx512f")) return VectorIsa::Avx512;
+  if (max >= VectorIsa::Avx2 && __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return VectorIsa::Avx2;
+#else
+  (void)max;
+#endif
+  return VectorIsa::Portable;
+}
+
+HmmBankForward hmm_bank_forward(VectorIsa isa) {
+  isa = best_isa(isa);
+#ifdef HRI_INTENT_X86_KERNELS
+  if (isa == VectorIsa::Avx512) return bank_forward_impl<PropagateAvx512>;
+  if (isa == VectorIsa::Avx2) return bank_forward_impl<PropagateAvx2>;
+#endif
+  return bank_forward_impl<PropagatePortable>;
 }
 
 #ifdef HRI_INTENT_X86_KERNELS
@@ -128,16 +239,15 @@ __attribute__((target("avx2,fma"))) double exp1_avx2(double t) {
 
 }  // namespace
 
-RbfKernels rbf_kernels(RbfIsa isa) {
+RbfKernels rbf_kernels(VectorIsa isa) {
   RbfKernels k;
-  __builtin_cpu_init();
-  if (isa == RbfIsa::Avx512 && __builtin_cpu_supports("avx512f")) {
-    k.isa = isa;
+  if (isa == VectorIsa::Portable || best_isa(isa) != isa) return k;
+  k.isa = isa;
+  if (isa == VectorIsa::Avx512) {
     k.weighted_sum = weighted_sum_avx512;
     k.values = values_avx512;
     k.exp = exp1_avx512;
-  } else if (isa == RbfIsa::Avx2 && __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
-    k.isa = isa;
+  } else {
     k.weighted_sum = weighted_sum_avx2;
     k.values = values_avx2;
     k.exp = exp1_avx2;
@@ -145,15 +255,7 @@ RbfKernels rbf_kernels(RbfIsa isa) {
   return k;
 }
 #else
-RbfKernels rbf_kernels(RbfIsa) { return RbfKernels{}; }
+RbfKernels rbf_kernels(VectorIsa) { return RbfKernels{}; }
 #endif
-
-RbfKernels best_rbf_kernels() {
-  for (RbfIsa isa : {RbfIsa::Avx512, RbfIsa::Avx2}) {
-    const RbfKernels k = rbf_kernels(isa);
-    if (k.available()) return k;
-  }
-  return RbfKernels{};
-}
 
 }  // namespace hri_intent
