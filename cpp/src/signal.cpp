@@ -19,7 +19,7 @@ std::vector<double> window_weights(Window w, int n) {
   if (n == 1 || w == Window::Flat) return out;
   const double m = n - 1;
   for (int i = 0; i < n; ++i) {
-    const double c = std::cos(2 * kPi * i / m);
+    const double c = w == Window::Bartlett ? 0.0 : std::cos(2 * kPi * i / m);
     switch (w) {
       case Window::Hanning: out[i] = 0.5 - 0.5 * c; break;
       case Window::Hamming: out[i] = 0.54 - 0.46 * c; break;
@@ -31,26 +31,29 @@ std::vector<double> window_weights(Window w, int n) {
   return out;
 }
 
-static std::vector<double> convolve_reflected(const std::vector<double>& x, int n, Window w) {
-  const int N = static_cast<int>(x.size());
-  std::vector<double> s;
-  s.reserve(N + 2 * (n - 1));
-  for (int i = n - 1; i >= 1; --i) s.push_back(x[i]);
-  s.insert(s.end(), x.begin(), x.end());
-  for (int i = N - 2; i >= N - n; --i) s.push_back(x[i]);
+// The window's weights divided by their sum.
+static std::vector<double> normalised_window(Window w, int n) {
   std::vector<double> wts = window_weights(w, n);
   double sum = 0;
   for (double v : wts) sum += v;
   // Bartlett's end weights are 0; a 1- or 2-point Bartlett would sum to 0.
   if (!(sum > 0)) throw InvalidArgument("smoothing window has zero weight; use a longer window");
   for (double& v : wts) v /= sum;
-  const int L = static_cast<int>(s.size()) - n + 1;
-  std::vector<double> y(L, 0.0);
-  // numpy.convolve(w, s, 'valid'): y[k] = sum_j w[j] * s[k + n - 1 - j].
-  for (int k = 0; k < L; ++k) {
+  return wts;
+}
+
+// numpy.convolve(w, s, 'valid')[k] = sum_j w[j] * s[k + n - 1 - j] for k in
+// [k0, k1), s being x with n - 1 samples reflected at each end (the SciPy
+// cookbook's padding): s[p] = x[n - 1 - p] before x, x[2 N + n - 3 - p] after.
+static std::vector<double> convolve_reflected(const std::vector<double>& x, int n, Window w, int k0, int k1) {
+  const int N = static_cast<int>(x.size());
+  const std::vector<double> wts = normalised_window(w, n);
+  auto s = [&](int p) { return p < n - 1 ? x[n - 1 - p] : p < N + n - 1 ? x[p - (n - 1)] : x[2 * N + n - 3 - p]; };
+  std::vector<double> y(k1 - k0);
+  for (int k = k0; k < k1; ++k) {
     double acc = 0;
-    for (int j = 0; j < n; ++j) acc += wts[j] * s[k + n - 1 - j];
-    y[k] = acc;
+    for (int j = 0; j < n; ++j) acc += wts[j] * s(k + n - 1 - j);
+    y[k - k0] = acc;
   }
   return y;
 }
@@ -58,7 +61,7 @@ static std::vector<double> convolve_reflected(const std::vector<double>& x, int 
 std::vector<double> smooth_cookbook(const std::vector<double>& x, int n, Window w) {
   if (n < 3) return x;
   if (static_cast<int>(x.size()) < n) throw InvalidArgument("smooth: the signal must be at least as long as the window");
-  return convolve_reflected(x, n, w);
+  return convolve_reflected(x, n, w, 0, static_cast<int>(x.size()) + n - 1);
 }
 
 std::vector<double> smooth_centered(const std::vector<double>& x, int n, Window w) {
@@ -66,9 +69,8 @@ std::vector<double> smooth_centered(const std::vector<double>& x, int n, Window 
   if (n % 2 == 0) ++n;
   if (n > N) n = N % 2 ? N : N - 1;
   if (n < 3) return x;
-  std::vector<double> y = convolve_reflected(x, n, w);
   const int off = (n - 1) / 2;
-  return std::vector<double>(y.begin() + off, y.begin() + off + N);
+  return convolve_reflected(x, n, w, off, off + N);
 }
 
 std::vector<int> local_maxima(const std::vector<double>& x) {
