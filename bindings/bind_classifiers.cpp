@@ -89,6 +89,9 @@ void bind_classifiers(py::module_& m) {
       .def_property_readonly("n_features", &SvcClassifier::n_features)
       .def_property_readonly("classes", &SvcClassifier::classes)
       .def_property_readonly("has_probability", &SvcClassifier::has_probability)
+      .def_property_readonly("evaluation", &SvcClassifier::evaluation,
+                             "How decision values are computed: 'series' (1-D models whose kernel is smooth "
+                             "over the support vectors), else the vector kernels in use")
       .def("predict_proba", &proba_batch<SvcClassifier>, py::arg("X"))
       .def("predict", &predict_batch<SvcClassifier>, py::arg("X"))
       .def("decision_function",

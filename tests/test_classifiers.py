@@ -39,6 +39,20 @@ def test_svc_binary_identical_to_sklearn_on_head_pose(tables, C, gamma):
     np.testing.assert_array_equal(core.predict(Q), ref.predict(Q))
 
 
+@pytest.mark.parametrize(("C", "gamma", "path"), [(0.1, 10.0, "series"), (1.0, 1.0, "series"), (0.1, 1000.0, "kernels")])
+def test_svc_one_feature_identical_to_sklearn_on_posture(tables, C, gamma, path):
+    """The posture model's 1-D series (and the kernel path where the kernel is too narrow for it)."""
+    sel = (tables["posture_session"] == tables["posture_session"][0]) & np.isfinite(tables["posture_ratio"])
+    X, y = tables["posture_ratio"][sel][:, None], tables["posture_label"][sel]
+    ref = fit_quiet(quiet_svc(C=C, gamma=gamma, probability=True, random_state=0), X, y)
+    core = classifier_from_json(classifier_to_json(ref))
+    assert (core.evaluation == "series") == (path == "series")
+    Q = np.concatenate([queries(X, 3)[:, 0], [-50.0, -3.0, 2.5, 7.0, 1e3]])[:, None]
+    np.testing.assert_allclose(core.decision_function(Q), ref.decision_function(Q), rtol=0, atol=1e-9)
+    np.testing.assert_allclose(core.predict_proba(Q), ref.predict_proba(Q), rtol=0, atol=1e-9)
+    np.testing.assert_array_equal(core.predict(Q), ref.predict(Q))
+
+
 def test_svc_multiclass_identical_to_sklearn_on_segments(thesis_dir):
     X, y = segments(thesis_dir)
     ref = fit_quiet(quiet_svc(C=10, gamma=0.01, probability=True, random_state=0, decision_function_shape="ovo"), X, y)

@@ -240,6 +240,7 @@ SvcClassifier::SvcClassifier(SvcParams p, VectorIsa max_isa) : p_(std::move(p)) 
   sv_class_.reserve(total);
   for (int c = 0; c < nc; ++c) sv_class_.insert(sv_class_.end(), p_.n_support[c], c);
   build_blocks();
+  build_expansion();
   kernels_ = rbf_kernels(best_isa(max_isa));
 }
 
@@ -304,6 +305,48 @@ void SvcClassifier::build_blocks() {
   }
 }
 
+// One feature, two classes (the posture model): the decision function is a
+// 1-D Gauss transform, sum_i c_i exp(-g (x - s_i)^2). Around the centre m of
+// the support vectors, with t = x - m and u_i = s_i - m,
+//   exp(-g (t - u_i)^2) = exp(-g t^2) exp(-g u_i^2) exp(2 g t u_i),
+// and the last factor's Taylor series gives
+//   f(x) = exp(-g t^2) sum_n A_n t^n,  A_n = sum_i c_i exp(-g u_i^2) (2 g u_i)^n / n!.
+// Cut after N terms, the error is at most
+//   sum|c_i| exp(-g t^2) a^N / N! e^a,  a = 2 g |t| max|u_i|,
+// whose logarithm in |t| peaks at s* = (U + sqrt(U^2 + 2N/g)) / 2 (U = max|u_i|).
+// The expansion is used when that peak is below kSkipTerm for some N <= 64,
+// i.e. for every x (the kernel is smooth over the support vectors' span),
+// and the rounding of the terms, below sum|c_i| e^(g U^2) ulp, stays small.
+void SvcClassifier::build_expansion() {
+  taylor_.clear();
+  if (n_features() != 1 || n_classes() != 2) return;
+  const Eigen::Index nsv = p_.support_vectors.rows();
+  const double lo = p_.support_vectors.col(0).minCoeff(), hi = p_.support_vectors.col(0).maxCoeff();
+  const double m = 0.5 * (lo + hi), U = 0.5 * (hi - lo), g = p_.gamma;
+  const double l1 = p_.dual_coef.row(0).cwiseAbs().sum();
+  if (!(l1 > 0) || g * U * U > 4.0) return;
+  constexpr int kMaxTerms = 64;
+  int N = 0;
+  for (int n = 8; n <= kMaxTerms && N == 0; ++n) {
+    const double s = 0.5 * (U + std::sqrt(U * U + 2.0 * n / g));
+    const double a = 2 * g * s * U;
+    const double log_bound = std::log(l1) - g * s * s + n * std::log(a) - std::lgamma(n + 1.0) + a;
+    if (log_bound < std::log(kSkipTerm)) N = n;
+  }
+  if (N == 0) return;
+  std::vector<double> A(N, 0.0);
+  for (Eigen::Index i = 0; i < nsv; ++i) {
+    const double u = p_.support_vectors(i, 0) - m;
+    double term = p_.dual_coef(0, i) * std::exp(-g * u * u);  // c_i exp(-g u^2) (2 g u)^n / n!
+    for (int n = 0; n < N; ++n) {
+      A[n] += term;
+      term *= 2 * g * u / (n + 1);
+    }
+  }
+  taylor_.assign(A.rbegin(), A.rend());  // highest power first (Horner)
+  taylor_centre_ = m;
+}
+
 // Kernel values exp(-gamma |sv - x|^2) of the block of support vectors
 // starting at s0, with the vector kernels or else Eigen's vectorised exp.
 void SvcClassifier::block_kernel_values(Eigen::Index s0, const double* x, double* kv) const {
@@ -319,6 +362,13 @@ void SvcClassifier::block_kernel_values(Eigen::Index s0, const double* x, double
 }
 
 void SvcClassifier::decision_values(const double* x, double* dec) const {
+  if (!taylor_.empty()) {  // see build_expansion
+    const double t = x[0] - taylor_centre_;
+    double p = 0.0;
+    for (double a : taylor_) p = p * t + a;
+    dec[0] = std::exp(-p_.gamma * t * t) * p + p_.intercept[0];
+    return;
+  }
   const int nc = n_classes();
   const int npair = nc * (nc - 1) / 2;
   for (int q = 0; q < npair; ++q) dec[q] = 0.0;

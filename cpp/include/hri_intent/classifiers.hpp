@@ -84,6 +84,9 @@ class SvcClassifier {
   bool has_probability() const { return !p_.prob_a.empty(); }
   /// The kernel set the predictions use.
   VectorIsa kernel_isa() const { return kernels_.isa; }
+  /// How decision values are computed: "series" (1-D expansion), else the
+  /// kernel set's name ("avx512f", "avx2+fma", "portable").
+  const char* evaluation() const { return taylor_.empty() ? isa_name(kernels_.isa) : "series"; }
   /// libsvm one-vs-one decision values, n_classes (n_classes - 1) / 2 of them.
   void decision_values(const double* x, double* dec) const;
   /// sklearn's decision_function for two classes (= -libsvm value; > 0 means classes()[1]).
@@ -98,6 +101,7 @@ class SvcClassifier {
   static constexpr int kSvBlock = 32;     // a multiple of kRbfLanes
   static constexpr double kSkipTerm = 1e-15;
   void build_blocks();
+  void build_expansion();
   void block_kernel_values(Eigen::Index s0, const double* x, double* kv) const;
   SvcParams p_;
   std::vector<int> sv_class_;  // class index of each support vector (original order)
@@ -109,6 +113,10 @@ class SvcClassifier {
   RowMatrixXd sv_t_, coef_t_, box_lo_, box_hi_;
   std::vector<double> skip_dist2_;
   RbfKernels kernels_;
+  // 1-D two-class models: the decision function's series around a centre
+  // (build_expansion; empty when it does not apply), highest power first.
+  std::vector<double> taylor_;
+  double taylor_centre_ = 0.0;
 };
 
 /// Any classifier of the thesis's model selection.
