@@ -7,10 +7,14 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(HRI_INTENT_BUILD_PYTHON "Build the pybind11 module hri_intent._core" ON)
 option(HRI_INTENT_BUILD_TESTS "Build the C++ unit tests" OFF)
-# Off by default so that a wheel runs on any x86-64 / aarch64 CPU. On the
-# robot's own computer, `pip install . -Ccmake.define.HRI_INTENT_NATIVE=ON`
-# lets the compiler use its vector units (AVX2 / AVX-512): the SVM kernels
-# run about twice as fast (README, Speed).
+# The SVM and HMM inner loops (cpp/src/vector_kernels.cpp) are compiled for
+# AVX-512 and AVX2+FMA besides the baseline and picked at run time, so a
+# plain build already uses the CPU's vector units. OFF keeps only the
+# portable loops (to compare, or for a compiler without x86 intrinsics).
+option(HRI_INTENT_VECTOR_KERNELS "Compile the AVX-512 / AVX2 kernels (chosen at run time)" ON)
+# Off by default so that a wheel runs on any x86-64 / aarch64 CPU; on the
+# robot's own computer -Ccmake.define.HRI_INTENT_NATIVE=ON lets the compiler
+# use its vector units in the rest of the core as well (a few per cent).
 option(HRI_INTENT_NATIVE "Optimise for the building machine's CPU (-march=native)" OFF)
 # AddressSanitizer + UndefinedBehaviorSanitizer for the core, the C++ tests
 # and the Python module (tools/run_sanitized_tests.sh runs the suites).
@@ -52,6 +56,9 @@ target_include_directories(hri_intent_core PUBLIC cpp/include)
 target_link_libraries(hri_intent_core PUBLIC Eigen3::Eigen)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(hri_intent_core PRIVATE -Wall -Wextra)
+  if(NOT HRI_INTENT_VECTOR_KERNELS)
+    target_compile_definitions(hri_intent_core PRIVATE HRI_INTENT_NO_VECTOR_KERNELS)
+  endif()
   if(HRI_INTENT_NATIVE)
     target_compile_options(hri_intent_core PUBLIC -march=native)
   endif()

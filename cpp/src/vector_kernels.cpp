@@ -8,7 +8,7 @@
 // own target attribute, so no code compiled for AVX-512 can be shared with
 // (and picked by the linker for) the rest of the core.
 
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(HRI_INTENT_NO_VECTOR_KERNELS)
 #define HRI_INTENT_X86_KERNELS 1
 #include <immintrin.h>
 #endif
