@@ -11,6 +11,12 @@
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(HRI_INTENT_NO_VECTOR_KERNELS)
 #define HRI_INTENT_X86_KERNELS 1
 #include <immintrin.h>
+// GCC 12 reports its own _mm512_undefined_pd() inside the AVX-512 intrinsics
+// (max, roundscale) as "used uninitialized" once inlined: a false positive.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #endif
 
 namespace hri_intent {
