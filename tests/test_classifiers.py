@@ -47,7 +47,7 @@ def test_svc_one_feature_identical_to_sklearn_on_posture(tables, C, gamma, path)
     ref = fit_quiet(quiet_svc(C=C, gamma=gamma, probability=True, random_state=0), X, y)
     core = classifier_from_json(classifier_to_json(ref))
     assert (core.evaluation == "series") == (path == "series")
-    Q = np.concatenate([queries(X, 3)[:, 0], [-50.0, -3.0, 2.5, 7.0, 1e3]])[:, None]
+    Q = np.concatenate([queries(X, 3)[:, 0], [-50.0, -3.0, 2.5, 7.0, 1e3, 1e10, -1e300, 1e300]])[:, None]
     np.testing.assert_allclose(core.decision_function(Q), ref.decision_function(Q), rtol=0, atol=1e-9)
     np.testing.assert_allclose(core.predict_proba(Q), ref.predict_proba(Q), rtol=0, atol=1e-9)
     np.testing.assert_array_equal(core.predict(Q), ref.predict(Q))

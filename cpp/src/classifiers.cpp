@@ -345,6 +345,9 @@ void SvcClassifier::build_expansion() {
   }
   taylor_.assign(A.rbegin(), A.rend());  // highest power first (Horner)
   taylor_centre_ = m;
+  // Beyond this |t| every term exp(-g (x - s_i)^2) is below e^-800, i.e. 0 in
+  // double (the direct sum gives the intercept); the powers t^n would overflow.
+  taylor_far_ = U + std::sqrt(800.0 / g);
 }
 
 // Kernel values exp(-gamma |sv - x|^2) of the block of support vectors
@@ -364,6 +367,10 @@ void SvcClassifier::block_kernel_values(Eigen::Index s0, const double* x, double
 void SvcClassifier::decision_values(const double* x, double* dec) const {
   if (!taylor_.empty()) {  // see build_expansion
     const double t = x[0] - taylor_centre_;
+    if (!(std::abs(t) < taylor_far_)) {
+      dec[0] = p_.intercept[0];
+      return;
+    }
     double p = 0.0;
     for (double a : taylor_) p = p * t + a;
     dec[0] = std::exp(-p_.gamma * t * t) * p + p_.intercept[0];

@@ -116,7 +116,7 @@ class SvcClassifier {
   // 1-D two-class models: the decision function's series around a centre
   // (build_expansion; empty when it does not apply), highest power first.
   std::vector<double> taylor_;
-  double taylor_centre_ = 0.0;
+  double taylor_centre_ = 0.0, taylor_far_ = 0.0;
 };
 
 /// Any classifier of the thesis's model selection.
