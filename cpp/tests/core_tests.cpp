@@ -257,14 +257,18 @@ static void test_rbf_kernels() {
     p.prob_b.assign(nc * (nc - 1) / 2, 0.05);
     for (int c = 0; c < nc; ++c) p.classes.push_back(c);
     p.gamma = 0.4;
-    const SvcClassifier fast(p), portable(p, VectorIsa::Portable);
+    const SvcClassifier portable(p, VectorIsa::Portable);
     CHECK(portable.kernel_isa() == VectorIsa::Portable);
-    for (int q = 0; q < 50; ++q) {
-      const double x[2] = {std::sin(2.1 * q) * 4, std::cos(0.4 * q) * 3};
-      double a[3], b[3];
-      fast.decision_values(x, a);
-      portable.decision_values(x, b);
-      for (int j = 0; j < nc * (nc - 1) / 2; ++j) CHECK_NEAR(a[j], b[j], 1e-13);
+    for (VectorIsa isa : {VectorIsa::Avx2, VectorIsa::Avx512}) {
+      const SvcClassifier fast(p, isa);
+      CHECK(fast.kernel_isa() == best_isa(isa));
+      for (int q = 0; q < 50; ++q) {
+        const double x[2] = {std::sin(2.1 * q) * 4, std::cos(0.4 * q) * 3};
+        double a[3], b[3];
+        fast.decision_values(x, a);
+        portable.decision_values(x, b);
+        for (int j = 0; j < nc * (nc - 1) / 2; ++j) CHECK_NEAR(a[j], b[j], 1e-13);
+      }
     }
   }
 }
