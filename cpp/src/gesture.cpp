@@ -45,14 +45,6 @@ struct PartSpec {
 };
 }  // namespace
 
-// The HMMs of a classifier, checked before the bank is built from them.
-static const std::vector<DiscreteHmm>& checked_models(const std::vector<DiscreteHmm>& models) {
-  if (models.empty()) throw InvalidArgument("gesture classifier needs at least one HMM");
-  for (const auto& m : models)
-    if (m.n_symbols() != models[0].n_symbols()) throw InvalidArgument("all HMMs must have the same number of symbols");
-  return models;
-}
-
 double body_scale_px(const double* j) {
   if (!present(j, body25::kRShoulder) || !present(j, body25::kLShoulder)) return kNaN;
   return (xy(j, body25::kRShoulder) - xy(j, body25::kLShoulder)).norm();
@@ -60,8 +52,9 @@ double body_scale_px(const double* j) {
 
 GestureClassifier::GestureClassifier(Classifier seg, std::vector<DiscreteHmm> models, int none, int end_symbol,
                                      GestureConfig cfg, std::vector<HighHandRule> rules)
-    : seg_(std::move(seg)), models_(std::move(models)), bank_(checked_models(models_)), none_(none), end_symbol_(end_symbol), cfg_(cfg),
+    : seg_(std::move(seg)), models_(std::move(models)), bank_(models_), none_(none), end_symbol_(end_symbol), cfg_(cfg),
       rules_(std::move(rules)) {
+  // bank_ has checked the HMMs: at least one, all over the same symbols
   if (classifier_n_features(seg_) != 5) throw InvalidArgument("segment classifier must take the 5 segment angles");
   if (none_ < -1 || none_ >= static_cast<int>(models_.size())) throw InvalidArgument("no-gesture model index out of range");
   const int symbols = models_[0].n_symbols();

@@ -139,11 +139,11 @@ double DiscreteHmm::viterbi(const int* obs, int T, int* path) const {
 }
 
 HmmBank::HmmBank(const std::vector<DiscreteHmm>& models, VectorIsa max_isa) {
-  if (models.empty()) throw InvalidArgument("HMM bank: needs at least one model");
+  if (models.empty()) throw InvalidArgument("HMM bank: needs at least one HMM");
   int s_max = 0;
   const int M = static_cast<int>(models.size()), K = models[0].n_symbols();
   for (const auto& h : models) {
-    if (h.n_symbols() != K) throw InvalidArgument("HMM bank: all models must have the same symbols");
+    if (h.n_symbols() != K) throw InvalidArgument("HMM bank: all HMMs must have the same number of symbols");
     s_max = std::max(s_max, h.n_states());
   }
   const int w = (s_max + 7) / 8 * 8;  // the kernels take columns 8 at a time
@@ -161,20 +161,27 @@ HmmBank::HmmBank(const std::vector<DiscreteHmm>& models, VectorIsa max_isa) {
     for (int k = 0; k < K; ++k)
       for (int i = 0; i < S; ++i) emit_[(static_cast<size_t>(m) * K + k) * w + i] = h.emit_t_(k, i);
   }
-  view_.n_models = M;
-  view_.width = w;
-  view_.n_symbols = K;
-  view_.n_states = n_states_.data();
-  view_.start = start_.data();
-  view_.trans = trans_.data();
-  view_.emit = emit_.data();
+  width_ = w;
+  n_symbols_ = K;
   forward_ = hmm_bank_forward(max_isa);
 }
 
+HmmBankView HmmBank::view() const {
+  HmmBankView v;
+  v.n_models = n_models();
+  v.width = width_;
+  v.n_symbols = n_symbols_;
+  v.n_states = n_states_.data();
+  v.start = start_.data();
+  v.trans = trans_.data();
+  v.emit = emit_.data();
+  return v;
+}
+
 void HmmBank::log_likelihoods(const int* obs, int T, double* out) const {
-  check_observations(obs, T, view_.n_symbols);
+  check_observations(obs, T, n_symbols_);
   constexpr size_t kStack = 17 * 32;
-  const size_t need = static_cast<size_t>(view_.n_models + 1) * view_.width;
+  const size_t need = static_cast<size_t>(n_models() + 1) * width_;
   alignas(64) double stack_buf[kStack];
   std::vector<double> heap_buf;
   double* scratch = stack_buf;
@@ -182,7 +189,7 @@ void HmmBank::log_likelihoods(const int* obs, int T, double* out) const {
     heap_buf.resize(need);
     scratch = heap_buf.data();
   }
-  forward_(view_, obs, T, scratch, out);
+  forward_(view(), obs, T, scratch, out);
 }
 
 }  // namespace hri_intent

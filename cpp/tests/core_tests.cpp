@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -306,7 +307,10 @@ static void test_hmm_bank() {
   std::vector<int> obs(3000);
   for (size_t t = 0; t < obs.size(); ++t) obs[t] = static_cast<int>((t * 7 + t / 3) % 4);
   for (VectorIsa isa : {VectorIsa::Portable, VectorIsa::Avx2, VectorIsa::Avx512}) {
-    const HmmBank bank(models, isa);
+    // a copy outliving its original scores from its own tables
+    auto original = std::make_unique<HmmBank>(models, isa);
+    const HmmBank bank = *original;
+    original.reset();
     for (int T : {1, 2, 10, 3000}) {
       std::vector<double> out(models.size());
       bank.log_likelihoods(obs.data(), T, out.data());

@@ -45,17 +45,18 @@ class HmmBank {
   /// @param max_isa the widest vector instructions to use if the CPU has them
   /// @throws InvalidArgument if `models` is empty or their symbol counts differ
   explicit HmmBank(const std::vector<DiscreteHmm>& models, VectorIsa max_isa = VectorIsa::Avx512);
-  int n_models() const { return view_.n_models; }
-  int n_symbols() const { return view_.n_symbols; }
+  int n_models() const { return static_cast<int>(n_states_.size()); }
+  int n_symbols() const { return n_symbols_; }
   /// out[m] = log P(obs | model m) for every model (n_models() values).
   /// No heap allocation for banks up to 16 models of 32 states.
   /// @throws InvalidArgument on an empty sequence or a symbol out of range
   void log_likelihoods(const int* obs, int T, double* out) const;
 
  private:
+  HmmBankView view() const;  // built per call: a copied bank points into its own tables
+  int width_ = 0, n_symbols_ = 0;
   std::vector<int> n_states_;
   std::vector<double> start_, trans_, emit_;
-  HmmBankView view_;
   HmmBankForward forward_;
 };
 
