@@ -5,8 +5,40 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
 
 namespace hri_intent {
+
+namespace {
+// The feature along which points idx[lo, hi) of X spread widest, and that spread.
+template <class Index>
+std::pair<Eigen::Index, double> widest_axis(const RowMatrixXd& X, const std::vector<Index>& idx, size_t lo, size_t hi) {
+  Eigen::Index axis = 0;
+  double widest = -1;
+  for (Eigen::Index c = 0; c < X.cols(); ++c) {
+    double mn = std::numeric_limits<double>::infinity(), mx = -mn;
+    for (size_t i = lo; i < hi; ++i) {
+      mn = std::min(mn, X(idx[i], c));
+      mx = std::max(mx, X(idx[i], c));
+    }
+    if (mx - mn > widest) {
+      widest = mx - mn;
+      axis = c;
+    }
+  }
+  return {axis, widest};
+}
+
+// Squared distance from x to the box [lo, hi] (0 inside), d features.
+double box_distance2(const double* lo, const double* hi, const double* x, Eigen::Index d) {
+  double s = 0.0;
+  for (Eigen::Index c = 0; c < d; ++c) {
+    const double gap = x[c] < lo[c] ? lo[c] - x[c] : (x[c] > hi[c] ? x[c] - hi[c] : 0.0);
+    s += gap * gap;
+  }
+  return s;
+}
+}  // namespace
 
 // ---------------------------------------------------------------- KNN
 
@@ -50,20 +82,9 @@ void KnnClassifier::build_tree() {
     const Range rg = todo.back();
     todo.pop_back();
     if (rg.end - rg.begin <= kLeaf) continue;
-    Eigen::Index axis = 0;
-    double widest = -1;
-    for (Eigen::Index c = 0; c < d; ++c) {
-      double mn = std::numeric_limits<double>::infinity(), mx = -mn;
-      for (int i = rg.begin; i < rg.end; ++i) {
-        mn = std::min(mn, X_(idx[i], c));
-        mx = std::max(mx, X_(idx[i], c));
-      }
-      if (mx - mn > widest) {
-        widest = mx - mn;
-        axis = c;
-      }
-    }
-    if (!(widest > 0)) continue;  // all points equal: a leaf, however many
+    const std::pair<Eigen::Index, double> split = widest_axis(X_, idx, rg.begin, rg.end);
+    const Eigen::Index axis = split.first;
+    if (!(split.second > 0)) continue;  // all points equal: a leaf, however many
     const int mid = rg.begin + (rg.end - rg.begin) / 2;
     std::nth_element(idx.begin() + rg.begin, idx.begin() + mid, idx.begin() + rg.end,
                      [&](int a, int b) { return X_(a, axis) < X_(b, axis); });
@@ -136,9 +157,8 @@ void KnnClassifier::predict_proba_1d(double x, double* probs) const {
 
 void KnnClassifier::predict_proba(const double* x, double* probs) const {
   if (!sorted_value_.empty()) return predict_proba_1d(x[0], probs);
-  // Keep the k best (squared distance, index) pairs sorted; strict '<' keeps
-  // the earlier training point among equal distances.
-  // The k smallest (squared distance, training index) pairs, kept sorted.
+  // The k smallest (squared distance, training index) pairs, kept sorted:
+  // among equal distances the earlier training point comes first.
   std::array<double, kMaxK> best_d;
   std::array<int, kMaxK> best_i;
   int filled = 0;
@@ -154,15 +174,7 @@ void KnnClassifier::predict_proba(const double* x, double* probs) const {
     best_d[pos] = s;
     best_i[pos] = idx;
   };
-  auto box_dist = [&](int node) {
-    double s = 0.0;
-    for (Eigen::Index c = 0; c < d; ++c) {
-      const double lo = box_lo_(node, c), hi = box_hi_(node, c);
-      const double gap = x[c] < lo ? lo - x[c] : (x[c] > hi ? x[c] - hi : 0.0);
-      s += gap * gap;
-    }
-    return s;
-  };
+  auto box_dist = [&](int node) { return box_distance2(&box_lo_(node, 0), &box_hi_(node, 0), x, d); };
   // Depth-first, nearer child first; a node whose box is farther than the
   // current k-th distance cannot hold a neighbour (equal: it may, by index).
   std::array<int, 64> stack;
@@ -237,8 +249,6 @@ SvcClassifier::SvcClassifier(SvcParams p, VectorIsa max_isa) : p_(std::move(p)) 
     if (!std::isfinite(v)) throw InvalidArgument("SVC: non-finite intercept");
   for (size_t i = 0; i < p_.prob_a.size(); ++i)
     if (!std::isfinite(p_.prob_a[i]) || !std::isfinite(p_.prob_b[i])) throw InvalidArgument("SVC: non-finite probA/probB");
-  sv_class_.reserve(total);
-  for (int c = 0; c < nc; ++c) sv_class_.insert(sv_class_.end(), p_.n_support[c], c);
   build_blocks();
   build_expansion();
   kernels_ = rbf_kernels(best_isa(max_isa));
@@ -253,20 +263,7 @@ namespace {
 // recursive median splits along the widest feature (a k-d tree's leaf order).
 void kd_order(const RowMatrixXd& X, std::vector<Eigen::Index>& idx, size_t lo, size_t hi, size_t leaf) {
   if (hi - lo <= leaf) return;
-  const Eigen::Index d = X.cols();
-  Eigen::Index axis = 0;
-  double widest = -1;
-  for (Eigen::Index c = 0; c < d; ++c) {
-    double mn = std::numeric_limits<double>::infinity(), mx = -mn;
-    for (size_t i = lo; i < hi; ++i) {
-      mn = std::min(mn, X(idx[i], c));
-      mx = std::max(mx, X(idx[i], c));
-    }
-    if (mx - mn > widest) {
-      widest = mx - mn;
-      axis = c;
-    }
-  }
+  const Eigen::Index axis = widest_axis(X, idx, lo, hi).first;
   // split on a multiple of the leaf size so that leaves stay whole blocks
   const size_t mid = lo + ((hi - lo) / 2 + leaf - 1) / leaf * leaf;
   if (mid >= hi) return;
@@ -282,7 +279,10 @@ void SvcClassifier::build_blocks() {
   std::vector<Eigen::Index> idx(nsv);
   for (Eigen::Index i = 0; i < nsv; ++i) idx[i] = i;
   kd_order(p_.support_vectors, idx, 0, idx.size(), kSvBlock);
-  order_.assign(idx.begin(), idx.end());
+  std::vector<int> class_of;  // support vectors come grouped by class
+  for (int c = 0; c < n_classes(); ++c) class_of.insert(class_of.end(), p_.n_support[c], c);
+  sv_class_.resize(nsv);
+  for (Eigen::Index k = 0; k < nsv; ++k) sv_class_[k] = class_of[idx[k]];
   // Columns padded to whole blocks: copies of the last support vector with
   // coefficient 0 (they leave the boxes and the sums unchanged).
   const Eigen::Index nb = (nsv + kSvBlock - 1) / kSvBlock, padded = nb * kSvBlock;
@@ -290,13 +290,13 @@ void SvcClassifier::build_blocks() {
   coef_t_ = RowMatrixXd::Zero(std::max(1, n_classes() - 1), padded);
   for (Eigen::Index k = 0; k < padded; ++k) sv_t_.col(k) = p_.support_vectors.row(idx[std::min(k, nsv - 1)]).transpose();
   for (Eigen::Index k = 0; k < nsv; ++k) coef_t_.col(k) = p_.dual_coef.col(idx[k]);
-  box_lo_.resize(d, nb);
-  box_hi_.resize(d, nb);
+  box_lo_.resize(nb, d);
+  box_hi_.resize(nb, d);
   skip_dist2_.assign(nb, 0.0);
   for (Eigen::Index b = 0; b < nb; ++b) {
     const Eigen::Index s0 = b * kSvBlock;
-    box_lo_.col(b) = sv_t_.middleCols(s0, kSvBlock).rowwise().minCoeff();
-    box_hi_.col(b) = sv_t_.middleCols(s0, kSvBlock).rowwise().maxCoeff();
+    box_lo_.row(b) = sv_t_.middleCols(s0, kSvBlock).rowwise().minCoeff().transpose();
+    box_hi_.row(b) = sv_t_.middleCols(s0, kSvBlock).rowwise().maxCoeff().transpose();
     // All terms of the block together stay below kSkipTerm (absolute, on the
     // decision values) when exp(-gamma d_min^2) sum|coef| < kSkipTerm, i.e.
     // d_min^2 > log(sum|coef| / kSkipTerm) / gamma.
@@ -382,15 +382,7 @@ void SvcClassifier::decision_values(const double* x, double* dec) const {
   const Eigen::Index nsv = sv_t_.cols(), d = sv_t_.rows();
   // Blocks whose bounding box is too far from x to matter are skipped (see
   // build_blocks).
-  auto far = [&](Eigen::Index b) {
-    double dmin2 = 0.0;
-    for (Eigen::Index c = 0; c < d; ++c) {
-      const double lo = box_lo_(c, b), hi = box_hi_(c, b);
-      const double gap = x[c] < lo ? lo - x[c] : (x[c] > hi ? x[c] - hi : 0.0);
-      dmin2 += gap * gap;
-    }
-    return dmin2 > skip_dist2_[b];
-  };
+  auto far = [&](Eigen::Index b) { return box_distance2(&box_lo_(b, 0), &box_hi_(b, 0), x, d) > skip_dist2_[b]; };
   const Eigen::Index nb = nsv / kSvBlock;
   if (nc == 2 && kernels_.available()) {  // runs of kept blocks in one call
     const RbfSupport sv{sv_t_.data(), nsv, static_cast<int>(d)};
@@ -416,10 +408,10 @@ void SvcClassifier::decision_values(const double* x, double* dec) const {
       dec[0] += coef_t_.row(0).segment(s0, kSvBlock).dot(Eigen::Map<const Eigen::RowVectorXd>(kv.data(), kSvBlock));
       continue;
     }
-    const Eigen::Index n = std::min<Eigen::Index>(kSvBlock, static_cast<Eigen::Index>(order_.size()) - s0);
+    const Eigen::Index n = std::min<Eigen::Index>(kSvBlock, static_cast<Eigen::Index>(sv_class_.size()) - s0);
     for (Eigen::Index i = 0; i < n; ++i) {
       const Eigen::Index s = s0 + i;
-      const int ci = sv_class_[order_[s]];
+      const int ci = sv_class_[s];
       // libsvm layout: an SV of class i holds the coefficient of pair (i, j) in
       // row j - 1 when j > i and in row j when j < i.
       for (int j = 0; j < nc; ++j) {

@@ -104,12 +104,12 @@ class SvcClassifier {
   void build_expansion();
   void block_kernel_values(Eigen::Index s0, const double* x, double* kv) const;
   SvcParams p_;
-  std::vector<int> sv_class_;  // class index of each support vector (original order)
   // Evaluation layout: support vectors in k-d leaf order, transposed (d x n_sv
   // padded to whole blocks, one contiguous row per feature), their
-  // coefficients likewise, and per block of kSvBlock the bounding box and the
-  // squared distance beyond which the whole block is negligible.
-  std::vector<Eigen::Index> order_;  // evaluation position -> original index
+  // coefficients and classes likewise, and per block of kSvBlock the bounding
+  // box (n_blocks x d) and the squared distance beyond which the whole block
+  // is negligible.
+  std::vector<int> sv_class_;  // class index of each support vector, evaluation order
   RowMatrixXd sv_t_, coef_t_, box_lo_, box_hi_;
   std::vector<double> skip_dist2_;
   RbfKernels kernels_;
