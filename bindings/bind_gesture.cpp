@@ -37,7 +37,6 @@ std::vector<BodyFrame> to_frames(const DArray& t, const DArray& joints) {
   return f;
 }
 
-
 }  // namespace
 
 py::dict gesture_result_dict(const GestureResult& r) {
@@ -61,7 +60,6 @@ py::dict gesture_result_dict(const GestureResult& r) {
   d["segments"] = segs;
   return d;
 }
-
 
 void bind_gesture(py::module_& m) {
   m.def("_bench_gesture_classify",

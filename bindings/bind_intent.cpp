@@ -25,12 +25,10 @@ MissingPolicy parse_missing(const std::string& s) {
   throw InvalidArgument("missing policy must be 'renormalize' or 'zero', got '" + s + "'");
 }
 
-
 py::ssize_t check_len(const DArray& a, py::ssize_t n, const char* name) {
   require(a.ndim() == 1 && a.shape(0) == n, std::string(name) + ": expected shape (" + std::to_string(n) + ",)");
   return n;
 }
-
 
 }  // namespace
 

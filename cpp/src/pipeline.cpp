@@ -106,24 +106,22 @@ void Pipeline::step(double t, const PersonInput* people, int n, std::vector<Inte
       BodyFrame fr;
       fr.t = t;
       std::copy(p.joints, p.joints + 75, fr.joints);
-      if (s->stream.feed(fr, found_))
-        for (auto& g : found_) {
-          PipelineEvent e{PipelineEvent::kGesture, t, p.id};
-          e.gesture = std::move(g);
-          out.push_back(std::move(e));
-        }
+      if (s->stream.feed(fr, found_)) emit_found_gestures(t, p.id, out);
     }
   }
 }
 
 void Pipeline::finish(std::vector<PipelineEvent>& out) {
   for (auto& s : slots_)
-    if (s.active && (cfg_.gate_open || s.engagement.engaged) && s.stream.flush(found_))
-      for (auto& g : found_) {
-        PipelineEvent e{PipelineEvent::kGesture, t_, s.id};
-        e.gesture = std::move(g);
-        out.push_back(std::move(e));
-      }
+    if (s.active && (cfg_.gate_open || s.engagement.engaged) && s.stream.flush(found_)) emit_found_gestures(t_, s.id, out);
+}
+
+void Pipeline::emit_found_gestures(double t, int person, std::vector<PipelineEvent>& out) {
+  for (auto& g : found_) {
+    PipelineEvent e{PipelineEvent::kGesture, t, person};
+    e.gesture = std::move(g);
+    out.push_back(std::move(e));
+  }
 }
 
 }  // namespace hri_intent

@@ -89,6 +89,7 @@ class Pipeline {
   };
   Slot* find(int id);
   Slot* acquire(int id);
+  void emit_found_gestures(double t, int person, std::vector<PipelineEvent>& out);  // found_ -> events
   const IntentModel* intent_;
   const GestureClassifier* gestures_;
   PipelineConfig cfg_;
