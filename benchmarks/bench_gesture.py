@@ -12,11 +12,10 @@ import math
 from pathlib import Path
 
 import numpy as np
-
 from _timing import median_us
 from hri_intent import _core, load_bundle, read_thesis_recording
-from hri_intent.gesture_training import with_end
 from hri_intent.gestures import GestureDetector
+from hri_intent.training.gestures import with_end
 
 THESIS = Path(__file__).resolve().parents[2] / "shared" / "data" / "thesis"
 

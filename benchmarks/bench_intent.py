@@ -17,12 +17,12 @@ import platform
 import warnings
 
 import numpy as np
-
 from _timing import median_us
 from hri_intent import PotentialIntentDetector, _core, load_bundle
-from hri_intent.thesis_data import bundled_feature_tables_path, load_feature_tables
-
-
+from hri_intent.io.feature_tables import (
+    bundled_feature_tables_path,
+    load_feature_tables,
+)
 
 
 def sklearn_models(tables):

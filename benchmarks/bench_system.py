@@ -22,21 +22,25 @@ import warnings
 from pathlib import Path
 
 import numpy as np
-
-from bench_gesture import THESIS, reference_pipeline, sklearn_models as gesture_models
-from bench_intent import sklearn_models as intent_models, thesis_python_frame
+from bench_gesture import THESIS, reference_pipeline
+from bench_gesture import sklearn_models as gesture_models
+from bench_intent import sklearn_models as intent_models
+from bench_intent import thesis_python_frame
 from hri_intent import load_bundle
-from hri_intent.detector import PersonObservation
-from hri_intent.robot import RecordingRobot
-from hri_intent.sources import Frame, thesis_csv_frames
-from hri_intent.system import InteractionSystem, SystemConfig
+from hri_intent.io.sources import thesis_csv_frames
+from hri_intent.live.robot import RecordingRobot
+from hri_intent.live.system import InteractionSystem, SystemConfig
+from hri_intent.observations import Frame, PersonObservation
 
 RECORDINGS = [*(f"hi_rigth_gesture/hi_r{i}.csv" for i in range(1, 6)),
               *(f"handshake_rigth_gesture/handshake_r{i}.csv" for i in range(1, 5)), "bow_gesture/bow.csv"]
 
 
 def _replay(quick: bool) -> list[dict]:
-    from hri_intent.thesis_data import bundled_feature_tables_path, load_feature_tables
+    from hri_intent.io.feature_tables import (
+        bundled_feature_tables_path,
+        load_feature_tables,
+    )
 
     recs = RECORDINGS[:3] if quick else RECORDINGS
     frames = {rel: list(thesis_csv_frames(THESIS / rel)) for rel in recs}
@@ -135,9 +139,8 @@ def _latency(quick: bool) -> list[dict]:
 def _live(quick: bool) -> list[dict]:
     try:
         import cv2
-        from skimage import data
-
         from hri_intent.vision import MediaPipeFrontEnd, ParallelFrontEnd, video_frames
+        from skimage import data
     except ImportError:
         return [{"name": "live_frame", "ours_us": None, "reference_us": None, "ratio": None,
                  "reference": "skipped: the vision extra is not installed"}]

@@ -7,7 +7,6 @@ import atheris
 
 with atheris.instrument_imports():
     import numpy as np
-
     from hri_intent import _core
     from hri_intent.detector import PotentialIntentDetector
     from hri_intent.gestures import GestureDetector

@@ -8,10 +8,10 @@ import atheris
 
 with atheris.instrument_imports():
     import numpy as np
-
-    from hri_intent.openpose import read_openpose_folder
-    from hri_intent.recordings import RecordingError, read_thesis_recording
-    from hri_intent.sources import read_openface_csv
+    from hri_intent.io.openface import read_openface_csv
+    from hri_intent.io.openpose import read_openpose_folder
+    from hri_intent.io.recordings import read_thesis_recording
+    from hri_intent.observations import RecordingError
 
 TMP = Path(tempfile.mkdtemp(prefix="hri-fuzz-"))
 (TMP / "op").mkdir()

@@ -23,7 +23,7 @@ def thesis_dir() -> Path:
 
 @pytest.fixture(scope="session")
 def tables(thesis_dir):
-    from hri_intent.thesis_data import extract_feature_tables
+    from hri_intent.training.thesis_data import extract_feature_tables
 
     return extract_feature_tables(thesis_dir)
 

@@ -9,13 +9,19 @@ import math
 
 import numpy as np
 import pytest
-
 from hri_intent.cli import main
-from hri_intent.detector import FaceObservation, PersonObservation
-from hri_intent.recordings import RecordingError, read_thesis_recording
-from hri_intent.robot import RecordingRobot
-from hri_intent.sources import Frame, SourceStats, openpose_frames, read_openface_csv, thesis_csv_frames
-from hri_intent.system import InteractionSystem, SystemConfig
+from hri_intent.io.openface import read_openface_csv
+from hri_intent.io.recordings import read_thesis_recording
+from hri_intent.io.sources import openpose_frames, thesis_csv_frames
+from hri_intent.live.robot import RecordingRobot
+from hri_intent.live.system import InteractionSystem, SystemConfig
+from hri_intent.observations import (
+    FaceObservation,
+    Frame,
+    PersonObservation,
+    RecordingError,
+    SourceStats,
+)
 
 
 def body(cx=320.0, cy=200.0):

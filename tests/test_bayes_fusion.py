@@ -4,9 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from hri_intent import _core
-from hri_intent.training import bayes_threshold
+from hri_intent.training.model_selection import bayes_threshold
 
 
 def brute_force(pos, neg, bins, positive_below, rule):

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from sklearn.neighbors import KNeighborsClassifier
-
 from hri_intent import _core
-from hri_intent.bundle import classifier_from_json, classifier_to_json
+from hri_intent.bundle import classifier_from_json
+from hri_intent.training.export import classifier_to_json
+from sklearn.neighbors import KNeighborsClassifier
 
 from .conftest import fit_quiet, quiet_svc
 

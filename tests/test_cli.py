@@ -3,6 +3,8 @@ from __future__ import annotations
 import subprocess
 import sys
 
+import pytest
+
 from hri_intent.cli import main
 
 
@@ -30,8 +32,9 @@ def test_demo_thesis_mode():
     assert main(["intent-demo", "--mode", "thesis", "--frames", "20"]) == 0
 
 
-def test_console_script_entry_point():
-    r = subprocess.run([sys.executable, "-m", "hri_intent.cli", "info"], capture_output=True, text=True, check=False)
+@pytest.mark.parametrize("module", ["hri_intent", "hri_intent.cli"])
+def test_module_entry_points(module):
+    r = subprocess.run([sys.executable, "-m", module, "info"], capture_output=True, text=True, check=False)
     assert r.returncode == 0, r.stderr
     assert "gaze.threshold_m=0.37" in r.stdout
 

@@ -1,7 +1,6 @@
 from __future__ import annotations
 
 import pytest
-
 from hri_intent import ConfigError, IntentConfig, load_config
 
 

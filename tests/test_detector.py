@@ -4,8 +4,14 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
-from hri_intent import FaceObservation, IntentConfig, PersonObservation, PotentialIntentDetector, _core, face_from_openface
+from hri_intent import (
+    FaceObservation,
+    IntentConfig,
+    PersonObservation,
+    PotentialIntentDetector,
+    _core,
+    face_from_openface,
+)
 
 from .test_posture import skeleton
 

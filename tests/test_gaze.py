@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from hri_intent import _core
 
 
@@ -57,7 +56,12 @@ def test_score_mapping_published_formula():
 
 
 def test_line_of_sight_uses_eyes_only_near():
-    from hri_intent import FaceObservation, IntentConfig, PersonObservation, PotentialIntentDetector
+    from hri_intent import (
+        FaceObservation,
+        IntentConfig,
+        PersonObservation,
+        PotentialIntentDetector,
+    )
 
     det = PotentialIntentDetector(config=IntentConfig())  # use_eye_gaze within 1 m
     eyes_at_cam = np.array([0.0, 0.0, -1.0])

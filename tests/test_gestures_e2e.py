@@ -10,10 +10,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from hri_intent import read_thesis_recording
 from hri_intent.gestures import GestureDetector, GestureSettings
-from hri_intent.segment_annotation import mirror_joints
+from hri_intent.training.segment_annotation import mirror_joints
 
 WAVES = [f"hi_rigth_gesture/hi_r{i}.csv" for i in range(1, 6)]
 HANDSHAKES = [f"handshake_rigth_gesture/handshake_r{i}.csv" for i in range(1, 5)]
@@ -76,9 +75,9 @@ def test_held_out_recordings(thesis_dir, tables):
     import copy
     import json
 
+    from hri_intent.bundle import default_bundle_path
+    from hri_intent.training.export import classifier_to_json
     from sklearn.neighbors import KNeighborsClassifier
-
-    from hri_intent.bundle import classifier_to_json, default_bundle_path
 
     raw = json.loads(default_bundle_path().read_text())
     chosen = raw["models"]["gestures"]["segment_classifier_geometric"]["chosen"]

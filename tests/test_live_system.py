@@ -7,15 +7,18 @@ import json
 
 import numpy as np
 import pytest
-
 from hri_intent.cli import main
-from hri_intent.engagement import Engagement, EngagementConfig
-from hri_intent.robot import Behaviour, BehaviourConfig, CallbackRobot, RecordingRobot
-from hri_intent.sources import Frame, openpose_frames, read_openface_csv, thesis_csv_frames
-from hri_intent.system import InteractionSystem, SystemConfig
-from hri_intent.detector import PersonObservation
-from hri_intent.recordings import RecordingError
-
+from hri_intent.io.openface import read_openface_csv
+from hri_intent.io.sources import openpose_frames, thesis_csv_frames
+from hri_intent.live.engagement import Engagement, EngagementConfig
+from hri_intent.live.robot import (
+    Behaviour,
+    BehaviourConfig,
+    CallbackRobot,
+    RecordingRobot,
+)
+from hri_intent.live.system import InteractionSystem, SystemConfig
+from hri_intent.observations import Frame, PersonObservation, RecordingError
 
 # ------------------------------------------------------------ engagement
 
@@ -153,7 +156,7 @@ def test_openface_face_goes_to_the_nearest_person_and_failed_rows_count(tmp_path
     assert rows[1].face is not None and rows[2].face is None
     assert np.allclose(rows[1].face.head_position_m, [0.01, -0.05, 0.9])
     _write_openpose(tmp_path / "op", [[_skeleton(150, 200), _skeleton(400, 200)]] * 2)
-    from hri_intent.sources import SourceStats
+    from hri_intent.observations import SourceStats
 
     stats = SourceStats()
     frames = list(openpose_frames(tmp_path / "op", fps=10, openface_csv=csv, stats=stats))
@@ -252,7 +255,7 @@ def test_core_replay_gives_the_systems_gestures(thesis_dir):
     # The core pipeline over whole recordings (the replay benchmark's path)
     # finds the same gestures at the same times as InteractionSystem.
     from hri_intent import _core
-    from hri_intent.recordings import read_thesis_recording
+    from hri_intent.io.recordings import read_thesis_recording
 
     for rel in ("hi_rigth_gesture/hi_r1.csv", "handshake_rigth_gesture/handshake_r2.csv", "bow_gesture/bow.csv"):
         rec = read_thesis_recording(thesis_dir / rel)

@@ -6,10 +6,10 @@ import json
 
 import numpy as np
 import pytest
-
 from hri_intent import RecordingError, read_thesis_recording
 from hri_intent.cli import main
-from hri_intent.openpose import PersonTracker, read_openpose_folder, track_people
+from hri_intent.io.openpose import read_openpose_folder
+from hri_intent.live.tracker import PersonTracker, track_people
 
 from .test_segment_angles import body
 

@@ -6,7 +6,6 @@ import csv
 
 import numpy as np
 import pytest
-
 from hri_intent import _core, read_thesis_recording
 
 

@@ -4,9 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from scipy.spatial.transform import Rotation
-
 from hri_intent import _core
+from scipy.spatial.transform import Rotation
 
 from .conftest import random_rotations
 

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from hri_intent import _core
 
 R, L, T = _core.PART_RIGHT_ARM, _core.PART_LEFT_ARM, _core.PART_TRUNK

@@ -4,9 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from scipy.signal import argrelextrema
-
 from hri_intent import _core
+from scipy.signal import argrelextrema
 
 WINDOWS = ["flat", "hanning", "hamming", "bartlett", "blackman"]
 

@@ -8,13 +8,10 @@ import importlib.util
 import json
 from pathlib import Path
 
-import numpy as np
-
 from hri_intent import _core
-from hri_intent.detector import PersonObservation
-from hri_intent.robot import RecordingRobot
-from hri_intent.sources import Frame
-from hri_intent.system import InteractionSystem, SystemConfig
+from hri_intent.live.robot import RecordingRobot
+from hri_intent.live.system import InteractionSystem, SystemConfig
+from hri_intent.observations import Frame, PersonObservation
 
 _spec = importlib.util.spec_from_file_location("soak", Path(__file__).resolve().parents[1] / "tools" / "soak.py")
 soak = importlib.util.module_from_spec(_spec)

@@ -6,7 +6,6 @@ import json
 
 import numpy as np
 import pytest
-
 from hri_intent import PotentialIntentDetector, load_bundle
 from hri_intent.bundle import default_bundle_path
 
@@ -101,7 +100,7 @@ def test_gesture_models_reproduce_the_thesis_selection(trained):
 
 def test_end_symbol_fixes_the_prefix_problem(trained):
     # A lone "raise right arm" is a handshake, not the start of a wave.
-    from hri_intent.gesture_training import with_end
+    from hri_intent.training.gestures import with_end
 
     g = load_bundle(trained[0])["gestures"]
     scores = {n: h.score(np.asarray(with_end([1]))) for n, h in g["hmm"].items()}

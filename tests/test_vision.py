@@ -22,10 +22,18 @@ else:
     pytest.importorskip("mediapipe")
 
 from hri_intent import _core  # noqa: E402
-from hri_intent.robot import RecordingRobot  # noqa: E402
-from hri_intent.system import InteractionSystem  # noqa: E402
-from hri_intent.vision import (FACE_MODEL_MM, MediaPipeFrontEnd, camera_matrix, eye_gaze,  # noqa: E402
-                               head_pose_from_points, load_camera_calib, to_body25, video_frames)
+from hri_intent.live.robot import RecordingRobot  # noqa: E402
+from hri_intent.live.system import InteractionSystem  # noqa: E402
+from hri_intent.vision import (  # noqa: E402
+    FACE_MODEL_MM,
+    MediaPipeFrontEnd,
+    camera_matrix,
+    eye_gaze,
+    head_pose_from_points,
+    load_camera_calib,
+    to_body25,
+    video_frames,
+)
 
 
 def test_mediapipe_to_body25_mapping():
@@ -79,7 +87,7 @@ def test_camera_calibration_files(tmp_path):
     fs.release()
     assert np.allclose(load_camera_calib(tmp_path / "c.yaml"), K)
     (tmp_path / "bad.json").write_text(json.dumps({"camera_matrix": [[0, 0, 0]] * 3}))
-    from hri_intent.recordings import RecordingError
+    from hri_intent.observations import RecordingError
 
     with pytest.raises(RecordingError, match="positive focal"):
         load_camera_calib(tmp_path / "bad.json")
@@ -132,7 +140,8 @@ def test_astronaut_face_cropped_away_uses_the_fallback(astronaut_videos):
 
 
 def test_a_body_without_a_face_scores_posture_only():
-    from hri_intent.detector import PersonObservation, PotentialIntentDetector
+    from hri_intent.detector import PotentialIntentDetector
+    from hri_intent.observations import PersonObservation
 
     j = np.zeros((25, 3))
     j[[1, 2, 5, 8], :] = [[320, 200, 0.9], [270, 200, 0.9], [370, 200, 0.9], [320, 350, 0.9]]
@@ -192,7 +201,7 @@ def test_live_source_drops_frames_instead_of_queueing(astronaut_videos):
     # A stream read by the grabber thread (a video file stands in for the
     # camera): when processing is slower than the stream, frames are dropped
     # and counted, the source ends when the stream stops.
-    from hri_intent.sources import SourceStats
+    from hri_intent.observations import SourceStats
     from hri_intent.vision import camera_frames
 
     stats = SourceStats()
@@ -203,9 +212,9 @@ def test_live_source_drops_frames_instead_of_queueing(astronaut_videos):
 
 
 def test_image_folder_source(tmp_path):
+    from hri_intent.io.sources import open_source
+    from hri_intent.observations import SourceStats
     from skimage import data
-
-    from hri_intent.sources import SourceStats, open_source
 
     img = cv2.cvtColor(data.astronaut(), cv2.COLOR_RGB2BGR)
     for i in range(4):

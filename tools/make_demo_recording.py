@@ -12,9 +12,8 @@ import sys
 from pathlib import Path
 
 import numpy as np
-
-from hri_intent.recordings import read_thesis_recording
-from hri_intent.segment_annotation import mirror_joints
+from hri_intent.io.recordings import read_thesis_recording
+from hri_intent.training.segment_annotation import mirror_joints
 
 PARTS = [("hi_rigth_gesture/hi_r1.csv", False, None), ("handshake_rigth_gesture/handshake_r2.csv", False, None),
          ("hi_rigth_gesture/hi_r2.csv", True, None), ("bow_gesture/bow.csv", False, 200)]

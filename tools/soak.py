@@ -79,10 +79,9 @@ def main() -> int:
     args = ap.parse_args()
 
     from hri_intent import _core
-    from hri_intent.detector import PersonObservation
-    from hri_intent.robot import RecordingRobot
-    from hri_intent.sources import Frame
-    from hri_intent.system import InteractionSystem, SystemConfig
+    from hri_intent.live.robot import RecordingRobot
+    from hri_intent.live.system import InteractionSystem, SystemConfig
+    from hri_intent.observations import Frame, PersonObservation
 
     system = InteractionSystem(config=SystemConfig(gate="open"), robot=RecordingRobot())
     pipe = _core.Pipeline(system.intent.model, system.gestures.classifier, gate_open=True, max_people=args.people)

@@ -7,24 +7,15 @@ core; see README.md.
 
 from __future__ import annotations
 
-__version__ = "0.1.0"
-
-from . import _core  # noqa: E402, F401  (the low-level kernels: hri_intent._core)
-from .bundle import BundleError, default_bundle_path, load_bundle, save_bundle  # noqa: E402
-from .config import ConfigError, IntentConfig, load_config  # noqa: E402
-from .detector import (  # noqa: E402
-    FaceObservation,
-    IntentResult,
-    PersonObservation,
-    PotentialIntentDetector,
-    face_from_openface,
-)
-from .recordings import Recording, RecordingError, read_thesis_recording  # noqa: E402
-from .engagement import EngagementConfig  # noqa: E402
-from .gestures import GestureDetector, GestureEvent, GestureSettings  # noqa: E402
-from .robot import Behaviour, BehaviourConfig, CallbackRobot, ConsoleRobot, RecordingRobot, Robot  # noqa: E402
-from .sources import Frame, open_source  # noqa: E402
-from .system import InteractionSystem, SystemConfig  # noqa: E402
+from . import _core  # noqa: F401  (the low-level kernels: hri_intent._core)
+from ._version import __version__
+from .bundle import BundleError, default_bundle_path, load_bundle, save_bundle
+from .config import ConfigError, IntentConfig, load_config
+from .detector import IntentResult, PotentialIntentDetector
+from .gestures import GestureDetector, GestureEvent, GestureSettings
+from .io import Recording, open_source, read_thesis_recording
+from .live import Behaviour, BehaviourConfig, CallbackRobot, ConsoleRobot, EngagementConfig, InteractionSystem, RecordingRobot, Robot, SystemConfig
+from .observations import FaceObservation, Frame, PersonObservation, RecordingError, face_from_openface
 
 __all__ = [
     "__version__",

@@ -20,25 +20,10 @@ import numpy as np
 from . import _core
 from .bundle import BundleError, load_bundle
 from .config import IntentConfig
+from .observations import FaceObservation, PersonObservation, face_from_openface
 
 __all__ = ["FaceObservation", "PersonObservation", "IntentResult", "PotentialIntentDetector", "face_from_openface",
            "observation_arrays", "results_from_arrays"]
-
-
-@dataclass(frozen=True)
-class FaceObservation:
-    """A face in the camera frame (x right, y down, z forward, metres)."""
-
-    head_position_m: np.ndarray  # (3,)
-    head_rotation: np.ndarray  # (3, 3), OpenFace convention: frontal = identity, forward = -R[:, 2]
-    gaze_left: np.ndarray | None = None  # unit eye vectors, camera frame; (0, 0, -1) looks at the camera
-    gaze_right: np.ndarray | None = None
-
-
-@dataclass(frozen=True)
-class PersonObservation:
-    face: FaceObservation | None = None
-    joints: np.ndarray | None = None  # (25, 3) BODY_25 x_px, y_px, confidence; missing joint = (0, 0, 0)
 
 
 @dataclass(frozen=True)
@@ -50,18 +35,6 @@ class IntentResult:
     potential_intent: bool
     measured: frozenset[str] = field(default_factory=frozenset)  # subset of {"gaze", "head", "posture"}
     gaze_distance_m: float = float("nan")
-
-
-def face_from_openface(pose_T_mm: Sequence[float], pose_R_rad: Sequence[float],
-                       gaze_0: Sequence[float] | None = None, gaze_1: Sequence[float] | None = None) -> FaceObservation:
-    """A FaceObservation from one OpenFace 2 CSV row (pose_Tx/Ty/Tz mm, pose_Rx/Ry/Rz rad, gaze_0_*, gaze_1_*)."""
-    T = np.asarray(pose_T_mm, dtype=float)
-    R = np.asarray(pose_R_rad, dtype=float)
-    if T.shape != (3,) or R.shape != (3,):
-        raise ValueError("pose_T_mm and pose_R_rad must have 3 values each")
-    return FaceObservation(T / 1000.0, _core.openface_rotation(*R),
-                           None if gaze_0 is None else np.asarray(gaze_0, float),
-                           None if gaze_1 is None else np.asarray(gaze_1, float))
 
 
 def _measured(bits: int) -> frozenset[str]:

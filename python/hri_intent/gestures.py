@@ -18,7 +18,14 @@ import numpy as np
 
 from . import _core
 from .bundle import BundleError, load_bundle
-from .gesture_training import END_SYMBOL
+
+# The HMM alphabet: segment labels 0..10 (Table 5.1; 3 unused) and an end
+# symbol. An HMM has no end state, so a prefix ([1] of a wave [1 4 5 4 0])
+# scores as well as the whole; the published bank therefore took handshakes
+# for waves. Every sequence gets the end symbol appended, so the models also
+# score where a gesture stops.
+END_SYMBOL = 11
+N_SYMBOLS = 12
 
 __all__ = ["GestureEvent", "GestureSettings", "GestureDetector"]
 

@@ -17,7 +17,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from enum import Enum
 
-from . import _core
+from .. import _core
 
 __all__ = ["EngagementConfig", "EngagementState", "Engagement", "state_from_core"]
 

@@ -14,14 +14,12 @@ from pathlib import Path
 
 import numpy as np
 
+from ..observations import RecordingError
+
 __all__ = ["RecordingError", "Recording", "read_thesis_recording", "THESIS_FPS"]
 
 THESIS_FPS = 10.0  # OpenPose rate of the thesis recordings when no time column exists
 _POSE = "pose_keypoints_2d/"
-
-
-class RecordingError(ValueError):
-    """A recording file is missing, empty or malformed."""
 
 
 @dataclass(frozen=True)

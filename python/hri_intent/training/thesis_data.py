@@ -1,9 +1,9 @@
 """Feature tables from the thesis datasets (``shared/data/thesis``).
 
 :func:`extract_feature_tables` reads the thesis folder once into compact
-arrays; :func:`save_feature_tables` / :func:`load_feature_tables` keep them as
-an ``.npz`` (no pickle). The package ships such a file so the default bundle
-can be retrained without the thesis folder.
+arrays; :mod:`hri_intent.io.feature_tables` keeps them as an ``.npz`` (no
+pickle). The package ships such a file so the default bundle can be retrained
+without the thesis folder.
 """
 
 from __future__ import annotations
@@ -13,8 +13,10 @@ from pathlib import Path
 
 import numpy as np
 
-from . import _core
-from .recordings import read_thesis_recording
+from .. import _core
+from ..io.recordings import read_thesis_recording
+from .gestures import load_gesture_sequences, pack_sequences
+from .segment_annotation import annotated_segment_table, segmentation_only
 
 __all__ = [
     "THESIS_HEAD_SESSION",
@@ -22,9 +24,6 @@ __all__ = [
     "THESIS_GAZE_SESSION",
     "THESIS_INTENT_SESSION",
     "extract_feature_tables",
-    "save_feature_tables",
-    "load_feature_tables",
-    "bundled_feature_tables_path",
 ]
 
 # The sessions the published training scripts used.
@@ -111,15 +110,11 @@ def extract_feature_tables(data_dir: str | Path) -> dict[str, np.ndarray]:
 
     out: dict[str, np.ndarray] = {}
     # Gesture tables: the segment features and the HMM training sequences.
-    from .gesture_training import load_gesture_sequences, pack_sequences
-
     seg = np.genfromtxt(root / "gestures_detection" / "data.csv", delimiter=",", skip_header=1)
     if seg.ndim != 2 or seg.shape[1] != 6 or not np.all(np.isfinite(seg)):
         raise ValueError(f"{root / 'gestures_detection' / 'data.csv'}: expected 6 numeric columns")
     out["segment_angles_deg"] = seg[:, :5]
     out["segment_label"] = seg[:, 5].astype(np.int64)
-    from .segment_annotation import annotated_segment_table, segmentation_only
-
     Xg, yg, src = annotated_segment_table(root, segmentation_only())
     out["segment_geometric_angles_deg"] = Xg
     out["segment_geometric_label"] = yg
@@ -137,17 +132,3 @@ def extract_feature_tables(data_dir: str | Path) -> dict[str, np.ndarray]:
         elif k.endswith("_label"):
             out[k] = out[k].astype(np.int64)
     return out
-
-
-def save_feature_tables(tables: dict[str, np.ndarray], path: str | Path) -> None:
-    np.savez_compressed(path, **tables)
-
-
-def load_feature_tables(path: str | Path) -> dict[str, np.ndarray]:
-    """Load tables written by :func:`save_feature_tables` (``allow_pickle=False``)."""
-    with np.load(path, allow_pickle=False) as z:
-        return {k: z[k] for k in z.files}
-
-
-def bundled_feature_tables_path() -> Path:
-    return Path(__file__).parent / "data" / "thesis_features.npz"

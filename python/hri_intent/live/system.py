@@ -25,15 +25,15 @@ from typing import Any, Iterable, Iterator
 
 import numpy as np
 
-from . import _core
-from .bundle import load_bundle
-from .config import IntentConfig
-from .detector import IntentResult, PotentialIntentDetector, observation_arrays, results_from_arrays
+from .. import _core
+from ..bundle import load_bundle
+from ..config import IntentConfig
+from ..detector import IntentResult, PotentialIntentDetector, observation_arrays, results_from_arrays
+from ..gestures import GestureDetector, GestureEvent, GestureSettings
+from ..observations import Frame
 from .engagement import EngagementConfig, EngagementState, state_from_core
-from .gestures import GestureDetector, GestureEvent, GestureSettings
-from .openpose import PersonTracker
 from .robot import Behaviour, BehaviourConfig, ConsoleRobot, Robot
-from .sources import Frame
+from .tracker import PersonTracker
 
 __all__ = ["SystemConfig", "PersonState", "InteractionSystem"]
 
@@ -75,7 +75,7 @@ def _num(x: float) -> float | None:
 
 
 class InteractionSystem:
-    """Feed it :class:`~hri_intent.sources.Frame` objects in time order.
+    """Feed it :class:`~hri_intent.observations.Frame` objects in time order.
 
     The per-person work (potential intent, engagement, gesture streams) runs
     in the core (``hri_intent._core.Pipeline``); ids come from the tracker

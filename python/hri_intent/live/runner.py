@@ -8,7 +8,7 @@ import time
 from pathlib import Path
 from typing import Any, Iterable, TextIO
 
-from .sources import Frame
+from ..observations import Frame
 from .system import InteractionSystem
 
 __all__ = ["Progress", "run_system"]

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .sources import Frame
+from ..observations import Frame
 
 __all__ = ["draw_frame", "FrameWriter"]
 
@@ -22,7 +22,7 @@ def _cv2():
     try:
         import cv2
     except ImportError as e:
-        from .vision import VisionUnavailable
+        from ..vision.front_end import VisionUnavailable
 
         raise VisionUnavailable("--save-video / --show need OpenCV: pip install 'hri_intent[vision]'") from e
     return cv2

@@ -28,8 +28,9 @@ from pathlib import Path
 
 import numpy as np
 
-from . import _core
-from .recordings import read_thesis_recording
+from .. import _core
+from ..gestures import GestureSettings
+from ..io.recordings import read_thesis_recording
 
 __all__ = ["ANNOTATED_RECORDINGS", "annotate", "mirror_joints", "recording_segments", "annotated_segment_table"]
 
@@ -106,8 +107,6 @@ def annotated_segment_table(data_dir: str | Path, classifier) -> tuple[np.ndarra
 def segmentation_only(settings=None):
     """A GestureClassifier whose segmentation is real and whose labels are not
     used (a one-point segment classifier and a one-state HMM): for annotation."""
-    from .gestures import GestureSettings
-
     knn = _core.KnnClassifier(np.zeros((1, 5)), [0], 1)
     hmm = _core.DiscreteHmm([1.0], np.ones((1, 1)), np.full((1, 12), 1 / 12))
     return _core.GestureClassifier(knn, [hmm], -1, 11, (settings or GestureSettings()).core())

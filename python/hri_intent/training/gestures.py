@@ -22,7 +22,11 @@ from typing import Any
 
 import numpy as np
 
-from .training import select_model
+from .. import _core
+from ..bundle import GESTURE_LABELS as GESTURES  # one list of gesture names
+from ..gestures import END_SYMBOL, N_SYMBOLS
+from .export import classifier_to_json, hmm_to_json
+from .model_selection import select_model
 
 __all__ = [
     "GESTURES",
@@ -35,8 +39,6 @@ __all__ = [
     "train_gesture_models",
 ]
 
-# Gesture labels in the order of the published code; "Right" = the subject's right arm.
-from .bundle import GESTURE_LABELS as GESTURES  # noqa: E402  (one list of gesture names)
 NO_GESTURE = "none"
 SEQUENCE_FILES = {
     "handshake_right": "handshake_rigth_gesture/handshake_r_sequences.csv",
@@ -48,12 +50,6 @@ SEQUENCE_FILES = {
     NO_GESTURE: "gestures_detection/nogest_sequences.csv",
 }
 N_SEGMENT_LABELS = 11  # segment labels 0..10 (3 is unused)
-# An HMM has no end state, so a prefix ([1] of a wave [1 4 5 4 0]) scores as
-# well as the whole; the published bank therefore took handshakes for waves.
-# Every sequence gets an end symbol appended, so the models also score where a
-# gesture stops.
-END_SYMBOL = 11
-N_SYMBOLS = 12
 N_STATES = 11
 
 
@@ -147,18 +143,7 @@ def fit_hmm(seqs: list[list[int]], seed: int = 0, n_states: int = N_STATES) -> A
     return m
 
 
-def hmm_to_json(m: Any) -> dict[str, Any]:
-    return {
-        "type": "categorical_hmm",
-        "startprob": np.asarray(m.startprob_, float).tolist(),
-        "transmat": np.asarray(m.transmat_, float).tolist(),
-        "emissionprob": np.asarray(m.emissionprob_, float).tolist(),
-    }
-
-
 def _core_hmm(m: Any) -> Any:
-    from . import _core
-
     return _core.DiscreteHmm(list(m.startprob_), m.transmat_, m.emissionprob_)
 
 
@@ -192,15 +177,9 @@ def hmm_cross_validation(seqs: dict[str, list[list[int]]], folds: int = 5, seed:
     return {"cv_accuracy": correct / total, "folds": folds, "per_gesture": {n: c / t for n, (c, t) in per.items()}}
 
 
-def train_gesture_models(data_dir: str | Path | None, tables: dict[str, np.ndarray] | None = None,
-                         n_jobs: int | None = -1) -> tuple[dict, dict]:
-    """Segment classifier + HMM bank; returns (bundle section, report section)."""
-    from .bundle import classifier_to_json
-
-    if tables is None:
-        from .thesis_data import extract_feature_tables
-
-        tables = extract_feature_tables(data_dir)
+def train_gesture_models(tables: dict[str, np.ndarray], n_jobs: int | None = -1) -> tuple[dict, dict]:
+    """Segment classifier + HMM bank from the feature tables (:mod:`.thesis_data`);
+    returns (bundle section, report section)."""
     X, y = tables["segment_angles_deg"], tables["segment_label"]
     seqs = {name: _unpack(tables[f"hmm_seq_{name}"]) for name in (*GESTURES, NO_GESTURE)}
     source = {name: str(tables[f"hmm_src_{name}"]) for name in (*GESTURES, NO_GESTURE)}

@@ -14,41 +14,18 @@ faces in the camera frame (x right, y down, z forward, metres).
 
 from __future__ import annotations
 
-import csv
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Iterator
 
 import numpy as np
 
-from .detector import FaceObservation, PersonObservation, face_from_openface
-from .recordings import RecordingError, read_thesis_recording
+from ..observations import (IMAGE_SUFFIXES, THESIS_IMAGE_SIZE, VIDEO_SUFFIXES, Frame, PersonObservation, RecordingError,
+                            SourceStats)
+from .openface import OpenFaceRow, read_openface_csv
+from .openpose import read_openpose_folder
+from .recordings import read_thesis_recording
 
-__all__ = ["Frame", "SourceStats", "thesis_csv_frames", "openpose_frames", "read_openface_csv", "open_source",
-           "IMAGE_SUFFIXES", "VIDEO_SUFFIXES"]
-
-IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".webp")
-VIDEO_SUFFIXES = (".mp4", ".avi", ".mov", ".mkv", ".webm", ".m4v", ".mpg", ".mpeg")
-THESIS_IMAGE_SIZE = (640, 480)  # the thesis camera (px)
-
-
-@dataclass(frozen=True)
-class Frame:
-    t_s: float  # seconds since the start of the source
-    image_size: tuple[int, int]  # (width, height) px
-    people: tuple[PersonObservation, ...]  # in no particular order: ids come from the tracker
-    index: int = 0
-    image: np.ndarray | None = None  # BGR uint8 (camera / video / images only)
-
-
-@dataclass
-class SourceStats:
-    """What a source skipped, counted (reported at the end of a run)."""
-
-    frames: int = 0
-    skipped: list[str] = field(default_factory=list)  # one message per unreadable frame / file
-    dropped: int = 0  # live sources: frames dropped because processing fell behind
-    faces_failed: int = 0  # OpenFace rows with success = 0
+__all__ = ["thesis_csv_frames", "openpose_frames", "open_source"]
 
 
 def _present(j: np.ndarray) -> bool:
@@ -63,79 +40,6 @@ def thesis_csv_frames(path: str | Path, stats: SourceStats | None = None) -> Ite
             stats.frames += 1
         people = (PersonObservation(joints=j.copy()),) if _present(j) else ()
         yield Frame(float(t), THESIS_IMAGE_SIZE, people, i)
-
-
-# ------------------------------------------------------------------ OpenFace
-
-_OPENFACE_NEED = ("pose_Tx", "pose_Ty", "pose_Tz", "pose_Rx", "pose_Ry", "pose_Rz")
-_GAZE = ("gaze_0_x", "gaze_0_y", "gaze_0_z", "gaze_1_x", "gaze_1_y", "gaze_1_z")
-
-
-@dataclass(frozen=True)
-class OpenFaceRow:
-    frame: int  # 1-based, as OpenFace writes it
-    timestamp_s: float
-    face: FaceObservation | None  # None when success = 0 (a failed frame)
-    nose_px: tuple[float, float] | None  # landmark 30 (nose tip) when the CSV has 2D landmarks
-
-
-def read_openface_csv(path: str | Path) -> dict[int, OpenFaceRow]:
-    """An OpenFace 2 FeatureExtraction CSV by frame number (one face per file).
-
-    Columns are found by name (the separator is ", "); rows with ``success``
-    = 0 keep their frame with ``face=None``. Raises RecordingError naming the
-    file and line for anything malformed.
-    """
-    p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise RecordingError(f"OpenFace CSV not found: {p}") from None
-    except UnicodeDecodeError as e:
-        raise RecordingError(f"{p}: not a text file: {e}") from None
-    reader = csv.reader(text.splitlines())
-    try:
-        header = [h.strip() for h in next(reader)]
-    except StopIteration:
-        raise RecordingError(f"{p}: empty OpenFace CSV") from None
-    except csv.Error as e:
-        raise RecordingError(f"{p}: not a CSV file: {e}") from None
-    col = {h: i for i, h in enumerate(header)}
-    missing = [c for c in _OPENFACE_NEED if c not in col]
-    if missing:
-        raise RecordingError(f"{p}: not an OpenFace FeatureExtraction CSV (missing {', '.join(missing)})")
-    has_gaze = all(c in col for c in _GAZE)
-    has_nose = "x_30" in col and "y_30" in col
-    out: dict[int, OpenFaceRow] = {}
-    try:
-        for line_no, row in enumerate(reader, start=2):
-            if not row or all(not c.strip() for c in row):
-                continue
-            if len(row) != len(header):
-                raise RecordingError(f"{p}:{line_no}: {len(row)} columns, header has {len(header)}")
-
-            def num(name: str) -> float:
-                return float(row[col[name]])
-
-            try:
-                frame = int(num("frame")) if "frame" in col else len(out) + 1
-                ts = num("timestamp") if "timestamp" in col else float("nan")
-                ok = num("success") > 0 if "success" in col else True
-                face = nose = None
-                if ok:
-                    T = [num(c) for c in _OPENFACE_NEED[:3]]
-                    R = [num(c) for c in _OPENFACE_NEED[3:]]
-                    if np.all(np.isfinite(T + R)) and T[2] > 0:
-                        g = [num(c) for c in _GAZE] if has_gaze else None
-                        face = face_from_openface(T, R, g[:3] if g else None, g[3:] if g else None)
-                    if has_nose:
-                        nose = (num("x_30"), num("y_30"))
-            except ValueError as e:
-                raise RecordingError(f"{p}:{line_no}: not a number: {e}") from None
-            out[frame] = OpenFaceRow(frame, ts, face, nose)
-    except csv.Error as e:
-        raise RecordingError(f"{p}: malformed CSV: {e}") from None
-    return out
 
 
 def _attach_face(people: list[np.ndarray], row: OpenFaceRow | None, fx: float, size: tuple[int, int]) -> list[PersonObservation]:
@@ -173,8 +77,6 @@ def openpose_frames(folder: str | Path, fps: float = 30.0, openface_csv: str | P
     frame number = file index + 1) or ``"timestamp"`` (the OpenFace row whose
     ``timestamp`` is nearest the frame's time index / fps, within half a frame).
     """
-    from .openpose import read_openpose_folder
-
     if match not in ("frame", "timestamp"):
         raise ValueError(f"match must be 'frame' or 'timestamp', got {match!r}")
     frames, errors = read_openpose_folder(folder, fps=fps, on_error="skip")
@@ -206,7 +108,7 @@ def open_source(spec: str | Path, *, fps: float = 30.0, openface_csv: str | Path
     file, a folder of images, an OpenPose JSON folder or a thesis CSV."""
     s = str(spec)
     if s.isdigit():
-        from .vision import camera_frames
+        from ..vision.sources import camera_frames
 
         return camera_frames(int(s), stats=stats, **vision_options)
     p = Path(s)
@@ -214,7 +116,7 @@ def open_source(spec: str | Path, *, fps: float = 30.0, openface_csv: str | Path
         if any(p.glob("*.json")):
             return openpose_frames(p, fps=fps, openface_csv=openface_csv, stats=stats, match=openface_match)
         if any(f.suffix.lower() in IMAGE_SUFFIXES for f in p.iterdir()):
-            from .vision import image_folder_frames
+            from ..vision.sources import image_folder_frames
 
             return image_folder_frames(p, fps=fps, stats=stats, **vision_options)
         raise RecordingError(f"{p}: a folder with neither OpenPose *.json files nor images")
@@ -223,7 +125,7 @@ def open_source(spec: str | Path, *, fps: float = 30.0, openface_csv: str | Path
     if p.suffix.lower() == ".csv":
         return thesis_csv_frames(p, stats=stats)
     if p.suffix.lower() in VIDEO_SUFFIXES or p.suffix.lower() in IMAGE_SUFFIXES:
-        from .vision import video_frames
+        from ..vision.sources import video_frames
 
         return video_frames(p, stats=stats, **vision_options)
     raise RecordingError(f"{p}: unknown source type (expected a camera index, video, image folder, "

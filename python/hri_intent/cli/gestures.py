@@ -1,0 +1,51 @@
+"""``hri-intent gestures``: greeting gestures in a recording (potential-intent gate open)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+def _load_people(path: Path, fps: float) -> tuple[dict[int, tuple[np.ndarray, np.ndarray]], list[str]]:
+    from ..io.openpose import read_openpose_folder
+    from ..live.tracker import track_people
+    from ..io.recordings import read_thesis_recording
+
+    if path.is_dir():
+        frames, errors = read_openpose_folder(path, fps=fps, on_error="skip")
+        return track_people(frames), errors
+    rec = read_thesis_recording(path)
+    return {0: (rec.time_s, rec.joints)}, []
+
+
+def _cmd_gestures(args: argparse.Namespace) -> int:
+    from ..gestures import GestureDetector, GestureSettings
+
+    people, errors = _load_people(args.recording, args.fps)
+    for e in errors:
+        print(f"hri-intent: skipped {e}", file=sys.stderr)
+    det = GestureDetector(args.model, GestureSettings.thesis() if args.thesis else GestureSettings())
+    events = []
+    for pid, (t, j) in sorted(people.items()):
+        events.extend(det.feed_recording(t, j, person=pid))
+    events.sort(key=lambda e: (e.start_s, e.person))
+    for e in events:
+        if args.json:
+            print(json.dumps(e.to_json()))
+        else:
+            print(f"person {e.person}  {e.start_s:7.2f}-{e.end_s:7.2f} s  {e.label:16s} score {e.score:.2f}  segments {list(e.segment_labels)}")
+    print(f"{len(events)} gesture(s), {len(people)} person(s), {len(errors)} unreadable frame file(s)", file=sys.stderr)
+    return 0
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    g = sub.add_parser("gestures", help="detect greeting gestures in a recording (potential-intent gate open)")
+    g.add_argument("recording", type=Path, help="thesis CSV recording or OpenPose --write_json folder")
+    g.add_argument("--model", type=Path, help="bundle JSON (default: shipped)")
+    g.add_argument("--json", action="store_true", help="one JSON object per line")
+    g.add_argument("--fps", type=float, default=10.0, help="frame rate of an OpenPose folder (no timestamps there)")
+    g.add_argument("--thesis", action="store_true", help="thesis-compatible pixel gates and 10 FPS timing")
+    g.set_defaults(fn=_cmd_gestures)

@@ -1,0 +1,75 @@
+"""What the front ends observe and the readers read, shared by every layer:
+people (a face and / or a BODY_25 skeleton) in one :class:`Frame`.
+
+Conventions: time in seconds from the start of the source; image size in
+pixels; joints BODY_25 (x_px, y_px, confidence), a missing joint (0, 0, 0);
+faces in the camera frame (x right, y down, z forward, metres); head
+rotation in OpenFace 2's convention (frontal = identity).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Sequence
+
+import numpy as np
+
+from . import _core
+
+__all__ = ["FaceObservation", "PersonObservation", "Frame", "SourceStats", "RecordingError", "face_from_openface",
+           "IMAGE_SUFFIXES", "VIDEO_SUFFIXES", "THESIS_IMAGE_SIZE"]
+
+IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".webp")
+VIDEO_SUFFIXES = (".mp4", ".avi", ".mov", ".mkv", ".webm", ".m4v", ".mpg", ".mpeg")
+THESIS_IMAGE_SIZE = (640, 480)  # the thesis camera (px)
+
+
+class RecordingError(ValueError):
+    """An input (a recording, a frame file, a video, a camera) is missing, empty or malformed."""
+
+
+@dataclass(frozen=True)
+class FaceObservation:
+    """A face in the camera frame (x right, y down, z forward, metres)."""
+
+    head_position_m: np.ndarray  # (3,)
+    head_rotation: np.ndarray  # (3, 3), OpenFace convention: frontal = identity, forward = -R[:, 2]
+    gaze_left: np.ndarray | None = None  # unit eye vectors, camera frame; (0, 0, -1) looks at the camera
+    gaze_right: np.ndarray | None = None
+
+
+@dataclass(frozen=True)
+class PersonObservation:
+    face: FaceObservation | None = None
+    joints: np.ndarray | None = None  # (25, 3) BODY_25 x_px, y_px, confidence; missing joint = (0, 0, 0)
+
+
+def face_from_openface(pose_T_mm: Sequence[float], pose_R_rad: Sequence[float],
+                       gaze_0: Sequence[float] | None = None, gaze_1: Sequence[float] | None = None) -> FaceObservation:
+    """A FaceObservation from one OpenFace 2 CSV row (pose_Tx/Ty/Tz mm, pose_Rx/Ry/Rz rad, gaze_0_*, gaze_1_*)."""
+    T = np.asarray(pose_T_mm, dtype=float)
+    R = np.asarray(pose_R_rad, dtype=float)
+    if T.shape != (3,) or R.shape != (3,):
+        raise ValueError("pose_T_mm and pose_R_rad must have 3 values each")
+    return FaceObservation(T / 1000.0, _core.openface_rotation(*R),
+                           None if gaze_0 is None else np.asarray(gaze_0, float),
+                           None if gaze_1 is None else np.asarray(gaze_1, float))
+
+
+@dataclass(frozen=True)
+class Frame:
+    t_s: float  # seconds since the start of the source
+    image_size: tuple[int, int]  # (width, height) px
+    people: tuple[PersonObservation, ...]  # in no particular order: ids come from the tracker
+    index: int = 0
+    image: np.ndarray | None = None  # BGR uint8 (camera / video / images only)
+
+
+@dataclass
+class SourceStats:
+    """What a source skipped, counted (reported at the end of a run)."""
+
+    frames: int = 0
+    skipped: list[str] = field(default_factory=list)  # one message per unreadable frame / file
+    dropped: int = 0  # live sources: frames dropped because processing fell behind
+    faces_failed: int = 0  # OpenFace rows with success = 0

@@ -1,0 +1,18 @@
+"""The built-in camera / video / image front end (MediaPipe; ``pip install "hri_intent[vision]"``).
+
+``front_end``: the MediaPipe graphs and the per-frame measurements;
+``geometry``: head pose, eye gaze and BODY_25 mapping from landmarks (pure numpy / OpenCV);
+``calibration``: camera intrinsics; ``sources``: camera, video and image folders as frames.
+Importing this package does not import MediaPipe or OpenCV; opening a front end does.
+"""
+
+from __future__ import annotations
+
+from .calibration import camera_matrix, load_camera_calib
+from .front_end import MediaPipeFrontEnd, ParallelFrontEnd, StageTimes, VisionUnavailable
+from .geometry import FACE_MESH_IDS, FACE_MODEL_MM, eye_gaze, head_pose_from_points, to_body25
+from .sources import camera_frames, image_folder_frames, video_frames
+
+__all__ = ["VisionUnavailable", "to_body25", "camera_matrix", "load_camera_calib", "head_pose_from_points",
+           "eye_gaze", "FACE_MODEL_MM", "FACE_MESH_IDS", "MediaPipeFrontEnd", "ParallelFrontEnd", "StageTimes",
+           "video_frames", "camera_frames", "image_folder_frames"]

@@ -1,0 +1,110 @@
+"""Geometry of the face mesh: the head pose by solvePnP against a generic face,
+the eye gaze from the iris between the eye corners and lids, and the
+MediaPipe pose landmarks as BODY_25.
+
+Frames: the camera frame (x right, y down, z forward); rotations in OpenFace's
+convention (a frontal head has R = I); image points in pixels.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["to_body25", "head_pose_from_points", "eye_gaze", "FACE_MODEL_MM", "FACE_MESH_IDS", "EYE_IDS"]
+
+
+# BODY_25 index <- MediaPipe pose landmark index (-1: none; Neck and MidHip are midpoints).
+_MP_OF_BODY25 = [0, -1, 12, 14, 16, 11, 13, 15, -1, 24, 26, 28, 23, 25, 27, 5, 2, 8, 7, 31, -1, 29, 32, -1, 30]
+
+
+def to_body25(landmarks_px: np.ndarray, visibility: np.ndarray, image_size: tuple[int, int],
+              min_visibility: float = 0.5) -> np.ndarray:
+    """MediaPipe's 33 pose landmarks (pixels, (33, 2)) and visibilities -> BODY_25 (25, 3).
+
+    A landmark below ``min_visibility`` or outside the image is missing
+    (0, 0, 0); Neck is the shoulders' midpoint, MidHip the hips', each
+    present only when both ends are. Confidence = visibility.
+    """
+    lm = np.asarray(landmarks_px, float).reshape(33, 2)
+    vis = np.asarray(visibility, float).reshape(33)
+    w, h = image_size
+    ok = (vis >= min_visibility) & np.isfinite(lm).all(axis=1) & (lm[:, 0] >= 0) & (lm[:, 0] < w) & (lm[:, 1] >= 0) & (lm[:, 1] < h)
+    out = np.zeros((25, 3))
+    for b, m in enumerate(_MP_OF_BODY25):
+        if m >= 0 and ok[m]:
+            out[b] = (lm[m, 0], lm[m, 1], vis[m])
+    for b, (i, j) in ((1, (11, 12)), (8, (23, 24))):
+        if ok[i] and ok[j]:
+            out[b] = ((lm[i, 0] + lm[j, 0]) / 2, (lm[i, 1] + lm[j, 1]) / 2, min(vis[i], vis[j]))
+    return out
+
+
+# ---------------------------------------------------------------- head pose
+
+# A generic adult face (mm) in the head frame: x toward the image right of a
+# frontal face (the subject's left), y down, z away from the camera; origin
+# between the inner eye corners. Rounded anthropometric averages (eye line to
+# nose tip ~38 mm, to mouth corners ~62, to chin ~105). Checked on a frontal
+# photo (skimage's astronaut): a model with the lower face ~15 % taller
+# reads it ~20 degrees face-up, this one within 5 degrees of frontal.
+FACE_MESH_IDS = (1, 152, 33, 263, 133, 362, 61, 291)  # nose tip, chin, eye outer R/L, eye inner R/L, mouth R/L
+FACE_MODEL_MM = np.array([
+    [0.0, 38.0, -32.0],     # nose tip
+    [0.0, 105.0, -5.0],     # chin
+    [-45.0, 2.0, 10.0],     # right eye, outer corner (subject's right: image left)
+    [45.0, 2.0, 10.0],      # left eye, outer corner
+    [-15.0, 0.0, 0.0],      # right eye, inner corner
+    [15.0, 0.0, 0.0],       # left eye, inner corner
+    [-25.0, 62.0, -10.0],   # mouth, right corner
+    [25.0, 62.0, -10.0],    # mouth, left corner
+])
+
+
+def head_pose_from_points(points_px: np.ndarray, K: np.ndarray, model_mm: np.ndarray = FACE_MODEL_MM) -> tuple[np.ndarray, np.ndarray]:
+    """(R, t_m): X_cam = R X_head + t, from the 2D points matching ``model_mm`` rows."""
+    import cv2
+
+    pts = np.ascontiguousarray(np.asarray(points_px, float).reshape(-1, 1, 2))
+    obj = np.ascontiguousarray(np.asarray(model_mm, float).reshape(-1, 1, 3))
+    ok, rvec, tvec = cv2.solvePnP(obj, pts, np.asarray(K, float), None, flags=cv2.SOLVEPNP_SQPNP)
+    if not ok:
+        raise ValueError("solvePnP failed")
+    ok, rvec, tvec = cv2.solvePnP(obj, pts, np.asarray(K, float), None, rvec, tvec, True, cv2.SOLVEPNP_ITERATIVE)
+    R, _ = cv2.Rodrigues(rvec)
+    return R, tvec.reshape(3) / 1000.0
+
+
+# ---------------------------------------------------------------- gaze
+
+EYEBALL_RADIUS_MM = 12.0
+EYE_WIDTH_MM = 28.0  # corner to corner
+EYE_OPENING_MM = 10.0  # lid to lid
+# per eye: (image-left corner, image-right corner, upper lid, lower lid, iris centre) for a frontal face
+EYE_IDS = {"right": (33, 133, 159, 145, 468), "left": (362, 263, 386, 374, 473)}
+
+
+def eye_gaze(corner_a: np.ndarray, corner_b: np.ndarray, lid_up: np.ndarray, lid_down: np.ndarray, iris: np.ndarray,
+             R_head: np.ndarray) -> np.ndarray:
+    """Unit gaze vector in the camera frame from one eye's 2D landmarks (px).
+
+    The iris's place between the corners (0..1, 0.5 centred) and between the
+    lids gives the eye's yaw / pitch in the head: offset (mm, from the eye's
+    size) over the eyeball radius. The head frame's forward is -z.
+    """
+    a, b = np.asarray(corner_a, float), np.asarray(corner_b, float)
+    ab = b - a
+    L2 = float(ab @ ab)
+    if L2 <= 1e-9:
+        return np.full(3, np.nan)
+    rx = float((np.asarray(iris, float) - a) @ ab / L2)
+    up, down = np.asarray(lid_up, float), np.asarray(lid_down, float)
+    span = float(np.linalg.norm(down - up))
+    # vertical: along the eye's own down direction (perpendicular to the corner line)
+    n = np.array([-ab[1], ab[0]]) / np.sqrt(L2)
+    mid = (up + down) / 2
+    ry = float((np.asarray(iris, float) - mid) @ n / span) if span > 1e-6 else 0.0
+    sx = np.clip((rx - 0.5) * EYE_WIDTH_MM / EYEBALL_RADIUS_MM, -0.95, 0.95)
+    sy = np.clip(ry * EYE_OPENING_MM / EYEBALL_RADIUS_MM, -0.95, 0.95)
+    g_head = np.array([sx, sy, -np.sqrt(max(1 - sx * sx - sy * sy, 0.05))])
+    g = np.asarray(R_head, float) @ g_head
+    return g / np.linalg.norm(g)
