@@ -74,7 +74,7 @@ endif()
 if(HRI_INTENT_BUILD_PYTHON)
   find_package(Python REQUIRED COMPONENTS Interpreter Development.Module)
   find_package(pybind11 CONFIG REQUIRED)
-  pybind11_add_module(_core MODULE bindings/module.cpp bindings/bind_geometry.cpp
+  pybind11_add_module(_core MODULE bindings/module.cpp bindings/bind_config.cpp bindings/bind_geometry.cpp
   bindings/bind_classifiers.cpp bindings/bind_intent.cpp bindings/bind_gesture.cpp bindings/bind_pipeline.cpp)
   target_link_libraries(_core PRIVATE hri_intent_core)
   install(TARGETS _core DESTINATION hri_intent)

@@ -59,7 +59,7 @@ def _replay(quick: bool) -> list[dict]:
     for _ in range(1 if quick else 5):
         t0 = time.perf_counter()
         for t, ids, j in arrays.values():
-            p = _core.Pipeline(probe.intent.model, probe.gestures.classifier, gate_open=True)
+            p = _core.Pipeline(probe.intent.model, probe.gestures.classifier, _core.PipelineConfig(gate_open=True))
             p.replay(t, ids, j)
         core_best = min(core_best, time.perf_counter() - t0)
     core_us = core_best / n_pf * 1e6

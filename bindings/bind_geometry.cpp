@@ -7,12 +7,6 @@
 
 namespace hri_intent::bind {
 
-Alignment parse_alignment(const std::string& s) {
-  if (s == "published") return Alignment::Published;
-  if (s == "look_at") return Alignment::LookAt;
-  throw InvalidArgument("alignment must be 'published' or 'look_at', got '" + s + "'");
-}
-
 namespace {
 
 // Apply f(row_in) -> Eigen vector of size out_d over (n, in_d) or (in_d,).
@@ -80,16 +74,15 @@ void bind_geometry(py::module_& m) {
   m.def("face_forward", [](const DArray& R) { return Vec3(face_forward(mat3(R, "R"))); }, py::arg("head_rotation"));
 
   m.def("thesis_head_angles",
-        [](const DArray& p, const DArray& R, const std::string& al) {
-          return Vec3(thesis_head_angles(vec3(p, "head_position_m"), mat3(R, "head_rotation"), parse_alignment(al)));
+        [](const DArray& p, const DArray& R, Alignment al) {
+          return Vec3(thesis_head_angles(vec3(p, "head_position_m"), mat3(R, "head_rotation"), al));
         },
-        py::arg("head_position_m"), py::arg("head_rotation"), py::arg("alignment") = "published");
+        py::arg("head_position_m"), py::arg("head_rotation"), py::arg("alignment") = Alignment::Published);
   m.def("thesis_head_angles_openface",
-        [](const DArray& T_mm, const DArray& R_rad, const std::string& al) {
+        [](const DArray& T_mm, const DArray& R_rad, Alignment a) {
           const py::ssize_t n = rows_of(T_mm, 3, "pose_T_mm");
           require(rows_of(R_rad, 3, "pose_R_rad") == n && R_rad.ndim() == T_mm.ndim(),
                   "pose_T_mm and pose_R_rad must have the same shape");
-          const Alignment a = parse_alignment(al);
           const double* r = R_rad.data();
           py::ssize_t i = 0;
           return map_rows<3>(T_mm, 3, "pose_T_mm", [&](const double* t) {
@@ -97,7 +90,7 @@ void bind_geometry(py::module_& m) {
             return thesis_head_angles_openface(Vec3(t[0], t[1], t[2]), Vec3(rr[0], rr[1], rr[2]), a);
           });
         },
-        py::arg("pose_T_mm"), py::arg("pose_R_rad"), py::arg("alignment") = "published",
+        py::arg("pose_T_mm"), py::arg("pose_R_rad"), py::arg("alignment") = Alignment::Published,
         "Thesis head features from OpenFace pose_T (mm) and pose_R (rad); (3,) or (n, 3).");
   m.def("face_direction_angles",
         [](const DArray& p, const DArray& R) {

@@ -5,25 +5,7 @@
 
 namespace hri_intent::bind {
 
-Alignment parse_alignment(const std::string& s);
-
 namespace {
-
-HeadRepresentation parse_head(const std::string& s) {
-  if (s == "thesis_euler") return HeadRepresentation::ThesisEuler;
-  if (s == "face_direction") return HeadRepresentation::FaceDirection;
-  throw InvalidArgument("head_representation must be 'thesis_euler' or 'face_direction', got '" + s + "'");
-}
-PostureFeature parse_posture(const std::string& s) {
-  if (s == "shoulder_width_px") return PostureFeature::ShoulderWidthPx;
-  if (s == "shoulder_width_ratio") return PostureFeature::ShoulderWidthRatio;
-  throw InvalidArgument("posture_feature must be 'shoulder_width_px' or 'shoulder_width_ratio', got '" + s + "'");
-}
-MissingPolicy parse_missing(const std::string& s) {
-  if (s == "renormalize") return MissingPolicy::Renormalize;
-  if (s == "zero") return MissingPolicy::CountAsZero;
-  throw InvalidArgument("missing policy must be 'renormalize' or 'zero', got '" + s + "'");
-}
 
 py::ssize_t check_len(const DArray& a, py::ssize_t n, const char* name) {
   require(a.ndim() == 1 && a.shape(0) == n, std::string(name) + ": expected shape (" + std::to_string(n) + ",)");
@@ -55,9 +37,8 @@ void bind_intent(py::module_& m) {
   m.attr("MEASURED_POSTURE") = int(kPosture);
 
   m.def("fuse_scores",
-        [](const DArray& gaze, const DArray& head, const DArray& posture, double w_gaze, double w_posture,
-           double w_head, double threshold, const std::string& missing) {
-          FusionConfig cfg{w_gaze, w_posture, w_head, threshold, parse_missing(missing)};
+        [](const DArray& gaze, const DArray& head, const DArray& posture, const FusionConfig& cfg) {
+          cfg.validate();
           const py::ssize_t n = check_len(gaze, gaze.ndim() == 1 ? gaze.shape(0) : -1, "gaze");
           check_len(head, n, "head");
           check_len(posture, n, "posture");
@@ -66,34 +47,47 @@ void bind_intent(py::module_& m) {
             out.set(i, fuse_scores(cfg, gaze.data()[i], head.data()[i], posture.data()[i]));
           return out.to_dict();
         },
-        py::arg("gaze"), py::arg("head"), py::arg("posture"), py::arg("w_gaze") = 0.47, py::arg("w_posture") = 0.38,
-        py::arg("w_head") = 0.15, py::arg("threshold") = 0.45, py::arg("missing") = "renormalize",
+        py::arg("gaze"), py::arg("head"), py::arg("posture"), py::arg("fusion") = FusionConfig{},
         "Score-level fusion of (n,) arrays; NaN = modality not measured.");
 
+  py::class_<PeopleBatch>(m, "PeopleBatch", "n people of one frame as arrays, checked once (absent values are "
+                                            "placeholders with their flag cleared)")
+      .def(py::init<BArray, DArray, DArray, DArray, DArray, BArray, DArray, BArray>(), py::kw_only(),
+           py::arg("face_present"), py::arg("head_position_m"), py::arg("head_rotation"), py::arg("gaze_left"),
+           py::arg("gaze_right"), py::arg("eyes_valid"), py::arg("joints"), py::arg("body_present"))
+      .def_property_readonly("n", [](const PeopleBatch& b) { return b.n; }, "number of people")
+      .def("__len__", [](const PeopleBatch& b) { return b.n; });
+
   py::class_<IntentModel>(m, "IntentModel", "Everything the potential-intent detector needs at inference")
-      .def(py::init([](const py::object& head, const std::string& head_rep, const std::string& alignment,
-                       const py::object& posture, const std::string& posture_feature, double gaze_threshold_m,
-                       bool use_eye_gaze, double eye_max_m, double min_conf, double w_gaze, double w_posture,
-                       double w_head, double threshold, const std::string& missing) {
+      .def(py::init([](const py::object& head, HeadRepresentation head_rep, Alignment alignment,
+                       const py::object& posture, PostureFeature posture_feature, double gaze_threshold_m,
+                       bool use_eye_gaze, double eye_max_m, double min_conf, const FusionConfig& fusion) {
              IntentModel im{to_classifier(head, "head_classifier"),
-                            parse_head(head_rep),
-                            parse_alignment(alignment),
+                            head_rep,
+                            alignment,
                             to_classifier(posture, "posture_classifier"),
-                            parse_posture(posture_feature),
+                            posture_feature,
                             gaze_threshold_m,
                             use_eye_gaze,
                             eye_max_m,
                             min_conf,
-                            FusionConfig{w_gaze, w_posture, w_head, threshold, parse_missing(missing)},
+                            fusion,
                             1};
-             im.validate();
+             im.validate();  // the one check of the configuration: not per person and frame
              return im;
            }),
-           py::arg("head_classifier"), py::arg("head_representation"), py::arg("alignment"),
+           py::kw_only(), py::arg("head_classifier"), py::arg("head_representation"), py::arg("alignment"),
            py::arg("posture_classifier"), py::arg("posture_feature"), py::arg("gaze_threshold_m"),
            py::arg("use_eye_gaze"), py::arg("eye_gaze_max_distance_m"), py::arg("min_joint_confidence"),
-           py::arg("w_gaze"), py::arg("w_posture"), py::arg("w_head"), py::arg("threshold"), py::arg("missing"))
-      .def_property_readonly("head_feature_count", &IntentModel::head_feature_count)
+           py::arg("fusion") = FusionConfig{})
+      .def_readonly("head_representation", &IntentModel::head_representation)
+      .def_readonly("alignment", &IntentModel::alignment)
+      .def_readonly("posture_feature", &IntentModel::posture_feature)
+      .def_readonly("gaze_threshold_m", &IntentModel::gaze_threshold_m)
+      .def_readonly("use_eye_gaze", &IntentModel::use_eye_gaze)
+      .def_readonly("eye_gaze_max_distance_m", &IntentModel::eye_gaze_max_distance_m)
+      .def_readonly("min_joint_confidence", &IntentModel::min_joint_confidence)
+      .def_readonly("fusion", &IntentModel::fusion)
       .def("score_features",
            [](const IntentModel& im, const DArray& head, const DArray& gaze_d, const DArray& posture) {
              const int hf = im.head_feature_count();
@@ -115,14 +109,8 @@ void bind_intent(py::module_& m) {
            py::arg("head_features"), py::arg("gaze_distance_m"), py::arg("posture_feature"),
            "Scores from features (n people); NaN rows/values = modality not measured.")
       .def("score_people",
-           [](const IntentModel& im, const BArray& face_present, const DArray& head_position_m, const DArray& head_rotation,
-              const DArray& gaze_left, const DArray& gaze_right, const BArray& eyes_valid, const DArray& joints,
-              const BArray& body_present) {
-             require(face_present.ndim() == 1, "face_present: expected shape (n,)");
-             const py::ssize_t n = face_present.shape(0);
-             const PeopleArrays people{face_present, head_position_m, head_rotation, gaze_left, gaze_right,
-                                       eyes_valid, joints, body_present};
-             people.check(n);
+           [](const IntentModel& im, const PeopleBatch& people) {
+             const py::ssize_t n = people.n;
              ScoreArrays out(n);
              py::array_t<double> head_feat({n, py::ssize_t(3)}), gaze_d(n), posture(n);
              {
@@ -143,9 +131,7 @@ void bind_intent(py::module_& m) {
              d["posture_feature"] = posture;
              return d;
            },
-           py::arg("face_present"), py::arg("head_position_m"), py::arg("head_rotation"), py::arg("gaze_left"),
-           py::arg("gaze_right"), py::arg("eyes_valid"), py::arg("joints"), py::arg("body_present"),
-           "One frame, n people: features, three scores, fused score and decision per person.");
+           py::arg("people"), "One frame, n people: features, three scores, fused score and decision per person.");
 }
 
 }  // namespace hri_intent::bind

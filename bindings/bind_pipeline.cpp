@@ -19,7 +19,7 @@ py::list events_list(const std::vector<PipelineEvent>& evs) {
     if (e.type == PipelineEvent::kIntentChanged) {
       d["intent"] = e.intent;
       d["score"] = e.score;
-      d["state"] = e.state;
+      d["state"] = static_cast<Engagement::State>(e.state);
     } else if (e.type == PipelineEvent::kGesture) {
       d["gesture"] = gesture_result_dict(e.gesture);
     }
@@ -36,38 +36,23 @@ void bind_pipeline(py::module_& m) {
   py::class_<Engagement>(m, "Engagement", "Engagement hysteresis (evidence level in [0, 1], seconds)")
       .def(py::init<>())
       .def("update",
-           [](Engagement& e, double engage_after_s, double disengage_after_s, double max_gap_s, double t, bool pi) {
-             require(engage_after_s > 0 && disengage_after_s > 0 && max_gap_s > 0, "engagement times must be > 0");
-             return e.update(EngagementParams{engage_after_s, disengage_after_s, max_gap_s}, t, pi);
+           [](Engagement& e, const EngagementParams& params, double t, bool pi) {
+             params.validate();
+             return e.update(params, t, pi);
            },
-           py::arg("engage_after_s"), py::arg("disengage_after_s"), py::arg("max_gap_s"), py::arg("t"),
-           py::arg("potential_intent"))
+           py::arg("params"), py::arg("t"), py::arg("potential_intent"), "Advance to t (s); True when `engaged` changed.")
       .def_readonly("level", &Engagement::level)
       .def_readonly("engaged", &Engagement::engaged)
-      .def_property_readonly("state", [](const Engagement& e) { return static_cast<int>(e.state); });
+      .def_readonly("state", &Engagement::state);
 
   py::class_<Pipeline>(m, "Pipeline", "Per-person potential intent, engagement and gestures over frames")
-      .def(py::init([](const IntentModel* im, const GestureClassifier* gc, double engage_after_s, double disengage_after_s,
-                       double max_gap_s, bool gate_open, double person_unseen_s, int max_people) {
-             PipelineConfig c;
-             c.engagement = {engage_after_s, disengage_after_s, max_gap_s};
-             c.gate_open = gate_open;
-             c.person_unseen_s = person_unseen_s;
-             c.max_people = max_people;
-             return Pipeline(im, gc, c);
-           }),
-           py::arg("intent_model"), py::arg("gesture_classifier"), py::arg("engage_after_s") = 1.0,
-           py::arg("disengage_after_s") = 1.5, py::arg("max_gap_s") = 0.5, py::arg("gate_open") = false,
-           py::arg("person_unseen_s") = 1.0, py::arg("max_people") = 16, py::keep_alive<1, 2>(), py::keep_alive<1, 3>())
+      .def(py::init<const IntentModel*, const GestureClassifier*, PipelineConfig>(), py::arg("intent_model"),
+           py::arg("gesture_classifier"), py::arg("config") = PipelineConfig{}, py::keep_alive<1, 2>(),
+           py::keep_alive<1, 3>())
       .def("step",
-           [](Pipeline& p, double t, const IArray& ids, const BArray& face_present, const DArray& head_position_m,
-              const DArray& head_rotation, const DArray& gaze_left, const DArray& gaze_right, const BArray& eyes_valid,
-              const DArray& joints, const BArray& body_present) {
-             require(ids.ndim() == 1, "ids: expected shape (n,)");
-             const py::ssize_t n = ids.shape(0);
-             const PeopleArrays people{face_present, head_position_m, head_rotation, gaze_left, gaze_right,
-                                       eyes_valid, joints, body_present};
-             people.check(n);
+           [](Pipeline& p, double t, const IArray& ids, const PeopleBatch& people) {
+             require(ids.ndim() == 1 && ids.shape(0) == people.n, "ids: expected shape (n,), one per person of the batch");
+             const py::ssize_t n = people.n;
              std::vector<PersonInput> in(n);
              for (py::ssize_t i = 0; i < n; ++i) {
                PersonInput& q = in[i];
@@ -87,9 +72,7 @@ void bind_pipeline(py::module_& m) {
              for (py::ssize_t i = 0; i < n; ++i) out.set(i, scores[i]);
              return py::make_tuple(out.to_dict(), events_list(evs));
            },
-           py::arg("t"), py::arg("ids"), py::arg("face_present"), py::arg("head_position_m"), py::arg("head_rotation"),
-           py::arg("gaze_left"), py::arg("gaze_right"), py::arg("eyes_valid"), py::arg("joints"), py::arg("body_present"),
-           "One frame: (scores dict of arrays, events list).")
+           py::arg("t"), py::arg("ids"), py::arg("people"), "One frame: (scores dict of arrays, events list).")
       .def("replay",
            [](Pipeline& p, const DArray& t, const IArray& ids, const DArray& joints, bool finish) {
              // Landmark recordings (no face): F frames, up to P people each (id -1 = nobody).
@@ -132,7 +115,7 @@ void bind_pipeline(py::module_& m) {
       .def("engagement", [](const Pipeline& p, int id) -> py::object {
              const Engagement* e = p.engagement(id);
              if (e == nullptr) return py::none();
-             return py::make_tuple(e->engaged, static_cast<int>(e->state), e->level);
+             return py::make_tuple(e->engaged, e->state, e->level);
            }, py::arg("person"), "(engaged, state, level) of an active person, or None")
       .def_property_readonly("n_active", &Pipeline::n_active)
       .def_property_readonly("skipped_frames", &Pipeline::skipped_frames);

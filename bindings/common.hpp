@@ -73,6 +73,7 @@ py::dict gesture_result_dict(const GestureResult& r);
 /// A core KnnClassifier / SvcClassifier held by a Python object.
 Classifier to_classifier(const py::object& o, const char* name);
 
+void bind_config(py::module_& m);
 void bind_geometry(py::module_& m);
 void bind_classifiers(py::module_& m);
 void bind_intent(py::module_& m);

@@ -1,6 +1,6 @@
 // One frame's people as the numpy arrays the batch entry points take
-// (IntentModel.score_people, Pipeline.step), checked once, and the score
-// arrays they return.
+// (IntentModel.score_people, Pipeline.step): a PeopleBatch, bound as a class
+// and checked once when it is built; and the score arrays they return.
 #pragma once
 
 #include <cstdint>
@@ -12,19 +12,26 @@ namespace hri_intent::bind {
 
 using BArray = py::array_t<bool, py::array::c_style | py::array::forcecast>;
 
-struct PeopleArrays {
-  const BArray& face_present;
-  const DArray& head_position_m;
-  const DArray& head_rotation;
-  const DArray& gaze_left;
-  const DArray& gaze_right;
-  const BArray& eyes_valid;
-  const DArray& joints;
-  const BArray& body_present;
+/// n people of one frame (absent values are placeholders with their flag cleared).
+struct PeopleBatch {
+  BArray face_present;      ///< (n,)
+  DArray head_position_m;   ///< (n, 3) camera frame, metres
+  DArray head_rotation;     ///< (n, 3, 3) OpenFace convention
+  DArray gaze_left;         ///< (n, 3) unit eye vectors, camera frame
+  DArray gaze_right;        ///< (n, 3)
+  BArray eyes_valid;        ///< (n,)
+  DArray joints;            ///< (n, 25, 3) BODY_25 x_px, y_px, confidence
+  BArray body_present;      ///< (n,)
+  py::ssize_t n = 0;
 
   /// Throws InvalidArgument unless every array describes the same n people.
-  void check(py::ssize_t n) const {
-    require(face_present.ndim() == 1 && face_present.shape(0) == n, "face_present: expected shape (n,)");
+  PeopleBatch(BArray face_present_, DArray head_position_m_, DArray head_rotation_, DArray gaze_left_,
+              DArray gaze_right_, BArray eyes_valid_, DArray joints_, BArray body_present_)
+      : face_present(std::move(face_present_)), head_position_m(std::move(head_position_m_)),
+        head_rotation(std::move(head_rotation_)), gaze_left(std::move(gaze_left_)), gaze_right(std::move(gaze_right_)),
+        eyes_valid(std::move(eyes_valid_)), joints(std::move(joints_)), body_present(std::move(body_present_)) {
+    require(face_present.ndim() == 1, "face_present: expected shape (n,)");
+    n = face_present.shape(0);
     require(head_position_m.ndim() == 2 && head_position_m.shape(0) == n && head_position_m.shape(1) == 3,
             "head_position_m: expected shape (n, 3)");
     require(head_rotation.ndim() == 3 && head_rotation.shape(0) == n && head_rotation.shape(1) == 3 &&

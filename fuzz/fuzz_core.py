@@ -16,6 +16,13 @@ GEST = GestureDetector()
 SPECIAL = [0.0, -0.0, 1.0, -1.0, np.nan, np.inf, -np.inf, 1e308, -1e308, 5e-324, 640.0, 1e6]
 
 
+def batch(fdp, n, rot):
+    bools = lambda: np.array([fdp.ConsumeBool() for _ in range(n)], bool)  # noqa: E731
+    return _core.PeopleBatch(face_present=bools(), head_position_m=floats(fdp, n * 3).reshape(n, 3), head_rotation=rot,
+                             gaze_left=floats(fdp, n * 3).reshape(n, 3), gaze_right=floats(fdp, n * 3).reshape(n, 3),
+                             eyes_valid=bools(), joints=floats(fdp, n * 75).reshape(n, 25, 3), body_present=bools())
+
+
 def floats(fdp, n):
     out = np.empty(n)
     for i in range(n):
@@ -54,21 +61,15 @@ def one_input(data: bytes) -> None:
         elif which == 6:
             n = fdp.ConsumeIntInRange(0, 6)
             rot = floats(fdp, n * 9).reshape(n, 3, 3)
-            DET.score_arrays(np.array([fdp.ConsumeBool() for _ in range(n)], bool), floats(fdp, n * 3).reshape(n, 3), rot,
-                             floats(fdp, n * 3).reshape(n, 3), floats(fdp, n * 3).reshape(n, 3),
-                             np.array([fdp.ConsumeBool() for _ in range(n)], bool), floats(fdp, n * 75).reshape(n, 25, 3),
-                             np.array([fdp.ConsumeBool() for _ in range(n)], bool))
+            DET.score_arrays(batch(fdp, n, rot))
         elif which == 7:
             DET.score_features(floats(fdp, 3).reshape(1, 3), floats(fdp, 1), floats(fdp, 1))
         elif which == 8:
-            p = _core.Pipeline(DET.model, GEST.classifier, gate_open=fdp.ConsumeBool(), max_people=4)
+            p = _core.Pipeline(DET.model, GEST.classifier, _core.PipelineConfig(gate_open=fdp.ConsumeBool(), max_people=4))
             for _ in range(fdp.ConsumeIntInRange(0, 40)):
                 n = fdp.ConsumeIntInRange(0, 6)
                 ids = np.array([fdp.ConsumeIntInRange(-1, 8) for _ in range(n)], np.int32)
-                p.step(float(floats(fdp, 1)[0]), ids, np.array([fdp.ConsumeBool() for _ in range(n)], bool),
-                       floats(fdp, n * 3).reshape(n, 3), floats(fdp, n * 9).reshape(n, 3, 3), floats(fdp, n * 3).reshape(n, 3),
-                       floats(fdp, n * 3).reshape(n, 3), np.array([fdp.ConsumeBool() for _ in range(n)], bool),
-                       floats(fdp, n * 75).reshape(n, 25, 3), np.array([fdp.ConsumeBool() for _ in range(n)], bool))
+                p.step(float(floats(fdp, 1)[0]), ids, batch(fdp, n, floats(fdp, n * 9).reshape(n, 3, 3)))
             p.finish()
         else:
             _core.gaze_point(floats(fdp, 3), floats(fdp, 3))

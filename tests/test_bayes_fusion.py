@@ -78,7 +78,7 @@ def test_fusion_missing_modalities_documented_fallback():
     assert np.isnan(r["fused"][2]) and not r["potential_intent"][2] and r["measured"][2] == 0
     np.testing.assert_allclose(r["fused"][3], 0.47 * 0.2 + 0.15 * 0.9 + 0.38 * 0.6)
     assert list(r["measured"]) == [_core.MEASURED_GAZE | _core.MEASURED_POSTURE, _core.MEASURED_HEAD, 0, 7]
-    z = _core.fuse_scores(g, h, p, missing="zero")  # missing counts as 0
+    z = _core.fuse_scores(g, h, p, _core.FusionConfig(missing=_core.MissingPolicy.zero))  # missing counts as 0
     np.testing.assert_allclose(z["fused"][0], 0.47 * 0.9 + 0.38 * 0.7)
     np.testing.assert_allclose(z["fused"][1], 0.15 * 0.8)
 
@@ -86,11 +86,13 @@ def test_fusion_missing_modalities_documented_fallback():
 def test_fusion_bad_config():
     one = np.array([0.5])
     with pytest.raises(ValueError, match="weights"):
-        _core.fuse_scores(one, one, one, w_gaze=-1)
+        _core.fuse_scores(one, one, one, _core.FusionConfig(w_gaze=-1))
     with pytest.raises(ValueError, match="threshold"):
-        _core.fuse_scores(one, one, one, threshold=2)
-    with pytest.raises(ValueError, match="missing"):
-        _core.fuse_scores(one, one, one, missing="guess")
+        _core.fuse_scores(one, one, one, _core.FusionConfig(threshold=2))
+    with pytest.raises(ValueError, match="weights"):  # checked once when a model is built
+        _core.FusionConfig(w_gaze=float("nan")).validate()
+    with pytest.raises(TypeError):  # a mode is an enum, not a free string
+        _core.FusionConfig(missing="guess")
     with pytest.raises(ValueError, match="shape"):
         _core.fuse_scores(one, np.array([0.5, 0.5]), one)
 

@@ -90,8 +90,9 @@ def test_bad_arrays(det):
     with pytest.raises(ValueError, match="gaze_distance_m"):
         det.score_features(np.zeros((2, 3)), np.zeros(3), np.zeros(2))
     with pytest.raises(ValueError, match="head_rotation"):
-        det.score_arrays(np.ones(1, bool), np.zeros((1, 3)), np.zeros((1, 3)), np.zeros((1, 3)), np.zeros((1, 3)),
-                         np.zeros(1, bool), np.zeros((1, 25, 3)), np.zeros(1, bool))
+        _core.PeopleBatch(face_present=np.ones(1, bool), head_position_m=np.zeros((1, 3)), head_rotation=np.zeros((1, 3)),
+                          gaze_left=np.zeros((1, 3)), gaze_right=np.zeros((1, 3)), eyes_valid=np.zeros(1, bool),
+                          joints=np.zeros((1, 25, 3)), body_present=np.zeros(1, bool))
 
 
 def test_empty_frame(det):

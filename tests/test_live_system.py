@@ -263,7 +263,7 @@ def test_core_replay_gives_the_systems_gestures(thesis_dir):
         events = list(s.run(thesis_csv_frames(thesis_dir / rel)))
         want = [(e["label"], e["start_s"]) for e in events if e["type"] == "gesture"]
         ids = np.where((rec.joints[..., :2] != 0).any(axis=(1, 2)), 0, -1)[:, None].astype(np.int32)
-        p = _core.Pipeline(s.intent.model, s.gestures.classifier, gate_open=True)
+        p = _core.Pipeline(s.intent.model, s.gestures.classifier, _core.PipelineConfig(gate_open=True))
         got = [(s.gestures.names[e["gesture"]["model"]], round(e["gesture"]["start_s"], 3))
                for e in p.replay(rec.time_s, ids, rec.joints[:, None].copy()) if e["type"] == "gesture"]
         assert got == want and len(got) >= 1, rel
@@ -276,4 +276,5 @@ def test_core_pipeline_rejects_bad_arrays():
     with pytest.raises(ValueError, match="joints: expected shape"):
         s.pipeline.replay(np.zeros(3), np.zeros((3, 1), np.int32), np.zeros((3, 1, 24, 3)))
     with pytest.raises(ValueError, match="engagement times"):
-        _core.Pipeline(s.intent.model, s.gestures.classifier, engage_after_s=0.0)
+        _core.Pipeline(s.intent.model, s.gestures.classifier,
+                       _core.PipelineConfig(engagement=_core.EngagementParams(engage_after_s=0.0)))

@@ -20,7 +20,7 @@ _spec.loader.exec_module(soak)
 
 def _core_run(frames, people):
     s = InteractionSystem(config=SystemConfig(gate="open"), robot=RecordingRobot())
-    p = _core.Pipeline(s.intent.model, s.gestures.classifier, gate_open=True, max_people=people)
+    p = _core.Pipeline(s.intent.model, s.gestures.classifier, _core.PipelineConfig(gate_open=True, max_people=people))
     h, kinds, present = hashlib.sha256(), {}, set()
     for T, I, J in soak.chunks(frames, people, seed=1):
         for e in p.replay(T, I, J, finish=False):

@@ -84,7 +84,8 @@ def main() -> int:
     from hri_intent.observations import Frame, PersonObservation
 
     system = InteractionSystem(config=SystemConfig(gate="open"), robot=RecordingRobot())
-    pipe = _core.Pipeline(system.intent.model, system.gestures.classifier, gate_open=True, max_people=args.people)
+    pipe = _core.Pipeline(system.intent.model, system.gestures.classifier,
+                          _core.PipelineConfig(gate_open=True, max_people=args.people))
     digest = hashlib.sha256()
     counts: dict[str, int] = {}
     curve = []

@@ -14,12 +14,15 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 }
 
+void FusionConfig::validate() const {
+  for (double v : {w_gaze, w_head, w_posture})
+    if (!(v >= 0) || !std::isfinite(v)) throw InvalidArgument("fusion weights must be finite and >= 0");
+  if (!(w_gaze + w_head + w_posture > 0)) throw InvalidArgument("fusion weights must not all be 0");
+  if (!(threshold >= 0 && threshold <= 1)) throw InvalidArgument("fusion threshold must be in [0, 1]");
+}
+
 IntentScores fuse_scores(const FusionConfig& cfg, double gaze, double head, double posture) {
   const double w[3] = {cfg.w_gaze, cfg.w_head, cfg.w_posture};
-  for (double v : w)
-    if (!(v >= 0) || !std::isfinite(v)) throw InvalidArgument("fusion weights must be finite and >= 0");
-  if (!(w[0] + w[1] + w[2] > 0)) throw InvalidArgument("fusion weights must not all be 0");
-  if (!(cfg.threshold >= 0 && cfg.threshold <= 1)) throw InvalidArgument("fusion threshold must be in [0, 1]");
   IntentScores out;
   out.gaze = gaze;
   out.head = head;
@@ -61,7 +64,7 @@ void IntentModel::validate() const {
   }
   if (!(gaze_threshold_m > 0 && gaze_threshold_m < 1)) throw InvalidArgument("gaze threshold must be in (0, 1) m");
   if (!(eye_gaze_max_distance_m >= 0)) throw InvalidArgument("eye_gaze_max_distance_m must be >= 0");
-  fuse_scores(fusion, 0.5, 0.5, 0.5);  // validates weights and threshold
+  fusion.validate();
 }
 
 PersonFeatures extract_features(const IntentModel& m, const FaceObservation* face, const double* joints) {

@@ -18,14 +18,21 @@ bool Engagement::update(const EngagementParams& p, double t, bool potential_inte
   return engaged != was;
 }
 
+void EngagementParams::validate() const {
+  for (double v : {engage_after_s, disengage_after_s, max_gap_s})
+    if (!(v > 0) || !(v < 1e6)) throw InvalidArgument("engagement times must be positive seconds");
+}
+
+void PipelineConfig::validate() const {
+  engagement.validate();
+  if (!(person_unseen_s > 0) || max_people < 1 || max_people > 256)
+    throw InvalidArgument("person_unseen_s must be > 0 and max_people in 1..256");
+}
+
 Pipeline::Pipeline(const IntentModel* intent, const GestureClassifier* gestures, PipelineConfig cfg)
     : intent_(intent), gestures_(gestures), cfg_(cfg) {
   if (intent_ == nullptr || gestures_ == nullptr) throw InvalidArgument("Pipeline needs an intent model and a gesture classifier");
-  const auto& e = cfg_.engagement;
-  for (double v : {e.engage_after_s, e.disengage_after_s, e.max_gap_s})
-    if (!(v > 0) || !(v < 1e6)) throw InvalidArgument("engagement times must be positive seconds");
-  if (!(cfg_.person_unseen_s > 0) || cfg_.max_people < 1 || cfg_.max_people > 256)
-    throw InvalidArgument("person_unseen_s must be > 0 and max_people in 1..256");
+  cfg_.validate();
   // Slots are made once (twice max_people: people leaving while others arrive)
   // and reused: no allocation per frame.
   slots_.reserve(2 * static_cast<size_t>(cfg_.max_people));

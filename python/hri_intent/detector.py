@@ -67,37 +67,39 @@ class PotentialIntentDetector:
         self.gaze_threshold_m = b["gaze_threshold_m"]
         self.intent_threshold = b["intent_threshold"] if f.threshold is None else float(f.threshold)
         self.bundle = b
+        # The configuration's strings are the core enums' names (checked by validate above).
         self.model = _core.IntentModel(
-            b["head_pose"][rep], rep, self.config.head_pose.alignment, b["posture"][feat], feat,
-            self.gaze_threshold_m, self.config.gaze.use_eye_gaze, self.config.gaze.eye_max_distance_m,
-            self.config.posture.min_joint_confidence, f.w_gaze, f.w_posture, f.w_head, self.intent_threshold, f.missing,
+            head_classifier=b["head_pose"][rep],
+            head_representation=_core.HeadRepresentation.__members__[rep],
+            alignment=_core.Alignment.__members__[self.config.head_pose.alignment],
+            posture_classifier=b["posture"][feat],
+            posture_feature=_core.PostureFeature.__members__[feat],
+            gaze_threshold_m=self.gaze_threshold_m,
+            use_eye_gaze=self.config.gaze.use_eye_gaze,
+            eye_gaze_max_distance_m=self.config.gaze.eye_max_distance_m,
+            min_joint_confidence=self.config.posture.min_joint_confidence,
+            fusion=_core.FusionConfig(w_gaze=f.w_gaze, w_posture=f.w_posture, w_head=f.w_head,
+                                      threshold=self.intent_threshold, missing=_core.MissingPolicy.__members__[f.missing]),
         )
 
-    @property
-    def head_feature_count(self) -> int:
-        return self.model.head_feature_count
-
     def score_features(self, head_features: np.ndarray, gaze_distance_m: np.ndarray, posture_feature: np.ndarray) -> dict[str, np.ndarray]:
-        """Batch scores from features: head (n, 2|3) rad, gaze distance (n,) m, posture (n,). NaN = not measured."""
+        """Batch scores from features: head (n, 3) rad, gaze distance (n,) m, posture (n,). NaN = not measured."""
         head = np.atleast_2d(np.asarray(head_features, dtype=float))
         return self.model.score_features(head, np.atleast_1d(np.asarray(gaze_distance_m, float)),
                                          np.atleast_1d(np.asarray(posture_feature, float)))
 
-    def score_arrays(self, face_present, head_position_m, head_rotation, gaze_left, gaze_right, eyes_valid,
-                     joints, body_present) -> dict[str, np.ndarray]:
-        """One frame, n people, as arrays (see _core.IntentModel.score_people)."""
-        return self.model.score_people(face_present, head_position_m, head_rotation, gaze_left, gaze_right,
-                                       eyes_valid, joints, body_present)
+    def score_arrays(self, people: _core.PeopleBatch) -> dict[str, np.ndarray]:
+        """One frame, n people, as arrays (see :func:`observation_arrays` and _core.IntentModel.score_people)."""
+        return self.model.score_people(people)
 
     def score(self, people: Sequence[PersonObservation]) -> list[IntentResult]:
         """Score every person of one frame."""
-        r = self.score_arrays(*observation_arrays(people))
+        r = self.score_arrays(observation_arrays(people))
         return results_from_arrays(r, len(people))
 
 
-def observation_arrays(people: Sequence[PersonObservation]) -> tuple[np.ndarray, ...]:
-    """(face_present, head_position_m, head_rotation, gaze_left, gaze_right, eyes_valid, joints, body_present)
-    for the core's batch entry points (absent values are placeholders with their flag cleared)."""
+def observation_arrays(people: Sequence[PersonObservation]) -> _core.PeopleBatch:
+    """One frame's people as the core's batch (absent values are placeholders with their flag cleared)."""
     n = len(people)
     face_present = np.zeros(n, bool)
     body_present = np.zeros(n, bool)
@@ -124,7 +126,8 @@ def observation_arrays(people: Sequence[PersonObservation]) -> tuple[np.ndarray,
                 raise ValueError(f"person {i}: joints must have shape (25, 3) (BODY_25), got {j.shape}")
             body_present[i] = True
             joints[i] = j
-    return face_present, pos, rot, gl, gr, eyes_valid, joints, body_present
+    return _core.PeopleBatch(face_present=face_present, head_position_m=pos, head_rotation=rot, gaze_left=gl,
+                             gaze_right=gr, eyes_valid=eyes_valid, joints=joints, body_present=body_present)
 
 
 def results_from_arrays(r: dict, n: int) -> list[IntentResult]:

@@ -30,6 +30,9 @@ struct FusionConfig {
   double w_head = 0.15;
   double threshold = 0.45;  ///< potential intent when p >= threshold (Bayes risk, 20 bins)
   MissingPolicy missing = MissingPolicy::Renormalize;
+
+  /// @throws InvalidArgument unless the weights are finite, >= 0 and not all 0 and the threshold is in [0, 1].
+  void validate() const;
 };
 
 /// Bit flags of the modalities that were measured.
@@ -42,7 +45,8 @@ struct IntentScores {
   std::uint8_t measured = 0;               ///< Modality bits
 };
 
-/// Fuse three scores (NaN = not measured). @throws InvalidArgument on bad weights/threshold.
+/// Fuse three scores (NaN = not measured). `cfg` must have passed validate() (IntentModel::validate
+/// checks it once when the model is built, not per person and frame).
 IntentScores fuse_scores(const FusionConfig& cfg, double gaze, double head, double posture);
 
 /// Everything inference needs; built from a model bundle.

@@ -17,6 +17,9 @@ struct EngagementParams {
   double engage_after_s = 1.0;     ///< potential intent held this long -> engaged (s)
   double disengage_after_s = 1.5;  ///< its absence held this long -> disengaged (s)
   double max_gap_s = 0.5;          ///< a longer gap between frames counts this much (s)
+
+  /// @throws InvalidArgument unless every time is a positive number of seconds (< 1e6).
+  void validate() const;
 };
 
 /// Engagement as an evidence level in [0, 1]: +dt/engage_after_s on a frame
@@ -38,6 +41,9 @@ struct PipelineConfig {
   bool gate_open = false;      ///< analyse gestures whatever the intent
   double person_unseen_s = 1.0;  ///< a person not seen for this long has left (s)
   int max_people = 16;         ///< people per frame beyond this are ignored
+
+  /// @throws InvalidArgument on bad engagement times, person_unseen_s <= 0 or max_people outside 1..256.
+  void validate() const;
 };
 
 /// One person in one frame, as the pipeline reads it.

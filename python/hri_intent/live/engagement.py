@@ -43,13 +43,13 @@ class EngagementConfig:
                 raise ValueError(f"engagement.{name} must be a positive number of seconds, got {v!r}")
         return self
 
+    def core(self) -> _core.EngagementParams:
+        return _core.EngagementParams(engage_after_s=self.engage_after_s, disengage_after_s=self.disengage_after_s,
+                                      max_gap_s=self.max_gap_s)
 
-_STATES = [EngagementState.UNKNOWN, EngagementState.DISENGAGED, EngagementState.ENGAGING, EngagementState.ENGAGED,
-           EngagementState.DISENGAGING]
 
-
-def state_from_core(code: int) -> EngagementState:
-    return _STATES[code]
+def state_from_core(state: _core.EngagementState) -> EngagementState:
+    return EngagementState(state.name)
 
 
 class Engagement:
@@ -58,6 +58,7 @@ class Engagement:
     def __init__(self, config: EngagementConfig | None = None):
         self.config = (config or EngagementConfig()).validate()
         self._core = _core.Engagement()
+        self._params = self.config.core()
 
     @property
     def level(self) -> float:
@@ -73,5 +74,4 @@ class Engagement:
 
     def update(self, t: float, potential_intent: bool) -> bool:
         """Advance to time ``t`` (s); returns True when ``engaged`` changed."""
-        c = self.config
-        return self._core.update(c.engage_after_s, c.disengage_after_s, c.max_gap_s, float(t), bool(potential_intent))
+        return self._core.update(self._params, float(t), bool(potential_intent))

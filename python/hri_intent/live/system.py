@@ -89,9 +89,9 @@ class InteractionSystem:
         self.intent = PotentialIntentDetector(b, self.config.intent)
         self.gestures = GestureDetector(b, self.config.gestures)
         e = self.config.engagement
-        self.pipeline = _core.Pipeline(self.intent.model, self.gestures.classifier, e.engage_after_s, e.disengage_after_s,
-                                       e.max_gap_s, self.config.gate == "open", self.config.person_unseen_s,
-                                       self.config.max_people)
+        self.pipeline = _core.Pipeline(self.intent.model, self.gestures.classifier, _core.PipelineConfig(
+            engagement=e.core(), gate_open=self.config.gate == "open", person_unseen_s=self.config.person_unseen_s,
+            max_people=self.config.max_people))
         self.robot = robot if robot is not None else ConsoleRobot()
         self.behaviour = Behaviour(self.robot, self.config.behaviour)
         self.tracker = PersonTracker(max_unseen_s=self.config.person_unseen_s)
@@ -160,8 +160,7 @@ class InteractionSystem:
         self.t, self.frames = t, self.frames + 1
         people = [p for p in frame.people if p.joints is not None][: self.config.max_people]
         ids = self.tracker.update(t, [np.asarray(p.joints, float) for p in people])
-        arrays = observation_arrays(people)
-        scores, evs = self.pipeline.step(t, np.asarray(ids, np.int32), *arrays)
+        scores, evs = self.pipeline.step(t, np.asarray(ids, np.int32), observation_arrays(people))
         gestures: list[GestureEvent] = []
         events = self._core_events(evs, gestures)
         results = results_from_arrays(scores, len(people))
