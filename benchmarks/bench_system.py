@@ -29,7 +29,8 @@ from bench_intent import thesis_python_frame
 from hri_intent import load_bundle
 from hri_intent.io.sources import thesis_csv_frames
 from hri_intent.live.robot import RecordingRobot
-from hri_intent.live.system import InteractionSystem, SystemConfig
+from hri_intent.config import SystemConfig
+from hri_intent.live.system import InteractionSystem
 from hri_intent.observations import Frame, PersonObservation
 
 RECORDINGS = [*(f"hi_rigth_gesture/hi_r{i}.csv" for i in range(1, 6)),

@@ -1,7 +1,17 @@
 from __future__ import annotations
 
+import dataclasses
+import re
+from pathlib import Path
+
 import pytest
-from hri_intent import ConfigError, IntentConfig, load_config
+from hri_intent import (ConfigError, EngagementConfig, IntentConfig, SystemConfig, VisionConfig, _core, load_config,
+                        load_system_config)
+from hri_intent.cli import main
+from hri_intent.cli.run import system_config_from_args
+from hri_intent.config_reference import reference_table
+
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def test_defaults_and_thesis_mode():
@@ -15,22 +25,95 @@ def test_defaults_and_thesis_mode():
 
 def test_load_toml(tmp_path):
     f = tmp_path / "c.toml"
-    f.write_text('mode = "thesis"\n[fusion]\nthreshold = 0.5\nmissing = "zero"\n[gaze]\neye_max_distance_m = 0.8\n')
+    f.write_text('[intent]\nmode = "thesis"\n[intent.fusion]\nthreshold = 0.5\nmissing = "zero"\n'
+                 '[intent.gaze]\neye_max_distance_m = 0.8\n')
     c = load_config(f)
     assert c.mode == "thesis" and c.head_pose.representation == "thesis_euler"
     assert c.fusion.threshold == 0.5 and c.fusion.missing == "zero" and c.gaze.eye_max_distance_m == 0.8
     assert IntentConfig.from_dict(c.to_dict()) == c
 
 
+def test_old_intent_layout_still_reads_with_a_deprecation_warning(tmp_path):
+    f = tmp_path / "c.toml"
+    f.write_text('mode = "thesis"\n[fusion]\nthreshold = 0.5\nmissing = "zero"\n[gaze]\neye_max_distance_m = 0.8\n')
+    with pytest.deprecated_call(match=r"under \[intent\]"):
+        c = load_config(f)
+    assert c.mode == "thesis" and c.fusion.threshold == 0.5 and c.gaze.eye_max_distance_m == 0.8
+
+
+def test_every_section(tmp_path):
+    f = tmp_path / "c.toml"
+    f.write_text('[intent]\nmode = "default"\n[engagement]\nengage_after_s = 0.8\n[gestures]\nstill_end_s = 1.5\n'
+                 '[behaviour]\ntouch_timeout_s = 4.0\ngreeting = "Hello"\n[system]\ngate = "open"\nmax_skeletons = 4\n'
+                 '[vision]\nmax_faces = 3\nfov_deg = 70.0\n')
+    c = load_system_config(f)
+    assert c.engagement.engage_after_s == 0.8 and c.gestures.still_end_s == 1.5
+    assert c.behaviour.touch_timeout_s == 4.0 and c.behaviour.greeting == "Hello"
+    assert c.gate == "open" and c.max_skeletons == 4 and c.vision == VisionConfig(max_faces=3, fov_deg=70.0)
+    assert c.engagement.disengage_after_s == EngagementConfig().disengage_after_s  # missing keys keep the defaults
+
+
+@pytest.mark.parametrize(("section", "old", "new", "value"), [("system", "max_people", "max_skeletons", 5),
+                                                             ("vision", "max_people", "max_faces", 3)])
+def test_renamed_keys_keep_working_with_a_deprecation_warning(tmp_path, section, old, new, value):
+    f = tmp_path / "c.toml"
+    f.write_text(f"[{section}]\n{old} = {value}\n")
+    with pytest.deprecated_call(match=f"{old} is deprecated: use {new}"):
+        c = load_system_config(f)
+    assert getattr(c if section == "system" else c.vision, new) == value
+
+
+def test_renamed_field_and_flag_keep_working_with_a_deprecation_warning():
+    with pytest.deprecated_call(match="max_skeletons"):
+        c = SystemConfig(max_people=3)
+    assert c.max_skeletons == 3
+    import argparse
+
+    from hri_intent.cli import run
+
+    p = argparse.ArgumentParser()
+    run._add_run_arguments(p)
+    with pytest.deprecated_call(match="--max-faces"):
+        args = p.parse_args(["--max-people", "3"])
+    assert system_config_from_args(args).vision.max_faces == 3
+
+
+def test_flags_override_the_file(tmp_path):
+    import argparse
+
+    from hri_intent.cli import run
+
+    f = tmp_path / "c.toml"
+    f.write_text("[engagement]\nengage_after_s = 0.8\ndisengage_after_s = 2.0\n[vision]\nworkers = 1\n")
+    p = argparse.ArgumentParser()
+    run._add_run_arguments(p)
+    c = system_config_from_args(p.parse_args(["--config", str(f), "--engage-after", "0.3", "--gate", "open"]))
+    assert c.engagement.engage_after_s == 0.3 and c.engagement.disengage_after_s == 2.0  # flag wins, file stays
+    assert c.gate == "open" and c.vision.workers == 1
+    assert system_config_from_args(p.parse_args([])) == SystemConfig()
+
+
+def test_run_reads_the_file(tmp_path, capsys):
+    f = tmp_path / "c.toml"
+    f.write_text("[system]\ngate = 'sometimes'\n")
+    assert main(["demo", "--config", str(f), "--robot", "none"]) == 2
+    assert "system.gate" in capsys.readouterr().err
+
+
 @pytest.mark.parametrize(
     ("text", "match"),
     [
-        ("[fusion]\nw_gaze = -0.1\n", "w_gaze"),
-        ("[fusion]\nthreshold = 3\n", "threshold"),
-        ("[head_pose]\nrepresentation = 'quaternion'\n", "representation"),
-        ("[posture]\ncolour = 1\n", "unknown keys"),
-        ("[nonsense]\n", "unknown configuration"),
-        ("mode = 'fast'\n", "mode"),
+        ("[intent.fusion]\nw_gaze = -0.1\n", "w_gaze"),
+        ("[intent.fusion]\nthreshold = 3\n", "threshold"),
+        ("[intent.head_pose]\nrepresentation = 'quaternion'\n", "representation"),
+        ("[intent.posture]\ncolour = 1\n", "unknown keys"),
+        ("[nonsense]\n", "unknown sections"),
+        ("[intent]\nmode = 'fast'\n", "mode"),
+        ("[engagement]\nengage_after_s = -1\n", "engage_after_s"),
+        ("[gestures]\nspeed = 3\n", "unknown keys in \\[gestures\\]"),
+        ("[system]\nmax_skeletons = 0\n", "max_skeletons"),
+        ("[system]\nfast = true\n", "\\[system\\] holds only"),
+        ("[vision]\nfov_deg = 200\n", "fov_deg"),
         ("[fusion\n", "TOML"),
     ],
 )
@@ -38,9 +121,26 @@ def test_bad_toml(tmp_path, text, match):
     f = tmp_path / "c.toml"
     f.write_text(text)
     with pytest.raises(ConfigError, match=match):
-        load_config(f)
+        load_system_config(f)
 
 
 def test_missing_file(tmp_path):
     with pytest.raises(ConfigError, match="not found"):
         load_config(tmp_path / "nope.toml")
+
+
+def test_python_and_core_defaults_are_one_set():
+    """The core's structs have the same defaults as the Python dataclasses that fill them."""
+    f, cf = IntentConfig().fusion, _core.FusionConfig()
+    assert (cf.w_gaze, cf.w_posture, cf.w_head, cf.missing.name) == (f.w_gaze, f.w_posture, f.w_head, f.missing)
+    e, ce = EngagementConfig(), _core.EngagementParams()
+    assert dataclasses.astuple(e) == (ce.engage_after_s, ce.disengage_after_s, ce.max_gap_s)
+    s, cp = SystemConfig(), _core.PipelineConfig()
+    assert (cp.gate_open, cp.person_unseen_s, cp.max_people) == (s.gate == "open", s.person_unseen_s, s.max_skeletons)
+
+
+def test_readme_reference_table_is_generated_from_the_code():
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    m = re.search(r"<!-- config-reference:start -->\n(.*?)<!-- config-reference:end -->", readme, re.S)
+    assert m is not None
+    assert m.group(1) == reference_table(), "README's configuration table is stale: python -m hri_intent.config_reference"

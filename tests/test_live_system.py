@@ -10,14 +10,12 @@ import pytest
 from hri_intent.cli import main
 from hri_intent.io.openface import read_openface_csv
 from hri_intent.io.sources import openpose_frames, thesis_csv_frames
-from hri_intent.live.engagement import Engagement, EngagementConfig
-from hri_intent.live.robot import (
-    Behaviour,
-    BehaviourConfig,
-    CallbackRobot,
-    RecordingRobot,
-)
-from hri_intent.live.system import InteractionSystem, SystemConfig
+from hri_intent.config import EngagementConfig
+from hri_intent.live.engagement import Engagement
+from hri_intent.config import BehaviourConfig
+from hri_intent.live.robot import Behaviour, CallbackRobot, RecordingRobot
+from hri_intent.config import SystemConfig
+from hri_intent.live.system import InteractionSystem
 from hri_intent.observations import Frame, PersonObservation, RecordingError
 
 # ------------------------------------------------------------ engagement

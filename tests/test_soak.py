@@ -10,7 +10,8 @@ from pathlib import Path
 
 from hri_intent import _core
 from hri_intent.live.robot import RecordingRobot
-from hri_intent.live.system import InteractionSystem, SystemConfig
+from hri_intent.config import SystemConfig
+from hri_intent.live.system import InteractionSystem
 from hri_intent.observations import Frame, PersonObservation
 
 _spec = importlib.util.spec_from_file_location("soak", Path(__file__).resolve().parents[1] / "tools" / "soak.py")

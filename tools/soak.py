@@ -80,7 +80,8 @@ def main() -> int:
 
     from hri_intent import _core
     from hri_intent.live.robot import RecordingRobot
-    from hri_intent.live.system import InteractionSystem, SystemConfig
+    from hri_intent.config import SystemConfig
+    from hri_intent.live.system import InteractionSystem
     from hri_intent.observations import Frame, PersonObservation
 
     system = InteractionSystem(config=SystemConfig(gate="open"), robot=RecordingRobot())

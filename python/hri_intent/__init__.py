@@ -10,12 +10,13 @@ from __future__ import annotations
 from . import _core  # noqa: F401  (the low-level kernels: hri_intent._core)
 from ._version import __version__
 from .bundle import BundleError, default_bundle_path, load_bundle, save_bundle
-from .config import ConfigError, IntentConfig, load_config
+from .config import (BehaviourConfig, ConfigError, EngagementConfig, IntentConfig, SystemConfig, VisionConfig, load_config,
+                     load_system_config)
 from .detector import IntentResult, PotentialIntentDetector
 from .gestures import GestureDetector, GestureEvent, GestureSettings
 from .io import Recording, open_source, read_thesis_recording
-from .live import Behaviour, BehaviourConfig, CallbackRobot, ConsoleRobot, EngagementConfig, InteractionSystem, RecordingRobot, Robot, SystemConfig
-from .observations import FaceObservation, Frame, PersonObservation, RecordingError, face_from_openface
+from .live import Behaviour, CallbackRobot, ConsoleRobot, InteractionSystem, RecordingRobot, Robot
+from .observations import FaceObservation, Frame, FrameSource, PersonObservation, RecordingError, face_from_openface
 
 __all__ = [
     "__version__",
@@ -25,6 +26,7 @@ __all__ = [
     "ConsoleRobot",
     "EngagementConfig",
     "Frame",
+    "FrameSource",
     "GestureDetector",
     "GestureEvent",
     "GestureSettings",
@@ -46,6 +48,8 @@ __all__ = [
     "face_from_openface",
     "load_bundle",
     "load_config",
+    "load_system_config",
+    "VisionConfig",
     "read_thesis_recording",
     "save_bundle",
 ]

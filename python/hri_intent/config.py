@@ -1,7 +1,12 @@
-"""One typed configuration for the potential-intent detector.
+"""The configuration: one typed dataclass per stage, one TOML file for all.
 
-Every field carries its unit and the thesis default. Load from TOML with
-:func:`load_config`; the same structure is stored inside every model bundle.
+Every field carries its unit and default beside it (README's reference table
+is generated from these comments: ``tools/config_reference.py``). A TOML file
+has the sections ``[intent]`` (with sub-tables ``head_pose``, ``gaze``,
+``posture``, ``fusion``), ``[engagement]``, ``[gestures]``, ``[behaviour]``,
+``[system]`` and ``[vision]``; :func:`load_system_config` reads it into a
+:class:`SystemConfig`, missing keys keep their defaults, unknown keys are an
+error. :class:`IntentConfig` alone is stored inside every model bundle.
 """
 
 from __future__ import annotations
@@ -9,7 +14,8 @@ from __future__ import annotations
 import dataclasses
 import math
 import sys
-from dataclasses import dataclass, field
+import warnings
+from dataclasses import InitVar, dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -18,7 +24,11 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover - Python 3.10
     import tomli as tomllib
 
-__all__ = ["ConfigError", "GazeConfig", "HeadPoseConfig", "PostureConfig", "FusionConfig", "IntentConfig", "load_config"]
+from . import _core
+from .gestures import GestureSettings
+
+__all__ = ["ConfigError", "GazeConfig", "HeadPoseConfig", "PostureConfig", "FusionConfig", "IntentConfig", "EngagementConfig",
+           "BehaviourConfig", "VisionConfig", "SystemConfig", "load_config", "load_system_config", "SECTIONS"]
 
 
 class ConfigError(ValueError):
@@ -27,7 +37,7 @@ class ConfigError(ValueError):
 
 @dataclass(frozen=True)
 class HeadPoseConfig:
-    # "face_direction": (yaw, pitch) of the face's forward axis relative to the
+    # "face_direction": yaw, pitch, roll of the head relative to the
     # head-to-camera line, rad, 0 = frontal (wrap-safe). "thesis_euler": the
     # thesis's three Euler angles, rad (frontal near +-pi).
     representation: str = "face_direction"
@@ -41,7 +51,7 @@ class GazeConfig:
     # eye_max_distance_m (thesis text); beyond, or when False, the face direction
     # (the published code always used the face direction).
     use_eye_gaze: bool = True
-    eye_max_distance_m: float = 1.0  # m
+    eye_max_distance_m: float = 1.0  # eye vectors are used nearer than this (m)
 
 
 @dataclass(frozen=True)
@@ -55,9 +65,9 @@ class PostureConfig:
 
 @dataclass(frozen=True)
 class FusionConfig:
-    w_gaze: float = 0.47  # survey weights (thesis Sec. 5.1, 32 people)
-    w_posture: float = 0.38
-    w_head: float = 0.15
+    w_gaze: float = 0.47  # weight of the gaze score (thesis survey, Sec. 5.1, 32 people)
+    w_posture: float = 0.38  # weight of the posture score (thesis survey)
+    w_head: float = 0.15  # weight of the head-pose score (thesis survey)
     # Fused threshold; None = the value learned in the bundle (thesis: 0.45).
     threshold: float | None = None
     # A modality that could not be measured: "renormalize" drops it from the
@@ -67,7 +77,7 @@ class FusionConfig:
 
 @dataclass(frozen=True)
 class IntentConfig:
-    mode: str = "default"  # "default" or "thesis" (see :meth:`thesis`)
+    mode: str = "default"  # "default" or "thesis" (the thesis-compatible computation; IntentConfig.thesis())
     head_pose: HeadPoseConfig = field(default_factory=HeadPoseConfig)
     gaze: GazeConfig = field(default_factory=GazeConfig)
     posture: PostureConfig = field(default_factory=PostureConfig)
@@ -137,18 +147,185 @@ class IntentConfig:
         return IntentConfig(**kwargs).validate()
 
 
+@dataclass(frozen=True)
+class EngagementConfig:
+    engage_after_s: float = 1.0  # potential intent held this long -> engaged (s)
+    disengage_after_s: float = 1.5  # its absence held this long -> disengaged (s)
+    max_gap_s: float = 0.5  # a longer gap between frames counts this much (s)
+
+    def validate(self) -> EngagementConfig:
+        for name in ("engage_after_s", "disengage_after_s", "max_gap_s"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and v > 0 and v < 1e6):
+                raise ConfigError(f"engagement.{name} must be a positive number of seconds, got {v!r}")
+        return self
+
+    def core(self) -> _core.EngagementParams:
+        return _core.EngagementParams(engage_after_s=self.engage_after_s, disengage_after_s=self.disengage_after_s,
+                                      max_gap_s=self.max_gap_s)
+
+
+@dataclass(frozen=True)
+class BehaviourConfig:
+    touch_timeout_s: float = 5.0  # a raised hand waits this long for the touch sensor (s)
+    shake_s: float = 1.5  # the shake lasts this long before the arms go down (s)
+    hold_s: float = 2.0  # a wave / bow / pray answer is held this long (s)
+    image: str = "namaste.png"  # what the tablet shows for pray
+    greeting: str = "Hi"  # what the robot says to a wave or a bow
+
+    def validate(self) -> BehaviourConfig:
+        for name in ("touch_timeout_s", "shake_s", "hold_s"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and 0 <= v < 1e6):
+                raise ConfigError(f"behaviour.{name} must be a number of seconds >= 0, got {v!r}")
+        return self
+
+
+@dataclass(frozen=True)
+class VisionConfig:
+    """The MediaPipe front end (camera, video and image sources)."""
+
+    max_faces: int = 2  # faces (people) looked for per frame
+    workers: int = 2  # threads of the front end
+    fov_deg: float = 60.0  # assumed horizontal field of view without a calibration (degrees)
+    camera_calib: str | None = None  # OpenCV YAML / JSON file with camera_matrix; None: from fov_deg
+
+    def validate(self) -> VisionConfig:
+        if not (isinstance(self.max_faces, int) and 1 <= self.max_faces <= 16):
+            raise ConfigError(f"vision.max_faces must be an integer in 1..16, got {self.max_faces!r}")
+        if not (isinstance(self.workers, int) and 1 <= self.workers <= 16):
+            raise ConfigError(f"vision.workers must be an integer in 1..16, got {self.workers!r}")
+        if not (isinstance(self.fov_deg, (int, float)) and 0 < self.fov_deg < 180):
+            raise ConfigError(f"vision.fov_deg must be in (0, 180) degrees, got {self.fov_deg!r}")
+        return self
+
+
+@dataclass(frozen=True)
+class SystemConfig:
+    """Everything the live system reads: one field per section of the TOML file."""
+
+    intent: IntentConfig = field(default_factory=IntentConfig)
+    engagement: EngagementConfig = field(default_factory=EngagementConfig)
+    behaviour: BehaviourConfig = field(default_factory=BehaviourConfig)
+    gestures: GestureSettings = field(default_factory=GestureSettings)
+    vision: VisionConfig = field(default_factory=VisionConfig)
+    gate: str = "intent"  # "intent": gestures only while engaged (thesis); "open": always
+    person_unseen_s: float = 1.0  # an id retires after this long unseen (s)
+    max_skeletons: int = 16  # skeletons beyond this many per frame are ignored
+    max_people: InitVar[int | None] = None  # deprecated spelling of max_skeletons
+
+    def __post_init__(self, max_people: int | None) -> None:
+        if max_people is not None:
+            warnings.warn("SystemConfig(max_people=...) is deprecated: use max_skeletons (skeletons per frame; the "
+                          "front end's faces per frame are vision.max_faces)", DeprecationWarning, stacklevel=3)
+            object.__setattr__(self, "max_skeletons", max_people)
+
+    def validate(self) -> SystemConfig:
+        if self.gate not in ("intent", "open"):
+            raise ConfigError(f"system.gate must be 'intent' or 'open', got {self.gate!r}")
+        if not (isinstance(self.person_unseen_s, (int, float)) and self.person_unseen_s > 0):
+            raise ConfigError(f"system.person_unseen_s must be > 0 seconds, got {self.person_unseen_s!r}")
+        if not (isinstance(self.max_skeletons, int) and 1 <= self.max_skeletons <= 256):
+            raise ConfigError(f"system.max_skeletons must be an integer in 1..256, got {self.max_skeletons!r}")
+        self.intent.validate()
+        self.engagement.validate()
+        self.behaviour.validate()
+        self.vision.validate()
+        return self
+
+
+# TOML section -> (the SystemConfig field it fills, or None for the [system]
+# keys, which are SystemConfig's own scalar fields; the section's dataclass)
+SECTIONS: dict[str, tuple[str | None, type]] = {
+    "intent": ("intent", IntentConfig),
+    "engagement": ("engagement", EngagementConfig),
+    "gestures": ("gestures", GestureSettings),
+    "behaviour": ("behaviour", BehaviourConfig),
+    "system": (None, SystemConfig),
+    "vision": ("vision", VisionConfig),
+}
+_SYSTEM_KEYS = ("gate", "person_unseen_s", "max_skeletons")
+# Old spellings: (section, old key) -> new key; read with a DeprecationWarning.
+_RENAMED = {("system", "max_people"): "max_skeletons", ("vision", "max_people"): "max_faces"}
+_INTENT_KEYS = {"mode", "head_pose", "gaze", "posture", "fusion"}
+
+
+def _section(cls: type, base: Any, data: Any, name: str) -> Any:
+    if not isinstance(data, dict):
+        raise ConfigError(f"[{name}] must be a table")
+    known = {f.name for f in dataclasses.fields(cls)}
+    bad = set(data) - known
+    if bad:
+        raise ConfigError(f"unknown keys in [{name}]: {sorted(bad)} (known: {sorted(known)})")
+    try:
+        return dataclasses.replace(base, **data)
+    except (TypeError, ValueError) as e:
+        raise ConfigError(f"[{name}]: {e}") from None
+
+
+def system_config_from_dict(data: dict[str, Any], where: str = "configuration") -> SystemConfig:
+    """A :class:`SystemConfig` from the TOML tables (see the module docstring)."""
+    if not isinstance(data, dict):
+        raise ConfigError(f"{where}: must be a table")
+    data = dict(data)
+    if set(data) & _INTENT_KEYS:  # a potential-intent file of the old layout (no sections)
+        warnings.warn(f"{where}: top-level potential-intent keys are deprecated: put them under [intent]",
+                      DeprecationWarning, stacklevel=3)
+        legacy = {k: data.pop(k) for k in list(data) if k in _INTENT_KEYS}
+        data.setdefault("intent", {}).update(legacy)
+    unknown = set(data) - set(SECTIONS)
+    if unknown:
+        raise ConfigError(f"{where}: unknown sections {sorted(unknown)} (known: {sorted(SECTIONS)})")
+    for (sec, old), new in _RENAMED.items():
+        table = data.get(sec)
+        if isinstance(table, dict) and old in table:
+            warnings.warn(f"{where}: [{sec}] {old} is deprecated: use {new}", DeprecationWarning, stacklevel=3)
+            table = dict(table)
+            table.setdefault(new, table.pop(old))
+            data[sec] = table
+    cfg = SystemConfig()
+    kwargs: dict[str, Any] = {}
+    for sec, (attr, cls) in SECTIONS.items():
+        if sec not in data:
+            continue
+        if sec == "intent":
+            kwargs["intent"] = IntentConfig.from_dict(data[sec])
+        elif attr is None:
+            table = data[sec]
+            if not isinstance(table, dict) or set(table) - set(_SYSTEM_KEYS):
+                raise ConfigError(f"[system] holds only {list(_SYSTEM_KEYS)}, got {sorted(table) if isinstance(table, dict) else table!r}")
+            kwargs.update(table)
+        else:
+            kwargs[attr] = _section(cls, getattr(cfg, attr), data[sec], sec)
+    try:
+        return dataclasses.replace(cfg, **kwargs).validate()
+    except (TypeError, ValueError) as e:
+        raise ConfigError(f"{where}: {e}") from None
+
+
+def _read_toml(path: str | Path) -> dict[str, Any]:
+    p = Path(path)
+    try:
+        return tomllib.loads(p.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise ConfigError(f"configuration file not found: {p}") from None
+    except IsADirectoryError:
+        raise ConfigError(f"configuration file is a folder: {p}") from None
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as e:
+        raise ConfigError(f"{p}: not valid TOML: {e}") from None
+
+
+def load_system_config(path: str | Path) -> SystemConfig:
+    """Read a :class:`SystemConfig` from a TOML file (missing keys keep their defaults)."""
+    return system_config_from_dict(_read_toml(path), str(path))
+
+
 def _choice(name: str, value: object, allowed: tuple[str, ...]) -> None:
     if value not in allowed:
         raise ConfigError(f"{name} must be one of {allowed}, got {value!r}")
 
 
 def load_config(path: str | Path) -> IntentConfig:
-    """Read an :class:`IntentConfig` from a TOML file (missing keys keep their defaults)."""
-    p = Path(path)
-    try:
-        data = tomllib.loads(p.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise ConfigError(f"configuration file not found: {p}") from None
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as e:
-        raise ConfigError(f"{p}: not valid TOML: {e}") from None
-    return IntentConfig.from_dict(data)
+    """The :class:`IntentConfig` of a TOML file: its ``[intent]`` section (the
+    old layout, intent keys at the top level, is read with a DeprecationWarning)."""
+    return system_config_from_dict(_read_toml(path), str(path)).intent

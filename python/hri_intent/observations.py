@@ -10,14 +10,15 @@ rotation in OpenFace 2's convention (frontal = identity).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Sequence
+from types import TracebackType
+from typing import Iterator, Sequence
 
 import numpy as np
 
 from . import _core
 
 __all__ = ["FaceObservation", "PersonObservation", "Frame", "SourceStats", "RecordingError", "face_from_openface",
-           "IMAGE_SUFFIXES", "VIDEO_SUFFIXES", "THESIS_IMAGE_SIZE"]
+           "FrameSource", "IMAGE_SUFFIXES", "VIDEO_SUFFIXES", "THESIS_IMAGE_SIZE"]
 
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".webp")
 VIDEO_SUFFIXES = (".mp4", ".avi", ".mov", ".mkv", ".webm", ".m4v", ".mpg", ".mpeg")
@@ -73,3 +74,37 @@ class SourceStats:
     skipped: list[str] = field(default_factory=list)  # one message per unreadable frame / file
     dropped: int = 0  # live sources: frames dropped because processing fell behind
     faces_failed: int = 0  # OpenFace rows with success = 0
+
+
+class FrameSource:
+    """The frames of one source, and a context manager that closes what the
+    source opened (a camera, a video file, the MediaPipe graphs) when the
+    ``with`` block ends, however it ends::
+
+        with open_source("video.mp4") as frames:
+            for frame in frames:
+                ...
+
+    Iterating to the end closes it too; ``close()`` is idempotent.
+    """
+
+    def __init__(self, frames: Iterator[Frame]):
+        self._frames = frames
+
+    def __iter__(self) -> FrameSource:
+        return self
+
+    def __next__(self) -> Frame:
+        return next(self._frames)
+
+    def close(self) -> None:
+        close = getattr(self._frames, "close", None)  # a generator runs its ``finally`` blocks
+        if close is not None:
+            close()
+
+    def __enter__(self) -> FrameSource:
+        return self
+
+    def __exit__(self, exc_type: type[BaseException] | None, exc: BaseException | None,
+                 tb: TracebackType | None) -> None:
+        self.close()

@@ -1,46 +1,96 @@
-"""``hri-intent run`` / ``demo``: the whole system on a source, JSON-lines events out."""
+"""``hri-intent run`` / ``demo``: the whole system on a source, JSON-lines events out.
+
+Settings come from ``--config`` (the TOML file of :mod:`hri_intent.config`)
+or the defaults; a flag given on the command line overrides its key.
+"""
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import sys
+import warnings
 from pathlib import Path
 
 from .._version import __version__
-from ..config import IntentConfig, load_config
+from ..config import IntentConfig, SystemConfig, load_system_config
+
+# flag -> (section field of SystemConfig or None for its own fields, key)
+_OVERRIDES = {
+    "gate": (None, "gate"),
+    "unseen": (None, "person_unseen_s"),
+    "engage_after": ("engagement", "engage_after_s"),
+    "disengage_after": ("engagement", "disengage_after_s"),
+    "touch_timeout": ("behaviour", "touch_timeout_s"),
+    "max_faces": ("vision", "max_faces"),
+    "workers": ("vision", "workers"),
+    "fov_deg": ("vision", "fov_deg"),
+    "camera_calib": ("vision", "camera_calib"),
+}
+
+
+class _DeprecatedAlias(argparse.Action):
+    """An old flag spelling: stores into the new one's destination with a DeprecationWarning."""
+
+    def __init__(self, option_strings, dest, new_flag: str, **kw):
+        self.new_flag = new_flag
+        super().__init__(option_strings, dest, **kw)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        warnings.warn(f"{option_string} is deprecated: use {self.new_flag}", DeprecationWarning, stacklevel=2)
+        setattr(namespace, self.dest, values)
+
 
 def _add_run_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--events", type=Path, help="write the JSON-lines events here instead of stdout")
     p.add_argument("--robot", choices=("console", "none"), default="console", help="robot backend (console logs to stderr)")
-    p.add_argument("--gate", choices=("intent", "open"), default="intent",
-                   help="open: analyse gestures of everybody seen, whatever their intent")
     p.add_argument("--model", type=Path, help="bundle JSON (default: shipped)")
     p.add_argument("--mode", choices=("default", "thesis"), default="default", help="potential-intent configuration")
-    p.add_argument("--config", type=Path, help="TOML potential-intent configuration (overrides --mode)")
+    p.add_argument("--config", type=Path, help="TOML configuration of every stage (README: Configuration); "
+                                               "its [intent] section overrides --mode")
     p.add_argument("--openface", type=Path, help="OpenFace 2 FeatureExtraction CSV for an OpenPose folder")
     p.add_argument("--openface-match", choices=("frame", "timestamp"), default="frame",
                    help="match OpenFace rows to OpenPose frames by frame number or by timestamp (index / --fps)")
     p.add_argument("--fps", type=float, default=30.0, help="frame rate of an OpenPose or image folder (no timestamps there)")
     p.add_argument("--save-video", type=Path, help="write the annotated frames to this video (needs the vision extra)")
     p.add_argument("--show", action="store_true", help="show the annotated frames in a window (needs a display)")
-    p.add_argument("--camera-calib", type=Path, help="camera intrinsics: OpenCV YAML/JSON with camera_matrix")
-    p.add_argument("--fov-deg", type=float, default=60.0, help="assumed horizontal field of view without --camera-calib")
-    p.add_argument("--max-people", type=int, default=2, help="MediaPipe front end: people per frame (faces found)")
-    p.add_argument("--workers", type=int, default=2, help="MediaPipe front end: frames processed in parallel (threads)")
-    p.add_argument("--touch-timeout", type=float, default=5.0, help="seconds a raised hand waits for the touch sensor")
-    p.add_argument("--engage-after", type=float, default=1.0, help="seconds of potential intent before a person is engaged")
-    p.add_argument("--disengage-after", type=float, default=1.5, help="seconds without it before a person disengages")
-    p.add_argument("--unseen", type=float, default=1.0, help="seconds unseen before a person has left (the id retires)")
     p.add_argument("--no-progress", action="store_true", help="no progress line on stderr")
+    o = p.add_argument_group("overrides of the configuration file (default: its value, else the built-in default)")
+    o.add_argument("--gate", choices=("intent", "open"), help="open: analyse gestures of everybody seen, whatever their intent")
+    o.add_argument("--unseen", type=float, help="seconds unseen before a person has left (the id retires)")
+    o.add_argument("--engage-after", type=float, help="seconds of potential intent before a person is engaged")
+    o.add_argument("--disengage-after", type=float, help="seconds without it before a person disengages")
+    o.add_argument("--touch-timeout", type=float, help="seconds a raised hand waits for the touch sensor")
+    o.add_argument("--max-faces", type=int, help="MediaPipe front end: faces (people) looked for per frame")
+    o.add_argument("--max-people", dest="max_faces", type=int, action=_DeprecatedAlias, new_flag="--max-faces",
+                   help=argparse.SUPPRESS)
+    o.add_argument("--workers", type=int, help="MediaPipe front end: threads")
+    o.add_argument("--camera-calib", type=Path, help="camera intrinsics: OpenCV YAML/JSON with camera_matrix")
+    o.add_argument("--fov-deg", type=float, help="assumed horizontal field of view without --camera-calib (degrees)")
+
+
+def system_config_from_args(args: argparse.Namespace) -> SystemConfig:
+    """The TOML file (or the defaults, in --mode), then every flag that was given."""
+    cfg = load_system_config(args.config) if args.config else SystemConfig(intent=IntentConfig.for_mode(args.mode))
+    top: dict = {}
+    sections: dict[str, dict] = {}
+    for flag, (section, key) in _OVERRIDES.items():
+        value = getattr(args, flag, None)
+        if value is None:
+            continue
+        value = str(value) if isinstance(value, Path) else value
+        (top if section is None else sections.setdefault(section, {}))[key] = value
+    for section, values in sections.items():
+        top[section] = dataclasses.replace(getattr(cfg, section), **values)
+    return dataclasses.replace(cfg, **top).validate()
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from ..live.engagement import EngagementConfig
-    from ..live.robot import BehaviourConfig, ConsoleRobot, RecordingRobot
-    from ..live.runner import Progress, run_system
     from ..io.sources import open_source
+    from ..live.robot import ConsoleRobot, RecordingRobot
+    from ..live.runner import Progress, run_system
+    from ..live.system import InteractionSystem
     from ..observations import SourceStats
-    from ..live.system import InteractionSystem, SystemConfig
 
     source = args.source
     if source is None:  # demo
@@ -48,20 +98,18 @@ def _cmd_run(args: argparse.Namespace) -> int:
         print(f"hri-intent {__version__} demo: the whole system on {Path(source).name} (real thesis recordings, one "
               "after another: a right wave, a right handshake, a left wave, bows); events on stdout, robot on stderr",
               file=sys.stderr)
-    intent_cfg = load_config(args.config) if args.config else IntentConfig.for_mode(args.mode)
-    cfg = SystemConfig(intent=intent_cfg, engagement=EngagementConfig(args.engage_after, args.disengage_after), gate=args.gate,
-                       behaviour=BehaviourConfig(touch_timeout_s=args.touch_timeout), person_unseen_s=args.unseen)
+    cfg = system_config_from_args(args)
     robot = ConsoleRobot() if args.robot == "console" else RecordingRobot()
     system = InteractionSystem(args.model, cfg, robot)
     stats = SourceStats()
-    vision = {"max_people": args.max_people, "camera_calib": args.camera_calib, "fov_deg": args.fov_deg,
-              "workers": args.workers}
-    frames = open_source(source, fps=args.fps, openface_csv=args.openface, openface_match=args.openface_match,
-                         stats=stats, **vision)
+    v = cfg.vision
+    vision = {"max_people": v.max_faces, "camera_calib": v.camera_calib, "fov_deg": v.fov_deg, "workers": v.workers}
     out = args.events.open("w", encoding="utf-8") if args.events else sys.stdout
     try:
-        progress = None if args.no_progress or not sys.stderr.isatty() else Progress(sys.stderr)
-        summary = run_system(system, frames, out, progress=progress, save_video=args.save_video, show=args.show)
+        with open_source(source, fps=args.fps, openface_csv=args.openface, openface_match=args.openface_match,
+                         stats=stats, **vision) as frames:
+            progress = None if args.no_progress or not sys.stderr.isatty() else Progress(sys.stderr)
+            summary = run_system(system, frames, out, progress=progress, save_video=args.save_video, show=args.show)
     finally:
         if args.events:
             out.close()
@@ -80,7 +128,6 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     _add_run_arguments(r)
     r.add_argument("--source", required=True, help="camera index, video file, image folder, OpenPose JSON folder or thesis CSV")
     r.set_defaults(fn=_cmd_run)
-
 
     dm = sub.add_parser("demo", help="the whole system on the bundled recording (offline, no arguments)")
     _add_run_arguments(dm)

@@ -19,8 +19,8 @@ from typing import Iterator
 
 import numpy as np
 
-from ..observations import (IMAGE_SUFFIXES, THESIS_IMAGE_SIZE, VIDEO_SUFFIXES, Frame, PersonObservation, RecordingError,
-                            SourceStats)
+from ..observations import (IMAGE_SUFFIXES, THESIS_IMAGE_SIZE, VIDEO_SUFFIXES, Frame, FrameSource, PersonObservation,
+                            RecordingError, SourceStats)
 from .openface import OpenFaceRow, read_openface_csv
 from .openpose import read_openpose_folder
 from .recordings import read_thesis_recording
@@ -103,30 +103,31 @@ def openpose_frames(folder: str | Path, fps: float = 30.0, openface_csv: str | P
 
 
 def open_source(spec: str | Path, *, fps: float = 30.0, openface_csv: str | Path | None = None,
-                openface_match: str = "frame", stats: SourceStats | None = None, **vision_options) -> Iterator[Frame]:
+                openface_match: str = "frame", stats: SourceStats | None = None, **vision_options) -> FrameSource:
     """Frames from whatever ``spec`` names: a camera index ("0"), a video
-    file, a folder of images, an OpenPose JSON folder or a thesis CSV."""
+    file, a folder of images, an OpenPose JSON folder or a thesis CSV; use it
+    in a ``with`` block to close what it opens (see :class:`FrameSource`)."""
     s = str(spec)
     if s.isdigit():
         from ..vision.sources import camera_frames
 
-        return camera_frames(int(s), stats=stats, **vision_options)
+        return FrameSource(camera_frames(int(s), stats=stats, **vision_options))
     p = Path(s)
     if p.is_dir():
         if any(p.glob("*.json")):
-            return openpose_frames(p, fps=fps, openface_csv=openface_csv, stats=stats, match=openface_match)
+            return FrameSource(openpose_frames(p, fps=fps, openface_csv=openface_csv, stats=stats, match=openface_match))
         if any(f.suffix.lower() in IMAGE_SUFFIXES for f in p.iterdir()):
             from ..vision.sources import image_folder_frames
 
-            return image_folder_frames(p, fps=fps, stats=stats, **vision_options)
+            return FrameSource(image_folder_frames(p, fps=fps, stats=stats, **vision_options))
         raise RecordingError(f"{p}: a folder with neither OpenPose *.json files nor images")
     if not p.exists():
         raise RecordingError(f"source not found: {p}")
     if p.suffix.lower() == ".csv":
-        return thesis_csv_frames(p, stats=stats)
+        return FrameSource(thesis_csv_frames(p, stats=stats))
     if p.suffix.lower() in VIDEO_SUFFIXES or p.suffix.lower() in IMAGE_SUFFIXES:
         from ..vision.sources import video_frames
 
-        return video_frames(p, stats=stats, **vision_options)
+        return FrameSource(video_frames(p, stats=stats, **vision_options))
     raise RecordingError(f"{p}: unknown source type (expected a camera index, video, image folder, "
                          "OpenPose JSON folder or thesis CSV)")

@@ -9,10 +9,10 @@ system into JSON-lines events; ``annotate``: the annotated video.
 
 from __future__ import annotations
 
-from .engagement import EngagementConfig, EngagementState
-from .robot import Behaviour, BehaviourConfig, CallbackRobot, ConsoleRobot, RecordingRobot, Robot
-from .system import InteractionSystem, PersonState, SystemConfig
+from .engagement import EngagementState
+from .robot import Behaviour, CallbackRobot, ConsoleRobot, RecordingRobot, Robot
+from .system import InteractionSystem, PersonState
 from .tracker import PersonTracker, track_people
 
-__all__ = ["EngagementConfig", "EngagementState", "Behaviour", "BehaviourConfig", "CallbackRobot", "ConsoleRobot",
-           "RecordingRobot", "Robot", "InteractionSystem", "PersonState", "SystemConfig", "PersonTracker", "track_people"]
+__all__ = ["EngagementState", "Behaviour", "CallbackRobot", "ConsoleRobot", "RecordingRobot", "Robot", "InteractionSystem",
+           "PersonState", "PersonTracker", "track_people"]

@@ -14,10 +14,10 @@ between the state is ``ENGAGING`` (rising, not yet engaged) or
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from enum import Enum
 
 from .. import _core
+from ..config import EngagementConfig
 
 __all__ = ["EngagementConfig", "EngagementState", "Engagement", "state_from_core"]
 
@@ -28,24 +28,6 @@ class EngagementState(str, Enum):
     ENGAGING = "engaging"
     ENGAGED = "engaged"
     DISENGAGING = "disengaging"
-
-
-@dataclass(frozen=True)
-class EngagementConfig:
-    engage_after_s: float = 1.0  # potential intent held this long -> engaged (s)
-    disengage_after_s: float = 1.5  # its absence held this long -> disengaged (s)
-    max_gap_s: float = 0.5  # a longer gap between frames counts this much (s)
-
-    def validate(self) -> EngagementConfig:
-        for name in ("engage_after_s", "disengage_after_s", "max_gap_s"):
-            v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and v > 0 and v < 1e6):
-                raise ValueError(f"engagement.{name} must be a positive number of seconds, got {v!r}")
-        return self
-
-    def core(self) -> _core.EngagementParams:
-        return _core.EngagementParams(engage_after_s=self.engage_after_s, disengage_after_s=self.disengage_after_s,
-                                      max_gap_s=self.max_gap_s)
 
 
 def state_from_core(state: _core.EngagementState) -> EngagementState:

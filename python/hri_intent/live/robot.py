@@ -23,6 +23,8 @@ import sys
 from dataclasses import dataclass, field
 from typing import Any, Callable, Protocol, TextIO
 
+from ..config import BehaviourConfig
+
 __all__ = ["Robot", "ConsoleRobot", "CallbackRobot", "RecordingRobot", "BehaviourConfig", "Behaviour"]
 
 
@@ -126,22 +128,6 @@ class RecordingRobot:
 
     def touched(self) -> bool:
         return self.touch
-
-
-@dataclass(frozen=True)
-class BehaviourConfig:
-    touch_timeout_s: float = 5.0  # a raised hand waits this long for the touch sensor (s)
-    shake_s: float = 1.5  # the shake lasts this long before the arms go down (s)
-    hold_s: float = 2.0  # a wave / bow / pray answer is held this long (s)
-    image: str = "namaste.png"  # what the tablet shows for pray
-    greeting: str = "Hi"
-
-    def validate(self) -> BehaviourConfig:
-        for name in ("touch_timeout_s", "shake_s", "hold_s"):
-            v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and 0 <= v < 1e6):
-                raise ValueError(f"behaviour.{name} must be a number of seconds >= 0, got {v!r}")
-        return self
 
 
 ARMS = {"handshake_right": "right", "handshake_left": "left", "wave_right": "right", "wave_left": "left"}

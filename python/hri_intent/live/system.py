@@ -27,35 +27,15 @@ import numpy as np
 
 from .. import _core
 from ..bundle import load_bundle
-from ..config import IntentConfig
+from ..config import SystemConfig
 from ..detector import IntentResult, PotentialIntentDetector, observation_arrays, results_from_arrays
-from ..gestures import GestureDetector, GestureEvent, GestureSettings
+from ..gestures import GestureDetector, GestureEvent
 from ..observations import Frame
-from .engagement import EngagementConfig, EngagementState, state_from_core
-from .robot import Behaviour, BehaviourConfig, ConsoleRobot, Robot
+from .engagement import EngagementState, state_from_core
+from .robot import Behaviour, ConsoleRobot, Robot
 from .tracker import PersonTracker
 
 __all__ = ["SystemConfig", "PersonState", "InteractionSystem"]
-
-
-@dataclass(frozen=True)
-class SystemConfig:
-    intent: IntentConfig = field(default_factory=IntentConfig)
-    engagement: EngagementConfig = field(default_factory=EngagementConfig)
-    behaviour: BehaviourConfig = field(default_factory=BehaviourConfig)
-    gestures: GestureSettings = field(default_factory=GestureSettings)
-    gate: str = "intent"  # "intent": gestures only while engaged (thesis); "open": always
-    person_unseen_s: float = 1.0  # an id retires after this long unseen (s)
-    max_people: int = 16  # skeletons beyond this many per frame are ignored (largest first)
-
-    def validate(self) -> SystemConfig:
-        if self.gate not in ("intent", "open"):
-            raise ValueError(f"gate must be 'intent' or 'open', got {self.gate!r}")
-        if not (self.person_unseen_s > 0) or not (1 <= self.max_people <= 256):
-            raise ValueError("person_unseen_s must be > 0 and max_people in 1..256")
-        self.engagement.validate()
-        self.behaviour.validate()
-        return self
 
 
 @dataclass
@@ -91,7 +71,7 @@ class InteractionSystem:
         e = self.config.engagement
         self.pipeline = _core.Pipeline(self.intent.model, self.gestures.classifier, _core.PipelineConfig(
             engagement=e.core(), gate_open=self.config.gate == "open", person_unseen_s=self.config.person_unseen_s,
-            max_people=self.config.max_people))
+            max_people=self.config.max_skeletons))
         self.robot = robot if robot is not None else ConsoleRobot()
         self.behaviour = Behaviour(self.robot, self.config.behaviour)
         self.tracker = PersonTracker(max_unseen_s=self.config.person_unseen_s)
@@ -158,7 +138,7 @@ class InteractionSystem:
             self.skipped_frames += 1
             return []
         self.t, self.frames = t, self.frames + 1
-        people = [p for p in frame.people if p.joints is not None][: self.config.max_people]
+        people = [p for p in frame.people if p.joints is not None][: self.config.max_skeletons]
         ids = self.tracker.update(t, [np.asarray(p.joints, float) for p in people])
         scores, evs = self.pipeline.step(t, np.asarray(ids, np.int32), observation_arrays(people))
         gestures: list[GestureEvent] = []

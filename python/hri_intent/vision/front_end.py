@@ -96,6 +96,12 @@ class MediaPipeFrontEnd:
         for m in (*self._meshes, *self._poses, *([self._detector] if self._detector else [])):
             m.close()
 
+    def __enter__(self) -> MediaPipeFrontEnd:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
     def intrinsics(self, image_size: tuple[int, int]) -> np.ndarray:
         return self.K_file if self.K_file is not None else camera_matrix(image_size, self.fov_deg)
 
@@ -245,6 +251,12 @@ class ParallelFrontEnd:
         self._pool.shutdown(wait=True)
         for fe in self.front_ends:
             fe.close()
+
+    def __enter__(self) -> ParallelFrontEnd:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
 
 
 def _front_end(max_people: int = 2, camera_calib=None, fov_deg: float = 60.0, workers: int = 1):

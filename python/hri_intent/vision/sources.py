@@ -27,18 +27,27 @@ def _run(fe, images: Iterator[tuple[np.ndarray, float, int]]) -> Iterator[Frame]
             yield fe.process(img, t, i)
 
 
+def _close_own(fe, given) -> None:
+    """Close the front end a source opened itself (not one the caller passed in)."""
+    if given is None:
+        fe.close()
+
+
 def video_frames(path: str | Path, stats: SourceStats | None = None, front_end=None, **options) -> Iterator[Frame]:
     """Every frame of a video file (or one image), time from the file's frame rate."""
     _mediapipe()  # the vision extra, or a one-line VisionUnavailable
     import cv2
 
     p = Path(path)
-    fe = front_end or _front_end(**options)
+    fe = front_end or _front_end(**options)  # closed below when made here
     if p.suffix.lower() in IMAGE_SUFFIXES:
         img = cv2.imread(str(p))
         if img is None:
             raise RecordingError(f"{p}: not a readable image")
-        yield from _run(fe, iter([(img, 0.0, 0)]))
+        try:
+            yield from _run(fe, iter([(img, 0.0, 0)]))
+        finally:
+            _close_own(fe, front_end)
         return
     cap = cv2.VideoCapture(str(p))
     if not cap.isOpened():
@@ -62,6 +71,7 @@ def video_frames(path: str | Path, stats: SourceStats | None = None, front_end=N
         yield from _run(fe, images())
     finally:
         cap.release()
+        _close_own(fe, front_end)
     if read[0] == 0:
         raise RecordingError(f"{p}: the video has no readable frame")
 
@@ -72,7 +82,7 @@ def image_folder_frames(folder: str | Path, fps: float = 30.0, stats: SourceStat
     _mediapipe()  # the vision extra, or a one-line VisionUnavailable
     import cv2
 
-    fe = front_end or _front_end(**options)
+    fe = front_end or _front_end(**options)  # closed below when made here
     files = sorted(f for f in Path(folder).iterdir() if f.suffix.lower() in IMAGE_SUFFIXES)
 
     def images():
@@ -86,7 +96,10 @@ def image_folder_frames(folder: str | Path, fps: float = 30.0, stats: SourceStat
                 stats.frames += 1
             yield img, i / fps, i
 
-    yield from _run(fe, images())
+    try:
+        yield from _run(fe, images())
+    finally:
+        _close_own(fe, front_end)
 
 
 def camera_frames(index: int | str, stats: SourceStats | None = None, front_end=None,
@@ -99,7 +112,7 @@ def camera_frames(index: int | str, stats: SourceStats | None = None, front_end=
     _mediapipe()  # the vision extra, or a one-line VisionUnavailable
     import cv2
 
-    fe = front_end or _front_end(**options)
+    fe = front_end or _front_end(**options)  # closed below when made here
     cap = cv2.VideoCapture(index)
     if not cap.isOpened():
         raise RecordingError(f"camera {index}: cannot open it")
@@ -143,3 +156,4 @@ def camera_frames(index: int | str, stats: SourceStats | None = None, front_end=
         slot["alive"] = False
         th.join(timeout=1.0)
         cap.release()
+        _close_own(fe, front_end)
