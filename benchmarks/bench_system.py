@@ -27,9 +27,9 @@ from bench_gesture import sklearn_models as gesture_models
 from bench_intent import sklearn_models as intent_models
 from bench_intent import thesis_python_frame
 from hri_intent import load_bundle
+from hri_intent.config import SystemConfig
 from hri_intent.io.sources import thesis_csv_frames
 from hri_intent.live.robot import RecordingRobot
-from hri_intent.config import SystemConfig
 from hri_intent.live.system import InteractionSystem
 from hri_intent.observations import Frame, PersonObservation
 

@@ -10,11 +10,11 @@ import math
 import numpy as np
 import pytest
 from hri_intent.cli import main
+from hri_intent.config import SystemConfig
 from hri_intent.io.openface import read_openface_csv
 from hri_intent.io.recordings import read_thesis_recording
 from hri_intent.io.sources import openpose_frames, thesis_csv_frames
 from hri_intent.live.robot import RecordingRobot
-from hri_intent.config import SystemConfig
 from hri_intent.live.system import InteractionSystem
 from hri_intent.observations import (
     FaceObservation,

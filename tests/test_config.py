@@ -5,8 +5,16 @@ import re
 from pathlib import Path
 
 import pytest
-from hri_intent import (ConfigError, EngagementConfig, IntentConfig, SystemConfig, VisionConfig, _core, load_config,
-                        load_system_config)
+from hri_intent import (
+    ConfigError,
+    EngagementConfig,
+    IntentConfig,
+    SystemConfig,
+    VisionConfig,
+    _core,
+    load_config,
+    load_system_config,
+)
 from hri_intent.cli import main
 from hri_intent.cli.run import system_config_from_args
 from hri_intent.config_reference import reference_table

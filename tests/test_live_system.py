@@ -8,13 +8,11 @@ import json
 import numpy as np
 import pytest
 from hri_intent.cli import main
+from hri_intent.config import BehaviourConfig, EngagementConfig, SystemConfig
 from hri_intent.io.openface import read_openface_csv
 from hri_intent.io.sources import openpose_frames, thesis_csv_frames
-from hri_intent.config import EngagementConfig
 from hri_intent.live.engagement import Engagement
-from hri_intent.config import BehaviourConfig
 from hri_intent.live.robot import Behaviour, CallbackRobot, RecordingRobot
-from hri_intent.config import SystemConfig
 from hri_intent.live.system import InteractionSystem
 from hri_intent.observations import Frame, PersonObservation, RecordingError
 
@@ -276,3 +274,27 @@ def test_core_pipeline_rejects_bad_arrays():
     with pytest.raises(ValueError, match="engagement times"):
         _core.Pipeline(s.intent.model, s.gestures.classifier,
                        _core.PipelineConfig(engagement=_core.EngagementParams(engage_after_s=0.0)))
+
+
+def test_events_are_typed_and_serialise_to_the_json_contract():
+    from hri_intent.live.events import (
+        GestureDetected,
+        IntentChanged,
+        PersonAppeared,
+        PersonLeft,
+        RobotAction,
+    )
+
+    e = GestureDetected(1.23456, 2, "wave_right", 0.9876, 0.5, 1.2, None)
+    assert e.to_dict() == {"type": "gesture", "t": 1.235, "person": 2, "label": "wave_right", "score": 0.9876,
+                           "start_s": 0.5, "end_s": 1.2, "rule": None}
+    assert e["label"] == "wave_right" and dict(e) == e.to_dict() and e == e.to_dict()  # the mapping of earlier versions
+    assert list(RobotAction(2.0, None, "raise_arm", ("right",)).to_dict()) == ["type", "t", "person", "action", "args"]
+    assert RobotAction(2.0, 1, "raise_arm", ("right",))["args"] == ["right"]
+    assert PersonLeft(3.0, 1, 2.5).to_dict() == {"type": "person_left", "t": 3.0, "person": 1, "seen_s": 2.5}
+    assert IntentChanged(1.0, 0, True, None, "gate_open")["state"] == "gate_open"
+    s = InteractionSystem(config=SystemConfig(gate="open"), robot=RecordingRobot())
+    j = np.zeros((25, 3))
+    j[[1, 2, 5, 8]] = [[320, 200, 0.9], [260, 200, 0.9], [380, 200, 0.9], [320, 380, 0.9]]
+    first = s.step(Frame(0.0, (640, 480), (PersonObservation(joints=j),)))
+    assert [type(e) for e in first] == [PersonAppeared, IntentChanged]

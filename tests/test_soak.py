@@ -9,8 +9,8 @@ import json
 from pathlib import Path
 
 from hri_intent import _core
-from hri_intent.live.robot import RecordingRobot
 from hri_intent.config import SystemConfig
+from hri_intent.live.robot import RecordingRobot
 from hri_intent.live.system import InteractionSystem
 from hri_intent.observations import Frame, PersonObservation
 

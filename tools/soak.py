@@ -79,8 +79,8 @@ def main() -> int:
     args = ap.parse_args()
 
     from hri_intent import _core
-    from hri_intent.live.robot import RecordingRobot
     from hri_intent.config import SystemConfig
+    from hri_intent.live.robot import RecordingRobot
     from hri_intent.live.system import InteractionSystem
     from hri_intent.observations import Frame, PersonObservation
 
@@ -106,7 +106,7 @@ def main() -> int:
                     e["gesture"] = {k: e["gesture"][k] for k in ("model", "start_s", "end_s", "log_likelihoods")}
         for e in events:
             counts[e["type"]] = counts.get(e["type"], 0) + 1
-            digest.update(json.dumps(e, sort_keys=True).encode())
+            digest.update(json.dumps(dict(e), sort_keys=True).encode())
         done += len(T)
         while marks and done >= marks[0]:
             marks.pop(0)

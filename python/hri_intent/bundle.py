@@ -196,7 +196,6 @@ def validate_bundle(data: Any) -> dict[str, Any]:
 
 
 MAX_HMM_STATES = 64
-MAX_HMM_SYMBOLS = 64
 
 
 def hmm_from_json(obj: Any, where: str) -> Any:

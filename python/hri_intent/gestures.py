@@ -146,9 +146,6 @@ class GestureDetector:
         s = self._streams.get(person)
         return [] if s is None else [self.event_from_result(person, r) for r in s.flush()]
 
-    def forget(self, person: int) -> None:
-        self._streams.pop(person, None)
-
     def classify_labels(self, labels: list[int]) -> str | None:
         r = self.classifier.classify_labels(list(labels))
         return None if r["model"] < 0 else self.names[r["model"]]

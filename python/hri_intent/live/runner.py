@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Any, Iterable, TextIO
 
 from ..observations import Frame
+from .events import Event
 from .system import InteractionSystem
 
 __all__ = ["Progress", "run_system"]
@@ -39,11 +40,11 @@ def run_system(system: InteractionSystem, frames: Iterable[Frame], out: TextIO, 
                save_video: Path | None = None, show: bool = False) -> dict[str, Any]:
     writer = None
     counts = {"events": 0, "gestures": 0, "robot_actions": 0}
-    last_events: list[dict] = []
+    last_events: list[Event] = []
 
-    def emit(events: list[dict]) -> None:
+    def emit(events: list[Event]) -> None:
         for e in events:
-            out.write(json.dumps(e) + "\n")
+            out.write(json.dumps(e.to_dict()) + "\n")
             counts["events"] += 1
             counts["gestures"] += e["type"] == "gesture"
             counts["robot_actions"] += e["type"] == "robot_action"

@@ -10,18 +10,19 @@ forces it open for everybody seen); the behaviour serves one partner, the
 engaged person with the highest fused score, until that person leaves or
 disengages.
 
-Events are dicts with ``type``, ``t`` (s) and ``person``:
-``person_appeared``, ``person_left``, ``intent_changed`` (``intent``,
-``score`` = fused score or None, ``state``), ``gesture`` (``label``,
-``score``, ``start_s``, ``end_s``), ``robot_action`` (``action``, ``args``).
+Events are the typed dataclasses of :mod:`.events` (``type``, ``t`` in s,
+``person``): ``person_appeared``, ``person_left``, ``intent_changed``
+(``intent``, ``score`` = fused score or None, ``state``), ``gesture``
+(``label``, ``score``, ``start_s``, ``end_s``), ``robot_action``
+(``action``, ``args``); ``event.to_dict()`` is the JSON line.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Iterable, Iterator
+from typing import Iterable, Iterator
 
 import numpy as np
 
@@ -32,6 +33,7 @@ from ..detector import IntentResult, PotentialIntentDetector, observation_arrays
 from ..gestures import GestureDetector, GestureEvent
 from ..observations import Frame
 from .engagement import EngagementState, state_from_core
+from .events import Event, GestureDetected, IntentChanged, PersonAppeared, PersonLeft, RobotAction, score_or_none
 from .robot import Behaviour, ConsoleRobot, Robot
 from .tracker import PersonTracker
 
@@ -48,10 +50,6 @@ class PersonState:
     intent: IntentResult | None = None
     joints: np.ndarray | None = None
     last_gesture: GestureEvent | None = None
-
-
-def _num(x: float) -> float | None:
-    return round(float(x), 4) if math.isfinite(x) else None
 
 
 class InteractionSystem:
@@ -98,31 +96,27 @@ class InteractionSystem:
                 best, best_score = pid, s
         return best
 
-    def _robot_events(self, t: float, actions: list[tuple[str, tuple]]) -> list[dict[str, Any]]:
-        return [{"type": "robot_action", "t": round(t, 3), "person": self.behaviour.person, "action": a, "args": list(args)}
-                for a, args in actions]
+    def _robot_events(self, t: float, actions: list[tuple[str, tuple]]) -> list[Event]:
+        return [RobotAction(t, self.behaviour.person, a, tuple(args)) for a, args in actions]
 
-    def _gesture_event(self, e: GestureEvent, t: float) -> dict[str, Any]:
-        return {"type": "gesture", "t": round(t, 3), "person": e.person, "label": e.label, "score": _num(e.score),
-                "start_s": round(e.start_s, 3), "end_s": round(e.end_s, 3), "rule": e.rule}
+    def _gesture_event(self, e: GestureEvent, t: float) -> GestureDetected:
+        return GestureDetected(t, e.person, e.label, score_or_none(e.score), round(e.start_s, 3), round(e.end_s, 3), e.rule)
 
-    def _core_events(self, evs: list[dict], gestures: list[GestureEvent]) -> list[dict[str, Any]]:
-        out: list[dict[str, Any]] = []
+    def _core_events(self, evs: list[dict], gestures: list[GestureEvent]) -> list[Event]:
+        out: list[Event] = []
         for e in evs:
-            kind, t, pid = e["type"], round(e["t"], 3), e["person"]
+            kind, t, pid = e["type"], e["t"], e["person"]
             if kind == "person_appeared":
-                self.people[pid] = PersonState(pid, e["t"], e["t"])
-                out.append({"type": kind, "t": t, "person": pid})
+                self.people[pid] = PersonState(pid, t, t)
+                out.append(PersonAppeared(t, pid))
                 if self.config.gate == "open":
-                    out.append({"type": "intent_changed", "t": t, "person": pid, "intent": True, "score": None,
-                                "state": "gate_open"})
+                    out.append(IntentChanged(t, pid, True, None, "gate_open"))
             elif kind == "person_left":
                 st = self.people.pop(pid, None)
-                out.append({"type": kind, "t": t, "person": pid,
-                            "seen_s": round(st.last_t - st.first_t, 3) if st is not None else None})
+                out.append(PersonLeft(t, pid, round(st.last_t - st.first_t, 3) if st is not None else None))
             elif kind == "intent_changed":
-                out.append({"type": kind, "t": t, "person": pid, "intent": e["intent"], "score": _num(e["score"]),
-                            "state": state_from_core(e["state"]).value})
+                out.append(IntentChanged(t, pid, e["intent"], score_or_none(e["score"]),
+                                         state_from_core(e["state"]).value))
             else:  # the core reports recognised gestures only (never the no-gesture model)
                 g = self.gestures.event_from_result(pid, e["gesture"])
                 gestures.append(g)
@@ -131,7 +125,7 @@ class InteractionSystem:
         return out
 
     # ------------------------------------------------------------ the loop
-    def step(self, frame: Frame) -> list[dict[str, Any]]:
+    def step(self, frame: Frame) -> list[Event]:
         """One frame in; the events it caused out (in order)."""
         t = float(frame.t_s)
         if not math.isfinite(t) or (self.frames > 0 and t <= self.t):
@@ -156,13 +150,13 @@ class InteractionSystem:
         events.extend(self._drive(t, gestures))
         return events
 
-    def _drive(self, t: float, gestures: list[GestureEvent]) -> list[dict[str, Any]]:
+    def _drive(self, t: float, gestures: list[GestureEvent]) -> list[Event]:
         partner = self.partner()
         mine = [g for g in gestures if g.person == partner]
         acts = self.behaviour.step(t, partner, mine[-1].label if mine else None)
         return self._robot_events(t, acts)
 
-    def finish(self, settle_s: float | None = None) -> list[dict[str, Any]]:
+    def finish(self, settle_s: float | None = None) -> list[Event]:
         """End of the source: classify the movements in progress, then let the
         robot finish its behaviour (time advanced by at most ``settle_s``)."""
         gestures: list[GestureEvent] = []
@@ -177,7 +171,7 @@ class InteractionSystem:
             events.extend(self._robot_events(t, self.behaviour.step(t, self.behaviour.person)))
         return events
 
-    def run(self, frames: Iterable[Frame]) -> Iterator[dict[str, Any]]:
+    def run(self, frames: Iterable[Frame]) -> Iterator[Event]:
         for f in frames:
             yield from self.step(f)
         yield from self.finish()
