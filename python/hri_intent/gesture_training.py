@@ -22,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from .recordings import csv_files, open_text
 from .training import select_model
 
 __all__ = [
@@ -60,7 +61,7 @@ N_STATES = 11
 def read_sequences(path: str | Path) -> list[list[int]]:
     """Each column is one sequence read top to bottom; an empty cell ends it."""
     p = Path(path)
-    with p.open(newline="", encoding="utf-8") as f:
+    with open_text(p) as f:
         rows = list(csv.reader(f))
     if len(rows) < 2:
         raise ValueError(f"{p}: no sequences")
@@ -91,7 +92,7 @@ def load_gesture_sequences(data_dir: str | Path) -> tuple[dict[str, list[list[in
     out, source = {}, {}
     for name, rel in SEQUENCE_FILES.items():
         f = root / rel
-        if not f.is_file():
+        if not csv_files(root, rel):
             raise FileNotFoundError(f"missing HMM training sequences: {f}")
         seqs = read_sequences(f)
         out[name] = [s for s in seqs if s != list(range(N_SEGMENT_LABELS))]

@@ -4,17 +4,27 @@ A recording CSV has the columns ``[people/]pose_keypoints_2d/0..74`` (25 joints
 x (x_px, y_px, confidence)), optionally ``target`` or ``classification`` (per-frame label) and
 ``time`` (seconds); other columns (face, hands, ``people/person_id/0``) are
 ignored. A missing joint is written ``0,0,0``.
+
+Any thesis CSV may be gzip'ed (``x.csv.gz``, as in the repository's
+``data/thesis``): :func:`open_text` opens either form, and a file asked for as
+``x.csv`` is found as ``x.csv.gz`` when only that exists; :func:`csv_files`
+lists a folder's CSVs by these plain names, so file stems and the source names
+in reports do not depend on the compression.
 """
 
 from __future__ import annotations
 
 import csv
+import gzip
+import io
+import zlib
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TextIO
 
 import numpy as np
 
-__all__ = ["RecordingError", "Recording", "read_thesis_recording", "THESIS_FPS"]
+__all__ = ["RecordingError", "Recording", "read_thesis_recording", "THESIS_FPS", "open_text", "csv_files"]
 
 THESIS_FPS = 10.0  # OpenPose rate of the thesis recordings when no time column exists
 _POSE = "pose_keypoints_2d/"
@@ -22,6 +32,35 @@ _POSE = "pose_keypoints_2d/"
 
 class RecordingError(ValueError):
     """A recording file is missing, empty or malformed."""
+
+
+def open_text(path: str | Path) -> TextIO:
+    """Open a CSV as UTF-8 text (for the csv module: no newline translation).
+
+    ``x.csv.gz`` is decompressed whole here (thesis files are a few MB), so a
+    damaged one fails now as a RecordingError naming it; ``x.csv`` that does
+    not exist is read from ``x.csv.gz`` if that does.
+    """
+    p = Path(path)
+    if not p.name.endswith(".gz") and not p.exists() and p.with_name(p.name + ".gz").is_file():
+        p = p.with_name(p.name + ".gz")
+    if not p.name.endswith(".gz"):
+        return p.open(encoding="utf-8", newline="")
+    raw = p.read_bytes()
+    try:
+        return io.StringIO(gzip.decompress(raw).decode("utf-8"), newline="")
+    except (gzip.BadGzipFile, EOFError, zlib.error) as e:
+        raise RecordingError(f"{p}: damaged gzip file: {e}") from None
+    except UnicodeDecodeError as e:
+        raise RecordingError(f"{p}: not a text file: {e}") from None
+
+
+def csv_files(folder: str | Path, pattern: str) -> list[Path]:
+    """The files of ``folder`` matching ``pattern`` (a glob ending in ``.csv``),
+    plain or gzip'ed, sorted, each named without its ``.gz`` (see open_text)."""
+    root = Path(folder)
+    found = {f.with_name(f.name.removesuffix(".gz")) for f in [*root.glob(pattern), *root.glob(pattern + ".gz")]}
+    return sorted(found)
 
 
 @dataclass(frozen=True)
@@ -39,7 +78,7 @@ class Recording:
 def read_thesis_recording(path: str | Path) -> Recording:
     p = Path(path)
     try:
-        f = p.open(newline="", encoding="utf-8")
+        f = open_text(p)
     except FileNotFoundError:
         raise RecordingError(f"recording not found: {p}") from None
     with f:

@@ -29,7 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from . import _core
-from .recordings import read_thesis_recording
+from .recordings import csv_files, read_thesis_recording
 
 __all__ = ["ANNOTATED_RECORDINGS", "annotate", "mirror_joints", "recording_segments", "annotated_segment_table"]
 
@@ -89,7 +89,7 @@ def annotated_segment_table(data_dir: str | Path, classifier) -> tuple[np.ndarra
     root = Path(data_dir)
     X, y, src = [], [], []
     for pattern in ANNOTATED_RECORDINGS:
-        files = sorted(root.glob(pattern))
+        files = csv_files(root, pattern)
         if not files:
             raise FileNotFoundError(f"no recordings {pattern} in {root}")
         for f in files:

@@ -218,9 +218,9 @@ def open_source(spec: str | Path, *, fps: float = 30.0, openface_csv: str | Path
 
             return image_folder_frames(p, fps=fps, stats=stats, **vision_options)
         raise RecordingError(f"{p}: a folder with neither OpenPose *.json files nor images")
-    if not p.exists():
+    if not p.exists() and not p.with_name(p.name + ".gz").is_file():  # x.csv may be stored as x.csv.gz
         raise RecordingError(f"source not found: {p}")
-    if p.suffix.lower() == ".csv":
+    if p.name.lower().endswith((".csv", ".csv.gz")):
         return thesis_csv_frames(p, stats=stats)
     if p.suffix.lower() in VIDEO_SUFFIXES or p.suffix.lower() in IMAGE_SUFFIXES:
         from .vision import video_frames

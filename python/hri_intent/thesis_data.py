@@ -1,4 +1,4 @@
-"""Feature tables from the thesis datasets (``shared/data/thesis``).
+"""Feature tables from the thesis datasets (the repository's ``data/thesis``).
 
 :func:`extract_feature_tables` reads the thesis folder once into compact
 arrays; :func:`save_feature_tables` / :func:`load_feature_tables` keep them as
@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from . import _core
-from .recordings import read_thesis_recording
+from .recordings import csv_files, open_text, read_thesis_recording
 
 __all__ = [
     "THESIS_HEAD_SESSION",
@@ -35,7 +35,7 @@ THESIS_INTENT_SESSION = "3"
 
 
 def _read_columns(path: Path, names: list[str]) -> list[np.ndarray]:
-    with path.open(newline="", encoding="utf-8") as f:
+    with open_text(path) as f:
         reader = csv.DictReader(f)
         missing = [n for n in names if reader.fieldnames is None or n not in reader.fieldnames]
         if missing:
@@ -51,7 +51,7 @@ def _read_columns(path: Path, names: list[str]) -> list[np.ndarray]:
 
 
 def _sessions(folder: Path, pattern: str) -> list[Path]:
-    files = sorted(folder.glob(pattern))
+    files = csv_files(folder, pattern)
     if not files:
         raise FileNotFoundError(f"no files {pattern} in {folder}")
     return files
@@ -113,7 +113,8 @@ def extract_feature_tables(data_dir: str | Path) -> dict[str, np.ndarray]:
     # Gesture tables: the segment features and the HMM training sequences.
     from .gesture_training import load_gesture_sequences, pack_sequences
 
-    seg = np.genfromtxt(root / "gestures_detection" / "data.csv", delimiter=",", skip_header=1)
+    with open_text(root / "gestures_detection" / "data.csv") as f:
+        seg = np.genfromtxt(f, delimiter=",", skip_header=1)
     if seg.ndim != 2 or seg.shape[1] != 6 or not np.all(np.isfinite(seg)):
         raise ValueError(f"{root / 'gestures_detection' / 'data.csv'}: expected 6 numeric columns")
     out["segment_angles_deg"] = seg[:, :5]
