@@ -18,7 +18,7 @@ from hri_intent import _core, load_bundle, read_thesis_recording
 from hri_intent.gesture_training import with_end
 from hri_intent.gestures import GestureDetector
 
-THESIS = Path(__file__).resolve().parents[2] / "shared" / "data" / "thesis"
+THESIS = Path(__file__).resolve().parents[1] / "data" / "thesis"  # the repository's copy (data/thesis/README.md)
 
 
 

@@ -1,6 +1,6 @@
 """End-to-end benchmarks of the streaming system, measured in one run.
 
-* replay_per_person_frame: every thesis recording (``../shared/data/thesis``:
+* replay_per_person_frame: every thesis recording (the repository's ``data/thesis``:
   hi_r*, handshake_r*, bow) through InteractionSystem (tracking, potential
   intent, engagement, gesture streams, behaviour), microseconds per
   person-frame, against the thesis-style Python path over the same frames

@@ -8,16 +8,18 @@ import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-THESIS = ROOT.parent / "shared" / "data" / "thesis"
+# The repository's copy of the thesis datasets (data/thesis/README.md), each CSV
+# gzip'ed: the readers find "x.csv" as "x.csv.gz", so tests name the plain files.
+THESIS = ROOT / "data" / "thesis"
 
 
 def pytest_report_header(config):
-    return f"thesis data: {THESIS} ({'found' if THESIS.is_dir() else 'MISSING'})"
+    return f"thesis data: {THESIS}"
 
 
 @pytest.fixture(scope="session")
 def thesis_dir() -> Path:
-    assert THESIS.is_dir(), f"the thesis data must sit beside the project: {THESIS}"
+    assert (THESIS / "README.md").is_file(), f"the repository's thesis data are missing: {THESIS}"
     return THESIS
 
 

@@ -18,7 +18,7 @@ def head15(tables):
 
 
 def segments(thesis_dir):
-    a = np.genfromtxt(thesis_dir / "gestures_detection" / "data.csv", delimiter=",", skip_header=1)
+    a = np.genfromtxt(thesis_dir / "gestures_detection" / "data.csv.gz", delimiter=",", skip_header=1)
     return a[:, :5], a[:, 5].astype(int)
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import gzip
 
 import numpy as np
 import pytest
@@ -60,8 +61,8 @@ def test_batch_and_shape_errors():
 
 def test_thesis_feature_matches_the_published_rule(thesis_dir):
     # Published rule: |x(col 15) - x(col 6)| on frames where neither x is 0.
-    path = thesis_dir / "pose" / "posture1.csv"
-    with path.open() as f:
+    path = thesis_dir / "pose" / "posture1.csv.gz"
+    with gzip.open(path, "rt", newline="") as f:
         rows = list(csv.reader(f))
     h = rows[0]
     i2, i5 = h.index("people/pose_keypoints_2d/6"), h.index("people/pose_keypoints_2d/15")

@@ -3,7 +3,7 @@ from real thesis recordings, one after another with nobody in view between
 them, each followed by the person standing still for 3 s: a right wave (hi_r1), a right handshake (handshake_r2), a left wave
 (hi_r2 mirrored) and the first bows of bow.csv.
 
-    python tools/make_demo_recording.py ../shared/data/thesis
+    python tools/make_demo_recording.py data/thesis
 """
 
 from __future__ import annotations
