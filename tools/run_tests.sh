@@ -23,6 +23,7 @@ stamp=$({
 } | sha256sum | cut -d' ' -f1)
 
 if [[ -n "${CI:-}" && "${CI}" != false ]]; then
+  rm -f "$STAMP"  # first: a removal cut short must not leave a stamped half venv
   rm -rf .venv
 fi
 if [[ -f "$STAMP" && "$(cat "$STAMP")" == "$stamp" ]]; then
