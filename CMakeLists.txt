@@ -66,9 +66,12 @@ endif()
 
 if(HRI_INTENT_BUILD_TESTS)
   enable_testing()
-  add_executable(core_tests cpp/tests/core_tests.cpp)
-  target_link_libraries(core_tests PRIVATE hri_intent_core)
-  add_test(NAME core_tests COMMAND core_tests)
+  # One executable per topic (cpp/tests/test_<topic>.cpp on harness.hpp).
+  foreach(topic geometry classifiers intent vector_kernels hmm pipeline)
+    add_executable(test_${topic} cpp/tests/test_${topic}.cpp)
+    target_link_libraries(test_${topic} PRIVATE hri_intent_core)
+    add_test(NAME test_${topic} COMMAND test_${topic})
+  endforeach()
 endif()
 
 if(HRI_INTENT_BUILD_PYTHON)

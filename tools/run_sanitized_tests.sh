@@ -15,7 +15,7 @@ build=$(mktemp -d)
   -DHRI_INTENT_BUILD_PYTHON=OFF -DHRI_INTENT_BUILD_TESTS=ON -DHRI_INTENT_SANITIZE=ON \
   -DPython_EXECUTABLE="$PWD/.venv-asan/bin/python" >/dev/null
 .venv-asan/bin/cmake --build "$build" >/dev/null
-ASAN_OPTIONS=detect_leaks=1 "$build/core_tests"
+ASAN_OPTIONS=detect_leaks=1 .venv-asan/bin/ctest --test-dir "$build" --output-on-failure
 rm -rf "$build"
 .venv-asan/bin/python -m pip install --quiet ".[test]" -Ccmake.define.HRI_INTENT_SANITIZE=ON -Cinstall.strip=false
 export LD_PRELOAD="$(gcc -print-file-name=libasan.so):$(gcc -print-file-name=libubsan.so)"

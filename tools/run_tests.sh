@@ -17,7 +17,9 @@ build=$(mktemp -d)
 .venv/bin/cmake -S . -B "$build" -G Ninja -DCMAKE_MAKE_PROGRAM="$PWD/.venv/bin/ninja" \
   -DHRI_INTENT_BUILD_PYTHON=OFF -DHRI_INTENT_BUILD_TESTS=ON -DPython_EXECUTABLE="$PWD/.venv/bin/python" >/dev/null
 .venv/bin/cmake --build "$build" >/dev/null
-"$build/core_tests"
+# ctest runs every test_<topic> binary and prints the output of any that fails.
+.venv/bin/ctest --test-dir "$build" --output-on-failure
+grep -h "vector kernels tested" "$build/Testing/Temporary/LastTest.log"
 rm -rf "$build"
 
 # Run from outside the source tree so the installed package is what is tested.

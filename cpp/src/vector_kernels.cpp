@@ -8,8 +8,8 @@
 // own target attribute, so no code compiled for AVX-512 can be shared with
 // (and picked by the linker for) the rest of the core. The AVX-512 and AVX2
 // versions mirror each other line for line (the same algorithm at 8 and 4
-// lanes): a change to one is a change to both, and core_tests checks each
-// instruction set the CPU has.
+// lanes): a change to one is a change to both, and
+// cpp/tests/test_vector_kernels.cpp checks each instruction set the CPU has.
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(HRI_INTENT_NO_VECTOR_KERNELS)
 #define HRI_INTENT_X86_KERNELS 1
