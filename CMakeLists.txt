@@ -44,6 +44,9 @@ add_library(hri_intent_core STATIC
   cpp/src/head_pose.cpp
   cpp/src/gaze.cpp
   cpp/src/posture.cpp
+  cpp/src/knn.cpp
+  cpp/src/svc.cpp
+  cpp/src/coupling.cpp
   cpp/src/classifiers.cpp
   cpp/src/vector_kernels.cpp
   cpp/src/intent.cpp
