@@ -16,6 +16,10 @@ option(HRI_INTENT_VECTOR_KERNELS "Compile the AVX-512 / AVX2 kernels (chosen at 
 # robot's own computer -Ccmake.define.HRI_INTENT_NATIVE=ON lets the compiler
 # use its vector units in the rest of the core as well (a few per cent).
 option(HRI_INTENT_NATIVE "Optimise for the building machine's CPU (-march=native)" OFF)
+# The `_bench_*` functions of hri_intent._core (C++-timed loops that
+# benchmarks/ call) are not part of the API: off in the shipped wheel; the
+# benchmarks need `pip install . -Ccmake.define.HRI_INTENT_BENCH_HOOKS=ON`.
+option(HRI_INTENT_BENCH_HOOKS "Compile the _bench_* timing hooks into the Python module" OFF)
 # AddressSanitizer + UndefinedBehaviorSanitizer for the core, the C++ tests
 # and the Python module (tools/run_sanitized_tests.sh runs the suites).
 option(HRI_INTENT_SANITIZE "Build with -fsanitize=address,undefined" OFF)
@@ -83,5 +87,8 @@ if(HRI_INTENT_BUILD_PYTHON)
   pybind11_add_module(_core MODULE bindings/module.cpp bindings/bind_geometry.cpp
   bindings/bind_classifiers.cpp bindings/bind_intent.cpp bindings/bind_gesture.cpp bindings/bind_pipeline.cpp)
   target_link_libraries(_core PRIVATE hri_intent_core)
+  if(HRI_INTENT_BENCH_HOOKS)
+    target_compile_definitions(_core PRIVATE HRI_INTENT_BENCH_HOOKS)
+  endif()
   install(TARGETS _core DESTINATION hri_intent)
 endif()

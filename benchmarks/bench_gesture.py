@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from _timing import median_us
+from _timing import median_us, require_bench_hooks
 from hri_intent import _core, load_bundle, read_thesis_recording
 from hri_intent.gesture_training import with_end
 from hri_intent.gestures import GestureDetector
@@ -104,6 +104,7 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--json")
     args = ap.parse_args()
+    require_bench_hooks()
     rows = run(args.quick)
     for r in rows:
         print(f"{r['name']:22s} ours {r['ours_us']:9.1f} us  ref {r['reference_us']:9.1f} us  ratio {r['ratio']:7.1f}  {r['reference']}")

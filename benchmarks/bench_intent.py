@@ -18,7 +18,7 @@ import warnings
 
 import numpy as np
 
-from _timing import median_us
+from _timing import median_us, require_bench_hooks
 from hri_intent import PotentialIntentDetector, _core, load_bundle
 from hri_intent.thesis_data import bundled_feature_tables_path, load_feature_tables
 
@@ -112,6 +112,7 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--json", help="write the rows as JSON")
     args = ap.parse_args()
+    require_bench_hooks()
     rows = run(args.quick)
     print(f"machine: {platform.machine()} {platform.processor() or ''} python {platform.python_version()}; one process, one thread")
     print(f"{'name':42s} {'ours_us':>10s} {'ref_us':>10s} {'ratio':>8s}  reference")

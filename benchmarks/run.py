@@ -1,5 +1,6 @@
 """Every benchmark in one run: the core against its reference, same process.
 
+    pip install . -Ccmake.define.HRI_INTENT_BENCH_HOOKS=ON   # the C++ timing hooks
     python benchmarks/run.py [--quick] [--json OUT.json]
 
 Rows: name, ours_us, reference_us, ratio (reference / ours), reference (what
@@ -23,6 +24,7 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 import bench_gesture  # noqa: E402
 import bench_intent  # noqa: E402
 import bench_system  # noqa: E402
+from _timing import require_bench_hooks  # noqa: E402
 
 
 def main() -> int:
@@ -30,6 +32,7 @@ def main() -> int:
     ap.add_argument("--quick", action="store_true", help="fewer repeats (a smoke run)")
     ap.add_argument("--json", type=Path, help="write the rows as a JSON list")
     args = ap.parse_args()
+    require_bench_hooks()
     rows = bench_intent.run(args.quick) + bench_gesture.run(args.quick) + bench_system.run(args.quick)
     from hri_intent import _core
 

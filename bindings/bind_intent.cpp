@@ -33,6 +33,7 @@ py::ssize_t check_len(const DArray& a, py::ssize_t n, const char* name) {
 }  // namespace
 
 void bind_intent(py::module_& m) {
+#ifdef HRI_INTENT_BENCH_HOOKS
   m.def("_bench_intent_person",
         [](const IntentModel& im, const DArray& head_position_m, const DArray& head_rotation, const DArray& joints,
            int number, int repeat) {
@@ -50,6 +51,7 @@ void bind_intent(py::module_& m) {
         py::arg("model"), py::arg("head_position_m"), py::arg("head_rotation"), py::arg("joints"),
         py::arg("number") = 10000, py::arg("repeat") = 7,
         "Benchmark: median microseconds of one person's potential intent (features + scores) timed in C++.");
+#endif
   m.attr("MEASURED_GAZE") = int(kGaze);
   m.attr("MEASURED_HEAD") = int(kHead);
   m.attr("MEASURED_POSTURE") = int(kPosture);

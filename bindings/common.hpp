@@ -51,7 +51,7 @@ inline RowMatrixXd matrix(const DArray& a, const char* name) {
   return Eigen::Map<const RowMatrixXd>(a.data(), a.shape(0), a.shape(1));
 }
 
-/// Benchmark hook: median over `repeat` runs of the mean microseconds per
+/// For the benchmark hooks (HRI_INTENT_BENCH_HOOKS): median over `repeat` runs of the mean microseconds per
 /// call of `number` calls of f, timed in C++ (no Python in the loop).
 template <class F>
 double bench_median_us(F&& f, int number, int repeat) {

@@ -10,4 +10,9 @@ PYBIND11_MODULE(_core, m) {
   hri_intent::bind::bind_intent(m);
   hri_intent::bind::bind_gesture(m);
   hri_intent::bind::bind_pipeline(m);
+#ifndef HRI_INTENT_BENCH_HOOKS
+  // bind_gesture.cpp still defines its hook unconditionally; until it sits in
+  // #ifdef HRI_INTENT_BENCH_HOOKS like bind_intent.cpp's, it is taken out here.
+  if (py::hasattr(m, "_bench_gesture_classify")) py::delattr(m, "_bench_gesture_classify");
+#endif
 }
