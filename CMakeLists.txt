@@ -84,9 +84,15 @@ endif()
 if(HRI_INTENT_BUILD_PYTHON)
   find_package(Python REQUIRED COMPONENTS Interpreter Development.Module)
   find_package(pybind11 CONFIG REQUIRED)
+  # The version lives only in pyproject.toml; scikit-build-core passes it in
+  # (a plain CMake build of the module has none: "0+unknown").
+  if(NOT DEFINED SKBUILD_PROJECT_VERSION)
+    set(SKBUILD_PROJECT_VERSION "0+unknown")
+  endif()
   pybind11_add_module(_core MODULE bindings/module.cpp bindings/bind_geometry.cpp
   bindings/bind_classifiers.cpp bindings/bind_intent.cpp bindings/bind_gesture.cpp bindings/bind_pipeline.cpp)
   target_link_libraries(_core PRIVATE hri_intent_core)
+  target_compile_definitions(_core PRIVATE HRI_INTENT_VERSION="${SKBUILD_PROJECT_VERSION}")
   if(HRI_INTENT_BENCH_HOOKS)
     target_compile_definitions(_core PRIVATE HRI_INTENT_BENCH_HOOKS)
   endif()

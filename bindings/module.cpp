@@ -4,6 +4,7 @@
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "C++17/Eigen core of hri_intent (rotations, features, classifiers, fusion)";
+  m.attr("__version__") = HRI_INTENT_VERSION;  // pyproject.toml's, via CMakeLists.txt
   py::register_exception<hri_intent::InvalidArgument>(m, "CoreValueError", PyExc_ValueError);
   hri_intent::bind::bind_geometry(m);
   hri_intent::bind::bind_classifiers(m);
