@@ -95,12 +95,11 @@ void bind_intent(py::module_& m) {
            py::arg("posture_classifier"), py::arg("posture_feature"), py::arg("gaze_threshold_m"),
            py::arg("use_eye_gaze"), py::arg("eye_gaze_max_distance_m"), py::arg("min_joint_confidence"),
            py::arg("w_gaze"), py::arg("w_posture"), py::arg("w_head"), py::arg("threshold"), py::arg("missing"))
-      .def_property_readonly("head_feature_count", &IntentModel::head_feature_count)
       .def("score_features",
            [](const IntentModel& im, const DArray& head, const DArray& gaze_d, const DArray& posture) {
-             const int hf = im.head_feature_count();
+             constexpr int hf = kHeadFeatures;
              const py::ssize_t n = rows_of(head, hf, "head_features");
-             require(head.ndim() == 2, "head_features: expected shape (n, " + std::to_string(hf) + ")");
+             require(head.ndim() == 2, "head_features: expected shape (n, 3)");
              check_len(gaze_d, n, "gaze_distance_m");
              check_len(posture, n, "posture_feature");
              ScoreArrays out(n);
@@ -126,14 +125,14 @@ void bind_intent(py::module_& m) {
                                        eyes_valid, joints, body_present};
              people.check(n);
              ScoreArrays out(n);
-             py::array_t<double> head_feat({n, py::ssize_t(3)}), gaze_d(n), posture(n);
+             py::array_t<double> head_feat({n, py::ssize_t(kHeadFeatures)}), gaze_d(n), posture(n);
              {
                py::gil_scoped_release release;
                for (py::ssize_t i = 0; i < n; ++i) {
                  const FaceObservation fo = people.face(i);
                  const PersonFeatures f = extract_features(im, people.has_face(i) ? &fo : nullptr,
                                                            people.has_body(i) ? people.joints_of(i) : nullptr);
-                 for (int j = 0; j < 3; ++j) head_feat.mutable_data()[3 * i + j] = f.head[j];
+                 for (int j = 0; j < kHeadFeatures; ++j) head_feat.mutable_data()[kHeadFeatures * i + j] = f.head[j];
                  gaze_d.mutable_data()[i] = f.gaze_distance_m;
                  posture.mutable_data()[i] = f.posture;
                  out.set(i, score_features(im, f));

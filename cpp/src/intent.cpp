@@ -48,9 +48,9 @@ IntentScores fuse_scores(const FusionConfig& cfg, double gaze, double head, doub
 }
 
 void IntentModel::validate() const {
-  if (classifier_n_features(head) != head_feature_count())
+  if (classifier_n_features(head) != kHeadFeatures)
     throw InvalidArgument("head-pose classifier expects " + std::to_string(classifier_n_features(head)) +
-                          " features but the head representation gives " + std::to_string(head_feature_count()));
+                          " features but the head representation gives " + std::to_string(kHeadFeatures));
   if (classifier_n_features(posture) != 1) throw InvalidArgument("posture classifier must take exactly 1 feature");
   for (const Classifier* c : {&head, &posture}) {
     const auto& cls = classifier_classes(*c);

@@ -100,12 +100,8 @@ class PotentialIntentDetector:
             self.config.posture.min_joint_confidence, f.w_gaze, f.w_posture, f.w_head, self.intent_threshold, f.missing,
         )
 
-    @property
-    def head_feature_count(self) -> int:
-        return self.model.head_feature_count
-
     def score_features(self, head_features: np.ndarray, gaze_distance_m: np.ndarray, posture_feature: np.ndarray) -> dict[str, np.ndarray]:
-        """Batch scores from features: head (n, 2|3) rad, gaze distance (n,) m, posture (n,). NaN = not measured."""
+        """Batch scores from features: head (n, 3) rad, gaze distance (n,) m, posture (n,). NaN = not measured."""
         head = np.atleast_2d(np.asarray(head_features, dtype=float))
         return self.model.score_features(head, np.atleast_1d(np.asarray(gaze_distance_m, float)),
                                          np.atleast_1d(np.asarray(posture_feature, float)))

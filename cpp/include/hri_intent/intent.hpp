@@ -10,9 +10,11 @@
 
 namespace hri_intent {
 
+/// Both head representations give three angles (the head-pose classifier's features).
+constexpr int kHeadFeatures = 3;
 enum class HeadRepresentation {
-  ThesisEuler,    ///< 3 features: thesis_head_angles (radians, near the +-pi wrap when frontal)
-  FaceDirection,  ///< 3 features: face_direction_angles (yaw, pitch, roll; radians, 0 = frontal)
+  ThesisEuler,    ///< thesis_head_angles (radians, near the +-pi wrap when frontal)
+  FaceDirection,  ///< face_direction_angles (yaw, pitch, roll; radians, 0 = frontal)
 };
 enum class PostureFeature {
   ShoulderWidthPx,     ///< thesis: |x_RShoulder - x_LShoulder| in pixels (valid at about 1 m)
@@ -61,7 +63,6 @@ struct IntentModel {
 
   /// @throws InvalidArgument if the classifiers do not fit the representations.
   void validate() const;
-  int head_feature_count() const { return 3; }
 };
 
 /// One person's face as a front end sees it (camera frame, metres).
@@ -75,7 +76,7 @@ struct FaceObservation {
 
 /// The per-person features the classifiers read; NaN where not measurable.
 struct PersonFeatures {
-  double head[3];
+  double head[kHeadFeatures];  ///< rad, in the model's head representation
   double gaze_distance_m;
   double posture;
 };

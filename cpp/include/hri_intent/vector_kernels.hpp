@@ -3,7 +3,8 @@
 // chosen function pointers; nothing global):
 // - Gaussian (RBF) kernel sums over support vectors, the inner loop of every
 //   SVC prediction, with an exp of our own (polynomial, no division) that
-//   agrees with std::exp to about 1 ulp. Without AVX2 SvcClassifier keeps its
+//   agrees with std::exp to within 2 ulp (test_vector_kernels bounds the
+//   relative error by 4.5e-16). Without AVX2 SvcClassifier keeps its
 //   portable Eigen loop.
 // - The forward algorithm of a whole bank of HMMs at once (one gesture
 //   scored against every model), models interleaved so that their independent
