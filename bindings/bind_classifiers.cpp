@@ -36,6 +36,12 @@ py::array_t<int> predict_batch(const C& c, const DArray& X) {
   return out;
 }
 
+DecisionShape parse_decision_shape(const std::string& s) {
+  if (s == "ovr") return DecisionShape::Ovr;
+  if (s == "ovo") return DecisionShape::Ovo;
+  throw InvalidArgument("decision_function_shape must be 'ovr' or 'ovo', got '" + s + "'");
+}
+
 }  // namespace
 
 Classifier to_classifier(const py::object& o, const char* name) {
@@ -73,7 +79,8 @@ void bind_classifiers(py::module_& m) {
   py::class_<SvcClassifier>(m, "SvcClassifier", "RBF SVC (libsvm one-vs-one, Platt), identical to sklearn's SVC")
       .def(py::init([](const DArray& sv, const std::vector<int>& n_support, const DArray& dual_coef,
                        const std::vector<double>& intercept, const std::vector<double>& prob_a,
-                       const std::vector<double>& prob_b, const std::vector<int>& classes, double gamma) {
+                       const std::vector<double>& prob_b, const std::vector<int>& classes, double gamma,
+                       const std::string& decision_function_shape) {
              SvcParams p;
              p.support_vectors = matrix(sv, "support_vectors");
              p.n_support = n_support;
@@ -83,14 +90,21 @@ void bind_classifiers(py::module_& m) {
              p.prob_b = prob_b;
              p.classes = classes;
              p.gamma = gamma;
+             p.decision_function_shape = parse_decision_shape(decision_function_shape);
              return SvcClassifier(std::move(p));
            }),
            py::arg("support_vectors"), py::arg("n_support"), py::arg("dual_coef"), py::arg("intercept"),
            py::arg("prob_a"), py::arg("prob_b"), py::arg("classes"), py::arg("gamma"),
-           "Parameters in libsvm's internal convention (sklearn's _dual_coef_ / _intercept_).")
+           py::arg("decision_function_shape") = "ovr",
+           "Parameters in libsvm's internal convention (sklearn's _dual_coef_ / _intercept_); "
+           "decision_function_shape as sklearn's SVC ('ovr' or 'ovo', used for three or more classes).")
       .def_property_readonly("n_features", &SvcClassifier::n_features)
       .def_property_readonly("classes", &SvcClassifier::classes)
       .def_property_readonly("has_probability", &SvcClassifier::has_probability)
+      .def_property_readonly("decision_function_shape",
+                             [](const SvcClassifier& c) {
+                               return c.decision_function_shape() == DecisionShape::Ovr ? "ovr" : "ovo";
+                             })
       .def_property_readonly("evaluation", &SvcClassifier::evaluation,
                              "How decision values are computed: 'series' (1-D models whose kernel is smooth "
                              "over the support vectors), else the vector kernels in use")
@@ -99,19 +113,16 @@ void bind_classifiers(py::module_& m) {
       .def("decision_function",
            [](const SvcClassifier& c, const DArray& X) {
              const py::ssize_t n = rows_of(X, c.n_features(), "X");
-             const int nc = c.n_classes(), npair = nc * (nc - 1) / 2, d = c.n_features();
-             // Two classes: sklearn's 1-D decision_function; more: libsvm's ovo values.
-             py::array_t<double> out = nc == 2 ? py::array_t<double>(n) : py::array_t<double>({n, py::ssize_t(npair)});
+             const int w = c.decision_function_width(), d = c.n_features();
+             // As sklearn: (n,) for two classes, else (n, n_classes) "ovr" or (n, n_pairs) "ovo".
+             py::array_t<double> out = c.n_classes() == 2 ? py::array_t<double>(n) : py::array_t<double>({n, py::ssize_t(w)});
              double* o = out.mutable_data();
              const double* x = X.data();
              py::gil_scoped_release release;
-             for (py::ssize_t i = 0; i < n; ++i) {
-               if (nc == 2) o[i] = c.decision_function_binary(x + i * d);
-               else c.decision_values(x + i * d, o + i * npair);
-             }
+             for (py::ssize_t i = 0; i < n; ++i) c.decision_function(x + i * d, o + i * w);
              return out;
            },
-           py::arg("X"));
+           py::arg("X"), "sklearn's SVC.decision_function in this model's decision_function_shape.");
 }
 
 }  // namespace hri_intent::bind

@@ -51,4 +51,16 @@ void pairwise_coupling(int k, const double r[][kMaxCoupledClasses], double* p) {
   }
 }
 
+void ovr_decision_values(int k, const double* dec, double* ovr) {
+  double votes[kMaxCoupledClasses] = {}, confidence[kMaxCoupledClasses] = {};
+  int q = 0;
+  for (int i = 0; i < k; ++i)
+    for (int j = i + 1; j < k; ++j, ++q) {
+      confidence[i] += dec[q];  // sklearn: -= (-dec)
+      confidence[j] -= dec[q];
+      votes[dec[q] < 0 ? j : i] += 1;
+    }
+  for (int c = 0; c < k; ++c) ovr[c] = votes[c] + confidence[c] / (3 * (std::abs(confidence[c]) + 1));
+}
+
 }  // namespace hri_intent

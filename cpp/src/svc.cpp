@@ -220,6 +220,25 @@ double SvcClassifier::decision_function_binary(const double* x) const {
   return -dec;
 }
 
+void SvcClassifier::decision_function_ovr(const double* x, double* ovr) const {
+  if (n_classes() < 3) throw InvalidArgument("SVC: decision_function_ovr needs three or more classes");
+  std::array<double, kMaxClasses*(kMaxClasses - 1) / 2> dec;
+  decision_values(x, dec.data());
+  ovr_decision_values(n_classes(), dec.data(), ovr);
+}
+
+int SvcClassifier::decision_function_width() const {
+  const int nc = n_classes();
+  if (nc == 2) return 1;
+  return p_.decision_function_shape == DecisionShape::Ovr ? nc : nc * (nc - 1) / 2;
+}
+
+void SvcClassifier::decision_function(const double* x, double* out) const {
+  if (n_classes() == 2) out[0] = decision_function_binary(x);
+  else if (p_.decision_function_shape == DecisionShape::Ovr) decision_function_ovr(x, out);
+  else decision_values(x, out);
+}
+
 int SvcClassifier::predict(const double* x) const {
   const int nc = n_classes();
   std::array<double, kMaxClasses*(kMaxClasses - 1) / 2> dec;

@@ -73,6 +73,7 @@ def classifier_to_json(clf: Any) -> dict[str, Any]:
             "intercept": np.asarray(clf._intercept_, dtype=float).tolist(),
             "prob_a": np.asarray(clf._probA, dtype=float).tolist(),
             "prob_b": np.asarray(clf._probB, dtype=float).tolist(),
+            "decision_function_shape": str(clf.decision_function_shape),
         }
     raise BundleError(f"cannot serialise a {name}")
 
@@ -154,7 +155,10 @@ def classifier_from_json(obj: Any, where: str = "classifier") -> Any:
             gamma = obj.get("gamma")
             if not isinstance(gamma, (int, float)) or isinstance(gamma, bool) or not math.isfinite(gamma) or gamma <= 0:
                 raise BundleError(f"{where}.gamma: expected a finite number > 0")
-            return _core.SvcClassifier(sv, n_support, dual, intercept, prob_a, prob_b, classes, float(gamma))
+            shape = obj.get("decision_function_shape", "ovr")  # absent in older bundles: sklearn's default
+            if shape not in ("ovr", "ovo"):
+                raise BundleError(f"{where}.decision_function_shape: expected 'ovr' or 'ovo'")
+            return _core.SvcClassifier(sv, n_support, dual, intercept, prob_a, prob_b, classes, float(gamma), shape)
     except BundleError:
         raise
     except ValueError as e:  # the core's own checks

@@ -16,4 +16,13 @@ double platt_probability(double dec, double A, double B);
 /// p receives the k class probabilities.
 void pairwise_coupling(int k, const double r[][kMaxCoupledClasses], double* p);
 
+/// scikit-learn's one-vs-rest decision values from the k (k - 1) / 2 pair
+/// values dec (libsvm order; dec > 0 favours the pair's first class), as
+/// sklearn.utils.multiclass._ovr_decision_function on SVC's: per class its
+/// votes plus its summed confidences s squashed to s / (3 (|s| + 1)), which
+/// stays inside (-1/3, 1/3) so that it only breaks ties between equal votes.
+/// A pair with dec exactly 0 votes for its first class (sklearn's test is
+/// dec < 0 for the second; libsvm's predict gives such a tie to the second).
+void ovr_decision_values(int k, const double* dec, double* ovr);
+
 }  // namespace hri_intent

@@ -16,6 +16,10 @@ namespace hri_intent {
 /// decision value is sum_s coef(s, p) exp(-gamma |x - s|^2) + intercept[p]
 /// (sklearn: `_dual_coef_`, `_intercept_`, i.e. the public `dual_coef_` and
 /// `intercept_` negated for two classes).
+/// What decision_function gives for three or more classes (scikit-learn's
+/// decision_function_shape): per class one-vs-rest values, or libsvm's pair values.
+enum class DecisionShape { Ovr, Ovo };
+
 struct SvcParams {
   RowMatrixXd support_vectors;  // (n_sv x d), grouped by class in classes order
   std::vector<int> n_support;   // per class
@@ -24,6 +28,7 @@ struct SvcParams {
   std::vector<double> prob_a, prob_b;  // Platt parameters per pair (empty: no probabilities)
   std::vector<int> classes;
   double gamma = 0.0;
+  DecisionShape decision_function_shape = DecisionShape::Ovr;  // sklearn's default
 };
 
 class SvcClassifier {
@@ -47,6 +52,15 @@ class SvcClassifier {
   void decision_values(const double* x, double* dec) const;
   /// sklearn's decision_function for two classes (= -libsvm value; > 0 means classes()[1]).
   double decision_function_binary(const double* x) const;
+  /// sklearn's decision_function with decision_function_shape="ovr" for
+  /// three or more classes: n_classes values (ovr_decision_values, coupling.hpp).
+  void decision_function_ovr(const double* x, double* ovr) const;
+  DecisionShape decision_function_shape() const { return p_.decision_function_shape; }
+  /// How many values decision_function writes: 1 for two classes, else
+  /// n_classes ("ovr") or n_classes (n_classes - 1) / 2 ("ovo").
+  int decision_function_width() const;
+  /// sklearn's decision_function in this model's decision_function_shape.
+  void decision_function(const double* x, double* out) const;
   /// sklearn's predict (libsvm voting).
   int predict(const double* x) const;
   /// sklearn's predict_proba (libsvm pairwise coupling).
