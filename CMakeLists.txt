@@ -8,10 +8,11 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 option(HRI_INTENT_BUILD_PYTHON "Build the pybind11 module hri_intent._core" ON)
 option(HRI_INTENT_BUILD_TESTS "Build the C++ unit tests" OFF)
 # The SVM and HMM inner loops (cpp/src/vector_kernels.cpp) are compiled for
-# AVX-512 and AVX2+FMA besides the baseline and picked at run time, so a
-# plain build already uses the CPU's vector units. OFF keeps only the
-# portable loops (to compare, or for a compiler without x86 intrinsics).
-option(HRI_INTENT_VECTOR_KERNELS "Compile the AVX-512 / AVX2 kernels (chosen at run time)" ON)
+# AVX-512 and AVX2+FMA besides the baseline and picked at run time on x86-64,
+# and for NEON on aarch64, so a plain build already uses the CPU's vector
+# units. OFF keeps only the portable loops (to compare, or for a compiler
+# without the intrinsics).
+option(HRI_INTENT_VECTOR_KERNELS "Compile the AVX-512 / AVX2 / NEON kernels (chosen at run time)" ON)
 # Off by default so that a wheel runs on any x86-64 / aarch64 CPU; on the
 # robot's own computer -Ccmake.define.HRI_INTENT_NATIVE=ON lets the compiler
 # use its vector units in the rest of the core as well (a few per cent).

@@ -75,7 +75,7 @@ void bind_classifiers(py::module_& m) {
       .def("predict", &predict_batch<KnnClassifier>, py::arg("X"));
 
   m.def("vector_isa", [] { return std::string(isa_name(best_isa())); },
-        "The vector instructions the SVM and HMM kernels use on this CPU: 'avx512f', 'avx2+fma' or 'portable'.");
+        "The vector instructions the SVM and HMM kernels use on this CPU: 'avx512f', 'avx2+fma', 'neon' or 'portable'.");
   py::class_<SvcClassifier>(m, "SvcClassifier", "RBF SVC (libsvm one-vs-one, Platt), identical to sklearn's SVC")
       .def(py::init([](const DArray& sv, const std::vector<int>& n_support, const DArray& dual_coef,
                        const std::vector<double>& intercept, const std::vector<double>& prob_a,

@@ -4,12 +4,13 @@
 #include <cstddef>
 #include <cstring>
 
-// Only intrinsics and file-local functions here: each function carries its
-// own target attribute, so no code compiled for AVX-512 can be shared with
-// (and picked by the linker for) the rest of the core. The AVX-512 and AVX2
-// versions mirror each other line for line (the same algorithm at 8 and 4
-// lanes): a change to one is a change to both, and
-// cpp/tests/test_vector_kernels.cpp checks each instruction set the CPU has.
+// Only intrinsics and file-local functions here: each x86 function carries
+// its own target attribute, so no code compiled for AVX-512 can be shared
+// with (and picked by the linker for) the rest of the core. The AVX-512, AVX2
+// and NEON versions mirror each other line for line (the same algorithm at 8,
+// 4 and 2 lanes): a change to one is a change to all, and
+// cpp/tests/test_vector_kernels.cpp and test_hmm.cpp check each instruction
+// set the CPU has (tools/run_aarch64_tests.sh runs them for NEON under qemu).
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(HRI_INTENT_NO_VECTOR_KERNELS)
 #define HRI_INTENT_X86_KERNELS 1
@@ -22,12 +23,20 @@
 #endif
 #endif
 
+// AArch64 always has Advanced SIMD (NEON) with double lanes and FMA: no
+// run-time check, no target attribute.
+#if defined(__aarch64__) && !defined(HRI_INTENT_NO_VECTOR_KERNELS)
+#define HRI_INTENT_NEON_KERNELS 1
+#include <arm_neon.h>
+#endif
+
 namespace hri_intent {
 
 const char* isa_name(VectorIsa isa) {
   switch (isa) {
     case VectorIsa::Avx512: return "avx512f";
     case VectorIsa::Avx2: return "avx2+fma";
+    case VectorIsa::Neon: return "neon";
     default: return "portable";
   }
 }
@@ -80,6 +89,28 @@ struct PropagateAvx512 {
 };
 #endif
 
+#ifdef HRI_INTENT_NEON_KERNELS
+struct PropagateNeon {
+  static void run(const double* a, const double* A, int S, int w, const double* e, double* na) {
+    for (int c = 0; c < w; c += 8) {
+      float64x2_t acc0 = vdupq_n_f64(0.0), acc1 = acc0, acc2 = acc0, acc3 = acc0;
+      for (int i = 0; i < S; ++i) {
+        const float64x2_t ai = vdupq_n_f64(a[i]);
+        const double* row = A + static_cast<std::ptrdiff_t>(i) * w + c;
+        acc0 = vfmaq_f64(acc0, ai, vld1q_f64(row));
+        acc1 = vfmaq_f64(acc1, ai, vld1q_f64(row + 2));
+        acc2 = vfmaq_f64(acc2, ai, vld1q_f64(row + 4));
+        acc3 = vfmaq_f64(acc3, ai, vld1q_f64(row + 6));
+      }
+      vst1q_f64(na + c, vmulq_f64(acc0, vld1q_f64(e + c)));
+      vst1q_f64(na + c + 2, vmulq_f64(acc1, vld1q_f64(e + c + 2)));
+      vst1q_f64(na + c + 4, vmulq_f64(acc2, vld1q_f64(e + c + 4)));
+      vst1q_f64(na + c + 6, vmulq_f64(acc3, vld1q_f64(e + c + 6)));
+    }
+  }
+};
+#endif
+
 template <class Propagate>
 void bank_forward_impl(const HmmBankView& b, const int* obs, int T, double* scratch, double* out) {
   constexpr double kRescaleBelow = 1e-100;  // far above underflow for every state's share
@@ -126,6 +157,8 @@ VectorIsa best_isa(VectorIsa max) {
   __builtin_cpu_init();
   if (max >= VectorIsa::Avx512 && __builtin_cpu_supports("avx512f")) return VectorIsa::Avx512;
   if (max >= VectorIsa::Avx2 && __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return VectorIsa::Avx2;
+#elif defined(HRI_INTENT_NEON_KERNELS)
+  if (max >= VectorIsa::Neon) return VectorIsa::Neon;
 #else
   (void)max;
 #endif
@@ -138,10 +171,13 @@ HmmBankForward hmm_bank_forward(VectorIsa isa) {
   if (isa == VectorIsa::Avx512) return bank_forward_impl<PropagateAvx512>;
   if (isa == VectorIsa::Avx2) return bank_forward_impl<PropagateAvx2>;
 #endif
+#ifdef HRI_INTENT_NEON_KERNELS
+  if (isa == VectorIsa::Neon) return bank_forward_impl<PropagateNeon>;
+#endif
   return bank_forward_impl<PropagatePortable>;
 }
 
-#ifdef HRI_INTENT_X86_KERNELS
+#if defined(HRI_INTENT_X86_KERNELS) || defined(HRI_INTENT_NEON_KERNELS)
 namespace {
 
 // exp(t) for t <= 0: t = k ln2 + r with |r| <= ln2 / 2, exp(r) by its Taylor
@@ -153,6 +189,8 @@ constexpr double kMinArg = -708.0;  // 2^k stays a normal number above it
 constexpr double kTaylor[13] = {1.0 / 479001600.0, 1.0 / 39916800.0, 1.0 / 3628800.0, 1.0 / 362880.0, 1.0 / 40320.0,
                                 1.0 / 5040.0,      1.0 / 720.0,      1.0 / 120.0,     1.0 / 24.0,     1.0 / 6.0,
                                 0.5,               1.0,              1.0};  // highest degree first
+
+#ifdef HRI_INTENT_X86_KERNELS
 
 // ---- AVX-512F: 8 lanes; roundscale and scalef do the rounding and the 2^k.
 __attribute__((target("avx512f"))) inline __m512d exp_avx512(__m512d t) {
@@ -246,12 +284,58 @@ __attribute__((target("avx2,fma"))) double exp1_avx2(double t) {
   return _mm256_cvtsd_f64(exp_avx2(_mm256_set1_pd(t)));
 }
 
+#endif  // HRI_INTENT_X86_KERNELS
+
+#ifdef HRI_INTENT_NEON_KERNELS
+// ---- NEON: 2 lanes; 2^k built in the exponent bits, as AVX2.
+inline float64x2_t exp_neon(float64x2_t t) {
+  t = vmaxq_f64(vdupq_n_f64(kMinArg), t);  // NaN in t stays NaN
+  const float64x2_t k = vrndnq_f64(vmulq_f64(t, vdupq_n_f64(kLog2e)));  // to nearest, ties to even
+  float64x2_t r = vfmsq_f64(t, k, vdupq_n_f64(kLn2Hi));
+  r = vfmsq_f64(r, k, vdupq_n_f64(kLn2Lo));
+  float64x2_t p = vdupq_n_f64(kTaylor[0]);
+  for (int i = 1; i < 13; ++i) p = vfmaq_f64(vdupq_n_f64(kTaylor[i]), p, r);
+  // k + 1023 into the exponent field (k is NaN's 0 for a NaN t: p carries the NaN)
+  const int64x2_t bits = vshlq_n_s64(vaddq_s64(vcvtq_s64_f64(k), vdupq_n_s64(1023)), 52);
+  return vmulq_f64(p, vreinterpretq_f64_s64(bits));
+}
+
+inline float64x2_t dist2_neon(const RbfSupport& sv, std::ptrdiff_t i, const double* x) {
+  float64x2_t d2 = vdupq_n_f64(0.0);
+  for (int c = 0; c < sv.n_features; ++c) {
+    const float64x2_t diff = vsubq_f64(vld1q_f64(sv.sv_t + c * sv.stride + i), vdupq_n_f64(x[c]));
+    d2 = vfmaq_f64(d2, diff, diff);
+  }
+  return d2;
+}
+
+double weighted_sum_neon(const RbfSupport& sv, std::ptrdiff_t begin, std::ptrdiff_t end, const double* x,
+                         double neg_gamma, const double* coef) {
+  const float64x2_t ng = vdupq_n_f64(neg_gamma);
+  float64x2_t acc = vdupq_n_f64(0.0);
+  for (std::ptrdiff_t i = begin; i < end; i += 2) {
+    const float64x2_t k = exp_neon(vmulq_f64(dist2_neon(sv, i, x), ng));
+    acc = vfmaq_f64(acc, vld1q_f64(coef + i), k);
+  }
+  return vaddvq_f64(acc);
+}
+
+void values_neon(const RbfSupport& sv, std::ptrdiff_t begin, std::ptrdiff_t end, const double* x, double neg_gamma,
+                 double* kv) {
+  const float64x2_t ng = vdupq_n_f64(neg_gamma);
+  for (std::ptrdiff_t i = begin; i < end; i += 2) vst1q_f64(kv + (i - begin), exp_neon(vmulq_f64(dist2_neon(sv, i, x), ng)));
+}
+
+double exp1_neon(double t) { return vgetq_lane_f64(exp_neon(vdupq_n_f64(t)), 0); }
+#endif  // HRI_INTENT_NEON_KERNELS
+
 }  // namespace
 
 RbfKernels rbf_kernels(VectorIsa isa) {
   RbfKernels k;
   if (isa == VectorIsa::Portable || best_isa(isa) != isa) return k;
   k.isa = isa;
+#ifdef HRI_INTENT_X86_KERNELS
   if (isa == VectorIsa::Avx512) {
     k.weighted_sum = weighted_sum_avx512;
     k.values = values_avx512;
@@ -261,6 +345,11 @@ RbfKernels rbf_kernels(VectorIsa isa) {
     k.values = values_avx2;
     k.exp = exp1_avx2;
   }
+#else
+  k.weighted_sum = weighted_sum_neon;
+  k.values = values_neon;
+  k.exp = exp1_neon;
+#endif
   return k;
 }
 #else

@@ -1,5 +1,6 @@
 // The HMM bank against each model's own forward recursion.
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <memory>
 #include <vector>
@@ -42,7 +43,9 @@ static void test_hmm_bank() {
   }
   std::vector<int> obs(3000);
   for (size_t t = 0; t < obs.size(); ++t) obs[t] = static_cast<int>((t * 7 + t / 3) % 4);
-  for (VectorIsa isa : {VectorIsa::Portable, VectorIsa::Avx2, VectorIsa::Avx512}) {
+  for (VectorIsa isa : {VectorIsa::Portable, VectorIsa::Neon, VectorIsa::Avx2, VectorIsa::Avx512}) {
+    if (best_isa(isa) != isa) continue;  // not on this CPU (the bank would run the portable kernel)
+    double worst = 0;  // relative to max(1, |log-likelihood|)
     // a copy outliving its original scores from its own tables
     auto original = std::make_unique<HmmBank>(models, isa);
     const HmmBank bank = *original;
@@ -54,8 +57,11 @@ static void test_hmm_bank() {
         const double ref = models[m].log_likelihood(obs.data(), T);
         CHECK(std::isfinite(out[m]));
         CHECK_NEAR(out[m], ref, 1e-12 * std::max(1.0, std::abs(ref)));
+        worst = std::max(worst, std::abs(out[m] - ref) / std::max(1.0, std::abs(ref)));
       }
     }
+    std::printf("%s HMM bank: log-likelihoods within %.2g (relative) of each model's own recursion\n", isa_name(isa),
+                worst);
     std::vector<int> bad = {0, 4, 1};
     std::vector<double> out(models.size());
     bank.log_likelihoods(bad.data(), 3, out.data());

@@ -15,7 +15,7 @@ using namespace hri_intent;
 // and an SVC with them against the same SVC on the portable Eigen path.
 static void test_rbf_kernels() {
   int tested = 0;
-  for (VectorIsa isa : {VectorIsa::Avx2, VectorIsa::Avx512}) {
+  for (VectorIsa isa : {VectorIsa::Neon, VectorIsa::Avx2, VectorIsa::Avx512}) {
     const RbfKernels k = rbf_kernels(isa);
     if (!k.available()) continue;
     ++tested;
@@ -27,6 +27,7 @@ static void test_rbf_kernels() {
       else CHECK(k.exp(t) >= 0 && k.exp(t) <= 3.4e-308);
     }
     CHECK(worst < 4.5e-16);  // about 2 ulp
+    std::printf("%s exp: worst relative error %.2g against std::exp on [-708, 0]\n", isa_name(isa), worst);
     CHECK(k.exp(0.0) == 1.0);
     CHECK(std::isnan(k.exp(std::nan(""))));
     const int d = 3, n = 40;
@@ -71,16 +72,22 @@ static void test_rbf_kernels() {
     p.gamma = 0.4;
     const SvcClassifier portable(p, VectorIsa::Portable);
     CHECK(portable.kernel_isa() == VectorIsa::Portable);
-    for (VectorIsa isa : {VectorIsa::Avx2, VectorIsa::Avx512}) {
+    for (VectorIsa isa : {VectorIsa::Neon, VectorIsa::Avx2, VectorIsa::Avx512}) {
       const SvcClassifier fast(p, isa);
       CHECK(fast.kernel_isa() == best_isa(isa));
+      if (fast.kernel_isa() != isa) continue;  // not on this CPU (checked: it falls back)
+      double worst = 0;
       for (int q = 0; q < 50; ++q) {
         const double x[2] = {std::sin(2.1 * q) * 4, std::cos(0.4 * q) * 3};
         double a[3], b[3];
         fast.decision_values(x, a);
         portable.decision_values(x, b);
-        for (int j = 0; j < nc * (nc - 1) / 2; ++j) CHECK_NEAR(a[j], b[j], 1e-13);
+        for (int j = 0; j < nc * (nc - 1) / 2; ++j) {
+          CHECK_NEAR(a[j], b[j], 1e-13);
+          worst = std::max(worst, std::abs(a[j] - b[j]));
+        }
       }
+      std::printf("%s SVC (%d classes): decision values within %.2g of the portable path\n", isa_name(isa), nc, worst);
     }
   }
 }

@@ -1,11 +1,12 @@
 // The core's two hot inner loops, compiled for AVX-512, AVX2+FMA and the
-// baseline and picked at run time from what the CPU has (the caller keeps the
-// chosen function pointers; nothing global):
+// baseline on x86-64 and picked at run time from what the CPU has, and for
+// NEON (Advanced SIMD, part of every AArch64 CPU) on aarch64 (the caller
+// keeps the chosen function pointers; nothing global):
 // - Gaussian (RBF) kernel sums over support vectors, the inner loop of every
 //   SVC prediction, with an exp of our own (polynomial, no division) that
 //   agrees with std::exp to within 2 ulp (test_vector_kernels bounds the
-//   relative error by 4.5e-16). Without AVX2 SvcClassifier keeps its
-//   portable Eigen loop.
+//   relative error by 4.5e-16). Without AVX2 or NEON SvcClassifier keeps
+//   its portable Eigen loop.
 // - The forward algorithm of a whole bank of HMMs at once (one gesture
 //   scored against every model), models interleaved so that their independent
 //   recursions overlap in the CPU.
@@ -25,9 +26,12 @@ struct RbfSupport {
 };
 constexpr std::ptrdiff_t kRbfLanes = 8;
 
-enum class VectorIsa { Portable, Avx2, Avx512 };
+/// In order of width: NEON's 2 doubles per register, AVX2's 4, AVX-512's 8.
+/// NEON exists only on aarch64, AVX2 / AVX-512 only on x86-64.
+enum class VectorIsa { Portable, Neon, Avx2, Avx512 };
 
-/// The widest instruction set at most `max` that this build and CPU run.
+/// The widest instruction set at most `max` that this build and CPU run
+/// (on aarch64: Neon for any max >= Neon).
 VectorIsa best_isa(VectorIsa max = VectorIsa::Avx512);
 const char* isa_name(VectorIsa isa);
 
