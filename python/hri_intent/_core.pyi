@@ -392,18 +392,23 @@ class SvcClassifier:
     """
     RBF SVC (libsvm one-vs-one, Platt), identical to sklearn's SVC
     """
-    def __init__(self, support_vectors: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], n_support: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], dual_coef: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], intercept: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], prob_a: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], prob_b: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], classes: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], gamma: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def __init__(self, support_vectors: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], n_support: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], dual_coef: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], intercept: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], prob_a: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], prob_b: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], classes: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], gamma: typing.SupportsFloat | typing.SupportsIndex, decision_function_shape: str = 'ovr') -> None:
         """
-        Parameters in libsvm's internal convention (sklearn's _dual_coef_ / _intercept_).
+        Parameters in libsvm's internal convention (sklearn's _dual_coef_ / _intercept_); decision_function_shape as sklearn's SVC ('ovr' or 'ovo', used for three or more classes).
         """
     def decision_function(self, X: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
-        ...
+        """
+        sklearn's SVC.decision_function in this model's decision_function_shape.
+        """
     def predict(self, X: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.int32]:
         ...
     def predict_proba(self, X: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
         ...
     @property
     def classes(self) -> list[int]:
+        ...
+    @property
+    def decision_function_shape(self) -> str:
         ...
     @property
     def evaluation(self) -> str:
@@ -690,14 +695,6 @@ class Pipeline:
     @property
     def skipped_frames(self) -> int:
         ...
-def _bench_gesture_classify(classifier: ..., t: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], joints: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], number: typing.SupportsInt | typing.SupportsIndex = 1000, repeat: typing.SupportsInt | typing.SupportsIndex = 7) -> float:
-    """
-    Benchmark: median microseconds of GestureClassifier.classify timed in C++.
-    """
-def _bench_intent_person(model: ..., head_position_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], head_rotation: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], joints: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], number: typing.SupportsInt | typing.SupportsIndex = 10000, repeat: typing.SupportsInt | typing.SupportsIndex = 7) -> float:
-    """
-    Benchmark: median microseconds of one person's potential intent (features + scores) timed in C++.
-    """
 def axis_angle_to_matrix(rotvec: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
     """
     Rotation vector (axis * angle, rad) -> 3x3 matrix.
@@ -802,7 +799,7 @@ def thesis_head_angles_openface(pose_T_mm: typing.Annotated[numpy.typing.ArrayLi
     """
 def vector_isa() -> str:
     """
-    The vector instructions the SVM and HMM kernels use on this CPU: 'avx512f', 'avx2+fma' or 'portable'.
+    The vector instructions the SVM and HMM kernels use on this CPU: 'avx512f', 'avx2+fma', 'neon' or 'portable'.
     """
 def window_weights(window: str, n: typing.SupportsInt | typing.SupportsIndex) -> list[float]:
     ...
@@ -812,3 +809,4 @@ MEASURED_POSTURE: int = 4
 PART_LEFT_ARM: int = 2
 PART_RIGHT_ARM: int = 1
 PART_TRUNK: int = 4
+__version__: str = '0+unknown'
