@@ -7,7 +7,6 @@ import gzip
 
 import numpy as np
 import pytest
-
 from hri_intent import _core, read_thesis_recording
 
 

@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 from hri_intent.cli import main
-from hri_intent.recordings import RecordingError, csv_files, open_text, read_thesis_recording
-from hri_intent.thesis_data import extract_feature_tables
+from hri_intent.io.recordings import RecordingError, csv_files, open_text, read_thesis_recording
+from hri_intent.training.thesis_data import extract_feature_tables
 
 
 def plain_copy(src, dst):

@@ -24,14 +24,12 @@ from typing import TextIO
 
 import numpy as np
 
+from ..observations import RecordingError
+
 __all__ = ["RecordingError", "Recording", "read_thesis_recording", "THESIS_FPS", "open_text", "csv_files"]
 
 THESIS_FPS = 10.0  # OpenPose rate of the thesis recordings when no time column exists
 _POSE = "pose_keypoints_2d/"
-
-
-class RecordingError(ValueError):
-    """A recording file is missing, empty or malformed."""
 
 
 def open_text(path: str | Path) -> TextIO:
