@@ -25,9 +25,9 @@ import numpy as np
 from .. import _core
 from ..bundle import GESTURE_LABELS as GESTURES  # one list of gesture names
 from ..gestures import END_SYMBOL, N_SYMBOLS
+from ..io.recordings import csv_files, open_text
 from .export import classifier_to_json, hmm_to_json
 from .model_selection import select_model
-from ..io.recordings import csv_files, open_text
 
 __all__ = [
     "GESTURES",
