@@ -1,7 +1,6 @@
 from __future__ import annotations
 
 import json
-import warnings
 from pathlib import Path
 
 import numpy as np
@@ -37,21 +36,6 @@ def trained(tmp_path_factory, thesis_dir):
     bundle, report = out / "bundle.json", out / "report.json"
     assert main(["train", "--data", str(thesis_dir), "--out", str(bundle), "--report", str(report), "--jobs", "2"]) == 0
     return bundle, json.loads(report.read_text())
-
-
-def quiet_svc(**kw):
-    """sklearn >= 1.9 warns that SVC(probability=True) is deprecated."""
-    from sklearn.svm import SVC
-
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", FutureWarning)
-        return SVC(**kw)
-
-
-def fit_quiet(est, X, y):
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", FutureWarning)
-        return est.fit(X, y)
 
 
 def random_rotations(n: int, seed: int) -> np.ndarray:

@@ -7,9 +7,18 @@ import pytest
 from hri_intent import _core
 from hri_intent.bundle import classifier_from_json
 from hri_intent.training.export import classifier_to_json
+from hri_intent.training.platt import pairwise_decision_values, platt_probabilities, platt_sigmoids
 from sklearn.neighbors import KNeighborsClassifier
+from sklearn.svm import SVC
 
-from .conftest import fit_quiet, quiet_svc
+
+def fit_svc(X, y, **kw):
+    """A scikit-learn SVC, its core twin, the Python-side probabilities
+    (X -> (n, n_classes)) and our Platt sigmoids (prob_a, prob_b)."""
+    ref = SVC(**kw).fit(X, y)
+    platt = platt_sigmoids(X, y, kw["C"], kw["gamma"])
+    proba = lambda Q: platt_probabilities(pairwise_decision_values(ref, Q), *platt, len(ref.classes_))  # noqa: E731
+    return ref, classifier_from_json(classifier_to_json(ref, platt)), proba, platt
 
 
 def head15(tables):
@@ -31,10 +40,13 @@ def queries(X, seed, n=400):
 @pytest.mark.parametrize(("C", "gamma"), [(1.0, 10.0), (100.0, 0.1), (0.1, 1.0)])
 def test_svc_binary_identical_to_sklearn_on_head_pose(tables, C, gamma):
     X, y = head15(tables)
-    ref = fit_quiet(quiet_svc(C=C, gamma=gamma, probability=True, random_state=0), X, y)
-    core = classifier_from_json(classifier_to_json(ref))
+    ref, core, proba, platt = fit_svc(X, y, C=C, gamma=gamma)
     Q = queries(X, 1)
-    np.testing.assert_allclose(core.predict_proba(Q), ref.predict_proba(Q), rtol=0, atol=1e-9)
+    # The Platt stage exactly; end to end as close as the decision values (C = 100:
+    # dual coefficients up to 100, summed in another order than libsvm's).
+    exact = platt_probabilities(-core.decision_function(Q)[:, None], *platt, 2)
+    np.testing.assert_allclose(core.predict_proba(Q), exact, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(core.predict_proba(Q), proba(Q), rtol=0, atol=1e-9)
     np.testing.assert_allclose(core.decision_function(Q), ref.decision_function(Q), rtol=0, atol=1e-9)
     np.testing.assert_array_equal(core.predict(Q), ref.predict(Q))
 
@@ -44,21 +56,19 @@ def test_svc_one_feature_identical_to_sklearn_on_posture(tables, C, gamma, path)
     """The posture model's 1-D series (and the kernel path where the kernel is too narrow for it)."""
     sel = (tables["posture_session"] == tables["posture_session"][0]) & np.isfinite(tables["posture_ratio"])
     X, y = tables["posture_ratio"][sel][:, None], tables["posture_label"][sel]
-    ref = fit_quiet(quiet_svc(C=C, gamma=gamma, probability=True, random_state=0), X, y)
-    core = classifier_from_json(classifier_to_json(ref))
+    ref, core, proba, _ = fit_svc(X, y, C=C, gamma=gamma)
     assert (core.evaluation == "series") == (path == "series")
     Q = np.concatenate([queries(X, 3)[:, 0], [-50.0, -3.0, 2.5, 7.0, 1e3, 1e10, -1e300, 1e300]])[:, None]
     np.testing.assert_allclose(core.decision_function(Q), ref.decision_function(Q), rtol=0, atol=1e-9)
-    np.testing.assert_allclose(core.predict_proba(Q), ref.predict_proba(Q), rtol=0, atol=1e-9)
+    np.testing.assert_allclose(core.predict_proba(Q), proba(Q), rtol=0, atol=1e-9)
     np.testing.assert_array_equal(core.predict(Q), ref.predict(Q))
 
 
 def test_svc_multiclass_identical_to_sklearn_on_segments(thesis_dir):
     X, y = segments(thesis_dir)
-    ref = fit_quiet(quiet_svc(C=10, gamma=0.01, probability=True, random_state=0, decision_function_shape="ovo"), X, y)
-    core = classifier_from_json(classifier_to_json(ref))
+    ref, core, proba, _ = fit_svc(X, y, C=10, gamma=0.01, decision_function_shape="ovo")
     Q = queries(X, 2)
-    np.testing.assert_allclose(core.predict_proba(Q), ref.predict_proba(Q), rtol=0, atol=1e-9)
+    np.testing.assert_allclose(core.predict_proba(Q), proba(Q), rtol=0, atol=1e-12)
     np.testing.assert_allclose(core.decision_function(Q), ref.decision_function(Q), rtol=0, atol=1e-9)
     np.testing.assert_array_equal(core.predict(Q), ref.predict(Q))
 

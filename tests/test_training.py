@@ -53,19 +53,21 @@ def test_trained_bundle_loads_and_matches_the_shipped_one(trained):
 
 
 def test_chosen_models_reproduce_sklearn_on_thesis_data(trained, tables):
-    import warnings
-
+    from hri_intent.training.platt import pairwise_decision_values, platt_probabilities
     from sklearn.neighbors import KNeighborsClassifier
     from sklearn.svm import SVC
 
-    det = PotentialIntentDetector(trained[0], _thesis())
+    path, report = trained
+    det = PotentialIntentDetector(path, _thesis())
     sel = tables["head_session"] == "fit_headpose15"
     X, y = tables["head_angles"][sel], tables["head_label"][sel]
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", FutureWarning)
-        svc = SVC(C=1, gamma=10, probability=True, random_state=0).fit(X, y)
+    assert report["head_pose"]["chosen"] == {"model": "svc", "C": 1.0, "gamma": 10.0}
+    platt = report["head_pose"]["thesis_euler"]["platt"]
+    svc = SVC(C=1, gamma=10).fit(X, y)
+    # What training reports (its sigmoids on scikit-learn's decision values) is what the core computes.
+    p_training = platt_probabilities(pairwise_decision_values(svc, X), platt["prob_a"], platt["prob_b"], 2)[:, 1]
     r = det.score_features(X, np.full(len(X), np.nan), np.full(len(X), np.nan))
-    np.testing.assert_allclose(r["head"], svc.predict_proba(X)[:, 1], atol=1e-9)
+    np.testing.assert_allclose(r["head"], p_training, rtol=0, atol=1e-12)
     ps = np.concatenate([np.flatnonzero(tables["posture_session"] == s) for s in ("posture1", "posture2", "pose3", "posture4", "posture5")])
     w, yp = tables["posture_width_px"][ps], tables["posture_label"][ps]
     knn = KNeighborsClassifier(9).fit(w[:, None], yp)

@@ -2,7 +2,8 @@
 :func:`hri_intent.bundle.classifier_from_json` and ``hmm_from_json``).
 
 SVC: libsvm's internal sign convention (scikit-learn negates the public
-``dual_coef_`` / ``intercept_`` for two classes) and its Platt parameters.
+``dual_coef_`` / ``intercept_`` for two classes) and the Platt parameters
+fitted by :func:`.platt.platt_sigmoids`.
 """
 
 from __future__ import annotations
@@ -16,8 +17,9 @@ from ..bundle import BundleError
 __all__ = ["classifier_to_json", "hmm_to_json"]
 
 
-def classifier_to_json(clf: Any) -> dict[str, Any]:
-    """Serialise a fitted sklearn KNeighborsClassifier or SVC (RBF)."""
+def classifier_to_json(clf: Any, platt: tuple[Any, Any] | None = None) -> dict[str, Any]:
+    """Serialise a fitted sklearn KNeighborsClassifier or SVC (RBF; ``platt``:
+    its (prob_a, prob_b), one per class pair)."""
     name = type(clf).__name__
     if name == "KNeighborsClassifier":
         if clf.weights != "uniform" or clf.effective_metric_ != "euclidean":
@@ -31,6 +33,8 @@ def classifier_to_json(clf: Any) -> dict[str, Any]:
     if name == "SVC":
         if clf.kernel != "rbf":
             raise BundleError("only the RBF kernel is supported")
+        if platt is None:
+            raise BundleError("an SVC needs its Platt sigmoids (training.platt.platt_sigmoids)")
         # libsvm's internal convention (sklearn negates the public attributes for 2 classes).
         return {
             "type": "svc",
@@ -42,8 +46,8 @@ def classifier_to_json(clf: Any) -> dict[str, Any]:
             "support_vectors": np.asarray(clf.support_vectors_, dtype=float).tolist(),
             "dual_coef": np.asarray(clf._dual_coef_, dtype=float).tolist(),
             "intercept": np.asarray(clf._intercept_, dtype=float).tolist(),
-            "prob_a": np.asarray(clf._probA, dtype=float).tolist(),
-            "prob_b": np.asarray(clf._probB, dtype=float).tolist(),
+            "prob_a": np.asarray(platt[0], dtype=float).tolist(),
+            "prob_b": np.asarray(platt[1], dtype=float).tolist(),
         }
     raise BundleError(f"cannot serialise a {name}")
 

@@ -18,7 +18,7 @@ from __future__ import annotations
 import csv
 import warnings
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 
@@ -26,7 +26,7 @@ from .. import _core
 from ..bundle import GESTURE_LABELS as GESTURES  # one list of gesture names
 from ..gestures import END_SYMBOL, N_SYMBOLS
 from .export import classifier_to_json, hmm_to_json
-from .model_selection import select_model
+from .model_selection import select_model, selection_report
 
 __all__ = [
     "GESTURES",
@@ -163,46 +163,68 @@ def hmm_cross_validation(seqs: dict[str, list[list[int]]], folds: int = 5, seed:
     rng = np.random.default_rng(seed)
     fold_of = {name: rng.permutation(len(s)) % folds for name, s in seqs.items()}
     correct = total = 0
+    names = list(seqs)
+    confusion = np.zeros((len(names), len(names)), dtype=int)  # rows: true gesture, columns: the bank's answer
     per: dict[str, list[int]] = {name: [0, 0] for name in seqs}
     for k in range(folds):
         bank = {name: _core_hmm(fit_hmm([s for s, f in zip(ss, fold_of[name]) if f != k], seed)) for name, ss in seqs.items()}
         for name, ss in seqs.items():
             for s, f in zip(ss, fold_of[name]):
                 if f == k:
-                    ok = _bank_predict(bank, s) == name
+                    guess = _bank_predict(bank, s)
+                    confusion[names.index(name), names.index(guess)] += 1
+                    ok = guess == name
                     correct += ok
                     total += 1
                     per[name][0] += ok
                     per[name][1] += 1
-    return {"cv_accuracy": correct / total, "folds": folds, "per_gesture": {n: c / t for n, (c, t) in per.items()}}
+    return {"cv_accuracy": correct / total, "folds": folds, "per_gesture": {n: c / t for n, (c, t) in per.items()},
+            "confusion": {"labels": names, "matrix": confusion.tolist()}}
 
 
-def train_gesture_models(tables: dict[str, np.ndarray], n_jobs: int | None = -1) -> tuple[dict, dict]:
+def _segment_confusion(chosen: dict, X: np.ndarray, y: np.ndarray, n_jobs: int | None) -> dict[str, Any]:
+    """Confusion of the chosen segment classifier over the same 5 folds as its CV accuracy."""
+    from sklearn.metrics import confusion_matrix
+    from sklearn.model_selection import cross_val_predict
+    from sklearn.neighbors import KNeighborsClassifier
+    from sklearn.svm import SVC
+
+    est = SVC(C=chosen["C"], gamma=chosen["gamma"]) if chosen["model"] == "svc" else KNeighborsClassifier(chosen["k"])
+    labels = np.unique(y)
+    pred = cross_val_predict(est, X, y, cv=5, n_jobs=n_jobs)
+    return {"labels": labels.astype(int).tolist(), "matrix": confusion_matrix(y, pred, labels=labels).tolist()}
+
+
+def train_gesture_models(tables: dict[str, np.ndarray], n_jobs: int | None = -1,
+                         progress: Callable[[], None] | None = None) -> tuple[dict, dict]:
     """Segment classifier + HMM bank from the feature tables (:mod:`.thesis_data`);
-    returns (bundle section, report section)."""
+    returns (bundle section, report section). ``progress``: called once per cross-validation."""
     X, y = tables["segment_angles_deg"], tables["segment_label"]
     seqs = {name: _unpack(tables[f"hmm_seq_{name}"]) for name in (*GESTURES, NO_GESTURE)}
     source = {name: str(tables[f"hmm_src_{name}"]) for name in (*GESTURES, NO_GESTURE)}
-    sel = select_model(X, y, n_jobs)
+    sel = select_model(X, y, n_jobs, progress)
     Xg, yg = tables["segment_geometric_angles_deg"], tables["segment_geometric_label"]
-    sel_g = select_model(Xg, yg, n_jobs)
+    sel_g = select_model(Xg, yg, n_jobs, progress)
     loro = _leave_one_recording_out(sel_g["chosen"], Xg, yg, tables["segment_geometric_source"])
     models = {name: fit_hmm(ss, seed=0) for name, ss in seqs.items()}
     cv = hmm_cross_validation(seqs)
+    if progress:
+        progress()
     section = {
         # thesis mode: the published segment table and angle convention
-        "segment_classifier": {"classifier": classifier_to_json(sel["classifier"]), "chosen": sel["chosen"],
+        "segment_classifier": {"classifier": classifier_to_json(sel["classifier"], sel["platt"]), "chosen": sel["chosen"],
                                "cv_accuracy": sel["cv_accuracy"], "angles": "published"},
         # default mode: segments of the real recordings, geometric angles (segment_annotation)
-        "segment_classifier_geometric": {"classifier": classifier_to_json(sel_g["classifier"]), "chosen": sel_g["chosen"],
+        "segment_classifier_geometric": {"classifier": classifier_to_json(sel_g["classifier"], sel_g["platt"]), "chosen": sel_g["chosen"],
                                          "cv_accuracy": sel_g["cv_accuracy"], "angles": "geometric"},
         "hmm": {name: {**hmm_to_json(m), "source": source[name], "n_sequences": len(seqs[name])} for name, m in models.items()},
         "labels": list(GESTURES),
         "no_gesture": NO_GESTURE,
     }
     report = {
-        "segments": {"table": sel["table"], "chosen": sel["chosen"], "cv_accuracy": sel["cv_accuracy"], "n_segments": int(len(y)),
-                     "geometric": {"table": sel_g["table"], "chosen": sel_g["chosen"], "cv_accuracy": sel_g["cv_accuracy"],
+        "segments": {**selection_report(sel), "n_segments": int(len(y)),
+                     "confusion": _segment_confusion(sel["chosen"], X, y, n_jobs),
+                     "geometric": {**selection_report(sel_g), "confusion": _segment_confusion(sel_g["chosen"], Xg, yg, n_jobs),
                                    "cv_accuracy_leave_one_recording_out": loro,
                                    "n_segments": int(len(yg)), "label_counts": {int(k): int(v) for k, v in zip(*np.unique(yg, return_counts=True))}}},
         "hmm": {**cv, "n_states": N_STATES, "sources": source},

@@ -5,21 +5,23 @@ file order, as the thesis scripts ran it) over SVC C, gamma in
 {0.01, 0.1, 1, 10, 100} and KNN k in 1..10; the best mean accuracy wins,
 ties to the earlier candidate (SVC grid first, as the thesis scripts). The
 gaze and fused-score thresholds come from Bayes-risk minimisation over
-histograms. Needs the ``train`` extra (scikit-learn).
+histograms. The chosen SVC's probabilities: :mod:`.platt`. Needs the
+``train`` extra (scikit-learn).
 """
 
 from __future__ import annotations
 
-import warnings
 from typing import Any, Callable
 
 import numpy as np
 
+from .platt import PLATT_FOLDS, platt_sigmoids
 
-__all__ = ["SVC_GRID", "KNN_KS", "bayes_threshold", "select_model", "cv_accuracy_of"]
+__all__ = ["SVC_GRID", "KNN_KS", "GRID_CELLS", "bayes_threshold", "select_model", "selection_report", "cv_accuracy_of"]
 
 SVC_GRID = (0.01, 0.1, 1.0, 10.0, 100.0)
 KNN_KS = tuple(range(1, 11))
+GRID_CELLS = len(SVC_GRID) ** 2 + len(KNN_KS)  # cross-validations per select_model
 
 
 def bayes_threshold(
@@ -60,38 +62,53 @@ def bayes_threshold(
     return float(edges[i_best + 1]), errors
 
 
-def _quiet(fn: Callable[[], Any]) -> Any:
-    # sklearn >= 1.9 deprecates SVC(probability=True) with a FutureWarning; the
-    # bundle stores libsvm's Platt parameters, which is what we need.
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", FutureWarning)
-        return fn()
-
-
-def select_model(X: np.ndarray, y: np.ndarray, n_jobs: int | None = None) -> dict[str, Any]:
-    """Cross-validate the thesis grid and fit the winner (with probabilities).
-
-    Returns ``{"table": [...], "chosen": {...}, "cv_accuracy": float, "classifier": fitted}``.
-    """
+def _fold_scores(est: Any, X: np.ndarray, y: np.ndarray, n_jobs: int | None) -> dict[str, Any]:
     from sklearn.model_selection import cross_val_score
+
+    scores = cross_val_score(est, X, y, cv=5, n_jobs=n_jobs)
+    # mean and spread (population std, ddof=0) of the 5 fold accuracies
+    return {"cv_accuracy": float(np.mean(scores)), "cv_accuracy_std": float(np.std(scores)),
+            "fold_accuracy": [float(v) for v in scores]}
+
+
+def select_model(X: np.ndarray, y: np.ndarray, n_jobs: int | None = None, progress: Callable[[], None] | None = None) -> dict[str, Any]:
+    """Cross-validate the thesis grid and fit the winner (an SVC with its Platt sigmoids).
+
+    Returns ``{"table": [...], "chosen": {...}, "cv_accuracy": float, "cv_accuracy_std": float,
+    "classifier": fitted, "platt": (prob_a, prob_b) or None}``; each table row has
+    the fold accuracies, their mean and std. ``progress`` is called once per grid cell.
+    """
     from sklearn.neighbors import KNeighborsClassifier
     from sklearn.svm import SVC
 
     table: list[dict[str, Any]] = []
     for C in SVC_GRID:
         for gamma in SVC_GRID:
-            scores = cross_val_score(SVC(C=C, gamma=gamma), X, y, cv=5, n_jobs=n_jobs)
-            table.append({"model": "svc", "C": C, "gamma": gamma, "cv_accuracy": float(np.mean(scores))})
+            table.append({"model": "svc", "C": C, "gamma": gamma, **_fold_scores(SVC(C=C, gamma=gamma), X, y, n_jobs)})
+            if progress:
+                progress()
     for k in KNN_KS:
-        scores = cross_val_score(KNeighborsClassifier(n_neighbors=k), X, y, cv=5, n_jobs=n_jobs)
-        table.append({"model": "knn", "k": k, "cv_accuracy": float(np.mean(scores))})
+        table.append({"model": "knn", "k": k, **_fold_scores(KNeighborsClassifier(n_neighbors=k), X, y, n_jobs)})
+        if progress:
+            progress()
     best = max(range(len(table)), key=lambda i: (table[i]["cv_accuracy"], -i))
-    chosen = {k: v for k, v in table[best].items() if k != "cv_accuracy"}
+    chosen = {k: v for k, v in table[best].items() if k in ("model", "C", "gamma", "k")}
+    platt = None
     if chosen["model"] == "svc":
-        clf = _quiet(lambda: SVC(C=chosen["C"], gamma=chosen["gamma"], probability=True, random_state=0).fit(X, y))
+        clf = SVC(C=chosen["C"], gamma=chosen["gamma"]).fit(X, y)
+        platt = platt_sigmoids(X, y, chosen["C"], chosen["gamma"], seed=0)
     else:
         clf = KNeighborsClassifier(n_neighbors=chosen["k"]).fit(X, y)
-    return {"table": table, "chosen": chosen, "cv_accuracy": table[best]["cv_accuracy"], "classifier": clf}
+    return {"table": table, "chosen": chosen, "cv_accuracy": table[best]["cv_accuracy"],
+            "cv_accuracy_std": table[best]["cv_accuracy_std"], "classifier": clf, "platt": platt}
+
+
+def selection_report(r: dict[str, Any]) -> dict[str, Any]:
+    """The JSON-able part of :func:`select_model`'s result (the Platt sigmoids of an SVC included)."""
+    out = {key: r[key] for key in ("table", "chosen", "cv_accuracy", "cv_accuracy_std")}
+    if r["platt"] is not None:
+        out["platt"] = {"prob_a": r["platt"][0].tolist(), "prob_b": r["platt"][1].tolist(), "folds": PLATT_FOLDS, "seed": 0}
+    return out
 
 
 def cv_accuracy_of(chosen: dict[str, Any], X: np.ndarray, y: np.ndarray, n_jobs: int | None) -> float:
