@@ -65,8 +65,9 @@ def test_layers_point_one_way():
     graph = _import_graph()
     below = {  # a layer may import only from these
         "hri_intent.observations": set(),
+        "hri_intent.extras": set(),
         "hri_intent.io": {"hri_intent.observations", "hri_intent.vision"},
-        "hri_intent.vision": {"hri_intent.observations"},
+        "hri_intent.vision": {"hri_intent.observations", "hri_intent.extras"},
     }
     for mod, deps in graph.items():
         for layer, allowed in below.items():

@@ -27,6 +27,7 @@ __all__ = [
     "load_bundle",
     "save_bundle",
     "default_bundle_path",
+    "json_depth",
 ]
 
 BUNDLE_FORMAT = "hri_intent-bundle"
@@ -34,6 +35,8 @@ BUNDLE_VERSION = 1
 MAX_TRAINING_POINTS = 200_000  # bound on KNN points / support vectors read from a file
 MAX_FEATURES = 64
 MAX_BUNDLE_BYTES = 64 * 1024 * 1024
+MAX_JSON_DEPTH = 32  # nesting of objects / lists; a bundle has 7 ({models{gestures{hmm{<name>{transmat[[row]]
+_JSON_STRING = re.compile(r'"(?:[^"\\]|\\.)*"')
 _INNER_LIST = re.compile(r"\[([^\[\]{}\"]*)\]")
 
 
@@ -261,8 +264,15 @@ def load_bundle(path: str | Path | None = None) -> dict[str, Any]:
     if size > MAX_BUNDLE_BYTES:
         raise BundleError(f"{p}: {size} bytes exceeds the bundle size limit of {MAX_BUNDLE_BYTES}")
     try:
-        data = json.loads(p.read_text(encoding="utf-8"))
-    except (json.JSONDecodeError, UnicodeDecodeError) as e:
+        text = p.read_text(encoding="utf-8")
+    except UnicodeDecodeError as e:
+        raise BundleError(f"{p}: not valid JSON: {e}") from None
+    depth = json_depth(text)
+    if depth > MAX_JSON_DEPTH:
+        raise BundleError(f"{p}: JSON nested {depth} levels deep, more than a bundle's limit of {MAX_JSON_DEPTH}")
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as e:
         raise BundleError(f"{p}: not valid JSON: {e}") from None
     try:
         result = validate_bundle(data)
@@ -271,6 +281,14 @@ def load_bundle(path: str | Path | None = None) -> dict[str, Any]:
     result["raw"] = data
     result["path"] = str(p)
     return result
+
+
+def json_depth(text: str) -> int:
+    """Deepest nesting of [ ] / { } in a JSON text, brackets inside strings not
+    counted; checked before parsing (the parser recurses per level)."""
+    b = np.frombuffer(_JSON_STRING.sub('""', text).encode("utf-8"), dtype=np.uint8)
+    step = np.isin(b, (ord("["), ord("{"))).astype(np.int32) - np.isin(b, (ord("]"), ord("}")))
+    return int(np.cumsum(step).max(initial=0))
 
 
 def save_bundle(data: dict[str, Any], path: str | Path) -> None:

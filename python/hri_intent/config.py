@@ -142,13 +142,21 @@ def _choice(name: str, value: object, allowed: tuple[str, ...]) -> None:
         raise ConfigError(f"{name} must be one of {allowed}, got {value!r}")
 
 
+MAX_CONFIG_BYTES = 1024 * 1024
+
+
 def load_config(path: str | Path) -> IntentConfig:
     """Read an :class:`IntentConfig` from a TOML file (missing keys keep their defaults)."""
     p = Path(path)
     try:
+        size = p.stat().st_size
+        if size > MAX_CONFIG_BYTES:
+            raise ConfigError(f"{p}: {size} bytes, more than a configuration's limit of {MAX_CONFIG_BYTES}")
         data = tomllib.loads(p.read_text(encoding="utf-8"))
     except FileNotFoundError:
         raise ConfigError(f"configuration file not found: {p}") from None
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as e:
         raise ConfigError(f"{p}: not valid TOML: {e}") from None
+    except RecursionError:  # tomllib recurses per nested array / inline table
+        raise ConfigError(f"{p}: not valid TOML: nested too deeply") from None
     return IntentConfig.from_dict(data)

@@ -70,6 +70,7 @@ class SourceStats:
     """What a source skipped, counted (reported at the end of a run)."""
 
     frames: int = 0
+    total_frames: int | None = None  # frames the source holds, when known (files; not a camera)
     skipped: list[str] = field(default_factory=list)  # one message per unreadable frame / file
     dropped: int = 0  # live sources: frames dropped because processing fell behind
     faces_failed: int = 0  # OpenFace rows with success = 0

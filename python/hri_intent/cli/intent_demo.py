@@ -11,6 +11,7 @@ from .. import _core
 from .._version import __version__
 from ..config import IntentConfig, load_config
 
+
 def _demo_scene(tables: dict[str, np.ndarray], rng: np.random.Generator, frames: int):
     """A scripted scene assembled from real thesis measurements, phase by phase:
     (name, expected potential intent, gaze label, head label, posture label)."""
@@ -55,7 +56,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     return 0
 
 
-def add_parser(sub: argparse._SubParsersAction) -> None:
+def add_parser(sub: argparse._SubParsersAction) -> dict[str, argparse.ArgumentParser]:
     d = sub.add_parser("intent-demo", help="the potential-intent detector alone on a scene of real thesis measurements")
     d.add_argument("--model", type=Path, help="bundle JSON (default: shipped)")
     d.add_argument("--mode", choices=("default", "thesis"), default="default")
@@ -63,3 +64,4 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     d.add_argument("--frames", type=int, default=50, help="frames per phase")
     d.add_argument("--seed", type=int, default=0)
     d.set_defaults(fn=_cmd_demo)
+    return {"intent-demo": d}

@@ -3,11 +3,15 @@
 from __future__ import annotations
 
 import argparse
+import logging
 import sys
 from pathlib import Path
 
 from .._version import __version__
 from ..config import IntentConfig, load_config
+
+log = logging.getLogger("hri_intent")
+
 
 def _add_run_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--events", type=Path, help="write the JSON-lines events here instead of stdout")
@@ -31,23 +35,25 @@ def _add_run_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--engage-after", type=float, default=1.0, help="seconds of potential intent before a person is engaged")
     p.add_argument("--disengage-after", type=float, default=1.5, help="seconds without it before a person disengages")
     p.add_argument("--unseen", type=float, default=1.0, help="seconds unseen before a person has left (the id retires)")
-    p.add_argument("--no-progress", action="store_true", help="no progress line on stderr")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr (drawn only on a terminal)")
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
     from ..live.engagement import EngagementConfig
     from ..live.robot import BehaviourConfig, ConsoleRobot, RecordingRobot
-    from ..live.runner import Progress, run_system
+    from ..live.annotate import check_video_outputs
+    from ..live.runner import run_system
+    from ..progress import ProgressBar
     from ..io.sources import open_source
     from ..observations import SourceStats
     from ..live.system import InteractionSystem, SystemConfig
 
+    check_video_outputs(args.save_video, args.show)  # before the first frame, not after it
     source = args.source
     if source is None:  # demo
         source = str(Path(__file__).resolve().parents[1] / "data" / "demo_recording.csv")
-        print(f"hri-intent {__version__} demo: the whole system on {Path(source).name} (real thesis recordings, one "
-              "after another: a right wave, a right handshake, a left wave, bows); events on stdout, robot on stderr",
-              file=sys.stderr)
+        log.info(f"hri-intent {__version__} demo: the whole system on {Path(source).name} (real thesis recordings, one "
+                 "after another: a right wave, a right handshake, a left wave, bows); events on stdout, robot on stderr")
     intent_cfg = load_config(args.config) if args.config else IntentConfig.for_mode(args.mode)
     cfg = SystemConfig(intent=intent_cfg, engagement=EngagementConfig(args.engage_after, args.disengage_after), gate=args.gate,
                        behaviour=BehaviourConfig(touch_timeout_s=args.touch_timeout), person_unseen_s=args.unseen)
@@ -60,28 +66,27 @@ def _cmd_run(args: argparse.Namespace) -> int:
                          stats=stats, **vision)
     out = args.events.open("w", encoding="utf-8") if args.events else sys.stdout
     try:
-        progress = None if args.no_progress or not sys.stderr.isatty() else Progress(sys.stderr)
+        progress = None if args.no_progress else ProgressBar(lambda: stats.total_frames, "frames")
         summary = run_system(system, frames, out, progress=progress, save_video=args.save_video, show=args.show)
     finally:
         if args.events:
             out.close()
     skipped = len(stats.skipped)
-    print(f"{summary['frames']} frames in {summary['wall_s']:.2f} s ({summary['fps']:.1f} FPS); "
-          f"{summary['events']} events, {summary['gestures']} gestures, {summary['robot_actions']} robot actions; "
-          f"{skipped} unreadable, {stats.dropped} dropped, {system.skipped_frames} out-of-order frames skipped"
-          + (f", {stats.faces_failed} failed OpenFace rows" if stats.faces_failed else ""), file=sys.stderr)
+    log.info(f"{summary['frames']} frames in {summary['wall_s']:.2f} s ({summary['fps']:.1f} FPS); "
+             f"{summary['events']} events, {summary['gestures']} gestures, {summary['robot_actions']} robot actions; "
+             f"{skipped} unreadable, {stats.dropped} dropped, {system.skipped_frames} out-of-order frames skipped"
+             + (f", {stats.faces_failed} failed OpenFace rows" if stats.faces_failed else ""))
     for e in stats.skipped[:20]:
-        print(f"hri-intent: skipped {e}", file=sys.stderr)
+        log.warning(f"skipped {e}")
     return 0
 
 
-def add_parser(sub: argparse._SubParsersAction) -> None:
+def add_parser(sub: argparse._SubParsersAction) -> dict[str, argparse.ArgumentParser]:
     r = sub.add_parser("run", help="the whole system on a source: people, intent, gestures, robot behaviour")
     _add_run_arguments(r)
     r.add_argument("--source", required=True, help="camera index, video file, image folder, OpenPose JSON folder or thesis CSV")
     r.set_defaults(fn=_cmd_run)
-
-
     dm = sub.add_parser("demo", help="the whole system on the bundled recording (offline, no arguments)")
     _add_run_arguments(dm)
     dm.set_defaults(fn=_cmd_run, source=None)
+    return {"run": r, "demo": dm}

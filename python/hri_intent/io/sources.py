@@ -35,6 +35,8 @@ def _present(j: np.ndarray) -> bool:
 def thesis_csv_frames(path: str | Path, stats: SourceStats | None = None) -> Iterator[Frame]:
     """A thesis recording as frames; an all-zero row is a frame with nobody in it."""
     rec = read_thesis_recording(path)
+    if stats is not None:
+        stats.total_frames = len(rec.time_s)
     for i, (t, j) in enumerate(zip(rec.time_s, rec.joints)):
         if stats is not None:
             stats.frames += 1
@@ -93,6 +95,7 @@ def openpose_frames(folder: str | Path, fps: float = 30.0, openface_csv: str | P
                 by_index[f.index + 1] = rows[best]
         faces = by_index
     if stats is not None:
+        stats.total_frames = len(frames)
         stats.skipped.extend(errors)
         stats.faces_failed += sum(1 for r in faces.values() if r.face is None)
     for f in frames:

@@ -10,22 +10,39 @@ from pathlib import Path
 
 import numpy as np
 
+from ..extras import require
 from ..observations import Frame
 
-__all__ = ["draw_frame", "FrameWriter"]
+__all__ = ["draw_frame", "FrameWriter", "check_video_outputs"]
 
 _BONES = [(0, 1), (1, 2), (2, 3), (3, 4), (1, 5), (5, 6), (6, 7), (1, 8), (8, 9), (9, 10), (10, 11), (8, 12),
           (12, 13), (13, 14), (0, 15), (0, 16), (15, 17), (16, 18)]
 
 
 def _cv2():
-    try:
-        import cv2
-    except ImportError as e:
-        from ..vision.front_end import VisionUnavailable
-
-        raise VisionUnavailable("--save-video / --show need OpenCV: pip install 'hri_intent[vision]'") from e
+    (cv2,) = require("vision", "cv2", what="--save-video / --show")
     return cv2
+
+
+def has_display() -> bool:
+    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY") or os.name == "nt")
+
+
+def check_video_outputs(save_video: Path | None, show: bool) -> None:
+    """Fail before the first frame: OpenCV missing, no display for ``show``,
+    ``save_video`` in a folder that does not exist."""
+    if save_video is None and not show:
+        return
+    _cv2()
+    if show and not has_display():
+        raise ValueError("--show needs a display (neither DISPLAY nor WAYLAND_DISPLAY is set); "
+                         "write the annotated frames with --save-video FILE.mp4 instead")
+    if save_video is not None:
+        folder = Path(save_video).resolve().parent
+        if not folder.is_dir():
+            raise ValueError(f"--save-video {save_video}: the folder {folder} does not exist")
+        if not os.access(folder, os.W_OK):
+            raise ValueError(f"--save-video {save_video}: the folder {folder} is not writable")
 
 
 def _fmt(x: float) -> str:
@@ -80,7 +97,7 @@ class FrameWriter:
             self.writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"mp4v"), fps, tuple(int(v) for v in size))
             if not self.writer.isOpened():
                 raise ValueError(f"{path}: OpenCV cannot write this video")
-        self.show = show and bool(os.environ.get("DISPLAY") or os.name == "nt")
+        self.show = show
         self.size = tuple(int(v) for v in size)
 
     def write(self, img: np.ndarray) -> None:

@@ -1,5 +1,5 @@
 """Running the system over a source: events out as JSON lines, an optional
-annotated video or window, a progress line and a summary."""
+annotated video or window, a progress bar and a summary."""
 
 from __future__ import annotations
 
@@ -9,33 +9,13 @@ from pathlib import Path
 from typing import Any, Iterable, TextIO
 
 from ..observations import Frame
+from ..progress import ProgressBar
 from .system import InteractionSystem
 
-__all__ = ["Progress", "run_system"]
+__all__ = ["run_system"]
 
 
-class Progress:
-    """One self-overwriting stderr line: frames done and processing rate."""
-
-    def __init__(self, stream: TextIO, every_s: float = 0.5):
-        self.stream, self.every_s = stream, every_s
-        self._t0 = self._last = time.perf_counter()
-
-    def update(self, frames: int, t_s: float, force: bool = False) -> None:
-        now = time.perf_counter()
-        if not force and now - self._last < self.every_s:
-            return
-        self._last = now
-        rate = frames / max(now - self._t0, 1e-9)
-        self.stream.write(f"\r{frames} frames, source time {t_s:7.1f} s, {rate:8.1f} frames/s")
-        self.stream.flush()
-
-    def close(self) -> None:
-        self.stream.write("\n")
-        self.stream.flush()
-
-
-def run_system(system: InteractionSystem, frames: Iterable[Frame], out: TextIO, progress: Progress | None = None,
+def run_system(system: InteractionSystem, frames: Iterable[Frame], out: TextIO, progress: ProgressBar | None = None,
                save_video: Path | None = None, show: bool = False) -> dict[str, Any]:
     writer = None
     counts = {"events": 0, "gestures": 0, "robot_actions": 0}
@@ -66,13 +46,12 @@ def run_system(system: InteractionSystem, frames: Iterable[Frame], out: TextIO, 
                     writer = FrameWriter(save_video, show, f.image_size)
                 writer.write(img)
             if progress is not None:
-                progress.update(n, f.t_s)
+                progress.update(n, f"source time {f.t_s:.1f} s")
         emit(system.finish())
     finally:
         if writer is not None:
             writer.close()
         if progress is not None:
-            progress.update(n, system.t, force=True)
             progress.close()
     wall = time.perf_counter() - t0
     return {"frames": n, "wall_s": wall, "fps": n / wall if wall > 0 else 0.0, **counts}

@@ -22,6 +22,8 @@ Camera intrinsics come from ``--camera-calib`` (OpenCV YAML / JSON holding
 
 from __future__ import annotations
 
+import logging
+import os
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -29,6 +31,7 @@ from typing import Iterator
 
 import numpy as np
 
+from ..extras import ExtraUnavailable, require
 from ..observations import FaceObservation, Frame, PersonObservation
 from .calibration import camera_matrix, load_camera_calib
 from .geometry import EYE_IDS, FACE_MESH_IDS, eye_gaze, head_pose_from_points, to_body25
@@ -36,17 +39,27 @@ from .geometry import EYE_IDS, FACE_MESH_IDS, eye_gaze, head_pose_from_points, t
 __all__ = ["VisionUnavailable", "StageTimes", "MediaPipeFrontEnd", "ParallelFrontEnd"]
 
 
-class VisionUnavailable(RuntimeError):
+class VisionUnavailable(ExtraUnavailable):
     """The vision extra is not installed."""
 
 
 def _mediapipe():
+    verbose = logging.getLogger("hri_intent").isEnabledFor(logging.DEBUG)  # `hri-intent -v`
+    if not verbose:
+        # MediaPipe's C++ (glog) and TensorFlow Lite's own log lines ("Created
+        # TensorFlow Lite XNNPACK delegate", feedback-manager warnings): errors
+        # only. Read when mediapipe loads, so set before the import; a value the
+        # user set wins.
+        os.environ.setdefault("GLOG_minloglevel", "2")
+        os.environ.setdefault("TF_CPP_MIN_LOG_LEVEL", "3")
     try:
-        import cv2  # noqa: F401
-        import mediapipe as mp
-    except ImportError as e:
-        raise VisionUnavailable("the camera / video front end needs the vision extra: "
-                                "pip install 'hri_intent[vision]' (mediapipe 0.10.21, OpenCV)") from e
+        _, mp = require("vision", "cv2", "mediapipe", what="the camera / video / image front end")
+    except ExtraUnavailable as e:
+        raise VisionUnavailable(str(e)) from None
+    if not verbose:
+        from absl import logging as absl_logging  # a mediapipe dependency
+
+        absl_logging.set_verbosity(absl_logging.ERROR)
     return mp
 
 

@@ -43,6 +43,8 @@ def video_frames(path: str | Path, stats: SourceStats | None = None, front_end=N
     cap = cv2.VideoCapture(str(p))
     if not cap.isOpened():
         raise RecordingError(f"{p}: OpenCV cannot open this video")
+    if stats is not None and cap.get(cv2.CAP_PROP_FRAME_COUNT) > 0:  # the container's count (an estimate for some codecs)
+        stats.total_frames = int(cap.get(cv2.CAP_PROP_FRAME_COUNT))
     fps = cap.get(cv2.CAP_PROP_FPS) or 30.0
     if not (0 < fps < 1000):
         fps = 30.0
@@ -74,6 +76,9 @@ def image_folder_frames(folder: str | Path, fps: float = 30.0, stats: SourceStat
 
     fe = front_end or _front_end(**options)
     files = sorted(f for f in Path(folder).iterdir() if f.suffix.lower() in IMAGE_SUFFIXES)
+    if stats is not None:
+        stats.total_frames = len(files)
+    read = [0]
 
     def images():
         for i, f in enumerate(files):
@@ -84,9 +89,12 @@ def image_folder_frames(folder: str | Path, fps: float = 30.0, stats: SourceStat
                 continue
             if stats is not None:
                 stats.frames += 1
+            read[0] += 1
             yield img, i / fps, i
 
     yield from _run(fe, images())
+    if read[0] == 0:
+        raise RecordingError(f"{folder}: none of its {len(files)} image files is a readable image")
 
 
 def camera_frames(index: int | str, stats: SourceStats | None = None, front_end=None,
