@@ -199,3 +199,27 @@ def test_native_log_lines_silenced_unless_verbose(verbose):
     env = {k: v for k, v in os.environ.items() if k not in ("GLOG_minloglevel", "TF_CPP_MIN_LOG_LEVEL")}
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env)
     assert r.stdout.split() == (["None", "None"] if verbose else ["2", "3"])
+
+
+def test_mediapipe_log_lines_only_with_verbose(tmp_path):
+    if not HAS_VISION:
+        if os.environ.get("HRI_INTENT_REQUIRE_VISION") == "1":
+            pytest.fail("the vision extra is required (HRI_INTENT_REQUIRE_VISION=1)")
+        pytest.skip("needs the vision extra")
+    import cv2
+    from skimage.data import astronaut
+
+    photo = tmp_path / "astronaut.png"
+    cv2.imwrite(str(photo), astronaut()[:, :, ::-1])
+    env = {k: v for k, v in os.environ.items() if k not in ("GLOG_minloglevel", "TF_CPP_MIN_LOG_LEVEL")}
+
+    def stderr(*flags):
+        r = subprocess.run([sys.executable, "-m", "hri_intent", *flags, "run", "--source", str(photo), "--no-progress",
+                            "--robot", "none"], capture_output=True, text=True, check=True, env=env)
+        assert '"person_appeared"' in r.stdout
+        return r.stderr.splitlines()
+
+    quiet = stderr()
+    assert len(quiet) == 1 and quiet[0].startswith("1 frames in"), quiet  # our summary, nothing of MediaPipe's
+    verbose = stderr("-v")
+    assert any("inference_feedback_manager" in line or "TensorFlow Lite" in line for line in verbose), verbose

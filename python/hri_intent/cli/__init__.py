@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import logging
+import os
 import sys
 
 from .._version import __version__
@@ -34,15 +35,33 @@ class _Formatter(logging.Formatter):
         return msg if record.levelno < logging.WARNING else f"hri-intent: {record.levelname.lower()}: {msg}"
 
 
-def _setup_logging(verbose: int, quiet: bool) -> None:
-    for h in [h for h in log.handlers if getattr(h, "_hri_intent_cli", False)]:
-        log.removeHandler(h)  # main() called again in the same process (tests)
+def _setup_logging(verbose: int, quiet: bool) -> logging.Handler:
     handler = logging.StreamHandler(sys.stderr)
-    handler._hri_intent_cli = True  # type: ignore[attr-defined]
     handler.setFormatter(_Formatter("%(message)s"))
     log.addHandler(handler)
     log.setLevel(logging.WARNING if quiet else logging.DEBUG if verbose else logging.INFO)
     log.propagate = False
+    return handler
+
+
+def _silence_native_stderr() -> None:
+    """Send native libraries' own writes to file descriptor 2 (MediaPipe's absl
+    and TensorFlow Lite lines, which no setting of mediapipe 0.10.21 turns off,
+    some printed while its graphs close at exit) to /dev/null for the rest of
+    the process; Python's ``sys.stderr`` moves to a duplicate of the real
+    stderr, so messages, tracebacks and the progress bar still show. Only when
+    ``sys.stderr`` is fd 2 (not when a test captures it); ``-v`` skips this."""
+    try:
+        if sys.stderr.fileno() != 2:
+            return
+    except (AttributeError, OSError, ValueError):
+        return
+    sys.stderr.flush()
+    real = os.dup(2)
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, 2)
+    os.close(devnull)
+    sys.stderr = open(real, "w", buffering=1, encoding=sys.stderr.encoding or "utf-8", errors="backslashreplace")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -58,7 +77,16 @@ def main(argv: list[str] | None = None) -> int:
     args, unknown = ap.parse_known_args(argv)
     if unknown:  # the subcommand's own usage, not the top-level one
         parsers[args.cmd].error(f"unrecognized arguments: {' '.join(unknown)}")
-    _setup_logging(args.verbose, args.quiet)
+    if not args.verbose:
+        _silence_native_stderr()
+    handler = _setup_logging(args.verbose, args.quiet)
+    try:
+        return _run(args)
+    finally:
+        log.removeHandler(handler)
+
+
+def _run(args: argparse.Namespace) -> int:
     try:
         return args.fn(args)
     except BrokenPipeError:  # `hri-intent demo | head`: the reader left
