@@ -1,6 +1,6 @@
 """End-to-end benchmarks of the streaming system, measured in one run.
 
-* replay_per_person_frame: every thesis recording (``../shared/data/thesis``:
+* replay_per_person_frame: every thesis recording (the repository's ``data/thesis``:
   hi_r*, handshake_r*, bow) through InteractionSystem (tracking, potential
   intent, engagement, gesture streams, behaviour), microseconds per
   person-frame, against the thesis-style Python path over the same frames
@@ -27,9 +27,10 @@ from bench_gesture import sklearn_models as gesture_models
 from bench_intent import sklearn_models as intent_models
 from bench_intent import thesis_python_frame
 from hri_intent import load_bundle
+from hri_intent.config import SystemConfig
 from hri_intent.io.sources import thesis_csv_frames
 from hri_intent.live.robot import RecordingRobot
-from hri_intent.live.system import InteractionSystem, SystemConfig
+from hri_intent.live.system import InteractionSystem
 from hri_intent.observations import Frame, PersonObservation
 
 RECORDINGS = [*(f"hi_rigth_gesture/hi_r{i}.csv" for i in range(1, 6)),
@@ -59,7 +60,7 @@ def _replay(quick: bool) -> list[dict]:
     for _ in range(1 if quick else 5):
         t0 = time.perf_counter()
         for t, ids, j in arrays.values():
-            p = _core.Pipeline(probe.intent.model, probe.gestures.classifier, gate_open=True)
+            p = _core.Pipeline(probe.intent.model, probe.gestures.classifier, _core.PipelineConfig(gate_open=True))
             p.replay(t, ids, j)
         core_best = min(core_best, time.perf_counter() - t0)
     core_us = core_best / n_pf * 1e6

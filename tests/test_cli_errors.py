@@ -115,7 +115,7 @@ def test_a_folder_of_unreadable_images_is_an_error(tmp_path, capsys):
         pytest.skip("needs the vision extra")
     for name in ("a.png", "b.jpg"):
         (tmp_path / name).write_bytes(b"not an image")
-    code = main(["run", "--source", str(tmp_path), "--no-progress", "--max-people", "1", "--workers", "1"])
+    code = main(["run", "--source", str(tmp_path), "--no-progress", "--max-faces", "1", "--workers", "1"])
     one_line_error(capsys, code, 2, "none of its 2 image files is a readable image")
 
 

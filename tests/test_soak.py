@@ -9,8 +9,9 @@ import json
 from pathlib import Path
 
 from hri_intent import _core
+from hri_intent.config import SystemConfig
 from hri_intent.live.robot import RecordingRobot
-from hri_intent.live.system import InteractionSystem, SystemConfig
+from hri_intent.live.system import InteractionSystem
 from hri_intent.observations import Frame, PersonObservation
 
 _spec = importlib.util.spec_from_file_location("soak", Path(__file__).resolve().parents[1] / "tools" / "soak.py")
@@ -20,7 +21,7 @@ _spec.loader.exec_module(soak)
 
 def _core_run(frames, people):
     s = InteractionSystem(config=SystemConfig(gate="open"), robot=RecordingRobot())
-    p = _core.Pipeline(s.intent.model, s.gestures.classifier, gate_open=True, max_people=people)
+    p = _core.Pipeline(s.intent.model, s.gestures.classifier, _core.PipelineConfig(gate_open=True, max_people=people))
     h, kinds, present = hashlib.sha256(), {}, set()
     for T, I, J in soak.chunks(frames, people, seed=1):
         for e in p.replay(T, I, J, finish=False):

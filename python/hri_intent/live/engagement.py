@@ -14,10 +14,10 @@ between the state is ``ENGAGING`` (rising, not yet engaged) or
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from enum import Enum
 
 from .. import _core
+from ..config import EngagementConfig
 
 __all__ = ["EngagementConfig", "EngagementState", "Engagement", "state_from_core"]
 
@@ -30,26 +30,8 @@ class EngagementState(str, Enum):
     DISENGAGING = "disengaging"
 
 
-@dataclass(frozen=True)
-class EngagementConfig:
-    engage_after_s: float = 1.0  # potential intent held this long -> engaged (s)
-    disengage_after_s: float = 1.5  # its absence held this long -> disengaged (s)
-    max_gap_s: float = 0.5  # a longer gap between frames counts this much (s)
-
-    def validate(self) -> EngagementConfig:
-        for name in ("engage_after_s", "disengage_after_s", "max_gap_s"):
-            v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and v > 0 and v < 1e6):
-                raise ValueError(f"engagement.{name} must be a positive number of seconds, got {v!r}")
-        return self
-
-
-_STATES = [EngagementState.UNKNOWN, EngagementState.DISENGAGED, EngagementState.ENGAGING, EngagementState.ENGAGED,
-           EngagementState.DISENGAGING]
-
-
-def state_from_core(code: int) -> EngagementState:
-    return _STATES[code]
+def state_from_core(state: _core.EngagementState) -> EngagementState:
+    return EngagementState(state.name)
 
 
 class Engagement:
@@ -58,6 +40,7 @@ class Engagement:
     def __init__(self, config: EngagementConfig | None = None):
         self.config = (config or EngagementConfig()).validate()
         self._core = _core.Engagement()
+        self._params = self.config.core()
 
     @property
     def level(self) -> float:
@@ -73,5 +56,4 @@ class Engagement:
 
     def update(self, t: float, potential_intent: bool) -> bool:
         """Advance to time ``t`` (s); returns True when ``engaged`` changed."""
-        c = self.config
-        return self._core.update(c.engage_after_s, c.disengage_after_s, c.max_gap_s, float(t), bool(potential_intent))
+        return self._core.update(self._params, float(t), bool(potential_intent))

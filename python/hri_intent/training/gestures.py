@@ -27,6 +27,7 @@ from ..bundle import GESTURE_LABELS as GESTURES  # one list of gesture names
 from ..gestures import END_SYMBOL, N_SYMBOLS
 from .export import classifier_to_json, hmm_to_json
 from .model_selection import select_model, selection_report
+from ..io.recordings import csv_files, open_text
 
 __all__ = [
     "GESTURES",
@@ -56,7 +57,7 @@ N_STATES = 11
 def read_sequences(path: str | Path) -> list[list[int]]:
     """Each column is one sequence read top to bottom; an empty cell ends it."""
     p = Path(path)
-    with p.open(newline="", encoding="utf-8") as f:
+    with open_text(p) as f:
         rows = list(csv.reader(f))
     if len(rows) < 2:
         raise ValueError(f"{p}: no sequences")
@@ -87,7 +88,7 @@ def load_gesture_sequences(data_dir: str | Path) -> tuple[dict[str, list[list[in
     out, source = {}, {}
     for name, rel in SEQUENCE_FILES.items():
         f = root / rel
-        if not f.is_file():
+        if not csv_files(root, rel):
             raise FileNotFoundError(f"missing HMM training sequences: {f}")
         seqs = read_sequences(f)
         out[name] = [s for s in seqs if s != list(range(N_SEGMENT_LABELS))]
