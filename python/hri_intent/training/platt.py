@@ -41,7 +41,8 @@ def _sigmoid_objective(f: np.ndarray, t: np.ndarray, A: float, B: float) -> floa
 
 
 def fit_sigmoid(decision: np.ndarray, positive: np.ndarray, max_iter: int = 100) -> tuple[float, float]:
-    """(A, B) of P(positive | f) = 1 / (1 + exp(A f + B)) (Lin, Lin and Weng 2007, Algorithm 1).
+    """(A, B) of P(positive | f) = 1 / (1 + exp(A f + B)), by the Newton method
+    with backtracking of Lin, Lin and Weng (2007).
 
     ``decision``: decision values f; ``positive``: True where the sample is of
     the class whose probability is modelled.
