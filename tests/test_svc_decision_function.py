@@ -13,10 +13,9 @@ import pytest
 from hri_intent import _core
 from hri_intent.bundle import classifier_from_json
 from hri_intent.training.export import classifier_to_json
+from hri_intent.training.platt import platt_sigmoids
 from sklearn import datasets
 from sklearn.svm import SVC
-
-from .conftest import fit_quiet, quiet_svc
 
 
 def core_svc(ref: SVC, shape: str | None = None):
@@ -67,8 +66,8 @@ def test_decision_function_identical_to_sklearn(request, name, shape):
 
 def test_shape_survives_the_bundle_and_old_bundles_read_as_ovr(thesis_dir):
     X, y = thesis_segments(thesis_dir)
-    ref = fit_quiet(quiet_svc(C=10, gamma=0.01, probability=True, random_state=0), X, y)  # sklearn's default: ovr
-    obj = classifier_to_json(ref)
+    ref = SVC(C=10, gamma=0.01).fit(X, y)  # sklearn's default: ovr
+    obj = classifier_to_json(ref, platt_sigmoids(X, y, 10, 0.01))
     assert obj["decision_function_shape"] == "ovr"
     Q = queries(X, 3)
     np.testing.assert_allclose(classifier_from_json(obj).decision_function(Q), ref.decision_function(Q), rtol=0, atol=1e-9)
