@@ -14,7 +14,7 @@ from sklearn import datasets
 from sklearn.svm import SVC
 
 from hri_intent import _core
-from hri_intent.bundle import classifier_from_json, classifier_to_json
+from hri_intent.bundle import BundleError, classifier_from_json, classifier_to_json
 
 from .conftest import fit_quiet, quiet_svc
 
@@ -65,15 +65,19 @@ def test_decision_function_identical_to_sklearn(request, name, shape):
         np.testing.assert_array_equal(np.argmax(got, axis=1), np.argmax(want, axis=1))
 
 
-def test_shape_survives_the_bundle_and_old_bundles_read_as_ovr(thesis_dir):
+@pytest.mark.parametrize("shape", ["ovr", "ovo"])
+def test_shape_survives_the_bundle(thesis_dir, shape):
+    """'ovo' is written to the bundle; sklearn's default 'ovr' is not (bundles from before the key read as 'ovr')."""
     X, y = thesis_segments(thesis_dir)
-    ref = fit_quiet(quiet_svc(C=10, gamma=0.01, probability=True, random_state=0), X, y)  # sklearn's default: ovr
+    ref = fit_quiet(quiet_svc(C=10, gamma=0.01, probability=True, random_state=0, decision_function_shape=shape), X, y)
     obj = classifier_to_json(ref)
-    assert obj["decision_function_shape"] == "ovr"
+    assert obj.get("decision_function_shape") == (None if shape == "ovr" else "ovo")
+    core = classifier_from_json(obj)
+    assert core.decision_function_shape == shape
     Q = queries(X, 3)
-    np.testing.assert_allclose(classifier_from_json(obj).decision_function(Q), ref.decision_function(Q), rtol=0, atol=1e-9)
-    del obj["decision_function_shape"]  # a bundle written before the key existed
-    assert classifier_from_json(obj).decision_function_shape == "ovr"
+    np.testing.assert_allclose(core.decision_function(Q), ref.decision_function(Q), rtol=0, atol=1e-9)
+    with pytest.raises(BundleError, match="decision_function_shape"):
+        classifier_from_json({**obj, "decision_function_shape": "ovx"})
 
 
 def test_unknown_shape_is_a_clear_error():

@@ -61,7 +61,7 @@ def classifier_to_json(clf: Any) -> dict[str, Any]:
         if clf.kernel != "rbf":
             raise BundleError("only the RBF kernel is supported")
         # libsvm's internal convention (sklearn negates the public attributes for 2 classes).
-        return {
+        obj = {
             "type": "svc",
             "kernel": "rbf",
             "C": float(clf.C),
@@ -73,8 +73,10 @@ def classifier_to_json(clf: Any) -> dict[str, Any]:
             "intercept": np.asarray(clf._intercept_, dtype=float).tolist(),
             "prob_a": np.asarray(clf._probA, dtype=float).tolist(),
             "prob_b": np.asarray(clf._probB, dtype=float).tolist(),
-            "decision_function_shape": str(clf.decision_function_shape),
         }
+        if clf.decision_function_shape != "ovr":  # sklearn's default stays implicit (bundles before the key)
+            obj["decision_function_shape"] = str(clf.decision_function_shape)
+        return obj
     raise BundleError(f"cannot serialise a {name}")
 
 
@@ -155,7 +157,7 @@ def classifier_from_json(obj: Any, where: str = "classifier") -> Any:
             gamma = obj.get("gamma")
             if not isinstance(gamma, (int, float)) or isinstance(gamma, bool) or not math.isfinite(gamma) or gamma <= 0:
                 raise BundleError(f"{where}.gamma: expected a finite number > 0")
-            shape = obj.get("decision_function_shape", "ovr")  # absent in older bundles: sklearn's default
+            shape = obj.get("decision_function_shape", "ovr")  # absent: sklearn's default
             if shape not in ("ovr", "ovo"):
                 raise BundleError(f"{where}.decision_function_shape: expected 'ovr' or 'ovo'")
             return _core.SvcClassifier(sv, n_support, dual, intercept, prob_a, prob_b, classes, float(gamma), shape)
