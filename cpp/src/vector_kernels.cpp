@@ -287,7 +287,7 @@ __attribute__((target("avx2,fma"))) double exp1_avx2(double t) {
 #endif  // HRI_INTENT_X86_KERNELS
 
 #ifdef HRI_INTENT_NEON_KERNELS
-// ---- NEON: 2 lanes; 2^k built in the exponent bits, as AVX2.
+// ---- NEON: 2 lanes per register; 2^k built in the exponent bits, as AVX2.
 inline float64x2_t exp_neon(float64x2_t t) {
   t = vmaxq_f64(vdupq_n_f64(kMinArg), t);  // NaN in t stays NaN
   const float64x2_t k = vrndnq_f64(vmulq_f64(t, vdupq_n_f64(kLog2e)));  // to nearest, ties to even
@@ -300,22 +300,28 @@ inline float64x2_t exp_neon(float64x2_t t) {
   return vmulq_f64(p, vreinterpretq_f64_s64(bits));
 }
 
-inline float64x2_t dist2_neon(const RbfSupport& sv, std::ptrdiff_t i, const double* x) {
-  float64x2_t d2 = vdupq_n_f64(0.0);
+// Squared distances of the kRbfLanes = 8 support vectors from i on, in four
+// registers: one step of the feature loop (and its broadcast of x[c]) serves
+// all four, where the 4- and 8-lane sets need one register.
+inline void dist2_neon(const RbfSupport& sv, std::ptrdiff_t i, const double* x, float64x2_t d2[4]) {
+  for (int l = 0; l < 4; ++l) d2[l] = vdupq_n_f64(0.0);
   for (int c = 0; c < sv.n_features; ++c) {
-    const float64x2_t diff = vsubq_f64(vld1q_f64(sv.sv_t + c * sv.stride + i), vdupq_n_f64(x[c]));
-    d2 = vfmaq_f64(d2, diff, diff);
+    const float64x2_t xc = vdupq_n_f64(x[c]);
+    const double* s = sv.sv_t + c * sv.stride + i;
+    for (int l = 0; l < 4; ++l) {
+      const float64x2_t diff = vsubq_f64(vld1q_f64(s + 2 * l), xc);
+      d2[l] = vfmaq_f64(d2[l], diff, diff);
+    }
   }
-  return d2;
 }
 
 double weighted_sum_neon(const RbfSupport& sv, std::ptrdiff_t begin, std::ptrdiff_t end, const double* x,
                          double neg_gamma, const double* coef) {
   const float64x2_t ng = vdupq_n_f64(neg_gamma);
-  float64x2_t acc = vdupq_n_f64(0.0);
-  for (std::ptrdiff_t i = begin; i < end; i += 2) {
-    const float64x2_t k = exp_neon(vmulq_f64(dist2_neon(sv, i, x), ng));
-    acc = vfmaq_f64(acc, vld1q_f64(coef + i), k);
+  float64x2_t acc = vdupq_n_f64(0.0), d2[4];
+  for (std::ptrdiff_t i = begin; i < end; i += kRbfLanes) {
+    dist2_neon(sv, i, x, d2);
+    for (int l = 0; l < 4; ++l) acc = vfmaq_f64(acc, vld1q_f64(coef + i + 2 * l), exp_neon(vmulq_f64(d2[l], ng)));
   }
   return vaddvq_f64(acc);
 }
@@ -323,7 +329,11 @@ double weighted_sum_neon(const RbfSupport& sv, std::ptrdiff_t begin, std::ptrdif
 void values_neon(const RbfSupport& sv, std::ptrdiff_t begin, std::ptrdiff_t end, const double* x, double neg_gamma,
                  double* kv) {
   const float64x2_t ng = vdupq_n_f64(neg_gamma);
-  for (std::ptrdiff_t i = begin; i < end; i += 2) vst1q_f64(kv + (i - begin), exp_neon(vmulq_f64(dist2_neon(sv, i, x), ng)));
+  float64x2_t d2[4];
+  for (std::ptrdiff_t i = begin; i < end; i += kRbfLanes) {
+    dist2_neon(sv, i, x, d2);
+    for (int l = 0; l < 4; ++l) vst1q_f64(kv + (i - begin) + 2 * l, exp_neon(vmulq_f64(d2[l], ng)));
+  }
 }
 
 double exp1_neon(double t) { return vgetq_lane_f64(exp_neon(vdupq_n_f64(t)), 0); }
