@@ -90,7 +90,7 @@ if(HRI_INTENT_BUILD_PYTHON)
   if(NOT DEFINED SKBUILD_PROJECT_VERSION)
     set(SKBUILD_PROJECT_VERSION "0+unknown")
   endif()
-  pybind11_add_module(_core MODULE bindings/module.cpp bindings/bind_geometry.cpp
+  pybind11_add_module(_core MODULE bindings/module.cpp bindings/bind_config.cpp bindings/bind_geometry.cpp
   bindings/bind_classifiers.cpp bindings/bind_intent.cpp bindings/bind_gesture.cpp bindings/bind_pipeline.cpp)
   target_link_libraries(_core PRIVATE hri_intent_core)
   target_compile_definitions(_core PRIVATE HRI_INTENT_VERSION="${SKBUILD_PROJECT_VERSION}")

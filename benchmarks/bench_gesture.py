@@ -12,13 +12,12 @@ import math
 from pathlib import Path
 
 import numpy as np
-
 from _timing import median_us, require_bench_hooks
 from hri_intent import _core, load_bundle, read_thesis_recording
-from hri_intent.gesture_training import with_end
 from hri_intent.gestures import GestureDetector
+from hri_intent.training.gestures import with_end
 
-THESIS = Path(__file__).resolve().parents[2] / "shared" / "data" / "thesis"
+THESIS = Path(__file__).resolve().parents[1] / "data" / "thesis"  # the repository's copy (data/thesis/README.md)
 
 
 

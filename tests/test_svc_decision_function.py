@@ -14,7 +14,8 @@ from sklearn import datasets
 from sklearn.svm import SVC
 
 from hri_intent import _core
-from hri_intent.bundle import BundleError, classifier_from_json, classifier_to_json
+from hri_intent.bundle import BundleError, classifier_from_json
+from hri_intent.training.export import classifier_to_json
 
 from .conftest import fit_quiet, quiet_svc
 

@@ -3,7 +3,7 @@ from real thesis recordings, one after another with nobody in view between
 them, each followed by the person standing still for 3 s: a right wave (hi_r1), a right handshake (handshake_r2), a left wave
 (hi_r2 mirrored) and the first bows of bow.csv.
 
-    python tools/make_demo_recording.py ../shared/data/thesis
+    python tools/make_demo_recording.py data/thesis
 """
 
 from __future__ import annotations
@@ -12,9 +12,8 @@ import sys
 from pathlib import Path
 
 import numpy as np
-
-from hri_intent.recordings import read_thesis_recording
-from hri_intent.segment_annotation import mirror_joints
+from hri_intent.io.recordings import read_thesis_recording
+from hri_intent.training.segment_annotation import mirror_joints
 
 PARTS = [("hi_rigth_gesture/hi_r1.csv", False, None), ("handshake_rigth_gesture/handshake_r2.csv", False, None),
          ("hi_rigth_gesture/hi_r2.csv", True, None), ("bow_gesture/bow.csv", False, 200)]

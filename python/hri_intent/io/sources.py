@@ -1,0 +1,133 @@
+"""Frame sources: everything the live system reads becomes one :class:`Frame`.
+
+* a thesis CSV recording (one person, no face);
+* an OpenPose ``--write_json`` folder, optionally with an OpenFace 2
+  FeatureExtraction CSV for the face (matched by frame number: OpenFace's
+  ``frame`` is 1-based, the i-th JSON file in name order is frame i + 1);
+* a camera index, a video file or a folder of images, through the MediaPipe
+  front end (``pip install hri_intent[vision]``; see :mod:`hri_intent.vision`).
+
+Conventions: time in seconds from the start of the source; image size in
+pixels; joints BODY_25 (x_px, y_px, confidence), a missing joint (0, 0, 0);
+faces in the camera frame (x right, y down, z forward, metres).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Iterator
+
+import numpy as np
+
+from ..observations import (IMAGE_SUFFIXES, THESIS_IMAGE_SIZE, VIDEO_SUFFIXES, Frame, FrameSource, PersonObservation,
+                            RecordingError, SourceStats)
+from .openface import OpenFaceRow, read_openface_csv
+from .openpose import read_openpose_folder
+from .recordings import read_thesis_recording
+
+__all__ = ["thesis_csv_frames", "openpose_frames", "open_source"]
+
+
+def _present(j: np.ndarray) -> bool:
+    return bool(np.any((j[:, 0] != 0) | (j[:, 1] != 0)))
+
+
+def thesis_csv_frames(path: str | Path, stats: SourceStats | None = None) -> Iterator[Frame]:
+    """A thesis recording as frames; an all-zero row is a frame with nobody in it."""
+    rec = read_thesis_recording(path)
+    for i, (t, j) in enumerate(zip(rec.time_s, rec.joints)):
+        if stats is not None:
+            stats.frames += 1
+        people = (PersonObservation(joints=j.copy()),) if _present(j) else ()
+        yield Frame(float(t), THESIS_IMAGE_SIZE, people, i)
+
+
+def _attach_face(people: list[np.ndarray], row: OpenFaceRow | None, fx: float, size: tuple[int, int]) -> list[PersonObservation]:
+    """The face goes to the person whose nose is nearest the face (OpenFace
+    tracks one face): its landmark 30 when present, else the projection of the
+    head position with focal length ``fx`` px and the principal point at the
+    image centre."""
+    obs = [PersonObservation(joints=j) for j in people]
+    if row is None or row.face is None or not people:
+        return obs
+    if row.nose_px is not None:
+        at = np.asarray(row.nose_px, float)
+    else:
+        X = row.face.head_position_m
+        at = np.array([fx * X[0] / X[2] + size[0] / 2, fx * X[1] / X[2] + size[1] / 2])
+    best, best_d = -1, np.inf
+    for k, j in enumerate(people):
+        pts = [j[i, :2] for i in (0, 15, 16, 17, 18, 1) if j[i, 0] != 0 or j[i, 1] != 0]
+        if not pts:
+            continue
+        d = float(np.hypot(*(pts[0] - at)))
+        if d < best_d:
+            best, best_d = k, d
+    if best >= 0:
+        obs[best] = PersonObservation(face=row.face, joints=people[best])
+    return obs
+
+
+def openpose_frames(folder: str | Path, fps: float = 30.0, openface_csv: str | Path | None = None,
+                    image_size: tuple[int, int] = THESIS_IMAGE_SIZE, fx: float = 500.0,
+                    stats: SourceStats | None = None, match: str = "frame") -> Iterator[Frame]:
+    """An OpenPose folder as frames (unreadable files are skipped and counted in ``stats``).
+
+    ``match``: how OpenFace rows meet OpenPose frames: ``"frame"`` (OpenFace
+    frame number = file index + 1) or ``"timestamp"`` (the OpenFace row whose
+    ``timestamp`` is nearest the frame's time index / fps, within half a frame).
+    """
+    if match not in ("frame", "timestamp"):
+        raise ValueError(f"match must be 'frame' or 'timestamp', got {match!r}")
+    frames, errors = read_openpose_folder(folder, fps=fps, on_error="skip")
+    faces = read_openface_csv(openface_csv) if openface_csv is not None else {}
+    if match == "timestamp" and faces:
+        rows = sorted((r for r in faces.values() if np.isfinite(r.timestamp_s)), key=lambda r: r.timestamp_s)
+        ts = np.array([r.timestamp_s for r in rows])
+        by_index = {}
+        for f in frames:
+            k = int(np.searchsorted(ts, f.t))
+            near = [i for i in (k - 1, k) if 0 <= i < len(ts)]  # the rows on either side of t
+            best = min(near, key=lambda i: abs(ts[i] - f.t)) if near else None
+            if best is not None and abs(ts[best] - f.t) <= 0.5 / fps:
+                by_index[f.index + 1] = rows[best]
+        faces = by_index
+    if stats is not None:
+        stats.skipped.extend(errors)
+        stats.faces_failed += sum(1 for r in faces.values() if r.face is None)
+    for f in frames:
+        if stats is not None:
+            stats.frames += 1
+        people = [j for j in f.people if _present(j)]
+        yield Frame(f.t, image_size, tuple(_attach_face(people, faces.get(f.index + 1), fx, image_size)), f.index)
+
+
+def open_source(spec: str | Path, *, fps: float = 30.0, openface_csv: str | Path | None = None,
+                openface_match: str = "frame", stats: SourceStats | None = None, **vision_options) -> FrameSource:
+    """Frames from whatever ``spec`` names: a camera index ("0"), a video
+    file, a folder of images, an OpenPose JSON folder or a thesis CSV; use it
+    in a ``with`` block to close what it opens (see :class:`FrameSource`)."""
+    s = str(spec)
+    if s.isdigit():
+        from ..vision.sources import camera_frames
+
+        return FrameSource(camera_frames(int(s), stats=stats, **vision_options))
+    p = Path(s)
+    if p.is_dir():
+        if any(p.glob("*.json")):
+            return FrameSource(openpose_frames(p, fps=fps, openface_csv=openface_csv, stats=stats, match=openface_match))
+        if any(f.suffix.lower() in IMAGE_SUFFIXES for f in p.iterdir()):
+            from ..vision.sources import image_folder_frames
+
+            return FrameSource(image_folder_frames(p, fps=fps, stats=stats, **vision_options))
+        raise RecordingError(f"{p}: a folder with neither OpenPose *.json files nor images")
+    if not p.exists() and not p.with_name(p.name + ".gz").is_file():  # x.csv may be stored as x.csv.gz
+        raise RecordingError(f"source not found: {p}")
+    if p.name.lower().endswith((".csv", ".csv.gz")):
+        return FrameSource(thesis_csv_frames(p, stats=stats))
+    if p.suffix.lower() in VIDEO_SUFFIXES or p.suffix.lower() in IMAGE_SUFFIXES:
+        from ..vision.sources import video_frames
+
+        return FrameSource(video_frames(p, stats=stats, **vision_options))
+    raise RecordingError(f"{p}: unknown source type (expected a camera index, video, image folder, "
+                         "OpenPose JSON folder or thesis CSV)")

@@ -1,0 +1,177 @@
+"""The whole system a robot runs (thesis Ch. 4, Fig. 4.4-4.6): frames in;
+per person a stable id, potential intent, engagement and gestures; the
+robot's behaviour out, and every step as an event.
+
+Per frame: the tracker gives each skeleton an id (people without a skeleton
+but with a face keep the face's slot); the potential-intent detector scores
+everyone; engagement smooths it with hysteresis; a person's gestures are
+analysed only while that person is engaged (the thesis's gate; ``gate="open"``
+forces it open for everybody seen); the behaviour serves one partner, the
+engaged person with the highest fused score, until that person leaves or
+disengages.
+
+Events are the typed dataclasses of :mod:`.events` (``type``, ``t`` in s,
+``person``): ``person_appeared``, ``person_left``, ``intent_changed``
+(``intent``, ``score`` = fused score or None, ``state``), ``gesture``
+(``label``, ``score``, ``start_s``, ``end_s``), ``robot_action``
+(``action``, ``args``); ``event.to_dict()`` is the JSON line.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Iterable, Iterator
+
+import numpy as np
+
+from .. import _core
+from ..bundle import load_bundle
+from ..config import SystemConfig
+from ..detector import IntentResult, PotentialIntentDetector, observation_arrays, results_from_arrays
+from ..gestures import GestureDetector, GestureEvent
+from ..observations import Frame
+from .engagement import EngagementState, state_from_core
+from .events import Event, GestureDetected, IntentChanged, PersonAppeared, PersonLeft, RobotAction, score_or_none
+from .robot import Behaviour, ConsoleRobot, Robot
+from .tracker import PersonTracker
+
+__all__ = ["SystemConfig", "PersonState", "InteractionSystem"]
+
+
+@dataclass
+class PersonState:
+    pid: int
+    first_t: float
+    last_t: float
+    engaged: bool = False
+    state: EngagementState = EngagementState.UNKNOWN
+    intent: IntentResult | None = None
+    joints: np.ndarray | None = None
+    last_gesture: GestureEvent | None = None
+
+
+class InteractionSystem:
+    """Feed it :class:`~hri_intent.observations.Frame` objects in time order.
+
+    The per-person work (potential intent, engagement, gesture streams) runs
+    in the core (``hri_intent._core.Pipeline``); ids come from the tracker
+    here and the behaviour runs here.
+    """
+
+    def __init__(self, bundle: str | Path | dict | None = None, config: SystemConfig | None = None,
+                 robot: Robot | None = None):
+        self.config = (config or SystemConfig()).validate()
+        b = bundle if isinstance(bundle, dict) else load_bundle(bundle)
+        self.intent = PotentialIntentDetector(b, self.config.intent)
+        self.gestures = GestureDetector(b, self.config.gestures)
+        e = self.config.engagement
+        self.pipeline = _core.Pipeline(self.intent.model, self.gestures.classifier, _core.PipelineConfig(
+            engagement=e.core(), gate_open=self.config.gate == "open", person_unseen_s=self.config.person_unseen_s,
+            max_people=self.config.max_skeletons))
+        self.robot = robot if robot is not None else ConsoleRobot()
+        self.behaviour = Behaviour(self.robot, self.config.behaviour)
+        self.tracker = PersonTracker(max_unseen_s=self.config.person_unseen_s)
+        self.people: dict[int, PersonState] = {}
+        self.t = 0.0
+        self.frames = 0
+        self.skipped_frames = 0  # frames with a non-finite or backward timestamp
+
+    # ------------------------------------------------------------ helpers
+    def _engaged(self, pid: int) -> bool:
+        return self.config.gate == "open" or self.people[pid].engaged
+
+    def partner(self) -> int | None:
+        """The person the robot serves: the current one while engaged, else the best-scored engaged one."""
+        cur = self.behaviour.person
+        if cur is not None and cur in self.people and self._engaged(cur):
+            return cur
+        best, best_score = None, -math.inf
+        for pid, st in sorted(self.people.items()):
+            if not self._engaged(pid):
+                continue
+            s = st.intent.fused if st.intent is not None and math.isfinite(st.intent.fused) else 0.0
+            if s > best_score:
+                best, best_score = pid, s
+        return best
+
+    def _robot_events(self, t: float, actions: list[tuple[str, tuple]]) -> list[Event]:
+        return [RobotAction(t, self.behaviour.person, a, tuple(args)) for a, args in actions]
+
+    def _gesture_event(self, e: GestureEvent, t: float) -> GestureDetected:
+        return GestureDetected(t, e.person, e.label, score_or_none(e.score), round(e.start_s, 3), round(e.end_s, 3), e.rule)
+
+    def _core_events(self, evs: list[dict], gestures: list[GestureEvent]) -> list[Event]:
+        out: list[Event] = []
+        for e in evs:
+            kind, t, pid = e["type"], e["t"], e["person"]
+            if kind == "person_appeared":
+                self.people[pid] = PersonState(pid, t, t)
+                out.append(PersonAppeared(t, pid))
+                if self.config.gate == "open":
+                    out.append(IntentChanged(t, pid, True, None, "gate_open"))
+            elif kind == "person_left":
+                st = self.people.pop(pid, None)
+                out.append(PersonLeft(t, pid, round(st.last_t - st.first_t, 3) if st is not None else None))
+            elif kind == "intent_changed":
+                out.append(IntentChanged(t, pid, e["intent"], score_or_none(e["score"]),
+                                         state_from_core(e["state"]).value))
+            else:  # the core reports recognised gestures only (never the no-gesture model)
+                g = self.gestures.event_from_result(pid, e["gesture"])
+                gestures.append(g)
+                if pid in self.people:
+                    self.people[pid].last_gesture = g
+        return out
+
+    # ------------------------------------------------------------ the loop
+    def step(self, frame: Frame) -> list[Event]:
+        """One frame in; the events it caused out (in order)."""
+        t = float(frame.t_s)
+        if not math.isfinite(t) or (self.frames > 0 and t <= self.t):
+            self.skipped_frames += 1
+            return []
+        self.t, self.frames = t, self.frames + 1
+        people = [p for p in frame.people if p.joints is not None][: self.config.max_skeletons]
+        ids = self.tracker.update(t, [np.asarray(p.joints, float) for p in people])
+        scores, evs = self.pipeline.step(t, np.asarray(ids, np.int32), observation_arrays(people))
+        gestures: list[GestureEvent] = []
+        events = self._core_events(evs, gestures)
+        results = results_from_arrays(scores, len(people))
+        for pid, r, obs in zip(ids, results, people):
+            st = self.people.get(pid)
+            if st is None:
+                continue
+            st.last_t, st.intent, st.joints = t, r, obs.joints
+            eng = self.pipeline.engagement(pid)
+            if eng is not None:
+                st.engaged, st.state = eng[0], state_from_core(eng[1])
+        events.extend(self._gesture_event(g, t) for g in gestures)
+        events.extend(self._drive(t, gestures))
+        return events
+
+    def _drive(self, t: float, gestures: list[GestureEvent]) -> list[Event]:
+        partner = self.partner()
+        mine = [g for g in gestures if g.person == partner]
+        acts = self.behaviour.step(t, partner, mine[-1].label if mine else None)
+        return self._robot_events(t, acts)
+
+    def finish(self, settle_s: float | None = None) -> list[Event]:
+        """End of the source: classify the movements in progress, then let the
+        robot finish its behaviour (time advanced by at most ``settle_s``)."""
+        gestures: list[GestureEvent] = []
+        events = self._core_events(self.pipeline.finish(), gestures)
+        events.extend(self._gesture_event(g, self.t) for g in gestures)
+        events.extend(self._drive(self.t, gestures))
+        c = self.config.behaviour
+        horizon = self.t + (settle_s if settle_s is not None else c.touch_timeout_s + c.shake_s + c.hold_s)
+        t = self.t
+        while self.behaviour.state == Behaviour.DO_GESTURE and t < horizon:
+            t = min(horizon, t + 0.1)
+            events.extend(self._robot_events(t, self.behaviour.step(t, self.behaviour.person)))
+        return events
+
+    def run(self, frames: Iterable[Frame]) -> Iterator[Event]:
+        for f in frames:
+            yield from self.step(f)
+        yield from self.finish()
