@@ -10,12 +10,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from sklearn import datasets
-from sklearn.svm import SVC
-
 from hri_intent import _core
 from hri_intent.bundle import BundleError, classifier_from_json
 from hri_intent.training.export import classifier_to_json
+from sklearn import datasets
+from sklearn.svm import SVC
 
 from .conftest import fit_quiet, quiet_svc
 
@@ -67,16 +66,17 @@ def test_decision_function_identical_to_sklearn(request, name, shape):
 
 
 @pytest.mark.parametrize("shape", ["ovr", "ovo"])
-def test_shape_survives_the_bundle(thesis_dir, shape):
-    """'ovo' is written to the bundle; sklearn's default 'ovr' is not (bundles from before the key read as 'ovr')."""
+def test_shape_survives_the_bundle_and_old_bundles_read_as_ovr(thesis_dir, shape):
     X, y = thesis_segments(thesis_dir)
     ref = fit_quiet(quiet_svc(C=10, gamma=0.01, probability=True, random_state=0, decision_function_shape=shape), X, y)
     obj = classifier_to_json(ref)
-    assert obj.get("decision_function_shape") == (None if shape == "ovr" else "ovo")
+    assert obj["decision_function_shape"] == shape
     core = classifier_from_json(obj)
     assert core.decision_function_shape == shape
     Q = queries(X, 3)
     np.testing.assert_allclose(core.decision_function(Q), ref.decision_function(Q), rtol=0, atol=1e-9)
+    old = {k: v for k, v in obj.items() if k != "decision_function_shape"}  # a bundle written before the key existed
+    assert classifier_from_json(old).decision_function_shape == "ovr"
     with pytest.raises(BundleError, match="decision_function_shape"):
         classifier_from_json({**obj, "decision_function_shape": "ovx"})
 

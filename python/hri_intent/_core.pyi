@@ -809,4 +809,4 @@ MEASURED_POSTURE: int = 4
 PART_LEFT_ARM: int = 2
 PART_RIGHT_ARM: int = 1
 PART_TRUNK: int = 4
-__version__: str = '0.1.0'
+__version__: str = '0+unknown'

@@ -32,7 +32,7 @@ def classifier_to_json(clf: Any) -> dict[str, Any]:
         if clf.kernel != "rbf":
             raise BundleError("only the RBF kernel is supported")
         # libsvm's internal convention (sklearn negates the public attributes for 2 classes).
-        obj = {
+        return {
             "type": "svc",
             "kernel": "rbf",
             "C": float(clf.C),
@@ -44,10 +44,8 @@ def classifier_to_json(clf: Any) -> dict[str, Any]:
             "intercept": np.asarray(clf._intercept_, dtype=float).tolist(),
             "prob_a": np.asarray(clf._probA, dtype=float).tolist(),
             "prob_b": np.asarray(clf._probB, dtype=float).tolist(),
+            "decision_function_shape": str(clf.decision_function_shape),
         }
-        if clf.decision_function_shape != "ovr":  # sklearn's default stays implicit (bundles before the key)
-            obj["decision_function_shape"] = str(clf.decision_function_shape)
-        return obj
     raise BundleError(f"cannot serialise a {name}")
 
 
