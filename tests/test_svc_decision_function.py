@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from hri_intent import _core
-from hri_intent.bundle import classifier_from_json
+from hri_intent.bundle import BundleError, classifier_from_json
 from hri_intent.training.export import classifier_to_json
 from hri_intent.training.platt import platt_sigmoids
 from sklearn import datasets
@@ -64,15 +64,20 @@ def test_decision_function_identical_to_sklearn(request, name, shape):
         np.testing.assert_array_equal(np.argmax(got, axis=1), np.argmax(want, axis=1))
 
 
-def test_shape_survives_the_bundle_and_old_bundles_read_as_ovr(thesis_dir):
+@pytest.mark.parametrize("shape", ["ovr", "ovo"])
+def test_shape_survives_the_bundle_and_old_bundles_read_as_ovr(thesis_dir, shape):
     X, y = thesis_segments(thesis_dir)
-    ref = SVC(C=10, gamma=0.01).fit(X, y)  # sklearn's default: ovr
+    ref = SVC(C=10, gamma=0.01, decision_function_shape=shape).fit(X, y)
     obj = classifier_to_json(ref, platt_sigmoids(X, y, 10, 0.01))
-    assert obj["decision_function_shape"] == "ovr"
+    assert obj.get("decision_function_shape", "ovr") == shape
+    core = classifier_from_json(obj)
+    assert core.decision_function_shape == shape
     Q = queries(X, 3)
-    np.testing.assert_allclose(classifier_from_json(obj).decision_function(Q), ref.decision_function(Q), rtol=0, atol=1e-9)
-    del obj["decision_function_shape"]  # a bundle written before the key existed
-    assert classifier_from_json(obj).decision_function_shape == "ovr"
+    np.testing.assert_allclose(core.decision_function(Q), ref.decision_function(Q), rtol=0, atol=1e-9)
+    old = {k: v for k, v in obj.items() if k != "decision_function_shape"}  # a bundle written before the key existed
+    assert classifier_from_json(old).decision_function_shape == "ovr"
+    with pytest.raises(BundleError, match="decision_function_shape"):
+        classifier_from_json({**obj, "decision_function_shape": "ovx"})
 
 
 def test_unknown_shape_is_a_clear_error():
