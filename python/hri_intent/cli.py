@@ -1,4 +1,4 @@
-"""Command line: ``hri-intent train | demo | info``."""
+"""Command line: ``hri-intent train | demo | run | gestures | info | evaluate``."""
 
 from __future__ import annotations
 
@@ -246,6 +246,10 @@ def main(argv: list[str] | None = None) -> int:
     i = sub.add_parser("info", help="describe a model bundle")
     i.add_argument("--model", type=Path)
     i.set_defaults(fn=_cmd_info)
+
+    from .evaluate_cli import add_evaluate_parser
+
+    add_evaluate_parser(sub)
 
     args = ap.parse_args(argv)
     try:

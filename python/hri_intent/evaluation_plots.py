@@ -47,7 +47,7 @@ def confusion_png(summary: dict, title: str, path: Path) -> None:
     keep_c = [j for j in range(len(c["columns"])) if counts[:, j].sum() or c["columns"][j] == "missed"
               or c["columns"][j] in [c["rows"][i] for i in keep_r]]
     m = counts[np.ix_(keep_r, keep_c)]
-    fig, ax = plt.subplots(figsize=(1.0 + 0.9 * len(keep_c), 1.0 + 0.6 * len(keep_r)))
+    fig, ax = plt.subplots(figsize=(max(5.0, 1.6 + 0.9 * len(keep_c)), 1.4 + 0.6 * len(keep_r)))
     rows = m.sum(axis=1, keepdims=True)
     ax.imshow(np.where(rows > 0, m / np.maximum(rows, 1), 0), cmap="Blues", vmin=0, vmax=1)
     for i in range(m.shape[0]):
@@ -57,7 +57,7 @@ def confusion_png(summary: dict, title: str, path: Path) -> None:
     ax.set_yticks(range(len(keep_r)), [c["rows"][i] for i in keep_r])
     ax.set_xlabel("reported")
     ax.set_ylabel("true")
-    ax.set_title(title, fontsize=9)
+    ax.set_title(title.replace(", ", "\n", 1), fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

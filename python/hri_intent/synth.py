@@ -62,7 +62,7 @@ CONFIDENCE = np.array([0.88, 0.75, 0.62, 0.7, 0.68, 0.62, 0.7, 0.68, 0.45, 0.4, 
 # Wrist targets of the right arm relative to the right shoulder (trunk frame, S).
 # The left arm uses the same targets reflected (x -> -x).
 REST = (-0.14, 1.36, -0.1)  # arm hanging, nearly straight
-WAVE = (-0.9, -0.45, -0.1)  # forearm up, elbow out near shoulder height
+WAVE = (-0.85, -0.8, -0.1)  # forearm up, elbow out near shoulder height
 HANDSHAKE = (-0.3, 0.05, -0.9)  # hand held out towards the camera
 PRAY = (0.45, 0.55, -0.55)  # wrists at the chest's midline, in front
 SCRATCH = (0.25, -0.95, -0.05)
@@ -333,11 +333,13 @@ class _Figure:
             s.move(self.d(1.0), yaw=[yaw])
 
 
-def _sway(s: _Script, duration_s: float) -> None:
-    """Postural sway of a standing person: ~1 cm at 0.2 Hz over the whole script."""
-    now, s.t = s.t, 0.0
-    s.osc("root", duration_s + 1.0, 5.0, [0.01, 0.003, 0.0], 0.5)
-    s.t = now
+def _sway(s: _Script, duration_s: float, sway_m: float) -> None:
+    """Postural sway of a standing person: ``sway_m`` sideways (a third of it
+    up and down) at 0.2 Hz over the whole script."""
+    if sway_m:
+        now, s.t = s.t, 0.0
+        s.osc("root", duration_s + 1.0, 5.0, [sway_m, sway_m / 3, 0.0], 0.5)
+        s.t = now
 
 
 def _figure_setup(camera: Camera, shoulder_width_px: float | None, distance_m: float, position_px, scale: float):
@@ -390,14 +392,16 @@ def _capture(name: str, fig: _Figure, duration_s: float, camera: Camera, f: floa
 
 def gesture(label: str, repetitions: int = 1, *, rest_s: float = 2.5, lead_s: float = 2.0, tail_s: float = 2.0,
             speed: float = 1.0, amplitude: float = 1.0, shoulder_width_px: float | None = 180.0, distance_m: float = 1.5,
-            position_px: tuple[float, float] | None = None, scale: float = 1.0, lower: bool = True,
+            position_px: tuple[float, float] | None = None, scale: float = 1.0, lower: bool = True, sway_m: float = 0.01,
             camera: Camera = Camera(), capture: Capture = Capture()) -> Sequence:
     """``repetitions`` of one gesture with rests (``rest_s`` +-30 %) between them.
 
     ``shoulder_width_px`` is the body's size in the image at ``distance_m``
     (None: from ``camera.focal_px * scale``); ``position_px`` is the neck's
     pixel at rest (default: centred, 0.4 of the height); ``speed`` divides
-    every duration, ``amplitude`` scales swings, bow depth and shake.
+    every duration, ``amplitude`` scales swings, bow depth and shake;
+    ``lower=False`` keeps the last repetition's arm up (as ``hi_r1.csv``
+    ends); ``sway_m`` is the postural sway (m, 0.2 Hz).
     """
     if repetitions < 1:
         raise ValueError("repetitions must be >= 1")
@@ -410,13 +414,13 @@ def gesture(label: str, repetitions: int = 1, *, rest_s: float = 2.5, lead_s: fl
             fig.s.hold(rest_s * float(rng.uniform(0.7, 1.3)))
         fig.gesture(label, lower=lower or k < repetitions - 1)
     fig.s.hold(tail_s)
-    _sway(fig.s, fig.s.t)
+    _sway(fig.s, fig.s.t, sway_m)
     return _capture(label, fig, fig.s.t, camera, f, capture)
 
 
 def scene(name: str, duration_s: float = 60.0, *, speed: float = 1.0, amplitude: float = 1.0,
           shoulder_width_px: float | None = 180.0, distance_m: float = 1.5, position_px: tuple[float, float] | None = None,
-          scale: float = 1.0, camera: Camera = Camera(), capture: Capture = Capture()) -> Sequence:
+          scale: float = 1.0, sway_m: float = 0.01, camera: Camera = Camera(), capture: Capture = Capture()) -> Sequence:
     """A non-gesture scene lasting ``duration_s``: the activity repeated with
     standing pauses (1-3 s) between bouts. ``walk`` goes back and forth
     across the view at 3 m (``walk_towards``: between 1.8 and 4.2 m)."""
@@ -434,5 +438,5 @@ def scene(name: str, duration_s: float = 60.0, *, speed: float = 1.0, amplitude:
         while fig.s.t < duration_s:
             fig.activity(name)
             fig.s.hold(float(rng.uniform(1.0, 3.0)))
-    _sway(fig.s, duration_s)
+    _sway(fig.s, duration_s, sway_m)
     return _capture(name, fig, duration_s, camera, f, capture)

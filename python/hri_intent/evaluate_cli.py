@@ -1,0 +1,90 @@
+"""``hri-intent evaluate``: the gesture detector on labelled recordings
+(leave-one-recording-out) and on synthetic non-gesture scenes."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+__all__ = ["STANDARD_PERTURBATIONS", "add_evaluate_parser"]
+
+STANDARD_PERTURBATIONS = ("none", "fps=30", "jitter=3", "missing=0.1", "mirror", "crop=hips")
+
+
+def add_evaluate_parser(subparsers) -> argparse.ArgumentParser:
+    e = subparsers.add_parser("evaluate", help="gesture recall / precision on labelled recordings, leave-one-recording-out",
+                              description="Run the gesture detector over labelled recordings (thesis gesture folders or "
+                                          "--annotations), each with the segment classifier refit without it.")
+    e.add_argument("dirs", nargs="*", type=Path, help="thesis gesture folders / recordings (label from the folder name)")
+    e.add_argument("--annotations", type=Path, help='JSON {"recordings": [{"path", "label", "repetitions": [[start_s, end_s]]}]}')
+    e.add_argument("--perturb", action="append", metavar="SPEC",
+                   help="fps=R,jitter=S,missing=F,mirror,crop=hips (any subset; repeat for several runs; default none)")
+    e.add_argument("--standard", action="store_true", help="the standard perturbation set: " + " | ".join(STANDARD_PERTURBATIONS))
+    e.add_argument("--report", type=Path, help="write the full JSON report here")
+    e.add_argument("--plots", type=Path, help="write confusion matrix, timeline and repetition PNGs into this folder")
+    e.add_argument("--thesis", action="store_true", help="thesis-compatible detector (published segment table, not refit)")
+    e.add_argument("--model", type=Path, help="bundle JSON (default: shipped)")
+    e.add_argument("--no-loro", action="store_true", help="test with the bundle as it is (its classifier saw the thesis recordings)")
+    e.add_argument("--seed", type=int, default=0, help="seed of the jitter / missing-joint noise")
+    e.add_argument("--synthetic-negatives", action="store_true",
+                   help="also: false gestures per minute on synthetic standing / walking / turning (3 px jitter) and "
+                        "held-out synthetic prays and bows with the hips out of view")
+    e.add_argument("--minutes", type=float, default=2.0, help="minutes of each synthetic scene per seed (2 seeds)")
+    e.set_defaults(fn=_cmd_evaluate)
+    return e
+
+
+def _cmd_evaluate(args: argparse.Namespace) -> int:
+    from . import evaluation as ev
+    from .perturb import parse_perturbation
+
+    if not args.dirs and args.annotations is None and not args.synthetic_negatives:
+        print("hri-intent: error: give recordings / folders, --annotations or --synthetic-negatives", file=sys.stderr)
+        return 2
+    if args.minutes <= 0:
+        print("hri-intent: error: --minutes must be > 0", file=sys.stderr)
+        return 2
+    specs = list(STANDARD_PERTURBATIONS) if args.standard else []
+    specs += [s for s in (args.perturb or []) if s not in specs]
+    perts = [parse_perturbation(s) for s in (specs or ["none"])]
+    try:
+        if args.plots is not None:
+            from .evaluation_plots import _pyplot
+
+            _pyplot()  # fail before the work, not after
+        report: dict = {}
+        recs = []
+        if args.dirs or args.annotations is not None:
+            recs = ev.load_labelled(args.dirs, args.annotations)
+            report = ev.evaluate_recordings(recs, perts, bundle_path=args.model, thesis=args.thesis, loro=not args.no_loro,
+                                            seed=args.seed)
+            print(f"{report['mode']} mode, {'leave-one-recording-out' if report['leave_one_recording_out'] else 'no hold-out'}; "
+                  f"{len(recs)} recording(s); recall / precision per gesture and perturbation:")
+            print(ev.format_table(report))
+        if args.synthetic_negatives:
+            neg = ev.synthetic_negatives(minutes=args.minutes, bundle_path=args.model, thesis=args.thesis)
+            held = ev.synthetic_held_out(bundle_path=args.model, thesis=args.thesis)
+            report["synthetic_negatives"] = neg
+            report["synthetic_held_out"] = held
+            print("synthetic non-gesture scenes, 3 px jitter: false gestures per minute")
+            for name, r in neg.items():
+                print(f"  {name:14s} {r['per_minute']:5.2f}  ({r['false_gestures']} in {r['minutes']:.1f} min{': ' + ', '.join(r['labels']) if r['labels'] else ''})")
+            print("held-out synthetic gestures, hips out of view, 3 px jitter: recall / precision")
+            for g, m in held["per_gesture"].items():
+                if m["repetitions"] or m["events"]:
+                    print(f"  {g:14s} {ev._fmt(m['recall'])} / {ev._fmt(m['precision'])}  ({m['right']} of {m['repetitions']}, {m['events']} events)")
+        if args.report:
+            args.report.write_text(json.dumps(report, indent=1) + "\n", encoding="utf-8")
+            print(f"wrote {args.report}", file=sys.stderr)
+        if args.plots is not None and report.get("perturbations"):
+            from .evaluation_plots import write_plots
+
+            for p in write_plots(report, recs, args.plots):
+                print(f"wrote {p}", file=sys.stderr)
+    except ImportError as e:
+        msg = str(e) if "pip install" in str(e) else f"{e}; evaluate needs the train extra: pip install 'hri_intent[train]'"
+        print(f"hri-intent: error: {msg}", file=sys.stderr)
+        return 2
+    return 0
