@@ -28,6 +28,7 @@ def add_evaluate_parser(subparsers) -> argparse.ArgumentParser:
     e.add_argument("--model", type=Path, help="bundle JSON (default: shipped)")
     e.add_argument("--no-loro", action="store_true", help="test with the bundle as it is (its classifier saw the thesis recordings)")
     e.add_argument("--seed", type=int, default=0, help="seed of the jitter / missing-joint noise")
+    e.add_argument("--repeats", type=int, default=1, help="runs of each random perturbation (jitter, missing), pooled")
     e.add_argument("--synthetic-negatives", action="store_true",
                    help="also: false gestures per minute on synthetic standing / walking / turning (3 px jitter) and "
                         "held-out synthetic prays and bows with the hips out of view")
@@ -43,8 +44,8 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
     if not args.dirs and args.annotations is None and not args.synthetic_negatives:
         print("hri-intent: error: give recordings / folders, --annotations or --synthetic-negatives", file=sys.stderr)
         return 2
-    if args.minutes <= 0:
-        print("hri-intent: error: --minutes must be > 0", file=sys.stderr)
+    if args.minutes <= 0 or args.repeats < 1:
+        print("hri-intent: error: --minutes must be > 0 and --repeats >= 1", file=sys.stderr)
         return 2
     specs = list(STANDARD_PERTURBATIONS) if args.standard else []
     specs += [s for s in (args.perturb or []) if s not in specs]
@@ -59,10 +60,12 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
         if args.dirs or args.annotations is not None:
             recs = ev.load_labelled(args.dirs, args.annotations)
             report = ev.evaluate_recordings(recs, perts, bundle_path=args.model, thesis=args.thesis, loro=not args.no_loro,
-                                            seed=args.seed)
+                                            seed=args.seed, repeats=args.repeats)
             print(f"{report['mode']} mode, {'leave-one-recording-out' if report['leave_one_recording_out'] else 'no hold-out'}; "
-                  f"{len(recs)} recording(s); recall / precision per gesture and perturbation:")
+                  f"{len(recs)} recording(s), {args.repeats} run(s) of each random perturbation; recall / precision per "
+                  "gesture and perturbation (mirror: the same repetitions seen with the other arm):")
             print(ev.format_table(report))
+            print(ev.format_latency(report))
         if args.synthetic_negatives:
             neg = ev.synthetic_negatives(minutes=args.minutes, bundle_path=args.model, thesis=args.thesis)
             held = ev.synthetic_held_out(bundle_path=args.model, thesis=args.thesis)

@@ -53,7 +53,7 @@ from .synth import Repetition
 
 __all__ = ["FOLDER_LABELS", "LabelledRecording", "find_recordings", "read_annotations", "locate_repetitions",
            "match_events", "summarise", "evaluate_recordings", "synthetic_negatives", "synthetic_held_out",
-           "format_table"]
+           "format_table", "format_latency"]
 
 FOLDER_LABELS = {
     "hi_rigth_gesture": "wave_right",
@@ -445,8 +445,10 @@ def _swap_side(label: str) -> str:
 
 def evaluate_recordings(recs: list[LabelledRecording], perturbations: list[perturb.Perturbation], *,
                         bundle_path: str | Path | None = None, tables: dict | None = None, thesis: bool = False,
-                        loro: bool = True, seed: int = 0) -> dict:
-    """Every recording (fold) under every perturbation; the report dict."""
+                        loro: bool = True, seed: int = 0, repeats: int = 1) -> dict:
+    """Every recording (fold) under every perturbation; the report dict.
+    Random perturbations (jitter, missing) run ``repeats`` times with
+    different noise, pooled."""
     from .bundle import default_bundle_path
     from .gestures import GestureDetector, GestureSettings
     from .thesis_data import bundled_feature_tables_path, load_feature_tables
@@ -466,10 +468,11 @@ def evaluate_recordings(recs: list[LabelledRecording], perturbations: list[pertu
                               "perturbations": {}}
     for p in perturbations:
         results = []
-        for n, f in enumerate(folds):
+        runs = repeats if (p.jitter_px or p.missing) else 1
+        for n, f in ((n, f) for _ in range(runs) for n, f in enumerate(folds)):
             a, b = f.frames
             t, j = f.rec.time_s[a:b], f.rec.joints[a:b]
-            t, j = perturb.apply(p, t, j, np.random.default_rng([seed, n]))
+            t, j = perturb.apply(p, t, j, np.random.default_rng([seed, n, len(results) // len(folds)]))
             reps = [r for r in f.rec.repetitions if t[0] <= r.start_s and r.end_s <= t[-1] + 1e-9]
             if p.mirror:
                 reps = [Repetition(_swap_side(r.label), r.start_s, r.end_s, r.recognisable_s) for r in reps]
@@ -477,7 +480,7 @@ def evaluate_recordings(recs: list[LabelledRecording], perturbations: list[pertu
             results.append({"recording": str(f.rec.path), "held_out": f.held_out, "span_s": [round(float(t[0]), 2), round(float(t[-1]), 2)],
                             "repetitions": [r.__dict__ for r in reps], "events": [e.to_json() for e in events],
                             "matches": _score_fold(reps, events)})
-        report["perturbations"][p.name] = {**summarise(results), "folds": results}
+        report["perturbations"][p.name] = {**summarise(results), "runs": runs, "folds": results}
     return report
 
 
@@ -533,23 +536,40 @@ def _fmt(v, pct=False):
 
 
 def format_table(report: dict) -> str:
-    """Recall / precision per gesture (rows) and perturbation (columns)."""
+    """Recall / precision per gesture (rows, as recorded) and perturbation
+    (columns); in a mirrored column the row's gesture is seen with the other
+    arm, so the cell is the other side's figure (wave_right row: wave_left)."""
     perts = list(report["perturbations"])
-    present_g = [g for g in GESTURE_NAMES if any(report["perturbations"][p]["per_gesture"][g]["repetitions"] or
-                                                 report["perturbations"][p]["per_gesture"][g]["events"] for p in perts)]
+
+    def cell(p, g):
+        mirrored = "mirror" in p.split(",")
+        return report["perturbations"][p]["per_gesture"][_swap_side(g) if mirrored else g]
+
+    present_g = [g for g in GESTURE_NAMES if any(cell(p, g)["repetitions"] for p in perts)]
     lines = ["| gesture | reps | " + " | ".join(perts) + " |", "|---|---|" + "---|" * len(perts)]
     for g in present_g:
-        reps = report["perturbations"][perts[0]]["per_gesture"][g]["repetitions"]
-        cells = []
-        for p in perts:
-            m = report["perturbations"][p]["per_gesture"][g]
-            cells.append(f"{_fmt(m['recall'])} / {_fmt(m['precision'])}")
+        reps = max(cell(p, g)["repetitions"] // report["perturbations"][p].get("runs", 1) for p in perts)
+        cells = [f"{_fmt(cell(p, g)['recall'])} / {_fmt(cell(p, g)['precision'])}" for p in perts]
         lines.append(f"| {g} | {reps} | " + " | ".join(cells) + " |")
     fp = [sum(c for c in report["perturbations"][p]["confusion"]["counts"][-1]) for p in perts]
     lines.append("| false events (no repetition) | | " + " | ".join(str(v) for v in fp) + " |")
-    lat = []
-    for p in perts:
-        vals = [m["latency_end_s_max"] for m in report["perturbations"][p]["per_gesture"].values() if m["latency_end_s_max"] is not None]
-        lat.append(f"{max(vals):.1f}" if vals else "-")
-    lines.append("| worst latency after the end (s) | | " + " | ".join(lat) + " |")
+    return "\n".join(lines)
+
+
+def format_latency(report: dict) -> str:
+    """Per gesture and perturbation: latency (s) of the right events from the
+    repetition's end (median / max) and from its recognisable point (median)."""
+    perts = list(report["perturbations"])
+
+    def cell(p, g):
+        return report["perturbations"][p]["per_gesture"][_swap_side(g) if "mirror" in p.split(",") else g]
+
+    rows = [g for g in GESTURE_NAMES if any(cell(p, g)["repetitions"] for p in perts)]
+    lines = ["| latency (s): end med / max, recognisable med | " + " | ".join(perts) + " |", "|---|" + "---|" * len(perts)]
+    for g in rows:
+        cells = []
+        for p in perts:
+            m = cell(p, g)
+            cells.append(f"{_fmt(m['latency_end_s_median'])} / {_fmt(m['latency_end_s_max'])}, {_fmt(m['latency_recognisable_s_median'])}")
+        lines.append(f"| {g} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
