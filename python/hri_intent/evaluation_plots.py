@@ -5,7 +5,8 @@
   reported one ("missed": no event);
 * ``timeline_<perturbation>.png``: per tested recording (or block), the
   repetitions as grey bars and each event as a bar from its start to its end,
-  coloured by label, with a tick where it was reported;
+  coloured by label, with a tick where it was reported (the first run of a
+  repeated random perturbation);
 * ``repetitions.png``: the kinematic signal each recording's repetitions were
   located on, with the located repetitions shaded, to check them by eye.
 """
@@ -78,8 +79,7 @@ def timeline_png(folds: list[dict], title: str, path: Path) -> None:
         ax.tick_params(axis="x", labelsize=7)
         ax.set_title(f["held_out"], fontsize=7, loc="left", pad=2)
     handles = [plt.Rectangle((0, 0), 1, 1, color=c) for c in COLOURS.values()]
-    fig.suptitle(title + " (grey: repetitions; coloured: events, black tick: when reported)", fontsize=9, x=0.01, ha="left")
-    fig.supxlabel("time (s)", fontsize=8)
+    fig.suptitle(title + "; time (s); grey: repetitions, coloured: events, black tick: when reported", fontsize=9, x=0.01, ha="left")
     fig.tight_layout(rect=(0, 0.03, 1, 0.98))
     fig.legend(handles, list(COLOURS), loc="lower right", fontsize=7, ncol=7, frameon=False)
     fig.savefig(path, dpi=100)
@@ -123,6 +123,7 @@ def write_plots(report: dict, recs, folder: str | Path) -> list[Path]:
         confusion_png(res, title, p)
         written.append(p)
         p = out_dir / f"timeline_{_safe(name)}.png"
-        timeline_png(res["folds"], title, p)
+        runs = res.get("runs", 1)
+        timeline_png(res["folds"][: len(res["folds"]) // runs], title + (f", run 1 of {runs}" if runs > 1 else ""), p)
         written.append(p)
     return written
