@@ -99,6 +99,7 @@ def test_repetitions_located_on_synthetic_gestures_match_the_script(label):
         # the finder starts where the departure passes 0.12 shoulder widths,
         # a few tenths of a second into a minimum-jerk move
         assert 0 <= f.start_s - r.start_s < 0.6 and abs(f.end_s - r.end_s) < 0.6, (f, r)
+        assert abs(f.recognisable_s - r.recognisable_s) < 0.3, (f, r)
 
 
 def test_matching_worked_example():
@@ -191,7 +192,8 @@ def test_evaluate_cli_on_two_recordings(thesis_dir, tmp_path, capsys):
         assert mirrored[g]["repetitions"] == 0
     for g in ("wave_left", "handshake_left"):
         assert (mirrored[g]["recall"], mirrored[g]["precision"]) == (1.0, 1.0), g
-    assert [f["held_out"] for f in r["perturbations"]["none"]["folds"]] == [WAVE, HANDSHAKE]
+    assert [f["tested"] for f in r["perturbations"]["none"]["folds"]] == [WAVE, HANDSHAKE]
+    assert [f["held_out"] for f in r["perturbations"]["none"]["folds"]] == [f"{WAVE} and its mirror image", f"{HANDSHAKE} and its mirror image"]
     for name in ("repetitions.png", "confusion_none.png", "timeline_mirror.png"):
         assert (plots / name).read_bytes()[:4] == b"\x89PNG"
 
@@ -199,12 +201,18 @@ def test_evaluate_cli_on_two_recordings(thesis_dir, tmp_path, capsys):
 def test_annotation_file(thesis_dir, tmp_path, capsys):
     ann = tmp_path / "ann.json"
     ann.write_text(json.dumps({"recordings": [{"path": str(thesis_dir / HANDSHAKE), "label": "handshake_right",
-                                                "repetitions": [[3.0, 6.3]]}]}))
+                                                "repetitions": [[3.0, 6.3, 3.5]]}]}))
     report = tmp_path / "r.json"
     assert main(["evaluate", "--annotations", str(ann), "--report", str(report)]) == 0
     r = json.loads(report.read_text())
     assert r["recordings"][0]["repetitions"] == [[3.0, 6.3]] and not r["recordings"][0]["repetitions_located"]
-    assert r["perturbations"]["none"]["per_gesture"]["handshake_right"]["recall"] == 1.0
+    m = r["perturbations"]["none"]["per_gesture"]["handshake_right"]
+    assert m["recall"] == 1.0
+    assert m["latency_recognisable_s_median"] - m["latency_end_s_median"] == pytest.approx(6.3 - 3.5)
+    ann.write_text(json.dumps({"recordings": [{"path": str(thesis_dir / HANDSHAKE), "label": "handshake_right",
+                                                "repetitions": [[3.0, 6.3, 7.0]]}]}))
+    assert main(["evaluate", "--annotations", str(ann)]) == 2
+    assert "recognisable_s between them" in capsys.readouterr().err
     ann.write_text(json.dumps({"recordings": [{"path": "x.csv", "label": "salute"}]}))
     assert main(["evaluate", "--annotations", str(ann)]) == 2
     assert "label 'salute'" in capsys.readouterr().err

@@ -16,9 +16,10 @@ annotation file (JSON)::
     {"recordings": [{"path": "hi_rigth_gesture/hi_r1.csv", "label": "wave_right",
                      "repetitions": [[2.5, 10.6]]}]}
 
-(paths relative to the annotation file; ``repetitions`` optional, [start_s,
-end_s] each). Without annotated repetitions they are located from the
-kinematics (:func:`locate_repetitions`).
+(paths relative to the annotation file; ``repetitions`` optional, each
+[start_s, end_s] or [start_s, end_s, recognisable_s]; without the third the
+recognisable point is the end). Without annotated repetitions they are
+located from the kinematics (:func:`locate_repetitions`).
 
 Leave-one-recording-out: the default mode's segment classifier is trained
 on segments of the thesis recordings themselves (``segment_annotation``).
@@ -41,7 +42,7 @@ from __future__ import annotations
 
 import copy
 import json
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -132,11 +133,13 @@ def read_annotations(path: str | Path) -> list[tuple[Path, str, list[tuple[float
         reps = r.get("repetitions")
         if reps is not None:
             try:
-                reps = [(float(a), float(b)) for a, b in reps]
+                reps = [tuple(float(v) for v in r) for r in reps]
+                if any(len(r) not in (2, 3) for r in reps):
+                    raise ValueError
             except (TypeError, ValueError):
-                raise ValueError(f"{where}: repetitions must be [[start_s, end_s], ...]") from None
-            if any(not (np.isfinite(a) and np.isfinite(b) and a < b) for a, b in reps):
-                raise ValueError(f"{where}: each repetition needs finite start_s < end_s")
+                raise ValueError(f"{where}: repetitions must be [[start_s, end_s(, recognisable_s)], ...]") from None
+            if any(not (np.all(np.isfinite(r)) and r[0] < r[1] and r[0] <= r[-1] <= r[1]) for r in reps):
+                raise ValueError(f"{where}: each repetition needs finite start_s < end_s (and recognisable_s between them)")
         out.append(((p.parent / r["path"]).resolve(), r["label"], reps))
     return out
 
@@ -190,7 +193,7 @@ def locate_repetitions(t: np.ndarray, joints: np.ndarray, label: str) -> list[Re
     sig = repetition_signal(t, joints, label)
     spans = []
     for a, b in _runs(sig > CORE_SW):
-        if t[b] - t[a] < MIN_CORE_S and a != b:
+        if t[b] - t[a] < MIN_CORE_S:  # a spike (a joint mis-detected for a frame or two)
             continue
         while a > 0 and sig[a - 1] > REST_SW:
             a -= 1
@@ -253,7 +256,7 @@ def load_labelled(paths: list[str | Path], annotations: str | Path | None = None
         if reps is None:
             located = locate_repetitions(rec.time_s, rec.joints, lab) if lab != NONE else []
         else:
-            located = [Repetition(lab, a, b, b) for a, b in reps]
+            located = [Repetition(lab, r[0], r[1], r[-1]) for r in reps]
         out.append(LabelledRecording(Path(p), lab, rec.time_s, rec.joints, located, reps is None))
     return out
 
@@ -306,7 +309,8 @@ class _Fold:
     rec: LabelledRecording
     frames: tuple[int, int]
     gestures: dict  # the bundle's gesture section for this fold (raw JSON)
-    held_out: str
+    name: str  # what is tested: the recording, or one block of it
+    held_out: str  # what the fold's segment classifier was fitted without
 
 
 class FoldTrainer:
@@ -321,20 +325,22 @@ class FoldTrainer:
         self.src = np.array([str(s).replace(" (mirrored)", "") for s in tables["segment_geometric_source"]])
 
     def folds(self, rec: LabelledRecording, loro: bool) -> list[_Fold]:
+        whole = (0, len(rec.time_s))
         if not loro:
-            return [_Fold(rec, (0, len(rec.time_s)), self.g, "nothing (--no-loro)")]
+            return [_Fold(rec, whole, self.g, rec.key, "nothing (no hold-out)")]
         keep = self.src != rec.key
         if keep.all():  # not a training recording: the shipped classifier never saw it
-            return [_Fold(rec, (0, len(rec.time_s)), self.g, "nothing (not in the training set)")]
+            return [_Fold(rec, whole, self.g, rec.key, "nothing (not in the training set)")]
         if set(np.unique(self.y)) <= set(np.unique(self.y[keep])):
-            return [_Fold(rec, (0, len(rec.time_s)), self._refit(self.X[keep], self.y[keep]), rec.key)]
+            return [_Fold(rec, whole, self._refit(self.X[keep], self.y[keep]), rec.key, f"{rec.key} and its mirror image")]
         blocks = _cut_blocks(rec, BLOCKS)
         parts = [_block_segments(rec.time_s[a:b], rec.joints[a:b]) for a, b in blocks]
         out = []
         for i, (a, b) in enumerate(blocks):
             X = np.concatenate([self.X[keep], *[p[0] for k, p in enumerate(parts) if k != i]])
             y = np.concatenate([self.y[keep], *[p[1] for k, p in enumerate(parts) if k != i]])
-            out.append(_Fold(rec, (a, b), self._refit(X, y), f"{rec.key} block {i + 1}/{len(blocks)}"))
+            name = f"{rec.key} block {i + 1}/{len(blocks)}"
+            out.append(_Fold(rec, (a, b), self._refit(X, y), name, f"{name} and its mirror image"))
         return out
 
     def _refit(self, X, y) -> dict:
@@ -477,7 +483,7 @@ def evaluate_recordings(recs: list[LabelledRecording], perturbations: list[pertu
             if p.mirror:
                 reps = [Repetition(_swap_side(r.label), r.start_s, r.end_s, r.recognisable_s) for r in reps]
             events = run_detector(GestureDetector(detectors[id(f)], settings), t, j)
-            results.append({"recording": str(f.rec.path), "held_out": f.held_out, "span_s": [round(float(t[0]), 2), round(float(t[-1]), 2)],
+            results.append({"recording": str(f.rec.path), "tested": f.name, "held_out": f.held_out, "span_s": [round(float(t[0]), 2), round(float(t[-1]), 2)],
                             "repetitions": [r.__dict__ for r in reps], "events": [e.to_json() for e in events],
                             "matches": _score_fold(reps, events)})
         report["perturbations"][p.name] = {**summarise(results), "runs": runs, "folds": results}

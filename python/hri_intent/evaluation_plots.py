@@ -77,7 +77,7 @@ def timeline_png(folds: list[dict], title: str, path: Path) -> None:
         ax.set_ylim(-0.6, 1.6)
         ax.set_yticks([0, 1], ["events", "reps"], fontsize=7)
         ax.tick_params(axis="x", labelsize=7)
-        ax.set_title(f["held_out"], fontsize=7, loc="left", pad=2)
+        ax.set_title(f["tested"], fontsize=7, loc="left", pad=2)
     handles = [plt.Rectangle((0, 0), 1, 1, color=c) for c in COLOURS.values()]
     fig.suptitle(title + "; time (s); grey: repetitions, coloured: events, black tick: when reported", fontsize=9, x=0.01, ha="left")
     fig.tight_layout(rect=(0, 0.03, 1, 0.98))
