@@ -22,7 +22,7 @@ Frames and units:
 The trajectory is a function of continuous time; frames sample it at
 ``fps``, so the motion does not depend on the frame rate. Proportions,
 amplitudes and durations follow the thesis recordings (``hi_r*``,
-``handshake_r*``, ``bow.csv``, 10 FPS, shoulders ~180 px apart): upper arm
+``handshake_r*``, ``bow.csv``, 10 FPS, shoulders 165-200 px apart; default 170): upper arm
 0.71 S, forearm 0.68 S, neck to mid-hip 1.38 S, nose 0.6 S above the neck;
 a wave raises the elbow to shoulder height and swings the forearm about
 +-34 degrees around the vertical (full swing ~1.4 s); a handshake holds the
@@ -63,13 +63,18 @@ CONFIDENCE = np.array([0.88, 0.75, 0.62, 0.7, 0.68, 0.62, 0.7, 0.68, 0.45, 0.4, 
 # The left arm uses the same targets reflected (x -> -x).
 REST = (-0.14, 1.36, -0.1)  # arm hanging, nearly straight
 WAVE = (-0.85, -0.8, -0.1)  # forearm up, elbow out near shoulder height
-HANDSHAKE = (-0.3, 0.05, -0.9)  # hand held out towards the camera
+HANDSHAKE = (-0.4, -0.15, -1.25)  # arm held out towards the camera at shoulder height, as in handshake_r*
 PRAY = (0.45, 0.55, -0.55)  # wrists at the chest's midline, in front
 SCRATCH = (0.25, -0.95, -0.05)
 POINT = (-0.9, -0.1, -0.9)
 CROSS = (0.75, 0.6, -0.45)
 MOUTH = (0.45, -0.45, -0.45)
 EAR = (0.25, -0.55, 0.0)
+# The neck's pixel at rest: centred, so a wave of either arm stays in view
+# (the thesis recordings have the neck at x ~470, where a left wave would
+# leave the image), and 30-80 px higher than theirs so the hips stay inside a
+# 480 px high image (the recordings' y reach 537: their images were taller).
+NECK_PX = (320.0, 200.0)
 POLE = np.array([-0.6, 1.0, 0.4]) / np.linalg.norm([-0.6, 1.0, 0.4])  # right elbow direction hint (out, down, back)
 
 
@@ -315,11 +320,13 @@ class _Figure:
         speed_m_s, step_s = 1.1 * self.speed, 1.0 / self.speed
         leg = [np.radians(25) * self.amp, np.radians(20) * self.amp]
         arm_swing = REACH * np.sin(np.radians(20) * self.amp)
-        half = 1.5 if not towards else 1.2  # metres either side of the start
+        half = 1.2  # metres either side of root_m
         axis = np.array([1.0, 0.0, 0.0]) if not towards else np.array([0.0, 0.0, 1.0])
         direction, pos = 1.0, -half
-        s.move(self.d(1.0), root=root_m + axis * pos, yaw=[(np.pi / 2) if not towards else np.pi],
-               rleg=[0.0, leg[1] / 2], lleg=[0.0, leg[1] / 2])  # knees bent by half the swing: flexion stays >= 0
+        # start at one end, facing the way to go (yaw 90 deg: to the image's right; 180: away from the camera)
+        s.keys["root"] = [(0.0, root_m + axis * pos)]
+        s.keys["yaw"] = [(0.0, np.array([np.pi / 2 if not towards else np.pi]))]
+        s.move(self.d(0.5), rleg=[0.0, leg[1] / 2], lleg=[0.0, leg[1] / 2])  # knees bent by half the swing: flexion stays >= 0
         while s.t < duration_s:
             leg_s = 2 * half / speed_m_s
             for ch, ph in (("rleg", 1), ("lleg", -1)):
@@ -349,7 +356,7 @@ def _figure_setup(camera: Camera, shoulder_width_px: float | None, distance_m: f
     f = camera.focal_px * scale if shoulder_width_px is None else shoulder_width_px * distance_m / SHOULDER_WIDTH_M
     S = SHOULDER_WIDTH_M
     cx, cy = camera.width_px / 2, camera.height_px / 2
-    u, v = (cx, 0.4 * camera.height_px) if position_px is None else position_px
+    u, v = NECK_PX if position_px is None else position_px
     neck = np.array([(u - cx) * distance_m / f, (v - cy) * distance_m / f, distance_m])
     return f, neck + np.array([0.0, NECK_TO_HIP * S, 0.0])
 
@@ -391,14 +398,14 @@ def _capture(name: str, fig: _Figure, duration_s: float, camera: Camera, f: floa
 
 
 def gesture(label: str, repetitions: int = 1, *, rest_s: float = 2.5, lead_s: float = 2.0, tail_s: float = 2.0,
-            speed: float = 1.0, amplitude: float = 1.0, shoulder_width_px: float | None = 180.0, distance_m: float = 1.5,
+            speed: float = 1.0, amplitude: float = 1.0, shoulder_width_px: float | None = 170.0, distance_m: float = 1.5,
             position_px: tuple[float, float] | None = None, scale: float = 1.0, lower: bool = True, sway_m: float = 0.01,
             camera: Camera = Camera(), capture: Capture = Capture()) -> Sequence:
     """``repetitions`` of one gesture with rests (``rest_s`` +-30 %) between them.
 
     ``shoulder_width_px`` is the body's size in the image at ``distance_m``
     (None: from ``camera.focal_px * scale``); ``position_px`` is the neck's
-    pixel at rest (default: centred, 0.4 of the height); ``speed`` divides
+    pixel at rest (default: ``NECK_PX``); ``speed`` divides
     every duration, ``amplitude`` scales swings, bow depth and shake;
     ``lower=False`` keeps the last repetition's arm up (as ``hi_r1.csv``
     ends); ``sway_m`` is the postural sway (m, 0.2 Hz).
@@ -419,20 +426,22 @@ def gesture(label: str, repetitions: int = 1, *, rest_s: float = 2.5, lead_s: fl
 
 
 def scene(name: str, duration_s: float = 60.0, *, speed: float = 1.0, amplitude: float = 1.0,
-          shoulder_width_px: float | None = 180.0, distance_m: float = 1.5, position_px: tuple[float, float] | None = None,
-          scale: float = 1.0, sway_m: float = 0.01, camera: Camera = Camera(), capture: Capture = Capture()) -> Sequence:
+          shoulder_width_px: float | None = 170.0, distance_m: float = 1.5, position_px: tuple[float, float] | None = None,
+          scale: float = 1.0, sway_m: float = 0.01, walk_distance_m: float = 3.0, camera: Camera = Camera(),
+          capture: Capture = Capture()) -> Sequence:
     """A non-gesture scene lasting ``duration_s``: the activity repeated with
-    standing pauses (1-3 s) between bouts. ``walk`` goes back and forth
-    across the view at 3 m (``walk_towards``: between 1.8 and 4.2 m)."""
+    standing pauses (1-3 s) between bouts. The camera and the person's height
+    relative to it are those of a person standing at ``distance_m`` with
+    their neck at ``position_px``; ``walk`` goes back and forth across the
+    view centre at ``walk_distance_m``, ``walk_towards`` towards the camera
+    and back (``walk_distance_m`` +-1.2 m)."""
     rng = np.random.default_rng([capture.seed, 0])
+    f, root = _figure_setup(camera, shoulder_width_px, distance_m, position_px, scale)
     if name in ("walk", "walk_towards"):
-        distance_m = 3.0 if distance_m == 1.5 else distance_m
-        f, root = _figure_setup(camera, shoulder_width_px, 1.0, position_px, scale)
-        root = root * [distance_m, distance_m, 1.0] + [0.0, 0.0, distance_m - 1.0]  # same pixel, further away
+        root = np.array([0.0, root[1], walk_distance_m])  # same height over the floor, further away, centred
         fig = _Figure(root, speed, amplitude, rng)
         fig.walk(duration_s, name == "walk_towards", root)
     else:
-        f, root = _figure_setup(camera, shoulder_width_px, distance_m, position_px, scale)
         fig = _Figure(root, speed, amplitude, rng)
         fig.s.hold(1.0)
         while fig.s.t < duration_s:
