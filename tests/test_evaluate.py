@@ -239,3 +239,8 @@ def test_synthetic_scenes():
     assert neg["stand"]["false_gestures"] == 0  # a noise-free still person never gestures
     held = ev.synthetic_held_out(("bow",), repetitions=3, jitter_px=0.0, crop_hips=False, seeds=(0,))
     assert held["per_gesture"]["bow"]["repetitions"] == 3
+    recs = ev.synthetic_recordings(("wave_left", "bow"), repetitions=2, seeds=(0,))
+    r = ev.evaluate_recordings(recs, [perturb.parse_perturbation("mirror")])
+    assert [f["held_out"] for f in r["perturbations"]["mirror"]["folds"]] == ["nothing (not in the training set)"] * 2
+    per = r["perturbations"]["mirror"]["per_gesture"]
+    assert per["wave_right"]["repetitions"] == 2 and per["bow"]["repetitions"] == 2 and per["wave_left"]["repetitions"] == 0

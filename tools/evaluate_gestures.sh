@@ -15,7 +15,7 @@ data=data/thesis
 mkdir -p "$out"
 dirs=("$data"/hi_rigth_gesture "$data"/handshake_rigth_gesture "$data"/bow_gesture
       "$data"/hi_left_gesture "$data"/handshake_left_gesture "$data"/pray_gesture)
-"$hri" evaluate "${dirs[@]}" --standard --repeats 3 --synthetic-negatives \
+"$hri" evaluate "${dirs[@]}" --standard --repeats 3 --synthetic-negatives --synthetic-gestures \
     --report "$out/default.json" --plots "$out/default" | tee "$out/default.txt"
-"$hri" evaluate "${dirs[@]}" --standard --repeats 3 --synthetic-negatives --thesis \
+"$hri" evaluate "${dirs[@]}" --standard --repeats 3 --synthetic-negatives --synthetic-gestures --thesis \
     --report "$out/thesis.json" --plots "$out/thesis" | tee "$out/thesis.txt"

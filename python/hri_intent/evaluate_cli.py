@@ -32,6 +32,8 @@ def add_evaluate_parser(subparsers) -> argparse.ArgumentParser:
     e.add_argument("--synthetic-negatives", action="store_true",
                    help="also: false gestures per minute on synthetic standing / walking / turning (3 px jitter) and "
                         "held-out synthetic prays and bows with the hips out of view")
+    e.add_argument("--synthetic-gestures", action="store_true",
+                   help="also: the table for synthetic recordings of all six gestures (2 x 10 repetitions each)")
     e.add_argument("--minutes", type=float, default=2.0, help="minutes of each synthetic scene per seed (2 seeds)")
     e.set_defaults(fn=_cmd_evaluate)
     return e
@@ -41,8 +43,9 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
     from . import evaluation as ev
     from .perturb import parse_perturbation
 
-    if not args.dirs and args.annotations is None and not args.synthetic_negatives:
-        print("hri-intent: error: give recordings / folders, --annotations or --synthetic-negatives", file=sys.stderr)
+    if not args.dirs and args.annotations is None and not args.synthetic_negatives and not args.synthetic_gestures:
+        print("hri-intent: error: give recordings / folders, --annotations, --synthetic-gestures or --synthetic-negatives",
+              file=sys.stderr)
         return 2
     if args.minutes <= 0 or args.repeats < 1:
         print("hri-intent: error: --minutes must be > 0 and --repeats >= 1", file=sys.stderr)
@@ -66,6 +69,12 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
                   "gesture and perturbation (mirror: the same repetitions seen with the other arm):")
             print(ev.format_table(report))
             print(ev.format_latency(report))
+        if args.synthetic_gestures:
+            syn = ev.evaluate_recordings(ev.synthetic_recordings(), perts, bundle_path=args.model, thesis=args.thesis,
+                                         seed=args.seed, repeats=args.repeats)
+            report["synthetic_gestures"] = syn
+            print("synthetic recordings (held-out seeds), recall / precision per gesture and perturbation:")
+            print(ev.format_table(syn))
         if args.synthetic_negatives:
             neg = ev.synthetic_negatives(minutes=args.minutes, bundle_path=args.model, thesis=args.thesis)
             held = ev.synthetic_held_out(bundle_path=args.model, thesis=args.thesis)

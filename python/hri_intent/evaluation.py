@@ -53,7 +53,7 @@ from .recordings import read_thesis_recording
 from .synth import Repetition
 
 __all__ = ["FOLDER_LABELS", "LabelledRecording", "find_recordings", "read_annotations", "locate_repetitions",
-           "match_events", "summarise", "evaluate_recordings", "synthetic_negatives", "synthetic_held_out",
+           "match_events", "summarise", "evaluate_recordings", "synthetic_negatives", "synthetic_held_out", "synthetic_recordings",
            "format_table", "format_latency"]
 
 FOLDER_LABELS = {
@@ -492,7 +492,9 @@ def evaluate_recordings(recs: list[LabelledRecording], perturbations: list[pertu
 
 # ------------------------------------------------------------------ synthetic scenes
 
-NEGATIVE_SCENES = ("stand", "walk", "walk_towards", "turn")
+# The issue's three scenes first (standing, walking, turning), then the other everyday movements.
+NEGATIVE_SCENES = ("stand", "walk", "walk_towards", "turn", "scratch_head", "point", "cross_arms", "drink", "phone", "sit_down")
+EVALUATION_SEED = 2000  # synthetic test data use seeds from here on; never train on them
 
 
 def synthetic_negatives(scenes=NEGATIVE_SCENES, minutes: float = 2.0, jitter_px: float = 3.0, seeds=(0, 1),
@@ -506,7 +508,7 @@ def synthetic_negatives(scenes=NEGATIVE_SCENES, minutes: float = 2.0, jitter_px:
     for name in scenes:
         events, total_min = [], 0.0
         for s in seeds:
-            seq = synth.scene(name, minutes * 60.0, capture=synth.Capture(jitter_px=jitter_px, seed=1000 + s))
+            seq = synth.scene(name, minutes * 60.0, capture=synth.Capture(jitter_px=jitter_px, seed=EVALUATION_SEED + s))
             ev = run_detector(GestureDetector(bundle_path, settings), seq.time_s, seq.joints)
             events += [e.label for e in ev]
             total_min += (seq.time_s[-1] - seq.time_s[0]) / 60.0
@@ -517,8 +519,8 @@ def synthetic_negatives(scenes=NEGATIVE_SCENES, minutes: float = 2.0, jitter_px:
 
 def synthetic_held_out(labels=("pray", "bow"), repetitions: int = 10, jitter_px: float = 3.0, crop_hips: bool = True,
                        seeds=(0, 1), bundle_path: str | Path | None = None, thesis: bool = False) -> dict:
-    """Recall / precision on synthetic gestures (seeds 2000+, never used for
-    training) with the hips out of view and jitter."""
+    """Recall / precision on synthetic gestures (seeds from EVALUATION_SEED)
+    with the hips out of view and jitter."""
     from . import synth
     from .gestures import GestureDetector, GestureSettings
 
@@ -526,10 +528,26 @@ def synthetic_held_out(labels=("pray", "bow"), repetitions: int = 10, jitter_px:
     results = []
     for lab in labels:
         for s in seeds:
-            seq = synth.gesture(lab, repetitions, capture=synth.Capture(jitter_px=jitter_px, crop_hips=crop_hips, seed=2000 + s))
+            seq = synth.gesture(lab, repetitions, capture=synth.Capture(jitter_px=jitter_px, crop_hips=crop_hips,
+                                                                        seed=EVALUATION_SEED + s))
             ev = run_detector(GestureDetector(bundle_path, settings), seq.time_s, seq.joints)
-            results.append({"recording": f"synthetic {lab} seed {2000 + s}", "matches": _score_fold(seq.repetitions, ev)})
+            results.append({"recording": f"synthetic {lab} seed {EVALUATION_SEED + s}", "matches": _score_fold(seq.repetitions, ev)})
     return summarise(results)
+
+
+def synthetic_recordings(labels=GESTURE_NAMES, repetitions: int = 10, seeds=(0, 1)) -> list[LabelledRecording]:
+    """Noise-free synthetic recordings of every gesture (seeds from
+    EVALUATION_SEED; the generator's own repetitions as ground truth), to
+    evaluate like real ones (:func:`evaluate_recordings` adds the perturbations)."""
+    from . import synth
+
+    out = []
+    for lab in labels:
+        for s in seeds:
+            seq = synth.gesture(lab, repetitions, capture=synth.Capture(seed=EVALUATION_SEED + s))
+            out.append(LabelledRecording(Path("synthetic") / f"{lab}_seed{EVALUATION_SEED + s}.csv", lab, seq.time_s,
+                                         seq.joints, list(seq.repetitions), located=False))
+    return out
 
 
 # ------------------------------------------------------------------ output
