@@ -121,6 +121,15 @@ def test_amplitudes_match_the_thesis_recordings(thesis_dir):
     assert lo[0] - 0.2 <= syn[0] <= hi[0] + 0.2, (syn, real)
     assert lo[1] * 0.7 <= syn[1] <= hi[1] * 1.3, (syn, real)
 
+    # the rest pose: the hanging wrist below its shoulder (shoulder widths)
+    def hanging(j):
+        sw = np.median(np.abs(j[:, 2, 0] - j[:, 5, 0]))
+        ok = perturb.present(j)[:, 4] & perturb.present(j)[:, 2]
+        return np.percentile((j[ok, 4, 1] - j[ok, 2, 1]) / sw, 90)
+
+    real_rest = [hanging(read_thesis_recording(thesis_dir / f).joints) for f in ("hi_rigth_gesture/hi_r1.csv", "bow_gesture/bow.csv")]
+    assert min(real_rest) - 0.1 <= hanging(synth.gesture("wave_right", 1).joints) <= max(real_rest) + 0.1, real_rest
+
     bow = read_thesis_recording(thesis_dir / "bow_gesture/bow.csv").joints
     sw = np.median(np.abs(bow[:, 2, 0] - bow[:, 5, 0]))
     real_drop = (np.percentile(bow[:, 0, 1], 99) - np.percentile(bow[:, 0, 1], 30)) / sw
