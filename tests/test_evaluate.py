@@ -221,7 +221,8 @@ def test_annotation_file(thesis_dir, tmp_path, capsys):
 def test_bad_input_is_one_line(thesis_dir, tmp_path, capsys, monkeypatch):
     for argv, msg in ((["evaluate"], "give recordings"), (["evaluate", str(tmp_path / "nope")], "no such file"),
                       (["evaluate", str(thesis_dir / WAVE), "--perturb", "blur=2"], "unknown perturbation"),
-                      (["evaluate", str(tmp_path)], "no labelled recordings")):
+                      (["evaluate", str(tmp_path)], "no labelled recordings"),
+                      (["evaluate", str(thesis_dir / WAVE), "--model", str(tmp_path / "none.json")], "model bundle not found")):
         assert main(argv) == 2
         err = capsys.readouterr().err
         assert msg in err and len(err.strip().splitlines()) == 1, err

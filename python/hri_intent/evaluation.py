@@ -455,13 +455,14 @@ def evaluate_recordings(recs: list[LabelledRecording], perturbations: list[pertu
     """Every recording (fold) under every perturbation; the report dict.
     Random perturbations (jitter, missing) run ``repeats`` times with
     different noise, pooled."""
-    from .bundle import default_bundle_path
+    from .bundle import BundleError, load_bundle
     from .gestures import GestureDetector, GestureSettings
     from .thesis_data import bundled_feature_tables_path, load_feature_tables
 
-    raw = json.loads(Path(bundle_path or default_bundle_path()).read_text(encoding="utf-8"))
-    if "gestures" not in raw.get("models", {}):
-        raise ValueError("the bundle has no gesture models")
+    raw = load_bundle(bundle_path)["raw"]  # checked: a bad file is a one-line BundleError
+    g = raw["models"].get("gestures", {})
+    if "segment_classifier_geometric" not in g or "chosen" not in g["segment_classifier_geometric"]:
+        raise BundleError("the bundle has no default-mode gesture models (segment_classifier_geometric); retrain with `hri-intent train`")
     trainer = FoldTrainer(raw, tables if tables is not None else load_feature_tables(bundled_feature_tables_path()))
     settings = GestureSettings.thesis() if thesis else GestureSettings()
     folds = [f for rec in recs for f in trainer.folds(rec, loro and not thesis)]
