@@ -75,6 +75,14 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
             report["synthetic_gestures"] = syn
             print("synthetic recordings (held-out seeds), recall / precision per gesture and perturbation:")
             print(ev.format_table(syn))
+            long = ev.synthetic_long_waves(bundle_path=args.model, thesis=args.thesis)
+            report["synthetic_long_waves"] = long
+            print("synthetic waves of 6 swing cycles (~8 s), 3 px jitter: recall / precision, latency (s) after the "
+                  "second swing (median / max)")
+            for g in ("wave_right", "wave_left"):
+                m = long["per_gesture"][g]
+                print(f"  {g:14s} {ev._fmt(m['recall'])} / {ev._fmt(m['precision'])}, "
+                      f"{ev._fmt(m['latency_recognisable_s_median'])} / {ev._fmt(m['latency_recognisable_s_max'])}")
         if args.synthetic_negatives:
             neg = ev.synthetic_negatives(minutes=args.minutes, bundle_path=args.model, thesis=args.thesis)
             held = ev.synthetic_held_out(bundle_path=args.model, thesis=args.thesis)

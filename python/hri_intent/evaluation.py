@@ -53,7 +53,7 @@ from .recordings import read_thesis_recording
 from .synth import Repetition
 
 __all__ = ["FOLDER_LABELS", "LabelledRecording", "find_recordings", "read_annotations", "locate_repetitions",
-           "match_events", "summarise", "evaluate_recordings", "synthetic_negatives", "synthetic_held_out", "synthetic_recordings",
+           "match_events", "summarise", "evaluate_recordings", "synthetic_negatives", "synthetic_held_out", "synthetic_long_waves", "synthetic_recordings",
            "format_table", "format_latency"]
 
 FOLDER_LABELS = {
@@ -425,7 +425,8 @@ def summarise(results: list[dict], labels=GESTURE_NAMES) -> dict:
                   "recall": conf[i, i] / reps if reps else None, "precision": conf[i, i] / reported if reported else None,
                   "latency_end_s_median": float(np.median(lat_end[g])) if lat_end[g] else None,
                   "latency_end_s_max": float(np.max(lat_end[g])) if lat_end[g] else None,
-                  "latency_recognisable_s_median": float(np.median(lat_rec[g])) if lat_rec[g] else None}
+                  "latency_recognisable_s_median": float(np.median(lat_rec[g])) if lat_rec[g] else None,
+                  "latency_recognisable_s_max": float(np.max(lat_rec[g])) if lat_rec[g] else None}
     return {"per_gesture": per, "confusion": {"rows": rows, "columns": cols, "counts": conf.tolist()}}
 
 
@@ -498,6 +499,12 @@ NEGATIVE_SCENES = ("stand", "walk", "walk_towards", "turn", "scratch_head", "poi
 EVALUATION_SEED = 2000  # synthetic test data use seeds from here on; never train on them
 
 
+def _synthetic_seed(label: str, k: int) -> int:
+    """The k-th evaluation seed of a gesture or scene: each its own timings and noise."""
+    names = (*GESTURE_NAMES, *NEGATIVE_SCENES)
+    return EVALUATION_SEED + 10 * names.index(label) + k
+
+
 def synthetic_negatives(scenes=NEGATIVE_SCENES, minutes: float = 2.0, jitter_px: float = 3.0, seeds=(0, 1),
                         bundle_path: str | Path | None = None, thesis: bool = False) -> dict:
     """False gestures per minute on non-gesture scenes (every event is false)."""
@@ -509,7 +516,7 @@ def synthetic_negatives(scenes=NEGATIVE_SCENES, minutes: float = 2.0, jitter_px:
     for name in scenes:
         events, total_min = [], 0.0
         for s in seeds:
-            seq = synth.scene(name, minutes * 60.0, capture=synth.Capture(jitter_px=jitter_px, seed=EVALUATION_SEED + s))
+            seq = synth.scene(name, minutes * 60.0, capture=synth.Capture(jitter_px=jitter_px, seed=_synthetic_seed(name, s)))
             ev = run_detector(GestureDetector(bundle_path, settings), seq.time_s, seq.joints)
             events += [e.label for e in ev]
             total_min += (seq.time_s[-1] - seq.time_s[0]) / 60.0
@@ -529,10 +536,28 @@ def synthetic_held_out(labels=("pray", "bow"), repetitions: int = 10, jitter_px:
     results = []
     for lab in labels:
         for s in seeds:
-            seq = synth.gesture(lab, repetitions, capture=synth.Capture(jitter_px=jitter_px, crop_hips=crop_hips,
-                                                                        seed=EVALUATION_SEED + s))
+            seed = _synthetic_seed(lab, s)
+            seq = synth.gesture(lab, repetitions, capture=synth.Capture(jitter_px=jitter_px, crop_hips=crop_hips, seed=seed))
             ev = run_detector(GestureDetector(bundle_path, settings), seq.time_s, seq.joints)
-            results.append({"recording": f"synthetic {lab} seed {EVALUATION_SEED + s}", "matches": _score_fold(seq.repetitions, ev)})
+            results.append({"recording": f"synthetic {lab} seed {seed}", "matches": _score_fold(seq.repetitions, ev)})
+    return summarise(results)
+
+
+def synthetic_long_waves(repetitions: int = 5, cycles: int = 6, jitter_px: float = 3.0, seeds=(0, 1),
+                         bundle_path: str | Path | None = None, thesis: bool = False) -> dict:
+    """Waves that go on (``cycles`` full swings, ~1.4 s each): how soon after
+    the raise and two swings they are reported (the issue's target: 2 s)."""
+    from . import synth
+    from .gestures import GestureDetector, GestureSettings
+
+    settings = GestureSettings.thesis() if thesis else GestureSettings()
+    results = []
+    for lab in ("wave_right", "wave_left"):
+        for s in seeds:
+            seed = _synthetic_seed(lab, s) + 5
+            seq = synth.gesture(lab, repetitions, wave_cycles=cycles, capture=synth.Capture(jitter_px=jitter_px, seed=seed))
+            ev = run_detector(GestureDetector(bundle_path, settings), seq.time_s, seq.joints)
+            results.append({"recording": f"synthetic long {lab} seed {seed}", "matches": _score_fold(seq.repetitions, ev)})
     return summarise(results)
 
 
@@ -545,8 +570,9 @@ def synthetic_recordings(labels=GESTURE_NAMES, repetitions: int = 10, seeds=(0, 
     out = []
     for lab in labels:
         for s in seeds:
-            seq = synth.gesture(lab, repetitions, capture=synth.Capture(seed=EVALUATION_SEED + s))
-            out.append(LabelledRecording(Path("synthetic") / f"{lab}_seed{EVALUATION_SEED + s}.csv", lab, seq.time_s,
+            seed = _synthetic_seed(lab, s)
+            seq = synth.gesture(lab, repetitions, capture=synth.Capture(seed=seed))
+            out.append(LabelledRecording(Path("synthetic") / f"{lab}_seed{seed}.csv", lab, seq.time_s,
                                          seq.joints, list(seq.repetitions), located=False))
     return out
 

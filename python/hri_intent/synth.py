@@ -254,7 +254,7 @@ class _Figure:
         """A duration at this speed, varied +-10 % as a person does."""
         return seconds / self.speed * float(self.rng.uniform(0.9, 1.1))
 
-    def gesture(self, label: str, lower: bool = True) -> None:
+    def gesture(self, label: str, lower: bool = True, wave_cycles: int = 2) -> None:
         s, a = self.s, self.amp
         start = s.t
         side = "l" if label.endswith("_left") else "r"
@@ -262,10 +262,9 @@ class _Figure:
         if label.startswith("wave"):
             s.move(self.d(1.2), **{f"{side}w": tgt(WAVE)})
             period = self.d(1.4)
-            swings = 2
-            s.osc(f"{side}sw", swings * period, period, [np.radians(34) * a], min(0.3, period / 3))
-            s.hold(swings * period)
-            recognisable = s.t - period * (swings - 1)  # after the raise and two swings (one full cycle)
+            s.osc(f"{side}sw", wave_cycles * period, period, [np.radians(34) * a], min(0.3, period / 3))
+            s.hold(wave_cycles * period)
+            recognisable = s.t - period * (wave_cycles - 1)  # after the raise and two swings (one full cycle)
         elif label.startswith("handshake"):
             s.move(self.d(0.9), **{f"{side}w": tgt(HANDSHAKE)})
             recognisable = s.t
@@ -400,7 +399,7 @@ def _capture(name: str, fig: _Figure, duration_s: float, camera: Camera, f: floa
 def gesture(label: str, repetitions: int = 1, *, rest_s: float = 2.5, lead_s: float = 2.0, tail_s: float = 2.0,
             speed: float = 1.0, amplitude: float = 1.0, shoulder_width_px: float | None = 170.0, distance_m: float = 1.5,
             position_px: tuple[float, float] | None = None, scale: float = 1.0, lower: bool = True, sway_m: float = 0.01,
-            camera: Camera = Camera(), capture: Capture = Capture()) -> Sequence:
+            wave_cycles: int = 2, camera: Camera = Camera(), capture: Capture = Capture()) -> Sequence:
     """``repetitions`` of one gesture with rests (``rest_s`` +-30 %) between them.
 
     ``shoulder_width_px`` is the body's size in the image at ``distance_m``
@@ -408,10 +407,11 @@ def gesture(label: str, repetitions: int = 1, *, rest_s: float = 2.5, lead_s: fl
     pixel at rest (default: ``NECK_PX``); ``speed`` divides
     every duration, ``amplitude`` scales swings, bow depth and shake;
     ``lower=False`` keeps the last repetition's arm up (as ``hi_r1.csv``
-    ends); ``sway_m`` is the postural sway (m, 0.2 Hz).
+    ends); ``sway_m`` is the postural sway (m, 0.2 Hz); ``wave_cycles`` the
+    forearm's full swings (out and back, ~1.4 s each) of a wave.
     """
-    if repetitions < 1:
-        raise ValueError("repetitions must be >= 1")
+    if repetitions < 1 or wave_cycles < 1:
+        raise ValueError("repetitions and wave_cycles must be >= 1")
     rng = np.random.default_rng([capture.seed, 0])
     f, root = _figure_setup(camera, shoulder_width_px, distance_m, position_px, scale)
     fig = _Figure(root, speed, amplitude, rng)
@@ -419,7 +419,7 @@ def gesture(label: str, repetitions: int = 1, *, rest_s: float = 2.5, lead_s: fl
     for k in range(repetitions):
         if k:
             fig.s.hold(rest_s * float(rng.uniform(0.7, 1.3)))
-        fig.gesture(label, lower=lower or k < repetitions - 1)
+        fig.gesture(label, lower=lower or k < repetitions - 1, wave_cycles=wave_cycles)
     fig.s.hold(tail_s)
     _sway(fig.s, fig.s.t, sway_m)
     return _capture(label, fig, fig.s.t, camera, f, capture)
