@@ -240,6 +240,8 @@ def test_synthetic_scenes():
     assert neg["stand"]["false_gestures"] == 0  # a noise-free still person never gestures
     held = ev.synthetic_held_out(("bow",), repetitions=3, jitter_px=0.0, crop_hips=False, seeds=(0,))
     assert held["per_gesture"]["bow"]["repetitions"] == 3
+    long = ev.synthetic_long_waves(repetitions=1, cycles=3, jitter_px=0.0, seeds=(0,))
+    assert long["per_gesture"]["wave_right"]["repetitions"] == long["per_gesture"]["wave_left"]["repetitions"] == 1
     recs = ev.synthetic_recordings(("wave_left", "bow"), repetitions=2, seeds=(0,))
     r = ev.evaluate_recordings(recs, [perturb.parse_perturbation("mirror")])
     assert [f["held_out"] for f in r["perturbations"]["mirror"]["folds"]] == ["nothing (not in the training set)"] * 2

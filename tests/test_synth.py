@@ -138,6 +138,19 @@ def test_amplitudes_match_the_thesis_recordings(thesis_dir):
     assert syn_drop == pytest.approx(real_drop, rel=0.25)
 
 
+def test_a_longer_wave_swings_longer_and_is_recognisable_as_early():
+    short, long = synth.gesture("wave_right", 1, sway_m=0.0), synth.gesture("wave_right", 1, wave_cycles=5, sway_m=0.0)
+    (a,), (b,) = short.repetitions, long.repetitions
+    assert a.recognisable_s == pytest.approx(b.recognisable_s)  # same seed, same raise and first cycle
+    # three more cycles; one cycle = recognisable - start - the raise (1.2 s +-10 %)
+    assert (b.end_s - b.start_s) - (a.end_s - a.start_s) == pytest.approx(3 * (a.recognisable_s - a.start_s - 1.2), rel=0.3)
+    # the forearm keeps swinging: the wrist crosses its mean sideways position at least twice per cycle
+    x = long.world_m[:, 4, 0] - long.world_m[:, 3, 0]
+    up = (long.time_s > b.recognisable_s - 1.0) & (long.time_s < b.end_s - 1.0)
+    crossings = np.sum(np.diff(np.sign(x[up] - np.mean(x[up]))) != 0)
+    assert crossings >= 2 * 3
+
+
 def test_bad_parameters_are_one_line_errors():
     with pytest.raises(ValueError, match="unknown gesture"):
         synth.gesture("salute")
