@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from sklearn.neighbors import KNeighborsClassifier
-
 from hri_intent import _core
-from hri_intent.bundle import classifier_from_json, classifier_to_json
+from hri_intent.bundle import classifier_from_json
+from hri_intent.training.export import classifier_to_json
+from sklearn.neighbors import KNeighborsClassifier
 
 from .conftest import fit_quiet, quiet_svc
 
@@ -18,7 +18,7 @@ def head15(tables):
 
 
 def segments(thesis_dir):
-    a = np.genfromtxt(thesis_dir / "gestures_detection" / "data.csv", delimiter=",", skip_header=1)
+    a = np.genfromtxt(thesis_dir / "gestures_detection" / "data.csv.gz", delimiter=",", skip_header=1)
     return a[:, :5], a[:, 5].astype(int)
 
 

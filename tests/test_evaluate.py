@@ -8,10 +8,10 @@ import sys
 import numpy as np
 import pytest
 
-from hri_intent import evaluation as ev
+from hri_intent.training import evaluation as ev
 from hri_intent import perturb, read_thesis_recording, synth
 from hri_intent.cli import main
-from hri_intent.segment_annotation import mirror_joints
+from hri_intent.training.segment_annotation import mirror_joints
 
 WAVE, HANDSHAKE, BOW = "hi_rigth_gesture/hi_r1.csv", "handshake_rigth_gesture/handshake_r1.csv", "bow_gesture/bow.csv"
 
@@ -127,7 +127,7 @@ def test_matching_worked_example():
 @pytest.fixture(scope="module")
 def trainer():
     from hri_intent.bundle import default_bundle_path
-    from hri_intent.thesis_data import bundled_feature_tables_path, load_feature_tables
+    from hri_intent.io.feature_tables import bundled_feature_tables_path, load_feature_tables
 
     return ev.FoldTrainer(json.loads(default_bundle_path().read_text()), load_feature_tables(bundled_feature_tables_path()))
 

@@ -7,15 +7,14 @@ import json
 
 import numpy as np
 import pytest
-
 from hri_intent.cli import main
-from hri_intent.engagement import Engagement, EngagementConfig
-from hri_intent.robot import Behaviour, BehaviourConfig, CallbackRobot, RecordingRobot
-from hri_intent.sources import Frame, openpose_frames, read_openface_csv, thesis_csv_frames
-from hri_intent.system import InteractionSystem, SystemConfig
-from hri_intent.detector import PersonObservation
-from hri_intent.recordings import RecordingError
-
+from hri_intent.config import BehaviourConfig, EngagementConfig, SystemConfig
+from hri_intent.io.openface import read_openface_csv
+from hri_intent.io.sources import openpose_frames, thesis_csv_frames
+from hri_intent.live.engagement import Engagement
+from hri_intent.live.robot import Behaviour, CallbackRobot, RecordingRobot
+from hri_intent.live.system import InteractionSystem
+from hri_intent.observations import Frame, PersonObservation, RecordingError
 
 # ------------------------------------------------------------ engagement
 
@@ -153,7 +152,7 @@ def test_openface_face_goes_to_the_nearest_person_and_failed_rows_count(tmp_path
     assert rows[1].face is not None and rows[2].face is None
     assert np.allclose(rows[1].face.head_position_m, [0.01, -0.05, 0.9])
     _write_openpose(tmp_path / "op", [[_skeleton(150, 200), _skeleton(400, 200)]] * 2)
-    from hri_intent.sources import SourceStats
+    from hri_intent.observations import SourceStats
 
     stats = SourceStats()
     frames = list(openpose_frames(tmp_path / "op", fps=10, openface_csv=csv, stats=stats))
@@ -252,7 +251,7 @@ def test_core_replay_gives_the_systems_gestures(thesis_dir):
     # The core pipeline over whole recordings (the replay benchmark's path)
     # finds the same gestures at the same times as InteractionSystem.
     from hri_intent import _core
-    from hri_intent.recordings import read_thesis_recording
+    from hri_intent.io.recordings import read_thesis_recording
 
     for rel in ("hi_rigth_gesture/hi_r1.csv", "handshake_rigth_gesture/handshake_r2.csv", "bow_gesture/bow.csv"):
         rec = read_thesis_recording(thesis_dir / rel)
@@ -260,7 +259,7 @@ def test_core_replay_gives_the_systems_gestures(thesis_dir):
         events = list(s.run(thesis_csv_frames(thesis_dir / rel)))
         want = [(e["label"], e["start_s"]) for e in events if e["type"] == "gesture"]
         ids = np.where((rec.joints[..., :2] != 0).any(axis=(1, 2)), 0, -1)[:, None].astype(np.int32)
-        p = _core.Pipeline(s.intent.model, s.gestures.classifier, gate_open=True)
+        p = _core.Pipeline(s.intent.model, s.gestures.classifier, _core.PipelineConfig(gate_open=True))
         got = [(s.gestures.names[e["gesture"]["model"]], round(e["gesture"]["start_s"], 3))
                for e in p.replay(rec.time_s, ids, rec.joints[:, None].copy()) if e["type"] == "gesture"]
         assert got == want and len(got) >= 1, rel
@@ -273,4 +272,29 @@ def test_core_pipeline_rejects_bad_arrays():
     with pytest.raises(ValueError, match="joints: expected shape"):
         s.pipeline.replay(np.zeros(3), np.zeros((3, 1), np.int32), np.zeros((3, 1, 24, 3)))
     with pytest.raises(ValueError, match="engagement times"):
-        _core.Pipeline(s.intent.model, s.gestures.classifier, engage_after_s=0.0)
+        _core.Pipeline(s.intent.model, s.gestures.classifier,
+                       _core.PipelineConfig(engagement=_core.EngagementParams(engage_after_s=0.0)))
+
+
+def test_events_are_typed_and_serialise_to_the_json_contract():
+    from hri_intent.live.events import (
+        GestureDetected,
+        IntentChanged,
+        PersonAppeared,
+        PersonLeft,
+        RobotAction,
+    )
+
+    e = GestureDetected(1.23456, 2, "wave_right", 0.9876, 0.5, 1.2, None)
+    assert e.to_dict() == {"type": "gesture", "t": 1.235, "person": 2, "label": "wave_right", "score": 0.9876,
+                           "start_s": 0.5, "end_s": 1.2, "rule": None}
+    assert e["label"] == "wave_right" and dict(e) == e.to_dict() and e == e.to_dict()  # the mapping of earlier versions
+    assert list(RobotAction(2.0, None, "raise_arm", ("right",)).to_dict()) == ["type", "t", "person", "action", "args"]
+    assert RobotAction(2.0, 1, "raise_arm", ("right",))["args"] == ["right"]
+    assert PersonLeft(3.0, 1, 2.5).to_dict() == {"type": "person_left", "t": 3.0, "person": 1, "seen_s": 2.5}
+    assert IntentChanged(1.0, 0, True, None, "gate_open")["state"] == "gate_open"
+    s = InteractionSystem(config=SystemConfig(gate="open"), robot=RecordingRobot())
+    j = np.zeros((25, 3))
+    j[[1, 2, 5, 8]] = [[320, 200, 0.9], [260, 200, 0.9], [380, 200, 0.9], [320, 380, 0.9]]
+    first = s.step(Frame(0.0, (640, 480), (PersonObservation(joints=j),)))
+    assert [type(e) for e in first] == [PersonAppeared, IntentChanged]
