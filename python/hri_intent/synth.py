@@ -82,7 +82,7 @@ POLE = np.array([-0.6, 1.0, 0.4]) / np.linalg.norm([-0.6, 1.0, 0.4])  # right el
 class Camera:
     width_px: int = 640
     height_px: int = 480
-    focal_px: float = 500.0  # ~65 degree horizontal field of view at 640 px
+    focal_px: float = 500.0  # used only when no shoulder width in px is given (~65 degree field of view at 640 px)
 
 
 @dataclass(frozen=True)
