@@ -218,6 +218,23 @@ def test_annotation_file(thesis_dir, tmp_path, capsys):
     assert "label 'salute'" in capsys.readouterr().err
 
 
+def test_detector_settings_from_a_configuration_file(thesis_dir, tmp_path, capsys):
+    cfg, report = tmp_path / "c.toml", tmp_path / "r.json"
+    cfg.write_text("[gestures]\nstill_end_s = 2.0\n")
+    assert main(["evaluate", str(thesis_dir / HANDSHAKE), "--config", str(cfg), "--report", str(report)]) == 0
+    r = json.loads(report.read_text())
+    assert r["settings"]["still_end_s"] == 2.0 and r["mode"] == "default" and r["leave_one_recording_out"]
+    assert main(["evaluate", str(thesis_dir / HANDSHAKE), "--config", str(cfg), "--thesis"]) == 2
+    assert "give one" in capsys.readouterr().err
+    cfg.write_text("[gestures]\nstill_end = 2.0\n")
+    assert main(["evaluate", str(thesis_dir / HANDSHAKE), "--config", str(cfg)]) == 2
+    err = capsys.readouterr().err
+    assert "unknown keys in [gestures]" in err and len(err.strip().splitlines()) == 1
+    assert main(["evaluate", str(thesis_dir / HANDSHAKE), "--thesis", "--report", str(report)]) == 0
+    r = json.loads(report.read_text())
+    assert r["mode"] == "thesis" and not r["leave_one_recording_out"] and r["settings"]["wave_hand_above_shoulder_bw"] == "inf"
+
+
 def test_bad_input_is_one_line(thesis_dir, tmp_path, capsys, monkeypatch):
     for argv, msg in ((["evaluate"], "give recordings"), (["evaluate", str(tmp_path / "nope")], "no such file"),
                       (["evaluate", str(thesis_dir / WAVE), "--perturb", "blur=2"], "unknown perturbation"),

@@ -25,6 +25,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
     e.add_argument("--report", type=Path, help="write the full JSON report here")
     e.add_argument("--plots", type=Path, help="write confusion matrix, timeline and repetition PNGs into this folder")
     e.add_argument("--thesis", action="store_true", help="thesis-compatible detector (published segment table, not refit)")
+    e.add_argument("--config", type=Path, help="TOML configuration: the detector's settings from its [gestures] section")
     e.add_argument("--model", type=Path, help="bundle JSON (default: shipped)")
     e.add_argument("--no-loro", action="store_true", help="test with the bundle as it is (its classifier saw the thesis recordings)")
     e.add_argument("--seed", type=int, default=0, help="seed of the jitter / missing-joint noise")
@@ -53,6 +54,13 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
     specs = list(STANDARD_PERTURBATIONS) if args.standard else []
     specs += [s for s in (args.perturb or []) if s not in specs]
     perts = [parse_perturbation(s) for s in (specs or ["none"])]
+    if args.config is not None and args.thesis:
+        print("hri-intent: error: --config and --thesis both choose the detector's settings; give one", file=sys.stderr)
+        return 2
+    from ..config import load_system_config
+    from ..gestures import GestureSettings
+
+    settings = load_system_config(args.config).gestures if args.config else (GestureSettings.thesis() if args.thesis else None)
     try:
         if args.plots is not None:
             from ..training.evaluation_plots import _pyplot
@@ -62,7 +70,7 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
         recs = []
         if args.dirs or args.annotations is not None:
             recs = ev.load_labelled(args.dirs, args.annotations)
-            report = ev.evaluate_recordings(recs, perts, bundle_path=args.model, thesis=args.thesis, loro=not args.no_loro,
+            report = ev.evaluate_recordings(recs, perts, bundle_path=args.model, settings=settings, loro=not args.no_loro,
                                             seed=args.seed, repeats=args.repeats)
             print(f"{report['mode']} mode, {'leave-one-recording-out' if report['leave_one_recording_out'] else 'no hold-out'}; "
                   f"{len(recs)} recording(s), {args.repeats} run(s) of each random perturbation; recall / precision per "
@@ -70,12 +78,12 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
             print(ev.format_table(report))
             print(ev.format_latency(report))
         if args.synthetic_gestures:
-            syn = ev.evaluate_recordings(ev.synthetic_recordings(), perts, bundle_path=args.model, thesis=args.thesis,
+            syn = ev.evaluate_recordings(ev.synthetic_recordings(), perts, bundle_path=args.model, settings=settings,
                                          seed=args.seed, repeats=args.repeats)
             report["synthetic_gestures"] = syn
             print("synthetic recordings (held-out seeds), recall / precision per gesture and perturbation:")
             print(ev.format_table(syn))
-            long = ev.synthetic_long_waves(bundle_path=args.model, thesis=args.thesis)
+            long = ev.synthetic_long_waves(bundle_path=args.model, settings=settings)
             report["synthetic_long_waves"] = long
             print("synthetic waves of 6 swing cycles (~8 s), 3 px jitter: recall / precision, latency (s) after the "
                   "second swing (median / max)")
@@ -84,8 +92,8 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
                 print(f"  {g:14s} {ev._fmt(m['recall'])} / {ev._fmt(m['precision'])}, "
                       f"{ev._fmt(m['latency_recognisable_s_median'])} / {ev._fmt(m['latency_recognisable_s_max'])}")
         if args.synthetic_negatives:
-            neg = ev.synthetic_negatives(minutes=args.minutes, bundle_path=args.model, thesis=args.thesis)
-            held = ev.synthetic_held_out(bundle_path=args.model, thesis=args.thesis)
+            neg = ev.synthetic_negatives(minutes=args.minutes, bundle_path=args.model, settings=settings)
+            held = ev.synthetic_held_out(bundle_path=args.model, settings=settings)
             report["synthetic_negatives"] = neg
             report["synthetic_held_out"] = held
             print("synthetic non-gesture scenes, 3 px jitter: false gestures per minute")

@@ -41,6 +41,7 @@ times (a mirrored recording's labels swap sides).
 from __future__ import annotations
 
 import copy
+import dataclasses
 import json
 from dataclasses import dataclass
 from pathlib import Path
@@ -458,7 +459,7 @@ def _swap_side(label: str) -> str:
 
 
 def evaluate_recordings(recs: list[LabelledRecording], perturbations: list[perturb.Perturbation], *,
-                        bundle_path: str | Path | None = None, tables: dict | None = None, thesis: bool = False,
+                        bundle_path: str | Path | None = None, tables: dict | None = None, settings=None,
                         loro: bool = True, seed: int = 0, repeats: int = 1) -> dict:
     """Every recording (fold) under every perturbation; the report dict.
     Random perturbations (jitter, missing) run ``repeats`` times with
@@ -472,11 +473,15 @@ def evaluate_recordings(recs: list[LabelledRecording], perturbations: list[pertu
     if "segment_classifier_geometric" not in g or "chosen" not in g["segment_classifier_geometric"]:
         raise BundleError("the bundle has no default-mode gesture models (segment_classifier_geometric); retrain with `hri-intent train`")
     trainer = FoldTrainer(raw, tables if tables is not None else load_feature_tables(bundled_feature_tables_path()))
-    settings = GestureSettings.thesis() if thesis else GestureSettings()
-    folds = [f for rec in recs for f in trainer.folds(rec, loro and not thesis)]
+    settings = settings or GestureSettings()
+    # only the default mode's classifier (geometric angles) is trained on the recordings
+    loro = loro and settings.angles == "geometric"
+    folds = [f for rec in recs for f in trainer.folds(rec, loro)]
     detectors = {id(f): trainer.bundle(f.gestures) for f in folds}
-    report: dict[str, Any] = {"mode": "thesis" if thesis else "default",
-                              "leave_one_recording_out": bool(loro and not thesis),
+    report: dict[str, Any] = {"mode": "thesis" if settings.thesis_compatible else "default",
+                              "settings": {k: (v if not isinstance(v, float) or np.isfinite(v) else str(v))  # JSON has no inf
+                                           for k, v in dataclasses.asdict(settings).items()},
+                              "leave_one_recording_out": bool(loro),
                               "recordings": [{"path": str(r.path), "label": r.label, "repetitions_located": r.located,
                                               "repetitions": [[round(p.start_s, 2), round(p.end_s, 2)] for p in r.repetitions]}
                                              for r in recs],
@@ -513,12 +518,12 @@ def _synthetic_seed(label: str, k: int) -> int:
 
 
 def synthetic_negatives(scenes=NEGATIVE_SCENES, minutes: float = 2.0, jitter_px: float = 3.0, seeds=(0, 1),
-                        bundle_path: str | Path | None = None, thesis: bool = False) -> dict:
+                        bundle_path: str | Path | None = None, settings=None) -> dict:
     """False gestures per minute on non-gesture scenes (every event is false)."""
     from .. import synth
     from ..gestures import GestureDetector, GestureSettings
 
-    settings = GestureSettings.thesis() if thesis else GestureSettings()
+    settings = settings or GestureSettings()
     out = {}
     for name in scenes:
         events, total_min = [], 0.0
@@ -533,13 +538,13 @@ def synthetic_negatives(scenes=NEGATIVE_SCENES, minutes: float = 2.0, jitter_px:
 
 
 def synthetic_held_out(labels=("pray", "bow"), repetitions: int = 10, jitter_px: float = 3.0, crop_hips: bool = True,
-                       seeds=(0, 1), bundle_path: str | Path | None = None, thesis: bool = False) -> dict:
+                       seeds=(0, 1), bundle_path: str | Path | None = None, settings=None) -> dict:
     """Recall / precision on synthetic gestures (seeds from EVALUATION_SEED)
     with the hips out of view and jitter."""
     from .. import synth
     from ..gestures import GestureDetector, GestureSettings
 
-    settings = GestureSettings.thesis() if thesis else GestureSettings()
+    settings = settings or GestureSettings()
     results = []
     for lab in labels:
         for s in seeds:
@@ -551,13 +556,13 @@ def synthetic_held_out(labels=("pray", "bow"), repetitions: int = 10, jitter_px:
 
 
 def synthetic_long_waves(repetitions: int = 5, cycles: int = 6, jitter_px: float = 3.0, seeds=(0, 1),
-                         bundle_path: str | Path | None = None, thesis: bool = False) -> dict:
+                         bundle_path: str | Path | None = None, settings=None) -> dict:
     """Waves that go on (``cycles`` full swings, ~1.4 s each): how soon after
     the raise and two swings they are reported (the issue's target: 2 s)."""
     from .. import synth
     from ..gestures import GestureDetector, GestureSettings
 
-    settings = GestureSettings.thesis() if thesis else GestureSettings()
+    settings = settings or GestureSettings()
     results = []
     for lab in ("wave_right", "wave_left"):
         for s in seeds:
