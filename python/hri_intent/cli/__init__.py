@@ -1,4 +1,4 @@
-"""Command line: ``hri-intent train | intent-demo | run | demo | gestures | info``.
+"""Command line: ``hri-intent train | intent-demo | run | demo | gestures | info | evaluate``.
 
 One module per command, each with ``add_parser(subparsers)``; ``main`` turns
 the errors a user can cause (bad files, bad options, a missing extra) into one
@@ -19,11 +19,11 @@ from ..bundle import BundleError
 from ..config import ConfigError
 from ..extras import ExtraUnavailable
 from ..observations import RecordingError
-from . import gestures, info, intent_demo, run, train
+from . import evaluate, gestures, info, intent_demo, run, train
 
 __all__ = ["main"]
 
-COMMANDS = (train, intent_demo, run, gestures, info)
+COMMANDS = (train, intent_demo, run, gestures, info, evaluate)
 log = logging.getLogger("hri_intent")
 
 
