@@ -1,4 +1,4 @@
-"""Command line: ``hri-intent train | intent-demo | run | demo | gestures | info``.
+"""Command line: ``hri-intent train | intent-demo | run | demo | gestures | info | evaluate-footage``.
 
 One module per command, each with ``add_parser(subparsers)``; ``main`` turns
 the errors a user can cause (bad files, bad options) into one line and exit 2.
@@ -13,11 +13,11 @@ from .._version import __version__
 from ..bundle import BundleError
 from ..config import ConfigError
 from ..observations import RecordingError
-from . import gestures, info, intent_demo, run, train
+from . import evaluate_footage, gestures, info, intent_demo, run, train
 
 __all__ = ["main"]
 
-COMMANDS = (train, intent_demo, run, gestures, info)
+COMMANDS = (train, intent_demo, run, gestures, info, evaluate_footage)
 
 
 def main(argv: list[str] | None = None) -> int:

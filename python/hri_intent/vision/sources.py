@@ -16,7 +16,7 @@ import numpy as np
 from ..observations import IMAGE_SUFFIXES, Frame, RecordingError, SourceStats
 from .front_end import ParallelFrontEnd, _front_end, _mediapipe
 
-__all__ = ["video_frames", "image_folder_frames", "camera_frames"]
+__all__ = ["video_frames", "still_frames", "image_folder_frames", "camera_frames", "video_fps"]
 
 
 def _run(fe, images: Iterator[tuple[np.ndarray, float, int]]) -> Iterator[Frame]:
@@ -64,6 +64,33 @@ def video_frames(path: str | Path, stats: SourceStats | None = None, front_end=N
         cap.release()
     if read[0] == 0:
         raise RecordingError(f"{p}: the video has no readable frame")
+
+
+def still_frames(path: str | Path, duration_s: float = 3.0, fps: float = 30.0, stats: SourceStats | None = None,
+                 front_end=None, **options) -> Iterator[Frame]:
+    """One image played as a video: the same image ``duration_s`` seconds long at ``fps``."""
+    _mediapipe()  # the vision extra, or a one-line VisionUnavailable
+    import cv2
+
+    p = Path(path)
+    img = cv2.imread(str(p))
+    if img is None:
+        raise RecordingError(f"{p}: not a readable image")
+    fe = front_end or _front_end(**options)
+    n = max(1, int(round(duration_s * fps)))
+    if stats is not None:
+        stats.frames += n
+    yield from _run(fe, ((img, i / fps, i) for i in range(n)))
+
+
+def video_fps(path: str | Path, default: float = 30.0) -> float:
+    """A video file's frame rate (``default`` when the file does not say or says nonsense)."""
+    import cv2
+
+    cap = cv2.VideoCapture(str(path))
+    fps = cap.get(cv2.CAP_PROP_FPS) if cap.isOpened() else 0.0
+    cap.release()
+    return fps if 0 < fps < 1000 else default
 
 
 def image_folder_frames(folder: str | Path, fps: float = 30.0, stats: SourceStats | None = None,

@@ -1,0 +1,61 @@
+"""``hri-intent evaluate-footage MANIFEST``: the live system on footage with ground truth
+(the manifest format: :mod:`hri_intent.live.footage_eval`)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+from ..config import IntentConfig, load_config
+
+
+def _cmd(args: argparse.Namespace) -> int:
+    from ..live.engagement import EngagementConfig
+    from ..live.footage_eval import evaluate_manifest, format_table
+    from ..live.robot import RecordingRobot
+    from ..live.system import InteractionSystem, SystemConfig
+    from ..vision.front_end import _front_end
+    from ..vision.sources import still_frames, video_fps, video_frames
+
+    intent_cfg = load_config(args.config) if args.config else IntentConfig.for_mode(args.mode)
+    cfg = SystemConfig(intent=intent_cfg, engagement=EngagementConfig(args.engage_after, args.disengage_after))
+    vision = {"max_people": args.max_people, "camera_calib": args.camera_calib, "fov_deg": args.fov_deg,
+              "workers": args.workers}
+
+    def make_system():
+        return InteractionSystem(args.model, cfg, RecordingRobot())
+
+    def frames_of(item):
+        fe = _front_end(**vision)  # a fresh front end per item: no tracking state carried over
+        if item.still:
+            return still_frames(item.source, item.still_s, item.still_fps, front_end=fe), item.still_fps
+        return video_frames(item.source, front_end=fe), video_fps(item.source)
+
+    results, summary = evaluate_manifest(args.manifest, make_system, frames_of, min_facing_s=args.min_facing,
+                                         within_s=args.within)
+    print(format_table(results, summary))
+    if args.json:
+        clean = {k: (None if isinstance(v, float) and math.isnan(v) else v) for k, v in summary.items()}
+        args.json.write_text(json.dumps({"summary": clean, "items": results}, indent=1), encoding="utf-8")
+    return 0
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("evaluate-footage", help="the live system on videos / images with ground truth (a manifest)")
+    p.add_argument("manifest", type=Path, help="JSON manifest: per video or image, the persons' boxes and when they face the camera")
+    p.add_argument("--model", type=Path, help="bundle JSON (default: shipped)")
+    p.add_argument("--mode", choices=("default", "thesis"), default="default", help="potential-intent configuration")
+    p.add_argument("--config", type=Path, help="TOML potential-intent configuration (overrides --mode)")
+    p.add_argument("--max-people", type=int, default=2, help="MediaPipe front end: people per frame")
+    p.add_argument("--workers", type=int, default=1, help="MediaPipe front end: threads")
+    p.add_argument("--camera-calib", type=Path, help="camera intrinsics: OpenCV YAML/JSON with camera_matrix")
+    p.add_argument("--fov-deg", type=float, default=60.0, help="assumed horizontal field of view without --camera-calib")
+    p.add_argument("--engage-after", type=float, default=1.0, help="seconds of potential intent before a person is engaged")
+    p.add_argument("--disengage-after", type=float, default=1.5, help="seconds without it before a person disengages")
+    p.add_argument("--min-facing", type=float, default=1.0, help="a person facing the camera this long (s) should be engaged")
+    p.add_argument("--within", type=float, default=2.0, help="... within this many seconds of starting to face it")
+    p.add_argument("--json", type=Path, help="also write every result and event to this JSON file")
+    p.set_defaults(fn=_cmd)

@@ -1,0 +1,266 @@
+"""Evaluating the live system on footage with ground truth (``hri-intent evaluate-footage``).
+
+The manifest is a JSON file::
+
+    {"items": [
+      {"source": "clip.avi",                       # relative to the manifest's folder
+       "persons": [
+         {"name": "woman in denim",
+          "boxes": {"0": [x0, y0, x1, y1], "140": [...]},   # px, keyed by frame index
+          "facing": [[190, 204]]}                  # frames (inclusive) facing AND looking at the camera
+       ]},
+      {"source": "photo.jpg", "persons": [{"name": "man", "boxes": {"0": [30, 70, 300, 427]}, "facing": "all"}]}
+    ]}
+
+A still image is played as ``still_s`` seconds (default 3) at ``still_fps``
+(default 30) frames per second, the same image every frame. A person's box
+between two key frames is interpolated linearly, held before the first and
+after the last. A track (a person id of the system) belongs in a frame to
+the person whose box holds most of its joints (at least half of them).
+
+Per person: should it be engaged (facing for at least ``min_facing_s``), the
+first ``intent_changed`` to true of any of its tracks, whether that came while
+facing (or within ``grace_s`` after) and within ``within_s`` of the start of
+the facing interval, and its id switches (the matched id changed from one
+frame to the next). An engagement of a track that belongs to no listed person
+is a false engagement of the item. Recall = persons that should be engaged
+and were, on time / persons that should; precision = persons rightly engaged /
+persons (and unlisted tracks) engaged at all.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Iterable
+
+import numpy as np
+
+from ..observations import IMAGE_SUFFIXES, VIDEO_SUFFIXES, Frame, RecordingError
+
+__all__ = ["FootagePerson", "FootageItem", "load_manifest", "evaluate_item", "summarise", "format_table"]
+
+
+@dataclass(frozen=True)
+class FootagePerson:
+    name: str
+    key_frames: tuple[int, ...]
+    boxes: tuple[tuple[float, float, float, float], ...]  # px (x0, y0, x1, y1), one per key frame
+    facing: tuple[tuple[int, int], ...] | None  # inclusive frame ranges; None = every frame
+
+    def box_at(self, frame: int) -> tuple[float, float, float, float]:
+        k = self.key_frames
+        if frame <= k[0]:
+            return self.boxes[0]
+        if frame >= k[-1]:
+            return self.boxes[-1]
+        i = int(np.searchsorted(k, frame, side="right")) - 1
+        a = (frame - k[i]) / (k[i + 1] - k[i])
+        return tuple(float((1 - a) * u + a * v) for u, v in zip(self.boxes[i], self.boxes[i + 1]))
+
+    def facing_ranges(self, n_frames: int) -> tuple[tuple[int, int], ...]:
+        return ((0, n_frames - 1),) if self.facing is None else self.facing
+
+
+@dataclass(frozen=True)
+class FootageItem:
+    source: Path
+    persons: tuple[FootagePerson, ...]
+    still: bool
+    still_s: float = 3.0
+    still_fps: float = 30.0
+
+
+def _box(v: Any, where: str) -> tuple[float, float, float, float]:
+    try:
+        b = tuple(float(x) for x in v)
+    except (TypeError, ValueError):
+        raise RecordingError(f"{where}: a box is [x0, y0, x1, y1] in pixels") from None
+    if len(b) != 4 or not (b[2] > b[0] and b[3] > b[1]):
+        raise RecordingError(f"{where}: a box is [x0, y0, x1, y1] with x1 > x0 and y1 > y0, got {v!r}")
+    return b
+
+
+def load_manifest(path: str | Path) -> list[FootageItem]:
+    """The items of a manifest (see the module docstring); a malformed one raises :class:`RecordingError`."""
+    p = Path(path)
+    try:
+        data = json.loads(p.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise RecordingError(f"manifest not found: {p}") from None
+    except (ValueError, UnicodeDecodeError) as e:
+        raise RecordingError(f"{p}: not valid JSON: {e}") from None
+    if not isinstance(data, dict) or not isinstance(data.get("items"), list):
+        raise RecordingError(f'{p}: expected an object with an "items" list')
+    items = []
+    for n, it in enumerate(data["items"]):
+        where = f"{p} item {n}"
+        if not isinstance(it, dict) or not isinstance(it.get("source"), str):
+            raise RecordingError(f'{where}: needs a "source" (file name)')
+        src = (p.parent / it["source"]).resolve()
+        suffix = src.suffix.lower()
+        if suffix not in IMAGE_SUFFIXES and suffix not in VIDEO_SUFFIXES:
+            raise RecordingError(f"{where}: {src.name} is neither an image nor a video")
+        persons = []
+        for m, pe in enumerate(it.get("persons", [])):
+            w = f"{where} person {m}"
+            if not isinstance(pe, dict) or not isinstance(pe.get("boxes"), dict) or not pe["boxes"]:
+                raise RecordingError(f'{w}: needs "boxes" {{"frame": [x0, y0, x1, y1], ...}}')
+            try:
+                keyed = sorted((int(k), _box(v, w)) for k, v in pe["boxes"].items())
+            except ValueError:
+                raise RecordingError(f"{w}: box keys are frame indices") from None
+            fac = pe.get("facing", [])
+            if fac == "all":
+                facing = None
+            else:
+                try:
+                    facing = tuple((int(a), int(b)) for a, b in fac)
+                except (TypeError, ValueError):
+                    raise RecordingError(f'{w}: "facing" is "all" or a list of [first_frame, last_frame]') from None
+            persons.append(FootagePerson(str(pe.get("name", f"person {m}")), tuple(k for k, _ in keyed),
+                                         tuple(b for _, b in keyed), facing))
+        items.append(FootageItem(src, tuple(persons), suffix in IMAGE_SUFFIXES,
+                                 float(it.get("still_s", 3.0)), float(it.get("still_fps", 30.0))))
+    return items
+
+
+def _owner(joints: np.ndarray, persons: tuple[FootagePerson, ...], frame: int) -> int | None:
+    """The person whose box at ``frame`` holds most of the skeleton's joints (at least half), else None."""
+    pts = joints[(joints[:, 0] != 0) | (joints[:, 1] != 0), :2]
+    if len(pts) == 0:
+        return None
+    best, best_frac = None, 0.5
+    for k, pe in enumerate(persons):
+        x0, y0, x1, y1 = pe.box_at(frame)
+        frac = float(np.mean((pts[:, 0] >= x0) & (pts[:, 0] <= x1) & (pts[:, 1] >= y0) & (pts[:, 1] <= y1)))
+        if frac > best_frac or (frac == best_frac and best is not None and frac > 0.5):
+            best, best_frac = k, frac
+    return best
+
+
+@dataclass
+class _Run:
+    frames: int = 0
+    fps: float = 30.0
+    owners: list[dict[int, int | None]] = field(default_factory=list)  # per frame: track id -> person
+    events: list[dict] = field(default_factory=list)
+    frame_of_t: dict[float, int] = field(default_factory=dict)
+
+
+def run_item(item: FootageItem, system, frames: Iterable[Frame], fps: float) -> _Run:
+    """Feed the frames to the system, recording every event and which person each track is in each frame."""
+    run = _Run(fps=fps)
+    for f in frames:
+        evs = system.step(f)
+        owners = {}
+        for pid, st in system.people.items():
+            if st.last_t == system.t and st.joints is not None:
+                owners[pid] = _owner(np.asarray(st.joints, float), item.persons, run.frames)
+        for e in evs:
+            e["frame"] = run.frames
+        run.events.extend(evs)
+        run.owners.append(owners)
+        run.frames += 1
+    for e in system.finish():
+        e["frame"] = run.frames - 1
+        run.events.append(e)
+    return run
+
+
+def evaluate_item(item: FootageItem, run: _Run, min_facing_s: float = 1.0, within_s: float = 2.0,
+                  grace_s: float = 0.5) -> dict[str, Any]:
+    """Per-person results and the item's counts (see the module docstring)."""
+    fps, n = run.fps, run.frames
+    persons = []
+    engagements = [e for e in run.events if e["type"] == "intent_changed" and e.get("intent")]
+    claimed = set()
+    for k, pe in enumerate(item.persons):
+        ranges = [(a, min(b, n - 1)) for a, b in pe.facing_ranges(n) if a < n]
+        should = any((b - a + 1) / fps >= min_facing_s for a, b in ranges)
+        ids_seq = []
+        for fr in range(n):
+            mine = sorted(pid for pid, o in run.owners[fr].items() if o == k)
+            if mine:
+                ids_seq.append(mine[0])
+        switches = sum(1 for a, b in zip(ids_seq, ids_seq[1:]) if a != b)
+        first, right, wrong = None, None, 0
+        for e in engagements:
+            fr = e["frame"]
+            if run.owners[fr].get(e["person"]) != k:
+                continue
+            claimed.add(id(e))
+            ok = any(a <= fr <= b + grace_s * fps for a, b in ranges)
+            if first is None:
+                first = fr
+            if ok and right is None:
+                right = fr
+            wrong += not ok
+        on_time = right is not None and any(a <= right <= a + within_s * fps for a, b in ranges
+                                            if (b - a + 1) / fps >= min_facing_s)
+        facing_s = round(sum(b - a + 1 for a, b in ranges) / fps, 2)
+        persons.append({"name": pe.name, "facing_s": facing_s, "should_engage": should,
+                        "engaged_s": None if first is None else round(first / fps, 2),
+                        "on_time": bool(should and on_time), "wrong_engagements": wrong,
+                        "tracks": len(set(ids_seq)), "id_switches": switches,
+                        "seen_frames": len(ids_seq)})
+    unlisted = [e for e in engagements if id(e) not in claimed]
+    gestures = [e["label"] for e in run.events if e["type"] == "gesture"]
+    return {"source": item.source.name, "frames": n, "persons": persons, "unlisted_engagements": len(unlisted),
+            "gestures": gestures, "events": run.events}
+
+
+def summarise(results: list[dict[str, Any]]) -> dict[str, Any]:
+    should = [p for r in results for p in r["persons"] if p["should_engage"]]
+    engaged = [p for r in results for p in r["persons"] if p["engaged_s"] is not None]
+    right = [p for p in engaged if p["wrong_engagements"] == 0]  # engaged only while facing
+    unlisted = sum(r["unlisted_engagements"] for r in results)
+    n_engaged = len(engaged) + unlisted
+    return {
+        "persons": sum(len(r["persons"]) for r in results),
+        "should_engage": len(should),
+        "engaged_on_time": sum(p["on_time"] for p in should),
+        "recall": sum(p["on_time"] for p in should) / len(should) if should else float("nan"),
+        "engaged": n_engaged,
+        "precision": len(right) / n_engaged if n_engaged else float("nan"),
+        "wrong_engagements": sum(p["wrong_engagements"] for r in results for p in r["persons"]) + unlisted,
+        "id_switches": sum(p["id_switches"] for r in results for p in r["persons"]),
+        "gesture_events": sum(len(r["gestures"]) for r in results),
+    }
+
+
+def format_table(results: list[dict[str, Any]], summary: dict[str, Any]) -> str:
+    """Plain-text table: one row per person, one per item's unlisted engagements and gestures, then the summary."""
+    rows = [("source", "person", "facing s", "should", "engaged at s", "on time", "wrong", "tracks", "id sw.")]
+    for r in results:
+        for p in r["persons"]:
+            rows.append((r["source"], p["name"], f"{p['facing_s']:.2f}", "yes" if p["should_engage"] else "no",
+                         "-" if p["engaged_s"] is None else f"{p['engaged_s']:.2f}",
+                         ("yes" if p["on_time"] else "NO") if p["should_engage"] else "-",
+                         str(p["wrong_engagements"]), str(p["tracks"]), str(p["id_switches"])))
+        if r["unlisted_engagements"] or not r["persons"]:
+            rows.append((r["source"], "(anybody else)", "-", "no", "-", "-", str(r["unlisted_engagements"]), "-", "-"))
+    widths = [max(len(row[i]) for row in rows) for i in range(len(rows[0]))]
+    lines = ["  ".join(c.ljust(w) for c, w in zip(row, widths)) for row in rows]
+    lines.insert(1, "  ".join("-" * w for w in widths))
+    gest = {r["source"]: r["gestures"] for r in results if r["gestures"]}
+    lines.append("")
+    lines.append("gesture events: " + (", ".join(f"{s}: {', '.join(g)}" for s, g in gest.items()) if gest else "none"))
+    s = summary
+    lines.append(f"intent recall {s['engaged_on_time']}/{s['should_engage']} persons on time; precision "
+                 f"{s['precision']:.2f} ({s['engaged']} engaged, {s['wrong_engagements']} wrong engagements); "
+                 f"id switches {s['id_switches']}; gesture events {s['gesture_events']}")
+    return "\n".join(lines)
+
+
+def evaluate_manifest(path: str | Path, make_system: Callable[[], Any], frames_of: Callable[[FootageItem], tuple[Iterable[Frame], float]],
+                      **rules) -> tuple[list[dict[str, Any]], dict[str, Any]]:
+    """Every item of a manifest through a fresh system; ``frames_of(item)`` gives (frames, fps)."""
+    results = []
+    for item in load_manifest(path):
+        if not item.source.is_file():
+            raise RecordingError(f"footage not found: {item.source}")
+        frames, fps = frames_of(item)
+        results.append(evaluate_item(item, run_item(item, make_system(), frames, fps), **rules))
+    return results, summarise(results)
