@@ -139,7 +139,7 @@ def _latency(quick: bool) -> list[dict]:
 def _live(quick: bool) -> list[dict]:
     try:
         import cv2
-        from hri_intent.vision import MediaPipeFrontEnd, ParallelFrontEnd, video_frames
+        from hri_intent.vision import MediaPipeFrontEnd, video_frames
         from skimage import data
     except ImportError:
         return [{"name": "live_frame", "ours_us": None, "reference_us": None, "ratio": None,
@@ -154,7 +154,7 @@ def _live(quick: bool) -> list[dict]:
             w.write(img)
         w.release()
         for workers in (1, 2):
-            fe = MediaPipeFrontEnd(max_people=1) if workers == 1 else ParallelFrontEnd(2, max_people=1)
+            fe = MediaPipeFrontEnd(max_people=1, workers=workers)
             s = InteractionSystem(robot=RecordingRobot())
             sys_us = []
             t0 = time.perf_counter()
@@ -167,11 +167,36 @@ def _live(quick: bool) -> list[dict]:
             name = "live_frame" if workers == 2 else "live_frame_one_worker"
             rows.append({"name": name, "ours_us": total, "reference_us": None, "ratio": None,
                          "reference": f"MediaPipe front end ({workers} worker{'s' if workers > 1 else ''}) + system, 640x480 video, "
-                                      f"{1e6 / total:.1f} FPS wall; per frame (CPU side): face mesh {ms['face_mesh']:.1f} ms, "
-                                      f"pose {ms['pose']:.1f} ms, geometry {ms['geometry']:.2f} ms, "
+                                      f"{1e6 / total:.1f} FPS wall; per frame: graphs {ms['graphs']:.1f} ms, "
+                                      f"geometry {ms['geometry']:.2f} ms, "
                                       f"system {statistics.median(sys_us) / 1e3:.2f} ms"})
-            if workers == 2:
-                fe.close()
+            fe.close()
+    rows.extend(_live_people(img, n))
+    return rows
+
+
+def _live_people(img, n: int) -> list[dict]:
+    """CPU time per frame with 1, 2 and 4 people (the astronaut tiled), 2 workers: the cost of an extra person."""
+    import cv2
+    from hri_intent.vision import MediaPipeFrontEnd
+
+    small = cv2.resize(img, (320, 240))
+    scenes = {1: img, 2: np.hstack([small, small[:, ::-1]]), 4: np.vstack([np.hstack([small, small[:, ::-1]])] * 2)}
+    rows, base = [], None
+    for people, scene in scenes.items():
+        scene = np.ascontiguousarray(cv2.resize(scene, (640, 480)))
+        fe = MediaPipeFrontEnd(max_people=max(people, 2), workers=2)
+        s = InteractionSystem(robot=RecordingRobot())
+        c0, t0 = time.process_time(), time.perf_counter()
+        for i in range(n):
+            s.step(fe.process(scene, i / 30, i))
+        cpu = (time.process_time() - c0) / n * 1e6
+        wall = (time.perf_counter() - t0) / n * 1e6
+        fe.close()
+        base = base or cpu
+        rows.append({"name": f"live_cpu_{people}_people", "ours_us": cpu, "reference_us": base, "ratio": cpu / base,
+                     "reference": f"CPU time per 640x480 frame, {people} astronaut face(s) tiled, 2 workers, reference = 1 "
+                                  f"person; wall {wall / 1e3:.1f} ms ({1e6 / wall:.1f} FPS)"})
     return rows
 
 

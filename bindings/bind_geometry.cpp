@@ -130,7 +130,10 @@ void bind_geometry(py::module_& m) {
         py::arg("min_confidence") = 0.0, "|x_RShoulder - x_LShoulder| (px), NaN if missing; (25,3) or (n,25,3).");
   m.def("shoulder_width_ratio",
         [](const DArray& j, double c) { return posture_rows(j, c, shoulder_width_ratio); }, py::arg("joints"),
-        py::arg("min_confidence") = 0.0, "Shoulder width / torso length, NaN if undefined.");
+        py::arg("min_confidence") = 0.0, "Shoulder width / torso length (negative seen from the back), NaN if undefined.");
+  m.def("seen_from_back",
+        [](const DArray& j, double c) { return posture_rows(j, c, [](const double* p, double mc) { return seen_from_back(p, mc) ? 1.0 : 0.0; }); },
+        py::arg("joints"), py::arg("min_confidence") = 0.0, "1.0 for a body seen from the back (right shoulder image-right of the left, or ears without nose and eyes), else 0.0.");
 }
 
 }  // namespace hri_intent::bind

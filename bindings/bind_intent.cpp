@@ -22,7 +22,8 @@ PostureFeature parse_posture(const std::string& s) {
 MissingPolicy parse_missing(const std::string& s) {
   if (s == "renormalize") return MissingPolicy::Renormalize;
   if (s == "zero") return MissingPolicy::CountAsZero;
-  throw InvalidArgument("missing policy must be 'renormalize' or 'zero', got '" + s + "'");
+  if (s == "face_required") return MissingPolicy::FaceRequired;
+  throw InvalidArgument("missing policy must be 'renormalize', 'zero' or 'face_required', got '" + s + "'");
 }
 
 py::ssize_t check_len(const DArray& a, py::ssize_t n, const char* name) {

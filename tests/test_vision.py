@@ -183,18 +183,21 @@ def test_two_people_side_by_side_get_two_stable_ids():
     assert not any(e["type"] == "person_left" for e in events)
 
 
-def test_parallel_front_end_keeps_the_order_and_the_people(astronaut_videos):
-    from hri_intent.vision import ParallelFrontEnd
-
-    fe = ParallelFrontEnd(2, max_people=1)
-    try:
-        frames = list(video_frames(astronaut_videos["photo"], front_end=fe))
-    finally:
-        fe.close()
-    assert [f.index for f in frames] == list(range(45))
-    assert all(np.diff([f.t_s for f in frames]) > 0)
-    assert all(len(f.people) == 1 and f.people[0].face is not None for f in frames[5:])
-    assert fe.times.frames == 45
+def test_workers_run_one_frame_side_by_side_and_change_nothing(astronaut_videos):
+    """--workers 1 and 2: the same frames, people and events (each graph sees every frame in order)."""
+    runs = []
+    for workers in (1, 2):
+        fe = MediaPipeFrontEnd(max_people=1, workers=workers)
+        try:
+            frames = list(video_frames(astronaut_videos["photo"], front_end=fe))
+        finally:
+            fe.close()
+        assert [f.index for f in frames] == list(range(45)) and fe.times.frames == 45
+        s = InteractionSystem(robot=RecordingRobot())
+        events = [e for f in frames for e in s.step(f)] + s.finish()
+        runs.append((np.array([p.joints for f in frames for p in f.people]), events))
+    assert np.array_equal(runs[0][0], runs[1][0])
+    assert runs[0][1] == runs[1][1] and any(e["type"] == "intent_changed" and e["intent"] for e in runs[0][1])
 
 
 def test_live_source_drops_frames_instead_of_queueing(astronaut_videos):

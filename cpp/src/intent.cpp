@@ -26,14 +26,15 @@ IntentScores fuse_scores(const FusionConfig& cfg, double gaze, double head, doub
   out.posture = posture;
   const double s[3] = {gaze, head, posture};
   const std::uint8_t bit[3] = {kGaze, kHead, kPosture};
+  const bool face_required = cfg.missing == MissingPolicy::FaceRequired;
   double num = 0, den = 0;
   for (int i = 0; i < 3; ++i) {
     if (std::isfinite(s[i])) {
       out.measured |= bit[i];
       num += w[i] * s[i];
       den += w[i];
-    } else if (cfg.missing == MissingPolicy::CountAsZero) {
-      den += w[i];
+    } else if (cfg.missing == MissingPolicy::CountAsZero || (face_required && i < 2)) {
+      den += w[i];  // gaze (0) and head (1) are the face's modalities
     }
   }
   if (out.measured == 0) {
@@ -44,6 +45,11 @@ IntentScores fuse_scores(const FusionConfig& cfg, double gaze, double head, doub
   if (cfg.missing == MissingPolicy::CountAsZero) den = w[0] + w[1] + w[2];
   out.fused = den > 0 ? num / den : kNaN;
   out.potential_intent = std::isfinite(out.fused) && out.fused >= cfg.threshold;
+  if (face_required && out.potential_intent) {
+    const double face_w = w[0] + w[1];
+    const double face_num = (std::isfinite(gaze) ? w[0] * gaze : 0.0) + (std::isfinite(head) ? w[1] * head : 0.0);
+    out.potential_intent = face_w > 0 && face_num / face_w >= cfg.threshold;
+  }
   return out;
 }
 
@@ -98,7 +104,8 @@ PersonFeatures extract_features(const IntentModel& m, const FaceObservation* fac
 IntentScores score_features(const IntentModel& m, const PersonFeatures& f) {
   const double gaze = std::isnan(f.gaze_distance_m) ? kNaN : gaze_score(f.gaze_distance_m, m.gaze_threshold_m);
   const double head = classifier_positive_score(m.head, f.head, m.positive_label);
-  const double posture = classifier_positive_score(m.posture, &f.posture, m.positive_label);
+  // a negative shoulder-width ratio is a body seen from the back: not facing, whatever the classifier's tail says
+  const double posture = f.posture < 0 ? 0.0 : classifier_positive_score(m.posture, &f.posture, m.positive_label);
   return fuse_scores(m.fusion, gaze, head, posture);
 }
 

@@ -23,6 +23,17 @@ double shoulder_width_px(const double* joints, double min_conf) {
   return std::abs(r.x() - l.x());
 }
 
+bool seen_from_back(const double* joints, double min_conf) {
+  Vec2 r, l, tmp;
+  if (joint_xy(joints, body25::kRShoulder, min_conf, r) && joint_xy(joints, body25::kLShoulder, min_conf, l) &&
+      r.x() > l.x())
+    return true;
+  const bool face = joint_xy(joints, body25::kNose, min_conf, tmp) || joint_xy(joints, body25::kREye, min_conf, tmp) ||
+                    joint_xy(joints, body25::kLEye, min_conf, tmp);
+  const bool ear = joint_xy(joints, body25::kREar, min_conf, tmp) || joint_xy(joints, body25::kLEar, min_conf, tmp);
+  return !face && ear;
+}
+
 double shoulder_width_ratio(const double* joints, double min_conf) {
   Vec2 r, l, neck, hip, rh, lh;
   if (!joint_xy(joints, body25::kRShoulder, min_conf, r) || !joint_xy(joints, body25::kLShoulder, min_conf, l))
@@ -34,7 +45,8 @@ double shoulder_width_ratio(const double* joints, double min_conf) {
   }
   const double torso = (neck - hip).norm();
   if (!(torso > 1e-9)) return kNaN;
-  return std::abs(r.x() - l.x()) / torso;
+  const double ratio = std::abs(r.x() - l.x()) / torso;
+  return seen_from_back(joints, min_conf) ? -ratio : ratio;
 }
 
 }  // namespace hri_intent

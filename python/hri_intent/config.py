@@ -61,7 +61,10 @@ class FusionConfig:
     # Fused threshold; None = the value learned in the bundle (thesis: 0.45).
     threshold: float | None = None
     # A modality that could not be measured: "renormalize" drops it from the
-    # weighted mean; "zero" scores it 0 (conservative).
+    # weighted mean; "zero" scores it 0 (conservative); "face_required": gaze and
+    # head score 0 without a face, posture is dropped, and the face's own score
+    # must reach the threshold too. The live system uses "face_required" in place
+    # of "renormalize" on sources that look for faces (Frame.face_channel).
     missing: str = "renormalize"
 
 
@@ -95,7 +98,7 @@ class IntentConfig:
         _choice("head_pose.representation", self.head_pose.representation, ("face_direction", "thesis_euler"))
         _choice("head_pose.alignment", self.head_pose.alignment, ("look_at", "published"))
         _choice("posture.feature", self.posture.feature, ("shoulder_width_ratio", "shoulder_width_px"))
-        _choice("fusion.missing", self.fusion.missing, ("renormalize", "zero"))
+        _choice("fusion.missing", self.fusion.missing, ("renormalize", "zero", "face_required"))
         _choice("mode", self.mode, ("default", "thesis"))
         for name in ("w_gaze", "w_posture", "w_head"):
             v = getattr(self.fusion, name)

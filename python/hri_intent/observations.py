@@ -63,6 +63,10 @@ class Frame:
     people: tuple[PersonObservation, ...]  # in no particular order: ids come from the tracker
     index: int = 0
     image: np.ndarray | None = None  # BGR uint8 (camera / video / images only)
+    # The source looks for faces (camera, video, images, OpenPose with OpenFace): a
+    # person without a face was not seen facing the camera. False: no face channel
+    # at all (thesis CSV, OpenPose alone), the body-only fallback applies.
+    face_channel: bool = False
 
 
 @dataclass

@@ -22,6 +22,12 @@ enum class PostureFeature {
 enum class MissingPolicy {
   Renormalize,  ///< drop it: p = sum(w_i s_i) / sum(w_i) over the measured modalities
   CountAsZero,  ///< score 0 (e.g. no face found although the source sees faces = not looking)
+  /// The source sees faces (camera, video, OpenFace): gaze and head that could
+  /// not be measured score 0 (no face found = not turned to the camera), a
+  /// missing posture is dropped; and potential intent also needs the face's
+  /// own evidence, (w_gaze gaze + w_head head) / (w_gaze + w_head), to reach
+  /// the threshold, so that posture alone never gives it.
+  FaceRequired,
 };
 
 struct FusionConfig {

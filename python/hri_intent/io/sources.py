@@ -99,7 +99,8 @@ def openpose_frames(folder: str | Path, fps: float = 30.0, openface_csv: str | P
         if stats is not None:
             stats.frames += 1
         people = [j for j in f.people if _present(j)]
-        yield Frame(f.t, image_size, tuple(_attach_face(people, faces.get(f.index + 1), fx, image_size)), f.index)
+        yield Frame(f.t, image_size, tuple(_attach_face(people, faces.get(f.index + 1), fx, image_size)), f.index,
+                    face_channel=openface_csv is not None)
 
 
 def open_source(spec: str | Path, *, fps: float = 30.0, openface_csv: str | Path | None = None,

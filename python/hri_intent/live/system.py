@@ -10,6 +10,14 @@ forces it open for everybody seen); the behaviour serves one partner, the
 engaged person with the highest fused score, until that person leaves or
 disengages.
 
+Faces (documented rule): on a source that looks for faces
+(``Frame.face_channel``: a camera, a video, images, OpenPose with OpenFace)
+the fusion's ``renormalize`` becomes ``face_required`` from the first frame
+on: a person without a face scores gaze and head 0, and potential intent
+needs the face's own score (gaze and head) to reach the threshold, so posture
+alone (which cannot see where a person looks) never gives it. Sources without
+a face channel (thesis CSV, OpenPose alone) keep the body-only fallback.
+
 Events are dicts with ``type``, ``t`` (s) and ``person``:
 ``person_appeared``, ``person_left``, ``intent_changed`` (``intent``,
 ``score`` = fused score or None, ``state``), ``gesture`` (``label``,
@@ -18,6 +26,7 @@ Events are dicts with ``type``, ``t`` (s) and ``person``:
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -86,12 +95,9 @@ class InteractionSystem:
                  robot: Robot | None = None):
         self.config = (config or SystemConfig()).validate()
         b = bundle if isinstance(bundle, dict) else load_bundle(bundle)
-        self.intent = PotentialIntentDetector(b, self.config.intent)
+        self._bundle = b
         self.gestures = GestureDetector(b, self.config.gestures)
-        e = self.config.engagement
-        self.pipeline = _core.Pipeline(self.intent.model, self.gestures.classifier, e.engage_after_s, e.disengage_after_s,
-                                       e.max_gap_s, self.config.gate == "open", self.config.person_unseen_s,
-                                       self.config.max_people)
+        self._use_intent(self.config.intent)
         self.robot = robot if robot is not None else ConsoleRobot()
         self.behaviour = Behaviour(self.robot, self.config.behaviour)
         self.tracker = PersonTracker(max_unseen_s=self.config.person_unseen_s)
@@ -99,6 +105,13 @@ class InteractionSystem:
         self.t = 0.0
         self.frames = 0
         self.skipped_frames = 0  # frames with a non-finite or backward timestamp
+
+    def _use_intent(self, intent: IntentConfig) -> None:
+        self.intent = PotentialIntentDetector(self._bundle, intent)
+        e = self.config.engagement
+        self.pipeline = _core.Pipeline(self.intent.model, self.gestures.classifier, e.engage_after_s, e.disengage_after_s,
+                                       e.max_gap_s, self.config.gate == "open", self.config.person_unseen_s,
+                                       self.config.max_people)
 
     # ------------------------------------------------------------ helpers
     def _engaged(self, pid: int) -> bool:
@@ -157,6 +170,10 @@ class InteractionSystem:
         if not math.isfinite(t) or (self.frames > 0 and t <= self.t):
             self.skipped_frames += 1
             return []
+        if self.frames == 0 and frame.face_channel and self.config.intent.fusion.missing == "renormalize":
+            # the source looks for faces: a person without one is not facing the camera
+            c = self.config.intent
+            self._use_intent(dataclasses.replace(c, fusion=dataclasses.replace(c.fusion, missing="face_required")))
         self.t, self.frames = t, self.frames + 1
         people = [p for p in frame.people if p.joints is not None][: self.config.max_people]
         ids = self.tracker.update(t, [np.asarray(p.joints, float) for p in people])

@@ -9,10 +9,10 @@ Importing this package does not import MediaPipe or OpenCV; opening a front end 
 from __future__ import annotations
 
 from .calibration import camera_matrix, load_camera_calib
-from .front_end import MediaPipeFrontEnd, ParallelFrontEnd, StageTimes, VisionUnavailable
+from .front_end import MediaPipeFrontEnd, StageTimes, VisionUnavailable
 from .geometry import FACE_MESH_IDS, FACE_MODEL_MM, eye_gaze, head_pose_from_points, to_body25
 from .sources import camera_frames, image_folder_frames, video_frames
 
 __all__ = ["VisionUnavailable", "to_body25", "camera_matrix", "load_camera_calib", "head_pose_from_points",
-           "eye_gaze", "FACE_MODEL_MM", "FACE_MESH_IDS", "MediaPipeFrontEnd", "ParallelFrontEnd", "StageTimes",
+           "eye_gaze", "FACE_MODEL_MM", "FACE_MESH_IDS", "MediaPipeFrontEnd", "StageTimes",
            "video_frames", "camera_frames", "image_folder_frames"]

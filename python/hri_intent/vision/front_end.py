@@ -4,8 +4,13 @@ with ``pip install hri_intent[vision]``.
 
 Per frame: the face mesh with iris (``refine_landmarks=True``) finds up to
 ``max_people`` faces; the legacy pose model (``model_complexity=1``) finds a
-body, on the whole frame for one person or on a crop around each face for
-several (the legacy pose model is single-person). Then, per person:
+body, on the whole frame for one person or on a crop around each face found
+by the face detector for several (the legacy pose model is single-person).
+Face mesh and pose of one frame run side by side on ``workers`` threads; each
+graph sees every frame in order, so results do not depend on ``workers``.
+A face goes with a body only when it lies in that body's head region; a face
+without a body is a person with a face (BODY_25 head joints from the mesh), a
+body without a face is a person without one. Then, per person:
 
 * body: the 33 pose landmarks mapped to BODY_25 in pixels (``to_body25``);
 * head pose: ``solvePnP`` of eight face-mesh points against a generic 3D
@@ -33,7 +38,8 @@ from ..observations import FaceObservation, Frame, PersonObservation
 from .calibration import camera_matrix, load_camera_calib
 from .geometry import EYE_IDS, FACE_MESH_IDS, eye_gaze, head_pose_from_points, to_body25
 
-__all__ = ["VisionUnavailable", "StageTimes", "MediaPipeFrontEnd", "ParallelFrontEnd"]
+__all__ = ["VisionUnavailable", "StageTimes", "MediaPipeFrontEnd", "pair_faces_and_bodies", "head_joints_from_mesh",
+           "face_in_head_region"]
 
 
 class VisionUnavailable(RuntimeError):
@@ -57,23 +63,28 @@ class StageTimes:
     """Accumulated wall time per stage (s) and the frame count."""
 
     frames: int = 0
-    face_s: float = 0.0
-    pose_s: float = 0.0
+    graphs_s: float = 0.0  # face detector, face meshes and poses (side by side with workers > 1)
     geometry_s: float = 0.0
 
     def per_frame_ms(self) -> dict[str, float]:
         n = max(self.frames, 1)
-        return {"face_mesh": 1e3 * self.face_s / n, "pose": 1e3 * self.pose_s / n, "geometry": 1e3 * self.geometry_s / n}
+        return {"graphs": 1e3 * self.graphs_s / n, "geometry": 1e3 * self.geometry_s / n}
 
 
 class MediaPipeFrontEnd:
     """BGR images in, :class:`Frame` out (people with body joints and faces)."""
 
     def __init__(self, max_people: int = 2, camera_calib: str | Path | None = None, fov_deg: float = 60.0,
-                 min_visibility: float = 0.5):
+                 min_visibility: float = 0.5, workers: int = 1):
+        from concurrent.futures import ThreadPoolExecutor
+
         mp = _mediapipe()
         if not (1 <= max_people <= 8):
             raise ValueError("max_people must be in 1..8")
+        if not (1 <= workers <= 8):
+            raise ValueError("workers must be in 1..8")
+        # threads that run one frame's graphs side by side (MediaPipe releases the GIL)
+        self._pool = ThreadPoolExecutor(workers, thread_name_prefix="hri-intent-vision") if workers > 1 else None
         self.max_people, self.fov_deg, self.min_visibility = max_people, fov_deg, min_visibility
         self.K_file = load_camera_calib(camera_calib) if camera_calib is not None else None
         self._mp = mp
@@ -92,7 +103,15 @@ class MediaPipeFrontEnd:
         return self._mp.solutions.face_mesh.FaceMesh(static_image_mode=False, max_num_faces=1, refine_landmarks=True,
                                                      min_detection_confidence=0.5)
 
+    def _slot(self, k: int) -> None:
+        while len(self._meshes) <= k:
+            self._meshes.append(self._new_mesh())
+        while len(self._poses) <= k:
+            self._poses.append(self._new_pose())
+
     def close(self) -> None:
+        if self._pool is not None:
+            self._pool.shutdown(wait=True)
         for m in (*self._meshes, *self._poses, *([self._detector] if self._detector else [])):
             m.close()
 
@@ -100,9 +119,9 @@ class MediaPipeFrontEnd:
         return self.K_file if self.K_file is not None else camera_matrix(image_size, self.fov_deg)
 
     def _pose(self, k: int, rgb: np.ndarray, x0: int, y0: int, size: tuple[int, int]) -> np.ndarray | None:
-        while len(self._poses) <= k:
-            self._poses.append(self._new_pose())
         h, w = rgb.shape[:2]
+        if h < 8 or w < 8:
+            return None
         r = self._poses[k].process(rgb)
         if r.pose_landmarks is None:
             return None
@@ -127,9 +146,9 @@ class MediaPipeFrontEnd:
         return sorted(boxes) if len(boxes) >= 2 else None
 
     def _mesh(self, k: int, rgb: np.ndarray, x0: int, y0: int) -> np.ndarray | None:
-        while len(self._meshes) <= k:
-            self._meshes.append(self._new_mesh())
         h, w = rgb.shape[:2]
+        if h < 8 or w < 8:
+            return None
         r = self._meshes[k].process(rgb)
         if not r.multi_face_landmarks:
             return None
@@ -156,98 +175,82 @@ class MediaPipeFrontEnd:
         rgb = cv2.cvtColor(image_bgr, cv2.COLOR_BGR2RGB)
         rgb.flags.writeable = False
         t0 = time.perf_counter()
-        faces: list[np.ndarray] = []  # face-mesh points (px), left to right
         boxes = self._face_boxes(rgb) if self._detector is not None else None
-        if boxes is None:  # one person: the face mesh on the whole frame
-            faces = [f for f in [self._mesh(0, rgb, 0, 0)] if f is not None]
+        # The jobs of this frame: (face mesh, pose) per person slot. Each graph
+        # sees every frame in order whatever the number of workers, so the
+        # results do not depend on it; the workers only run graphs side by side.
+        if boxes is None:  # one person: face mesh and pose on the whole frame
+            jobs = [(lambda: self._mesh(0, rgb, 0, 0)), (lambda: self._pose(0, rgb, 0, 0, size))]
         else:
+            jobs = []
             for k, (x0, y0, x1, y1) in enumerate(boxes):
-                f = self._mesh(k, np.ascontiguousarray(rgb[y0:y1, x0:x1]), x0, y0)
-                if f is not None:
-                    faces.append(f)
+                half = (x1 - x0) / 2  # the crop is a square twice the face's size
+                cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
+                bx0, bx1 = int(max(0, cx - 3 * half)), int(min(w, cx + 3 * half))
+                by0, by1 = int(max(0, cy - half)), int(min(h, cy + 7 * half))
+                jobs.append(lambda k=k, b=(x0, y0, x1, y1): self._mesh(k, np.ascontiguousarray(rgb[b[1]:b[3], b[0]:b[2]]), b[0], b[1]))
+                jobs.append(lambda k=k, b=(bx0, by0, bx1, by1): self._pose(k, np.ascontiguousarray(rgb[b[1]:b[3], b[0]:b[2]]), b[0], b[1], size))
+        for k in range(len(jobs) // 2):  # graphs created here, not inside the worker threads
+            self._slot(k)
+        results = list(self._pool.map(lambda f: f(), jobs)) if self._pool is not None else [f() for f in jobs]
         t1 = time.perf_counter()
-        bodies: list[np.ndarray | None] = []
-        if len(faces) <= 1:
-            bodies.append(self._pose(0, rgb, 0, 0, size))
-        else:
-            for k, pts in enumerate(faces):
-                fx0, fy0 = pts.min(axis=0)
-                fx1, fy1 = pts.max(axis=0)
-                fw, fh = fx1 - fx0, fy1 - fy0
-                x0, x1 = int(max(0, fx0 - 2.5 * fw)), int(min(w, fx1 + 2.5 * fw))
-                y0, y1 = int(max(0, fy0 - 0.5 * fh)), int(min(h, fy1 + 6.0 * fh))
-                crop = np.ascontiguousarray(rgb[y0:y1, x0:x1]) if x1 - x0 > 8 and y1 - y0 > 8 else None
-                bodies.append(self._pose(k, crop, x0, y0, size) if crop is not None else None)
-        t2 = time.perf_counter()
         K = self.intrinsics(size)
-        people: list[PersonObservation] = []
-        if len(faces) <= 1:
-            face = self._face_obs(faces[0], K) if faces else None
-            body = bodies[0]
-            if face is not None or body is not None:
-                people.append(PersonObservation(face=face, joints=body if body is not None else np.zeros((25, 3))))
-        else:
-            for pts, body in zip(faces, bodies):
-                face = self._face_obs(pts, K)
-                people.append(PersonObservation(face=face, joints=body if body is not None else np.zeros((25, 3))))
-        t3 = time.perf_counter()
+        people = pair_faces_and_bodies(results[0::2], results[1::2], lambda pts: self._face_obs(pts, K))
+        t2 = time.perf_counter()
         self.times.frames += 1
-        self.times.face_s += t1 - t0
-        self.times.pose_s += t2 - t1
-        self.times.geometry_s += t3 - t2
-        return Frame(float(t_s), size, tuple(people), index, image_bgr)
+        self.times.graphs_s += t1 - t0
+        self.times.geometry_s += t2 - t1
+        return Frame(float(t_s), size, tuple(people), index, image_bgr, face_channel=True)
 
 
-class ParallelFrontEnd:
-    """Frames round-robin over ``workers`` front ends, each run in its own
-    thread (MediaPipe releases the GIL while its graph runs): on two cores
-    close to twice the frame rate of one front end. Results come back in
-    order, with at most ``workers`` frames in flight (never an unbounded
-    queue). Each front end tracks its own every-``workers``-th frame."""
+# Face-mesh points that stand for BODY_25's nose, eyes and ears (a person found by the face alone).
+_HEAD_JOINTS_OF_MESH = {0: 1, 15: 468, 16: 473, 17: 234, 18: 454}
 
-    def __init__(self, workers: int = 2, **options):
-        from concurrent.futures import ThreadPoolExecutor
 
-        if not (1 <= workers <= 8):
-            raise ValueError("workers must be in 1..8")
-        self.front_ends = [MediaPipeFrontEnd(**options) for _ in range(workers)]
-        self._pool = ThreadPoolExecutor(workers, thread_name_prefix="hri-intent-vision")
+def head_joints_from_mesh(pts: np.ndarray) -> np.ndarray:
+    """BODY_25 with only the nose, eyes and ears filled from face-mesh points (px), confidence 0.9."""
+    j = np.zeros((25, 3))
+    for b, m in _HEAD_JOINTS_OF_MESH.items():
+        if m < len(pts):
+            j[b] = (pts[m, 0], pts[m, 1], 0.9)
+    return j
 
-    @property
-    def times(self) -> StageTimes:
-        """Stage times summed over the workers (CPU-side time per frame, not wall time)."""
-        out = StageTimes()
-        for fe in self.front_ends:
-            out.frames += fe.times.frames
-            out.face_s += fe.times.face_s
-            out.pose_s += fe.times.pose_s
-            out.geometry_s += fe.times.geometry_s
-        return out
 
-    def map(self, images: Iterator[tuple[np.ndarray, float, int]]) -> Iterator[Frame]:
-        from collections import deque
+def face_in_head_region(mesh_pts: np.ndarray, body: np.ndarray) -> bool:
+    """Does the face belong to this body? Its nose (mesh point 1) lies within
+    half a reach of the body's nearest head joint (nose, eyes, ears), or within
+    a reach of its neck when no head joint shows; reach = the larger of the
+    shoulder width and three face widths (px)."""
+    def present(i: int) -> bool:
+        return bool(body[i, 0] != 0 or body[i, 1] != 0)
 
-        pending: deque = deque()
-        n = len(self.front_ends)
-        try:
-            for k, (img, t, i) in enumerate(images):
-                # frame k goes to front end k % n, whose previous frame (k - n) is already done
-                pending.append(self._pool.submit(self.front_ends[k % n].process, img, t, i))
-                if len(pending) >= n:
-                    yield pending.popleft().result()
-            while pending:
-                yield pending.popleft().result()
-        finally:
-            for f in pending:
-                f.cancel()
+    face_w = float(np.ptp(mesh_pts[:, 0]))
+    sh = float(np.hypot(*(body[2, :2] - body[5, :2]))) if present(2) and present(5) else 0.0
+    reach = max(sh, 3 * face_w, 1.0)
+    nose = mesh_pts[1]
+    head = [body[i, :2] for i in (0, 15, 16, 17, 18) if present(i)]
+    if head:
+        return min(float(np.hypot(*(nose - p))) for p in head) <= reach / 2
+    return present(1) and float(np.hypot(*(nose - body[1, :2]))) <= reach
 
-    def close(self) -> None:
-        self._pool.shutdown(wait=True)
-        for fe in self.front_ends:
-            fe.close()
+
+def pair_faces_and_bodies(meshes: list, bodies: list, face_obs) -> list[PersonObservation]:
+    """People from the face meshes and bodies found per slot: a face goes with a
+    body only when it lies in that body's head region; a face without a body is
+    a person with a face (head joints from the mesh); a body without a face is a
+    person without one."""
+    people: list[PersonObservation] = []
+    for pts, body in zip(meshes, bodies):
+        face = face_obs(pts) if pts is not None else None
+        if pts is not None and body is not None and face_in_head_region(pts, body):
+            people.append(PersonObservation(face=face, joints=body))
+            continue
+        if pts is not None:
+            people.append(PersonObservation(face=face, joints=head_joints_from_mesh(pts)))
+        if body is not None:
+            people.append(PersonObservation(face=None, joints=body))
+    return people
 
 
 def _front_end(max_people: int = 2, camera_calib=None, fov_deg: float = 60.0, workers: int = 1):
-    if workers > 1:
-        return ParallelFrontEnd(workers, max_people=max_people, camera_calib=camera_calib, fov_deg=fov_deg)
-    return MediaPipeFrontEnd(max_people=max_people, camera_calib=camera_calib, fov_deg=fov_deg)
+    return MediaPipeFrontEnd(max_people=max_people, camera_calib=camera_calib, fov_deg=fov_deg, workers=workers)

@@ -14,17 +14,14 @@ from typing import Iterator
 import numpy as np
 
 from ..observations import IMAGE_SUFFIXES, Frame, RecordingError, SourceStats
-from .front_end import ParallelFrontEnd, _front_end, _mediapipe
+from .front_end import _front_end, _mediapipe
 
 __all__ = ["video_frames", "still_frames", "image_folder_frames", "camera_frames", "video_fps"]
 
 
 def _run(fe, images: Iterator[tuple[np.ndarray, float, int]]) -> Iterator[Frame]:
-    if isinstance(fe, ParallelFrontEnd):
-        yield from fe.map(images)
-    else:
-        for img, t, i in images:
-            yield fe.process(img, t, i)
+    for img, t, i in images:
+        yield fe.process(img, t, i)
 
 
 def video_frames(path: str | Path, stats: SourceStats | None = None, front_end=None, **options) -> Iterator[Frame]:

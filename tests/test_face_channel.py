@@ -1,0 +1,100 @@
+"""Potential intent needs a face turned to the camera where the source looks
+for faces; a body seen from the back or in profile is not facing (synthetic
+landmarks)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hri_intent import _core
+from hri_intent.config import FusionConfig, IntentConfig
+from hri_intent.detector import PotentialIntentDetector
+from hri_intent.live.system import InteractionSystem, SystemConfig
+from hri_intent.observations import FaceObservation, Frame, PersonObservation
+
+
+def skeleton(cx=320.0, cy=200.0, shoulder_px=110.0, back=False, face_joints=True):
+    """A standing body, BODY_25 px. Facing the camera the subject's right
+    shoulder (joint 2) is on the image's left; from the back it is on the right
+    and the nose / eyes are hidden while the ears show."""
+    j = np.zeros((25, 3))
+    s = -1.0 if back else 1.0
+    j[1] = (cx, cy, 0.9)
+    j[2] = (cx - s * shoulder_px / 2, cy, 0.9)
+    j[5] = (cx + s * shoulder_px / 2, cy, 0.9)
+    j[8] = (cx, cy + 160, 0.9)
+    j[9], j[12] = (cx - s * 40, cy + 160, 0.9), (cx + s * 40, cy + 160, 0.9)
+    j[17], j[18] = (cx - s * 18, cy - 55, 0.8), (cx + s * 18, cy - 55, 0.8)
+    if face_joints and not back:
+        j[0] = (cx, cy - 50, 0.9)
+        j[15], j[16] = (cx - 12, cy - 60, 0.9), (cx + 12, cy - 60, 0.9)
+    return j
+
+
+def face(yaw_deg=0.0, at=(0.0, 0.0, 1.2)):
+    """A face at `at` (m) turned by yaw about the vertical axis from facing the camera; eyes on the camera when frontal."""
+    p = np.asarray(at, float)
+    R = np.asarray(_core.look_at_alignment(p)) @ np.asarray(_core.rot_y(np.radians(yaw_deg)))
+    g = -p / np.linalg.norm(p)  # toward the camera
+    return FaceObservation(p, R, g, g) if yaw_deg == 0 else FaceObservation(p, R)
+
+
+def test_back_view_and_its_sign():
+    front, back = skeleton(), skeleton(back=True)
+    assert _core.seen_from_back(front) == 0.0 and _core.seen_from_back(back) == 1.0
+    assert _core.shoulder_width_ratio(front) > 0 > _core.shoulder_width_ratio(back)
+    assert abs(_core.shoulder_width_ratio(back)) == pytest.approx(_core.shoulder_width_ratio(front))
+    # ears but neither nose nor eyes: the back of a head, whatever the shoulder order says
+    j = skeleton(face_joints=False)
+    assert _core.seen_from_back(j) == 1.0
+    # the thesis feature is unsigned (thesis mode reproduces the thesis)
+    assert _core.shoulder_width_px(back) == pytest.approx(_core.shoulder_width_px(front))
+
+
+def test_posture_scores_a_back_and_a_profile_as_not_facing():
+    det = PotentialIntentDetector()
+    front, back, profile = (det.score([PersonObservation(joints=j)])[0].posture
+                            for j in (skeleton(), skeleton(back=True), skeleton(shoulder_px=15)))
+    assert front > 0.8
+    assert back < 0.2 and profile < 0.2
+
+
+def _face_required() -> PotentialIntentDetector:
+    return PotentialIntentDetector(config=IntentConfig(fusion=FusionConfig(missing="face_required")))
+
+
+def test_a_body_without_a_face_is_no_intent_where_faces_are_seen():
+    body = PersonObservation(joints=skeleton())
+    assert PotentialIntentDetector().score([body])[0].potential_intent  # body-only fallback (no face channel)
+    r = _face_required().score([body])[0]
+    assert not r.potential_intent and r.gaze == 0 or np.isnan(r.gaze)
+    assert not r.potential_intent and r.fused < 0.45
+
+
+def test_posture_alone_never_gives_intent_and_a_frontal_face_does():
+    det = _face_required()
+    facing_body = skeleton()
+    looking = det.score([PersonObservation(face=face(0.0), joints=facing_body)])[0]
+    aside = det.score([PersonObservation(face=face(70.0), joints=facing_body)])[0]
+    assert looking.potential_intent
+    assert not aside.potential_intent  # body square to the camera, face turned away
+    # a face without a body found (posture not measured) can still show intent
+    assert det.score([PersonObservation(face=face(0.0))])[0].potential_intent
+
+
+def _frames(person, face_channel, n=60, fps=30.0):
+    return [Frame(i / fps, (640, 480), (person,), i, face_channel=face_channel) for i in range(n)]
+
+
+@pytest.mark.parametrize("face_channel, engaged", [(False, True), (True, False)])
+def test_system_uses_the_face_channel_of_its_source(face_channel, engaged):
+    system = InteractionSystem(config=SystemConfig())
+    events = [e for f in _frames(PersonObservation(joints=skeleton()), face_channel) for e in system.step(f)]
+    got = any(e["type"] == "intent_changed" and e["intent"] for e in events)
+    assert got is engaged
+
+
+def test_back_turned_never_engaged_even_without_face_channel():
+    system = InteractionSystem(config=SystemConfig())
+    events = [e for f in _frames(PersonObservation(joints=skeleton(back=True)), False) for e in system.step(f)]
+    assert not any(e["type"] == "intent_changed" and e["intent"] for e in events)
