@@ -227,3 +227,20 @@ def test_image_folder_source(tmp_path):
     frames = list(open_source(tmp_path, fps=10, stats=stats, max_people=1))
     assert [f.t_s for f in frames] == [0.0, 0.1, 0.2, 0.3] and len(stats.skipped) == 1
     assert all(len(f.people) == 1 for f in frames[1:])
+
+
+def test_saved_video_keeps_the_sources_rate(tmp_path):
+    from hri_intent.cli import main
+    from skimage import data
+
+    img = cv2.cvtColor(data.astronaut(), cv2.COLOR_RGB2BGR)
+    src = tmp_path / "src.mp4"
+    w = cv2.VideoWriter(str(src), cv2.VideoWriter_fourcc(*"mp4v"), 25, (img.shape[1], img.shape[0]))
+    for _ in range(40):
+        w.write(img)
+    w.release()
+    assert main(["run", "--source", str(src), "--events", str(tmp_path / "ev.jsonl"), "--no-progress",
+                 "--robot", "none", "--save-video", str(tmp_path / "out.mp4")]) == 0
+    cap = cv2.VideoCapture(str(tmp_path / "out.mp4"))
+    assert cap.get(cv2.CAP_PROP_FPS) == pytest.approx(25.0)
+    assert int(cap.get(cv2.CAP_PROP_FRAME_COUNT)) == 40

@@ -73,7 +73,7 @@ def draw_frame(frame: Frame, system, recent_events: list[dict]) -> np.ndarray:
 
 
 class FrameWriter:
-    def __init__(self, path: Path | None, show: bool, size: tuple[int, int], fps: float = 15.0):
+    def __init__(self, path: Path | None, show: bool, size: tuple[int, int], fps: float):
         cv2 = _cv2()
         self.writer = None
         if path is not None:

@@ -35,6 +35,27 @@ class Progress:
         self.stream.flush()
 
 
+RATE_FRAMES = 30  # frames whose times give the annotated video's rate
+DEFAULT_FPS = 30.0  # a single frame has no rate
+
+
+def source_fps(times_s: list[float]) -> float:
+    """Frames per second from frame times (s): frames - 1 over the time they span."""
+    if len(times_s) < 2 or not times_s[-1] > times_s[0]:
+        return DEFAULT_FPS
+    return (len(times_s) - 1) / (times_s[-1] - times_s[0])
+
+
+def _open_writer(held: list, save_video: Path | None, show: bool):
+    from .annotate import FrameWriter
+
+    writer = FrameWriter(save_video, show, held[0][2], fps=source_fps([t for t, _, _ in held]))
+    for _, img, _ in held:
+        writer.write(img)
+    held.clear()
+    return writer
+
+
 def run_system(system: InteractionSystem, frames: Iterable[Frame], out: TextIO, progress: Progress | None = None,
                save_video: Path | None = None, show: bool = False) -> dict[str, Any]:
     writer = None
@@ -51,7 +72,8 @@ def run_system(system: InteractionSystem, frames: Iterable[Frame], out: TextIO, 
 
     annotating = save_video is not None or show
     if annotating:
-        from .annotate import FrameWriter, draw_frame
+        from .annotate import draw_frame
+    held: list = []  # (t_s, annotated image, size) until the writer opens
     t0 = time.perf_counter()
     n = 0
     try:
@@ -63,11 +85,18 @@ def run_system(system: InteractionSystem, frames: Iterable[Frame], out: TextIO, 
                 last_events = (last_events + ev)[-6:]
                 img = draw_frame(f, system, last_events)
                 if writer is None:
-                    writer = FrameWriter(save_video, show, f.image_size)
-                writer.write(img)
+                    # the writer opens once the source's rate is known: from the first frames' times
+                    # (a video file's own rate; a camera's measured rate)
+                    held.append((f.t_s, img, f.image_size))
+                    if len(held) >= RATE_FRAMES:
+                        writer = _open_writer(held, save_video, show)
+                else:
+                    writer.write(img)
             if progress is not None:
                 progress.update(n, f.t_s)
         emit(system.finish())
+        if writer is None and held:
+            writer = _open_writer(held, save_video, show)
     finally:
         if writer is not None:
             writer.close()
