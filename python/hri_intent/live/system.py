@@ -39,10 +39,10 @@ from ..bundle import load_bundle
 from ..config import IntentConfig
 from ..detector import IntentResult, PotentialIntentDetector, observation_arrays, results_from_arrays
 from ..gestures import GestureDetector, GestureEvent, GestureSettings
-from ..observations import Frame
+from ..observations import Frame, PersonObservation
 from .engagement import EngagementConfig, EngagementState, state_from_core
 from .robot import Behaviour, BehaviourConfig, ConsoleRobot, Robot
-from .tracker import PersonTracker
+from .tracker import PersonTracker, same_body
 
 __all__ = ["SystemConfig", "PersonState", "InteractionSystem"]
 
@@ -77,6 +77,19 @@ class PersonState:
     intent: IntentResult | None = None
     joints: np.ndarray | None = None
     last_gesture: GestureEvent | None = None
+
+
+def _one_per_body(people: list[PersonObservation]) -> list[PersonObservation]:
+    """No two ids on one body: of skeletons on the same body keep one, the one with a face."""
+    kept: list[PersonObservation] = []
+    for p in people:
+        j = np.asarray(p.joints, float)
+        twin = next((k for k, q in enumerate(kept) if same_body(j, np.asarray(q.joints, float))), None)
+        if twin is None:
+            kept.append(p)
+        elif kept[twin].face is None and p.face is not None:
+            kept[twin] = p
+    return kept
 
 
 def _num(x: float) -> float | None:
@@ -175,8 +188,8 @@ class InteractionSystem:
             c = self.config.intent
             self._use_intent(dataclasses.replace(c, fusion=dataclasses.replace(c.fusion, missing="face_required")))
         self.t, self.frames = t, self.frames + 1
-        people = [p for p in frame.people if p.joints is not None][: self.config.max_people]
-        ids = self.tracker.update(t, [np.asarray(p.joints, float) for p in people])
+        people = _one_per_body([p for p in frame.people if p.joints is not None])[: self.config.max_people]
+        ids = self.tracker.update(t, [np.asarray(p.joints, float) for p in people], frame.image)
         arrays = observation_arrays(people)
         scores, evs = self.pipeline.step(t, np.asarray(ids, np.int32), *arrays)
         gestures: list[GestureEvent] = []

@@ -1,8 +1,14 @@
 """A tracker that gives skeletons stable person ids across frames.
 
 :class:`PersonTracker` assigns ids by the position of the upper body, in
-shoulder widths, greedily nearest first; an id retires after ``max_unseen_s``
-without a match.
+shoulder widths from where its velocity predicts it, and, when the frame's image is given, by the colour of the
+torso (a hue-saturation histogram): the cost of a pair is the distance in
+shoulder widths plus ``appearance_weight`` times the Bhattacharyya distance of
+the histograms (a cost, not a gate: an occluded torso shows the colours of whoever
+is in front). Pairs are taken greedily, cheapest first; an id retires
+after ``max_unseen_s`` without a match. A scene cut (the frame's thumbnail
+changes its grey-level histogram at once) retires every id: nobody walks
+through a cut.
 """
 
 from __future__ import annotations
@@ -14,7 +20,7 @@ import numpy as np
 
 from ..io.openpose import OpenPoseFrame
 
-__all__ = ["PersonTracker", "track_people"]
+__all__ = ["PersonTracker", "track_people", "torso_histogram", "scene_signature", "bhattacharyya_distance", "same_body"]
 
 
 def _anchor(j: np.ndarray) -> tuple[tuple[float, float] | None, float]:
@@ -41,6 +47,63 @@ class _Track:
     centre: tuple[float, float]  # px
     width: float  # px, NaN unknown
     last_t: float
+    colour: np.ndarray | None = None  # torso hue-saturation histogram (sums to 1), None unknown
+    velocity: tuple[float, float] = (0.0, 0.0)  # px/s, smoothed
+
+    def predicted(self, t: float) -> tuple[float, float]:
+        dt = t - self.last_t
+        return self.centre[0] + self.velocity[0] * dt, self.centre[1] + self.velocity[1] * dt
+
+
+def torso_box(joints: np.ndarray) -> tuple[float, float, float, float] | None:
+    """(x0, y0, x1, y1) px: between the shoulders (the middle 60 % across) and
+    down to the hips (or one shoulder width); None without both shoulders."""
+    if not (joints[2, 2] > 0 and joints[5, 2] > 0):
+        return None
+    xs = sorted((float(joints[2, 0]), float(joints[5, 0])))
+    top = min(float(joints[2, 1]), float(joints[5, 1]))
+    hips = [float(joints[i, 1]) for i in (8, 9, 12) if joints[i, 2] > 0]
+    width = xs[1] - xs[0]
+    bottom = max(hips) if hips else top + max(width, 1.0)
+    return xs[0] + 0.2 * width, top, xs[1] - 0.2 * width, bottom
+
+
+def _overlap(a, b) -> bool:
+    return a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3]
+
+
+def torso_histogram(image: np.ndarray, joints: np.ndarray, bins: tuple[int, int] = (12, 4)) -> np.ndarray | None:
+    """Hue-saturation histogram (sums to 1) of the torso box (torso_box); None
+    without both shoulders or with too few pixels."""
+    import cv2
+
+    box = torso_box(joints)
+    if box is None:
+        return None
+    x0, y0, x1, y1 = box
+    h, w = image.shape[:2]
+    x0, x1 = int(max(0, x0)), int(min(w, x1))
+    y0, y1 = int(max(0, y0)), int(min(h, y1))
+    if x1 - x0 < 3 or y1 - y0 < 3:
+        return None
+    hsv = cv2.cvtColor(np.ascontiguousarray(image[y0:y1, x0:x1]), cv2.COLOR_BGR2HSV)
+    hist = cv2.calcHist([hsv], [0, 1], None, list(bins), [0, 180, 0, 256]).ravel()
+    total = float(hist.sum())
+    return hist / total if total > 0 else None
+
+
+def bhattacharyya_distance(p: np.ndarray, q: np.ndarray) -> float:
+    """sqrt(1 - sum(sqrt(p q))) for two histograms that sum to 1: 0 same, 1 disjoint."""
+    return math.sqrt(max(0.0, 1.0 - float(np.sum(np.sqrt(p * q)))))
+
+
+def scene_signature(image: np.ndarray) -> np.ndarray:
+    """Grey-level histogram (32 bins, sums to 1) of a 64 x 48 thumbnail."""
+    import cv2
+
+    grey = cv2.cvtColor(cv2.resize(image, (64, 48), interpolation=cv2.INTER_AREA), cv2.COLOR_BGR2GRAY)
+    hist = np.bincount((grey // 8).ravel(), minlength=32).astype(float)
+    return hist / hist.sum()
 
 
 @dataclass
@@ -50,16 +113,32 @@ class PersonTracker:
     max_jump_bw: float = 1.5  # largest move between frames, in shoulder widths
     max_unseen_s: float = 1.0  # an id retires after this long unseen (s)
     fallback_width_px: float = 80.0  # the scale when neither skeleton shows both shoulders (px)
+    appearance_weight: float = 2.0  # shoulder widths of cost per unit of torso-colour distance
+    scene_cut_distance: float = 0.5  # thumbnail histograms further apart (Bhattacharyya) = a cut
+    scene_cuts: int = 0  # cuts seen
     _tracks: list[_Track] = field(default_factory=list)
     _next: int = 0
+    _scene: np.ndarray | None = None
 
     def active_ids(self) -> set[int]:
         """Ids not yet retired (as of the last update)."""
         return {tr.pid for tr in self._tracks}
 
-    def update(self, t: float, people: list[np.ndarray]) -> list[int]:
-        """Ids for this frame's people (same order); -1 for a skeleton with no usable joint."""
+    def update(self, t: float, people: list[np.ndarray], image: np.ndarray | None = None) -> list[int]:
+        """Ids for this frame's people (same order); -1 for a skeleton with no usable joint.
+        ``image`` (BGR, the frame the skeletons come from) adds torso colour and scene cuts."""
         self._tracks = [tr for tr in self._tracks if t - tr.last_t <= self.max_unseen_s]
+        colours: list[np.ndarray | None] = [None] * len(people)
+        if image is not None:
+            scene = scene_signature(image)
+            if self._scene is not None and bhattacharyya_distance(scene, self._scene) > self.scene_cut_distance:
+                self._tracks = []  # a cut: everybody before it has left
+                self.scene_cuts += 1
+            self._scene = scene
+            # a torso that overlaps another one shows both: its colour says nothing
+            boxes = [torso_box(np.asarray(p, float)) for p in people]
+            colours = [None if b is None or any(o is not None and k != i and _overlap(b, o) for k, o in enumerate(boxes))
+                       else torso_histogram(image, np.asarray(p, float)) for i, (b, p) in enumerate(zip(boxes, people))]
         anchors = [_anchor(p) for p in people]
         pairs = []
         for i, (c, w) in enumerate(anchors):
@@ -70,9 +149,13 @@ class PersonTracker:
                 scale = sum(known) / len(known) if known else self.fallback_width_px  # mean of the known widths
                 if not scale > 0:
                     continue
-                d = math.hypot(c[0] - tr.centre[0], c[1] - tr.centre[1]) / scale
-                if d <= self.max_jump_bw:
-                    pairs.append((d, i, k))
+                px, py = tr.predicted(t)  # constant velocity: two people crossing pass each other
+                d = math.hypot(c[0] - px, c[1] - py) / scale
+                if d > self.max_jump_bw:
+                    continue
+                if colours[i] is not None and tr.colour is not None:
+                    d += self.appearance_weight * bhattacharyya_distance(colours[i], tr.colour)
+                pairs.append((d, i, k))
         ids = [-1] * len(people)
         used_tracks = set()
         for d, i, k in sorted(pairs):
@@ -86,13 +169,29 @@ class PersonTracker:
             if ids[i] < 0:
                 ids[i] = self._next
                 self._next += 1
-                self._tracks.append(_Track(ids[i], c, w, t))
+                self._tracks.append(_Track(ids[i], c, w, t, colours[i]))
             else:
                 tr = next(tr for tr in self._tracks if tr.pid == ids[i])
+                dt = t - tr.last_t
+                if dt > 0:
+                    v = ((c[0] - tr.centre[0]) / dt, (c[1] - tr.centre[1]) / dt)
+                    tr.velocity = (0.5 * tr.velocity[0] + 0.5 * v[0], 0.5 * tr.velocity[1] + 0.5 * v[1])
                 tr.centre, tr.last_t = c, t
                 if not math.isnan(w):
                     tr.width = w if math.isnan(tr.width) else 0.8 * tr.width + 0.2 * w
+                if colours[i] is not None:  # a slowly updated model of the torso's colour
+                    tr.colour = colours[i] if tr.colour is None else 0.9 * tr.colour + 0.1 * colours[i]
         return ids
+
+
+def same_body(a: np.ndarray, b: np.ndarray, within_bw: float = 0.35) -> bool:
+    """Two skeletons of one frame on one body: both shoulders of each within
+    ``within_bw`` shoulder widths of the other's (a body found twice, e.g.
+    from two face crops)."""
+    if not (a[2, 2] > 0 and a[5, 2] > 0 and b[2, 2] > 0 and b[5, 2] > 0):
+        return False
+    width = max(math.hypot(a[2, 0] - a[5, 0], a[2, 1] - a[5, 1]), math.hypot(b[2, 0] - b[5, 0], b[2, 1] - b[5, 1]), 1.0)
+    return all(math.hypot(a[j, 0] - b[j, 0], a[j, 1] - b[j, 1]) <= within_bw * width for j in (2, 5))
 
 
 def track_people(frames: list[OpenPoseFrame], tracker: PersonTracker | None = None) -> dict[int, tuple[np.ndarray, np.ndarray]]:

@@ -1,0 +1,76 @@
+"""The tracker on synthetic people with images: torso colour keeps ids when
+positions cannot, a scene cut retires every id, one body never gets two ids."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+cv2 = pytest.importorskip("cv2")
+
+from hri_intent.live.system import InteractionSystem, SystemConfig  # noqa: E402
+from hri_intent.live.tracker import PersonTracker, bhattacharyya_distance, torso_histogram  # noqa: E402
+from hri_intent.observations import Frame, PersonObservation  # noqa: E402
+
+
+def body(cx, cy=200.0, bw=100.0):
+    j = np.zeros((25, 3))
+    j[0] = (cx, cy - 60, 0.9)
+    j[1] = (cx, cy, 0.9)
+    j[2], j[5] = (cx - bw / 2, cy, 0.9), (cx + bw / 2, cy, 0.9)
+    j[8] = (cx, cy + 150, 0.9)
+    return j
+
+
+def scene(people, background=(90, 90, 90), size=(640, 480)):
+    """A grey frame with each person's torso painted in its colour (BGR)."""
+    img = np.full((size[1], size[0], 3), background, np.uint8)
+    for j, colour in people:
+        cv2.rectangle(img, (int(j[2, 0]), int(j[2, 1])), (int(j[5, 0]), int(j[8, 1])), colour, -1)
+    return img
+
+
+RED, BLUE = (30, 30, 200), (200, 60, 30)
+
+
+def test_torso_histogram_tells_two_shirts_apart():
+    a, b = body(200), body(450)
+    img = scene([(a, RED), (b, BLUE)])
+    ha, hb = torso_histogram(img, a), torso_histogram(img, b)
+    assert ha.sum() == pytest.approx(1.0) and bhattacharyya_distance(ha, ha) == pytest.approx(0.0, abs=1e-6)
+    assert bhattacharyya_distance(ha, hb) > 0.9
+
+
+def test_two_people_crossing_keep_their_ids():
+    # they walk past each other, red in front: at the crossing their positions
+    # coincide; the velocity carries each id through, the torso colour
+    # (where the torsos do not overlap) confirms it
+    tr = PersonTracker()
+    ids = []
+    for i in range(30):
+        xa, xb = 250 + 5 * i, 390 - 5 * i
+        a, b = body(xa), body(xb)
+        order = [(a, RED), (b, BLUE)] if i % 2 else [(b, BLUE), (a, RED)]  # detections in any order
+        got = tr.update(i / 30, [j for j, _ in order], scene([(b, BLUE), (a, RED)]))  # red passes in front
+        ids.append(dict(zip([c for _, c in order], got)))
+    assert all(d[RED] == ids[0][RED] and d[BLUE] == ids[0][BLUE] for d in ids)
+
+
+def test_a_scene_cut_retires_every_id():
+    tr = PersonTracker()
+    a = body(320)
+    first = [tr.update(i / 30, [a], scene([(a, RED)])) for i in range(5)]
+    after = [tr.update((5 + i) / 30, [a], scene([(a, RED)], background=(240, 240, 240))) for i in range(5)]
+    assert {x[0] for x in first} == {0} and {x[0] for x in after} == {1} and tr.scene_cuts == 1
+
+
+def test_one_body_found_twice_gets_one_id():
+    a = body(320)
+    twin = a.copy()
+    twin[:, :2] += 4.0  # the same body from a second face crop
+    system = InteractionSystem(config=SystemConfig())
+    img = scene([(a, RED)])
+    events = []
+    for i in range(10):
+        events += system.step(Frame(i / 30, (640, 480), (PersonObservation(joints=a), PersonObservation(joints=twin)), i, img))
+    assert [e["person"] for e in events if e["type"] == "person_appeared"] == [0]
