@@ -74,3 +74,14 @@ def test_one_body_found_twice_gets_one_id():
     for i in range(10):
         events += system.step(Frame(i / 30, (640, 480), (PersonObservation(joints=a), PersonObservation(joints=twin)), i, img))
     assert [e["person"] for e in events if e["type"] == "person_appeared"] == [0]
+
+
+@pytest.mark.parametrize("before, after", [("astronaut", "coffee"), ("astronaut", "rocket"), ("chelsea", "coffee")])
+def test_a_cut_between_real_photos_retires_the_id_and_a_still_does_not(before, after):
+    from skimage import data
+
+    a, b = (cv2.cvtColor(getattr(data, n)(), cv2.COLOR_RGB2BGR) for n in (before, after))
+    j = body(200, 150, 80)
+    tr = PersonTracker()
+    ids = [tr.update(i / 30, [j], a)[0] for i in range(10)] + [tr.update((10 + i) / 30, [j], b)[0] for i in range(10)]
+    assert ids == [0] * 10 + [1] * 10 and tr.scene_cuts == 1

@@ -114,7 +114,9 @@ class PersonTracker:
     max_unseen_s: float = 1.0  # an id retires after this long unseen (s)
     fallback_width_px: float = 80.0  # the scale when neither skeleton shows both shoulders (px)
     appearance_weight: float = 2.0  # shoulder widths of cost per unit of torso-colour distance
-    scene_cut_distance: float = 0.5  # thumbnail histograms further apart (Bhattacharyya) = a cut
+    # thumbnail histograms further apart (Bhattacharyya) = a cut; measured: <= 0.09 between frames of a
+    # panning street video, 0.34-0.65 between any two of skimage's photos
+    scene_cut_distance: float = 0.25
     scene_cuts: int = 0  # cuts seen
     _tracks: list[_Track] = field(default_factory=list)
     _next: int = 0

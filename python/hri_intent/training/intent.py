@@ -1,7 +1,8 @@
 """Training the potential-intent models on the thesis feature tables.
 
 Per modality the thesis model selection (:mod:`.model_selection`) on the
-sessions the published scripts used; the gaze and fused-score thresholds by
+sessions the published scripts used, except the default head model (face
+direction), chosen by grouped CV on calibration (:mod:`.head_model`); the gaze and fused-score thresholds by
 Bayes-risk minimisation. Needs the ``train`` extra (scikit-learn).
 """
 
@@ -17,6 +18,7 @@ from .._version import __version__
 from ..bundle import BUNDLE_FORMAT, BUNDLE_VERSION
 from ..config import IntentConfig
 from .export import classifier_to_json
+from .head_model import select_head_model
 from .model_selection import bayes_threshold, cv_accuracy_of, select_model
 from .thesis_data import THESIS_GAZE_SESSION, THESIS_HEAD_SESSION, THESIS_INTENT_SESSION, THESIS_POSTURE_SESSIONS
 
@@ -39,8 +41,12 @@ def train_intent_models(tables: dict[str, np.ndarray], n_jobs: int | None = -1, 
     reps = {"thesis_euler": X_euler, "face_direction": np.asarray(_core.face_direction_angles_from_thesis(X_euler))}
     head_report: dict[str, Any] = {"session": THESIS_HEAD_SESSION, "n_samples": int(sel.sum())}
     for rep, X in reps.items():
-        r = select_model(X, y_head, n_jobs)
-        entry = {"table": r["table"], "chosen": r["chosen"], "cv_accuracy": r["cv_accuracy"]}
+        if rep == "face_direction":  # the default: grouped CV on calibration (head_model.py)
+            r = select_head_model(X, y_head)
+            entry = {k: r[k] for k in ("table", "chosen", "cv_accuracy", "log_loss", "brier", "folds", "reliability")}
+        else:  # the thesis's selection, reproduced
+            r = select_model(X, y_head, n_jobs)
+            entry = {"table": r["table"], "chosen": r["chosen"], "cv_accuracy": r["cv_accuracy"]}
         if pooled:
             Xp = tables["head_angles"] if rep == "thesis_euler" else np.asarray(_core.face_direction_angles_from_thesis(tables["head_angles"]))
             entry["cv_accuracy_pooled"] = cv_accuracy_of(r["chosen"], Xp, tables["head_label"], n_jobs)
