@@ -26,7 +26,10 @@ def test_report_has_the_contract_keys_and_thesis_choices(trained):
         assert part["cv_accuracy"] == best
     # the distance-independent posture feature is at least as good as pixels
     assert r["posture"]["shoulder_width_ratio"]["cv_accuracy"] >= r["posture"]["cv_accuracy"]
-    assert r["head_pose"]["face_direction"]["cv_accuracy"] > 0.8
+    # the default head model: chosen by grouped CV on log loss (calibration), accuracy reported beside it
+    fd = r["head_pose"]["face_direction"]
+    assert fd["log_loss"] == min(row["log_loss"] for row in fd["table"]) and fd["cv_accuracy"] > 0.7
+    assert sum(b["n"] for b in fd["reliability"]) == r["head_pose"]["n_samples"]
 
 
 def _assert_same(a, b, where="models"):
