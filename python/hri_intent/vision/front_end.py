@@ -90,6 +90,7 @@ class MediaPipeFrontEnd:
         self._mp = mp
         self._meshes = [self._new_mesh()]  # one face mesh per person slot
         self._poses = [self._new_pose()]
+        self._static_mesh = None  # the face mesh on head crops of bodies without a face (made when first needed)
         # several people: the full-range face detector (faces up to ~5 m, any
         # image shape) finds them; mesh and pose then run on a crop per face
         self._detector = (mp.solutions.face_detection.FaceDetection(model_selection=1, min_detection_confidence=0.5)
@@ -112,7 +113,8 @@ class MediaPipeFrontEnd:
     def close(self) -> None:
         if self._pool is not None:
             self._pool.shutdown(wait=True)
-        for m in (*self._meshes, *self._poses, *([self._detector] if self._detector else [])):
+        for m in (*self._meshes, *self._poses, *([self._detector] if self._detector else []),
+                  *([self._static_mesh] if self._static_mesh else [])):
             m.close()
 
     def intrinsics(self, image_size: tuple[int, int]) -> np.ndarray:
@@ -154,6 +156,37 @@ class MediaPipeFrontEnd:
             return None
         return np.array([(p.x * w + x0, p.y * h + y0) for p in r.multi_face_landmarks[0].landmark])
 
+    def _head_mesh(self, rgb: np.ndarray, body: np.ndarray) -> np.ndarray | None:
+        """The face mesh (static mode) on a square around a body's head joints,
+        enlarged to at least 256 px: faces of ~40-80 px that the whole-frame
+        mesh misses. None without head joints or without a face there."""
+        import cv2
+
+        head = np.array([body[i, :2] for i in (0, 15, 16, 17, 18) if body[i, 0] != 0 or body[i, 1] != 0])
+        if len(head) < 2:
+            return None
+        sh = float(np.hypot(*(body[2, :2] - body[5, :2]))) if body[2, 2] > 0 and body[5, 2] > 0 else 0.0
+        side = max(2.5 * float(np.ptp(head[:, 0])), 0.9 * sh, 40.0)
+        cx, cy = head.mean(axis=0)
+        h, w = rgb.shape[:2]
+        x0, y0 = int(max(0, cx - side / 2)), int(max(0, cy - side / 2))
+        x1, y1 = int(min(w, cx + side / 2)), int(min(h, cy + side / 2))
+        if x1 - x0 < 16 or y1 - y0 < 16:
+            return None
+        crop = rgb[y0:y1, x0:x1]
+        scale = max(1.0, 256.0 / max(crop.shape[:2]))
+        if scale > 1:
+            crop = cv2.resize(crop, (int(round(crop.shape[1] * scale)), int(round(crop.shape[0] * scale))),
+                              interpolation=cv2.INTER_LINEAR)
+        if self._static_mesh is None:
+            self._static_mesh = self._mp.solutions.face_mesh.FaceMesh(static_image_mode=True, max_num_faces=1,
+                                                                      refine_landmarks=True, min_detection_confidence=0.5)
+        r = self._static_mesh.process(np.ascontiguousarray(crop))
+        if not r.multi_face_landmarks:
+            return None
+        cw, ch = x1 - x0, y1 - y0  # landmarks are relative to the crop, whatever its scale
+        return np.array([(p.x * cw + x0, p.y * ch + y0) for p in r.multi_face_landmarks[0].landmark])
+
     def _face_obs(self, pts: np.ndarray, K: np.ndarray) -> FaceObservation | None:
         try:
             R, t = head_pose_from_points(pts[list(FACE_MESH_IDS)], K)
@@ -193,9 +226,13 @@ class MediaPipeFrontEnd:
         for k in range(len(jobs) // 2):  # graphs created here, not inside the worker threads
             self._slot(k)
         results = list(self._pool.map(lambda f: f(), jobs)) if self._pool is not None else [f() for f in jobs]
+        meshes, bodies = results[0::2], results[1::2]
+        for k, (pts, body) in enumerate(zip(meshes, bodies)):
+            if pts is None and body is not None:  # a body whose face the mesh missed (small, far): look at its head
+                meshes[k] = self._head_mesh(rgb, body)
         t1 = time.perf_counter()
         K = self.intrinsics(size)
-        people = pair_faces_and_bodies(results[0::2], results[1::2], lambda pts: self._face_obs(pts, K))
+        people = pair_faces_and_bodies(meshes, bodies, lambda pts: self._face_obs(pts, K))
         t2 = time.perf_counter()
         self.times.frames += 1
         self.times.graphs_s += t1 - t0
