@@ -14,8 +14,9 @@ The manifest is a JSON file::
 
 A still image is played as ``still_s`` seconds (default 3) at ``still_fps``
 (default 30) frames per second, the same image every frame. A person's box
-between two key frames is interpolated linearly, held before the first and
-after the last. A track (a person id of the system) belongs in a frame to
+between two key frames is interpolated linearly; outside the span of its key
+frames the person is not in view (a person with one key frame is in view
+throughout). A track (a person id of the system) belongs in a frame to
 the person whose box holds most of its joints (at least half of them).
 
 Per person: should it be engaged (facing for at least ``min_facing_s``), the
@@ -49,11 +50,14 @@ class FootagePerson:
     boxes: tuple[tuple[float, float, float, float], ...]  # px (x0, y0, x1, y1), one per key frame
     facing: tuple[tuple[int, int], ...] | None  # inclusive frame ranges; None = every frame
 
-    def box_at(self, frame: int) -> tuple[float, float, float, float]:
+    def box_at(self, frame: int) -> tuple[float, float, float, float] | None:
+        """The box at a frame; None outside the key frames' span (not in view) unless there is one key frame."""
         k = self.key_frames
-        if frame <= k[0]:
+        if len(k) == 1:
             return self.boxes[0]
-        if frame >= k[-1]:
+        if frame < k[0] or frame > k[-1]:
+            return None
+        if frame == k[-1]:
             return self.boxes[-1]
         i = int(np.searchsorted(k, frame, side="right")) - 1
         a = (frame - k[i]) / (k[i + 1] - k[i])
@@ -108,9 +112,10 @@ def load_manifest(path: str | Path) -> list[FootageItem]:
             if not isinstance(pe, dict) or not isinstance(pe.get("boxes"), dict) or not pe["boxes"]:
                 raise RecordingError(f'{w}: needs "boxes" {{"frame": [x0, y0, x1, y1], ...}}')
             try:
-                keyed = sorted((int(k), _box(v, w)) for k, v in pe["boxes"].items())
+                frames = [int(k) for k in pe["boxes"]]
             except ValueError:
                 raise RecordingError(f"{w}: box keys are frame indices") from None
+            keyed = sorted((f, _box(v, w)) for f, v in zip(frames, pe["boxes"].values()))
             fac = pe.get("facing", [])
             if fac == "all":
                 facing = None
@@ -133,7 +138,10 @@ def _owner(joints: np.ndarray, persons: tuple[FootagePerson, ...], frame: int) -
         return None
     best, best_frac = None, 0.5
     for k, pe in enumerate(persons):
-        x0, y0, x1, y1 = pe.box_at(frame)
+        box = pe.box_at(frame)
+        if box is None:
+            continue
+        x0, y0, x1, y1 = box
         frac = float(np.mean((pts[:, 0] >= x0) & (pts[:, 0] <= x1) & (pts[:, 1] >= y0) & (pts[:, 1] <= y1)))
         if frac > best_frac or (frac == best_frac and best is not None and frac > 0.5):
             best, best_frac = k, frac

@@ -1,0 +1,77 @@
+"""``hri-intent evaluate-footage`` on synthetic footage built from skimage's
+astronaut: the manifest format, the matching of tracks to persons, the table."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+cv2 = pytest.importorskip("cv2")
+pytest.importorskip("mediapipe")
+
+from hri_intent.cli import main  # noqa: E402
+from hri_intent.live.footage_eval import FootagePerson, _owner, load_manifest  # noqa: E402
+from hri_intent.observations import RecordingError  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def footage(tmp_path_factory):
+    from skimage import data
+
+    d = tmp_path_factory.mktemp("footage")
+    astro = cv2.cvtColor(data.astronaut(), cv2.COLOR_RGB2BGR)
+    cv2.imwrite(str(d / "astronaut.png"), astro)
+    # a clip: the astronaut for 2 s, then a cut to an empty scene for 1 s (15 FPS)
+    w = cv2.VideoWriter(str(d / "clip.mp4"), cv2.VideoWriter_fourcc(*"mp4v"), 15, (512, 512))
+    coffee = cv2.resize(cv2.cvtColor(data.coffee(), cv2.COLOR_RGB2BGR), (512, 512))
+    for i in range(45):
+        w.write(astro if i < 30 else coffee)
+    w.release()
+    manifest = {"items": [
+        {"source": "astronaut.png", "still_s": 2.0, "persons": [
+            {"name": "astronaut", "boxes": {"0": [60, 0, 500, 512]}, "facing": "all"}]},
+        {"source": "clip.mp4", "persons": [
+            {"name": "astronaut", "boxes": {"0": [60, 0, 500, 512], "29": [60, 0, 500, 512]}, "facing": [[0, 29]]}]},
+    ]}
+    (d / "manifest.json").write_text(json.dumps(manifest))
+    return d
+
+
+def test_manifest_boxes_interpolate_and_tracks_match_by_joints():
+    p = FootagePerson("a", (0, 10), ((0, 0, 100, 100), (100, 0, 200, 100)), None)
+    assert p.box_at(0) == (0, 0, 100, 100) and p.box_at(5) == (50, 0, 150, 100) and p.box_at(10) == (100, 0, 200, 100)
+    assert p.box_at(-1) is None and p.box_at(11) is None  # outside its key frames: not in view
+    j = np.zeros((25, 3))
+    j[[0, 1, 2, 5], :2] = [[60, 20], [60, 40], [40, 40], [80, 40]]
+    assert _owner(j, (p,), 0) == 0 and _owner(j, (p,), 10) is None  # the box moved away from the joints
+
+
+def test_bad_manifests_give_one_line_errors(tmp_path, capsys):
+    bad = tmp_path / "m.json"
+    for text, msg in (("{", "not valid JSON"), ('{"items": [{"source": "x.txt"}]}', "neither an image nor a video"),
+                      ('{"items": [{"source": "a.png", "persons": [{"boxes": {"0": [5, 5, 1, 1]}}]}]}', "x1 > x0")):
+        bad.write_text(text)
+        with pytest.raises(RecordingError, match=msg):
+            load_manifest(bad)
+        assert main(["evaluate-footage", str(bad)]) == 2
+        assert "hri-intent: error:" in capsys.readouterr().err
+
+
+def test_evaluate_footage_on_the_astronaut(footage, tmp_path, capsys):
+    out = tmp_path / "r.json"
+    assert main(["evaluate-footage", str(footage / "manifest.json"), "--json", str(out), "--workers", "2"]) == 0
+    table = capsys.readouterr().out
+    assert "astronaut.png" in table and "intent recall 2/2" in table
+    r = json.loads(out.read_text())
+    still, clip = r["items"]
+    assert still["frames"] == 60  # a still played as 2 s at 30 FPS
+    for item in (still, clip):
+        (p,) = item["persons"]
+        assert p["should_engage"] and p["on_time"] and p["wrong_engagements"] == 0
+        assert 1.0 <= p["engaged_s"] <= 1.5 and p["id_switches"] == 0 and p["tracks"] == 1
+    assert r["summary"]["precision"] == 1.0 and r["summary"]["wrong_engagements"] == 0
+    # the cut: whatever is found after it gets a new id, and nobody is engaged there
+    after = {e["person"] for e in clip["events"] if e["type"] == "person_appeared" and e["frame"] >= 30}
+    assert 0 not in after and clip["unlisted_engagements"] == 0
