@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 from pathlib import Path
 
 import numpy as np
@@ -34,6 +35,9 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     from ..io.feature_tables import bundled_feature_tables_path, load_feature_tables
 
     cfg = load_config(args.config) if args.config else IntentConfig.for_mode(args.mode)
+    if cfg.mode == "default" and cfg.fusion.missing == "renormalize":
+        # the scene's faces are OpenFace measurements: a source with a face channel (as the live system treats it)
+        cfg = dataclasses.replace(cfg, fusion=dataclasses.replace(cfg.fusion, missing="face_required"))
     det = PotentialIntentDetector(args.model, cfg)
     tables = load_feature_tables(bundled_feature_tables_path())
     rng = np.random.default_rng(args.seed)
