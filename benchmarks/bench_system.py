@@ -180,23 +180,34 @@ def _live_people(img, n: int) -> list[dict]:
     import cv2
     from hri_intent.vision import MediaPipeFrontEnd
 
-    small = cv2.resize(img, (320, 240))
-    scenes = {1: img, 2: np.hstack([small, small[:, ::-1]]), 4: np.vstack([np.hstack([small, small[:, ::-1]])] * 2)}
+    def tiled(k: int, side: int) -> np.ndarray:  # k undistorted astronauts of side x side px on a grey 640x480 frame
+        canvas = np.full((480, 640, 3), 128, np.uint8)
+        tile = cv2.resize(img, (side, side))
+        per_row = 640 // side
+        for i in range(k):
+            y, x = (i // per_row) * side + (480 - side * ((k - 1) // per_row + 1)) // 2, (i % per_row) * side
+            canvas[y:y + side, x:x + side] = tile if i % 2 == 0 else tile[:, ::-1]
+        return canvas
+
+    scenes = {1: img, 2: tiled(2, 320), 4: tiled(4, 240)}
     rows, base = [], None
     for people, scene in scenes.items():
-        scene = np.ascontiguousarray(cv2.resize(scene, (640, 480)))
+        scene = np.ascontiguousarray(scene)
         fe = MediaPipeFrontEnd(max_people=max(people, 2), workers=2)
         s = InteractionSystem(robot=RecordingRobot())
         c0, t0 = time.process_time(), time.perf_counter()
+        found = 0
         for i in range(n):
-            s.step(fe.process(scene, i / 30, i))
+            f = fe.process(scene, i / 30, i)
+            found += sum(p.face is not None for p in f.people)
+            s.step(f)
         cpu = (time.process_time() - c0) / n * 1e6
         wall = (time.perf_counter() - t0) / n * 1e6
         fe.close()
         base = base or cpu
         rows.append({"name": f"live_cpu_{people}_people", "ours_us": cpu, "reference_us": base, "ratio": cpu / base,
-                     "reference": f"CPU time per 640x480 frame, {people} astronaut face(s) tiled, 2 workers, reference = 1 "
-                                  f"person; wall {wall / 1e3:.1f} ms ({1e6 / wall:.1f} FPS)"})
+                     "reference": f"CPU time per 640x480 frame, {people} astronaut(s) tiled ({found / n:.1f} faces found "
+                                  f"per frame), 2 workers, reference = 1 person; wall {wall / 1e3:.1f} ms ({1e6 / wall:.1f} FPS)"})
     return rows
 
 
