@@ -98,3 +98,19 @@ def test_back_turned_never_engaged_even_without_face_channel():
     system = InteractionSystem(config=SystemConfig())
     events = [e for f in _frames(PersonObservation(joints=skeleton(back=True)), False) for e in system.step(f)]
     assert not any(e["type"] == "intent_changed" and e["intent"] for e in events)
+
+
+def test_a_face_is_never_paired_with_a_back():
+    pytest.importorskip("cv2")
+    from hri_intent.vision.front_end import face_in_head_region, pair_faces_and_bodies
+
+    mesh = np.zeros((478, 2))
+    mesh[:, 0] = np.linspace(300, 340, 478)
+    mesh[:, 1] = 140.0
+    mesh[1] = (320, 150)  # the nose tip, right at the body's head
+    assert face_in_head_region(mesh, skeleton())
+    assert not face_in_head_region(mesh, skeleton(back=True))  # someone else's face over a back (a hug)
+    assert not face_in_head_region(mesh + 400, skeleton())  # a face far from the body
+    people = pair_faces_and_bodies([mesh], [skeleton(back=True)], lambda pts: face(0.0))
+    assert len(people) == 2 and people[0].face is not None and people[1].face is None
+    assert people[0].joints[0, 0] == 320  # the face-only person's nose from the mesh

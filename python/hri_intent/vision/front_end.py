@@ -257,9 +257,15 @@ def face_in_head_region(mesh_pts: np.ndarray, body: np.ndarray) -> bool:
     """Does the face belong to this body? Its nose (mesh point 1) lies within
     half a reach of the body's nearest head joint (nose, eyes, ears), or within
     a reach of its neck when no head joint shows; reach = the larger of the
-    shoulder width and three face widths (px)."""
+    shoulder width and three face widths (px). Never a body seen from the back
+    (a face turned to the camera cannot be its face: a hug, a crowd)."""
+    from .. import _core
+
     def present(i: int) -> bool:
         return bool(body[i, 0] != 0 or body[i, 1] != 0)
+
+    if _core.seen_from_back(np.ascontiguousarray(body, dtype=float)):
+        return False
 
     face_w = float(np.ptp(mesh_pts[:, 0]))
     sh = float(np.hypot(*(body[2, :2] - body[5, :2]))) if present(2) and present(5) else 0.0
