@@ -91,12 +91,12 @@ def system_config_from_args(args: argparse.Namespace) -> SystemConfig:
 
 def _cmd_run(args: argparse.Namespace) -> int:
     from ..io.sources import open_source
-    from ..live.robot import ConsoleRobot, RecordingRobot
     from ..live.annotate import check_video_outputs
+    from ..live.robot import ConsoleRobot, RecordingRobot
     from ..live.runner import run_system
-    from ..progress import ProgressBar
     from ..live.system import InteractionSystem
     from ..observations import SourceStats
+    from ..progress import ProgressBar
 
     check_video_outputs(args.save_video, args.show)  # before the first frame, not after it
     source = args.source

@@ -10,6 +10,14 @@ forces it open for everybody seen); the behaviour serves one partner, the
 engaged person with the highest fused score, until that person leaves or
 disengages.
 
+Faces (documented rule): on a source that looks for faces
+(``Frame.face_channel``: a camera, a video, images, OpenPose with OpenFace)
+the fusion's ``renormalize`` becomes ``face_required`` from the first frame
+on: a person without a face scores gaze and head 0, and potential intent
+needs the face's own score (gaze and head) to reach the threshold, so posture
+alone (which cannot see where a person looks) never gives it. Sources without
+a face channel (thesis CSV, OpenPose alone) keep the body-only fallback.
+
 Events are the typed dataclasses of :mod:`.events` (``type``, ``t`` in s,
 ``person``): ``person_appeared``, ``person_left``, ``intent_changed``
 (``intent``, ``score`` = fused score or None, ``state``), ``gesture``
@@ -19,6 +27,7 @@ Events are the typed dataclasses of :mod:`.events` (``type``, ``t`` in s,
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -28,14 +37,27 @@ import numpy as np
 
 from .. import _core
 from ..bundle import load_bundle
-from ..config import SystemConfig
-from ..detector import IntentResult, PotentialIntentDetector, observation_arrays, results_from_arrays
+from ..config import IntentConfig, SystemConfig
+from ..detector import (
+    IntentResult,
+    PotentialIntentDetector,
+    observation_arrays,
+    results_from_arrays,
+)
 from ..gestures import GestureDetector, GestureEvent
-from ..observations import Frame
+from ..observations import Frame, PersonObservation
 from .engagement import EngagementState, state_from_core
-from .events import Event, GestureDetected, IntentChanged, PersonAppeared, PersonLeft, RobotAction, score_or_none
+from .events import (
+    Event,
+    GestureDetected,
+    IntentChanged,
+    PersonAppeared,
+    PersonLeft,
+    RobotAction,
+    score_or_none,
+)
 from .robot import Behaviour, ConsoleRobot, Robot
-from .tracker import PersonTracker
+from .tracker import PersonTracker, same_body
 
 __all__ = ["SystemConfig", "PersonState", "InteractionSystem"]
 
@@ -52,6 +74,19 @@ class PersonState:
     last_gesture: GestureEvent | None = None
 
 
+def _one_per_body(people: list[PersonObservation]) -> list[PersonObservation]:
+    """No two ids on one body: of skeletons on the same body keep one, the one with a face."""
+    kept: list[PersonObservation] = []
+    for p in people:
+        j = np.asarray(p.joints, float)
+        twin = next((k for k, q in enumerate(kept) if same_body(j, np.asarray(q.joints, float))), None)
+        if twin is None:
+            kept.append(p)
+        elif kept[twin].face is None and p.face is not None:
+            kept[twin] = p
+    return kept
+
+
 class InteractionSystem:
     """Feed it :class:`~hri_intent.observations.Frame` objects in time order.
 
@@ -64,12 +99,9 @@ class InteractionSystem:
                  robot: Robot | None = None):
         self.config = (config or SystemConfig()).validate()
         b = bundle if isinstance(bundle, dict) else load_bundle(bundle)
-        self.intent = PotentialIntentDetector(b, self.config.intent)
+        self._bundle = b
         self.gestures = GestureDetector(b, self.config.gestures)
-        e = self.config.engagement
-        self.pipeline = _core.Pipeline(self.intent.model, self.gestures.classifier, _core.PipelineConfig(
-            engagement=e.core(), gate_open=self.config.gate == "open", person_unseen_s=self.config.person_unseen_s,
-            max_people=self.config.max_skeletons))
+        self._use_intent(self.config.intent)
         self.robot = robot if robot is not None else ConsoleRobot()
         self.behaviour = Behaviour(self.robot, self.config.behaviour)
         self.tracker = PersonTracker(max_unseen_s=self.config.person_unseen_s)
@@ -77,6 +109,12 @@ class InteractionSystem:
         self.t = 0.0
         self.frames = 0
         self.skipped_frames = 0  # frames with a non-finite or backward timestamp
+
+    def _use_intent(self, intent: IntentConfig) -> None:
+        self.intent = PotentialIntentDetector(self._bundle, intent)
+        self.pipeline = _core.Pipeline(self.intent.model, self.gestures.classifier, _core.PipelineConfig(
+            engagement=self.config.engagement.core(), gate_open=self.config.gate == "open",
+            person_unseen_s=self.config.person_unseen_s, max_people=self.config.max_skeletons))
 
     # ------------------------------------------------------------ helpers
     def _engaged(self, pid: int) -> bool:
@@ -131,9 +169,13 @@ class InteractionSystem:
         if not math.isfinite(t) or (self.frames > 0 and t <= self.t):
             self.skipped_frames += 1
             return []
+        if self.frames == 0 and frame.face_channel and self.config.intent.fusion.missing == "renormalize":
+            # the source looks for faces: a person without one is not facing the camera
+            c = self.config.intent
+            self._use_intent(dataclasses.replace(c, fusion=dataclasses.replace(c.fusion, missing="face_required")))
         self.t, self.frames = t, self.frames + 1
-        people = [p for p in frame.people if p.joints is not None][: self.config.max_skeletons]
-        ids = self.tracker.update(t, [np.asarray(p.joints, float) for p in people])
+        people = _one_per_body([p for p in frame.people if p.joints is not None])[: self.config.max_skeletons]
+        ids = self.tracker.update(t, [np.asarray(p.joints, float) for p in people], frame.image)
         scores, evs = self.pipeline.step(t, np.asarray(ids, np.int32), observation_arrays(people))
         gestures: list[GestureEvent] = []
         events = self._core_events(evs, gestures)
