@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import __version__, _core
+from . import __version__, _core, ros
 from .bundle import BundleError, load_bundle, save_bundle
 from .config import ConfigError, IntentConfig, load_config
 from .recordings import RecordingError
@@ -151,6 +151,7 @@ def _add_run_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--disengage-after", type=float, default=1.5, help="seconds without it before a person disengages")
     p.add_argument("--unseen", type=float, default=1.0, help="seconds unseen before a person has left (the id retires)")
     p.add_argument("--no-progress", action="store_true", help="no progress line on stderr")
+    ros.add_arguments(p)
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
@@ -174,12 +175,17 @@ def _cmd_run(args: argparse.Namespace) -> int:
     stats = SourceStats()
     vision = {"max_people": args.max_people, "camera_calib": args.camera_calib, "fov_deg": args.fov_deg,
               "workers": args.workers}
-    frames = open_source(source, fps=args.fps, openface_csv=args.openface, openface_match=args.openface_match,
-                         stats=stats, **vision)
+    if ros.is_source(source):
+        frames = ros.open_source(source, stats=stats, **vision)
+    else:
+        frames = open_source(source, fps=args.fps, openface_csv=args.openface, openface_match=args.openface_match,
+                             stats=stats, **vision)
+    sinks = ros.make_sinks(args, frames, live=source.isdigit() or source.startswith("ros:"))
     out = args.events.open("w", encoding="utf-8") if args.events else sys.stdout
     try:
         progress = None if args.no_progress or not sys.stderr.isatty() else Progress(sys.stderr)
-        summary = run_system(system, frames, out, progress=progress, save_video=args.save_video, show=args.show)
+        summary = run_system(system, frames, out, progress=progress, save_video=args.save_video, show=args.show,
+                             sinks=sinks)
     finally:
         if args.events:
             out.close()
@@ -253,7 +259,7 @@ def main(argv: list[str] | None = None) -> int:
     except BrokenPipeError:  # `hri-intent demo | head`: the reader left
         sys.stderr.close()
         return 0
-    except (BundleError, ConfigError, RecordingError, FileNotFoundError, ValueError) as e:
+    except (BundleError, ConfigError, RecordingError, ros.RosUnavailable, FileNotFoundError, ValueError) as e:
         print(f"hri-intent: error: {e}", file=sys.stderr)
         return 2
 

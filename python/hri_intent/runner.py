@@ -6,7 +6,7 @@ from __future__ import annotations
 import json
 import time
 from pathlib import Path
-from typing import Any, Iterable, TextIO
+from typing import Any, Iterable, Sequence, TextIO
 
 from .sources import Frame
 from .system import InteractionSystem
@@ -36,7 +36,9 @@ class Progress:
 
 
 def run_system(system: InteractionSystem, frames: Iterable[Frame], out: TextIO, progress: Progress | None = None,
-               save_video: Path | None = None, show: bool = False) -> dict[str, Any]:
+               save_video: Path | None = None, show: bool = False, sinks: Sequence[Any] = ()) -> dict[str, Any]:
+    """``sinks`` (e.g. hri_intent.ros's publishers): ``on_frame(frame, system)``
+    after each step, ``on_events(events)`` with each batch of events, ``close()`` at the end."""
     writer = None
     counts = {"events": 0, "gestures": 0, "robot_actions": 0}
     last_events: list[dict] = []
@@ -48,6 +50,8 @@ def run_system(system: InteractionSystem, frames: Iterable[Frame], out: TextIO, 
             counts["gestures"] += e["type"] == "gesture"
             counts["robot_actions"] += e["type"] == "robot_action"
         out.flush()
+        for s in sinks:
+            s.on_events(events)
 
     annotating = save_video is not None or show
     if annotating:
@@ -57,6 +61,8 @@ def run_system(system: InteractionSystem, frames: Iterable[Frame], out: TextIO, 
     try:
         for f in frames:
             ev = system.step(f)
+            for s in sinks:
+                s.on_frame(f, system)
             emit(ev)
             n += 1
             if annotating:
@@ -69,6 +75,8 @@ def run_system(system: InteractionSystem, frames: Iterable[Frame], out: TextIO, 
                 progress.update(n, f.t_s)
         emit(system.finish())
     finally:
+        for s in sinks:
+            s.close()
         if writer is not None:
             writer.close()
         if progress is not None:

@@ -28,7 +28,7 @@ import numpy as np
 from . import _core
 from .bundle import load_bundle
 from .config import IntentConfig
-from .detector import IntentResult, PotentialIntentDetector, observation_arrays, results_from_arrays
+from .detector import FaceObservation, IntentResult, PotentialIntentDetector, observation_arrays, results_from_arrays
 from .engagement import EngagementConfig, EngagementState, state_from_core
 from .gestures import GestureDetector, GestureEvent, GestureSettings
 from .openpose import PersonTracker
@@ -67,6 +67,7 @@ class PersonState:
     state: EngagementState = EngagementState.UNKNOWN
     intent: IntentResult | None = None
     joints: np.ndarray | None = None
+    face: FaceObservation | None = None  # this frame's face (None when not seen)
     last_gesture: GestureEvent | None = None
 
 
@@ -169,7 +170,7 @@ class InteractionSystem:
             st = self.people.get(pid)
             if st is None:
                 continue
-            st.last_t, st.intent, st.joints = t, r, obs.joints
+            st.last_t, st.intent, st.joints, st.face = t, r, obs.joints, obs.face
             eng = self.pipeline.engagement(pid)
             if eng is not None:
                 st.engaged, st.state = eng[0], state_from_core(eng[1])

@@ -1,0 +1,83 @@
+"""ROS images into the MediaPipe front end (shared by the ROS 1 topic and the
+MCAP bag sources).
+
+A message is duck-typed: ROS 1's genpy objects and the MCAP reader's
+decoded ROS 2 messages have the same field names (sensor_msgs/Image:
+encoding, height, width, step, data; CompressedImage: format, data;
+CameraInfo: K in ROS 1, k in ROS 2, row-major 3 x 3).
+"""
+
+from __future__ import annotations
+
+from typing import Any, Iterator, Sequence
+
+import numpy as np
+
+from ..recordings import RecordingError
+
+__all__ = ["camera_info_topic", "image_to_bgr", "camera_matrix_from_info", "make_front_end", "set_intrinsics", "front_end_frames"]
+
+# sensor_msgs/image_encodings with 8-bit channels: channels and the order that
+# turns them into BGR.
+_ENCODINGS = {"bgr8": (3, [0, 1, 2]), "rgb8": (3, [2, 1, 0]), "bgra8": (4, [0, 1, 2]), "rgba8": (4, [2, 1, 0]),
+              "8UC3": (3, [0, 1, 2]), "8UC4": (4, [0, 1, 2]), "mono8": (1, [0, 0, 0]), "8UC1": (1, [0, 0, 0])}
+
+
+def camera_info_topic(image_topic: str) -> str:
+    """image_transport's layout: /cam/image_raw (or .../image_raw/compressed) -> /cam/camera_info."""
+    parts = image_topic.rstrip("/").split("/")
+    if parts[-1] == "compressed":
+        parts = parts[:-1]
+    return "/".join(parts[:-1] + ["camera_info"])
+
+
+def image_to_bgr(msg: Any) -> np.ndarray:
+    """A sensor_msgs Image (8-bit encodings: bgr8, rgb8, bgra8, rgba8, mono8,
+    8UC1/3/4) or CompressedImage (JPEG / PNG) as an (H, W, 3) BGR uint8 array."""
+    data = np.frombuffer(bytes(msg.data), np.uint8)
+    if hasattr(msg, "format"):  # CompressedImage
+        import cv2
+
+        img = cv2.imdecode(data, cv2.IMREAD_COLOR)
+        if img is None:
+            raise RecordingError(f"a CompressedImage ({msg.format!r}) that OpenCV cannot decode")
+        return img
+    if msg.encoding not in _ENCODINGS:
+        raise RecordingError(f"image encoding {msg.encoding!r} not supported (8-bit: {', '.join(_ENCODINGS)})")
+    channels, order = _ENCODINGS[msg.encoding]
+    h, w, step = int(msg.height), int(msg.width), int(msg.step)
+    if step < w * channels or data.size < h * step:
+        raise RecordingError(f"image {w}x{h} {msg.encoding}: {data.size} bytes with step {step} is too short")
+    rows = data[: h * step].reshape(h, step)[:, : w * channels].reshape(h, w, channels)
+    return np.ascontiguousarray(rows[:, :, order])
+
+
+def camera_matrix_from_info(K: Sequence[float]) -> np.ndarray | None:
+    """CameraInfo's K (9 numbers, row-major) as a 3 x 3 matrix; None for an
+    uncalibrated camera (K all zero, as the message leaves it)."""
+    m = np.asarray(K, float).reshape(3, 3)
+    return m if m[0, 0] > 0 and m[1, 1] > 0 else None
+
+
+def make_front_end(max_people: int = 2, camera_calib: Any = None, fov_deg: float = 60.0, workers: int = 1) -> Any:
+    """The MediaPipe front end the other sources use (needs the vision extra)."""
+    from .. import vision
+
+    if workers > 1:
+        return vision.ParallelFrontEnd(workers, max_people=max_people, camera_calib=camera_calib, fov_deg=fov_deg)
+    return vision.MediaPipeFrontEnd(max_people=max_people, camera_calib=camera_calib, fov_deg=fov_deg)
+
+
+def set_intrinsics(front_end: Any, K: np.ndarray) -> None:
+    """Give a front end (or each of a parallel one's) the camera matrix."""
+    for fe in getattr(front_end, "front_ends", [front_end]):
+        fe.K_file = K
+
+
+def front_end_frames(front_end: Any, images: Iterator[tuple[np.ndarray, float, int]]) -> Iterator[Any]:
+    """(BGR image, t_s, index) through the front end into frames, in order."""
+    if hasattr(front_end, "map"):
+        yield from front_end.map(images)
+    else:
+        for img, t, i in images:
+            yield front_end.process(img, t, i)

@@ -1,0 +1,11 @@
+# hri_msgs/EngagementLevel as in the ROS 1 (noetic) release of ros4hri/hri_msgs:
+# a person's engagement with the robot, on /humans/persons/<id>/engagement_status.
+Header header
+
+uint8 UNKNOWN=0
+uint8 DISENGAGED=1
+uint8 ENGAGING=2
+uint8 ENGAGED=3
+uint8 DISENGAGING=4
+
+uint8 level
