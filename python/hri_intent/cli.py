@@ -13,6 +13,7 @@ from . import __version__, _core, ros
 from .bundle import BundleError, load_bundle, save_bundle
 from .config import ConfigError, IntentConfig, load_config
 from .recordings import RecordingError
+from .vision import VisionUnavailable
 
 __all__ = ["main"]
 
@@ -259,7 +260,7 @@ def main(argv: list[str] | None = None) -> int:
     except BrokenPipeError:  # `hri-intent demo | head`: the reader left
         sys.stderr.close()
         return 0
-    except (BundleError, ConfigError, RecordingError, ros.RosUnavailable, FileNotFoundError, ValueError) as e:
+    except (BundleError, ConfigError, RecordingError, ros.RosUnavailable, VisionUnavailable, FileNotFoundError, ValueError) as e:
         print(f"hri-intent: error: {e}", file=sys.stderr)
         return 2
 

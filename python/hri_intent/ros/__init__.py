@@ -47,14 +47,17 @@ def open_source(spec: str, stats: Any = None, **vision_options) -> Iterable[Any]
     MediaPipe front end (``vision_options``: max_people, camera_calib, fov_deg, workers)."""
     from .images import make_front_end
 
+    def front_end():
+        return make_front_end(**vision_options)
+
     if spec.startswith("ros:"):
         from .node import RosImageSource
 
-        return RosImageSource(spec[len("ros:"):], make_front_end(**vision_options), stats=stats)
+        return RosImageSource(spec[len("ros:"):], front_end, stats=stats)
     from .mcap_io import BagImageSource
 
     path, topic = spec.split(".mcap:", 1)
-    return BagImageSource(path + ".mcap", topic, make_front_end(**vision_options), stats=stats)
+    return BagImageSource(path + ".mcap", topic, front_end, stats=stats)
 
 
 def make_sinks(args: argparse.Namespace, frames: Any, live: bool) -> list[Any]:

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import sys
 from pathlib import Path
-from typing import Any, Iterator
+from typing import Any, Callable, Iterator
 
 import numpy as np
 
@@ -59,13 +59,12 @@ class McapSink(MessageSink):
         self._writer = Writer(self._file)
         self._schemas: dict[str, Any] = {}
 
-    def write(self, message: Message, t_s: float) -> None:
+    def write(self, message: Message, t_ns: int) -> None:
         schema = self._schemas.get(message.type)
         if schema is None:
             schema = self._schemas[message.type] = self._writer.register_msgdef(ros2_name(message.type),
                                                                                 ros2_msgdef(message.type))
-        ns = round(t_s * 1e9)
-        self._writer.write_message(message.topic, schema, message.fields, log_time=ns, publish_time=ns)
+        self._writer.write_message(message.topic, schema, message.fields, log_time=t_ns, publish_time=t_ns)
 
     def close(self) -> None:
         self._writer.finish()
@@ -111,14 +110,14 @@ def _topics(path: Path) -> dict[str, str]:
 
 
 class BagImageSource:
-    """The images of one topic of a ROS 2 bag (MCAP) through a front end into
-    frames; the intrinsics from the bag's CameraInfo beside the images
+    """The images of one topic of a ROS 2 bag (MCAP) through a front end (made
+    by ``make_front_end``) into frames; the intrinsics from the bag's CameraInfo beside the images
     (``.../camera_info``) when it has one. Time: the messages' log times,
     ``origin_s`` (s since the epoch) the first's."""
 
-    def __init__(self, path: str | Path, topic: str, front_end: Any, stats: Any = None):
+    def __init__(self, path: str | Path, topic: str, make_front_end: Callable[[], Any], stats: Any = None):
         _mcap()
-        self.path, self.topic, self.front_end, self.stats = Path(path), topic, front_end, stats
+        self.path, self.topic, self.stats = Path(path), topic, stats
         topics = _topics(self.path)
         if topic not in topics:
             images = [t for t, s in topics.items() if s in IMAGE_TYPES]
@@ -132,6 +131,7 @@ class BagImageSource:
                 self.K = camera_matrix_from_info(info.k)
                 break
         self.origin_s: float | None = None
+        self.front_end = make_front_end()  # once the bag is known to be readable
 
     def _images(self) -> Iterator[tuple[np.ndarray, float, int]]:
         for i, (_, _, log_ns, msg) in enumerate(read_messages(self.path, [self.topic])):

@@ -17,7 +17,7 @@ import sys
 import threading
 import time
 import warnings
-from typing import Any, Iterator
+from typing import Any, Callable, Iterator
 
 import numpy as np
 
@@ -120,7 +120,7 @@ class Ros1Sink(MessageSink):
             print(f"hri-intent: ROS subscribers of {', '.join(missing)} did not connect in {timeout_s:.0f} s",
                   file=sys.stderr)
 
-    def write(self, message: Message, t_s: float) -> None:
+    def write(self, message: Message, t_ns: int) -> None:
         if self._rospy.is_shutdown():
             return
         self._publisher(message.topic, message.type).publish(to_ros1(self._classes[message.type], message.fields))
@@ -140,7 +140,7 @@ class Ros1Sink(MessageSink):
 
 class RosImageSource:
     """Images of a ROS 1 topic (sensor_msgs/Image or CompressedImage, the
-    master tells which) through a front end into frames.
+    master tells which) through a front end (made by ``make_front_end``) into frames.
 
     Only the newest image is kept (older ones are dropped and counted, as a
     live camera is). The intrinsics come from the CameraInfo topic beside
@@ -149,13 +149,13 @@ class RosImageSource:
     The source ends when ROS shuts down or ``idle_s`` after the last image.
     """
 
-    def __init__(self, topic: str, front_end: Any, stats: Any = None, idle_s: float = 5.0):
+    def __init__(self, topic: str, make_front_end: Callable[[], Any], stats: Any = None, idle_s: float = 5.0):
         init_node()
         rospy, _ = _rospy()
         import rostopic
         from sensor_msgs.msg import CameraInfo, CompressedImage, Image
 
-        self.topic, self.front_end, self.stats, self.idle_s = topic, front_end, stats, idle_s
+        self.topic, self.stats, self.idle_s = topic, stats, idle_s
         self.origin_s: float | None = None
         self.K: np.ndarray | None = None
         msg_type, _, _ = rostopic.get_topic_type(topic, blocking=False)
@@ -167,6 +167,7 @@ class RosImageSource:
         self._subs = [rospy.Subscriber(topic, cls, self._on_image, queue_size=1),
                       rospy.Subscriber(camera_info_topic(topic), CameraInfo, self._on_info, queue_size=1)]
         self._rospy = rospy
+        self.front_end = make_front_end()
 
     def _on_info(self, msg: Any) -> None:
         self.K = camera_matrix_from_info(msg.K)

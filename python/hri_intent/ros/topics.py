@@ -59,14 +59,13 @@ def face_id(pid: int) -> str:
     return f"f{pid}"
 
 
-def stamp(t_s: float) -> dict[str, int]:
-    """Seconds since the epoch as a ROS stamp (whole seconds, nanoseconds in [0, 1e9))."""
-    ns = round(t_s * 1e9)
-    return {"sec": ns // 1_000_000_000, "nanosec": ns % 1_000_000_000}
+def stamp(t_ns: int) -> dict[str, int]:
+    """Nanoseconds since the epoch as a ROS stamp (whole seconds, nanoseconds in [0, 1e9))."""
+    return {"sec": t_ns // 1_000_000_000, "nanosec": t_ns % 1_000_000_000}
 
 
-def _header(t_s: float, frame_id: str = "") -> dict[str, Any]:
-    return {"stamp": stamp(t_s), "frame_id": frame_id}
+def _header(t_ns: int, frame_id: str = "") -> dict[str, Any]:
+    return {"stamp": stamp(t_ns), "frame_id": frame_id}
 
 
 def skeleton_points(joints_px: np.ndarray, image_size: tuple[int, int]) -> list[dict[str, float]]:
@@ -115,19 +114,19 @@ def quaternion_xyzw(M: np.ndarray) -> tuple[float, float, float, float]:
     return tuple(sign * v / n for v in q)  # type: ignore[return-value]
 
 
-def _face_transform(face: Any, t_s: float, camera_frame: str, fid: str) -> dict[str, Any] | None:
+def _face_transform(face: Any, t_ns: int, camera_frame: str, fid: str) -> dict[str, Any] | None:
     p = np.asarray(face.head_position_m, float)
     R = np.asarray(face.head_rotation, float)
     if not (np.all(np.isfinite(p)) and np.all(np.isfinite(R))):
         return None
     x, y, z, w = quaternion_xyzw(face_axes(R))
-    return {"header": _header(t_s, camera_frame), "child_frame_id": f"face_{fid}",
+    return {"header": _header(t_ns, camera_frame), "child_frame_id": f"face_{fid}",
             "transform": {"translation": {"x": float(p[0]), "y": float(p[1]), "z": float(p[2])},
                           "rotation": {"x": x, "y": y, "z": z, "w": w}}}
 
 
-def frame_messages(t_s: float, frame: Any, people: Mapping[int, Any], camera_frame: str = "camera") -> list[Message]:
-    """The messages of one processed frame, stamped ``t_s`` (s since the epoch).
+def frame_messages(t_ns: int, frame: Any, people: Mapping[int, Any], camera_frame: str = "camera") -> list[Message]:
+    """The messages of one processed frame, stamped ``t_ns`` (ns since the epoch).
 
     ``frame``: the :class:`~hri_intent.sources.Frame` the system just stepped;
     ``people``: the system's people (person id -> PersonState). A person was
@@ -136,7 +135,7 @@ def frame_messages(t_s: float, frame: Any, people: Mapping[int, Any], camera_fra
     seen = {pid: st for pid, st in sorted(people.items()) if st.last_t == float(frame.t_s)}
     bodies = [pid for pid, st in seen.items() if st.joints is not None]
     faces = [pid for pid, st in seen.items() if st.face is not None]
-    hdr = _header(t_s, camera_frame)
+    hdr = _header(t_ns, camera_frame)
     out = [Message(TRACKED_TOPICS[0], "hri_msgs/IdsList", {"header": hdr, "ids": [body_id(p) for p in bodies]}),
            Message(TRACKED_TOPICS[1], "hri_msgs/IdsList", {"header": hdr, "ids": [face_id(p) for p in faces]}),
            Message(TRACKED_TOPICS[2], "hri_msgs/IdsList", {"header": hdr, "ids": [person_id(p) for p in sorted(people)]})]
@@ -146,7 +145,7 @@ def frame_messages(t_s: float, frame: Any, people: Mapping[int, Any], camera_fra
     for pid in bodies:
         out.append(Message(f"/humans/bodies/{body_id(pid)}/skeleton2d", "hri_msgs/Skeleton2D",
                            {"header": hdr, "skeleton": skeleton_points(seen[pid].joints, frame.image_size)}))
-    transforms = [tf for tf in (_face_transform(seen[p].face, t_s, camera_frame, face_id(p)) for p in faces) if tf]
+    transforms = [tf for tf in (_face_transform(seen[p].face, t_ns, camera_frame, face_id(p)) for p in faces) if tf]
     if transforms:
         out.append(Message(TF_TOPIC, "tf2_msgs/TFMessage", {"transforms": transforms}))
     for pid, st in seen.items():
