@@ -6,9 +6,10 @@ rospy is Debian's (``apt-get install python3-rospy ...``), importable from
 
 Publishing is synchronous (``queue_size=None``): a message is on its way to
 every connected subscriber when ``publish`` returns, so a fast replay loses
-nothing at the end. Subscribers that exist when the node starts are waited
-for (up to ``connect_timeout_s``) before the first frame; per-person topics
-appear when their person does and end (unregistered) when the id retires.
+nothing at the end. Before the first frame the node waits (up to
+``connect_timeout_s``) until the subscribers the master knows for its fixed
+topics are connected; per-person topics appear when their person does and
+end (unregistered) when the id retires.
 """
 
 from __future__ import annotations
@@ -192,7 +193,7 @@ class RosImageSource:
                     return
                 continue
             last = time.monotonic()
-            t_abs = msg.header.stamp.to_sec() or time.time()
+            t_abs = msg.header.stamp.to_sec() or time.time()  # an unstamped image: its arrival
             if self.origin_s is None:
                 self.origin_s = t_abs
             if self.K is not None:
