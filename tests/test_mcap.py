@@ -18,7 +18,7 @@ from mcap_ros2.decoder import DecoderFactory  # noqa: E402
 from mcap_ros2.writer import Writer  # noqa: E402
 
 from hri_intent.cli import main  # noqa: E402
-from hri_intent.recordings import RecordingError  # noqa: E402
+from hri_intent.observations import RecordingError  # noqa: E402
 from hri_intent.ros import RosUnavailable  # noqa: E402
 from hri_intent.ros.mcap_io import BagImageSource, McapSink  # noqa: E402
 from hri_intent.ros.messages import ros2_msgdef  # noqa: E402

@@ -80,9 +80,9 @@ def test_tf_and_skeleton_messages_survive_ros1_serialisation():
     from tf2_msgs.msg import TFMessage
 
     from hri_intent import _core
-    from hri_intent.detector import FaceObservation
-    from hri_intent.engagement import EngagementState
-    from hri_intent.system import PersonState
+    from hri_intent.observations import FaceObservation
+    from hri_intent.live.engagement import EngagementState
+    from hri_intent.live.system import PersonState
 
     j = np.zeros((25, 3))
     j[2] = (300, 200, 0.8)

@@ -12,13 +12,15 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from hri_intent import _core
-from hri_intent.detector import FaceObservation, IntentResult
-from hri_intent.engagement import EngagementState
-from hri_intent.robot import RecordingRobot
+from hri_intent.detector import IntentResult
+from hri_intent.io.sources import thesis_csv_frames
+from hri_intent.live.engagement import EngagementState
+from hri_intent.live.robot import RecordingRobot
+from hri_intent.live.system import InteractionSystem, PersonState
+from hri_intent.observations import FaceObservation
 from hri_intent.ros import topics
-from hri_intent.ros.images import camera_info_topic
-from hri_intent.sources import thesis_csv_frames
-from hri_intent.system import InteractionSystem, PersonState
+from hri_intent.observations import RecordingError
+from hri_intent.ros.images import camera_info_topic, camera_matrix_from_info, image_to_bgr
 
 DEMO = Path(topics.__file__).resolve().parents[1] / "data" / "demo_recording.csv"
 
@@ -91,6 +93,38 @@ def test_camera_info_topic_follows_image_transport():
     assert camera_info_topic("/camera/image_raw") == "/camera/camera_info"
     assert camera_info_topic("/camera/image_raw/compressed") == "/camera/camera_info"
     assert camera_info_topic("/head/rgb/image_rect_color/") == "/head/rgb/camera_info"
+
+
+class Img:
+    def __init__(self, encoding, pixels, pad=0):
+        self.encoding, self.height, self.width = encoding, pixels.shape[0], pixels.shape[1]
+        rows = pixels.reshape(self.height, -1)
+        self.step = rows.shape[1] + pad
+        self.data = np.concatenate([rows, np.full((self.height, pad), 9, np.uint8)], axis=1).tobytes()
+
+
+def test_ros_images_become_bgr():
+    rng = np.random.default_rng(0)
+    rgb = rng.integers(0, 256, (5, 7, 3), dtype=np.uint8)
+    alpha = np.full((5, 7, 1), 255, np.uint8)
+    assert np.array_equal(image_to_bgr(Img("rgb8", rgb, pad=3)), rgb[:, :, ::-1])
+    assert np.array_equal(image_to_bgr(Img("bgr8", rgb)), rgb)
+    assert np.array_equal(image_to_bgr(Img("rgba8", np.concatenate([rgb, alpha], 2), pad=4)), rgb[:, :, ::-1])
+    assert np.array_equal(image_to_bgr(Img("bgra8", np.concatenate([rgb, alpha], 2))), rgb)
+    gray = rgb[:, :, 0]
+    assert np.array_equal(image_to_bgr(Img("mono8", gray[:, :, None], pad=1)), np.repeat(gray[:, :, None], 3, 2))
+    with pytest.raises(RecordingError, match="encoding '16UC1' not supported"):
+        image_to_bgr(Img("16UC1", rgb[:, :, :2]))
+    short = Img("rgb8", rgb)
+    short.data = short.data[:-1]
+    with pytest.raises(RecordingError, match="too short"):
+        image_to_bgr(short)
+
+
+def test_camera_info_k_is_row_major_and_zero_means_uncalibrated():
+    assert np.array_equal(camera_matrix_from_info([500, 0, 320, 0, 505, 240, 0, 0, 1]),
+                          [[500, 0, 320], [0, 505, 240], [0, 0, 1]])
+    assert camera_matrix_from_info([0.0] * 9) is None
 
 
 def test_a_face_becomes_its_tf_frame_and_tracked_face():

@@ -8,13 +8,10 @@ import importlib.util
 import json
 from pathlib import Path
 
-import numpy as np
-
 from hri_intent import _core
-from hri_intent.detector import PersonObservation
-from hri_intent.robot import RecordingRobot
-from hri_intent.sources import Frame
-from hri_intent.system import InteractionSystem, SystemConfig
+from hri_intent.live.robot import RecordingRobot
+from hri_intent.live.system import InteractionSystem, SystemConfig
+from hri_intent.observations import Frame, PersonObservation
 
 _spec = importlib.util.spec_from_file_location("soak", Path(__file__).resolve().parents[1] / "tools" / "soak.py")
 soak = importlib.util.module_from_spec(_spec)
@@ -23,7 +20,7 @@ _spec.loader.exec_module(soak)
 
 def _core_run(frames, people):
     s = InteractionSystem(config=SystemConfig(gate="open"), robot=RecordingRobot())
-    p = _core.Pipeline(s.intent.model, s.gestures.classifier, gate_open=True, max_people=people)
+    p = _core.Pipeline(s.intent.model, s.gestures.classifier, _core.PipelineConfig(gate_open=True, max_people=people))
     h, kinds, present = hashlib.sha256(), {}, set()
     for T, I, J in soak.chunks(frames, people, seed=1):
         for e in p.replay(T, I, J, finish=False):

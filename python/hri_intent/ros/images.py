@@ -13,9 +13,10 @@ from typing import Any, Iterator, Sequence
 
 import numpy as np
 
-from ..recordings import RecordingError
+from ..observations import RecordingError
 
-__all__ = ["camera_info_topic", "image_to_bgr", "camera_matrix_from_info", "make_front_end", "set_intrinsics", "front_end_frames"]
+__all__ = ["camera_info_topic", "image_to_bgr", "camera_matrix_from_info", "make_front_end", "set_intrinsics",
+           "front_end_frames", "close_front_end"]
 
 # sensor_msgs/image_encodings with 8-bit channels: channels and the order that
 # turns them into BGR.
@@ -81,3 +82,10 @@ def front_end_frames(front_end: Any, images: Iterator[tuple[np.ndarray, float, i
     else:
         for img, t, i in images:
             yield front_end.process(img, t, i)
+
+
+def close_front_end(front_end: Any) -> None:
+    """Release the MediaPipe graphs (and a parallel front end's threads)."""
+    close = getattr(front_end, "close", None)
+    if close is not None:
+        close()

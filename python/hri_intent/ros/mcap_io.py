@@ -16,8 +16,9 @@ from typing import Any, Callable, Iterator
 import numpy as np
 
 from . import RosUnavailable
-from ..recordings import RecordingError
-from .images import camera_info_topic, camera_matrix_from_info, front_end_frames, image_to_bgr, set_intrinsics
+from ..observations import RecordingError
+from .images import (camera_info_topic, camera_matrix_from_info, close_front_end, front_end_frames, image_to_bgr,
+                     set_intrinsics)
 from .messages import ros2_msgdef
 from .sink import MessageSink
 from .topics import Message
@@ -144,4 +145,7 @@ class BagImageSource:
     def __iter__(self) -> Iterator[Any]:
         if self.K is not None:
             set_intrinsics(self.front_end, self.K)
-        yield from front_end_frames(self.front_end, self._images())
+        try:
+            yield from front_end_frames(self.front_end, self._images())
+        finally:
+            close_front_end(self.front_end)

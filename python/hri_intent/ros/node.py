@@ -23,7 +23,8 @@ from typing import Any, Callable, Iterator
 import numpy as np
 
 from . import RosUnavailable
-from .images import camera_info_topic, camera_matrix_from_info, front_end_frames, image_to_bgr, set_intrinsics
+from .images import (camera_info_topic, camera_matrix_from_info, close_front_end, front_end_frames, image_to_bgr,
+                     set_intrinsics)
 from .sink import MessageSink
 from .topics import EVENTS_TOPIC, INTENT_TOPIC, TF_TOPIC, TRACKED_TOPICS, Message, person_id
 
@@ -209,4 +210,5 @@ class RosImageSource:
         finally:
             for s in self._subs:
                 s.unregister()
+            close_front_end(self.front_end)
 

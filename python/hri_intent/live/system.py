@@ -25,15 +25,15 @@ from typing import Any, Iterable, Iterator
 
 import numpy as np
 
-from . import _core
-from .bundle import load_bundle
-from .config import IntentConfig
-from .detector import FaceObservation, IntentResult, PotentialIntentDetector, observation_arrays, results_from_arrays
+from .. import _core
+from ..bundle import load_bundle
+from ..config import IntentConfig
+from ..detector import IntentResult, PotentialIntentDetector, observation_arrays, results_from_arrays
+from ..gestures import GestureDetector, GestureEvent, GestureSettings
+from ..observations import FaceObservation, Frame
 from .engagement import EngagementConfig, EngagementState, state_from_core
-from .gestures import GestureDetector, GestureEvent, GestureSettings
-from .openpose import PersonTracker
 from .robot import Behaviour, BehaviourConfig, ConsoleRobot, Robot
-from .sources import Frame
+from .tracker import PersonTracker
 
 __all__ = ["SystemConfig", "PersonState", "InteractionSystem"]
 
@@ -76,7 +76,7 @@ def _num(x: float) -> float | None:
 
 
 class InteractionSystem:
-    """Feed it :class:`~hri_intent.sources.Frame` objects in time order.
+    """Feed it :class:`~hri_intent.observations.Frame` objects in time order.
 
     The per-person work (potential intent, engagement, gesture streams) runs
     in the core (``hri_intent._core.Pipeline``); ids come from the tracker
@@ -90,9 +90,9 @@ class InteractionSystem:
         self.intent = PotentialIntentDetector(b, self.config.intent)
         self.gestures = GestureDetector(b, self.config.gestures)
         e = self.config.engagement
-        self.pipeline = _core.Pipeline(self.intent.model, self.gestures.classifier, e.engage_after_s, e.disengage_after_s,
-                                       e.max_gap_s, self.config.gate == "open", self.config.person_unseen_s,
-                                       self.config.max_people)
+        self.pipeline = _core.Pipeline(self.intent.model, self.gestures.classifier, _core.PipelineConfig(
+            engagement=e.core(), gate_open=self.config.gate == "open", person_unseen_s=self.config.person_unseen_s,
+            max_people=self.config.max_people))
         self.robot = robot if robot is not None else ConsoleRobot()
         self.behaviour = Behaviour(self.robot, self.config.behaviour)
         self.tracker = PersonTracker(max_unseen_s=self.config.person_unseen_s)
@@ -161,8 +161,7 @@ class InteractionSystem:
         self.t, self.frames = t, self.frames + 1
         people = [p for p in frame.people if p.joints is not None][: self.config.max_people]
         ids = self.tracker.update(t, [np.asarray(p.joints, float) for p in people])
-        arrays = observation_arrays(people)
-        scores, evs = self.pipeline.step(t, np.asarray(ids, np.int32), *arrays)
+        scores, evs = self.pipeline.step(t, np.asarray(ids, np.int32), observation_arrays(people))
         gestures: list[GestureEvent] = []
         events = self._core_events(evs, gestures)
         results = results_from_arrays(scores, len(people))
