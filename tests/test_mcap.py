@@ -61,6 +61,9 @@ def test_demo_bag_has_the_ros4hri_topics(demo_bag):
         assert reader.get_header().profile == "ros2"
         summary = reader.get_summary()
     topics = {c.topic: summary.schemas[c.schema_id].name for c in summary.channels.values()}
+    # rosbag2's ros2msg layout: dependencies after 80 '=' and "MSG: pkg/msg/Type"
+    ids_schema = next(s for s in summary.schemas.values() if s.name == "hri_msgs/msg/IdsList").data.decode()
+    assert ids_schema.split("\n" + "=" * 80 + "\n")[1].startswith("MSG: std_msgs/msg/Header\n")
     counts = {summary.channels[k].topic: v for k, v in summary.statistics.channel_message_counts.items()}
     for t in ("/humans/bodies/tracked", "/humans/faces/tracked", "/humans/persons/tracked"):
         assert topics[t] == "hri_msgs/msg/IdsList" and counts[t] == DEMO_FRAMES

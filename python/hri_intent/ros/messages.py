@@ -71,18 +71,23 @@ def _closure(msg_type: str, text_of) -> list[tuple[str, str]]:
     return list(seen.items())
 
 
-def _concatenate(parts: list[tuple[str, str]]) -> str:
-    """The ``gendeps --cat`` layout both ROS 1 (genpy) and ROS 2 bags (MCAP
+def _concatenate(parts: list[tuple[str, str]], ros: int) -> str:
+    """The ``gendeps --cat`` layout both ROS 1 (genpy) and ROS 2 bags (rosbag2's
     ``ros2msg`` schemas) use: the type's text, then each dependency after a
-    line of 80 '=' and ``MSG: pkg/Type``."""
+    line of 80 '=' and ``MSG: pkg/Type`` (ROS 2: ``MSG: pkg/msg/Type``)."""
     core, *deps = parts
-    return core[1].rstrip("\n") + "\n" + "".join(f"{_SEPARATOR}\nMSG: {t}\n{text.rstrip(chr(10))}\n" for t, text in deps)
+
+    def name(t: str) -> str:
+        return t if ros == 1 else t.replace("/", "/msg/", 1)
+
+    return core[1].rstrip("\n") + "\n" + "".join(f"{_SEPARATOR}\nMSG: {name(t)}\n{text.rstrip(chr(10))}\n"
+                                                   for t, text in deps)
 
 
 @functools.cache
 def ros2_msgdef(msg_type: str) -> str:
     """The ROS 2 schema text of ``pkg/Type`` with its dependencies (for an MCAP schema named ``pkg/msg/Type``)."""
-    return _concatenate(_closure(msg_type, lambda t: definition(t, 2)))
+    return _concatenate(_closure(msg_type, lambda t: definition(t, 2)), 2)
 
 
 def _ros1_text(msg_type: str) -> str:
@@ -106,7 +111,7 @@ def ros1_classes() -> dict[str, type]:
     classes: dict[str, type] = {}
     for t in HRI_TYPES:
         if t not in classes:
-            classes.update(genpy.dynamic.generate_dynamic(t, _concatenate(_closure(t, _ros1_text))))
+            classes.update(genpy.dynamic.generate_dynamic(t, _concatenate(_closure(t, _ros1_text), 1)))
     for t in ("std_msgs/Header", "std_msgs/String", "tf2_msgs/TFMessage", "geometry_msgs/TransformStamped",
               "geometry_msgs/Transform", "geometry_msgs/Vector3", "geometry_msgs/Quaternion"):
         classes[t] = roslib.message.get_message_class(t)
