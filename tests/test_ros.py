@@ -167,7 +167,7 @@ class Listener:
 
 HRI_TOPICS = ["/hri_intent/events", "/humans/persons/tracked", "/humans/bodies/tracked", "/humans/faces/tracked",
               "/hri_intent/potential_intent"]
-PERSON0 = ["/humans/persons/p0/engagement_status", "/humans/bodies/b0/skeleton2d"]
+PERSON0 = ["/humans/persons/p0/engagement_status", "/humans/bodies/b0/skeleton2d", "/humans/persons/p0/body_id"]
 
 
 def _hri_intent(env, *args) -> subprocess.CompletedProcess:
@@ -216,7 +216,8 @@ def test_a_recording_is_published_at_its_own_pace(ros_env, tmp_path):
     assert recv[-1] - recv[0] >= span - 0.05
     # person 0's own topics start with the person; a subscriber waiting for them
     # connects a moment later (in a --fast run the person may be gone by then)
-    eng, sk = (result[t] for t in PERSON0)
+    eng, sk, body = (result[t] for t in PERSON0)
+    assert body["data"] == ["b0"]  # latched: said once, before this subscriber had connected
     assert eng["md5sum"] == UPSTREAM_MD5["hri_msgs/EngagementLevel"] and 20 <= eng["count"] <= 30
     assert set(eng["data"]) <= {0, 1, 2, 3, 4} and 3 in eng["data"]  # engaged within the 3 s
     assert sk["md5sum"] == UPSTREAM_MD5["hri_msgs/Skeleton2D"] and 20 <= sk["count"] <= 30

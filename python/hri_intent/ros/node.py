@@ -99,7 +99,10 @@ class Ros1Sink(MessageSink):
         if pub is None:
             with warnings.catch_warnings():  # rospy warns about queue_size=None, the synchronous mode chosen here
                 warnings.simplefilter("ignore", SyntaxWarning)
-                pub = self._pubs[topic] = self._rospy.Publisher(topic, self._classes[msg_type], queue_size=None)
+                # a person's body_id / face_id are said once: latched for later subscribers (REP-155)
+                latch = topic.endswith(("/body_id", "/face_id"))
+                pub = self._pubs[topic] = self._rospy.Publisher(topic, self._classes[msg_type], queue_size=None,
+                                                                latch=latch)
         return pub
 
     def _wait_for_subscribers(self, timeout_s: float, settle_s: float = 0.5) -> None:
