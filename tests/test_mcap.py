@@ -279,7 +279,7 @@ def test_a_bag_of_a_real_photo_through_the_system_gives_a_face_frame(tmp_path):
     bag, out, events = tmp_path / "astro.mcap", tmp_path / "out.mcap", tmp_path / "events.jsonl"
     _write_image_bag(bag, [data.astronaut()] * 20, dt_s=1 / 15)  # 512 x 512 RGB, 1.3 s
     assert main(["run", "--source", f"{bag}:/cam/image_raw", "--record-mcap", str(out), "--events", str(events),
-                 "--robot", "none", "--workers", "1", "--max-people", "1", "--camera-frame", "cam"]) == 0
+                 "--robot", "none", "--workers", "1", "--max-faces", "1", "--camera-frame", "cam"]) == 0
     lines = [json.loads(x) for x in events.read_text().splitlines()]
     assert lines[0]["type"] == "person_appeared" and any(e["type"] == "intent_changed" and e["intent"] for e in lines)
     tfs = [d for *_, d in _decoded(out, ["/tf"])]

@@ -16,7 +16,7 @@ from typing import Any, Callable, Iterator
 import numpy as np
 
 from . import RosUnavailable
-from ..observations import RecordingError
+from ..observations import FrameSource, RecordingError
 from .images import (camera_info_topic, camera_matrix_from_info, close_front_end, front_end_frames, image_to_bgr,
                      set_intrinsics)
 from .messages import ros2_msgdef
@@ -110,11 +110,12 @@ def _topics(path: Path) -> dict[str, str]:
             for c in summary.channels.values()}
 
 
-class BagImageSource:
+class BagImageSource(FrameSource):
     """The images of one topic of a ROS 2 bag (MCAP) through a front end (made
     by ``make_front_end``) into frames; the intrinsics from the bag's CameraInfo beside the images
     (``.../camera_info``) when it has one. Time: the messages' log times,
-    ``origin_s`` (s since the epoch) the first's."""
+    ``origin_s`` (s since the epoch) the first's. A context manager (as every
+    source): the front end is closed at the end of the ``with`` block."""
 
     def __init__(self, path: str | Path, topic: str, make_front_end: Callable[[], Any], stats: Any = None):
         _mcap()
@@ -133,6 +134,8 @@ class BagImageSource:
                 break
         self.origin_s: float | None = None
         self.front_end = make_front_end()  # once the bag is known to be readable
+        self._released = False
+        super().__init__(self._frames())
 
     def _images(self) -> Iterator[tuple[np.ndarray, float, int]]:
         for i, (_, _, log_ns, msg) in enumerate(read_messages(self.path, [self.topic])):
@@ -142,10 +145,19 @@ class BagImageSource:
                 self.stats.frames += 1
             yield image_to_bgr(msg), log_ns / 1e9 - self.origin_s, i
 
-    def __iter__(self) -> Iterator[Any]:
+    def _frames(self) -> Iterator[Any]:
         if self.K is not None:
             set_intrinsics(self.front_end, self.K)
         try:
             yield from front_end_frames(self.front_end, self._images())
         finally:
+            self._release()
+
+    def _release(self) -> None:
+        if not self._released:
+            self._released = True
             close_front_end(self.front_end)
+
+    def close(self) -> None:
+        super().close()
+        self._release()  # also when never iterated

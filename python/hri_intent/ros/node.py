@@ -22,6 +22,7 @@ from typing import Any, Callable, Iterator
 
 import numpy as np
 
+from ..observations import FrameSource
 from . import RosUnavailable
 from .images import (camera_info_topic, camera_matrix_from_info, close_front_end, front_end_frames, image_to_bgr,
                      set_intrinsics)
@@ -143,7 +144,7 @@ class Ros1Sink(MessageSink):
         print(f"hri-intent: ROS node {self._rospy.get_name()}: published {self.summary()}", file=sys.stderr)
 
 
-class RosImageSource:
+class RosImageSource(FrameSource):
     """Images of a ROS 1 topic (sensor_msgs/Image or CompressedImage, the
     master tells which) through a front end (made by ``make_front_end``) into frames.
 
@@ -151,7 +152,8 @@ class RosImageSource:
     live camera is). The intrinsics come from the CameraInfo topic beside
     the images once it has spoken; until then the front end's own. Time:
     the images' header stamps, ``origin_s`` (s since the epoch) the first's.
-    The source ends when ROS shuts down or ``idle_s`` after the last image.
+    The source ends when ROS shuts down or ``idle_s`` after the last image;
+    a context manager, as every source.
     """
 
     def __init__(self, topic: str, make_front_end: Callable[[], Any], stats: Any = None, idle_s: float = 5.0):
@@ -173,6 +175,8 @@ class RosImageSource:
                       rospy.Subscriber(camera_info_topic(topic), CameraInfo, self._on_info, queue_size=1)]
         self._rospy = rospy
         self.front_end = make_front_end()
+        self._released = False
+        super().__init__(self._frames())
 
     def _on_info(self, msg: Any) -> None:
         self.K = camera_matrix_from_info(msg.K)
@@ -207,11 +211,20 @@ class RosImageSource:
             yield image_to_bgr(msg), t_abs - self.origin_s, i
             i += 1
 
-    def __iter__(self) -> Iterator[Any]:
+    def _frames(self) -> Iterator[Any]:
         try:
             yield from front_end_frames(self.front_end, self._images())
         finally:
+            self._release()
+
+    def _release(self) -> None:
+        if not self._released:
+            self._released = True
             for s in self._subs:
                 s.unregister()
             close_front_end(self.front_end)
+
+    def close(self) -> None:
+        super().close()
+        self._release()  # also when never iterated
 

@@ -15,7 +15,7 @@ waits until the wall clock reaches the frame's time.
 from __future__ import annotations
 
 import time
-from typing import Any, Callable
+from typing import Any, Callable, Mapping
 
 from .topics import Message, event_messages, frame_messages
 
@@ -53,7 +53,7 @@ class MessageSink:
         for m in frame_messages(ns, frame, system.people, self.camera_frame):
             self._put(m, ns)
 
-    def on_events(self, events: list[dict[str, Any]]) -> None:
+    def on_events(self, events: list[Mapping[str, Any]]) -> None:
         if not events:
             return
         if self.origin_ns is None:

@@ -160,12 +160,12 @@ def frame_messages(t_ns: int, frame: Any, people: Mapping[int, Any], camera_fram
     return out
 
 
-def event_messages(events: Iterable[dict[str, Any]]) -> list[Message]:
+def event_messages(events: Iterable[Mapping[str, Any]]) -> list[Message]:
     """Each event as its JSON line on /hri_intent/events (the same text as
     ``--events`` writes), and a new person's body and face ids."""
     out = []
-    for e in events:
-        out.append(Message(EVENTS_TOPIC, "std_msgs/String", {"data": json.dumps(e)}))
+    for e in events:  # an event (hri_intent.live.events) is a mapping of its JSON object
+        out.append(Message(EVENTS_TOPIC, "std_msgs/String", {"data": json.dumps(dict(e))}))
         if e["type"] == "person_appeared":
             pid = e["person"]
             out.append(Message(f"/humans/persons/{person_id(pid)}/body_id", "std_msgs/String", {"data": body_id(pid)}))
