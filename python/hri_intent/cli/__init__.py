@@ -20,6 +20,7 @@ from ..config import ConfigError
 from ..extras import ExtraUnavailable
 from ..observations import RecordingError
 from . import evaluate, evaluate_footage, gestures, info, intent_demo, run, train
+from ..ros import RosUnavailable
 
 __all__ = ["main"]
 
@@ -92,7 +93,7 @@ def _run(args: argparse.Namespace) -> int:
     except BrokenPipeError:  # `hri-intent demo | head`: the reader left
         sys.stderr.close()
         return 0
-    except (BundleError, ConfigError, RecordingError, ExtraUnavailable, FileNotFoundError, ValueError) as e:
+    except (BundleError, ConfigError, RecordingError, ExtraUnavailable, RosUnavailable, FileNotFoundError, ValueError) as e:
         log.error(str(e))
         return 2
     except KeyboardInterrupt:

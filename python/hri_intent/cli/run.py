@@ -13,6 +13,7 @@ import sys
 import warnings
 from pathlib import Path
 
+from .. import ros
 from .._version import __version__
 from ..config import IntentConfig, SystemConfig, load_system_config
 
@@ -71,6 +72,7 @@ def _add_run_arguments(p: argparse.ArgumentParser) -> None:
     o.add_argument("--workers", type=int, help="MediaPipe front end: threads")
     o.add_argument("--camera-calib", type=Path, help="camera intrinsics: OpenCV YAML/JSON with camera_matrix")
     o.add_argument("--fov-deg", type=float, help="assumed horizontal field of view without --camera-calib (degrees)")
+    ros.add_arguments(p)
 
 
 def system_config_from_args(args: argparse.Namespace) -> SystemConfig:
@@ -112,10 +114,16 @@ def _cmd_run(args: argparse.Namespace) -> int:
     vision = {"max_people": v.max_faces, "camera_calib": v.camera_calib, "fov_deg": v.fov_deg, "workers": v.workers}
     out = args.events.open("w", encoding="utf-8") if args.events else sys.stdout
     try:
-        with open_source(source, fps=args.fps, openface_csv=args.openface, openface_match=args.openface_match,
-                         stats=stats, **vision) as frames:
+        if ros.is_source(source):
+            opened = ros.open_source(source, stats=stats, **vision)
+        else:
+            opened = open_source(source, fps=args.fps, openface_csv=args.openface, openface_match=args.openface_match,
+                                 stats=stats, **vision)
+        with opened as frames:
+            sinks = ros.make_sinks(args, frames, live=source.isdigit() or source.startswith("ros:"))
             progress = None if args.no_progress else ProgressBar(lambda: stats.total_frames, "frames")
-            summary = run_system(system, frames, out, progress=progress, save_video=args.save_video, show=args.show)
+            summary = run_system(system, frames, out, progress=progress, save_video=args.save_video, show=args.show,
+                                 sinks=sinks)
     finally:
         if args.events:
             out.close()
@@ -132,7 +140,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
 def add_parser(sub: argparse._SubParsersAction) -> dict[str, argparse.ArgumentParser]:
     r = sub.add_parser("run", help="the whole system on a source: people, intent, gestures, robot behaviour")
     _add_run_arguments(r)
-    r.add_argument("--source", required=True, help="camera index, video file, image folder, OpenPose JSON folder or thesis CSV")
+    r.add_argument("--source", required=True, help="camera index, video file, image folder, OpenPose JSON folder, thesis CSV, "
+                   "ros:/image_topic or bag.mcap:/image_topic")
     r.set_defaults(fn=_cmd_run)
     dm = sub.add_parser("demo", help="the whole system on the bundled recording (offline, no arguments)")
     _add_run_arguments(dm)

@@ -6,7 +6,7 @@ from __future__ import annotations
 import json
 import time
 from pathlib import Path
-from typing import Any, Iterable, TextIO
+from typing import Any, Iterable, Sequence, TextIO
 
 from ..observations import Frame
 from ..progress import ProgressBar
@@ -38,7 +38,9 @@ def _open_writer(held: list, save_video: Path | None, show: bool):
 
 
 def run_system(system: InteractionSystem, frames: Iterable[Frame], out: TextIO, progress: ProgressBar | None = None,
-               save_video: Path | None = None, show: bool = False) -> dict[str, Any]:
+               save_video: Path | None = None, show: bool = False, sinks: Sequence[Any] = ()) -> dict[str, Any]:
+    """``sinks`` (e.g. hri_intent.ros's publishers): ``on_frame(frame, system)``
+    after each step, ``on_events(events)`` with each batch of events, ``close()`` at the end."""
     writer = None
     counts = {"events": 0, "gestures": 0, "robot_actions": 0}
     last_events: list[Event] = []
@@ -50,6 +52,8 @@ def run_system(system: InteractionSystem, frames: Iterable[Frame], out: TextIO, 
             counts["gestures"] += e["type"] == "gesture"
             counts["robot_actions"] += e["type"] == "robot_action"
         out.flush()
+        for s in sinks:
+            s.on_events(events)
 
     annotating = save_video is not None or show
     if annotating:
@@ -60,6 +64,8 @@ def run_system(system: InteractionSystem, frames: Iterable[Frame], out: TextIO, 
     try:
         for f in frames:
             ev = system.step(f)
+            for s in sinks:
+                s.on_frame(f, system)
             emit(ev)
             n += 1
             if annotating:
@@ -79,6 +85,8 @@ def run_system(system: InteractionSystem, frames: Iterable[Frame], out: TextIO, 
         if writer is None and held:
             writer = _open_writer(held, save_video, show)
     finally:
+        for s in sinks:
+            s.close()
         if writer is not None:
             writer.close()
         if progress is not None:

@@ -45,7 +45,7 @@ from ..detector import (
     results_from_arrays,
 )
 from ..gestures import GestureDetector, GestureEvent
-from ..observations import Frame, PersonObservation
+from ..observations import FaceObservation, Frame, PersonObservation
 from .engagement import EngagementState, state_from_core
 from .events import (
     Event,
@@ -71,6 +71,7 @@ class PersonState:
     state: EngagementState = EngagementState.UNKNOWN
     intent: IntentResult | None = None
     joints: np.ndarray | None = None
+    face: FaceObservation | None = None  # this frame's face (None when not seen)
     last_gesture: GestureEvent | None = None
 
 
@@ -184,7 +185,7 @@ class InteractionSystem:
             st = self.people.get(pid)
             if st is None:
                 continue
-            st.last_t, st.intent, st.joints = t, r, obs.joints
+            st.last_t, st.intent, st.joints, st.face = t, r, obs.joints, obs.face
             eng = self.pipeline.engagement(pid)
             if eng is not None:
                 st.engaged, st.state = eng[0], state_from_core(eng[1])
