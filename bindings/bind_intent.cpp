@@ -15,6 +15,7 @@ py::ssize_t check_len(const DArray& a, py::ssize_t n, const char* name) {
 }  // namespace
 
 void bind_intent(py::module_& m) {
+#ifdef HRI_INTENT_BENCH_HOOKS
   m.def("_bench_intent_person",
         [](const IntentModel& im, const DArray& head_position_m, const DArray& head_rotation, const DArray& joints,
            int number, int repeat) {
@@ -32,6 +33,7 @@ void bind_intent(py::module_& m) {
         py::arg("model"), py::arg("head_position_m"), py::arg("head_rotation"), py::arg("joints"),
         py::arg("number") = 10000, py::arg("repeat") = 7,
         "Benchmark: median microseconds of one person's potential intent (features + scores) timed in C++.");
+#endif
   m.attr("MEASURED_GAZE") = int(kGaze);
   m.attr("MEASURED_HEAD") = int(kHead);
   m.attr("MEASURED_POSTURE") = int(kPosture);
@@ -90,9 +92,9 @@ void bind_intent(py::module_& m) {
       .def_readonly("fusion", &IntentModel::fusion)
       .def("score_features",
            [](const IntentModel& im, const DArray& head, const DArray& gaze_d, const DArray& posture) {
-             const int hf = im.head_feature_count();
+             constexpr int hf = kHeadFeatures;
              const py::ssize_t n = rows_of(head, hf, "head_features");
-             require(head.ndim() == 2, "head_features: expected shape (n, " + std::to_string(hf) + ")");
+             require(head.ndim() == 2, "head_features: expected shape (n, 3)");
              check_len(gaze_d, n, "gaze_distance_m");
              check_len(posture, n, "posture_feature");
              ScoreArrays out(n);
@@ -112,14 +114,14 @@ void bind_intent(py::module_& m) {
            [](const IntentModel& im, const PeopleBatch& people) {
              const py::ssize_t n = people.n;
              ScoreArrays out(n);
-             py::array_t<double> head_feat({n, py::ssize_t(3)}), gaze_d(n), posture(n);
+             py::array_t<double> head_feat({n, py::ssize_t(kHeadFeatures)}), gaze_d(n), posture(n);
              {
                py::gil_scoped_release release;
                for (py::ssize_t i = 0; i < n; ++i) {
                  const FaceObservation fo = people.face(i);
                  const PersonFeatures f = extract_features(im, people.has_face(i) ? &fo : nullptr,
                                                            people.has_body(i) ? people.joints_of(i) : nullptr);
-                 for (int j = 0; j < 3; ++j) head_feat.mutable_data()[3 * i + j] = f.head[j];
+                 for (int j = 0; j < kHeadFeatures; ++j) head_feat.mutable_data()[kHeadFeatures * i + j] = f.head[j];
                  gaze_d.mutable_data()[i] = f.gaze_distance_m;
                  posture.mutable_data()[i] = f.posture;
                  out.set(i, score_features(im, f));

@@ -8,11 +8,9 @@ import shutil
 
 import numpy as np
 import pytest
-
 from hri_intent.cli import main
+from hri_intent.io.recordings import csv_files, open_text, read_thesis_recording
 from hri_intent.observations import RecordingError
-from hri_intent.io.recordings import csv_files, open_text
-from hri_intent.io.recordings import read_thesis_recording
 from hri_intent.training.thesis_data import extract_feature_tables
 
 

@@ -48,6 +48,7 @@ def classifier_to_json(clf: Any, platt: tuple[Any, Any] | None = None) -> dict[s
             "intercept": np.asarray(clf._intercept_, dtype=float).tolist(),
             "prob_a": np.asarray(platt[0], dtype=float).tolist(),
             "prob_b": np.asarray(platt[1], dtype=float).tolist(),
+            "decision_function_shape": str(clf.decision_function_shape),
         }
     raise BundleError(f"cannot serialise a {name}")
 
