@@ -14,13 +14,15 @@ def test_report_has_the_fold_spread_of_every_grid_cell(trained):
     _, r = trained
     for part in (r["head_pose"]["thesis_euler"], r["head_pose"]["face_direction"], r["posture"]["shoulder_width_px"],
                  r["posture"]["shoulder_width_ratio"], r["segments"], r["segments"]["geometric"]):
-        assert len(part["table"]) == 35
+        # the thesis grid (25 SVC + 10 KNN); the default head model's own calibration grid (9 SVC + 3 KNN)
+        assert len(part["table"]) == (12 if part is r["head_pose"]["face_direction"] else 35)
         for row in part["table"]:
             folds = np.asarray(row["fold_accuracy"])
             assert len(folds) == 5
             assert row["cv_accuracy"] == pytest.approx(folds.mean(), abs=1e-12)
             assert row["cv_accuracy_std"] == pytest.approx(folds.std(), abs=1e-12)
-        assert part["cv_accuracy_std"] == max(part["table"], key=lambda row: row["cv_accuracy"])["cv_accuracy_std"]
+        chosen = next(row for row in part["table"] if all(row.get(k) == v for k, v in part["chosen"].items()))
+        assert part["cv_accuracy_std"] == chosen["cv_accuracy_std"]
     assert any(row["cv_accuracy_std"] > 0.01 for row in r["head_pose"]["thesis_euler"]["table"])
 
 

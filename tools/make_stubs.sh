@@ -5,7 +5,7 @@
 # that the stub names every public member of the module.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-PY=${PYTHON:-.venv/bin/python}
+PY=${PYTHON:-$PWD/.venv/bin/python}
 out=$(mktemp -d)
 (cd "$out" && "$PY" -m pybind11_stubgen hri_intent._core -o "$out" --numpy-array-use-type-var \
   --enum-class-locations "MissingPolicy:hri_intent._core" --enum-class-locations "Alignment:hri_intent._core" \

@@ -2,14 +2,11 @@
 C++17/Eigen core of hri_intent (rotations, features, classifiers, fusion)
 """
 from __future__ import annotations
-
 import collections.abc
-import typing
-
 import numpy
 import numpy.typing
-
-__all__: list[str] = ['Alignment', 'BayesThreshold', 'CoreValueError', 'DiscreteHmm', 'Engagement', 'EngagementParams', 'EngagementState', 'FusionConfig', 'GestureClassifier', 'GestureConfig', 'GestureStream', 'HeadRepresentation', 'IntentModel', 'KnnClassifier', 'MEASURED_GAZE', 'MEASURED_HEAD', 'MEASURED_POSTURE', 'MissingPolicy', 'PART_LEFT_ARM', 'PART_RIGHT_ARM', 'PART_TRUNK', 'PeopleBatch', 'Pipeline', 'PipelineConfig', 'PostureFeature', 'SvcClassifier', 'axis_angle_to_matrix', 'euler_from_matrix_thesis', 'face_direction_angles', 'face_direction_angles_from_thesis', 'face_forward', 'fuse_scores', 'gaze_point', 'gaze_score', 'local_maxima', 'local_minima', 'look_at_alignment', 'matrix_to_axis_angle', 'openface_angles_from_rotation', 'openface_rotation', 'openface_to_thesis_orientation', 'quaternion_to_matrix', 'rot_x', 'rot_y', 'rot_z', 'segment_angles', 'segments_from_extrema', 'shoulder_width_px', 'shoulder_width_ratio', 'smooth_centered', 'smooth_cookbook', 'thesis_alignment', 'thesis_head_angles', 'thesis_head_angles_openface', 'vector_isa', 'window_weights']
+import typing
+__all__: list[str] = ['Alignment', 'BayesThreshold', 'CoreValueError', 'DiscreteHmm', 'Engagement', 'EngagementParams', 'EngagementState', 'FusionConfig', 'GestureClassifier', 'GestureConfig', 'GestureStream', 'HeadRepresentation', 'IntentModel', 'KnnClassifier', 'MEASURED_GAZE', 'MEASURED_HEAD', 'MEASURED_POSTURE', 'MissingPolicy', 'PART_LEFT_ARM', 'PART_RIGHT_ARM', 'PART_TRUNK', 'PeopleBatch', 'Pipeline', 'PipelineConfig', 'PostureFeature', 'SvcClassifier', 'axis_angle_to_matrix', 'euler_from_matrix_thesis', 'face_direction_angles', 'face_direction_angles_from_thesis', 'face_forward', 'fuse_scores', 'gaze_point', 'gaze_score', 'local_maxima', 'local_minima', 'look_at_alignment', 'matrix_to_axis_angle', 'openface_angles_from_rotation', 'openface_rotation', 'openface_to_thesis_orientation', 'quaternion_to_matrix', 'rot_x', 'rot_y', 'rot_z', 'seen_from_back', 'segment_angles', 'segments_from_extrema', 'shoulder_width_px', 'shoulder_width_ratio', 'smooth_centered', 'smooth_cookbook', 'thesis_alignment', 'thesis_head_angles', 'thesis_head_angles_openface', 'vector_isa', 'window_weights']
 class CoreValueError(ValueError):
     pass
 class Alignment:
@@ -162,8 +159,11 @@ class MissingPolicy:
       renormalize : the weighted mean of the measured modalities
     
       zero : score the missing modality 0
+    
+      face_required : gaze and head missing score 0 and the face's own score must reach the threshold
     """
     __members__: typing.ClassVar[dict[str, MissingPolicy]]
+    face_required: typing.ClassVar[MissingPolicy]
     renormalize: typing.ClassVar[MissingPolicy]
     zero: typing.ClassVar[MissingPolicy]
     @typing.overload
@@ -766,6 +766,10 @@ def rot_z(angle_rad: typing.SupportsFloat | typing.SupportsIndex) -> typing.Anno
     """
     Rotation about z (right-handed).
     """
+def seen_from_back(joints: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], min_confidence: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Any:
+    """
+    1.0 for a body seen from the back (right shoulder image-right of the left, or ears without nose and eyes), else 0.0.
+    """
 def segment_angles(joints_begin: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], joints_end: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], parts: typing.SupportsInt | typing.SupportsIndex, convention: str = 'published') -> list[float]:
     """
     [theta1, theta2, phi1, phi2, lambda] in degrees; parts: 1 right arm, 2 left arm, 4 trunk.
@@ -780,7 +784,7 @@ def shoulder_width_px(joints: typing.Annotated[numpy.typing.ArrayLike, numpy.flo
     """
 def shoulder_width_ratio(joints: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], min_confidence: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Any:
     """
-    Shoulder width / torso length, NaN if undefined.
+    Shoulder width / torso length (negative seen from the back), NaN if undefined.
     """
 def smooth_centered(x: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], window_len: typing.SupportsInt | typing.SupportsIndex, window: str = 'bartlett') -> list[float]:
     """

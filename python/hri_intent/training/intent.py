@@ -62,7 +62,8 @@ def train_intent_models(tables: dict[str, np.ndarray], n_jobs: int | None = -1, 
     for rep, X in reps.items():
         if rep == "face_direction":  # the default: grouped CV on calibration (head_model.py)
             r = select_head_model(X, y_head)
-            entry = {k: r[k] for k in ("table", "chosen", "cv_accuracy", "log_loss", "brier", "folds", "reliability")}
+            entry = {k: r[k] for k in ("table", "chosen", "cv_accuracy", "cv_accuracy_std", "log_loss", "brier", "folds",
+                                       "reliability")}
         else:  # the thesis's selection, reproduced
             r = select_model(X, y_head, n_jobs, progress)
             entry = selection_report(r)

@@ -20,7 +20,6 @@ from typing import Any
 
 import numpy as np
 
-from .model_selection import KNN_KS, SVC_GRID
 
 __all__ = ["write_plots", "FIGURES"]
 
@@ -52,28 +51,29 @@ def _grid_row(fig, axes, part: dict[str, Any], title: str) -> None:
 
     svc = {(r["C"], r["gamma"]): r for r in part["table"] if r["model"] == "svc"}
     knn = {r["k"]: r for r in part["table"] if r["model"] == "knn"}
-    mean = np.array([[svc[(C, g)]["cv_accuracy"] for g in SVC_GRID] for C in SVC_GRID])
-    std = np.array([[svc[(C, g)].get("cv_accuracy_std", np.nan) for g in SVC_GRID] for C in SVC_GRID])
+    Cs, gammas = sorted({C for C, _ in svc}), sorted({g for _, g in svc})  # the thesis grid, or a selection's own
+    mean = np.array([[svc[(C, g)]["cv_accuracy"] for g in gammas] for C in Cs])
+    std = np.array([[svc[(C, g)].get("cv_accuracy_std", np.nan) for g in gammas] for C in Cs])
     lo = min(mean.min(), min(r["cv_accuracy"] for r in knn.values()))
     ax = axes[0]
     im = ax.imshow(mean, cmap="viridis", vmin=lo, vmax=1.0, origin="lower")
-    for i in range(len(SVC_GRID)):
-        for j in range(len(SVC_GRID)):
+    for i in range(len(Cs)):
+        for j in range(len(gammas)):
             light = mean[i, j] < lo + 0.6 * (1.0 - lo)
             ax.text(j, i, f"{mean[i, j]:.3f}\n±{std[i, j]:.3f}", ha="center", va="center", fontsize=7,
                     color="white" if light else "black")
-    ax.set_xticks(range(len(SVC_GRID)), [f"{g:g}" for g in SVC_GRID])
-    ax.set_yticks(range(len(SVC_GRID)), [f"{C:g}" for C in SVC_GRID])
+    ax.set_xticks(range(len(gammas)), [f"{g:g}" for g in gammas])
+    ax.set_yticks(range(len(Cs)), [f"{C:g}" for C in Cs])
     ax.set_xlabel("gamma")
     ax.set_ylabel("C")
     ax.set_title(f"{title}: SVC (RBF), mean ± std over 5 folds", fontsize=9)
     fig.colorbar(im, ax=ax, fraction=0.046, pad=0.04, label="CV accuracy")
     chosen = part["chosen"]
     if chosen["model"] == "svc":
-        i, j = SVC_GRID.index(chosen["C"]), SVC_GRID.index(chosen["gamma"])
+        i, j = Cs.index(chosen["C"]), gammas.index(chosen["gamma"])
         ax.add_patch(Rectangle((j - 0.5, i - 0.5), 1, 1, fill=False, edgecolor="red", linewidth=2.5))
     ax = axes[1]
-    ks = list(KNN_KS)
+    ks = sorted(knn)
     ax.errorbar(ks, [knn[k]["cv_accuracy"] for k in ks], yerr=[knn[k].get("cv_accuracy_std", 0.0) for k in ks],
                 marker="o", capsize=3, label="KNN, mean ± std over 5 folds")
     best_svc = mean.max()
