@@ -127,6 +127,18 @@ void bind_gesture(py::module_& m) {
   py::class_<GestureConfig>(m, "GestureConfig")
       .def(py::init<>())
       .def_readwrite("thesis_compatible", &GestureConfig::thesis_compatible)
+      .def_readwrite("filter_min_cutoff_hz", &GestureConfig::filter_min_cutoff_hz)
+      .def_readwrite("filter_beta", &GestureConfig::filter_beta)
+      .def_readwrite("filter_d_cutoff_hz", &GestureConfig::filter_d_cutoff_hz)
+      .def_readwrite("filter_full_confidence", &GestureConfig::filter_full_confidence)
+      .def_readwrite("jump_bw", &GestureConfig::jump_bw)
+      .def_readwrite("jump_bw_per_s", &GestureConfig::jump_bw_per_s)
+      .def_readwrite("max_gap_s", &GestureConfig::max_gap_s)
+      .def_readwrite("speed_span_s", &GestureConfig::speed_span_s)
+      .def_readwrite("gate_close_fraction", &GestureConfig::gate_close_fraction)
+      .def_readwrite("min_move_bw", &GestureConfig::min_move_bw)
+      .def_readwrite("handshake_hold_s", &GestureConfig::handshake_hold_s)
+      .def_readwrite("wave_swings", &GestureConfig::wave_swings)
       .def_readwrite("gate_px", &GestureConfig::gate_px)
       .def_readwrite("trunk_gate_px", &GestureConfig::trunk_gate_px)
       .def_readwrite("thesis_dt_s", &GestureConfig::thesis_dt_s)
@@ -224,7 +236,12 @@ void bind_gesture(py::module_& m) {
       .def("reset", &GestureStream::reset)
       .def_property_readonly("recording", &GestureStream::recording)
       .def_property_readonly("skipped_frames", &GestureStream::skipped_frames)
-      .def_property_readonly("peak_buffered_frames", &GestureStream::peak_buffered_frames);
+      .def_property_readonly("peak_buffered_frames", &GestureStream::peak_buffered_frames)
+      .def_property_readonly("last_filtered",
+                             [](const GestureStream& s) {
+                               return py::array_t<double>({25, 3}, s.last_filtered().joints);
+                             },
+                             "The last frame's joints after filtering (25, 3); missing joints (0, 0, 0).");
 }
 
 }  // namespace hri_intent::bind

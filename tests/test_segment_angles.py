@@ -61,17 +61,39 @@ def test_published_phi_begin_quirk():
     assert ph1 == pytest.approx(round(expect, 2), abs=1e-9)
 
 
+# Geometric lambda measures the head over a virtual hip 1.4 shoulder widths
+# (here 100 px) below the shoulders (y = 200): at y = 340.
+HIP_Y = 200 + 1.4 * 100
+
+
 def test_bend_the_trunk():
-    # nose 220 px above the mid-hip when upright; bowing foreshortens it to 110 px: lambda = 60 deg.
-    upright = body(nose=(320, 130))
-    bent = body(nose=(320, 240))
+    # nose 220 px above the (virtual) hip when upright; bowing foreshortens it to 110 px: lambda = 60 deg.
+    upright = body(nose=(320, HIP_Y - 220))
+    bent = body(nose=(320, HIP_Y - 110))
     *_, lam_down = _core.segment_angles(upright, bent, T, "geometric")
     *_, lam_up = _core.segment_angles(bent, upright, T, "geometric")
     assert lam_down == pytest.approx(60.0, abs=1e-9)
     assert lam_up == pytest.approx(-60.0, abs=1e-9)
     # past the hip (eq. 3.40): nose 110 px below the hip -> 180 - 60 deg
-    *_, lam_past = _core.segment_angles(upright, body(nose=(320, 460)), T, "geometric")
+    *_, lam_past = _core.segment_angles(upright, body(nose=(320, HIP_Y + 110)), T, "geometric")
     assert lam_past == pytest.approx(120.0, abs=1e-9)
+
+
+def test_the_trunk_without_the_hips():
+    # A person at 1 m: the hips are out of view. Geometric lambda needs only
+    # the head and the shoulders (the eyes stand in for a missing nose);
+    # published lambda needs the mid-hip.
+    upright, bent = body(nose=(320, HIP_Y - 220)), body(nose=(320, HIP_Y - 110))
+    ref = _core.segment_angles(upright, bent, T, "geometric")[4]
+    for f in (upright, bent):
+        f[8] = 0
+    assert _core.segment_angles(upright, bent, T, "geometric")[4] == pytest.approx(ref, abs=1e-12)
+    assert _core.segment_angles(upright, bent, T, "published")[4] == 0.0
+    for f in (upright, bent):  # no nose: the eyes' midpoint, 20 px above it
+        f[15], f[16] = (f[0, 0] - 15, f[0, 1] - 20, 0.9), (f[0, 0] + 15, f[0, 1] - 20, 0.9)
+        f[0] = 0
+    expect = np.degrees(np.arccos(130 / 240))  # eyes 240 px over the hip, then 130 px
+    assert _core.segment_angles(upright, bent, T, "geometric")[4] == pytest.approx(expect, abs=1e-9)
 
 
 def test_missing_joints_give_zero_angles():

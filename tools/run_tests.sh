@@ -18,6 +18,7 @@ build=$(mktemp -d)
   -DHRI_INTENT_BUILD_PYTHON=OFF -DHRI_INTENT_BUILD_TESTS=ON -DPython_EXECUTABLE="$PWD/.venv/bin/python" >/dev/null
 .venv/bin/cmake --build "$build" >/dev/null
 "$build/core_tests"
+"$build/test_gesture_stream"
 rm -rf "$build"
 
 # Run from outside the source tree so the installed package is what is tested.

@@ -15,6 +15,11 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // The joints the gesture detector watches (thesis: 0..8).
 constexpr int kWatched = 9;
 
+// An arm counts as raised when its wrist is less than this far below its
+// shoulder (shoulder widths; hanging arms are 0.7 widths below with the
+// elbow, the wrist about 1.3).
+constexpr double kRaisedBelowShoulderBw = 0.5;
+
 bool present(const double* j, int i) { return joint_present(j + 3 * i, 0.0); }
 Vec2 xy(const double* j, int i) { return Vec2(j[3 * i], j[3 * i + 1]); }
 
@@ -25,12 +30,24 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-// A part's reference vector per frame (missing -> held from the nearest valid frame).
-std::vector<Vec2> track(const std::vector<BodyFrame>& f, int a, int b) {
+// A part's reference vector per frame (px): an arm's wrist minus its
+// shoulder; the trunk: the nose over the mid-hip (published) or the head over
+// the shoulders (geometric; the virtual hip of lambda moves with the shoulder
+// width, which grows as a bow comes toward the camera and would hide part of
+// the bow). Missing -> held from the nearest valid frame.
+std::vector<Vec2> track(const std::vector<BodyFrame>& f, unsigned part, AngleConvention c) {
   const size_t n = f.size();
   std::vector<Vec2> out(n, Vec2(kNaN, kNaN));
-  for (size_t i = 0; i < n; ++i)
-    if (present(f[i].joints, a) && present(f[i].joints, b)) out[i] = xy(f[i].joints, a) - xy(f[i].joints, b);
+  const int a = part == kRightArm ? body25::kRWrist : body25::kLWrist;
+  const int b = part == kRightArm ? body25::kRShoulder : body25::kLShoulder;
+  for (size_t i = 0; i < n; ++i) {
+    Vec2 v;
+    if (part == kTrunk) {
+      if (c == AngleConvention::Published ? trunk_vector(f[i].joints, c, v) : head_over_shoulders(f[i].joints, v)) out[i] = v;
+    } else if (present(f[i].joints, a) && present(f[i].joints, b)) {
+      out[i] = xy(f[i].joints, a) - xy(f[i].joints, b);
+    }
+  }
   for (size_t i = 1; i < n; ++i)
     if (!out[i].allFinite()) out[i] = out[i - 1];
   for (size_t i = n - 1; i-- > 0;)
@@ -40,9 +57,15 @@ std::vector<Vec2> track(const std::vector<BodyFrame>& f, int a, int b) {
 
 struct PartSpec {
   unsigned part;
-  int a, b;        // vector a - b
   bool vertical;   // only the y component moves the part (trunk)
 };
+
+// A two-arm segment (both arms moving together) is labelled by rule: the
+// segment tables hold almost none. Both wrists rising (seen from their
+// shoulders) by more than this is hands to the chest (Table 5.1's 8: a hanging
+// wrist points 90 deg down, hands joined at the chest about 55 deg), anything
+// else is lowering (0).
+constexpr double kHandsToChestDeg = -20.0;
 }  // namespace
 
 double body_scale_px(const double* j) {
@@ -64,6 +87,12 @@ GestureClassifier::GestureClassifier(Classifier seg, std::vector<DiscreteHmm> mo
   if (!(cfg_.still_end_s > 0) || !(cfg_.max_gesture_s > cfg_.still_end_s) || cfg_.max_frames < 8)
     throw InvalidArgument("gesture config: need still_end_s > 0, max_gesture_s > still_end_s, max_frames >= 8");
   if (!(cfg_.window_s >= 0) || cfg_.window_frames < 1) throw InvalidArgument("gesture config: bad smoothing window");
+  if (!(cfg_.filter_min_cutoff_hz > 0) || !(cfg_.filter_beta >= 0) || !(cfg_.filter_d_cutoff_hz > 0) ||
+      !(cfg_.filter_full_confidence > 0) || !(cfg_.jump_bw >= 0) || !(cfg_.jump_bw_per_s >= 0) || !(cfg_.max_gap_s >= 0) ||
+      !(cfg_.speed_span_s > 0) || !(cfg_.gate_close_fraction > 0 && cfg_.gate_close_fraction <= 1) ||
+      !(cfg_.min_move_bw >= 0) || !(cfg_.handshake_hold_s >= 0) || cfg_.wave_swings < 1)
+    throw InvalidArgument("gesture config: filter cutoffs, confidence, span > 0; jump, gap, move, hold >= 0; "
+                          "0 < gate_close_fraction <= 1; wave_swings >= 1");
   for (const auto& h : rules_)
     if (h.from < 0 || h.from >= n_models() || h.to < 0 || h.to >= n_models() || h.arm < 0 || h.arm > 1)
       throw InvalidArgument("high-hand rule: model index or arm out of range");
@@ -74,13 +103,15 @@ void GestureClassifier::apply_high_hand_rules(GestureResult& r, const std::vecto
   r.hmm_model = r.model;
   if (r.model < 0 || !std::isfinite(cfg_.wave_hand_above_shoulder_bw)) return;
   for (const auto& h : rules_) {
-    if (h.from != r.model) continue;
+    if (h.from != r.model && h.to != r.model) continue;
     const int wrist = h.arm == 0 ? body25::kRWrist : body25::kLWrist;
     const int shoulder = h.arm == 0 ? body25::kRShoulder : body25::kLShoulder;
     double top = -std::numeric_limits<double>::infinity(), second = top;  // the two highest hands (widths)
+    int seen = 0;
     for (int i = first; i <= last; ++i) {
       const double w = body_scale_px(f[i].joints);
       if (!(w > 0) || !present(f[i].joints, wrist) || !present(f[i].joints, shoulder)) continue;
+      ++seen;
       const double above = (f[i].joints[3 * shoulder + 1] - f[i].joints[3 * wrist + 1]) / w;  // image y points down
       if (above > top) {
         second = top;
@@ -89,12 +120,19 @@ void GestureClassifier::apply_high_hand_rules(GestureResult& r, const std::vecto
         second = above;
       }
     }
-    if (second > cfg_.wave_hand_above_shoulder_bw) r.model = h.to;
+    if (seen < 3) return;  // too little of the hand seen to overrule the bank
+    if (second < -kRaisedBelowShoulderBw) {  // the hand never came up: an arm swinging, no greeting
+      r.model = -1;
+      return;
+    }
+    const bool high = second > cfg_.wave_hand_above_shoulder_bw;
+    if (r.model == h.from && high) r.model = h.to;
+    else if (r.model == h.to && !high) r.model = h.from;
     return;
   }
 }
 
-std::vector<GestureSegment> GestureClassifier::segment(const std::vector<BodyFrame>& f) const {
+std::vector<GestureSegment> GestureClassifier::segment(const std::vector<BodyFrame>& f, bool complete_only) const {
   std::vector<GestureSegment> segs;
   const size_t n = f.size();
   if (n < 3) return segs;
@@ -108,12 +146,11 @@ std::vector<GestureSegment> GestureClassifier::segment(const std::vector<BodyFra
   if (!(dt_med > 0)) return segs;
   int win = cfg_.thesis_compatible ? cfg_.window_frames : static_cast<int>(std::lround(cfg_.window_s / dt_med));
 
-  const PartSpec parts[3] = {{kRightArm, body25::kRWrist, body25::kRShoulder, false},
-                             {kLeftArm, body25::kLWrist, body25::kLShoulder, false},
-                             {kTrunk, body25::kNose, body25::kMidHip, true}};  // nose: see segment_angles.hpp
+  const PartSpec parts[3] = {{kRightArm, false}, {kLeftArm, false}, {kTrunk, true}};  // trunk: see segment_angles.hpp
   std::vector<GestureSegment> per_part;
+  const int last_complete = complete_only ? static_cast<int>(n) - 1 - win / 2 : static_cast<int>(n) - 1;
   for (const PartSpec& ps : parts) {
-    const std::vector<Vec2> rel = track(f, ps.a, ps.b);
+    const std::vector<Vec2> rel = track(f, ps.part, cfg_.angles);
     if (!rel[0].allFinite()) continue;
     std::vector<double> motion(n, 0.0);
     for (size_t i = 1; i < n; ++i) {
@@ -131,6 +168,7 @@ std::vector<GestureSegment> GestureClassifier::segment(const std::vector<BodyFra
     }
     const std::vector<double> smooth = smooth_centered(motion, win, cfg_.window);
     for (const auto& be : segments_from_extrema(smooth, !cfg_.thesis_compatible)) {
+      if (be.second > last_complete) continue;
       Vec2 disp = rel[be.second] - rel[be.first];
       if (ps.vertical) disp.x() = 0;
       if (disp.norm() / scale < cfg_.min_segment_bw) continue;
@@ -162,10 +200,29 @@ std::vector<GestureSegment> GestureClassifier::segment(const std::vector<BodyFra
       }
     }
     used[i] = true;
-    segment_angles(f[s.begin].joints, f[s.end].joints, s.parts, cfg_.angles, s.angles);
-    bool all_zero = true;
-    for (double a : s.angles) all_zero = all_zero && a == 0.0;
-    s.label = all_zero ? 0 : classifier_predict(seg_, s.angles);  // thesis: an all-zero row is label 0
+    if (cfg_.thesis_compatible) {
+      segment_angles(f[s.begin].joints, f[s.end].joints, s.parts, cfg_.angles, s.angles);
+      bool all_zero = true;
+      for (double a : s.angles) all_zero = all_zero && a == 0.0;
+      s.label = all_zero ? 0 : classifier_predict(seg_, s.angles);  // thesis: an all-zero row is label 0
+      segs.push_back(s);
+      continue;
+    }
+    // Angles between the first and the last frame with the part's joints;
+    // fewer than half the segment's span between them: a segment of unknown kind.
+    int b = s.begin, e = s.end;
+    while (b <= e && !segment_joints_present(f[b].joints, s.parts, cfg_.angles)) ++b;
+    while (e >= b && !segment_joints_present(f[e].joints, s.parts, cfg_.angles)) --e;
+    if (e <= b || 2 * (e - b) < s.end - s.begin) {
+      std::fill(s.angles, s.angles + 5, 0.0);
+      s.label = kUnknownSegment;
+    } else {
+      segment_angles(f[b].joints, f[e].joints, s.parts, cfg_.angles, s.angles);
+      if (s.parts == (kRightArm | kLeftArm))
+        s.label = s.angles[0] < kHandsToChestDeg && s.angles[1] < kHandsToChestDeg ? 8 : 0;
+      else
+        s.label = classifier_predict(seg_, s.angles);
+    }
     segs.push_back(s);
   }
   return segs;
@@ -177,10 +234,12 @@ GestureResult GestureClassifier::classify_labels(const std::vector<int>& labels)
   std::vector<int> obs;
   obs.reserve(labels.size() + 1);
   for (size_t i = 0; i < labels.size(); ++i) {
+    if (labels[i] == kUnknownSegment) continue;
     // With an end symbol (our models), immediate repeats are one movement: collapse them.
-    if (end_symbol_ >= 0 && i > 0 && labels[i] == labels[i - 1]) continue;
+    if (end_symbol_ >= 0 && !obs.empty() && labels[i] == obs.back()) continue;
     obs.push_back(labels[i]);
   }
+  if (obs.empty()) return r;
   if (end_symbol_ >= 0) obs.push_back(end_symbol_);
   r.log_likelihoods.resize(models_.size());
   bank_.log_likelihoods(obs.data(), static_cast<int>(obs.size()), r.log_likelihoods.data());
@@ -201,7 +260,14 @@ GestureResult GestureClassifier::classify_labels(const std::vector<int>& labels)
 }
 
 GestureResult GestureClassifier::classify(const std::vector<BodyFrame>& frames) const {
-  std::vector<GestureSegment> segs = segment(frames);
+  return decide(segment(frames), frames);
+}
+
+GestureResult GestureClassifier::classify_so_far(const std::vector<BodyFrame>& frames) const {
+  return decide(segment(frames, true), frames);
+}
+
+GestureResult GestureClassifier::decide(std::vector<GestureSegment> segs, const std::vector<BodyFrame>& frames) const {
   std::vector<int> labels;
   labels.reserve(segs.size());
   for (const auto& s : segs) labels.push_back(s.label);
@@ -222,6 +288,10 @@ std::vector<GestureResult> GestureClassifier::classify_all(const std::vector<Bod
   std::vector<int> labels;
   std::vector<std::pair<int, int>> span;  // segment index range per collapsed label
   for (int k = 0; k < static_cast<int>(segs.size()); ++k) {
+    if (segs[k].label == kUnknownSegment) {  // not a symbol: joins the span of the label before it
+      if (!span.empty()) span.back().second = k;
+      continue;
+    }
     if (end_symbol_ >= 0 && !labels.empty() && labels.back() == segs[k].label) {
       span.back().second = k;
       continue;
@@ -279,66 +349,317 @@ std::vector<GestureResult> GestureClassifier::classify_all(const std::vector<Bod
 
 // ---------------------------------------------------------------- streaming
 
+namespace {
+// One Euro smoothing factor for a step of dt seconds at cutoff fc (Hz).
+double euro_alpha(double dt, double fc) {
+  const double tau = 1.0 / (2.0 * kPi * fc);
+  return 1.0 / (1.0 + tau / dt);
+}
+
+struct ArmJoints {
+  int wrist, elbow, shoulder;
+};
+constexpr ArmJoints kArms[2] = {{body25::kRWrist, body25::kRElbow, body25::kRShoulder},
+                                {body25::kLWrist, body25::kLElbow, body25::kLShoulder}};
+constexpr int kHeadChannel = 4;
+}  // namespace
+
 GestureStream::GestureStream(const GestureClassifier* c) : clf_(c) {
   if (c == nullptr) throw InvalidArgument("GestureStream needs a classifier");
   buf_.reserve(c->config().max_frames);
+  ring_.resize(kRing);
 }
 
 void GestureStream::reset() {
   buf_.clear();
-  has_prev_ = recording_ = false;
+  has_prev_ = recording_ = confirmed_ = reported_ = continues_ = false;
+  ring_n_ = 0;
+  for (auto& tr : tracks_) tr = JointTrack{};
+  held_since_[0] = held_since_[1] = -1;
 }
 
-bool GestureStream::moved(const BodyFrame& a, const BodyFrame& b) const {
+const BodyFrame& GestureStream::ring_at(int back) const { return ring_[(ring_head_ - back + kRing) % kRing]; }
+
+int GestureStream::ring_reference(double t, double span) const {
+  int k = 1;
+  while (k < ring_n_ - 1 && t - ring_at(k).t < span) ++k;
+  return std::min(k, ring_n_ - 1);
+}
+
+// Linear fill of joint `joint` in the kept frames strictly between t0 and t1.
+void GestureStream::bridge(int joint, double t0, const double* p0, double t1, const double* p1) {
+  auto fill = [&](BodyFrame& f) {
+    if (!(f.t > t0 && f.t < t1)) return;
+    const double w = (f.t - t0) / (t1 - t0);
+    double* q = f.joints + 3 * joint;
+    q[0] = p0[0] + w * (p1[0] - p0[0]);
+    q[1] = p0[1] + w * (p1[1] - p0[1]);
+    q[2] = std::min(p0[2], p1[2]);
+  };
+  for (int k = 0; k < ring_n_; ++k) {
+    BodyFrame& f = ring_[(ring_head_ - k + kRing) % kRing];
+    if (f.t <= t0) break;
+    fill(f);
+  }
+  for (size_t k = buf_.size(); k-- > 0;) {
+    if (buf_[k].t <= t0) break;
+    fill(buf_[k]);
+  }
+}
+
+void GestureStream::filter(const BodyFrame& raw) {
   const GestureConfig& cfg = clf_->config();
-  const double dt = cfg.thesis_compatible ? cfg.thesis_dt_s : b.t - a.t;
-  for (int j = 0; j < kWatched; ++j) {
-    if (!present(a.joints, j) || !present(b.joints, j)) continue;  // a missing joint gives 0
-    const double d = (xy(b.joints, j) - xy(a.joints, j)).norm();
-    const bool trunk = j == body25::kNose || j == body25::kNeck;
-    if (cfg.thesis_compatible) {
-      if (d > (trunk ? cfg.trunk_gate_px : cfg.gate_px)) return true;
-    } else if (scale_px_ > 0 && dt > 0) {
-      if (d / scale_px_ / dt > (trunk ? cfg.trunk_gate_bw_per_s : cfg.gate_bw_per_s)) return true;
+  cur_.t = raw.t;
+  const double scale = scale_px_;
+  for (int j = 0; j < body25::kNumJoints; ++j) {
+    JointTrack& tr = tracks_[j];
+    const double* z = raw.joints + 3 * j;
+    double* o = cur_.joints + 3 * j;
+    o[0] = o[1] = o[2] = 0.0;  // missing unless accepted below
+    if (!present(raw.joints, j) || !(scale > 0)) continue;
+    const double dt = raw.t - tr.last_t;
+    if (!tr.live || dt > cfg.max_gap_s) {  // first sight, or after a long gap: start afresh
+      tr = JointTrack{};
+      tr.ax[0].x = z[0];
+      tr.ax[1].x = z[1];
+      tr.live = true;
+      tr.last_t = raw.t;
+      o[0] = z[0], o[1] = z[1], o[2] = z[2];
+      continue;
     }
+    const double limit = (cfg.jump_bw + cfg.jump_bw_per_s * dt) * scale;
+    if (std::hypot(z[0] - tr.ax[0].x, z[1] - tr.ax[1].x) > limit) {
+      // Accept the jump only when this measurement confirms the one held back.
+      const bool confirmed = tr.held && std::hypot(z[0] - tr.held_xy[0], z[1] - tr.held_xy[1]) <= limit;
+      if (!confirmed) {
+        tr.held = true;
+        tr.held_xy[0] = z[0], tr.held_xy[1] = z[1];
+        continue;  // missing in this frame; bridged if the joint goes on
+      }
+      tr.ax[0] = Axis{z[0], 0.0};  // a real move: follow it at once
+      tr.ax[1] = Axis{z[1], 0.0};
+    }
+    tr.held = false;
+    // One Euro update, the speed in shoulder widths / s; confidence weighs it.
+    const double weight = std::min(1.0, std::max(z[2], 0.0) / cfg.filter_full_confidence);
+    const double ad = euro_alpha(dt, cfg.filter_d_cutoff_hz);
+    double speed2 = 0;
+    for (int k = 0; k < 2; ++k) {
+      Axis& a = tr.ax[k];
+      a.dx += ad * ((z[k] - a.x) / dt - a.dx);
+      speed2 += a.dx * a.dx;
+    }
+    const double fc = cfg.filter_min_cutoff_hz + cfg.filter_beta * std::sqrt(speed2) / scale;
+    const double alpha = weight * euro_alpha(dt, fc);
+    const double before[3] = {tr.ax[0].x, tr.ax[1].x, 0.0};
+    for (int k = 0; k < 2; ++k) tr.ax[k].x += alpha * (z[k] - tr.ax[k].x);
+    o[0] = tr.ax[0].x, o[1] = tr.ax[1].x, o[2] = z[2];
+    // Frames since the last accepted measurement had the joint missing: bridge them.
+    if (has_prev_ && tr.last_t < prev_t_) {
+      double p0[3] = {before[0], before[1], z[2]};
+      bridge(j, tr.last_t, p0, raw.t, o);
+    }
+    tr.last_t = raw.t;
+  }
+}
+
+bool GestureStream::channel(const BodyFrame& f, int ch, Vec2& out) const {
+  if (ch == kHeadChannel) {
+    Vec2 v;
+    if (!head_over_shoulders(f.joints, v)) return false;
+    out = Vec2(0, v.y());  // the head's height over the shoulders: turning the head is no bow
+    return true;
+    return true;
+  }
+  const ArmJoints& a = kArms[ch / 2];
+  const int j = ch % 2 == 0 ? a.wrist : a.elbow;
+  if (!present(f.joints, j) || !present(f.joints, a.shoulder)) return false;
+  out = xy(f.joints, j) - xy(f.joints, a.shoulder);
+  return true;
+}
+
+void GestureStream::speeds(double out[kChannels]) const {
+  std::fill(out, out + kChannels, kNaN);
+  if (ring_n_ < 2 || !(scale_px_ > 0)) return;
+  const BodyFrame& now = ring_at(0);
+  const BodyFrame& ref = ring_at(ring_reference(now.t, clf_->config().speed_span_s));
+  const double dt = now.t - ref.t;
+  // Not yet a full span of history (the first frames of a person): no speed;
+  // over a shorter span the noise of the pose estimator would read as motion.
+  if (dt < clf_->config().speed_span_s - 1e-9 && ring_n_ < kRing) return;
+  for (int c = 0; c < kChannels; ++c) {
+    Vec2 a, b;
+    if (channel(now, c, a) && channel(ref, c, b)) out[c] = (a - b).norm() / scale_px_ / dt;
+  }
+}
+
+bool GestureStream::displaced(const BodyFrame& f) const {
+  for (int c = 0; c < kChannels; ++c) {
+    Vec2 a, b;
+    if (channel(f, c, a) && channel(start_, c, b) && (a - b).norm() > clf_->config().min_move_bw * scale_px_) return true;
   }
   return false;
 }
 
-// An arm counts as raised when its wrist is less than half a shoulder width
-// below its shoulder (hanging arms are about 0.7 widths below).
-bool GestureStream::arm_raised(const BodyFrame& f) const {
+// The head is still lower over the shoulders than when the movement began,
+// by half of min_move_bw (a bow not yet back up).
+bool GestureStream::bent(const BodyFrame& f) const {
+  Vec2 now, then;
+  return channel(f, kHeadChannel, now) && channel(start_, kHeadChannel, then) &&
+         now.y() - then.y() > 0.5 * clf_->config().min_move_bw * scale_px_;  // image y points down
+}
+
+bool GestureStream::arm_raised(const BodyFrame& f, int arm) const {
   if (!(scale_px_ > 0)) return false;
-  const int arms[2][2] = {{body25::kRWrist, body25::kRShoulder}, {body25::kLWrist, body25::kLShoulder}};
-  for (const auto& a : arms)
-    if (present(f.joints, a[0]) && present(f.joints, a[1]) && f.joints[3 * a[0] + 1] - f.joints[3 * a[1] + 1] < 0.5 * scale_px_)
-      return true;
-  return false;
+  const ArmJoints& a = kArms[arm];
+  return present(f.joints, a.wrist) && present(f.joints, a.shoulder) &&
+         f.joints[3 * a.wrist + 1] - f.joints[3 * a.shoulder + 1] < kRaisedBelowShoulderBw * scale_px_;
 }
 
 bool GestureStream::finish(std::vector<GestureResult>& out) {
   out.clear();
   const bool lowering = clf_->config().ignore_lowering && started_raised_ && !buf_.empty() && !arm_raised(buf_.back());
-  if (buf_.size() >= 3 && !lowering) {
+  const bool counts = clf_->config().thesis_compatible || (confirmed_ && !reported_);
+  if (buf_.size() >= 3 && !lowering && counts) {
     out = clf_->classify_all(buf_);
     for (auto& r : out) r.end_s = std::min(r.end_s, last_move_t_);
   }
+  // A reported gesture that paused with the hand still up goes on in the next movement.
+  continues_ = (reported_ || !out.empty()) && !buf_.empty() && arm_raised(buf_.back());
   buf_.clear();
-  recording_ = false;
+  recording_ = confirmed_ = reported_ = false;
   return !out.empty();
+}
+
+// A gesture recognisable before its movement ends: a wave with its swings, a
+// handshake with its hand held out.
+bool GestureStream::try_early(std::vector<GestureResult>& out) {
+  const GestureConfig& cfg = clf_->config();
+  const auto& rules = clf_->high_hand_rules();
+  if (rules.empty() || buf_.size() < 3) return false;
+  GestureResult r = clf_->classify_so_far(buf_);
+  if (r.model < 0) return false;
+  for (const auto& h : rules) {
+    bool ready = false;
+    if (r.model == h.to) {  // the arm's wave: count its forearm swings (Table 5.1: 4, 5 right; 6, 7 left)
+      const int lo = h.arm == 0 ? 4 : 6;
+      int swings = 0;
+      for (const auto& s : r.segments) swings += s.label == lo || s.label == lo + 1;
+      ready = swings >= cfg.wave_swings;
+    } else if (r.model == h.from) {  // the arm's handshake: the hand held out
+      ready = held_since_[h.arm] >= 0 && cur_.t - held_since_[h.arm] >= cfg.handshake_hold_s;
+    }
+    if (!ready) continue;
+    r.start_s = buf_.front().t;
+    r.end_s = cur_.t;
+    out.clear();
+    out.push_back(std::move(r));
+    reported_ = true;
+    return true;
+  }
+  return false;
 }
 
 bool GestureStream::feed(const BodyFrame& fr, std::vector<GestureResult>& out) {
   const GestureConfig& cfg = clf_->config();
-  if (!std::isfinite(fr.t) || (has_prev_ && !(fr.t > prev_.t))) {
+  if (!std::isfinite(fr.t) || (has_prev_ && !(fr.t > prev_t_))) {
     ++skipped_;
     return false;
   }
   const double w = body_scale_px(fr.joints);
   if (w > 0) scale_px_ = scale_px_ > 0 ? 0.9 * scale_px_ + 0.1 * w : w;  // slow: a body length, not a pose
+  if (cfg.thesis_compatible) return feed_thesis(fr, out);
+
+  filter(fr);
+  ring_head_ = (ring_head_ + 1) % kRing;
+  ring_[ring_head_] = cur_;
+  ring_n_ = std::min(ring_n_ + 1, kRing);
+  prev_t_ = fr.t;
+  has_prev_ = true;
+
+  double v[kChannels];
+  speeds(v);
+  bool open = false, moving = false;
+  for (int c = 0; c < kChannels; ++c) {
+    if (!std::isfinite(v[c])) continue;
+    const double gate = c == kHeadChannel ? cfg.trunk_gate_bw_per_s : cfg.gate_bw_per_s;
+    open = open || v[c] > gate;
+    moving = moving || v[c] > cfg.gate_close_fraction * gate;
+  }
+  // A slow bow: the head's height over kSlowSpan, against the closing level.
+  const int slow_ref = ring_reference(cur_.t, kSlowSpanS);
+  Vec2 h_now, h_then;
+  const bool slow = !open && ring_n_ > 1 && cur_.t - ring_at(slow_ref).t >= kSlowSpanS - 1e-9 &&
+                    channel(cur_, kHeadChannel, h_now) && channel(ring_at(slow_ref), kHeadChannel, h_then) &&
+                    (h_now - h_then).norm() / scale_px_ / (cur_.t - ring_at(slow_ref).t) >
+                        cfg.gate_close_fraction * cfg.trunk_gate_bw_per_s;
+  open = open || slow;
+  for (int arm = 0; arm < 2; ++arm) {  // hands held raised and still
+    const double s = v[2 * arm];
+    const bool held = arm_raised(cur_, arm) && std::isfinite(s) && s <= cfg.gate_close_fraction * cfg.gate_bw_per_s;
+    if (!held) held_since_[arm] = -1;
+    else if (held_since_[arm] < 0) held_since_[arm] = cur_.t;
+  }
+
+  bool found = false;
+  out.clear();
+  if (!recording_) {
+    continues_ = continues_ && arm_raised(cur_);  // the hands came down: the gesture is over
+    if (!open) return false;
+    // The movement began at the frame its speed was measured from.
+    recording_ = true;
+    confirmed_ = false;
+    buf_.clear();
+    const int first = slow ? slow_ref : ring_reference(cur_.t, cfg.speed_span_s);
+    for (int k = first; k >= 0; --k) buf_.push_back(ring_at(k));
+    start_ = buf_.front();
+    started_raised_ = arm_raised(start_);
+    reported_ = continues_ && started_raised_;
+    last_move_t_ = cur_.t;
+  } else {
+    buf_.push_back(cur_);
+    if (moving) last_move_t_ = cur_.t;
+  }
+  peak_ = std::max(peak_, static_cast<int>(buf_.size()));
+  confirmed_ = confirmed_ || displaced(cur_);
+  if (confirmed_ && !reported_) found = try_early(out);
+  // A pause with an arm raised or the trunk bent (the hold of a bow) is part of the gesture.
+  const bool away = arm_raised(cur_) || bent(cur_);
+  const double still_needed = away ? std::max(cfg.still_end_s, cfg.still_end_raised_s) : cfg.still_end_s;
+  const bool still = cur_.t - last_move_t_ >= still_needed;
+  const bool too_long = cur_.t - buf_.front().t >= cfg.max_gesture_s || static_cast<int>(buf_.size()) >= cfg.max_frames;
+  if (still) {
+    if (!found) found = finish(out);
+    else finish(scratch_);
+  } else if (too_long) {
+    if (reported_) {
+      buf_.clear();  // a reported gesture going on: keep following it, no new report until it rests
+      buf_.push_back(cur_);
+    } else if (!found) {
+      found = finish(out);
+    }
+  }
+  return found;
+}
+
+// Thesis mode: the raw frames, a per-frame pixel gate, a report when the movement ends.
+bool GestureStream::moved_thesis(const BodyFrame& a, const BodyFrame& b) const {
+  const GestureConfig& cfg = clf_->config();
+  for (int j = 0; j < kWatched; ++j) {
+    if (!present(a.joints, j) || !present(b.joints, j)) continue;  // a missing joint gives 0
+    const double d = (xy(b.joints, j) - xy(a.joints, j)).norm();
+    const bool trunk = j == body25::kNose || j == body25::kNeck;
+    if (d > (trunk ? cfg.trunk_gate_px : cfg.gate_px)) return true;
+  }
+  return false;
+}
+
+bool GestureStream::feed_thesis(const BodyFrame& fr, std::vector<GestureResult>& out) {
+  const GestureConfig& cfg = clf_->config();
+  cur_ = fr;
   bool ended = false;
   if (has_prev_) {
-    const bool mv = moved(prev_, fr);
+    const bool mv = moved_thesis(prev_, fr);
     if (!recording_) {
       if (mv) {
         recording_ = true;
@@ -359,6 +680,7 @@ bool GestureStream::feed(const BodyFrame& fr, std::vector<GestureResult>& out) {
     }
   }
   prev_ = fr;
+  prev_t_ = fr.t;
   has_prev_ = true;
   return ended;
 }

@@ -100,13 +100,14 @@ void Pipeline::step(double t, const PersonInput* people, int n, std::vector<Inte
       e.score = sc.fused;
       e.state = s->engagement.state;
       out.push_back(std::move(e));
-      if (!s->engagement.engaged) s->stream.reset();  // the gate closed: drop the movement in progress
     }
-    if ((cfg_.gate_open || s->engagement.engaged) && p.has_body) {
+    // Movements are followed whatever the gate (one begun before the person
+    // engaged counts from where it began); gestures are reported only through it.
+    if (p.has_body) {
       BodyFrame fr;
       fr.t = t;
       std::copy(p.joints, p.joints + 75, fr.joints);
-      if (s->stream.feed(fr, found_)) emit_found_gestures(t, p.id, out);
+      if (s->stream.feed(fr, found_) && (cfg_.gate_open || s->engagement.engaged)) emit_found_gestures(t, p.id, out);
     }
   }
 }

@@ -26,6 +26,46 @@ double elevation(const Vec2& p, bool published_end) {
 }
 }  // namespace
 
+bool head_over_shoulders(const double* j, Vec2& out, double* width) {
+  auto has = [&](int i) { return joint_present(j + 3 * i, 0.0); };
+  auto xy = [&](int i) { return Vec2(j[3 * i], j[3 * i + 1]); };
+  if (!has(body25::kRShoulder) || !has(body25::kLShoulder)) return false;
+  Vec2 head;
+  if (has(body25::kNose)) head = xy(body25::kNose);
+  else if (has(body25::kREye) && has(body25::kLEye)) head = 0.5 * (xy(body25::kREye) + xy(body25::kLEye));
+  else if (has(body25::kREar) && has(body25::kLEar)) head = 0.5 * (xy(body25::kREar) + xy(body25::kLEar));
+  else return false;
+  const double w = (xy(body25::kRShoulder) - xy(body25::kLShoulder)).norm();
+  if (!(w > 0)) return false;
+  out = head - 0.5 * (xy(body25::kRShoulder) + xy(body25::kLShoulder));
+  if (width != nullptr) *width = w;
+  return true;
+}
+
+bool trunk_vector(const double* j, AngleConvention c, Vec2& out) {
+  if (c == AngleConvention::Published) {
+    if (!joint_present(j + 3 * body25::kNose, 0.0) || !joint_present(j + 3 * body25::kMidHip, 0.0)) return false;
+    out = Vec2(j[3 * body25::kNose], j[3 * body25::kNose + 1]) - Vec2(j[3 * body25::kMidHip], j[3 * body25::kMidHip + 1]);
+    return true;
+  }
+  // In shoulder widths of this frame: a bow toward the camera brings the
+  // shoulders closer, so their width in pixels grows at the bottom of the bow.
+  double width = 0;
+  if (!head_over_shoulders(j, out, &width)) return false;
+  out /= width;
+  out.y() -= kTorsoBw;  // image y points down: the virtual hip is below the shoulders
+  return true;
+}
+
+bool segment_joints_present(const double* j, unsigned parts, AngleConvention c) {
+  auto has = [&](int i) { return joint_present(j + 3 * i, 0.0); };
+  if ((parts & kRightArm) && !(has(body25::kRWrist) && has(body25::kRElbow) && has(body25::kRShoulder))) return false;
+  if ((parts & kLeftArm) && !(has(body25::kLWrist) && has(body25::kLElbow) && has(body25::kLShoulder))) return false;
+  Vec2 v;
+  if ((parts & kTrunk) && !trunk_vector(j, c, v)) return false;
+  return true;
+}
+
 double theta_deg(const Vec2& b, const Vec2& e, AngleConvention c) {
   if (!(b.norm() > 0) || !(e.norm() > 0)) return 0.0;
   const Vec2 nb = b.normalized(), ne = e.normalized();
@@ -88,11 +128,8 @@ void segment_angles(const double* jb, const double* je, unsigned parts, AngleCon
     if (ok({a.wrist, a.elbow}))
       out[a.phi] = phi_deg(xy(jb, a.wrist) - xy(jb, a.elbow), xy(je, a.wrist) - xy(je, a.elbow), c);
   }
-  if (parts & kTrunk) {
-    const int top = body25::kNose;
-    if (ok({top, body25::kMidHip}))
-      out[4] = lambda_deg(xy(jb, top) - xy(jb, body25::kMidHip), xy(je, top) - xy(je, body25::kMidHip), c);
-  }
+  Vec2 tb, te;
+  if ((parts & kTrunk) && trunk_vector(jb, c, tb) && trunk_vector(je, c, te)) out[4] = lambda_deg(tb, te, c);
 }
 
 }  // namespace hri_intent

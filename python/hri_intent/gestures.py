@@ -1,11 +1,19 @@
 """The dynamic gesture detector (thesis Sec. 3.4), streaming per person.
 
-A movement starts when a watched joint (BODY_25 0..8) moves faster than the
-gate, ends after ``still_end_s`` without such movement, and is then segmented
-(acceleration extrema per body part), described by the five segment angles,
-labelled by the segment classifier and scored by the HMM bank (one model per
-gesture plus a no-gesture model; the best wins unless it is the no-gesture
-model or the evidence is too weak).
+Default mode: every joint is smoothed (One Euro filter, confidence weighted;
+one-frame jumps dropped; gaps up to ``max_gap_s`` bridged). A movement opens
+when an elbow or wrist (relative to its shoulder) or the head's height over
+the shoulders moves faster than its gate, stays open down to
+``gate_close_fraction`` of it, counts once a joint has moved ``min_move_bw``
+from the start pose, and ends after ``still_end_s`` without movement. It is
+segmented (extrema of the smoothed speed per body part), each segment is
+described by the five segment angles from its valid frames and labelled by
+the segment classifier (two-arm segments by rule), and the labels are scored
+by the HMM bank (one model per gesture plus a no-gesture model; the best wins
+unless it is the no-gesture model or the evidence is too weak). A wave is
+reported once it has ``wave_swings`` swings, a handshake once the hand has
+been held out ``handshake_hold_s``, anything else when the movement ends; one
+report per movement.
 """
 
 from __future__ import annotations
@@ -26,15 +34,28 @@ __all__ = ["GestureEvent", "GestureSettings", "GestureDetector"]
 @dataclass(frozen=True)
 class GestureSettings:
     thesis_compatible: bool = False  # thesis pixel gates / 10 FPS instead of body widths per second
-    gate_bw_per_s: float = 1.0  # joint speed that counts as movement (shoulder widths / s)
-    trunk_gate_bw_per_s: float = 0.3  # trunk reference (nose, neck) and the trunk's bending
+    # Default mode's landmark filter (One Euro: cutoff = min_cutoff + beta * speed in shoulder widths / s)
+    filter_min_cutoff_hz: float = 1.0
+    filter_beta: float = 1.0
+    filter_d_cutoff_hz: float = 1.0
+    filter_full_confidence: float = 0.3  # joint confidence from which a measurement counts fully
+    jump_bw: float = 0.5  # a jump beyond jump_bw + jump_bw_per_s * dt waits for the next frame to confirm it
+    jump_bw_per_s: float = 5.0
+    max_gap_s: float = 0.3  # joint gaps up to this long are bridged linearly (s)
+    speed_span_s: float = 0.3  # speeds are displacements of the filtered joints over this span (s)
+    gate_bw_per_s: float = 1.0  # elbow / wrist speed relative to its shoulder that opens a movement (shoulder widths / s)
+    trunk_gate_bw_per_s: float = 0.35  # the same for the head's height over the shoulders
+    gate_close_fraction: float = 0.5  # a movement stays open down to this fraction of the gates
+    min_move_bw: float = 0.2  # a movement counts once a watched joint moved this far from its start pose
+    handshake_hold_s: float = 0.5  # a handshake is reported once its hand is held out this long (s)
+    wave_swings: int = 2  # a wave is reported once this many forearm swings are recognised
     gate_px: float = 30.0  # thesis mode: per-frame move (px)
     trunk_gate_px: float = 20.0
     # A gesture ends after this long without movement (s). The thesis used 2 s;
     # 1 s separates the ~30 bows of bow.csv (2 s merges pauses shorter than that)
     # and keeps every wave of hi_r*.csv labelled as a wave where 2 s did.
     still_end_s: float = 1.0
-    still_end_raised_s: float = 2.0  # the same while an arm is raised (a wave pausing, a hand held out)
+    still_end_raised_s: float = 2.0  # the same while an arm is raised (a wave pausing, a hand held out) or the trunk bent
     ignore_lowering: bool = True  # a movement from an arm raised to both arms down ends an earlier gesture
     max_gesture_s: float = 15.0  # longer movements are cut and classified (s)
     max_frames: int = 1024  # per-person frame buffer bound
@@ -46,11 +67,13 @@ class GestureSettings:
     reject_margin: float = 0.0  # log-likelihood margin over the runner-up below which nothing is reported
     min_loglik_per_symbol: float = -12.0
     split_penalty: float = float("inf")  # nats per extra gesture to split one movement's labels (inf: never)
-    # A handshake whose hand rose this far above its shoulder (shoulder widths)
-    # is that arm's wave (a fast wave swings during the raise and segments like
-    # a handshake; thesis Fig. 5.11). Waves in the thesis recordings reach
-    # 0.8-1.0, handshakes at most 0.45. inf disables (thesis mode).
-    wave_hand_above_shoulder_bw: float = 0.6
+    # The hand height tells an arm's wave from its handshake: a handshake
+    # whose hand rose this far above its shoulder (shoulder widths) is that
+    # arm's wave (a fast wave swings during the raise and segments like a
+    # handshake; thesis Fig. 5.11), a wave whose hand never did is that arm's
+    # handshake (the shaking segments like a forearm swing). Waves in the
+    # thesis recordings reach 0.8-1.0, handshakes at most 0.25. inf disables (thesis mode).
+    wave_hand_above_shoulder_bw: float = 0.5
 
     def core(self) -> Any:
         c = _core.GestureConfig()
@@ -76,7 +99,9 @@ class GestureEvent:
     log_likelihoods: dict[str, float] = field(default_factory=dict)
     segment_labels: tuple[int, ...] = ()
     margin: float = float("inf")  # log-likelihood of the winner minus the runner-up
-    rule: str | None = None  # "hand_above_shoulder": the bank said handshake, the hand height says wave
+    # "hand_above_shoulder": the bank said handshake, the hand height says wave;
+    # "hand_below_shoulder": the bank said wave, the hand never rose above the shoulder
+    rule: str | None = None
 
     def to_json(self) -> dict[str, Any]:
         return {"person": self.person, "start_s": round(self.start_s, 3), "end_s": round(self.end_s, 3), "label": self.label,
@@ -119,12 +144,14 @@ class GestureDetector:
         # Score: the bank's posterior of its own winner (equal priors); after a
         # hand-height relabel that is the evidence for "a greeting with this arm".
         posterior = float(np.exp(ll[r["hmm_model"]] - top) / np.exp(finite - top).sum())
-        rule = "hand_above_shoulder" if r["hmm_model"] != r["model"] else None
+        rule = None
+        if r["hmm_model"] != r["model"]:  # the hand height overruled the bank (wave <-> handshake of one arm)
+            rule = "hand_above_shoulder" if self.names[r["model"]].startswith("wave") else "hand_below_shoulder"
         return GestureEvent(person, self.names[r["model"]], r["start_s"], r["end_s"], posterior,
                             dict(zip(self.names, ll.tolist())), tuple(s["label"] for s in r["segments"]), float(r["margin"]), rule)
 
     def feed(self, person: int, t: float, joints: np.ndarray) -> list[GestureEvent]:
-        """Feed one frame of one person; returns the gestures that just ended (usually none)."""
+        """Feed one frame of one person; returns the gestures decided on it (usually none)."""
         return [self.event_from_result(person, r) for r in self._stream(person).feed(float(t), np.asarray(joints, float))]
 
     def feed_recording(self, t: np.ndarray, joints: np.ndarray, person: int = 0, flush: bool = True) -> list[GestureEvent]:

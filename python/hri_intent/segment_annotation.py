@@ -8,12 +8,13 @@ detector's default mode does not reproduce; its angles therefore do not
 describe our segments. Instead, every movement of the recordings
 ``hi_rigth_gesture/hi_r1..5.csv``, ``handshake_rigth_gesture/handshake_r1..4.csv``
 and ``bow_gesture/bow.csv`` and of their mirror images (left arm) is
-segmented by the detector itself, and each segment is annotated from its
-geometric angles (degrees) by these rules:
+segmented by the streaming detector itself (on its filtered frames), and
+each segment is annotated from its geometric angles (degrees) by these rules:
 
 * trunk: lambda > 0 -> 9 (trunk down), else 10 (trunk up);
 * both arms together: both wrists rise (theta1, theta2 < -20) -> 8 (hands to
-  the chest), else 0;
+  the chest), else 0 (the detector labels two-arm segments by this very
+  rule: the recordings hold almost none);
 * one arm: a mostly horizontal forearm turn (|phi| >= 15 and |phi| > |theta|)
   -> 4 / 5 (right forearm, phi > 0 / < 0) or 6 / 7 (left); else a rise
   (theta < -30) -> 1 / 2 (raise right / left arm); anything else -> 0.
@@ -33,6 +34,7 @@ from .recordings import read_thesis_recording
 
 __all__ = ["ANNOTATED_RECORDINGS", "annotate", "mirror_joints", "recording_segments", "annotated_segment_table"]
 
+UNKNOWN_SEGMENT = -1  # the core's kUnknownSegment
 ANNOTATED_RECORDINGS = ("hi_rigth_gesture/hi_r[0-9].csv", "handshake_rigth_gesture/handshake_r[0-9].csv", "bow_gesture/bow.csv")
 _SWAP = {2: 5, 3: 6, 4: 7, 9: 12, 10: 13, 11: 14, 15: 16, 17: 18, 19: 22, 20: 23, 21: 24}
 
@@ -65,23 +67,12 @@ def mirror_joints(joints: np.ndarray, width: float = 640.0) -> np.ndarray:
 
 
 def recording_segments(classifier, t: np.ndarray, joints: np.ndarray) -> list[dict]:
-    """Every segment of every movement the streaming detector finds in a recording."""
+    """Every segment of every movement the streaming detector finds in a
+    recording (its filtered frames), except those of unknown kind (joints
+    missing in too many of their frames)."""
     stream = _core.GestureStream(classifier)
-    spans, start, was = [], None, False
-    for k in range(len(t)):
-        stream.feed(float(t[k]), joints[k])
-        if stream.recording and not was:
-            start = max(0, k - 1)
-        if was and not stream.recording:
-            spans.append((start, k))
-        was = stream.recording
-    if was:
-        spans.append((start, len(t) - 1))
-    out = []
-    for a, b in spans:
-        res = classifier.classify(t[a : b + 1], joints[a : b + 1])
-        out.extend(res["segments"])
-    return out
+    results = stream.feed_many(np.asarray(t, float), np.asarray(joints, float)) + stream.flush()
+    return [s for r in results for s in r["segments"] if s["label"] != UNKNOWN_SEGMENT]
 
 
 def annotated_segment_table(data_dir: str | Path, classifier) -> tuple[np.ndarray, np.ndarray, list[str]]:
@@ -105,9 +96,14 @@ def annotated_segment_table(data_dir: str | Path, classifier) -> tuple[np.ndarra
 
 def segmentation_only(settings=None):
     """A GestureClassifier whose segmentation is real and whose labels are not
-    used (a one-point segment classifier and a one-state HMM): for annotation."""
+    used (a one-point segment classifier and a one-state HMM that accepts
+    every movement): for annotation. Movements that lower a raised arm are
+    kept (the default detector ignores them), so lowering segments are annotated too."""
+    from dataclasses import replace
+
     from .gestures import GestureSettings
 
     knn = _core.KnnClassifier(np.zeros((1, 5)), [0], 1)
     hmm = _core.DiscreteHmm([1.0], np.ones((1, 1)), np.full((1, 12), 1 / 12))
-    return _core.GestureClassifier(knn, [hmm], -1, 11, (settings or GestureSettings()).core())
+    cfg = replace(settings or GestureSettings(), ignore_lowering=False)
+    return _core.GestureClassifier(knn, [hmm], -1, 11, cfg.core())

@@ -20,14 +20,40 @@ struct GestureConfig {
   /// widths (shoulder width) per second from the frames' timestamps, so the
   /// detector does not depend on image size, distance or frame rate.
   bool thesis_compatible = false;
+  // ---- default mode: landmark filtering and the motion gate (unused in thesis mode)
+  /// One Euro filter (Casiez et al., CHI 2012) per joint coordinate, on the
+  /// frames' timestamps: cutoff (Hz) = filter_min_cutoff_hz + filter_beta *
+  /// speed (shoulder widths / s), so a still joint is smoothed hard and a fast
+  /// one follows with little lag. A joint's confidence c weighs its update
+  /// (c / filter_full_confidence, capped at 1).
+  double filter_min_cutoff_hz = 1.0;
+  double filter_beta = 1.0;             ///< Hz per (shoulder width / s)
+  double filter_d_cutoff_hz = 1.0;      ///< cutoff of the speed estimate the filter adapts to (Hz)
+  double filter_full_confidence = 0.3;  ///< confidence from which a joint counts fully
+  /// A joint further than jump_bw + jump_bw_per_s * dt from its filtered
+  /// position is held back a frame: kept only if the next measurement
+  /// confirms it (a real fast move), dropped otherwise (a one-frame glitch).
+  double jump_bw = 0.5;
+  double jump_bw_per_s = 5.0;
+  double max_gap_s = 0.3;         ///< gaps of a joint up to this long are bridged linearly (s)
+  double speed_span_s = 0.3;      ///< speeds are displacements over this span of filtered frames (s)
+  double gate_close_fraction = 0.5;  ///< hysteresis: a movement stays open down to this fraction of the gates
+  /// A movement counts (is classified) only once a watched joint has moved
+  /// this far from the movement's start pose (shoulder widths).
+  double min_move_bw = 0.2;
+  /// Early report of a handshake: its hand held raised and still this long (s).
+  double handshake_hold_s = 0.5;
+  /// Early report of a wave: this many forearm swings of its arm recognised.
+  int wave_swings = 2;
   double gate_px = 30.0;             ///< thesis: per-frame move that counts (px)
   double trunk_gate_px = 20.0;       ///< thesis: same for the trunk reference joint (px)
   double thesis_dt_s = 0.1;          ///< thesis: frame period (s)
-  double gate_bw_per_s = 1.5;        ///< default: joint speed that counts (shoulder widths / s)
-  double trunk_gate_bw_per_s = 1.0;  ///< default: same for the trunk (neck, nose)
+  double gate_bw_per_s = 1.5;        ///< default: arm joint speed (relative to its shoulder) that opens a movement (shoulder widths / s)
+  double trunk_gate_bw_per_s = 1.0;  ///< default: same for the head's height over the shoulders
   double still_end_s = 2.0;          ///< a gesture ends after this long without gated movement (s)
   /// ... or after this long while an arm is still raised (a wave pausing, a
-  /// hand held out for a handshake); <= still_end_s means the same rule.
+  /// hand held out for a handshake) or, in the default mode, the trunk is
+  /// still bent (the hold of a bow); <= still_end_s means the same rule.
   double still_end_raised_s = 2.0;
   /// A movement that starts with an arm already raised and ends with both arms
   /// down is the end of an earlier gesture (lowering a held hand), not a new one.
@@ -45,10 +71,14 @@ struct GestureConfig {
   /// sequence is split where that raises the summed log-likelihood by more
   /// than this per extra gesture (nats); +inf keeps one gesture per movement.
   double split_penalty = std::numeric_limits<double>::infinity();
-  /// A handshake whose hand rose more than this far above its shoulder
-  /// (shoulder widths, second-highest frame) is that arm's wave: a wave done
-  /// fast swings during the raise and segments like a handshake (the confusion
-  /// thesis Fig. 5.11 reports). +inf disables (thesis mode).
+  /// The hand height tells an arm's wave from its handshake: a handshake
+  /// whose hand rose more than this far above its shoulder (shoulder widths,
+  /// second-highest frame) is that arm's wave (a wave done fast swings during
+  /// the raise and segments like a handshake: thesis Fig. 5.11), and a wave
+  /// whose hand never did is that arm's handshake (a handshake's shaking
+  /// segments like a forearm swing). Either whose hand never came up to
+  /// half a width below its shoulder is no greeting (an arm swinging while
+  /// walking). +inf disables all three (thesis mode).
   double wave_hand_above_shoulder_bw = std::numeric_limits<double>::infinity();
 };
 
@@ -64,11 +94,15 @@ struct BodyFrame {
   double joints[75];
 };
 
+/// Label of a segment whose joints were missing in too many of its frames:
+/// not given to the HMMs (a segment of unknown kind, not "lower an arm").
+constexpr int kUnknownSegment = -1;
+
 struct GestureSegment {
   int begin, end;    ///< frame indices within the gesture
   unsigned parts;    ///< SegmentPart bits
-  double angles[5];  ///< theta1, theta2, phi1, phi2, lambda (deg)
-  int label;         ///< segment label (Table 5.1)
+  double angles[5];  ///< theta1, theta2, phi1, phi2, lambda (deg), from the segment's first and last valid frames
+  int label;         ///< segment label (Table 5.1), or kUnknownSegment
 };
 
 struct GestureResult {
@@ -91,20 +125,29 @@ class GestureClassifier {
   const GestureConfig& config() const { return cfg_; }
   int n_models() const { return static_cast<int>(models_.size()); }
 
-  /// The segments of a finished gesture (frames in time order).
-  std::vector<GestureSegment> segment(const std::vector<BodyFrame>& frames) const;
+  /// The segments of a finished gesture (frames in time order). With
+  /// `complete_only` (a movement still going on), segments that end where the
+  /// smoothing window still reaches past the last frame are left out.
+  std::vector<GestureSegment> segment(const std::vector<BodyFrame>& frames, bool complete_only = false) const;
   /// Segments -> labels -> HMM bank -> decision (one gesture per movement).
   GestureResult classify(const std::vector<BodyFrame>& frames) const;
+  /// A movement still going on, decided on its complete segments as if it
+  /// ended now (used by GestureStream for early reports).
+  GestureResult classify_so_far(const std::vector<BodyFrame>& frames) const;
   /// The same, with the movement's label sequence split into consecutive
   /// gestures by dynamic programming over the bank (split_penalty); only
   /// recognised gestures are returned, in time order.
   std::vector<GestureResult> classify_all(const std::vector<BodyFrame>& frames) const;
   /// The bank alone on a label sequence. With an end symbol, immediate
   /// repeats are collapsed (a raise split by a dip in speed is one raise) and
-  /// the end symbol is appended, as the models were trained.
+  /// the end symbol is appended, as the models were trained. Unknown
+  /// segments (kUnknownSegment) are skipped.
   GestureResult classify_labels(const std::vector<int>& labels) const;
 
+  const std::vector<HighHandRule>& high_hand_rules() const { return rules_; }
+
  private:
+  GestureResult decide(std::vector<GestureSegment> segs, const std::vector<BodyFrame>& frames) const;
   void apply_high_hand_rules(GestureResult& r, const std::vector<BodyFrame>& frames, int first, int last) const;
   Classifier seg_;
   std::vector<DiscreteHmm> models_;
@@ -116,13 +159,30 @@ class GestureClassifier {
 };
 
 /// Per-person streaming detector: feed one frame at a time.
+///
+/// Default mode, per frame: every joint is filtered (One Euro, confidence
+/// weighted; one-frame jumps held back until confirmed; gaps up to
+/// max_gap_s bridged linearly in the frames kept); the gate watches each
+/// elbow and wrist relative to its shoulder and the head's height over the
+/// shoulders (speeds over speed_span_s, in shoulder widths / s). A movement
+/// opens when a speed passes its gate (or the head's height changes faster
+/// than the gate's closing level over kSlowSpanS: a slow bow), begins at that speed's reference frame,
+/// stays open while a speed stays above gate_close_fraction of its gate, and
+/// counts once a watched joint has moved min_move_bw from the start pose. A
+/// wave is reported as soon as it has wave_swings swings, a handshake once its
+/// hand has been held out handshake_hold_s; anything else when the movement
+/// ends. One report per gesture: a movement that begins with the hand of a
+/// reported gesture still up (a wave after a pause) continues it; the next
+/// report needs the hands down first. Thesis mode keeps the thesis's per-frame pixel gate on
+/// the raw joints and reports when the movement ends.
 class GestureStream {
  public:
   explicit GestureStream(const GestureClassifier* classifier);
-  /// Returns true and fills `out` (cleared first) with the gestures of a
-  /// movement that just ended (after still_end_s without movement, or cut at
-  /// max_gesture_s / max_frames). Frames with a repeated or earlier timestamp
-  /// are skipped (counted).
+  /// Returns true and fills `out` (cleared first) with the gestures decided on
+  /// this frame: recognised early in a movement, or found in a movement that
+  /// just ended (after still_end_s without movement, or cut at max_gesture_s /
+  /// max_frames). Frames with a repeated or earlier timestamp are skipped
+  /// (counted).
   bool feed(const BodyFrame& frame, std::vector<GestureResult>& out);
   /// Ends the current movement now (end of a recording).
   bool flush(std::vector<GestureResult>& out);
@@ -131,19 +191,58 @@ class GestureStream {
   long skipped_frames() const { return skipped_; }
   /// Largest number of frames ever buffered (bounded by max_frames).
   int peak_buffered_frames() const { return peak_; }
+  /// The frames of the movement in progress as kept (filtered, gaps bridged).
+  const std::vector<BodyFrame>& movement() const { return buf_; }
+  /// The last frame after filtering (default mode; the raw frame in thesis mode).
+  const BodyFrame& last_filtered() const { return cur_; }
 
  private:
-  bool moved(const BodyFrame& a, const BodyFrame& b) const;
-  bool arm_raised(const BodyFrame& f) const;
+  static constexpr int kRing = 64;  // recent filtered frames (>= kSlowSpanS at 60 FPS)
+  static constexpr int kChannels = 5;  // R wrist, R elbow, L wrist, L elbow (rel. shoulder), head height
+  struct Axis {  // One Euro state of one coordinate
+    double x = 0, dx = 0;
+  };
+  struct JointTrack {
+    Axis ax[2];
+    bool live = false;    // the filter holds a position
+    double last_t = 0;    // time of the last accepted measurement
+    bool held = false;    // a jump waiting for confirmation
+    double held_xy[2] = {0, 0};
+  };
+  bool feed_thesis(const BodyFrame& fr, std::vector<GestureResult>& out);
+  bool moved_thesis(const BodyFrame& a, const BodyFrame& b) const;
+  void filter(const BodyFrame& raw);          // raw -> cur_ (and gap fill in ring / buffer)
+  void bridge(int joint, double t0, const double* xy0, double t1, const double* xy1);
+  const BodyFrame& ring_at(int back) const;   // 0 = newest
+  int ring_reference(double t, double span) const;  // index back of the frame `span` s before t (or the oldest)
+  static constexpr double kSlowSpanS = 1.0;  // a slow bow opens a movement over this span (s)
+  bool channel(const BodyFrame& f, int ch, Vec2& out) const;  // channel vector (px)
+  void speeds(double out[kChannels]) const;   // bw / s; NaN where unknown
+  bool displaced(const BodyFrame& f) const;    // moved min_move_bw from the start pose
+  bool bent(const BodyFrame& f) const;  // the trunk bent since the movement's start
+  bool arm_raised(const BodyFrame& f, int arm) const;
+  bool arm_raised(const BodyFrame& f) const { return arm_raised(f, 0) || arm_raised(f, 1); }
+  bool try_early(std::vector<GestureResult>& out);
   bool finish(std::vector<GestureResult>& out);
   const GestureClassifier* clf_;
   std::vector<BodyFrame> buf_;
+  std::vector<BodyFrame> ring_;
+  int ring_head_ = 0, ring_n_ = 0;
+  JointTrack tracks_[body25::kNumJoints];
+  BodyFrame cur_{};
   bool has_prev_ = false;
-  BodyFrame prev_{};
+  BodyFrame prev_{};       // thesis mode: the previous raw frame
+  double prev_t_ = 0;
   bool recording_ = false;
+  bool confirmed_ = false;  // moved min_move_bw from the start pose
+  bool reported_ = false;   // this movement's gesture has been reported
+  bool continues_ = false;  // the last movement's reported gesture may go on (a hand still up)
   bool started_raised_ = false;
+  BodyFrame start_{};       // the movement's start pose (filtered)
   double last_move_t_ = 0;
+  double held_since_[2] = {-1, -1};  // per arm: raised and still since (s), -1 = not
   double scale_px_ = 0;  // last known shoulder width (px)
+  std::vector<GestureResult> scratch_;
   long skipped_ = 0;
   int peak_ = 0;
 };

@@ -1,8 +1,9 @@
 // The per-person streaming pipeline of the live system (thesis Ch. 4):
-// potential intent -> engagement (hysteresis in seconds) -> gestures while
-// engaged, for every person of every frame, with bounded state and no heap
-// allocation per frame once warmed up (the gesture buffers are reserved per
-// slot; a finished gesture's classification allocates its result).
+// potential intent -> engagement (hysteresis in seconds) -> gestures reported
+// while engaged (movements are followed for everyone in view), for every
+// person of every frame, with bounded state and no heap allocation per frame
+// of a still person once warmed up (the gesture buffers are reserved per
+// slot; classifying a movement, while it goes on and when it ends, allocates).
 // Person ids come from the caller's tracker.
 #pragma once
 

@@ -16,14 +16,31 @@ namespace hri_intent {
 /// * phi: the forearm direction folded into the lower half plane,
 ///   atan2(|y|, x), seen from the elbow. Published: the begin point's x is
 ///   overwritten by its normalised y and its y is left unnormalised.
-/// * lambda: trunk bending by eq. 3.39-3.42 of the nose (joint 0) over the
-///   mid-hip. The text names the neck; both conventions follow the published
-///   code's nose, because a bow toward a frontal camera barely shortens the
-///   neck-hip line in the image (measured on bow.csv: 0.15 shoulder widths)
-///   while the nose drops by 0.5. Published: both vectors normalised (which
-///   leaves almost no signal); Geometric: the vertical distances the text
-///   uses; down > 0, up < 0.
+/// * lambda: trunk bending by eq. 3.39-3.42 of the head over the hip. The
+///   text names the neck; both conventions use the head, because a bow toward
+///   a frontal camera barely shortens the neck-hip line in the image
+///   (measured on bow.csv: 0.15 shoulder widths) while the nose drops by 0.5.
+///   Published: the nose over the mid-hip (joint 8), both vectors normalised
+///   (which leaves almost no signal). Geometric: the vertical distances the
+///   text uses (down > 0, up < 0) of the head (nose; else the eyes' or the
+///   ears' midpoint) over a virtual hip kTorsoBw shoulder widths below the
+///   shoulders' midpoint, so only joints above the shoulders are needed (a
+///   person at 1 m from the camera has the hips out of view).
 enum class AngleConvention { Published, Geometric };
+
+/// Shoulders-to-mid-hip height in shoulder widths (median over bow.csv: 1.42).
+constexpr double kTorsoBw = 1.4;
+
+/// The head (nose; else the eyes' or the ears' midpoint) minus the shoulders'
+/// midpoint (px), and the shoulder width (px) if `width` is given; false when
+/// those joints are missing.
+bool head_over_shoulders(const double* joints, Vec2& out, double* width = nullptr);
+
+/// The trunk vector lambda is measured on: published, the nose minus the
+/// mid-hip (px); geometric, the head minus the virtual hip in the frame's
+/// shoulder widths.
+/// False when its joints are missing.
+bool trunk_vector(const double* joints, AngleConvention c, Vec2& out);
 
 /// theta (eq. 3.31-3.35) from the wrist-minus-shoulder vectors at the segment's begin and end.
 double theta_deg(const Vec2& wrist_rel_shoulder_begin, const Vec2& wrist_rel_shoulder_end, AngleConvention c);
@@ -38,6 +55,10 @@ enum SegmentPart : unsigned { kRightArm = 1, kLeftArm = 2, kTrunk = 4 };
 /// [theta1, theta2, phi1, phi2, lambda] for a segment between two BODY_25
 /// frames (25 x 3 each); angles of parts not involved are 0, and an angle
 /// whose joints are missing at either end is 0 too.
+/// (GestureClassifier picks begin and end frames where the joints are there.)
+/// True when `joints` hold every joint the angles of `parts` need.
+bool segment_joints_present(const double* joints, unsigned parts, AngleConvention c);
+
 void segment_angles(const double* joints_begin, const double* joints_end, unsigned parts, AngleConvention c,
                     double out[5]);
 

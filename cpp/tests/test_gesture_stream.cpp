@@ -1,0 +1,216 @@
+// C++ tests of the streaming gesture detector's rules on synthetic bodies
+// (default mode): landmark filtering, the motion gate, gaps, the trunk
+// without the hips, two-arm segments, early and single reports.
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <vector>
+
+#include "hri_intent/gesture.hpp"
+
+using namespace hri_intent;
+
+static int failures = 0;
+#define CHECK(cond)                                               \
+  do {                                                            \
+    if (!(cond)) {                                                \
+      std::printf("FAIL %s:%d: %s\n", __FILE__, __LINE__, #cond); \
+      ++failures;                                                 \
+    }                                                             \
+  } while (0)
+
+namespace {
+constexpr double kW = 175.0;  // shoulder width (px), as in the thesis recordings
+
+// An upright frontal body (px, image y down): shoulders at y = 200, arms hanging.
+struct Body {
+  double j[75] = {};
+  void set(int k, double x, double y) { j[3 * k] = x, j[3 * k + 1] = y, j[3 * k + 2] = 0.8; }
+  Body() {
+    set(body25::kNose, 320, 200 - 0.62 * kW);
+    set(body25::kNeck, 320, 200);
+    set(body25::kRShoulder, 320 - kW / 2, 200);
+    set(body25::kLShoulder, 320 + kW / 2, 200);
+    set(body25::kRElbow, 320 - kW / 2 - 5, 200 + 0.7 * kW);
+    set(body25::kLElbow, 320 + kW / 2 + 5, 200 + 0.7 * kW);
+    set(body25::kRWrist, 320 - kW / 2 - 8, 200 + 1.35 * kW);
+    set(body25::kLWrist, 320 + kW / 2 + 8, 200 + 1.35 * kW);
+    set(body25::kMidHip, 320, 200 + 1.42 * kW);
+    set(body25::kREye, 305, 200 - 0.7 * kW);
+    set(body25::kLEye, 335, 200 - 0.7 * kW);
+  }
+};
+
+BodyFrame frame(double t, const Body& b, std::mt19937& rng, double jitter_px) {
+  BodyFrame f;
+  f.t = t;
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int k = 0; k < 75; ++k) f.joints[k] = b.j[k];
+  for (int k = 0; k < 25; ++k)
+    if (f.joints[3 * k + 2] > 0 && jitter_px > 0) f.joints[3 * k] += jitter_px * n(rng), f.joints[3 * k + 1] += jitter_px * n(rng);
+  return f;
+}
+
+double lerp(double a, double b, double w) { return a + (b - a) * std::min(1.0, std::max(0.0, w)); }
+
+// Right arm of a wave at time s into it: raised in 0.8 s (hand above the
+// shoulder), then the forearm swings sideways (1.25 Hz, +-0.35 widths).
+void wave_right(Body& b, double s) {
+  const double sx = 320 - kW / 2, sy = 200;
+  const double up = std::min(1.0, s / 0.8);
+  const double swing = s > 0.8 ? 0.35 * kW * std::sin(2 * kPi * 1.25 * (s - 0.8)) : 0.0;
+  b.set(body25::kRElbow, lerp(sx - 5, sx - 0.6 * kW, up), lerp(sy + 0.7 * kW, sy + 0.1 * kW, up));
+  b.set(body25::kRWrist, lerp(sx - 8, sx - 0.6 * kW, up) + swing, lerp(sy + 1.35 * kW, sy - 0.55 * kW, up));
+}
+
+// Segment labels by hand-picked angle rows (Table 5.1 meanings): KNN k=1.
+Classifier segment_rules() {
+  const double rows[][5] = {{0, 0, 0, 0, 0},    {-60, 0, 0, 0, 0},  {0, -60, 0, 0, 0}, {60, 0, 0, 0, 0},
+                            {0, 60, 0, 0, 0},   {-5, 0, 40, 0, 0},  {-5, 0, -40, 0, 0}, {0, -5, 0, 40, 0},
+                            {0, -5, 0, -40, 0}, {0, 0, 0, 0, 40},   {0, 0, 0, 0, -40}};
+  const int labels[] = {0, 1, 2, 0, 0, 4, 5, 6, 7, 9, 10};
+  RowMatrixXd X(11, 5);
+  for (int i = 0; i < 11; ++i)
+    for (int k = 0; k < 5; ++k) X(i, k) = rows[i][k];
+  return KnnClassifier(X, std::vector<int>(labels, labels + 11), 1);
+}
+
+// One-state HMMs over the 11 labels + end symbol (11): each model emits its
+// gesture's labels. Models: 0 handshake_right, 1 wave_right, 2 bow, 3 pray, 4 none.
+std::vector<DiscreteHmm> bank() {
+  const std::vector<std::vector<int>> emits = {{1, 0}, {1, 4, 5, 0}, {9, 10}, {8, 0}, {0}};
+  std::vector<DiscreteHmm> out;
+  for (const auto& e : emits) {
+    RowMatrixXd E = RowMatrixXd::Constant(1, 12, 1e-4);
+    for (int s : e) E(0, s) = 1.0;
+    E(0, 11) = 0.5;  // the end symbol
+    E /= E.sum();
+    out.emplace_back(std::vector<double>{1.0}, RowMatrixXd::Ones(1, 1), E);
+  }
+  return out;
+}
+
+GestureConfig config() {
+  GestureConfig c;
+  c.angles = AngleConvention::Geometric;
+  c.gate_bw_per_s = 1.0;
+  c.trunk_gate_bw_per_s = 0.35;
+  c.still_end_s = 1.0;
+  c.ignore_lowering = true;
+  c.wave_hand_above_shoulder_bw = 0.6;
+  c.min_loglik_per_symbol = -20;
+  return c;
+}
+
+GestureClassifier classifier(GestureConfig c = config()) {
+  return GestureClassifier(segment_rules(), bank(), 4, 11, c, {{0, 1, 0}});
+}
+
+struct Run {
+  std::vector<GestureResult> found;
+  std::vector<double> at;  // time of each report
+  bool ever_recording = false;
+};
+
+template <class Pose>
+Run run(const GestureClassifier& clf, double fps, double seconds, double jitter_px, Pose pose, unsigned seed = 1) {
+  GestureStream s(&clf);
+  std::mt19937 rng(seed);
+  Run r;
+  std::vector<GestureResult> out;
+  for (int i = 0; i < static_cast<int>(seconds * fps); ++i) {
+    const double t = i / fps;
+    Body b;
+    pose(b, t);
+    BodyFrame f = frame(t, b, rng, jitter_px);
+    if (s.feed(f, out))
+      for (auto& g : out) r.found.push_back(g), r.at.push_back(t);
+    r.ever_recording = r.ever_recording || s.recording();
+  }
+  if (s.flush(out))
+    for (auto& g : out) r.found.push_back(g), r.at.push_back(seconds);
+  return r;
+}
+}  // namespace
+
+static void test_jittered_still_person_never_opens_a_movement() {
+  const GestureClassifier clf = classifier();
+  for (double fps : {10.0, 30.0}) {
+    const Run r = run(clf, fps, 60, 5.0, [](Body&, double) {});
+    CHECK(!r.ever_recording);
+    CHECK(r.found.empty());
+  }
+}
+
+static void test_a_one_frame_jump_opens_nothing() {
+  // A MediaPipe-like glitch: the wrist jumps 216 px for one frame, every 2 s.
+  const GestureClassifier clf = classifier();
+  const Run r = run(clf, 30, 20, 2.0, [](Body& b, double t) {
+    if (t > 0.5 && std::fmod(t, 2.0) < 0.5 / 30) b.set(body25::kRWrist, b.j[3 * body25::kRWrist] + 216, b.j[3 * body25::kRWrist + 1]);
+  });
+  CHECK(!r.ever_recording);
+}
+
+static void test_a_raised_arm_held_still_ends_the_movement() {
+  GestureConfig c = config();
+  c.still_end_raised_s = 2.0;
+  const GestureClassifier clf = classifier(c);
+  GestureStream s(&clf);
+  std::mt19937 rng(3);
+  std::vector<GestureResult> out;
+  double opened = -1, closed = -1;
+  for (int i = 0; i < 30 * 10; ++i) {  // raise the hand in 0.6 s from t = 1 s, then hold it (3 px jitter)
+    const double t = i / 30.0;
+    Body b;
+    const double up = (t - 1.0) / 0.6;
+    b.set(body25::kRWrist, 320 - kW / 2 - 8 - 0.3 * kW * std::min(1.0, std::max(0.0, up)), lerp(200 + 1.35 * kW, 200 - 0.1 * kW, up));
+    s.feed(frame(t, b, rng, 3.0), out);
+    if (s.recording() && opened < 0) opened = t;
+    if (!s.recording() && opened >= 0 && closed < 0) closed = t;
+  }
+  CHECK(opened >= 0.9 && opened < 1.4);
+  CHECK(closed > 1.6 + 1.9 && closed < 1.6 + 2.6);  // still_end_raised_s after the hand stopped
+}
+
+static void test_short_gaps_are_bridged() {
+  // The wrist moves at constant speed, missing for 0.2 s: the kept frames of
+  // the movement hold it on the line between; a 0.6 s gap stays missing.
+  const GestureClassifier clf = classifier();
+  for (double gap : {0.2, 0.6}) {
+    GestureStream s(&clf);
+    std::mt19937 rng(1);
+    std::vector<GestureResult> out;
+    auto y_at = [](double t) { return 430 - 200 * std::max(0.0, t - 0.5); };  // rising 200 px/s from t = 0.5 s
+    for (int i = 0; i < 72; ++i) {
+      const double t = i / 30.0;
+      Body b;
+      b.set(body25::kRWrist, 240, y_at(t));
+      if (t > 1.0 + 1e-9 && t < 1.0 + gap + 1e-9) b.set(body25::kRWrist, 0, 0), b.j[3 * body25::kRWrist + 2] = 0;
+      s.feed(frame(t, b, rng, 0.0), out);
+    }
+    CHECK(s.recording());
+    const std::vector<BodyFrame>& m = s.movement();
+    int inside = 0, bridged = 0;
+    for (const BodyFrame& f : m) {
+      if (!(f.t > 1.0 + 1e-9 && f.t < 1.0 + gap + 1e-9)) continue;
+      ++inside;
+      const double y = f.joints[3 * body25::kRWrist + 1];
+      if (y != 0) bridged += std::abs(y - y_at(f.t)) < 25.0;  // the filter lags a little
+    }
+    CHECK(inside > 0);
+    CHECK(gap < 0.3 ? bridged == inside : bridged == 0);
+  }
+}
+
+int main() {
+  test_jittered_still_person_never_opens_a_movement();
+  test_a_one_frame_jump_opens_nothing();
+  test_a_raised_arm_held_still_ends_the_movement();
+  test_short_gaps_are_bridged();
+  if (failures) {
+    std::printf("%d failure(s)\n", failures);
+    return 1;
+  }
+  std::printf("gesture stream tests passed\n");
+  return 0;
+}

@@ -1,0 +1,126 @@
+"""The default detector's rules on synthetic motion (tests/synthetic_body.py):
+noise opens no movement, reports come while a gesture lasts and once per
+gesture, missing joints and the hips out of view are handled, pray is found."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from hri_intent import _core
+from hri_intent.gestures import GestureDetector
+from hri_intent.segment_annotation import mirror_joints
+
+from . import synthetic_body as sb
+
+
+@pytest.fixture(scope="module")
+def det():
+    return GestureDetector()
+
+
+def stream_run(det, t, j, person=0):
+    """(events with the time they were reported, frames with a movement open)."""
+    s = det._stream(person)
+    s.reset()
+    out, open_frames = [], 0
+    for k in range(len(t)):
+        out += [(t[k], det.event_from_result(person, r)) for r in s.feed(float(t[k]), j[k])]
+        open_frames += s.recording
+    out += [(t[-1], det.event_from_result(person, r)) for r in s.flush()]
+    return out, open_frames
+
+
+@pytest.mark.parametrize("fps", [10, 30])
+@pytest.mark.parametrize("jitter", [3.0, 5.0])
+def test_a_jittered_still_person_never_opens_a_movement(det, fps, jitter):
+    t, j = sb.render(sb.still, 60, fps, jitter_px=jitter, seed=int(jitter * fps))
+    events, open_frames = stream_run(det, t, j)
+    assert events == [] and open_frames == 0
+
+
+def test_a_still_person_with_missing_joints_and_glitches_gives_nothing(det):
+    t, j = sb.render(sb.still, 60, 30, jitter_px=3.0, missing=0.1, seed=2)
+    j[::47, 4, :2] += 216  # one-frame landmark jumps (a pose estimator on a still image)
+    assert stream_run(det, t, j)[0] == []
+
+
+@pytest.mark.parametrize("fps", [10, 30])
+def test_a_continuing_wave_is_reported_once_and_early(det, fps):
+    wave = sb.wave_right(start=1.0, swings=40, lower=False)  # waving for 16 s without a rest
+    t, j = sb.render(wave, 20, fps, jitter_px=3.0, seed=fps)
+    events, _ = stream_run(det, t, j)
+    assert [e.label for _, e in events] == ["wave_right"]
+    at, e = events[0]
+    assert at - wave.second_swing_s <= 2.0  # within 2 s of the second swing
+    assert e.start_s == pytest.approx(1.0, abs=0.35)  # where the movement began
+    assert e.end_s == pytest.approx(at)  # the last frame the decision used
+
+
+def test_waves_after_a_rest_are_reported_again(det):
+    w1, w2 = sb.wave_right(start=1.0, swings=6), sb.wave_right(start=9.0, swings=6)
+    t, j = sb.render(lambda x: w1(x) if x < 8.0 else w2(x), 16, 10, jitter_px=3.0)
+    events, _ = stream_run(det, t, j)
+    assert [e.label for _, e in events] == ["wave_right", "wave_right"]
+    assert all(at <= w.end_s + 1.5 for (at, _), w in zip(events, (w1, w2)))
+
+
+def test_a_mirrored_wave_is_the_left_wave(det):
+    t, j = sb.render(sb.wave_right(swings=6), 8, 30, jitter_px=3.0)
+    assert [e.label for _, e in stream_run(det, t, mirror_joints(j))[0]] == ["wave_left"]
+
+
+def test_a_handshake_is_reported_while_the_hand_is_held_out(det):
+    hs = sb.handshake_right(start=1.0, hold_s=3.0)
+    t, j = sb.render(hs, 8, 30, jitter_px=3.0)
+    events, _ = stream_run(det, t, j)
+    assert [e.label for _, e in events] == ["handshake_right"]
+    assert events[0][0] < 1.0 + 0.7 + 3.0  # before the hand is lowered
+
+
+@pytest.mark.parametrize("hips", [True, False])
+def test_bow_with_and_without_the_hips(det, hips):
+    b = sb.bow(start=1.0, hips=hips)
+    t, j = sb.render(b, 6, 10, jitter_px=3.0)
+    events, _ = stream_run(det, t, j)
+    assert [e.label for _, e in events] == ["bow"]
+    assert events[0][0] <= b.end_s + 1.5
+
+
+@pytest.mark.parametrize("fps, mirrored, hips", [(10, False, True), (30, False, True), (10, True, True), (10, False, False)])
+def test_pray_is_one_event(det, fps, mirrored, hips):
+    p = sb.pray(start=1.0, hold_s=1.5)
+    t, j = sb.render(lambda x: sb.pose(hips=hips) if x < 1.0 else p(x), 7, fps, jitter_px=3.0)
+    if not hips:
+        j[:, 8:15] = 0
+    if mirrored:
+        j = mirror_joints(j)
+    events, _ = stream_run(det, t, j)
+    assert [e.label for _, e in events] == ["pray"]  # hands up is the prayer; hands down is nothing
+    assert events[0][0] <= p.end_s + 1.5
+
+
+def test_waves_with_missing_joints(det):
+    t, j = sb.render(sb.wave_right(swings=6), 8, 10, jitter_px=3.0, missing=0.1, seed=5)
+    assert [e.label for _, e in stream_run(det, t, j)[0]] == ["wave_right"]
+
+
+def test_a_segment_without_its_joints_is_unknown_not_zero(det):
+    # The right wrist is not seen until the raise is nearly done: the raise's
+    # segment has too little valid data to be labelled (-1, not 0, which the
+    # HMMs would read as "lower an arm"); with the wrist seen it is a raise (1).
+    t, j = sb.render(sb.wave_right(start=0.5, swings=2), 4, 10)
+    first = [s["label"] for s in det.classifier.classify(t, j)["segments"] if s["parts"] == _core.PART_RIGHT_ARM][0]
+    j[t < 1.25, 4] = 0
+    r = det.classifier.classify(t, j)
+    labels = [s["label"] for s in r["segments"] if s["parts"] == _core.PART_RIGHT_ARM]
+    assert first == 1 and labels[0] == -1
+    # the bank skips it: the other segments' labels decide
+    assert det.classify_labels([-1, *labels[1:]]) == det.classify_labels(labels[1:])
+
+
+@pytest.mark.parametrize("fps", [10, 30])
+def test_walking_and_turning_with_arm_swing_gives_at_most_one_false_gesture_in_two_minutes(det, fps):
+    walk = sb.walking(speed_bw_per_s=1.0, swing_deg=20.0, freq_hz=1.0, turn_every_s=6.0)
+    t, j = sb.render(walk, 120, fps, jitter_px=3.0, seed=fps)
+    assert len(stream_run(det, t, j)[0]) <= 1
