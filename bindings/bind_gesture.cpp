@@ -24,6 +24,11 @@ AngleConvention parse_angles(const std::string& s) {
   if (s == "geometric") return AngleConvention::Geometric;
   throw InvalidArgument("angle convention must be 'published' or 'geometric', got '" + s + "'");
 }
+const char* angles_name(AngleConvention a) { return a == AngleConvention::Published ? "published" : "geometric"; }
+const char* window_name(Window w) {
+  static const char* kNames[] = {"flat", "hanning", "hamming", "bartlett", "blackman"};  // Window's order
+  return kNames[static_cast<int>(w)];
+}
 
 std::vector<BodyFrame> to_frames(const DArray& t, const DArray& joints) {
   require(t.ndim() == 1, "t: expected shape (n,)");
@@ -62,6 +67,7 @@ py::dict gesture_result_dict(const GestureResult& r) {
 }
 
 void bind_gesture(py::module_& m) {
+#ifdef HRI_INTENT_BENCH_HOOKS
   m.def("_bench_gesture_classify",
         [](const GestureClassifier& c, const DArray& t, const DArray& j, int number, int repeat) {
           const auto f = to_frames(t, j);
@@ -71,6 +77,7 @@ void bind_gesture(py::module_& m) {
         },
         py::arg("classifier"), py::arg("t"), py::arg("joints"), py::arg("number") = 1000, py::arg("repeat") = 7,
         "Benchmark: median microseconds of GestureClassifier.classify timed in C++.");
+#endif
   m.def("window_weights", [](const std::string& w, int n) { return window_weights(parse_window(w), n); },
         py::arg("window"), py::arg("n"));
   m.def("smooth_cookbook",
@@ -127,6 +134,18 @@ void bind_gesture(py::module_& m) {
   py::class_<GestureConfig>(m, "GestureConfig")
       .def(py::init<>())
       .def_readwrite("thesis_compatible", &GestureConfig::thesis_compatible)
+      .def_readwrite("filter_min_cutoff_hz", &GestureConfig::filter_min_cutoff_hz)
+      .def_readwrite("filter_beta", &GestureConfig::filter_beta)
+      .def_readwrite("filter_d_cutoff_hz", &GestureConfig::filter_d_cutoff_hz)
+      .def_readwrite("filter_full_confidence", &GestureConfig::filter_full_confidence)
+      .def_readwrite("jump_bw", &GestureConfig::jump_bw)
+      .def_readwrite("jump_bw_per_s", &GestureConfig::jump_bw_per_s)
+      .def_readwrite("max_gap_s", &GestureConfig::max_gap_s)
+      .def_readwrite("speed_span_s", &GestureConfig::speed_span_s)
+      .def_readwrite("gate_close_fraction", &GestureConfig::gate_close_fraction)
+      .def_readwrite("min_move_bw", &GestureConfig::min_move_bw)
+      .def_readwrite("handshake_hold_s", &GestureConfig::handshake_hold_s)
+      .def_readwrite("wave_swings", &GestureConfig::wave_swings)
       .def_readwrite("gate_px", &GestureConfig::gate_px)
       .def_readwrite("trunk_gate_px", &GestureConfig::trunk_gate_px)
       .def_readwrite("thesis_dt_s", &GestureConfig::thesis_dt_s)
@@ -138,12 +157,12 @@ void bind_gesture(py::module_& m) {
       .def_readwrite("wave_hand_above_shoulder_bw", &GestureConfig::wave_hand_above_shoulder_bw)
       .def_readwrite("max_gesture_s", &GestureConfig::max_gesture_s)
       .def_readwrite("max_frames", &GestureConfig::max_frames)
-      .def_property("window", [](const GestureConfig&) { return py::none(); },
+      .def_property("window", [](const GestureConfig& c) { return window_name(c.window); },
                     [](GestureConfig& c, const std::string& w) { c.window = parse_window(w); })
       .def_readwrite("window_s", &GestureConfig::window_s)
       .def_readwrite("window_frames", &GestureConfig::window_frames)
       .def_readwrite("min_segment_bw", &GestureConfig::min_segment_bw)
-      .def_property("angles", [](const GestureConfig&) { return py::none(); },
+      .def_property("angles", [](const GestureConfig& c) { return angles_name(c.angles); },
                     [](GestureConfig& c, const std::string& a) { c.angles = parse_angles(a); })
       .def_readwrite("reject_margin", &GestureConfig::reject_margin)
       .def_readwrite("min_loglik_per_symbol", &GestureConfig::min_loglik_per_symbol)
@@ -224,7 +243,12 @@ void bind_gesture(py::module_& m) {
       .def("reset", &GestureStream::reset)
       .def_property_readonly("recording", &GestureStream::recording)
       .def_property_readonly("skipped_frames", &GestureStream::skipped_frames)
-      .def_property_readonly("peak_buffered_frames", &GestureStream::peak_buffered_frames);
+      .def_property_readonly("peak_buffered_frames", &GestureStream::peak_buffered_frames)
+      .def_property_readonly("last_filtered",
+                             [](const GestureStream& s) {
+                               return py::array_t<double>({25, 3}, s.last_filtered().joints);
+                             },
+                             "The last frame's joints after filtering (25, 3); missing joints (0, 0, 0).");
 }
 
 }  // namespace hri_intent::bind

@@ -16,6 +16,7 @@ from hri_intent import (
     load_system_config,
 )
 from hri_intent.cli import main
+from hri_intent.gestures import GestureSettings
 from hri_intent.cli.run import system_config_from_args
 from hri_intent.config_reference import reference_table
 
@@ -152,3 +153,15 @@ def test_readme_reference_table_is_generated_from_the_code():
     m = re.search(r"<!-- config-reference:start -->\n(.*?)<!-- config-reference:end -->", readme, re.S)
     assert m is not None
     assert m.group(1) == reference_table(), "README's configuration table is stale: python -m hri_intent.config_reference"
+
+
+def test_gesture_defaults_are_one_set():
+    """The core's GestureConfig has the package's GestureSettings defaults, and reads back what was set."""
+    import math
+
+    core, py = _core.GestureConfig(), GestureSettings()
+    for f in dataclasses.fields(py):
+        want, got = getattr(py, f.name), getattr(core, f.name)
+        assert got == want or (isinstance(want, float) and math.isinf(want) and math.isinf(got)), f.name
+    c = GestureSettings.thesis().core()
+    assert (c.angles, c.window) == ("published", "bartlett")
