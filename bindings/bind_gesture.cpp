@@ -137,7 +137,7 @@ void bind_gesture(py::module_& m) {
       .def_readwrite("speed_span_s", &GestureConfig::speed_span_s)
       .def_readwrite("gate_close_fraction", &GestureConfig::gate_close_fraction)
       .def_readwrite("min_move_bw", &GestureConfig::min_move_bw)
-      .def_readwrite("handshake_hold_s", &GestureConfig::handshake_hold_s)
+      .def_readwrite("hold_s", &GestureConfig::hold_s)
       .def_readwrite("wave_swings", &GestureConfig::wave_swings)
       .def_readwrite("gate_px", &GestureConfig::gate_px)
       .def_readwrite("trunk_gate_px", &GestureConfig::trunk_gate_px)

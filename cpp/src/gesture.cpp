@@ -90,7 +90,7 @@ GestureClassifier::GestureClassifier(Classifier seg, std::vector<DiscreteHmm> mo
   if (!(cfg_.filter_min_cutoff_hz > 0) || !(cfg_.filter_beta >= 0) || !(cfg_.filter_d_cutoff_hz > 0) ||
       !(cfg_.filter_full_confidence > 0) || !(cfg_.jump_bw >= 0) || !(cfg_.jump_bw_per_s >= 0) || !(cfg_.max_gap_s >= 0) ||
       !(cfg_.speed_span_s > 0) || !(cfg_.gate_close_fraction > 0 && cfg_.gate_close_fraction <= 1) ||
-      !(cfg_.min_move_bw >= 0) || !(cfg_.handshake_hold_s >= 0) || cfg_.wave_swings < 1)
+      !(cfg_.min_move_bw >= 0) || !(cfg_.hold_s >= 0) || cfg_.wave_swings < 1)
     throw InvalidArgument("gesture config: filter cutoffs, confidence, span > 0; jump, gap, move, hold >= 0; "
                           "0 < gate_close_fraction <= 1; wave_swings >= 1");
   for (const auto& h : rules_)
@@ -375,7 +375,7 @@ void GestureStream::reset() {
   has_prev_ = recording_ = confirmed_ = reported_ = continues_ = false;
   ring_n_ = 0;
   for (auto& tr : tracks_) tr = JointTrack{};
-  held_since_[0] = held_since_[1] = -1;
+  held_since_[0] = held_since_[1] = still_since_ = -1;
 }
 
 const BodyFrame& GestureStream::ring_at(int back) const { return ring_[(ring_head_ - back + kRing) % kRing]; }
@@ -532,11 +532,12 @@ bool GestureStream::finish(std::vector<GestureResult>& out) {
 }
 
 // A gesture recognisable before its movement ends: a wave with its swings, a
-// handshake with its hand held out.
+// handshake with its hand held out, anything else with its pose held.
 bool GestureStream::try_early(std::vector<GestureResult>& out) {
   const GestureConfig& cfg = clf_->config();
   const auto& rules = clf_->high_hand_rules();
-  if (rules.empty() || buf_.size() < 3) return false;
+  // Splitting a movement into several gestures needs all of it: no early reports then.
+  if (rules.empty() || buf_.size() < 3 || std::isfinite(cfg.split_penalty)) return false;
   GestureResult r = clf_->classify_so_far(buf_);
   if (r.model < 0) return false;
   for (const auto& h : rules) {
@@ -547,17 +548,25 @@ bool GestureStream::try_early(std::vector<GestureResult>& out) {
       for (const auto& s : r.segments) swings += s.label == lo || s.label == lo + 1;
       ready = swings >= cfg.wave_swings;
     } else if (r.model == h.from) {  // the arm's handshake: the hand held out
-      ready = held_since_[h.arm] >= 0 && cur_.t - held_since_[h.arm] >= cfg.handshake_hold_s;
+      ready = held_since_[h.arm] >= 0 && cur_.t - held_since_[h.arm] >= cfg.hold_s;
     }
     if (!ready) continue;
-    r.start_s = buf_.front().t;
-    r.end_s = cur_.t;
-    out.clear();
-    out.push_back(std::move(r));
-    reported_ = true;
-    return true;
+    return report_early(std::move(r), out);
   }
+  // Any other gesture (a bow, a prayer) once its pose has been held still.
+  for (const auto& h : rules)
+    if (r.model == h.from || r.model == h.to) return false;
+  if (still_since_ >= 0 && cur_.t - still_since_ >= cfg.hold_s) return report_early(std::move(r), out);
   return false;
+}
+
+bool GestureStream::report_early(GestureResult r, std::vector<GestureResult>& out) {
+  r.start_s = buf_.front().t;
+  r.end_s = cur_.t;
+  out.clear();
+  out.push_back(std::move(r));
+  reported_ = true;
+  return true;
 }
 
 bool GestureStream::feed(const BodyFrame& fr, std::vector<GestureResult>& out) {
@@ -594,6 +603,8 @@ bool GestureStream::feed(const BodyFrame& fr, std::vector<GestureResult>& out) {
                     (h_now - h_then).norm() / scale_px_ / (cur_.t - ring_at(slow_ref).t) >
                         cfg.gate_close_fraction * cfg.trunk_gate_bw_per_s;
   open = open || slow;
+  if (moving) still_since_ = -1;
+  else if (still_since_ < 0) still_since_ = cur_.t;
   for (int arm = 0; arm < 2; ++arm) {  // hands held raised and still
     const double s = v[2 * arm];
     const bool held = arm_raised(cur_, arm) && std::isfinite(s) && s <= cfg.gate_close_fraction * cfg.gate_bw_per_s;

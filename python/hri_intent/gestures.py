@@ -12,8 +12,8 @@ the segment classifier (two-arm segments by rule), and the labels are scored
 by the HMM bank (one model per gesture plus a no-gesture model; the best wins
 unless it is the no-gesture model or the evidence is too weak). A wave is
 reported once it has ``wave_swings`` swings, a handshake once the hand has
-been held out ``handshake_hold_s``, anything else when the movement ends; one
-report per movement.
+been held out ``hold_s``, a bow or prayer once its pose has been held
+``hold_s`` (or when the movement ends); one report per gesture.
 """
 
 from __future__ import annotations
@@ -47,7 +47,7 @@ class GestureSettings:
     trunk_gate_bw_per_s: float = 0.35  # the same for the head's height over the shoulders
     gate_close_fraction: float = 0.5  # a movement stays open down to this fraction of the gates
     min_move_bw: float = 0.2  # a movement counts once a watched joint moved this far from its start pose
-    handshake_hold_s: float = 0.5  # a handshake is reported once its hand is held out this long (s)
+    hold_s: float = 0.5  # a handshake is reported once its hand is held out this long, a bow or prayer once held (s)
     wave_swings: int = 2  # a wave is reported once this many forearm swings are recognised
     gate_px: float = 30.0  # thesis mode: per-frame move (px)
     trunk_gate_px: float = 20.0

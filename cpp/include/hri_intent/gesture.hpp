@@ -41,8 +41,9 @@ struct GestureConfig {
   /// A movement counts (is classified) only once a watched joint has moved
   /// this far from the movement's start pose (shoulder widths).
   double min_move_bw = 0.2;
-  /// Early report of a handshake: its hand held raised and still this long (s).
-  double handshake_hold_s = 0.5;
+  /// Early report of a handshake (its hand held raised and still), a bow or a
+  /// prayer (the whole pose held still) after this long (s).
+  double hold_s = 0.5;
   /// Early report of a wave: this many forearm swings of its arm recognised.
   int wave_swings = 2;
   double gate_px = 30.0;             ///< thesis: per-frame move that counts (px)
@@ -70,6 +71,7 @@ struct GestureConfig {
   /// One movement may hold several gestures (bows in a row): its label
   /// sequence is split where that raises the summed log-likelihood by more
   /// than this per extra gesture (nats); +inf keeps one gesture per movement.
+  /// A finite penalty turns the stream's early reports off (it needs the whole movement).
   double split_penalty = std::numeric_limits<double>::infinity();
   /// The hand height tells an arm's wave from its handshake: a handshake
   /// whose hand rose more than this far above its shoulder (shoulder widths,
@@ -170,9 +172,9 @@ class GestureClassifier {
 /// stays open while a speed stays above gate_close_fraction of its gate, and
 /// counts once a watched joint has moved min_move_bw from the start pose. A
 /// wave is reported as soon as it has wave_swings swings, a handshake once its
-/// hand has been held out handshake_hold_s; anything else when the movement
-/// ends. One report per gesture: a movement that begins with the hand of a
-/// reported gesture still up (a wave after a pause) continues it; the next
+/// hand has been held out hold_s, anything else once its pose has been held
+/// hold_s or when the movement ends. One report per gesture: a movement that
+/// begins with the hand of a reported gesture still up (a wave after a pause) continues it; the next
 /// report needs the hands down first. Thesis mode keeps the thesis's per-frame pixel gate on
 /// the raw joints and reports when the movement ends.
 class GestureStream {
@@ -223,6 +225,7 @@ class GestureStream {
   bool arm_raised(const BodyFrame& f, int arm) const;
   bool arm_raised(const BodyFrame& f) const { return arm_raised(f, 0) || arm_raised(f, 1); }
   bool try_early(std::vector<GestureResult>& out);
+  bool report_early(GestureResult r, std::vector<GestureResult>& out);
   bool finish(std::vector<GestureResult>& out);
   const GestureClassifier* clf_;
   std::vector<BodyFrame> buf_;
@@ -241,6 +244,7 @@ class GestureStream {
   BodyFrame start_{};       // the movement's start pose (filtered)
   double last_move_t_ = 0;
   double held_since_[2] = {-1, -1};  // per arm: raised and still since (s), -1 = not
+  double still_since_ = -1;          // no watched joint moving since (s), -1 = moving
   double scale_px_ = 0;  // last known shoulder width (px)
   std::vector<GestureResult> scratch_;
   long skipped_ = 0;
