@@ -8,14 +8,19 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 option(HRI_INTENT_BUILD_PYTHON "Build the pybind11 module hri_intent._core" ON)
 option(HRI_INTENT_BUILD_TESTS "Build the C++ unit tests" OFF)
 # The SVM and HMM inner loops (cpp/src/vector_kernels.cpp) are compiled for
-# AVX-512 and AVX2+FMA besides the baseline and picked at run time, so a
-# plain build already uses the CPU's vector units. OFF keeps only the
-# portable loops (to compare, or for a compiler without x86 intrinsics).
-option(HRI_INTENT_VECTOR_KERNELS "Compile the AVX-512 / AVX2 kernels (chosen at run time)" ON)
+# AVX-512 and AVX2+FMA besides the baseline and picked at run time on x86-64,
+# and for NEON on aarch64, so a plain build already uses the CPU's vector
+# units. OFF keeps only the portable loops (to compare, or for a compiler
+# without the intrinsics).
+option(HRI_INTENT_VECTOR_KERNELS "Compile the AVX-512 / AVX2 / NEON kernels (chosen at run time)" ON)
 # Off by default so that a wheel runs on any x86-64 / aarch64 CPU; on the
 # robot's own computer -Ccmake.define.HRI_INTENT_NATIVE=ON lets the compiler
 # use its vector units in the rest of the core as well (a few per cent).
 option(HRI_INTENT_NATIVE "Optimise for the building machine's CPU (-march=native)" OFF)
+# The `_bench_*` functions of hri_intent._core (C++-timed loops that
+# benchmarks/ call) are not part of the API: off in the shipped wheel; the
+# benchmarks need `pip install . -Ccmake.define.HRI_INTENT_BENCH_HOOKS=ON`.
+option(HRI_INTENT_BENCH_HOOKS "Compile the _bench_* timing hooks into the Python module" OFF)
 # AddressSanitizer + UndefinedBehaviorSanitizer for the core, the C++ tests
 # and the Python module (tools/run_sanitized_tests.sh runs the suites).
 option(HRI_INTENT_SANITIZE "Build with -fsanitize=address,undefined" OFF)
@@ -44,6 +49,9 @@ add_library(hri_intent_core STATIC
   cpp/src/head_pose.cpp
   cpp/src/gaze.cpp
   cpp/src/posture.cpp
+  cpp/src/knn.cpp
+  cpp/src/svc.cpp
+  cpp/src/coupling.cpp
   cpp/src/classifiers.cpp
   cpp/src/vector_kernels.cpp
   cpp/src/intent.cpp
@@ -66,16 +74,28 @@ endif()
 
 if(HRI_INTENT_BUILD_TESTS)
   enable_testing()
-  add_executable(core_tests cpp/tests/core_tests.cpp)
-  target_link_libraries(core_tests PRIVATE hri_intent_core)
-  add_test(NAME core_tests COMMAND core_tests)
+  # One executable per topic (cpp/tests/test_<topic>.cpp on harness.hpp).
+  foreach(topic geometry classifiers intent vector_kernels hmm pipeline)
+    add_executable(test_${topic} cpp/tests/test_${topic}.cpp)
+    target_link_libraries(test_${topic} PRIVATE hri_intent_core)
+    add_test(NAME test_${topic} COMMAND test_${topic})
+  endforeach()
 endif()
 
 if(HRI_INTENT_BUILD_PYTHON)
   find_package(Python REQUIRED COMPONENTS Interpreter Development.Module)
   find_package(pybind11 CONFIG REQUIRED)
-  pybind11_add_module(_core MODULE bindings/module.cpp bindings/bind_geometry.cpp
+  # The version lives only in pyproject.toml; scikit-build-core passes it in
+  # (a plain CMake build of the module has none: "0+unknown").
+  if(NOT DEFINED SKBUILD_PROJECT_VERSION)
+    set(SKBUILD_PROJECT_VERSION "0+unknown")
+  endif()
+  pybind11_add_module(_core MODULE bindings/module.cpp bindings/bind_config.cpp bindings/bind_geometry.cpp
   bindings/bind_classifiers.cpp bindings/bind_intent.cpp bindings/bind_gesture.cpp bindings/bind_pipeline.cpp)
   target_link_libraries(_core PRIVATE hri_intent_core)
+  target_compile_definitions(_core PRIVATE HRI_INTENT_VERSION="${SKBUILD_PROJECT_VERSION}")
+  if(HRI_INTENT_BENCH_HOOKS)
+    target_compile_definitions(_core PRIVATE HRI_INTENT_BENCH_HOOKS)
+  endif()
   install(TARGETS _core DESTINATION hri_intent)
 endif()

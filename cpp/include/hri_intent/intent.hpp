@@ -10,9 +10,11 @@
 
 namespace hri_intent {
 
+/// Both head representations give three angles (the head-pose classifier's features).
+constexpr int kHeadFeatures = 3;
 enum class HeadRepresentation {
-  ThesisEuler,    ///< 3 features: thesis_head_angles (radians, near the +-pi wrap when frontal)
-  FaceDirection,  ///< 3 features: face_direction_angles (yaw, pitch, roll; radians, 0 = frontal)
+  ThesisEuler,    ///< thesis_head_angles (radians, near the +-pi wrap when frontal)
+  FaceDirection,  ///< face_direction_angles (yaw, pitch, roll; radians, 0 = frontal)
 };
 enum class PostureFeature {
   ShoulderWidthPx,     ///< thesis: |x_RShoulder - x_LShoulder| in pixels (valid at about 1 m)
@@ -36,6 +38,9 @@ struct FusionConfig {
   double w_head = 0.15;
   double threshold = 0.45;  ///< potential intent when p >= threshold (Bayes risk, 20 bins)
   MissingPolicy missing = MissingPolicy::Renormalize;
+
+  /// @throws InvalidArgument unless the weights are finite, >= 0 and not all 0 and the threshold is in [0, 1].
+  void validate() const;
 };
 
 /// Bit flags of the modalities that were measured.
@@ -48,7 +53,8 @@ struct IntentScores {
   std::uint8_t measured = 0;               ///< Modality bits
 };
 
-/// Fuse three scores (NaN = not measured). @throws InvalidArgument on bad weights/threshold.
+/// Fuse three scores (NaN = not measured). `cfg` must have passed validate() (IntentModel::validate
+/// checks it once when the model is built, not per person and frame).
 IntentScores fuse_scores(const FusionConfig& cfg, double gaze, double head, double posture);
 
 /// Everything inference needs; built from a model bundle.
@@ -67,7 +73,6 @@ struct IntentModel {
 
   /// @throws InvalidArgument if the classifiers do not fit the representations.
   void validate() const;
-  int head_feature_count() const { return 3; }
 };
 
 /// One person's face as a front end sees it (camera frame, metres).
@@ -81,7 +86,7 @@ struct FaceObservation {
 
 /// The per-person features the classifiers read; NaN where not measurable.
 struct PersonFeatures {
-  double head[3];
+  double head[kHeadFeatures];  ///< rad, in the model's head representation
   double gaze_distance_m;
   double posture;
 };

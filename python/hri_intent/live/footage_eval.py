@@ -161,7 +161,7 @@ def run_item(item: FootageItem, system, frames: Iterable[Frame], fps: float) -> 
     """Feed the frames to the system, recording every event and which person each track is in each frame."""
     run = _Run(fps=fps)
     for f in frames:
-        evs = system.step(f)
+        evs = [dict(e) for e in system.step(f)]  # the events as plain dicts (their JSON lines), plus the frame
         owners = {}
         for pid, st in system.people.items():
             if st.last_t == system.t and st.joints is not None:
@@ -172,6 +172,7 @@ def run_item(item: FootageItem, system, frames: Iterable[Frame], fps: float) -> 
         run.owners.append(owners)
         run.frames += 1
     for e in system.finish():
+        e = dict(e)
         e["frame"] = run.frames - 1
         run.events.append(e)
     return run

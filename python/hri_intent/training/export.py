@@ -44,6 +44,7 @@ def classifier_to_json(clf: Any) -> dict[str, Any]:
             "intercept": np.asarray(clf._intercept_, dtype=float).tolist(),
             "prob_a": np.asarray(clf._probA, dtype=float).tolist(),
             "prob_b": np.asarray(clf._probB, dtype=float).tolist(),
+            "decision_function_shape": str(clf.decision_function_shape),
         }
     raise BundleError(f"cannot serialise a {name}")
 

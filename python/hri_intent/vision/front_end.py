@@ -117,6 +117,12 @@ class MediaPipeFrontEnd:
                   *([self._static_mesh] if self._static_mesh else [])):
             m.close()
 
+    def __enter__(self) -> MediaPipeFrontEnd:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
     def intrinsics(self, image_size: tuple[int, int]) -> np.ndarray:
         return self.K_file if self.K_file is not None else camera_matrix(image_size, self.fov_deg)
 
