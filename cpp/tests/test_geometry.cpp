@@ -1,5 +1,6 @@
 // Rotations, head pose, gaze and posture features against hand-computed values.
 #include <cmath>
+#include <utility>
 
 #include "hri_intent/gaze.hpp"
 #include "hri_intent/head_pose.hpp"
@@ -56,6 +57,17 @@ static void test_posture() {
   set(body25::kMidHip, 320, 350);
   CHECK_NEAR(shoulder_width_px(j.data()), 100.0, 1e-12);
   CHECK_NEAR(shoulder_width_ratio(j.data()), 100.0 / 150.0, 1e-12);
+  CHECK(!seen_from_back(j.data()));
+  // from the back: the subject's right shoulder on the image's right
+  std::swap(j[3 * body25::kRShoulder], j[3 * body25::kLShoulder]);
+  CHECK(seen_from_back(j.data()));
+  CHECK_NEAR(shoulder_width_ratio(j.data()), -100.0 / 150.0, 1e-12);
+  CHECK_NEAR(shoulder_width_px(j.data()), 100.0, 1e-12);  // the thesis feature stays unsigned
+  std::swap(j[3 * body25::kRShoulder], j[3 * body25::kLShoulder]);
+  set(body25::kREar, 300, 150);  // an ear without nose or eyes: the back of a head
+  CHECK(seen_from_back(j.data()));
+  set(body25::kNose, 320, 160);
+  CHECK(!seen_from_back(j.data()));
   j[3 * body25::kLShoulder] = j[3 * body25::kLShoulder + 1] = 0;
   CHECK(std::isnan(shoulder_width_px(j.data())));
 }
