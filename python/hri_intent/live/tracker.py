@@ -50,8 +50,9 @@ class _Track:
     colour: np.ndarray | None = None  # torso hue-saturation histogram (sums to 1), None unknown
     velocity: tuple[float, float] = (0.0, 0.0)  # px/s, smoothed
 
-    def predicted(self, t: float) -> tuple[float, float]:
-        dt = t - self.last_t
+    def predicted(self, t: float, horizon_s: float) -> tuple[float, float]:
+        """Where the velocity puts the track at t, extrapolated at most horizon_s (a stale velocity misleads)."""
+        dt = min(t - self.last_t, horizon_s)
         return self.centre[0] + self.velocity[0] * dt, self.centre[1] + self.velocity[1] * dt
 
 
@@ -114,6 +115,8 @@ class PersonTracker:
     max_unseen_s: float = 1.0  # an id retires after this long unseen (s)
     fallback_width_px: float = 80.0  # the scale when neither skeleton shows both shoulders (px)
     appearance_weight: float = 2.0  # shoulder widths of cost per unit of torso-colour distance
+    unknown_appearance: float = 0.5  # the colour distance counted when either torso's colour is unknown
+    predict_horizon_s: float = 0.2  # the velocity extrapolates at most this far (s)
     # thumbnail histograms further apart (Bhattacharyya) = a cut; measured: <= 0.09 between frames of a
     # panning street video, 0.34-0.65 between any two of skimage's photos
     scene_cut_distance: float = 0.25
@@ -151,12 +154,14 @@ class PersonTracker:
                 scale = sum(known) / len(known) if known else self.fallback_width_px  # mean of the known widths
                 if not scale > 0:
                     continue
-                px, py = tr.predicted(t)  # constant velocity: two people crossing pass each other
+                px, py = tr.predicted(t, self.predict_horizon_s)  # constant velocity: people crossing pass each other
                 d = math.hypot(c[0] - px, c[1] - py) / scale
                 if d > self.max_jump_bw:
                     continue
-                if colours[i] is not None and tr.colour is not None:
-                    d += self.appearance_weight * bhattacharyya_distance(colours[i], tr.colour)
+                if image is not None:  # unknown colour (no shoulders, overlapping torsos) costs a middling distance
+                    known_colour = colours[i] is not None and tr.colour is not None
+                    a = bhattacharyya_distance(colours[i], tr.colour) if known_colour else self.unknown_appearance
+                    d += self.appearance_weight * a
                 pairs.append((d, i, k))
         ids = [-1] * len(people)
         used_tracks = set()
@@ -177,7 +182,8 @@ class PersonTracker:
                 dt = t - tr.last_t
                 if dt > 0:
                     v = ((c[0] - tr.centre[0]) / dt, (c[1] - tr.centre[1]) / dt)
-                    tr.velocity = (0.5 * tr.velocity[0] + 0.5 * v[0], 0.5 * tr.velocity[1] + 0.5 * v[1])
+                    # smoothed: a pose estimator's centre jitters by pixels per frame (hundreds of px/s at 50 FPS)
+                    tr.velocity = (0.7 * tr.velocity[0] + 0.3 * v[0], 0.7 * tr.velocity[1] + 0.3 * v[1])
                 tr.centre, tr.last_t = c, t
                 if not math.isnan(w):
                     tr.width = w if math.isnan(tr.width) else 0.8 * tr.width + 0.2 * w
