@@ -20,7 +20,7 @@ void bind_config(py::module_& m) {
       .value("renormalize", MissingPolicy::Renormalize, "the weighted mean of the measured modalities")
       .value("zero", MissingPolicy::CountAsZero, "score the missing modality 0")
       .value("face_required", MissingPolicy::FaceRequired,
-             "gaze and head missing score 0 and the face's own score must reach the threshold");
+             "no face = gaze and head 0, a missing posture dropped; the face's own score must reach the threshold too");
   py::enum_<Engagement::State>(m, "EngagementState", "A person's engagement state (ROS4HRI's names)")
       .value("unknown", Engagement::kUnknown)
       .value("disengaged", Engagement::kDisengaged)

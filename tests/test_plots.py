@@ -19,7 +19,10 @@ def test_report_has_the_fold_spread_of_every_grid_cell(trained):
         for row in part["table"]:
             folds = np.asarray(row["fold_accuracy"])
             assert len(folds) == 5
-            assert row["cv_accuracy"] == pytest.approx(folds.mean(), abs=1e-12)
+            if part is r["head_pose"]["face_direction"]:  # accuracy over all out-of-fold predictions (folds differ in size)
+                assert folds.min() <= row["cv_accuracy"] <= folds.max()
+            else:  # scikit-learn's cross_val_score: the mean over folds
+                assert row["cv_accuracy"] == pytest.approx(folds.mean(), abs=1e-12)
             assert row["cv_accuracy_std"] == pytest.approx(folds.std(), abs=1e-12)
         chosen = next(row for row in part["table"] if all(row.get(k) == v for k, v in part["chosen"].items()))
         assert part["cv_accuracy_std"] == chosen["cv_accuracy_std"]

@@ -160,7 +160,7 @@ class MissingPolicy:
     
       zero : score the missing modality 0
     
-      face_required : gaze and head missing score 0 and the face's own score must reach the threshold
+      face_required : no face = gaze and head 0, a missing posture dropped; the face's own score must reach the threshold too
     """
     __members__: typing.ClassVar[dict[str, MissingPolicy]]
     face_required: typing.ClassVar[MissingPolicy]
@@ -496,15 +496,35 @@ class DiscreteHmm:
     def n_symbols(self) -> int:
         ...
 class GestureConfig:
+    angles: str
     ignore_lowering: bool
     thesis_compatible: bool
+    window: str
     def __init__(self) -> None:
         ...
     @property
-    def angles(self) -> None:
+    def filter_beta(self) -> float:
         ...
-    @angles.setter
-    def angles(self, arg1: str) -> None:
+    @filter_beta.setter
+    def filter_beta(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def filter_d_cutoff_hz(self) -> float:
+        ...
+    @filter_d_cutoff_hz.setter
+    def filter_d_cutoff_hz(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def filter_full_confidence(self) -> float:
+        ...
+    @filter_full_confidence.setter
+    def filter_full_confidence(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def filter_min_cutoff_hz(self) -> float:
+        ...
+    @filter_min_cutoff_hz.setter
+    def filter_min_cutoff_hz(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def gate_bw_per_s(self) -> float:
@@ -513,16 +533,46 @@ class GestureConfig:
     def gate_bw_per_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def gate_close_fraction(self) -> float:
+        ...
+    @gate_close_fraction.setter
+    def gate_close_fraction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def gate_px(self) -> float:
         ...
     @gate_px.setter
     def gate_px(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def hold_s(self) -> float:
+        ...
+    @hold_s.setter
+    def hold_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def jump_bw(self) -> float:
+        ...
+    @jump_bw.setter
+    def jump_bw(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def jump_bw_per_s(self) -> float:
+        ...
+    @jump_bw_per_s.setter
+    def jump_bw_per_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def max_frames(self) -> int:
         ...
     @max_frames.setter
     def max_frames(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_gap_s(self) -> float:
+        ...
+    @max_gap_s.setter
+    def max_gap_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def max_gesture_s(self) -> float:
@@ -537,6 +587,12 @@ class GestureConfig:
     def min_loglik_per_symbol(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def min_move_bw(self) -> float:
+        ...
+    @min_move_bw.setter
+    def min_move_bw(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def min_segment_bw(self) -> float:
         ...
     @min_segment_bw.setter
@@ -547,6 +603,12 @@ class GestureConfig:
         ...
     @reject_margin.setter
     def reject_margin(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def speed_span_s(self) -> float:
+        ...
+    @speed_span_s.setter
+    def speed_span_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def split_penalty(self) -> float:
@@ -591,10 +653,10 @@ class GestureConfig:
     def wave_hand_above_shoulder_bw(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
-    def window(self) -> None:
+    def wave_swings(self) -> int:
         ...
-    @window.setter
-    def window(self, arg1: str) -> None:
+    @wave_swings.setter
+    def wave_swings(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def window_frames(self) -> int:
@@ -644,6 +706,11 @@ class GestureStream:
         ...
     def reset(self) -> None:
         ...
+    @property
+    def last_filtered(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        The last frame's joints after filtering (25, 3); missing joints (0, 0, 0).
+        """
     @property
     def peak_buffered_frames(self) -> int:
         ...

@@ -16,7 +16,6 @@ def _cmd(args: argparse.Namespace) -> int:
     from ..live.footage_eval import evaluate_manifest, format_table
     from ..live.robot import RecordingRobot
     from ..live.system import InteractionSystem
-    from ..vision.front_end import _front_end
     from ..vision.sources import still_frames, video_fps, video_frames
 
     intent_cfg = load_config(args.config) if args.config else IntentConfig.for_mode(args.mode)
@@ -27,11 +26,10 @@ def _cmd(args: argparse.Namespace) -> int:
     def make_system():
         return InteractionSystem(args.model, cfg, RecordingRobot())
 
-    def frames_of(item):
-        fe = _front_end(**vision)  # a fresh front end per item: no tracking state carried over
+    def frames_of(item):  # a fresh front end per item (no tracking state carried over), closed at its end
         if item.still:
-            return still_frames(item.source, item.still_s, item.still_fps, front_end=fe), item.still_fps
-        return video_frames(item.source, front_end=fe), video_fps(item.source)
+            return still_frames(item.source, item.still_s, item.still_fps, **vision), item.still_fps
+        return video_frames(item.source, **vision), video_fps(item.source)
 
     results, summary = evaluate_manifest(args.manifest, make_system, frames_of, min_facing_s=args.min_facing,
                                          within_s=args.within)

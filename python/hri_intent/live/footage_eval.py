@@ -161,12 +161,12 @@ def run_item(item: FootageItem, system, frames: Iterable[Frame], fps: float) -> 
     """Feed the frames to the system, recording every event and which person each track is in each frame."""
     run = _Run(fps=fps)
     for f in frames:
-        evs = system.step(f)
+        evs = [dict(e) for e in system.step(f)]  # the events as plain dicts (their JSON lines), plus the frame
         owners = {}
         for pid, st in system.people.items():
             if st.last_t == system.t and st.joints is not None:
                 owners[pid] = _owner(np.asarray(st.joints, float), item.persons, run.frames)
-        run.events.extend({**e.to_dict(), "frame": run.frames} for e in evs)
+        run.events.extend({**e, "frame": run.frames} for e in evs)
         run.owners.append(owners)
         run.frames += 1
     run.events.extend({**e.to_dict(), "frame": run.frames - 1} for e in system.finish())

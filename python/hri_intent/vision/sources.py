@@ -85,11 +85,14 @@ def still_frames(path: str | Path, duration_s: float = 3.0, fps: float = 30.0, s
     img = cv2.imread(str(p))
     if img is None:
         raise RecordingError(f"{p}: not a readable image")
-    fe = front_end or _front_end(**options)
+    fe = front_end or _front_end(**options)  # closed below when made here
     n = max(1, int(round(duration_s * fps)))
     if stats is not None:
         stats.frames += n
-    yield from _run(fe, ((img, i / fps, i) for i in range(n)))
+    try:
+        yield from _run(fe, ((img, i / fps, i) for i in range(n)))
+    finally:
+        _close_own(fe, front_end)
 
 
 def video_fps(path: str | Path, default: float = 30.0) -> float:
