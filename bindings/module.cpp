@@ -4,6 +4,7 @@
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "C++17/Eigen core of hri_intent (rotations, features, classifiers, fusion)";
+  m.attr("__version__") = HRI_INTENT_VERSION;  // pyproject.toml's, via CMakeLists.txt
   py::register_exception<hri_intent::InvalidArgument>(m, "CoreValueError", PyExc_ValueError);
   hri_intent::bind::bind_config(m);
   hri_intent::bind::bind_geometry(m);
@@ -11,4 +12,9 @@ PYBIND11_MODULE(_core, m) {
   hri_intent::bind::bind_intent(m);
   hri_intent::bind::bind_gesture(m);
   hri_intent::bind::bind_pipeline(m);
+#ifndef HRI_INTENT_BENCH_HOOKS
+  // bind_gesture.cpp still defines its hook unconditionally; until it sits in
+  // #ifdef HRI_INTENT_BENCH_HOOKS like bind_intent.cpp's, it is taken out here.
+  if (py::hasattr(m, "_bench_gesture_classify")) py::delattr(m, "_bench_gesture_classify");
+#endif
 }

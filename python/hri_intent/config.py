@@ -303,9 +303,15 @@ def system_config_from_dict(data: dict[str, Any], where: str = "configuration") 
         raise ConfigError(f"{where}: {e}") from None
 
 
+MAX_CONFIG_BYTES = 1024 * 1024
+
+
 def _read_toml(path: str | Path) -> dict[str, Any]:
     p = Path(path)
     try:
+        size = p.stat().st_size
+        if size > MAX_CONFIG_BYTES:
+            raise ConfigError(f"{p}: {size} bytes, more than a configuration's limit of {MAX_CONFIG_BYTES}")
         return tomllib.loads(p.read_text(encoding="utf-8"))
     except FileNotFoundError:
         raise ConfigError(f"configuration file not found: {p}") from None
@@ -313,6 +319,8 @@ def _read_toml(path: str | Path) -> dict[str, Any]:
         raise ConfigError(f"configuration file is a folder: {p}") from None
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as e:
         raise ConfigError(f"{p}: not valid TOML: {e}") from None
+    except RecursionError:  # tomllib recurses per nested array / inline table
+        raise ConfigError(f"{p}: not valid TOML: nested too deeply") from None
 
 
 def load_system_config(path: str | Path) -> SystemConfig:

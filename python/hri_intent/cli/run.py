@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import logging
 import sys
 import warnings
 from pathlib import Path
@@ -42,6 +43,9 @@ class _DeprecatedAlias(argparse.Action):
         setattr(namespace, self.dest, values)
 
 
+log = logging.getLogger("hri_intent")
+
+
 def _add_run_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--events", type=Path, help="write the JSON-lines events here instead of stdout")
     p.add_argument("--robot", choices=("console", "none"), default="console", help="robot backend (console logs to stderr)")
@@ -55,7 +59,7 @@ def _add_run_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--fps", type=float, default=30.0, help="frame rate of an OpenPose or image folder (no timestamps there)")
     p.add_argument("--save-video", type=Path, help="write the annotated frames to this video (needs the vision extra)")
     p.add_argument("--show", action="store_true", help="show the annotated frames in a window (needs a display)")
-    p.add_argument("--no-progress", action="store_true", help="no progress line on stderr")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr (drawn only on a terminal)")
     o = p.add_argument_group("overrides of the configuration file (default: its value, else the built-in default)")
     o.add_argument("--gate", choices=("intent", "open"), help="open: analyse gestures of everybody seen, whatever their intent")
     o.add_argument("--unseen", type=float, help="seconds unseen before a person has left (the id retires)")
@@ -90,16 +94,18 @@ def system_config_from_args(args: argparse.Namespace) -> SystemConfig:
 def _cmd_run(args: argparse.Namespace) -> int:
     from ..io.sources import open_source
     from ..live.robot import ConsoleRobot, RecordingRobot
-    from ..live.runner import Progress, run_system
+    from ..live.annotate import check_video_outputs
+    from ..live.runner import run_system
+    from ..progress import ProgressBar
     from ..live.system import InteractionSystem
     from ..observations import SourceStats
 
+    check_video_outputs(args.save_video, args.show)  # before the first frame, not after it
     source = args.source
     if source is None:  # demo
         source = str(Path(__file__).resolve().parents[1] / "data" / "demo_recording.csv")
-        print(f"hri-intent {__version__} demo: the whole system on {Path(source).name} (real thesis recordings, one "
-              "after another: a right wave, a right handshake, a left wave, bows); events on stdout, robot on stderr",
-              file=sys.stderr)
+        log.info(f"hri-intent {__version__} demo: the whole system on {Path(source).name} (real thesis recordings, one "
+                 "after another: a right wave, a right handshake, a left wave, bows); events on stdout, robot on stderr")
     cfg = system_config_from_args(args)
     robot = ConsoleRobot() if args.robot == "console" else RecordingRobot()
     system = InteractionSystem(args.model, cfg, robot)
@@ -115,29 +121,29 @@ def _cmd_run(args: argparse.Namespace) -> int:
                                  stats=stats, **vision)
         with opened as frames:
             sinks = ros.make_sinks(args, frames, live=source.isdigit() or source.startswith("ros:"))
-            progress = None if args.no_progress or not sys.stderr.isatty() else Progress(sys.stderr)
+            progress = None if args.no_progress else ProgressBar(lambda: stats.total_frames, "frames")
             summary = run_system(system, frames, out, progress=progress, save_video=args.save_video, show=args.show,
                                  sinks=sinks)
     finally:
         if args.events:
             out.close()
     skipped = len(stats.skipped)
-    print(f"{summary['frames']} frames in {summary['wall_s']:.2f} s ({summary['fps']:.1f} FPS); "
-          f"{summary['events']} events, {summary['gestures']} gestures, {summary['robot_actions']} robot actions; "
-          f"{skipped} unreadable, {stats.dropped} dropped, {system.skipped_frames} out-of-order frames skipped"
-          + (f", {stats.faces_failed} failed OpenFace rows" if stats.faces_failed else ""), file=sys.stderr)
+    log.info(f"{summary['frames']} frames in {summary['wall_s']:.2f} s ({summary['fps']:.1f} FPS); "
+             f"{summary['events']} events, {summary['gestures']} gestures, {summary['robot_actions']} robot actions; "
+             f"{skipped} unreadable, {stats.dropped} dropped, {system.skipped_frames} out-of-order frames skipped"
+             + (f", {stats.faces_failed} failed OpenFace rows" if stats.faces_failed else ""))
     for e in stats.skipped[:20]:
-        print(f"hri-intent: skipped {e}", file=sys.stderr)
+        log.warning(f"skipped {e}")
     return 0
 
 
-def add_parser(sub: argparse._SubParsersAction) -> None:
+def add_parser(sub: argparse._SubParsersAction) -> dict[str, argparse.ArgumentParser]:
     r = sub.add_parser("run", help="the whole system on a source: people, intent, gestures, robot behaviour")
     _add_run_arguments(r)
     r.add_argument("--source", required=True, help="camera index, video file, image folder, OpenPose JSON folder, thesis CSV, "
                    "ros:/image_topic or bag.mcap:/image_topic")
     r.set_defaults(fn=_cmd_run)
-
     dm = sub.add_parser("demo", help="the whole system on the bundled recording (offline, no arguments)")
     _add_run_arguments(dm)
     dm.set_defaults(fn=_cmd_run, source=None)
+    return {"run": r, "demo": dm}

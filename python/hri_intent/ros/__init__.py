@@ -20,11 +20,14 @@ import argparse
 from pathlib import Path
 from typing import Any, Iterable
 
+from ..extras import ExtraUnavailable
+
 __all__ = ["RosUnavailable", "add_arguments", "is_source", "open_source", "make_sinks"]
 
 
-class RosUnavailable(RuntimeError):
-    """ROS 1 (rospy), a ROS master or the mcap extra is missing, or a topic does not fit."""
+class RosUnavailable(ExtraUnavailable):
+    """ROS 1 (Debian's rospy) or the mcap extra is not installed, or no ROS
+    master answers: the command cannot run here (a one-line error, exit 2)."""
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:

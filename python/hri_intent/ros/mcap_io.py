@@ -9,7 +9,7 @@ it. A message's log time is its stamp (ns since the epoch).
 
 from __future__ import annotations
 
-import sys
+import logging
 from pathlib import Path
 from typing import Any, Callable, Iterator
 
@@ -22,6 +22,8 @@ from .images import (camera_info_topic, camera_matrix_from_info, close_front_end
 from .messages import ros2_msgdef
 from .sink import MessageSink
 from .topics import Message
+
+log = logging.getLogger("hri_intent")
 
 __all__ = ["McapSink", "read_messages", "BagImageSource", "ros2_name"]
 
@@ -70,7 +72,7 @@ class McapSink(MessageSink):
     def close(self) -> None:
         self._writer.finish()
         self._file.close()
-        print(f"hri-intent: wrote {self.path}: {self.summary()}", file=sys.stderr)
+        log.info(f"wrote {self.path}: {self.summary()}")
 
 
 def read_messages(path: str | Path, topics: list[str] | None = None) -> Iterator[tuple[str, str, int, Any]]:

@@ -14,7 +14,7 @@ end (unregistered) when the id retires.
 
 from __future__ import annotations
 
-import sys
+import logging
 import threading
 import time
 import warnings
@@ -22,12 +22,14 @@ from typing import Any, Callable, Iterator
 
 import numpy as np
 
-from ..observations import FrameSource
+from ..observations import FrameSource, RecordingError
 from . import RosUnavailable
 from .images import (camera_info_topic, camera_matrix_from_info, close_front_end, front_end_frames, image_to_bgr,
                      set_intrinsics)
 from .sink import MessageSink
 from .topics import EVENTS_TOPIC, INTENT_TOPIC, TF_TOPIC, TRACKED_TOPICS, Message, person_id
+
+log = logging.getLogger("hri_intent")
 
 __all__ = ["init_node", "to_ros1", "Ros1Sink", "RosImageSource"]
 
@@ -123,8 +125,7 @@ class Ros1Sink(MessageSink):
                 break
             time.sleep(0.05)
         if missing:
-            print(f"hri-intent: ROS subscribers of {', '.join(missing)} did not connect in {timeout_s:.0f} s",
-                  file=sys.stderr)
+            log.warning(f"ROS subscribers of {', '.join(missing)} did not connect in {timeout_s:.0f} s")
 
     def write(self, message: Message, t_ns: int) -> None:
         if self._rospy.is_shutdown():
@@ -141,7 +142,7 @@ class Ros1Sink(MessageSink):
             pub.unregister()
         self._pubs.clear()
         self._rospy.signal_shutdown("hri-intent finished")
-        print(f"hri-intent: ROS node {self._rospy.get_name()}: published {self.summary()}", file=sys.stderr)
+        log.info(f"ROS node {self._rospy.get_name()}: published {self.summary()}")
 
 
 class RosImageSource(FrameSource):
@@ -168,7 +169,7 @@ class RosImageSource(FrameSource):
         msg_type, _, _ = rostopic.get_topic_type(topic, blocking=False)
         cls = CompressedImage if msg_type == "sensor_msgs/CompressedImage" else Image
         if msg_type not in (None, "sensor_msgs/Image", "sensor_msgs/CompressedImage"):
-            raise RosUnavailable(f"{topic} carries {msg_type}, not sensor_msgs/Image or CompressedImage")
+            raise RecordingError(f"{topic} carries {msg_type}, not sensor_msgs/Image or CompressedImage")
         self._cond = threading.Condition()
         self._slot: Any = None
         self._subs = [rospy.Subscriber(topic, cls, self._on_image, queue_size=1),
@@ -190,7 +191,7 @@ class RosImageSource(FrameSource):
 
     def _images(self) -> Iterator[tuple[np.ndarray, float, int]]:
         i, last = 0, None
-        print(f"hri-intent: waiting for images on {self.topic}", file=sys.stderr)
+        log.info(f"waiting for images on {self.topic}")
         while not self._rospy.is_shutdown():
             with self._cond:
                 if self._slot is None:
