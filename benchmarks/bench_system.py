@@ -140,7 +140,7 @@ def _latency(quick: bool) -> list[dict]:
 def _live(quick: bool) -> list[dict]:
     try:
         import cv2
-        from hri_intent.vision import MediaPipeFrontEnd, ParallelFrontEnd, video_frames
+        from hri_intent.vision import MediaPipeFrontEnd, video_frames
         from skimage import data
     except ImportError:
         return [{"name": "live_frame", "ours_us": None, "reference_us": None, "ratio": None,
@@ -155,7 +155,7 @@ def _live(quick: bool) -> list[dict]:
             w.write(img)
         w.release()
         for workers in (1, 2):
-            fe = MediaPipeFrontEnd(max_people=1) if workers == 1 else ParallelFrontEnd(2, max_people=1)
+            fe = MediaPipeFrontEnd(max_people=1, workers=workers)
             s = InteractionSystem(robot=RecordingRobot())
             sys_us = []
             t0 = time.perf_counter()
@@ -168,11 +168,47 @@ def _live(quick: bool) -> list[dict]:
             name = "live_frame" if workers == 2 else "live_frame_one_worker"
             rows.append({"name": name, "ours_us": total, "reference_us": None, "ratio": None,
                          "reference": f"MediaPipe front end ({workers} worker{'s' if workers > 1 else ''}) + system, 640x480 video, "
-                                      f"{1e6 / total:.1f} FPS wall; per frame (CPU side): face mesh {ms['face_mesh']:.1f} ms, "
-                                      f"pose {ms['pose']:.1f} ms, geometry {ms['geometry']:.2f} ms, "
+                                      f"{1e6 / total:.1f} FPS wall; per frame: graphs {ms['graphs']:.1f} ms, "
+                                      f"geometry {ms['geometry']:.2f} ms, "
                                       f"system {statistics.median(sys_us) / 1e3:.2f} ms"})
-            if workers == 2:
-                fe.close()
+            fe.close()
+    rows.extend(_live_people(img, n))
+    return rows
+
+
+def _live_people(img, n: int) -> list[dict]:
+    """CPU time per frame with 1, 2 and 4 people (the astronaut tiled), 2 workers: the cost of an extra person."""
+    import cv2
+    from hri_intent.vision import MediaPipeFrontEnd
+
+    def tiled(k: int, side: int) -> np.ndarray:  # k undistorted astronauts of side x side px on a grey 640x480 frame
+        canvas = np.full((480, 640, 3), 128, np.uint8)
+        tile = cv2.resize(img, (side, side))
+        per_row = 640 // side
+        for i in range(k):
+            y, x = (i // per_row) * side + (480 - side * ((k - 1) // per_row + 1)) // 2, (i % per_row) * side
+            canvas[y:y + side, x:x + side] = tile if i % 2 == 0 else tile[:, ::-1]
+        return canvas
+
+    scenes = {1: img, 2: tiled(2, 320), 4: tiled(4, 240)}
+    rows, base = [], None
+    for people, scene in scenes.items():
+        scene = np.ascontiguousarray(scene)
+        fe = MediaPipeFrontEnd(max_people=max(people, 2), workers=2)
+        s = InteractionSystem(robot=RecordingRobot())
+        c0, t0 = time.process_time(), time.perf_counter()
+        found = 0
+        for i in range(n):
+            f = fe.process(scene, i / 30, i)
+            found += sum(p.face is not None for p in f.people)
+            s.step(f)
+        cpu = (time.process_time() - c0) / n * 1e6
+        wall = (time.perf_counter() - t0) / n * 1e6
+        fe.close()
+        base = base or cpu
+        rows.append({"name": f"live_cpu_{people}_people", "ours_us": cpu, "reference_us": base, "ratio": cpu / base,
+                     "reference": f"CPU time per 640x480 frame, {people} astronaut(s) tiled ({found / n:.1f} faces found "
+                                  f"per frame), 2 workers, reference = 1 person; wall {wall / 1e3:.1f} ms ({1e6 / wall:.1f} FPS)"})
     return rows
 
 

@@ -18,7 +18,9 @@ void bind_config(py::module_& m) {
       .value("shoulder_width_ratio", PostureFeature::ShoulderWidthRatio, "shoulder width / torso length");
   py::enum_<MissingPolicy>(m, "MissingPolicy", "What an unmeasured modality contributes to the fusion")
       .value("renormalize", MissingPolicy::Renormalize, "the weighted mean of the measured modalities")
-      .value("zero", MissingPolicy::CountAsZero, "score the missing modality 0");
+      .value("zero", MissingPolicy::CountAsZero, "score the missing modality 0")
+      .value("face_required", MissingPolicy::FaceRequired,
+             "gaze and head missing score 0 and the face's own score must reach the threshold");
   py::enum_<Engagement::State>(m, "EngagementState", "A person's engagement state (ROS4HRI's names)")
       .value("unknown", Engagement::kUnknown)
       .value("disengaged", Engagement::kDisengaged)

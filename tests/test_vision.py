@@ -183,18 +183,21 @@ def test_two_people_side_by_side_get_two_stable_ids():
     assert not any(e["type"] == "person_left" for e in events)
 
 
-def test_parallel_front_end_keeps_the_order_and_the_people(astronaut_videos):
-    from hri_intent.vision import ParallelFrontEnd
-
-    fe = ParallelFrontEnd(2, max_people=1)
-    try:
-        frames = list(video_frames(astronaut_videos["photo"], front_end=fe))
-    finally:
-        fe.close()
-    assert [f.index for f in frames] == list(range(45))
-    assert all(np.diff([f.t_s for f in frames]) > 0)
-    assert all(len(f.people) == 1 and f.people[0].face is not None for f in frames[5:])
-    assert fe.times.frames == 45
+def test_workers_run_one_frame_side_by_side_and_change_nothing(astronaut_videos):
+    """--workers 1 and 2: the same frames, people and events (each graph sees every frame in order)."""
+    runs = []
+    for workers in (1, 2):
+        fe = MediaPipeFrontEnd(max_people=1, workers=workers)
+        try:
+            frames = list(video_frames(astronaut_videos["photo"], front_end=fe))
+        finally:
+            fe.close()
+        assert [f.index for f in frames] == list(range(45)) and fe.times.frames == 45
+        s = InteractionSystem(robot=RecordingRobot())
+        events = [e for f in frames for e in s.step(f)] + s.finish()
+        runs.append((np.array([p.joints for f in frames for p in f.people]), events))
+    assert np.array_equal(runs[0][0], runs[1][0])
+    assert runs[0][1] == runs[1][1] and any(e["type"] == "intent_changed" and e["intent"] for e in runs[0][1])
 
 
 def test_live_source_drops_frames_instead_of_queueing(astronaut_videos):
@@ -224,3 +227,20 @@ def test_image_folder_source(tmp_path):
     frames = list(open_source(tmp_path, fps=10, stats=stats, max_people=1))
     assert [f.t_s for f in frames] == [0.0, 0.1, 0.2, 0.3] and len(stats.skipped) == 1
     assert all(len(f.people) == 1 for f in frames[1:])
+
+
+def test_saved_video_keeps_the_sources_rate(tmp_path):
+    from hri_intent.cli import main
+    from skimage import data
+
+    img = cv2.cvtColor(data.astronaut(), cv2.COLOR_RGB2BGR)
+    src = tmp_path / "src.mp4"
+    w = cv2.VideoWriter(str(src), cv2.VideoWriter_fourcc(*"mp4v"), 25, (img.shape[1], img.shape[0]))
+    for _ in range(40):
+        w.write(img)
+    w.release()
+    assert main(["run", "--source", str(src), "--events", str(tmp_path / "ev.jsonl"), "--no-progress",
+                 "--robot", "none", "--save-video", str(tmp_path / "out.mp4")]) == 0
+    cap = cv2.VideoCapture(str(tmp_path / "out.mp4"))
+    assert cap.get(cv2.CAP_PROP_FPS) == pytest.approx(25.0)
+    assert int(cap.get(cv2.CAP_PROP_FRAME_COUNT)) == 40

@@ -2,10 +2,13 @@
 C++17/Eigen core of hri_intent (rotations, features, classifiers, fusion)
 """
 from __future__ import annotations
+
 import collections.abc
+import typing
+
 import numpy
 import numpy.typing
-import typing
+
 __all__: list[str] = ['Alignment', 'BayesThreshold', 'CoreValueError', 'DiscreteHmm', 'Engagement', 'EngagementParams', 'EngagementState', 'FusionConfig', 'GestureClassifier', 'GestureConfig', 'GestureStream', 'HeadRepresentation', 'IntentModel', 'KnnClassifier', 'MEASURED_GAZE', 'MEASURED_HEAD', 'MEASURED_POSTURE', 'MissingPolicy', 'PART_LEFT_ARM', 'PART_RIGHT_ARM', 'PART_TRUNK', 'PeopleBatch', 'Pipeline', 'PipelineConfig', 'PostureFeature', 'SvcClassifier', 'axis_angle_to_matrix', 'euler_from_matrix_thesis', 'face_direction_angles', 'face_direction_angles_from_thesis', 'face_forward', 'fuse_scores', 'gaze_point', 'gaze_score', 'local_maxima', 'local_minima', 'look_at_alignment', 'matrix_to_axis_angle', 'openface_angles_from_rotation', 'openface_rotation', 'openface_to_thesis_orientation', 'quaternion_to_matrix', 'rot_x', 'rot_y', 'rot_z', 'segment_angles', 'segments_from_extrema', 'shoulder_width_px', 'shoulder_width_ratio', 'smooth_centered', 'smooth_cookbook', 'thesis_alignment', 'thesis_head_angles', 'thesis_head_angles_openface', 'vector_isa', 'window_weights']
 class CoreValueError(ValueError):
     pass

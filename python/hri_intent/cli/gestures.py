@@ -16,8 +16,8 @@ log = logging.getLogger("hri_intent")
 
 def _load_people(path: Path, fps: float) -> tuple[dict[int, tuple[np.ndarray, np.ndarray]], list[str]]:
     from ..io.openpose import read_openpose_folder
-    from ..live.tracker import track_people
     from ..io.recordings import read_thesis_recording
+    from ..live.tracker import track_people
 
     if path.is_dir():
         frames, errors = read_openpose_folder(path, fps=fps, on_error="skip")

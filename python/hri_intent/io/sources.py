@@ -19,8 +19,16 @@ from typing import Iterator
 
 import numpy as np
 
-from ..observations import (IMAGE_SUFFIXES, THESIS_IMAGE_SIZE, VIDEO_SUFFIXES, Frame, FrameSource, PersonObservation,
-                            RecordingError, SourceStats)
+from ..observations import (
+    IMAGE_SUFFIXES,
+    THESIS_IMAGE_SIZE,
+    VIDEO_SUFFIXES,
+    Frame,
+    FrameSource,
+    PersonObservation,
+    RecordingError,
+    SourceStats,
+)
 from .openface import OpenFaceRow, read_openface_csv
 from .openpose import read_openpose_folder
 from .recordings import read_thesis_recording
@@ -102,7 +110,8 @@ def openpose_frames(folder: str | Path, fps: float = 30.0, openface_csv: str | P
         if stats is not None:
             stats.frames += 1
         people = [j for j in f.people if _present(j)]
-        yield Frame(f.t, image_size, tuple(_attach_face(people, faces.get(f.index + 1), fx, image_size)), f.index)
+        yield Frame(f.t, image_size, tuple(_attach_face(people, faces.get(f.index + 1), fx, image_size)), f.index,
+                    face_channel=openface_csv is not None)
 
 
 def open_source(spec: str | Path, *, fps: float = 30.0, openface_csv: str | Path | None = None,
