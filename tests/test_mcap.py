@@ -25,6 +25,7 @@ from hri_intent.ros.messages import ros2_msgdef  # noqa: E402
 from hri_intent.ros.topics import Message  # noqa: E402
 
 DEMO_FRAMES = 678  # rows of the bundled demo recording
+DEMO_GESTURES = ["wave_right", "handshake_right", "wave_left", "bow"]  # what the demo finds (README: CLI)
 
 
 def _decoded(path: Path, topics=None):
@@ -45,7 +46,8 @@ def test_demo_events_decode_to_the_events_lines(demo_bag):
     bag, lines = demo_bag
     got = _decoded(bag, ["/hri_intent/events"])
     assert [d.data for _, _, _, d in got] == lines
-    assert sum(json.loads(x)["type"] == "gesture" for x in lines) == 5
+    gestures = [json.loads(x)["label"] for x in lines if json.loads(x)["type"] == "gesture"]
+    assert gestures == DEMO_GESTURES
     for schema, channel, message, _ in got:
         assert schema.name == "std_msgs/msg/String" and schema.encoding == "ros2msg"
         assert channel.message_encoding == "cdr"

@@ -185,7 +185,7 @@ def test_demo_fast_delivers_its_events_and_ros4hri_topics(ros_env, tmp_path):
     lines = events.read_text().splitlines()
     assert got["/hri_intent/events"]["data"] == lines  # every event, in order, as --events wrote it
     gestures = [json.loads(x)["label"] for x in got["/hri_intent/events"]["data"] if json.loads(x)["type"] == "gesture"]
-    assert len(gestures) == 5
+    assert gestures == ["wave_right", "handshake_right", "wave_left", "bow"]  # the demo's (README: CLI)
     persons = got["/humans/persons/tracked"]
     assert persons["type"] == "hri_msgs/IdsList" and persons["md5sum"] == UPSTREAM_MD5["hri_msgs/IdsList"]
     assert persons["count"] == DEMO_FRAMES and got["/humans/bodies/tracked"]["count"] == DEMO_FRAMES
