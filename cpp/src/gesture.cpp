@@ -75,12 +75,12 @@ double body_scale_px(const double* j) {
 
 GestureClassifier::GestureClassifier(Classifier seg, std::vector<DiscreteHmm> models, int none, int end_symbol,
                                      GestureConfig cfg, std::vector<HighHandRule> rules)
-    : seg_(std::move(seg)), models_(std::move(models)), bank_(models_), none_(none), end_symbol_(end_symbol), cfg_(cfg),
+    : seg_(std::move(seg)), bank_(models), none_(none), end_symbol_(end_symbol), cfg_(cfg),
       rules_(std::move(rules)) {
   // bank_ has checked the HMMs: at least one, all over the same symbols
   if (classifier_n_features(seg_) != 5) throw InvalidArgument("segment classifier must take the 5 segment angles");
-  if (none_ < -1 || none_ >= static_cast<int>(models_.size())) throw InvalidArgument("no-gesture model index out of range");
-  const int symbols = models_[0].n_symbols();
+  if (none_ < -1 || none_ >= bank_.n_models()) throw InvalidArgument("no-gesture model index out of range");
+  const int symbols = bank_.n_symbols();
   for (int c : classifier_classes(seg_))
     if (c < 0 || c >= symbols) throw InvalidArgument("segment label " + std::to_string(c) + " is not an HMM symbol");
   if (end_symbol_ >= symbols) throw InvalidArgument("end symbol is not an HMM symbol");
@@ -241,7 +241,7 @@ GestureResult GestureClassifier::classify_labels(const std::vector<int>& labels)
   }
   if (obs.empty()) return r;
   if (end_symbol_ >= 0) obs.push_back(end_symbol_);
-  r.log_likelihoods.resize(models_.size());
+  r.log_likelihoods.resize(bank_.n_models());
   bank_.log_likelihoods(obs.data(), static_cast<int>(obs.size()), r.log_likelihoods.data());
   int best = -1, second = -1;
   for (int m = 0; m < n_models(); ++m) {

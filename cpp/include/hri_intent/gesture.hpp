@@ -126,7 +126,7 @@ class GestureClassifier {
                     int end_symbol, GestureConfig config, std::vector<HighHandRule> high_hand_rules = {});
 
   const GestureConfig& config() const { return cfg_; }
-  int n_models() const { return static_cast<int>(models_.size()); }
+  int n_models() const { return bank_.n_models(); }
 
   /// The segments of a finished gesture (frames in time order). With
   /// `complete_only` (a movement still going on), segments that end where the
@@ -153,8 +153,7 @@ class GestureClassifier {
   GestureResult decide(std::vector<GestureSegment> segs, const std::vector<BodyFrame>& frames) const;
   void apply_high_hand_rules(GestureResult& r, const std::vector<BodyFrame>& frames, int first, int last) const;
   Classifier seg_;
-  std::vector<DiscreteHmm> models_;
-  HmmBank bank_;  // models_ laid out for scoring all at once
+  HmmBank bank_;  // the gesture HMMs, laid out for scoring all at once
   int none_;
   int end_symbol_;
   GestureConfig cfg_;
