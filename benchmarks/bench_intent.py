@@ -98,11 +98,18 @@ def run(quick: bool) -> list[dict]:
             add(f"intent_per_person_frame{mode}", core, ref_frame,
                 f"thesis-style Python frame (scipy rotations + sklearn predict_proba), 1 person; ours timed in C++ "
                 f"({'default' if not mode else 'thesis'} mode: features, SVM/KNN scores, fusion)")
-        add("intent_per_person_frame_python_call", median_us(lambda: det.score_arrays(*one), number, repeat), ref_frame,
+        # one frame's arrays into a PeopleBatch (checked once) and scored: the per-frame work of a Python caller
+        fields = ("face_present", "head_position_m", "head_rotation", "gaze_left", "gaze_right", "eyes_valid", "joints",
+                  "body_present")
+
+        def batch(arrays):
+            return _core.PeopleBatch(**dict(zip(fields, arrays)))
+
+        add("intent_per_person_frame_python_call", median_us(lambda: det.score_arrays(batch(one)), number, repeat), ref_frame,
             "the same; ours through one Python call (thesis mode)")
         n = 16
         many = tuple(np.repeat(a, n, axis=0) for a in one)
-        add("intent_per_person_frame_batch16", median_us(lambda: det.score_arrays(*many), number, repeat), ref_frame * n,
+        add("intent_per_person_frame_batch16", median_us(lambda: det.score_arrays(batch(many)), number, repeat), ref_frame * n,
             "the same Python frame, 16 people", per=n)
     return rows
 
