@@ -139,14 +139,7 @@ class IntentConfig:
             raise ConfigError(f"unknown configuration keys: {sorted(unknown)}")
         kwargs: dict[str, Any] = {"mode": mode}
         for name, cls in sections.items():
-            sub = data.get(name, {})
-            if not isinstance(sub, dict):
-                raise ConfigError(f"[{name}] must be a table")
-            known = {f.name for f in dataclasses.fields(cls)}
-            bad = set(sub) - known
-            if bad:
-                raise ConfigError(f"unknown keys in [{name}]: {sorted(bad)} (known: {sorted(known)})")
-            kwargs[name] = dataclasses.replace(getattr(base, name), **sub)
+            kwargs[name] = _section(cls, getattr(base, name), data.get(name, {}), name)
         return IntentConfig(**kwargs).validate()
 
 
