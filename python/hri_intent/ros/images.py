@@ -13,10 +13,10 @@ from typing import Any, Iterator, Sequence
 
 import numpy as np
 
-from ..observations import RecordingError
+from ..observations import FrameSource, RecordingError
 
 __all__ = ["camera_info_topic", "image_to_bgr", "camera_matrix_from_info", "make_front_end", "set_intrinsics",
-           "front_end_frames", "close_front_end"]
+           "front_end_frames", "close_front_end", "FrontEndImageSource"]
 
 # sensor_msgs/image_encodings with 8-bit channels: channels and the order that
 # turns them into BGR.
@@ -89,3 +89,38 @@ def close_front_end(front_end: Any) -> None:
     close = getattr(front_end, "close", None)
     if close is not None:
         close()
+
+
+class FrontEndImageSource(FrameSource):
+    """ROS images through a front end into frames: the lifecycle the bag and the
+    topic sources share. A subclass yields (BGR image, t_s, index) from
+    ``_images`` and lets go of what it holds (subscribers) in
+    ``_release_source``; the front end is closed once, when the frames run out
+    or at ``close()`` (also when never iterated), whichever comes first."""
+
+    def __init__(self, front_end: Any):
+        self.front_end = front_end
+        self._released = False
+        super().__init__(self._run())
+
+    def _images(self) -> Iterator[tuple[np.ndarray, float, int]]:
+        raise NotImplementedError
+
+    def _release_source(self) -> None:
+        """What the subclass holds beside the front end (nothing by default)."""
+
+    def _run(self) -> Iterator[Any]:
+        try:
+            yield from front_end_frames(self.front_end, self._images())
+        finally:
+            self._release()
+
+    def _release(self) -> None:
+        if not self._released:
+            self._released = True
+            self._release_source()
+            close_front_end(self.front_end)
+
+    def close(self) -> None:
+        super().close()
+        self._release()

@@ -16,9 +16,8 @@ from typing import Any, Callable, Iterator
 import numpy as np
 
 from . import RosUnavailable
-from ..observations import FrameSource, RecordingError
-from .images import (camera_info_topic, camera_matrix_from_info, close_front_end, front_end_frames, image_to_bgr,
-                     set_intrinsics)
+from ..observations import RecordingError
+from .images import FrontEndImageSource, camera_info_topic, camera_matrix_from_info, image_to_bgr, set_intrinsics
 from .messages import ros2_msgdef
 from .sink import MessageSink
 from .topics import Message
@@ -112,7 +111,7 @@ def _topics(path: Path) -> dict[str, str]:
             for c in summary.channels.values()}
 
 
-class BagImageSource(FrameSource):
+class BagImageSource(FrontEndImageSource):
     """The images of one topic of a ROS 2 bag (MCAP) through a front end (made
     by ``make_front_end``) into frames; the intrinsics from the bag's CameraInfo beside the images
     (``.../camera_info``) when it has one. Time: the messages' log times,
@@ -135,31 +134,14 @@ class BagImageSource(FrameSource):
                 self.K = camera_matrix_from_info(info.k)
                 break
         self.origin_s: float | None = None
-        self.front_end = make_front_end()  # once the bag is known to be readable
-        self._released = False
-        super().__init__(self._frames())
+        super().__init__(make_front_end())  # once the bag is known to be readable
 
     def _images(self) -> Iterator[tuple[np.ndarray, float, int]]:
+        if self.K is not None:
+            set_intrinsics(self.front_end, self.K)
         for i, (_, _, log_ns, msg) in enumerate(read_messages(self.path, [self.topic])):
             if self.origin_s is None:
                 self.origin_s = log_ns / 1e9
             if self.stats is not None:
                 self.stats.frames += 1
             yield image_to_bgr(msg), log_ns / 1e9 - self.origin_s, i
-
-    def _frames(self) -> Iterator[Any]:
-        if self.K is not None:
-            set_intrinsics(self.front_end, self.K)
-        try:
-            yield from front_end_frames(self.front_end, self._images())
-        finally:
-            self._release()
-
-    def _release(self) -> None:
-        if not self._released:
-            self._released = True
-            close_front_end(self.front_end)
-
-    def close(self) -> None:
-        super().close()
-        self._release()  # also when never iterated

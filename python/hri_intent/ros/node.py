@@ -22,10 +22,9 @@ from typing import Any, Callable, Iterator
 
 import numpy as np
 
-from ..observations import FrameSource, RecordingError
+from ..observations import RecordingError
 from . import RosUnavailable
-from .images import (camera_info_topic, camera_matrix_from_info, close_front_end, front_end_frames, image_to_bgr,
-                     set_intrinsics)
+from .images import FrontEndImageSource, camera_info_topic, camera_matrix_from_info, image_to_bgr, set_intrinsics
 from .sink import MessageSink
 from .topics import EVENTS_TOPIC, INTENT_TOPIC, TF_TOPIC, TRACKED_TOPICS, Message, person_id
 
@@ -145,7 +144,7 @@ class Ros1Sink(MessageSink):
         log.info(f"ROS node {self._rospy.get_name()}: published {self.summary()}")
 
 
-class RosImageSource(FrameSource):
+class RosImageSource(FrontEndImageSource):
     """Images of a ROS 1 topic (sensor_msgs/Image or CompressedImage, the
     master tells which) through a front end (made by ``make_front_end``) into frames.
 
@@ -175,9 +174,7 @@ class RosImageSource(FrameSource):
         self._subs = [rospy.Subscriber(topic, cls, self._on_image, queue_size=1),
                       rospy.Subscriber(camera_info_topic(topic), CameraInfo, self._on_info, queue_size=1)]
         self._rospy = rospy
-        self.front_end = make_front_end()
-        self._released = False
-        super().__init__(self._frames())
+        super().__init__(make_front_end())
 
     def _on_info(self, msg: Any) -> None:
         self.K = camera_matrix_from_info(msg.K)
@@ -212,20 +209,7 @@ class RosImageSource(FrameSource):
             yield image_to_bgr(msg), t_abs - self.origin_s, i
             i += 1
 
-    def _frames(self) -> Iterator[Any]:
-        try:
-            yield from front_end_frames(self.front_end, self._images())
-        finally:
-            self._release()
-
-    def _release(self) -> None:
-        if not self._released:
-            self._released = True
-            for s in self._subs:
-                s.unregister()
-            close_front_end(self.front_end)
-
-    def close(self) -> None:
-        super().close()
-        self._release()  # also when never iterated
+    def _release_source(self) -> None:
+        for s in self._subs:
+            s.unregister()
 
