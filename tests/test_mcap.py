@@ -136,14 +136,8 @@ def test_cdr_bytes_match_a_hand_encoding():
 
 # ------------------------------------------------------------------ bags as sources
 
-IMAGE_MSGDEF = """std_msgs/Header header
-uint32 height
-uint32 width
-string encoding
-uint8 is_bigendian
-uint32 step
-uint8[] data
-================================================================================
+# the Header and Time definitions every message definition below ends with
+HEADER_MSGDEFS = """================================================================================
 MSG: std_msgs/Header
 builtin_interfaces/Time stamp
 string frame_id
@@ -152,6 +146,14 @@ MSG: builtin_interfaces/Time
 int32 sec
 uint32 nanosec
 """
+IMAGE_MSGDEF = """std_msgs/Header header
+uint32 height
+uint32 width
+string encoding
+uint8 is_bigendian
+uint32 step
+uint8[] data
+""" + HEADER_MSGDEFS
 CAMERA_INFO_MSGDEF = """std_msgs/Header header
 uint32 height
 uint32 width
@@ -170,15 +172,7 @@ uint32 y_offset
 uint32 height
 uint32 width
 bool do_rectify
-================================================================================
-MSG: std_msgs/Header
-builtin_interfaces/Time stamp
-string frame_id
-================================================================================
-MSG: builtin_interfaces/Time
-int32 sec
-uint32 nanosec
-"""
+""" + HEADER_MSGDEFS
 K = [[500.0, 0, 256], [0, 510.0, 256], [0, 0, 1]]
 
 
