@@ -112,6 +112,16 @@ void bind_pipeline(py::module_& m) {
              p.finish(evs);
              return events_list(evs);
            })
+      .def("leave",
+           [](Pipeline& p, double t, const IArray& ids) {
+             require(ids.ndim() == 1, "ids: expected shape (n,)");
+             std::vector<PipelineEvent> evs;
+             for (py::ssize_t i = 0; i < ids.shape(0); ++i) p.leave(t, ids.data()[i], evs);
+             return events_list(evs);
+           },
+           py::arg("t"), py::arg("ids"),
+           "These people have left at t (s), whatever person_unseen_s says (a scene cut): person_left events; "
+           "ids not active are ignored.")
       .def("engagement", [](const Pipeline& p, int id) -> py::object {
              const Engagement* e = p.engagement(id);
              if (e == nullptr) return py::none();

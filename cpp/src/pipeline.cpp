@@ -119,6 +119,15 @@ void Pipeline::step(double t, const PersonInput* people, int n, std::vector<Inte
   }
 }
 
+bool Pipeline::leave(double t, int id, std::vector<PipelineEvent>& out) {
+  Slot* s = find(id);
+  if (s == nullptr) return false;
+  out.push_back(PipelineEvent{PipelineEvent::kLeft, t, id});
+  s->active = false;
+  s->stream.reset();
+  return true;
+}
+
 void Pipeline::finish(std::vector<PipelineEvent>& out) {
   for (auto& s : slots_)
     if (s.active && (cfg_.gate_open || s.engagement.engaged) && s.stream.flush(found_)) emit_found_gestures(t_, s.id, out);

@@ -92,6 +92,11 @@ static void test_pipeline_no_heap_allocation_per_frame() {
   for (const auto& e : events) classified = classified || e.type == PipelineEvent::kGesture;
   CHECK(classified);  // the waving frames above were really buffered as one movement
   CHECK(g_allocs > before);  // ... and its classification allocated (once per gesture, not per frame)
+  // a scene cut: the person leaves now, not person_unseen_s later
+  events.clear();
+  CHECK(pipe.leave(t, 7, events) && events.size() == 1 && events[0].type == PipelineEvent::kLeft && events[0].t == t);
+  CHECK(pipe.n_active() == 0 && pipe.engagement(7) == nullptr);
+  CHECK(!pipe.leave(t, 7, events) && events.size() == 1);  // not active any more: nothing
 }
 
 int main() {

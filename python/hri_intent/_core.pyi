@@ -751,6 +751,10 @@ class Pipeline:
         """
     def finish(self) -> list:
         ...
+    def leave(self, t: typing.SupportsFloat | typing.SupportsIndex, ids: typing.Annotated[numpy.typing.ArrayLike, numpy.int32]) -> list:
+        """
+        These people have left at t (s), whatever person_unseen_s says (a scene cut): person_left events; ids not active are ignored.
+        """
     def replay(self, t: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], ids: typing.Annotated[numpy.typing.ArrayLike, numpy.int32], joints: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], finish: bool = True) -> list:
         """
         Landmark frames (no faces) through the pipeline; events. finish=False keeps the movements in progress (feed a long stream in chunks).

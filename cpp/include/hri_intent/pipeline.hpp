@@ -78,6 +78,10 @@ class Pipeline {
             std::vector<PipelineEvent>& out);
   /// End of the source: classify the movements in progress of engaged people.
   void finish(std::vector<PipelineEvent>& out);
+  /// The person has left at t (s) whatever person_unseen_s says (a scene cut):
+  /// appends person_left and drops the movement in progress; returns false for
+  /// an id that is not active.
+  bool leave(double t, int id, std::vector<PipelineEvent>& out);
 
   int n_active() const;
   long skipped_frames() const { return skipped_; }

@@ -21,7 +21,7 @@ def _cmd(args: argparse.Namespace) -> int:
     intent_cfg = load_config(args.config) if args.config else IntentConfig.for_mode(args.mode)
     cfg = SystemConfig(intent=intent_cfg, engagement=EngagementConfig(args.engage_after, args.disengage_after))
     vision = {"max_people": args.max_faces, "camera_calib": args.camera_calib, "fov_deg": args.fov_deg,
-              "workers": args.workers}
+              "workers": args.workers, "body_every": args.body_every}
 
     def make_system():
         return InteractionSystem(args.model, cfg, RecordingRobot())
@@ -50,6 +50,8 @@ def add_parser(sub: argparse._SubParsersAction) -> dict[str, argparse.ArgumentPa
     p.add_argument("--max-people", dest="max_faces", type=int, action=_DeprecatedAlias, new_flag="--max-faces",
                    help=argparse.SUPPRESS)
     p.add_argument("--workers", type=int, default=1, help="MediaPipe front end: threads")
+    p.add_argument("--body-every", type=int, default=10,
+                   help="MediaPipe front end, several faces: the body (HOG people) detector runs every N frames; 0: off")
     p.add_argument("--camera-calib", type=Path, help="camera intrinsics: OpenCV YAML/JSON with camera_matrix")
     p.add_argument("--fov-deg", type=float, default=60.0, help="assumed horizontal field of view without --camera-calib")
     p.add_argument("--engage-after", type=float, default=1.0, help="seconds of potential intent before a person is engaged")

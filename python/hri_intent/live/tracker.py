@@ -121,6 +121,7 @@ class PersonTracker:
     # panning street video, 0.34-0.65 between any two of skimage's photos
     scene_cut_distance: float = 0.25
     scene_cuts: int = 0  # cuts seen
+    retired_at_cut: list[int] = field(default_factory=list)  # ids the last update retired because of a cut
     _tracks: list[_Track] = field(default_factory=list)
     _next: int = 0
     _scene: np.ndarray | None = None
@@ -133,10 +134,12 @@ class PersonTracker:
         """Ids for this frame's people (same order); -1 for a skeleton with no usable joint.
         ``image`` (BGR, the frame the skeletons come from) adds torso colour and scene cuts."""
         self._tracks = [tr for tr in self._tracks if t - tr.last_t <= self.max_unseen_s]
+        self.retired_at_cut = []
         colours: list[np.ndarray | None] = [None] * len(people)
         if image is not None:
             scene = scene_signature(image)
             if self._scene is not None and bhattacharyya_distance(scene, self._scene) > self.scene_cut_distance:
+                self.retired_at_cut = sorted(tr.pid for tr in self._tracks)
                 self._tracks = []  # a cut: everybody before it has left
                 self.scene_cuts += 1
             self._scene = scene

@@ -30,6 +30,7 @@ from __future__ import annotations
 import logging
 import os
 import time
+from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -39,6 +40,7 @@ from ..extras import ExtraUnavailable, require
 from ..observations import FaceObservation, Frame, PersonObservation
 from .calibration import camera_matrix, load_camera_calib
 from .geometry import EYE_IDS, FACE_MESH_IDS, eye_gaze, head_pose_from_points, to_body25
+from .people_detector import BodySlots, HogPeopleDetector, pose_crop, skeleton_box
 
 __all__ = ["VisionUnavailable", "StageTimes", "MediaPipeFrontEnd", "pair_faces_and_bodies", "head_joints_from_mesh",
            "face_in_head_region"]
@@ -87,9 +89,7 @@ class MediaPipeFrontEnd:
     """BGR images in, :class:`Frame` out (people with body joints and faces)."""
 
     def __init__(self, max_people: int = 2, camera_calib: str | Path | None = None, fov_deg: float = 60.0,
-                 min_visibility: float = 0.5, workers: int = 1):
-        from concurrent.futures import ThreadPoolExecutor
-
+                 min_visibility: float = 0.5, workers: int = 1, body_every: int = 10):
         mp = _mediapipe()
         if not (1 <= max_people <= 8):
             raise ValueError("max_people must be in 1..8")
@@ -108,6 +108,19 @@ class MediaPipeFrontEnd:
         self._detector = (mp.solutions.face_detection.FaceDetection(model_selection=1, min_detection_confidence=0.5)
                           if max_people > 1 else None)
         self.times = StageTimes()
+        # several people: bodies found by OpenCV's HOG people detector too (people whose face the face
+        # detector misses), run on every body_every-th frame, its boxes used body_every frames later
+        # (meanwhile on a thread of its own with workers > 1), each body followed by its skeleton between
+        if not (0 <= body_every <= 300):
+            raise ValueError("body_every must be in 0..300 frames (0: no body detector)")
+        self._bodies = BodySlots(max_people, body_every) if max_people > 1 and body_every > 0 else None
+        self._hog = HogPeopleDetector() if self._bodies is not None else None
+        self._body_pool = (ThreadPoolExecutor(1, thread_name_prefix="hri-intent-bodies")
+                           if self._bodies is not None and workers > 1 else None)
+        self._pending_bodies = None  # the detection started body_every frames ago (a Future, or its result)
+        self._body_poses: list = []  # one pose graph per followed body (BodySlots' graph index)
+        self._found_boxes: list = []  # boxes of the last frame's people with a body found through a face (px)
+        self._n = 0  # frames processed
 
     def _new_pose(self):
         return self._mp.solutions.pose.Pose(static_image_mode=False, model_complexity=1, min_detection_confidence=0.5)
@@ -122,10 +135,16 @@ class MediaPipeFrontEnd:
         while len(self._poses) <= k:
             self._poses.append(self._new_pose())
 
+    def _body_pose(self, g: int):
+        while len(self._body_poses) <= g:
+            self._body_poses.append(self._new_pose())
+        return self._body_poses[g]
+
     def close(self) -> None:
-        if self._pool is not None:
-            self._pool.shutdown(wait=True)
-        for m in (*self._meshes, *self._poses, *([self._detector] if self._detector else []),
+        for pool in (self._pool, self._body_pool):
+            if pool is not None:
+                pool.shutdown(wait=True)
+        for m in (*self._meshes, *self._poses, *self._body_poses, *([self._detector] if self._detector else []),
                   *([self._static_mesh] if self._static_mesh else [])):
             m.close()
 
@@ -138,11 +157,11 @@ class MediaPipeFrontEnd:
     def intrinsics(self, image_size: tuple[int, int]) -> np.ndarray:
         return self.K_file if self.K_file is not None else camera_matrix(image_size, self.fov_deg)
 
-    def _pose(self, k: int, rgb: np.ndarray, x0: int, y0: int, size: tuple[int, int]) -> np.ndarray | None:
+    def _pose(self, k: int, rgb: np.ndarray, x0: int, y0: int, size: tuple[int, int], graph=None) -> np.ndarray | None:
         h, w = rgb.shape[:2]
         if h < 8 or w < 8:
             return None
-        r = self._poses[k].process(rgb)
+        r = (graph or self._poses[k]).process(rgb)
         if r.pose_landmarks is None:
             return None
         lm = np.array([(p.x * w + x0, p.y * h + y0) for p in r.pose_landmarks.landmark])
@@ -243,8 +262,24 @@ class MediaPipeFrontEnd:
                 jobs.append(lambda k=k, b=(bx0, by0, bx1, by1): self._pose(k, np.ascontiguousarray(rgb[b[1]:b[3], b[0]:b[2]]), b[0], b[1], size))
         for k in range(len(jobs) // 2):  # graphs created here, not inside the worker threads
             self._slot(k)
+        n_faces = len(jobs) // 2
+        self._body_jobs(image_bgr, rgb, size, jobs)
         results = list(self._pool.map(lambda f: f(), jobs)) if self._pool is not None else [f() for f in jobs]
-        meshes, bodies = results[0::2], results[1::2]
+        meshes, bodies = results[0:2 * n_faces:2], results[1:2 * n_faces:2]
+        followed = results[2 * n_faces:]  # the bodies found by the body detector, as followed
+        if self._bodies is not None:
+            others = [b for b in bodies if b is not None]
+            kept = self._bodies.update(followed, others, size)
+            followed = [b for b, k in zip(followed, kept) if k]
+            self._found_boxes = [bx for bx in (skeleton_box(b, size) for b in others) if bx is not None]
+        for body in followed:  # a followed body takes a face found without a body (its face, by geometry)
+            k = next((i for i, (pts, b) in enumerate(zip(meshes, bodies))
+                      if b is None and pts is not None and face_in_head_region(pts, body)), None)
+            if k is not None:
+                bodies[k] = body
+            else:
+                meshes.append(None)
+                bodies.append(body)
         for k, (pts, body) in enumerate(zip(meshes, bodies)):
             if pts is None and body is not None:  # a body whose face the mesh missed (small, far): look at its head
                 meshes[k] = self._head_mesh(rgb, body)
@@ -255,7 +290,30 @@ class MediaPipeFrontEnd:
         self.times.frames += 1
         self.times.graphs_s += t1 - t0
         self.times.geometry_s += t2 - t1
+        self._n += 1
         return Frame(float(t_s), size, tuple(people), index, image_bgr, face_channel=True)
+
+    def _body_jobs(self, image_bgr: np.ndarray, rgb: np.ndarray, size: tuple[int, int], jobs: list) -> None:
+        """Appends a pose job per followed body to ``jobs`` (in slot order). On
+        every body_every-th frame the detection started body_every frames ago
+        adds bodies first and a new one starts on this frame."""
+        if self._bodies is None:
+            return
+        if self._n % self._bodies.every == 0:
+            if self._pending_bodies is not None:
+                p = self._pending_bodies
+                self._bodies.add_detections(p.result() if isinstance(p, Future) else p, self._found_boxes)
+            image = image_bgr.copy()  # the caller may draw on its image while the detector reads this one
+            self._pending_bodies = (self._body_pool.submit(self._hog.detect, image) if self._body_pool is not None
+                                    else self._hog.detect(image))
+        for slot in self._bodies.slots:
+            c = pose_crop(slot.box, size)
+            graph = self._body_pose(slot.graph)  # made here, not inside the worker threads
+            if c is None:
+                jobs.append(lambda: None)
+                continue
+            jobs.append(lambda c=c, g=graph: self._pose(-1, np.ascontiguousarray(rgb[c[1]:c[3], c[0]:c[2]]), c[0], c[1],
+                                                          size, graph=g))
 
 
 # Face-mesh points that stand for BODY_25's nose, eyes and ears (a person found by the face alone).
@@ -313,5 +371,6 @@ def pair_faces_and_bodies(meshes: list, bodies: list, face_obs) -> list[PersonOb
     return people
 
 
-def _front_end(max_people: int = 2, camera_calib=None, fov_deg: float = 60.0, workers: int = 1):
-    return MediaPipeFrontEnd(max_people=max_people, camera_calib=camera_calib, fov_deg=fov_deg, workers=workers)
+def _front_end(max_people: int = 2, camera_calib=None, fov_deg: float = 60.0, workers: int = 1, body_every: int = 10):
+    return MediaPipeFrontEnd(max_people=max_people, camera_calib=camera_calib, fov_deg=fov_deg, workers=workers,
+                             body_every=body_every)

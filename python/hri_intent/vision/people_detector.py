@@ -1,0 +1,207 @@
+"""People found by their bodies, for the camera front end (faces are found by
+MediaPipe's face detector; this finds the people whose face it misses: small,
+in profile, turned away).
+
+The detector is OpenCV's HOG people detector (Dalal and Triggs' histogram of
+oriented gradients with a linear SVM; its weights are part of OpenCV, so
+nothing is downloaded): upright people at least 128 px tall in the image it
+looks at, which is the frame scaled to ``width_px`` (640) wide. It costs about
+90 ms of CPU per 640x480 frame, so the front end runs it every few frames on
+a thread of its own and follows each body between detections by its pose
+skeleton (:class:`BodySlots`). Measured on the development footage, against
+MediaPipe's selfie segmentation (5 ms, but one mask for people who touch): see
+the README, "The live detector on real footage".
+
+Boxes are (x0, y0, x1, y1) in pixels of the frame, x right, y down.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["HogPeopleDetector", "BodySlots", "suppress_overlaps", "overlap_of_smaller", "skeleton_box",
+           "pose_crop", "same_person"]
+
+Box = tuple[float, float, float, float]
+
+
+def _area(b: Box) -> float:
+    return max(0.0, b[2] - b[0]) * max(0.0, b[3] - b[1])
+
+
+def overlap_of_smaller(a: Box, b: Box) -> float:
+    """Intersection area over the smaller box's area (0..1): 1 when one box holds the other."""
+    w = min(a[2], b[2]) - max(a[0], b[0])
+    h = min(a[3], b[3]) - max(a[1], b[1])
+    if w <= 0 or h <= 0:
+        return 0.0
+    small = min(_area(a), _area(b))
+    return w * h / small if small > 0 else 0.0
+
+
+def suppress_overlaps(boxes: list[tuple[Box, float]], max_overlap: float = 0.6) -> list[tuple[Box, float]]:
+    """Greedy non-maximum suppression: best score first, a box dropped when more
+    than ``max_overlap`` of the smaller of it and a kept box is shared (the HOG
+    detector reports one person at several nested scales)."""
+    kept: list[tuple[Box, float]] = []
+    for box, score in sorted(boxes, key=lambda bs: -bs[1]):
+        if all(overlap_of_smaller(box, k) <= max_overlap for k, _ in kept):
+            kept.append((box, score))
+    return kept
+
+
+def skeleton_box(joints: np.ndarray, image_size: tuple[int, int]) -> Box | None:
+    """The box around a BODY_25 skeleton's present joints (px), grown by a
+    quarter of its size each way and by half its width above (the top of the
+    head lies above the eyes and ears); None with fewer than 3 joints."""
+    j = np.asarray(joints, float)
+    pts = j[(j[:, 2] > 0) & ((j[:, 0] != 0) | (j[:, 1] != 0)), :2]
+    if len(pts) < 3:
+        return None
+    x0, y0 = pts.min(axis=0)
+    x1, y1 = pts.max(axis=0)
+    w, h = max(x1 - x0, 1.0), max(y1 - y0, 1.0)
+    W, H = image_size
+    return (float(max(0.0, x0 - 0.25 * w)), float(max(0.0, y0 - 0.25 * h - 0.5 * w)),
+            float(min(W, x1 + 0.25 * w)), float(min(H, y1 + 0.25 * h)))
+
+
+def pose_crop(box: Box, image_size: tuple[int, int]) -> tuple[int, int, int, int] | None:
+    """The integer crop (x0, y0, x1, y1) px the pose model sees for a body box:
+    widened to at least 0.6 of its height (the pose model wants room for the
+    arms), clipped to the image; None when smaller than 16 px."""
+    W, H = image_size
+    cx, h = (box[0] + box[2]) / 2, box[3] - box[1]
+    half_w = max((box[2] - box[0]) / 2, 0.3 * h)
+    x0, x1 = int(max(0, cx - half_w)), int(min(W, cx + half_w))
+    y0, y1 = int(max(0, box[1])), int(min(H, box[3]))
+    if x1 - x0 < 16 or y1 - y0 < 16:
+        return None
+    return x0, y0, x1, y1
+
+
+class HogPeopleDetector:
+    """OpenCV's default HOG people detector (upright bodies), boxes in frame pixels."""
+
+    def __init__(self, width_px: int = 640, min_score: float = 0.5, scale_step: float = 1.05,
+                 stride_px: int = 8):
+        import cv2
+
+        if not (64 <= width_px <= 4096):
+            raise ValueError("width_px must be in 64..4096")
+        if not (scale_step > 1.0):
+            raise ValueError("scale_step must be > 1")
+        self.width_px, self.min_score, self.scale_step, self.stride_px = width_px, min_score, scale_step, stride_px
+        self._hog = cv2.HOGDescriptor()
+        self._hog.setSVMDetector(cv2.HOGDescriptor_getDefaultPeopleDetector())
+
+    def detect(self, image_bgr: np.ndarray) -> list[tuple[Box, float]]:
+        """(box px, SVM score) per person, overlaps suppressed, best first."""
+        import cv2
+
+        if image_bgr is None or image_bgr.ndim != 3 or image_bgr.size == 0:
+            raise ValueError("expected a BGR image (h, w, 3)")
+        h, w = image_bgr.shape[:2]
+        s = min(1.0, self.width_px / w)  # never enlarged: a larger image only finds smaller people, slower
+        small = image_bgr if s == 1.0 else cv2.resize(image_bgr, (int(round(w * s)), int(round(h * s))),
+                                                       interpolation=cv2.INTER_AREA)
+        if small.shape[0] < 128 or small.shape[1] < 64:  # smaller than the detection window
+            return []
+        stride = (self.stride_px, self.stride_px)
+        rects, weights = self._hog.detectMultiScale(small, winStride=stride, padding=(8, 8), scale=self.scale_step)
+        found = [((x / s, y / s, (x + bw) / s, (y + bh) / s), float(c))
+                 for (x, y, bw, bh), c in zip(np.asarray(rects).reshape(-1, 4), np.ravel(weights))
+                 if float(c) >= self.min_score]
+        return suppress_overlaps(found)
+
+
+@dataclass
+class _Slot:
+    box: Box  # where to look in the next frame (px)
+    graph: int  # the pose graph this body keeps for its life (its tracking state)
+
+
+class BodySlots:
+    """Bodies followed between detections: a detection adds a body unless it
+    overlaps one already followed or a person found through a face; each body's
+    box follows its skeleton from frame to frame; a body is dropped when its
+    pose is lost or when it turns out to be a person found otherwise.
+
+    The detector runs on the frame of every ``every``-th call and its boxes
+    are used ``every`` frames later (so a thread may run it meanwhile; the
+    results are the same whether it does: :meth:`due` / :meth:`add_detections`
+    are called at fixed frames)."""
+
+    def __init__(self, max_bodies: int, every: int, max_overlap: float = 0.5):
+        if not (1 <= every <= 300):
+            raise ValueError("every must be in 1..300 frames")
+        self.max_bodies, self.every, self.max_overlap = max_bodies, every, max_overlap
+        self.slots: list[_Slot] = []
+        self._free_graphs: list[int] = []
+        self._graphs = 0
+
+    def _graph(self) -> int:
+        if self._free_graphs:
+            return self._free_graphs.pop(0)
+        self._graphs += 1
+        return self._graphs - 1
+
+    def add_detections(self, detections: list[tuple[Box, float]], others: list[Box]) -> None:
+        """New bodies from a detection, none on a body followed already or on a
+        person in ``others`` (boxes of the people found through faces in the
+        last frame); then the ``max_bodies`` tallest (nearest) of the bodies
+        followed and the new ones are followed from here on."""
+        new: list[Box] = []
+        for box, _ in detections:
+            taken = [s.box for s in self.slots] + list(others) + new
+            if all(overlap_of_smaller(box, o) <= self.max_overlap for o in taken):
+                new.append(box)
+        ranked = sorted([*((s.box, s) for s in self.slots), *((b, None) for b in new)],
+                        key=lambda bs: -(bs[0][3] - bs[0][1]))  # stable: a followed body wins a tie
+        keep = ranked[: self.max_bodies]
+        for _, s in ranked[self.max_bodies:]:
+            if s is not None:
+                self._free_graphs.append(s.graph)
+        self._free_graphs.sort()
+        self.slots = [s if s is not None else _Slot(b, self._graph()) for b, s in keep]
+
+    def update(self, skeletons: list[np.ndarray | None], others: list[np.ndarray],
+               image_size: tuple[int, int]) -> list[bool]:
+        """After a frame: each slot's skeleton (None = its pose was lost) moves
+        its box; a slot on the body of one of ``others`` (people found through a
+        face this frame) or of an earlier slot is dropped (no two people on one
+        body). Returns, per slot, whether it was kept."""
+        if len(skeletons) != len(self.slots):
+            raise ValueError(f"expected {len(self.slots)} skeletons, one per slot, got {len(skeletons)}")
+        kept: list[tuple[_Slot, np.ndarray]] = []
+        mask = []
+        for slot, sk in zip(self.slots, skeletons):
+            box = skeleton_box(sk, image_size) if sk is not None else None
+            keep = box is not None and not any(same_person(sk, o, image_size) for o in [*others, *(k for _, k in kept)])
+            if keep:
+                kept.append((_Slot(box, slot.graph), sk))
+            else:
+                self._free_graphs.append(slot.graph)
+            mask.append(keep)
+        self.slots = [s for s, _ in kept]
+        self._free_graphs.sort()
+        return mask
+
+
+def same_person(a: np.ndarray, b: np.ndarray, image_size: tuple[int, int], min_iou: float = 0.7) -> bool:
+    """Two skeletons of one frame on one body: their shoulders coincide
+    (``same_body``) or their boxes overlap by more than ``min_iou`` (IoU)."""
+    from ..live.tracker import same_body
+
+    if same_body(np.asarray(a, float), np.asarray(b, float)):
+        return True
+    ba, bb = skeleton_box(a, image_size), skeleton_box(b, image_size)
+    if ba is None or bb is None:
+        return False
+    w = min(ba[2], bb[2]) - max(ba[0], bb[0])
+    h = min(ba[3], bb[3]) - max(ba[1], bb[1])
+    inter = max(0.0, w) * max(0.0, h)
+    union = _area(ba) + _area(bb) - inter
+    return union > 0 and inter / union > min_iou
