@@ -64,6 +64,28 @@ def test_a_scene_cut_retires_every_id():
     assert {x[0] for x in first} == {0} and {x[0] for x in after} == {1} and tr.scene_cuts == 1
 
 
+def test_a_scene_cut_ends_every_person_at_the_cut_not_a_second_later():
+    # the tracker retires every id at a cut; the system's person_left events
+    # come on the cut frame itself (before, the core waited person_unseen_s)
+    system = InteractionSystem(config=SystemConfig(person_unseen_s=1.0))
+    a, b = body(200), body(450)
+    events = []
+    for i in range(10):
+        events += system.step(Frame(i / 30, (640, 480), (PersonObservation(joints=a), PersonObservation(joints=b)), i,
+                                    scene([(a, RED), (b, BLUE)])))
+    cut_t = 10 / 30
+    events += system.step(Frame(cut_t, (640, 480), (PersonObservation(joints=a),), 10,
+                                scene([(a, RED)], background=(240, 240, 240))))
+    for i in range(11, 50):  # 1.3 s more: nothing else leaves
+        events += system.step(Frame(i / 30, (640, 480), (PersonObservation(joints=a),), i,
+                                    scene([(a, RED)], background=(240, 240, 240))))
+    left = [(e["person"], e["t"]) for e in events if e["type"] == "person_left"]
+    assert left == [(0, pytest.approx(cut_t, abs=1e-3)), (1, pytest.approx(cut_t, abs=1e-3))]
+    at_cut = [(e["type"], e["person"]) for e in events if abs(e["t"] - cut_t) < 1e-3]
+    assert at_cut[:2] == [("person_left", 0), ("person_left", 1)] and ("person_appeared", 2) in at_cut
+    assert sorted(system.people) == [2] and system.pipeline.n_active == 1
+
+
 def test_one_body_found_twice_gets_one_id():
     a = body(320)
     twin = a.copy()

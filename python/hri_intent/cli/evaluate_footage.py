@@ -18,6 +18,8 @@ def _cmd(args: argparse.Namespace) -> int:
     from ..live.system import InteractionSystem
     from ..vision.sources import still_frames, video_fps, video_frames
 
+    if not 0 <= args.body_every <= 300:  # before the first item, not at the first video
+        raise ValueError(f"--body-every must be in 0..300 frames (0: no body detector), got {args.body_every}")
     intent_cfg = load_config(args.config) if args.config else IntentConfig.for_mode(args.mode)
     cfg = SystemConfig(intent=intent_cfg, engagement=EngagementConfig(args.engage_after, args.disengage_after))
     vision = {"max_people": args.max_faces, "camera_calib": args.camera_calib, "fov_deg": args.fov_deg,

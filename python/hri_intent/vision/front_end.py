@@ -89,7 +89,7 @@ class MediaPipeFrontEnd:
     """BGR images in, :class:`Frame` out (people with body joints and faces)."""
 
     def __init__(self, max_people: int = 2, camera_calib: str | Path | None = None, fov_deg: float = 60.0,
-                 min_visibility: float = 0.5, workers: int = 1, body_every: int = 10):
+                 min_visibility: float = 0.5, workers: int = 1, body_every: int = 10, body_detector=None):
         mp = _mediapipe()
         if not (1 <= max_people <= 8):
             raise ValueError("max_people must be in 1..8")
@@ -108,13 +108,14 @@ class MediaPipeFrontEnd:
         self._detector = (mp.solutions.face_detection.FaceDetection(model_selection=1, min_detection_confidence=0.5)
                           if max_people > 1 else None)
         self.times = StageTimes()
-        # several people: bodies found by OpenCV's HOG people detector too (people whose face the face
-        # detector misses), run on every body_every-th frame, its boxes used body_every frames later
-        # (meanwhile on a thread of its own with workers > 1), each body followed by its skeleton between
-        if not (0 <= body_every <= 300):
-            raise ValueError("body_every must be in 0..300 frames (0: no body detector)")
+        # several people: bodies found by a people detector too (people whose face the face detector
+        # misses; default OpenCV's HOG, any object with detect(image_bgr) -> [(box px, score)]), run on
+        # every body_every-th frame, its boxes used body_every frames later (meanwhile on a thread of its
+        # own with workers > 1), each body followed by its skeleton between
+        if not (isinstance(body_every, int) and 0 <= body_every <= 300):
+            raise ValueError(f"body_every must be a whole number of frames in 0..300 (0: no body detector), got {body_every!r}")
         self._bodies = BodySlots(max_people, body_every) if max_people > 1 and body_every > 0 else None
-        self._hog = HogPeopleDetector() if self._bodies is not None else None
+        self._people_detector = (body_detector or HogPeopleDetector()) if self._bodies is not None else None
         self._body_pool = (ThreadPoolExecutor(1, thread_name_prefix="hri-intent-bodies")
                            if self._bodies is not None and workers > 1 else None)
         self._pending_bodies = None  # the detection started body_every frames ago (a Future, or its result)
@@ -304,8 +305,8 @@ class MediaPipeFrontEnd:
                 p = self._pending_bodies
                 self._bodies.add_detections(p.result() if isinstance(p, Future) else p, self._found_boxes)
             image = image_bgr.copy()  # the caller may draw on its image while the detector reads this one
-            self._pending_bodies = (self._body_pool.submit(self._hog.detect, image) if self._body_pool is not None
-                                    else self._hog.detect(image))
+            self._pending_bodies = (self._body_pool.submit(self._people_detector.detect, image) if self._body_pool is not None
+                                    else self._people_detector.detect(image))
         for slot in self._bodies.slots:
             c = pose_crop(slot.box, size)
             graph = self._body_pose(slot.graph)  # made here, not inside the worker threads

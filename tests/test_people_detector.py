@@ -1,0 +1,223 @@
+"""People found by their bodies (``hri_intent.vision.people_detector``): OpenCV's
+HOG people detector on a drawn figure, the bookkeeping of followed bodies, and
+the front end on skimage's astronaut pasted small with her face blurred (the
+face detector misses her; only the body detector finds her): she becomes a
+person with a body and no face, which counts against intent."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+cv2 = pytest.importorskip("cv2")
+
+from hri_intent.vision.people_detector import (  # noqa: E402
+    BodySlots,
+    HogPeopleDetector,
+    overlap_of_smaller,
+    pose_crop,
+    same_person,
+    skeleton_box,
+    suppress_overlaps,
+)
+
+
+def figure(height_px: int, x: int = 320, size=(640, 480), bg=200, fg=40) -> tuple[np.ndarray, tuple]:
+    """A dark standing figure (head, torso, arms, legs; 8 head heights tall) on a light background, and its box."""
+    W, H = size
+    img = np.full((H, W, 3), bg, np.uint8)
+    top, u = (H - height_px) // 2, height_px / 8
+    c = (fg, fg, fg)
+    cv2.circle(img, (x, int(top + u / 2)), int(u / 2), c, -1)
+    cv2.rectangle(img, (int(x - 0.9 * u), int(top + 1.1 * u)), (int(x + 0.9 * u), int(top + 4.2 * u)), c, -1)
+    for side in (-1, 1):
+        cv2.line(img, (int(x + side * 0.9 * u), int(top + 1.3 * u)), (int(x + side * 1.2 * u), int(top + 4.3 * u)), c,
+                 int(0.45 * u))
+        cv2.line(img, (int(x + side * 0.4 * u), int(top + 4.2 * u)), (int(x + side * 0.5 * u), int(top + 8 * u)), c,
+                 int(0.6 * u))
+    return img, (x - 1.5 * u, top, x + 1.5 * u, top + height_px)
+
+
+def iou(a, b) -> float:
+    w, h = min(a[2], b[2]) - max(a[0], b[0]), min(a[3], b[3]) - max(a[1], b[1])
+    inter = max(w, 0) * max(h, 0)
+    return inter / ((a[2] - a[0]) * (a[3] - a[1]) + (b[2] - b[0]) * (b[3] - b[1]) - inter)
+
+
+@pytest.mark.parametrize("height", [160, 320])
+def test_hog_finds_a_standing_figure_once_and_nothing_on_a_blank_frame(height):
+    det = HogPeopleDetector()
+    img, box = figure(height)
+    found = det.detect(img)
+    assert len(found) == 1  # nested scales suppressed to one box
+    (b, score), = found
+    assert score > 1.0 and iou(b, box) > 0.3 and b[0] < 320 < b[2]  # HOG's box has a margin around the body
+    assert det.detect(np.full((480, 640, 3), 200, np.uint8)) == []
+    # the frame is scaled to 640 wide first: the same scene at twice the size, the box at twice the size
+    big = det.detect(cv2.resize(img, (1280, 960)))
+    assert len(big) == 1 and iou(big[0][0], tuple(2 * v for v in b)) > 0.7
+
+
+def test_hog_bad_input_is_a_one_line_error():
+    det = HogPeopleDetector()
+    for bad in (None, np.zeros((10, 10), np.uint8), np.zeros((0, 5, 3), np.uint8)):
+        with pytest.raises(ValueError, match="expected a BGR image"):
+            det.detect(bad)
+    assert det.detect(np.zeros((60, 40, 3), np.uint8)) == []  # smaller than the 64 x 128 window: nobody
+    with pytest.raises(ValueError, match="width_px"):
+        HogPeopleDetector(width_px=10)
+
+
+def test_overlaps_are_suppressed_best_first():
+    boxes = [((0, 0, 100, 200), 1.0), ((10, 10, 90, 190), 2.0), ((200, 0, 300, 200), 0.5), ((50, 0, 150, 200), 0.9)]
+    kept = suppress_overlaps(boxes)
+    # the inner box (score 2) wins over the one that holds it; half-overlapping boxes (0.5 shared) both stay
+    assert [s for _, s in kept] == [2.0, 0.9, 0.5]
+    assert overlap_of_smaller((0, 0, 10, 10), (0, 0, 100, 100)) == 1.0 and overlap_of_smaller((0, 0, 1, 1), (2, 2, 3, 3)) == 0.0
+
+
+def body(cx, cy=200.0, bw=80.0):
+    j = np.zeros((25, 3))
+    j[0] = (cx, cy - 50, 0.9)
+    j[1] = (cx, cy, 0.9)
+    j[2], j[5] = (cx - bw / 2, cy, 0.9), (cx + bw / 2, cy, 0.9)
+    j[8] = (cx, cy + 120, 0.9)
+    j[11], j[14] = (cx - 20, cy + 250, 0.9), (cx + 20, cy + 250, 0.9)
+    return j
+
+
+def test_skeleton_box_and_pose_crop():
+    b = skeleton_box(body(320), (640, 480))
+    # joints span x 280..360, y 150..450: a quarter more each way, half the width more above, clipped to the frame
+    assert b == pytest.approx((260.0, 150 - 75 - 40, 380.0, 480.0))
+    assert skeleton_box(np.zeros((25, 3)), (640, 480)) is None
+    c = pose_crop((300, 100, 340, 400), (640, 480))  # a thin box is widened to 0.6 of its height
+    assert c == (230, 100, 410, 400)
+    assert pose_crop((0, 0, 5, 5), (640, 480)) is None
+
+
+def test_followed_bodies_nearest_first_never_two_on_one_body():
+    slots = BodySlots(max_bodies=2, every=5)
+    far, near, nearer = (100, 100, 150, 250), (300, 50, 400, 350), (500, 0, 620, 420)
+    face_person = (290, 40, 410, 360)  # a person found through a face, on the `near` body
+    slots.add_detections([(far, 3.0), (near, 2.0), (nearer, 1.0)], others=[face_person])
+    assert [s.box for s in slots.slots] == [nearer, far]  # `near` is the face's person already; tallest first
+    assert [s.graph for s in slots.slots] == [0, 1]
+    # next frame: the first body's pose is lost, the second turns out to be on the body of a face's person
+    b = body(125)
+    kept = slots.update([None, b], others=[b.copy()], image_size=(640, 480))
+    assert kept == [False, False] and slots.slots == []
+    # their graphs are reused by the next bodies, lowest first
+    slots.add_detections([(far, 1.0)], others=[])
+    assert [s.graph for s in slots.slots] == [0]
+    kept = slots.update([body(125)], others=[body(400)], image_size=(640, 480))
+    assert kept == [True] and slots.slots[0].box == skeleton_box(body(125), (640, 480))
+    with pytest.raises(ValueError, match="one per slot"):
+        slots.update([], others=[], image_size=(640, 480))
+    followed = slots.slots[0].box  # 445 px tall
+    slots.add_detections([(nearer, 1.0), (near, 1.0)], others=[])
+    assert [s.box for s in slots.slots] == [followed, nearer]  # the 300 px `near` is left out
+    # a taller detection displaces the shortest followed body once all slots are taken; its graph is freed
+    tallest = (400, 0, 480, 480)
+    slots.add_detections([(tallest, 0.7)], others=[])
+    assert [s.box for s in slots.slots] == [tallest, followed] and [s.graph for s in slots.slots] == [1, 0]
+
+
+def test_same_person_by_shoulders_or_box_overlap():
+    a = body(320)
+    assert same_person(a, a + [3.0, 3.0, 0.0], (640, 480))
+    assert not same_person(a, body(420), (640, 480))  # side by side (a hug, a crowd): two people
+    no_shoulders = a.copy()
+    no_shoulders[[2, 5]] = 0
+    moved = no_shoulders + [3.0, 3.0, 0.0]  # without shoulders: by the overlap of the skeletons' boxes
+    assert same_person(no_shoulders, moved, (640, 480)) and not same_person(no_shoulders, body(400), (640, 480))
+
+
+# ---------------------------------------------------------------- the front end, with MediaPipe
+
+class FixedBoxes:
+    """A people detector that always reports the same boxes (stands for HOG, which finds no portrait)."""
+
+    def __init__(self, boxes):
+        self.boxes, self.frames = boxes, 0
+
+    def detect(self, image_bgr):
+        self.frames += 1
+        return list(self.boxes)
+
+
+@pytest.fixture(scope="module")
+def two_astronauts():
+    """640x480: skimage's astronaut large on the left (her face found by the face
+    detector) and small on the right with her face blurred (180 px, face ~50
+    px: the face detector misses it)."""
+    from skimage import data
+
+    ast = cv2.cvtColor(data.astronaut(), cv2.COLOR_RGB2BGR)
+    img = np.full((480, 640, 3), 110, np.uint8)
+    img[180:480, 0:300] = cv2.resize(ast, (300, 300), interpolation=cv2.INTER_AREA)
+    small = cv2.resize(ast, (180, 180), interpolation=cv2.INTER_AREA)
+    y0, y1, x0, x1 = (int(v * 180 / 512) for v in (60, 220, 160, 300))  # her head
+    small[y0:y1, x0:x1] = cv2.GaussianBlur(small[y0:y1, x0:x1], (0, 0), 3)
+    img[300:480, 420:600] = small
+    return img
+
+
+def _frames(img, n, **options):
+    pytest.importorskip("mediapipe")
+    from hri_intent.vision.front_end import MediaPipeFrontEnd
+
+    det = FixedBoxes([((400.0, 280.0, 620.0, 480.0), 2.0)])  # around the small astronaut
+    with MediaPipeFrontEnd(max_people=2, body_detector=det, **options) as fe:
+        frames = [fe.process(img, i / 15, i) for i in range(n)]
+    return frames, det
+
+
+def test_a_body_without_a_face_is_a_person_that_never_gets_intent(two_astronauts):
+    from hri_intent.live.robot import RecordingRobot
+    from hri_intent.live.system import InteractionSystem, SystemConfig
+
+    frames, det = _frames(two_astronauts, 22, body_every=5, workers=1)
+    assert det.frames == 5  # frames 0, 5, 10, 15, 20
+    counts = [len(f.people) for f in frames]
+    assert counts[:5] == [1] * 5 and set(counts[5:]) == {2}  # the boxes of frame 0 are used from frame 5 on
+    for f in frames[5:]:
+        big, small = sorted(f.people, key=lambda p: p.joints[1, 0])
+        assert big.face is not None and small.face is None
+        assert 420 < small.joints[1, 0] < 600 and small.joints[2, 2] > 0 and small.joints[5, 2] > 0  # neck, shoulders
+    system = InteractionSystem(config=SystemConfig(), robot=RecordingRobot())
+    events = [e for f in frames for e in system.step(f)]
+    appeared = [e["person"] for e in events if e["type"] == "person_appeared"]
+    engaged = [e["person"] for e in events if e["type"] == "intent_changed" and e["intent"]]
+    assert len(appeared) == 2 and engaged == [appeared[0]]  # the face engages; the body alone never does
+    st = system.people[appeared[1]]
+    assert st.face is None and st.intent is not None and not st.intent.potential_intent
+    assert not ({"gaze", "head"} & st.intent.measured)  # no face: gaze and head count as not facing (face_required)
+    # without the body detector she is not found at all
+    alone, _ = _frames(two_astronauts, 6, body_every=0, workers=1)
+    assert [len(f.people) for f in alone] == [1] * 6
+
+
+def test_the_body_detector_gives_the_same_people_whatever_the_workers(two_astronauts):
+    one, _ = _frames(two_astronauts, 12, body_every=4, workers=1)
+    two, _ = _frames(two_astronauts, 12, body_every=4, workers=2)
+    for a, b in zip(one, two):
+        assert len(a.people) == len(b.people)
+        for p, q in zip(a.people, b.people):
+            np.testing.assert_array_equal(p.joints, q.joints)
+            assert (p.face is None) == (q.face is None)
+    assert len(one[-1].people) == 2
+
+
+def test_bad_body_options_are_one_line_errors(tmp_path, capsys):
+    pytest.importorskip("mediapipe")
+    from hri_intent.cli import main
+    from hri_intent.vision.front_end import MediaPipeFrontEnd
+
+    for bad in (-1, 301, 2.5):
+        with pytest.raises(ValueError, match="body_every must be"):
+            MediaPipeFrontEnd(max_people=2, body_every=bad)
+    (tmp_path / "m.json").write_text('{"items": []}')
+    assert main(["evaluate-footage", str(tmp_path / "m.json"), "--body-every", "-3"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--body-every must be" in err[0]
