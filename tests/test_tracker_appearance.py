@@ -86,6 +86,17 @@ def test_a_scene_cut_ends_every_person_at_the_cut_not_a_second_later():
     assert sorted(system.people) == [2] and system.pipeline.n_active == 1
 
 
+def test_a_body_in_profile_keeps_its_id():
+    # seen from the side the shoulders lie on top of each other (2 px apart):
+    # the torso's length sets the scale, not a 2 px shoulder width
+    tr = PersonTracker()
+    ids = set()
+    for i in range(30):
+        j = body(300 + 4 * i, bw=2.0)  # 4 px a frame: two shoulder widths
+        ids.update(tr.update(i / 30, [j], scene([(j, RED)])))
+    assert ids == {0}
+
+
 def test_one_body_found_twice_gets_one_id():
     a = body(320)
     twin = a.copy()

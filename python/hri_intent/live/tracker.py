@@ -1,7 +1,7 @@
 """A tracker that gives skeletons stable person ids across frames.
 
 :class:`PersonTracker` assigns ids by the position of the upper body, in
-shoulder widths from where its velocity predicts it, and, when the frame's image is given, by the colour of the
+shoulder widths (or 0.6 torso lengths, for a body in profile) from where its velocity predicts it, and, when the frame's image is given, by the colour of the
 torso (a hue-saturation histogram): the cost of a pair is the distance in
 shoulder widths plus ``appearance_weight`` times the Bhattacharyya distance of
 the histograms (a cost, not a gate: an occluded torso shows the colours of whoever
@@ -24,9 +24,10 @@ __all__ = ["PersonTracker", "track_people", "torso_histogram", "scene_signature"
 
 
 def _anchor(j: np.ndarray) -> tuple[tuple[float, float] | None, float]:
-    """Upper-body centre (px) and shoulder width (px) of one skeleton
-    (plain floats: this runs per person and frame, numpy's call overhead
-    would dominate)."""
+    """Upper-body centre (px) and size (px) of one skeleton: the shoulder width,
+    or 0.6 of the neck-to-hip length when that is larger (a body in profile
+    shows its shoulders on top of each other). Plain floats: this runs per
+    person and frame, numpy's call overhead would dominate."""
     pts = {}
     for i in (0, 1, 2, 5, 8):
         x, y = float(j[i, 0]), float(j[i, 1])
@@ -38,6 +39,9 @@ def _anchor(j: np.ndarray) -> tuple[tuple[float, float] | None, float]:
     cx = sum(p[0] for p in pts.values()) / len(pts)
     cy = sum(p[1] for p in pts.values()) / len(pts)
     width = math.hypot(pts[2][0] - pts[5][0], pts[2][1] - pts[5][1]) if 2 in pts and 5 in pts else float("nan")
+    if 1 in pts and 8 in pts:
+        torso = 0.6 * math.hypot(pts[1][0] - pts[8][0], pts[1][1] - pts[8][1])
+        width = torso if math.isnan(width) else max(width, torso)
     return (cx, cy), width
 
 
@@ -111,7 +115,7 @@ def scene_signature(image: np.ndarray) -> np.ndarray:
 class PersonTracker:
     """Greedy nearest-first assignment of skeletons to person ids."""
 
-    max_jump_bw: float = 1.5  # largest move between frames, in shoulder widths
+    max_jump_bw: float = 1.5  # largest move between frames, in body sizes (shoulder widths, see _anchor)
     max_unseen_s: float = 1.0  # an id retires after this long unseen (s)
     fallback_width_px: float = 80.0  # the scale when neither skeleton shows both shoulders (px)
     appearance_weight: float = 2.0  # shoulder widths of cost per unit of torso-colour distance
