@@ -177,7 +177,9 @@ def _live(quick: bool) -> list[dict]:
 
 
 def _live_people(img, n: int) -> list[dict]:
-    """CPU time per frame with 1, 2 and 4 people (the astronaut tiled), 2 workers: the cost of an extra person."""
+    """CPU time per frame with 1, 2 and 4 people (the astronaut tiled), 2 workers: the cost of an extra person;
+    the same without the body detector (its cost where it finds nobody new); and a person found only by
+    the body detector (the small astronaut with her face blurred, her box given: HOG finds no portrait)."""
     import cv2
     from hri_intent.vision import MediaPipeFrontEnd
 
@@ -190,25 +192,51 @@ def _live_people(img, n: int) -> list[dict]:
             canvas[y:y + side, x:x + side] = tile if i % 2 == 0 else tile[:, ::-1]
         return canvas
 
-    scenes = {1: img, 2: tiled(2, 320), 4: tiled(4, 240)}
-    rows, base = [], None
-    for people, scene in scenes.items():
+    def blurred_face_scene() -> np.ndarray:  # as tests/test_people_detector.py: one face found, one body only
+        canvas = np.full((480, 640, 3), 110, np.uint8)
+        canvas[180:480, 0:300] = cv2.resize(img, (300, 300))
+        small = cv2.resize(img, (180, 180))
+        small[20:80, 56:105] = cv2.GaussianBlur(small[20:80, 56:105], (0, 0), 3)
+        canvas[300:480, 420:600] = small
+        return canvas
+
+    class FixedBoxes:  # the body detector's box around the small astronaut
+        def detect(self, image):
+            return [((400.0, 280.0, 620.0, 480.0), 2.0)]
+
+    def measure(scene, max_people, **options):
         scene = np.ascontiguousarray(scene)
-        fe = MediaPipeFrontEnd(max_people=max(people, 2), workers=2)
+        fe = MediaPipeFrontEnd(max_people=max_people, workers=2, **options)
         s = InteractionSystem(robot=RecordingRobot())
         c0, t0 = time.process_time(), time.perf_counter()
-        found = 0
+        found = bodies = 0
         for i in range(n):
             f = fe.process(scene, i / 30, i)
             found += sum(p.face is not None for p in f.people)
+            bodies += sum(p.face is None for p in f.people)
             s.step(f)
         cpu = (time.process_time() - c0) / n * 1e6
         wall = (time.perf_counter() - t0) / n * 1e6
         fe.close()
+        return cpu, wall, found / n, bodies / n
+
+    scenes = {1: img, 2: tiled(2, 320), 4: tiled(4, 240)}
+    rows, base = [], None
+    for people, scene in scenes.items():
+        cpu, wall, found, _ = measure(scene, max(people, 2))
+        no_bodies, _, _, _ = measure(scene, max(people, 2), body_every=0)
         base = base or cpu
         rows.append({"name": f"live_cpu_{people}_people", "ours_us": cpu, "reference_us": base, "ratio": cpu / base,
-                     "reference": f"CPU time per 640x480 frame, {people} astronaut(s) tiled ({found / n:.1f} faces found "
+                     "reference": f"CPU time per 640x480 frame, {people} astronaut(s) tiled ({found:.1f} faces found "
                                   f"per frame), 2 workers, reference = 1 person; wall {wall / 1e3:.1f} ms ({1e6 / wall:.1f} FPS)"})
+        rows.append({"name": f"live_cpu_{people}_people_no_body_detector", "ours_us": no_bodies, "reference_us": cpu,
+                     "ratio": cpu / no_bodies, "reference": f"the same without the body detector (body_every=0); "
+                                                            f"reference = with it (every 10th frame)"})
+    cpu, wall, found, bodies = measure(blurred_face_scene(), 2, body_detector=FixedBoxes())
+    rows.append({"name": "live_cpu_face_and_body_only_person", "ours_us": cpu, "reference_us": base, "ratio": cpu / base,
+                 "reference": f"CPU time per 640x480 frame, one astronaut found by her face, one (face blurred) by the "
+                              f"body detector ({found:.1f} faces, {bodies:.1f} bodies without a face per frame), "
+                              f"reference = 1 person; wall {wall / 1e3:.1f} ms ({1e6 / wall:.1f} FPS)"})
     return rows
 
 

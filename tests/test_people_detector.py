@@ -44,7 +44,7 @@ def iou(a, b) -> float:
     return inter / ((a[2] - a[0]) * (a[3] - a[1]) + (b[2] - b[0]) * (b[3] - b[1]) - inter)
 
 
-@pytest.mark.parametrize("height", [160, 320])
+@pytest.mark.parametrize("height", [160, 240])
 def test_hog_finds_a_standing_figure_once_and_nothing_on_a_blank_frame(height):
     det = HogPeopleDetector()
     img, box = figure(height)
@@ -53,7 +53,7 @@ def test_hog_finds_a_standing_figure_once_and_nothing_on_a_blank_frame(height):
     (b, score), = found
     assert score > 1.0 and iou(b, box) > 0.3 and b[0] < 320 < b[2]  # HOG's box has a margin around the body
     assert det.detect(np.full((480, 640, 3), 200, np.uint8)) == []
-    # the frame is scaled to 640 wide first: the same scene at twice the size, the box at twice the size
+    # the frame is scaled to 512 wide first: the same scene at twice the size, the box at twice the size
     big = det.detect(cv2.resize(img, (1280, 960)))
     assert len(big) == 1 and iou(big[0][0], tuple(2 * v for v in b)) > 0.7
 

@@ -5,10 +5,13 @@ in profile, turned away).
 The detector is OpenCV's HOG people detector (Dalal and Triggs' histogram of
 oriented gradients with a linear SVM; its weights are part of OpenCV, so
 nothing is downloaded): upright people at least 128 px tall in the image it
-looks at, which is the frame scaled to ``width_px`` (640) wide. It costs about
-90 ms of CPU per 640x480 frame, so the front end runs it every few frames on
-a thread of its own and follows each body between detections by its pose
-skeleton (:class:`BodySlots`). Measured on the development footage, against
+looks at, which is the frame scaled to ``width_px`` (512) wide, so at least a
+third of the frame's height (a standing adult up to about 5 m away with a
+60 degree lens). It costs about 30 ms of CPU per 640x480 frame (image pyramid
+steps of 1.1; 1.05 costs 95 ms and found no more people on the development
+footage), so the front end runs it every few frames on a thread of its own
+and follows each body between detections by its pose skeleton
+(:class:`BodySlots`). Measured on the development footage, against
 MediaPipe's selfie segmentation (5 ms, but one mask for people who touch): see
 the README, "The live detector on real footage".
 
@@ -85,7 +88,7 @@ def pose_crop(box: Box, image_size: tuple[int, int]) -> tuple[int, int, int, int
 class HogPeopleDetector:
     """OpenCV's default HOG people detector (upright bodies), boxes in frame pixels."""
 
-    def __init__(self, width_px: int = 640, min_score: float = 0.5, scale_step: float = 1.05,
+    def __init__(self, width_px: int = 512, min_score: float = 0.5, scale_step: float = 1.1,
                  stride_px: int = 8):
         import cv2
 
