@@ -178,8 +178,9 @@ class InteractionSystem:
         people = _one_per_body([p for p in frame.people if p.joints is not None])[: self.config.max_skeletons]
         ids = self.tracker.update(t, [np.asarray(p.joints, float) for p in people], frame.image)
         gestures: list[GestureEvent] = []
-        # a scene cut retired every id: they leave now, not person_unseen_s later
-        events = self._core_events(self.pipeline.leave(t, np.asarray(self.tracker.retired_at_cut, np.int32)), gestures)
+        events: list[Event] = []
+        if self.tracker.retired_at_cut:  # a scene cut retired every id: they leave now, not person_unseen_s later
+            events = self._core_events(self.pipeline.leave(t, np.asarray(self.tracker.retired_at_cut, np.int32)), gestures)
         scores, evs = self.pipeline.step(t, np.asarray(ids, np.int32), observation_arrays(people))
         events += self._core_events(evs, gestures)
         results = results_from_arrays(scores, len(people))
