@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..io.openpose import OpenPoseFrame
+from ..vision.geometry import same_body  # noqa: F401 (re-exported: one body found twice)
 
 __all__ = ["PersonTracker", "track_people", "torso_histogram", "scene_signature", "bhattacharyya_distance", "same_body"]
 
@@ -197,16 +198,6 @@ class PersonTracker:
                 if colours[i] is not None:  # a slowly updated model of the torso's colour
                     tr.colour = colours[i] if tr.colour is None else 0.9 * tr.colour + 0.1 * colours[i]
         return ids
-
-
-def same_body(a: np.ndarray, b: np.ndarray, within_bw: float = 0.35) -> bool:
-    """Two skeletons of one frame on one body: both shoulders of each within
-    ``within_bw`` shoulder widths of the other's (a body found twice, e.g.
-    from two face crops)."""
-    if not (a[2, 2] > 0 and a[5, 2] > 0 and b[2, 2] > 0 and b[5, 2] > 0):
-        return False
-    width = max(math.hypot(a[2, 0] - a[5, 0], a[2, 1] - a[5, 1]), math.hypot(b[2, 0] - b[5, 0], b[2, 1] - b[5, 1]), 1.0)
-    return all(math.hypot(a[j, 0] - b[j, 0], a[j, 1] - b[j, 1]) <= within_bw * width for j in (2, 5))
 
 
 def track_people(frames: list[OpenPoseFrame], tracker: PersonTracker | None = None) -> dict[int, tuple[np.ndarray, np.ndarray]]:

@@ -1,6 +1,6 @@
 """Geometry of the face mesh: the head pose by solvePnP against a generic face,
 the eye gaze from the iris between the eye corners and lids, and the
-MediaPipe pose landmarks as BODY_25.
+MediaPipe pose landmarks as BODY_25; whether two BODY_25 skeletons are one body.
 
 Frames: the camera frame (x right, y down, z forward); rotations in OpenFace's
 convention (a frontal head has R = I); image points in pixels.
@@ -8,9 +8,11 @@ convention (a frontal head has R = I); image points in pixels.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-__all__ = ["to_body25", "head_pose_from_points", "eye_gaze", "FACE_MODEL_MM", "FACE_MESH_IDS", "EYE_IDS"]
+__all__ = ["to_body25", "head_pose_from_points", "eye_gaze", "FACE_MODEL_MM", "FACE_MESH_IDS", "EYE_IDS", "same_body"]
 
 
 # BODY_25 index <- MediaPipe pose landmark index (-1: none; Neck and MidHip are midpoints).
@@ -108,3 +110,13 @@ def eye_gaze(corner_a: np.ndarray, corner_b: np.ndarray, lid_up: np.ndarray, lid
     g_head = np.array([sx, sy, -np.sqrt(max(1 - sx * sx - sy * sy, 0.05))])
     g = np.asarray(R_head, float) @ g_head
     return g / np.linalg.norm(g)
+
+
+def same_body(a: np.ndarray, b: np.ndarray, within_bw: float = 0.35) -> bool:
+    """Two skeletons of one frame on one body: both shoulders of each within
+    ``within_bw`` shoulder widths of the other's (a body found twice, e.g.
+    from two face crops)."""
+    if not (a[2, 2] > 0 and a[5, 2] > 0 and b[2, 2] > 0 and b[5, 2] > 0):
+        return False
+    width = max(math.hypot(a[2, 0] - a[5, 0], a[2, 1] - a[5, 1]), math.hypot(b[2, 0] - b[5, 0], b[2, 1] - b[5, 1]), 1.0)
+    return all(math.hypot(a[j, 0] - b[j, 0], a[j, 1] - b[j, 1]) <= within_bw * width for j in (2, 5))

@@ -24,6 +24,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .geometry import same_body
+
 __all__ = ["HogPeopleDetector", "BodySlots", "suppress_overlaps", "overlap_of_smaller", "skeleton_box",
            "pose_crop", "same_person"]
 
@@ -196,8 +198,6 @@ class BodySlots:
 def same_person(a: np.ndarray, b: np.ndarray, image_size: tuple[int, int], min_iou: float = 0.7) -> bool:
     """Two skeletons of one frame on one body: their shoulders coincide
     (``same_body``) or their boxes overlap by more than ``min_iou`` (IoU)."""
-    from ..live.tracker import same_body
-
     if same_body(np.asarray(a, float), np.asarray(b, float)):
         return True
     ba, bb = skeleton_box(a, image_size), skeleton_box(b, image_size)
