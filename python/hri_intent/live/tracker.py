@@ -1,7 +1,7 @@
 """A tracker that gives skeletons stable person ids across frames.
 
 :class:`PersonTracker` assigns ids by the position of the upper body, in
-shoulder widths from where its velocity predicts it, and, when the frame's image is given, by the colour of the
+shoulder widths (or 0.6 torso lengths, for a body in profile) from where its velocity predicts it, and, when the frame's image is given, by the colour of the
 torso (a hue-saturation histogram): the cost of a pair is the distance in
 shoulder widths plus ``appearance_weight`` times the Bhattacharyya distance of
 the histograms (a cost, not a gate: an occluded torso shows the colours of whoever
@@ -19,14 +19,16 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..io.openpose import OpenPoseFrame
+from ..vision.geometry import same_body  # noqa: F401 (re-exported: one body found twice)
 
 __all__ = ["PersonTracker", "track_people", "torso_histogram", "scene_signature", "bhattacharyya_distance", "same_body"]
 
 
 def _anchor(j: np.ndarray) -> tuple[tuple[float, float] | None, float]:
-    """Upper-body centre (px) and shoulder width (px) of one skeleton
-    (plain floats: this runs per person and frame, numpy's call overhead
-    would dominate)."""
+    """Upper-body centre (px) and size (px) of one skeleton: the shoulder width,
+    or 0.6 of the neck-to-hip length when that is larger (a body in profile
+    shows its shoulders on top of each other). Plain floats: this runs per
+    person and frame, numpy's call overhead would dominate."""
     pts = {}
     for i in (0, 1, 2, 5, 8):
         x, y = float(j[i, 0]), float(j[i, 1])
@@ -38,6 +40,9 @@ def _anchor(j: np.ndarray) -> tuple[tuple[float, float] | None, float]:
     cx = sum(p[0] for p in pts.values()) / len(pts)
     cy = sum(p[1] for p in pts.values()) / len(pts)
     width = math.hypot(pts[2][0] - pts[5][0], pts[2][1] - pts[5][1]) if 2 in pts and 5 in pts else float("nan")
+    if 1 in pts and 8 in pts:
+        torso = 0.6 * math.hypot(pts[1][0] - pts[8][0], pts[1][1] - pts[8][1])
+        width = torso if math.isnan(width) else max(width, torso)
     return (cx, cy), width
 
 
@@ -111,7 +116,7 @@ def scene_signature(image: np.ndarray) -> np.ndarray:
 class PersonTracker:
     """Greedy nearest-first assignment of skeletons to person ids."""
 
-    max_jump_bw: float = 1.5  # largest move between frames, in shoulder widths
+    max_jump_bw: float = 1.5  # largest move between frames, in body sizes (shoulder widths, see _anchor)
     max_unseen_s: float = 1.0  # an id retires after this long unseen (s)
     fallback_width_px: float = 80.0  # the scale when neither skeleton shows both shoulders (px)
     appearance_weight: float = 2.0  # shoulder widths of cost per unit of torso-colour distance
@@ -121,6 +126,7 @@ class PersonTracker:
     # panning street video, 0.34-0.65 between any two of skimage's photos
     scene_cut_distance: float = 0.25
     scene_cuts: int = 0  # cuts seen
+    retired_at_cut: list[int] = field(default_factory=list)  # ids the last update retired because of a cut
     _tracks: list[_Track] = field(default_factory=list)
     _next: int = 0
     _scene: np.ndarray | None = None
@@ -133,10 +139,12 @@ class PersonTracker:
         """Ids for this frame's people (same order); -1 for a skeleton with no usable joint.
         ``image`` (BGR, the frame the skeletons come from) adds torso colour and scene cuts."""
         self._tracks = [tr for tr in self._tracks if t - tr.last_t <= self.max_unseen_s]
+        self.retired_at_cut = []
         colours: list[np.ndarray | None] = [None] * len(people)
         if image is not None:
             scene = scene_signature(image)
             if self._scene is not None and bhattacharyya_distance(scene, self._scene) > self.scene_cut_distance:
+                self.retired_at_cut = sorted(tr.pid for tr in self._tracks)
                 self._tracks = []  # a cut: everybody before it has left
                 self.scene_cuts += 1
             self._scene = scene
@@ -190,16 +198,6 @@ class PersonTracker:
                 if colours[i] is not None:  # a slowly updated model of the torso's colour
                     tr.colour = colours[i] if tr.colour is None else 0.9 * tr.colour + 0.1 * colours[i]
         return ids
-
-
-def same_body(a: np.ndarray, b: np.ndarray, within_bw: float = 0.35) -> bool:
-    """Two skeletons of one frame on one body: both shoulders of each within
-    ``within_bw`` shoulder widths of the other's (a body found twice, e.g.
-    from two face crops)."""
-    if not (a[2, 2] > 0 and a[5, 2] > 0 and b[2, 2] > 0 and b[5, 2] > 0):
-        return False
-    width = max(math.hypot(a[2, 0] - a[5, 0], a[2, 1] - a[5, 1]), math.hypot(b[2, 0] - b[5, 0], b[2, 1] - b[5, 1]), 1.0)
-    return all(math.hypot(a[j, 0] - b[j, 0], a[j, 1] - b[j, 1]) <= within_bw * width for j in (2, 5))
 
 
 def track_people(frames: list[OpenPoseFrame], tracker: PersonTracker | None = None) -> dict[int, tuple[np.ndarray, np.ndarray]]:
