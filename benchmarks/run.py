@@ -23,6 +23,7 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import bench_gesture  # noqa: E402
 import bench_intent  # noqa: E402
+import bench_onecore  # noqa: E402
 import bench_system  # noqa: E402
 from _timing import require_bench_hooks  # noqa: E402
 
@@ -33,7 +34,7 @@ def main() -> int:
     ap.add_argument("--json", type=Path, help="write the rows as a JSON list")
     args = ap.parse_args()
     require_bench_hooks()
-    rows = bench_intent.run(args.quick) + bench_gesture.run(args.quick) + bench_system.run(args.quick)
+    rows = bench_intent.run(args.quick) + bench_gesture.run(args.quick) + bench_system.run(args.quick) + bench_onecore.run(args.quick)
     from hri_intent import _core
 
     print(f"{datetime.date.today()}  {platform.machine()} {platform.processor() or ''}, {os.cpu_count()} cores, "

@@ -244,3 +244,112 @@ def test_saved_video_keeps_the_sources_rate(tmp_path):
     cap = cv2.VideoCapture(str(tmp_path / "out.mp4"))
     assert cap.get(cv2.CAP_PROP_FPS) == pytest.approx(25.0)
     assert int(cap.get(cv2.CAP_PROP_FRAME_COUNT)) == 40
+
+
+# ---------------------------------------------------------------- the lighter settings (issue 16)
+
+def _astronaut_bgr():
+    from skimage import data
+
+    return cv2.cvtColor(data.astronaut(), cv2.COLOR_RGB2BGR)
+
+
+def _angles_deg(face):
+    return np.degrees(_core.face_direction_angles(face.head_position_m, face.head_rotation))
+
+
+def test_a_smaller_input_still_finds_the_astronaut_in_full_size_pixels():
+    img = _astronaut_bgr()
+    found = {}
+    for scale in (1.0, 0.5):
+        with MediaPipeFrontEnd(max_people=1, input_scale=scale) as fe:
+            found[scale] = [fe.process(img, i / 15, i) for i in range(12)][4:]
+    for full, half in zip(found[1.0], found[0.5]):
+        assert len(half.people) == 1 and half.image_size == (512, 512)
+        a, b = full.people[0], half.people[0]
+        assert b.face is not None and b.joints[2, 2] > 0 and b.joints[5, 2] > 0
+        # the landmarks come back in the frame's pixels: the shoulders where the full-size run has them
+        assert np.abs(b.joints[[2, 5], :2] - a.joints[[2, 5], :2]).max() < 12
+        assert np.abs(_angles_deg(b.face)[:2] - _angles_deg(a.face)[:2]).max() < 4
+        assert b.face.head_position_m[2] == pytest.approx(a.face.head_position_m[2], rel=0.1)
+        assert b.face.gaze_left is not None  # the iris is still there
+
+
+def test_face_mesh_without_iris_gives_no_eye_gaze_and_the_head_direction_instead():
+    from hri_intent.detector import PotentialIntentDetector
+
+    img = _astronaut_bgr()
+    with MediaPipeFrontEnd(max_people=1, refine_landmarks=False) as fe:
+        frames = [fe.process(img, i / 15, i) for i in range(24)]
+    det = PotentialIntentDetector()
+    for f in frames[4:]:
+        p = f.people[0]
+        assert p.face is not None and p.face.gaze_left is None and p.face.gaze_right is None
+        yaw, pitch, roll = _angles_deg(p.face)
+        assert abs(yaw) < 10 and abs(pitch) < 12  # still frontal
+        r = det.score(f.people)[0]
+        assert "gaze" in r.measured  # the gaze is measured ... along the head's forward direction
+        x, y, d, hits = _core.gaze_point(p.face.head_position_m, _core.face_forward(p.face.head_rotation))
+        assert hits and r.gaze_distance_m == pytest.approx(d, abs=1e-12)
+    s = InteractionSystem(robot=RecordingRobot())
+    changed = [e for f in frames for e in s.step(f) if e["type"] == "intent_changed"]
+    assert len(changed) == 1 and changed[0]["intent"] is True
+
+
+def test_head_joints_of_a_mesh_without_iris_put_the_eyes_between_their_corners():
+    from hri_intent.vision.front_end import head_joints_from_mesh
+
+    pts = np.arange(468 * 2, dtype=float).reshape(468, 2)
+    j = head_joints_from_mesh(pts)
+    assert np.allclose(j[15, :2], (pts[33] + pts[133]) / 2) and np.allclose(j[16, :2], (pts[362] + pts[263]) / 2)
+    assert np.allclose(j[[0, 17, 18], :2], pts[[1, 234, 454]]) and np.all(j[[0, 15, 16, 17, 18], 2] == 0.9)
+    full = np.vstack([pts, np.full((10, 2), -1.0)])  # 478 points: the iris centres are the eyes
+    assert np.allclose(head_joints_from_mesh(full)[[15, 16], :2], -1.0)
+
+
+def _panning(n: int, step_px: float = 3.0):
+    img = cv2.resize(_astronaut_bgr(), (640, 480))
+    return [cv2.warpAffine(img, np.float32([[1, 0, step_px * i], [0, 1, 0]]), (640, 480), borderMode=cv2.BORDER_REPLICATE)
+            for i in range(n)]
+
+
+def test_pose_every_second_frame_holds_the_body_between():
+    frames = _panning(16)
+    with MediaPipeFrontEnd(max_people=1, pose_every=2) as fe:
+        pose = fe._poses[0]
+        calls = [0]
+        run = pose.process
+
+        def counted(rgb):
+            calls[0] += 1
+            return run(rgb)
+
+        pose.process = counted
+        out = [fe.process(img, i / 30, i) for i, img in enumerate(frames)]
+    assert calls[0] == 8  # frames 0, 2, ..., 14
+    bodies = [f.people[0].joints for f in out]
+    faces = [f.people[0].face.head_position_m for f in out]
+    for i in range(1, 16, 2):  # odd frames: the body of the frame before, exactly; the face measured anew
+        assert np.array_equal(bodies[i], bodies[i - 1])
+        assert not np.array_equal(faces[i], faces[i - 1])
+    for i in range(2, 16, 2):  # pose frames: the body follows the person (3 px per frame to the right)
+        assert bodies[i][1, 0] > bodies[i - 1][1, 0]
+
+
+def test_the_lighter_settings_do_not_depend_on_workers():
+    frames = _panning(12)
+    runs = []
+    for workers in (1, 2):
+        with MediaPipeFrontEnd(max_people=2, workers=workers, input_scale=0.5, refine_landmarks=False, pose_every=2) as fe:
+            out = [fe.process(img, i / 30, i) for i, img in enumerate(frames)]
+        runs.append((np.array([p.joints for f in out for p in f.people]),
+                     np.array([p.face.head_position_m for f in out for p in f.people])))
+    assert len(runs[0][0]) == 12
+    assert np.array_equal(runs[0][0], runs[1][0]) and np.array_equal(runs[0][1], runs[1][1])
+
+
+def test_front_end_rejects_bad_light_settings():
+    with pytest.raises(ValueError, match="input_scale"):
+        MediaPipeFrontEnd(input_scale=0.1)
+    with pytest.raises(ValueError, match="pose_every"):
+        MediaPipeFrontEnd(pose_every=0)

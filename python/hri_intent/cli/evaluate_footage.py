@@ -8,8 +8,8 @@ import json
 import math
 from pathlib import Path
 
-from ..config import EngagementConfig, IntentConfig, SystemConfig, load_config
-from .run import _DeprecatedAlias
+from ..config import EngagementConfig, IntentConfig, SystemConfig, VisionConfig, load_config
+from .run import _DeprecatedAlias, add_light_arguments
 
 
 def _cmd(args: argparse.Namespace) -> int:
@@ -20,8 +20,11 @@ def _cmd(args: argparse.Namespace) -> int:
 
     intent_cfg = load_config(args.config) if args.config else IntentConfig.for_mode(args.mode)
     cfg = SystemConfig(intent=intent_cfg, engagement=EngagementConfig(args.engage_after, args.disengage_after))
-    vision = {"max_people": args.max_faces, "camera_calib": args.camera_calib, "fov_deg": args.fov_deg,
-              "workers": args.workers}
+    v = VisionConfig(max_faces=args.max_faces, workers=args.workers, fov_deg=args.fov_deg,
+                     input_scale=args.input_scale, refine_landmarks=args.refine_landmarks,
+                     pose_every=args.pose_every).validate()
+    vision = {"max_people": v.max_faces, "camera_calib": args.camera_calib, "fov_deg": v.fov_deg, "workers": v.workers,
+              "input_scale": v.input_scale, "refine_landmarks": v.refine_landmarks, "pose_every": v.pose_every}
 
     def make_system():
         return InteractionSystem(args.model, cfg, RecordingRobot())
@@ -52,6 +55,7 @@ def add_parser(sub: argparse._SubParsersAction) -> dict[str, argparse.ArgumentPa
     p.add_argument("--workers", type=int, default=1, help="MediaPipe front end: threads")
     p.add_argument("--camera-calib", type=Path, help="camera intrinsics: OpenCV YAML/JSON with camera_matrix")
     p.add_argument("--fov-deg", type=float, default=60.0, help="assumed horizontal field of view without --camera-calib")
+    add_light_arguments(p, VisionConfig())
     p.add_argument("--engage-after", type=float, default=1.0, help="seconds of potential intent before a person is engaged")
     p.add_argument("--disengage-after", type=float, default=1.5, help="seconds without it before a person disengages")
     p.add_argument("--min-facing", type=float, default=1.0, help="a person facing the camera this long (s) should be engaged")

@@ -15,7 +15,7 @@ from pathlib import Path
 
 from .. import ros
 from .._version import __version__
-from ..config import IntentConfig, SystemConfig, load_system_config
+from ..config import IntentConfig, SystemConfig, VisionConfig, load_system_config
 
 # flag -> (section field of SystemConfig or None for its own fields, key)
 _OVERRIDES = {
@@ -28,6 +28,9 @@ _OVERRIDES = {
     "workers": ("vision", "workers"),
     "fov_deg": ("vision", "fov_deg"),
     "camera_calib": ("vision", "camera_calib"),
+    "input_scale": ("vision", "input_scale"),
+    "refine_landmarks": ("vision", "refine_landmarks"),
+    "pose_every": ("vision", "pose_every"),
 }
 
 
@@ -44,6 +47,7 @@ class _DeprecatedAlias(argparse.Action):
 
 
 log = logging.getLogger("hri_intent")
+_NO_DEFAULTS = argparse.Namespace(input_scale=None, refine_landmarks=None, pose_every=None)
 
 
 def _add_run_arguments(p: argparse.ArgumentParser) -> None:
@@ -72,7 +76,22 @@ def _add_run_arguments(p: argparse.ArgumentParser) -> None:
     o.add_argument("--workers", type=int, help="MediaPipe front end: threads")
     o.add_argument("--camera-calib", type=Path, help="camera intrinsics: OpenCV YAML/JSON with camera_matrix")
     o.add_argument("--fov-deg", type=float, help="assumed horizontal field of view without --camera-calib (degrees)")
+    add_light_arguments(o, defaults=None)
     ros.add_arguments(p)
+
+
+def add_light_arguments(g, defaults: VisionConfig | None) -> None:
+    """The lighter front-end flags (VisionConfig: input_scale, refine_landmarks, pose_every), defaulting to
+    ``defaults``' values, or to None (a flag not given leaves the configuration file's value)."""
+    d = defaults or _NO_DEFAULTS
+    g.add_argument("--input-scale", type=float, default=d.input_scale,
+                   help="MediaPipe front end: scale the image by this factor (0.25..1) before the landmark models")
+    g.add_argument("--refine-landmarks", action=argparse.BooleanOptionalAction,
+                   default=d.refine_landmarks,
+                   help="MediaPipe front end: face mesh with iris (eye gaze); --no-refine-landmarks: the gaze is the "
+                        "head's direction")
+    g.add_argument("--pose-every", type=int, default=d.pose_every,
+                   help="MediaPipe front end: pose landmarks on every n-th frame (1..4), the last body held between")
 
 
 def system_config_from_args(args: argparse.Namespace) -> SystemConfig:
@@ -111,7 +130,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
     system = InteractionSystem(args.model, cfg, robot)
     stats = SourceStats()
     v = cfg.vision
-    vision = {"max_people": v.max_faces, "camera_calib": v.camera_calib, "fov_deg": v.fov_deg, "workers": v.workers}
+    vision = {"max_people": v.max_faces, "camera_calib": v.camera_calib, "fov_deg": v.fov_deg, "workers": v.workers,
+              "input_scale": v.input_scale, "refine_landmarks": v.refine_landmarks, "pose_every": v.pose_every}
     out = args.events.open("w", encoding="utf-8") if args.events else sys.stdout
     try:
         if ros.is_source(source):

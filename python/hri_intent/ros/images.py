@@ -60,13 +60,14 @@ def camera_matrix_from_info(K: Sequence[float]) -> np.ndarray | None:
     return m if m[0, 0] > 0 and m[1, 1] > 0 else None
 
 
-def make_front_end(max_people: int = 2, camera_calib: Any = None, fov_deg: float = 60.0, workers: int = 1) -> Any:
-    """The MediaPipe front end the other sources use (needs the vision extra)."""
+def make_front_end(max_people: int = 2, camera_calib: Any = None, fov_deg: float = 60.0, workers: int = 1,
+                   **light: Any) -> Any:
+    """The MediaPipe front end the other sources use (needs the vision extra; ``light``: input_scale,
+    refine_landmarks, pose_every)."""
     from .. import vision
 
-    if workers > 1:
-        return vision.ParallelFrontEnd(workers, max_people=max_people, camera_calib=camera_calib, fov_deg=fov_deg)
-    return vision.MediaPipeFrontEnd(max_people=max_people, camera_calib=camera_calib, fov_deg=fov_deg)
+    return vision.MediaPipeFrontEnd(max_people=max_people, camera_calib=camera_calib, fov_deg=fov_deg, workers=workers,
+                                    **light)
 
 
 def set_intrinsics(front_end: Any, K: np.ndarray) -> None:

@@ -21,6 +21,15 @@ body without a face is a person without one. Then, per person:
   frame by R; (0, 0, -1) looks at the camera;
 * distance: the model's metric pose (|t|).
 
+Lighter settings for one weak core (``VisionConfig``; README: Weak hardware):
+``input_scale`` < 1 runs every graph on the image scaled by that factor
+(landmarks come back in full-size pixels); ``refine_landmarks=False`` runs
+the face mesh without its iris model, so there is no eye gaze and the
+potential-intent step looks along the head's direction instead (its fallback
+for a face without usable eyes); ``pose_every=n`` runs the pose graph on
+every n-th frame and holds each slot's last body on the frames between (a
+new pose runs at once when the number of person slots changes).
+
 Camera intrinsics come from ``--camera-calib`` (OpenCV YAML / JSON holding
 ``camera_matrix``) or from an assumed horizontal field of view.
 """
@@ -87,7 +96,8 @@ class MediaPipeFrontEnd:
     """BGR images in, :class:`Frame` out (people with body joints and faces)."""
 
     def __init__(self, max_people: int = 2, camera_calib: str | Path | None = None, fov_deg: float = 60.0,
-                 min_visibility: float = 0.5, workers: int = 1):
+                 min_visibility: float = 0.5, workers: int = 1, input_scale: float = 1.0,
+                 refine_landmarks: bool = True, pose_every: int = 1):
         from concurrent.futures import ThreadPoolExecutor
 
         mp = _mediapipe()
@@ -95,6 +105,13 @@ class MediaPipeFrontEnd:
             raise ValueError("max_people must be in 1..8")
         if not (1 <= workers <= 8):
             raise ValueError("workers must be in 1..8")
+        if not (0.25 <= input_scale <= 1.0):
+            raise ValueError("input_scale must be in 0.25..1")
+        if not (1 <= pose_every <= 4):
+            raise ValueError("pose_every must be in 1..4")
+        self.input_scale, self.refine_landmarks, self.pose_every = float(input_scale), bool(refine_landmarks), pose_every
+        self._held_bodies: list | None = None  # per slot, the bodies of the last frame the pose graph ran (graph px)
+        self._pose_age = 0  # frames since then
         # threads that run one frame's graphs side by side (MediaPipe releases the GIL)
         self._pool = ThreadPoolExecutor(workers, thread_name_prefix="hri-intent-vision") if workers > 1 else None
         self.max_people, self.fov_deg, self.min_visibility = max_people, fov_deg, min_visibility
@@ -113,8 +130,8 @@ class MediaPipeFrontEnd:
         return self._mp.solutions.pose.Pose(static_image_mode=False, model_complexity=1, min_detection_confidence=0.5)
 
     def _new_mesh(self):
-        return self._mp.solutions.face_mesh.FaceMesh(static_image_mode=False, max_num_faces=1, refine_landmarks=True,
-                                                     min_detection_confidence=0.5)
+        return self._mp.solutions.face_mesh.FaceMesh(static_image_mode=False, max_num_faces=1,
+                                                     refine_landmarks=self.refine_landmarks, min_detection_confidence=0.5)
 
     def _slot(self, k: int) -> None:
         while len(self._meshes) <= k:
@@ -198,7 +215,8 @@ class MediaPipeFrontEnd:
                               interpolation=cv2.INTER_LINEAR)
         if self._static_mesh is None:
             self._static_mesh = self._mp.solutions.face_mesh.FaceMesh(static_image_mode=True, max_num_faces=1,
-                                                                      refine_landmarks=True, min_detection_confidence=0.5)
+                                                                      refine_landmarks=self.refine_landmarks,
+                                                                      min_detection_confidence=0.5)
         r = self._static_mesh.process(np.ascontiguousarray(crop))
         if not r.multi_face_landmarks:
             return None
@@ -212,6 +230,8 @@ class MediaPipeFrontEnd:
             return None
         if not (t[2] > 0):
             return None
+        if len(pts) <= _IRIS_IDS_FROM:  # a mesh without iris (refine_landmarks off): no eye gaze
+            return FaceObservation(t, R)
         g = {side: eye_gaze(*(pts[i] for i in ids), R) for side, ids in EYE_IDS.items()}
         ok = all(np.all(np.isfinite(v)) for v in g.values())
         return FaceObservation(t, R, g["left"] if ok else None, g["right"] if ok else None)
@@ -222,8 +242,13 @@ class MediaPipeFrontEnd:
         if image_bgr is None or image_bgr.ndim != 3 or image_bgr.shape[2] != 3 or image_bgr.size == 0:
             raise ValueError("expected a BGR image (h, w, 3)")
         h, w = image_bgr.shape[:2]
-        size = (w, h)
+        size = (w, h)  # the frame's; the graphs see it scaled by input_scale (h, w, gsize below)
         rgb = cv2.cvtColor(image_bgr, cv2.COLOR_BGR2RGB)
+        scale = self.input_scale
+        if scale != 1.0:
+            rgb = cv2.resize(rgb, (max(8, round(w * scale)), max(8, round(h * scale))), interpolation=cv2.INTER_AREA)
+            h, w = rgb.shape[:2]
+        gsize = (w, h)
         rgb.flags.writeable = False
         t0 = time.perf_counter()
         boxes = self._face_boxes(rgb) if self._detector is not None else None
@@ -231,7 +256,7 @@ class MediaPipeFrontEnd:
         # sees every frame in order whatever the number of workers, so the
         # results do not depend on it; the workers only run graphs side by side.
         if boxes is None:  # one person: face mesh and pose on the whole frame
-            jobs = [(lambda: self._mesh(0, rgb, 0, 0)), (lambda: self._pose(0, rgb, 0, 0, size))]
+            jobs = [(lambda: self._mesh(0, rgb, 0, 0)), (lambda: self._pose(0, rgb, 0, 0, gsize))]
         else:
             jobs = []
             for k, (x0, y0, x1, y1) in enumerate(boxes):
@@ -240,14 +265,25 @@ class MediaPipeFrontEnd:
                 bx0, bx1 = int(max(0, cx - 3 * half)), int(min(w, cx + 3 * half))
                 by0, by1 = int(max(0, cy - half)), int(min(h, cy + 7 * half))
                 jobs.append(lambda k=k, b=(x0, y0, x1, y1): self._mesh(k, np.ascontiguousarray(rgb[b[1]:b[3], b[0]:b[2]]), b[0], b[1]))
-                jobs.append(lambda k=k, b=(bx0, by0, bx1, by1): self._pose(k, np.ascontiguousarray(rgb[b[1]:b[3], b[0]:b[2]]), b[0], b[1], size))
+                jobs.append(lambda k=k, b=(bx0, by0, bx1, by1): self._pose(k, np.ascontiguousarray(rgb[b[1]:b[3], b[0]:b[2]]), b[0], b[1], gsize))
+        # pose_every > 1: between pose frames each slot keeps its last body (same slots only)
+        held = self._held_bodies
+        hold = held is not None and len(held) == len(jobs) // 2 and self._pose_age + 1 < self.pose_every
+        if hold:
+            jobs[1::2] = [(lambda b=b: b) for b in held]
         for k in range(len(jobs) // 2):  # graphs created here, not inside the worker threads
             self._slot(k)
         results = list(self._pool.map(lambda f: f(), jobs)) if self._pool is not None else [f() for f in jobs]
         meshes, bodies = results[0::2], results[1::2]
+        self._pose_age = self._pose_age + 1 if hold else 0
+        if not hold:
+            self._held_bodies = list(bodies)
         for k, (pts, body) in enumerate(zip(meshes, bodies)):
             if pts is None and body is not None:  # a body whose face the mesh missed (small, far): look at its head
                 meshes[k] = self._head_mesh(rgb, body)
+        if scale != 1.0:  # graph px -> frame px (a missing joint stays (0, 0, 0))
+            meshes = [None if m is None else m / scale for m in meshes]
+            bodies = [None if b is None else np.column_stack([b[:, :2] / scale, b[:, 2]]) for b in bodies]
         t1 = time.perf_counter()
         K = self.intrinsics(size)
         people = pair_faces_and_bodies(meshes, bodies, lambda pts: self._face_obs(pts, K))
@@ -258,16 +294,19 @@ class MediaPipeFrontEnd:
         return Frame(float(t_s), size, tuple(people), index, image_bgr, face_channel=True)
 
 
-# Face-mesh points that stand for BODY_25's nose, eyes and ears (a person found by the face alone).
+# Face-mesh points that stand for BODY_25's nose, eyes and ears (a person found by the face alone);
+# the eyes are the iris centres, or the midpoint of the eye's corners for a mesh without iris.
 _HEAD_JOINTS_OF_MESH = {0: 1, 15: 468, 16: 473, 17: 234, 18: 454}
+_EYE_CORNERS_OF_MESH = {15: (33, 133), 16: (362, 263)}
+_IRIS_IDS_FROM = 468  # points 468..477 exist only with refine_landmarks
 
 
 def head_joints_from_mesh(pts: np.ndarray) -> np.ndarray:
     """BODY_25 with only the nose, eyes and ears filled from face-mesh points (px), confidence 0.9."""
     j = np.zeros((25, 3))
     for b, m in _HEAD_JOINTS_OF_MESH.items():
-        if m < len(pts):
-            j[b] = (pts[m, 0], pts[m, 1], 0.9)
+        xy = pts[m] if m < len(pts) else pts[list(_EYE_CORNERS_OF_MESH[b])].mean(axis=0)
+        j[b] = (xy[0], xy[1], 0.9)
     return j
 
 
@@ -313,5 +352,6 @@ def pair_faces_and_bodies(meshes: list, bodies: list, face_obs) -> list[PersonOb
     return people
 
 
-def _front_end(max_people: int = 2, camera_calib=None, fov_deg: float = 60.0, workers: int = 1):
-    return MediaPipeFrontEnd(max_people=max_people, camera_calib=camera_calib, fov_deg=fov_deg, workers=workers)
+def _front_end(max_people: int = 2, camera_calib=None, fov_deg: float = 60.0, workers: int = 1, **light):
+    """The front end the sources open (``light``: input_scale, refine_landmarks, pose_every)."""
+    return MediaPipeFrontEnd(max_people=max_people, camera_calib=camera_calib, fov_deg=fov_deg, workers=workers, **light)
