@@ -336,6 +336,17 @@ def test_pose_every_second_frame_holds_the_body_between():
         assert bodies[i][1, 0] > bodies[i - 1][1, 0]
 
 
+def test_a_held_body_stays_only_with_the_same_person_slots():
+    from hri_intent.vision.front_end import _same_slots
+
+    a, b = (0, 0, 100, 100), (300, 0, 400, 100)
+    assert _same_slots(None, None)  # the one-person path both times
+    assert not _same_slots(None, [a, b]) and not _same_slots([a, b], None)
+    assert _same_slots([a, b], [(10, 5, 110, 105), b])  # a face box moved a little: the same person
+    assert not _same_slots([a, b], [(80, 0, 180, 100), b])  # its centre left the old box: somebody else
+    assert not _same_slots([a, b], [a, b, (500, 0, 600, 100)])
+
+
 def test_the_lighter_settings_do_not_depend_on_workers():
     frames = _panning(12)
     runs = []

@@ -5,12 +5,16 @@ move the measurements from the default one, on videos made from skimage's astron
 
 Videos (30 FPS, in memory): the photo still; panning +-24 px; approaching (the
 person grows from 0.45 to 0.9 of the frame's height); rolling the head +-15
-degrees; far (the person 0.35 of the frame's height, a face of about 50 px); two
-people side by side (the several-people path). Per setting, against the
-default on the same frames, person by person (left to right): the frames with
-a face, |d yaw| and |d pitch| of the head (degrees, median and max), |d fused|
-(the potential-intent score), the share of frames whose per-frame
-potential-intent decision agrees, and the time each person became engaged.
+degrees; far (the person 0.45 of the frame's height, a face of about 60 px,
+panning); two people side by side (the several-people path). The head's true
+angles are the same in every frame of a video (one photo, moved, scaled or
+turned in the image plane), so their spread over the frames is the
+measurement's own jitter. Per setting: the faces per frame, the standard
+deviation of yaw and pitch over the frames (degrees, the first person); and
+against the default on the same frames, person by person (left to right):
+|d yaw| and |d pitch| (degrees, median and max), |d fused| (the
+potential-intent score), the share of frames whose per-frame potential-intent
+decision agrees, and the time each person became engaged.
 """
 
 from __future__ import annotations
@@ -44,7 +48,7 @@ def videos(n: int) -> dict[str, list[np.ndarray]]:
         "pan": [placed(1.0, 24 * np.sin(2 * np.pi * s / 2)) for s in t],
         "approach": [placed(0.45 + 0.45 * i / max(n - 1, 1)) for i in range(n)],
         "roll": [placed(1.0, 0, 15 * np.sin(2 * np.pi * s / 3)) for s in t],
-        "far": [placed(0.35, 8 * np.sin(2 * np.pi * s / 2)) for s in t],
+        "far": [placed(0.45, 8 * np.sin(2 * np.pi * s / 2)) for s in t],
         "two": [np.ascontiguousarray(np.hstack([astro, astro[:, ::-1]]))] * n,
     }
 
@@ -80,9 +84,15 @@ def measure(frames: list[np.ndarray], light: dict) -> dict:
     return {"frames": per_frame, "engaged": engaged}
 
 
+def own(m: dict) -> str:
+    """Faces per frame; the spread (std, degrees) of the first person's yaw and pitch over the frames."""
+    faces = sum(sum(x[0] for x in fr) for fr in m["frames"]) / len(m["frames"])
+    a = np.array([fr[0][1:3] for fr in m["frames"] if fr and fr[0][0]]).reshape(-1, 2)
+    spread = f"{a[:, 0].std():4.2f} {a[:, 1].std():4.2f}" if len(a) > 1 else "   -    -"
+    return f"{faces:4.2f}  {spread}"
+
+
 def compare(ref: dict, other: dict) -> str:
-    n = len(ref["frames"])
-    faces = sum(sum(x[0] for x in fr) for fr in other["frames"]) / n
     dyaw, dpitch, dfused, agree, total = [], [], [], 0, 0
     for a, b in zip(ref["frames"], other["frames"]):
         for pa, pb in zip(a, b):
@@ -98,7 +108,7 @@ def compare(ref: dict, other: dict) -> str:
     def stat(x):
         return f"{np.median(x):5.2f} {np.max(x):5.2f}" if x else "    -     -"
 
-    return (f"{faces:5.2f}  {stat(dyaw)}  {stat(dpitch)}  {stat(dfused)}  {agree / max(total, 1):6.1%}  "
+    return (f"{own(other)}  {stat(dyaw)}  {stat(dpitch)}  {stat(dfused)}  {agree / max(total, 1):6.1%}  "
             f"{other['engaged']}")
 
 
@@ -107,11 +117,11 @@ def main() -> int:
     ap.add_argument("--frames", type=int, default=90, help="frames per video (30 FPS)")
     ap.add_argument("--settings", nargs="+", default=[s for s in SETTINGS if s != "default"], choices=tuple(SETTINGS))
     args = ap.parse_args()
-    print("faces/frame, |d yaw| deg (median max), |d pitch| deg, |d fused|, per-frame decision agreement, engaged at (s)")
+    print("faces/frame, std yaw pitch (deg); against the default: |d yaw| deg (median max), |d pitch| deg, "
+          "|d fused|, per-frame decision agreement; engaged at (s)")
     for name, frames in videos(args.frames).items():
         ref = measure(frames, SETTINGS["default"])
-        faces = sum(sum(x[0] for x in fr) for fr in ref["frames"]) / len(frames)
-        print(f"{name}: default {faces:.2f} faces/frame, engaged at {ref['engaged']}")
+        print(f"{name}:\n  {'default':13s} {own(ref)}  {'':38s}  {ref['engaged']}")
         for s in args.settings:
             print(f"  {s:13s} {compare(ref, measure(frames, SETTINGS[s]))}")
         sys.stdout.flush()

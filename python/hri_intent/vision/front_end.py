@@ -28,7 +28,8 @@ the face mesh without its iris model, so there is no eye gaze and the
 potential-intent step looks along the head's direction instead (its fallback
 for a face without usable eyes); ``pose_every=n`` runs the pose graph on
 every n-th frame and holds each slot's last body on the frames between (a
-new pose runs at once when the number of person slots changes).
+new pose runs at once when the person slots change: their number, or a face
+box whose centre left the box it had at the last pose frame).
 
 Camera intrinsics come from ``--camera-calib`` (OpenCV YAML / JSON holding
 ``camera_matrix``) or from an assumed horizontal field of view.
@@ -111,6 +112,7 @@ class MediaPipeFrontEnd:
             raise ValueError("pose_every must be in 1..4")
         self.input_scale, self.refine_landmarks, self.pose_every = float(input_scale), bool(refine_landmarks), pose_every
         self._held_bodies: list | None = None  # per slot, the bodies of the last frame the pose graph ran (graph px)
+        self._held_boxes: list | None = None  # and that frame's face boxes (None: the one-person path)
         self._pose_age = 0  # frames since then
         # threads that run one frame's graphs side by side (MediaPipe releases the GIL)
         self._pool = ThreadPoolExecutor(workers, thread_name_prefix="hri-intent-vision") if workers > 1 else None
@@ -268,7 +270,8 @@ class MediaPipeFrontEnd:
                 jobs.append(lambda k=k, b=(bx0, by0, bx1, by1): self._pose(k, np.ascontiguousarray(rgb[b[1]:b[3], b[0]:b[2]]), b[0], b[1], gsize))
         # pose_every > 1: between pose frames each slot keeps its last body (same slots only)
         held = self._held_bodies
-        hold = held is not None and len(held) == len(jobs) // 2 and self._pose_age + 1 < self.pose_every
+        hold = (held is not None and self._pose_age + 1 < self.pose_every and len(held) == len(jobs) // 2
+                and _same_slots(self._held_boxes, boxes))
         if hold:
             jobs[1::2] = [(lambda b=b: b) for b in held]
         for k in range(len(jobs) // 2):  # graphs created here, not inside the worker threads
@@ -277,7 +280,7 @@ class MediaPipeFrontEnd:
         meshes, bodies = results[0::2], results[1::2]
         self._pose_age = self._pose_age + 1 if hold else 0
         if not hold:
-            self._held_bodies = list(bodies)
+            self._held_bodies, self._held_boxes = list(bodies), boxes
         for k, (pts, body) in enumerate(zip(meshes, bodies)):
             if pts is None and body is not None:  # a body whose face the mesh missed (small, far): look at its head
                 meshes[k] = self._head_mesh(rgb, body)
@@ -292,6 +295,15 @@ class MediaPipeFrontEnd:
         self.times.graphs_s += t1 - t0
         self.times.geometry_s += t2 - t1
         return Frame(float(t_s), size, tuple(people), index, image_bgr, face_channel=True)
+
+
+def _same_slots(before: list | None, now: list | None) -> bool:
+    """Do the person slots hold the same people as at the last pose frame? Both the one-person path,
+    or as many face boxes with each one's centre inside the box the slot had then."""
+    if before is None or now is None:
+        return before is None and now is None
+    return len(before) == len(now) and all(b[0] <= (n[0] + n[2]) / 2 <= b[2] and b[1] <= (n[1] + n[3]) / 2 <= b[3]
+                                           for b, n in zip(before, now))
 
 
 # Face-mesh points that stand for BODY_25's nose, eyes and ears (a person found by the face alone);
