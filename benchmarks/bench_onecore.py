@@ -10,7 +10,7 @@ frames arrive decoded). Per run: wall frames per second and CPU ms per frame
 run interleaved, several times, and the rows are the medians.
 
     python benchmarks/bench_onecore.py            # the rows alone
-    python benchmarks/bench_onecore.py --child light --frames 150   # one run (what the parent starts)
+    python benchmarks/bench_onecore.py --child pose_every_2 --frames 150   # one run (what the parent starts)
 """
 
 from __future__ import annotations
@@ -28,12 +28,13 @@ from pathlib import Path
 # VisionConfig values per setting; the rest are the defaults (max_faces 2, workers 2)
 SETTINGS = {
     "default": {},
-    "scale_0.5": {"input_scale": 0.5},
     "no_iris": {"refine_landmarks": False},
     "pose_every_2": {"pose_every": 2},
-    "light": {"input_scale": 0.5, "refine_landmarks": False, "pose_every": 2},
+    "pose_every_3": {"pose_every": 3},
+    "no_iris_pose_every_2": {"refine_landmarks": False, "pose_every": 2},
+    "no_iris_pose_every_3": {"refine_landmarks": False, "pose_every": 3},
 }
-QUICK_SETTINGS = ("default", "light")
+QUICK_SETTINGS = ("default", "pose_every_2")  # the default and the setting the README recommends for one core
 WARM_UP = 15  # frames before the timing starts (graph start-up, the detectors' first finds)
 
 
@@ -60,7 +61,7 @@ def child(setting: str, n: int) -> dict:
 
     v = VisionConfig(**SETTINGS[setting]).validate()
     frames = _frames(WARM_UP + n)
-    fe = MediaPipeFrontEnd(max_people=v.max_faces, fov_deg=v.fov_deg, workers=v.workers, input_scale=v.input_scale,
+    fe = MediaPipeFrontEnd(max_people=v.max_faces, fov_deg=v.fov_deg, workers=v.workers,
                            refine_landmarks=v.refine_landmarks, pose_every=v.pose_every)
     s = InteractionSystem(robot=RecordingRobot())
     faces, c0, t0 = 0, 0.0, 0.0

@@ -108,25 +108,26 @@ def test_the_lighter_front_end_from_the_file_and_the_flags(tmp_path):
     from hri_intent.cli import run
 
     f = tmp_path / "c.toml"
-    f.write_text("[vision]\ninput_scale = 0.5\nrefine_landmarks = false\npose_every = 2\n")
-    light = VisionConfig(input_scale=0.5, refine_landmarks=False, pose_every=2)
+    f.write_text("[vision]\nrefine_landmarks = false\npose_every = 2\n")
+    light = VisionConfig(refine_landmarks=False, pose_every=2)
     assert load_system_config(f).vision == light
-    assert VisionConfig() == VisionConfig(input_scale=1.0, refine_landmarks=True, pose_every=1)  # default: full
+    assert VisionConfig() == VisionConfig(refine_landmarks=True, pose_every=1)  # default: the full front end
     p = argparse.ArgumentParser()
     run._add_run_arguments(p)
-    assert system_config_from_args(p.parse_args(["--input-scale", "0.5", "--no-refine-landmarks",
-                                                 "--pose-every", "2"])).vision == light
+    assert system_config_from_args(p.parse_args(["--no-refine-landmarks", "--pose-every", "2"])).vision == light
     # a flag overrides the file's key, a flag not given keeps it
     c = system_config_from_args(p.parse_args(["--config", str(f), "--refine-landmarks", "--pose-every", "3"]))
-    assert c.vision == VisionConfig(input_scale=0.5, refine_landmarks=True, pose_every=3)
+    assert c.vision == VisionConfig(refine_landmarks=True, pose_every=3)
+    c = system_config_from_args(p.parse_args(["--config", str(f)]))
+    assert c.vision == light
     with pytest.raises(ConfigError, match="vision.pose_every must be an integer in 1..4, got 5"):
         system_config_from_args(p.parse_args(["--pose-every", "5"]))
 
 
 def test_bad_light_flags_are_one_line_errors(tmp_path, capsys):
-    assert main(["run", "--source", str(tmp_path / "none.csv"), "--robot", "none", "--input-scale", "3"]) == 2
+    assert main(["run", "--source", str(tmp_path / "none.csv"), "--robot", "none", "--pose-every", "0"]) == 2
     err = capsys.readouterr().err.strip()
-    assert "vision.input_scale must be in 0.25..1, got 3.0" in err and len(err.splitlines()) == 1
+    assert "vision.pose_every must be an integer in 1..4, got 0" in err and len(err.splitlines()) == 1
     m = tmp_path / "m.json"
     m.write_text('{"items": []}')
     assert main(["evaluate-footage", str(m), "--pose-every", "9"]) == 2
@@ -155,8 +156,6 @@ def test_run_reads_the_file(tmp_path, capsys):
         ("[system]\nmax_skeletons = 0\n", "max_skeletons"),
         ("[system]\nfast = true\n", "\\[system\\] holds only"),
         ("[vision]\nfov_deg = 200\n", "fov_deg"),
-        ("[vision]\ninput_scale = 0.1\n", "vision.input_scale must be in 0.25..1"),
-        ("[vision]\ninput_scale = 1.5\n", "vision.input_scale"),
         ("[vision]\nrefine_landmarks = 'no'\n", "vision.refine_landmarks must be true or false"),
         ("[vision]\npose_every = 0\n", "vision.pose_every must be an integer in 1..4"),
         ("[vision]\npose_every = 1.5\n", "vision.pose_every"),

@@ -258,23 +258,6 @@ def _angles_deg(face):
     return np.degrees(_core.face_direction_angles(face.head_position_m, face.head_rotation))
 
 
-def test_a_smaller_input_still_finds_the_astronaut_in_full_size_pixels():
-    img = _astronaut_bgr()
-    found = {}
-    for scale in (1.0, 0.5):
-        with MediaPipeFrontEnd(max_people=1, input_scale=scale) as fe:
-            found[scale] = [fe.process(img, i / 15, i) for i in range(12)][4:]
-    for full, half in zip(found[1.0], found[0.5]):
-        assert len(half.people) == 1 and half.image_size == (512, 512)
-        a, b = full.people[0], half.people[0]
-        assert b.face is not None and b.joints[2, 2] > 0 and b.joints[5, 2] > 0
-        # the landmarks come back in the frame's pixels: the shoulders where the full-size run has them
-        assert np.abs(b.joints[[2, 5], :2] - a.joints[[2, 5], :2]).max() < 12
-        assert np.abs(_angles_deg(b.face)[:2] - _angles_deg(a.face)[:2]).max() < 4
-        assert b.face.head_position_m[2] == pytest.approx(a.face.head_position_m[2], rel=0.1)
-        assert b.face.gaze_left is not None  # the iris is still there
-
-
 def test_face_mesh_without_iris_gives_no_eye_gaze_and_the_head_direction_instead():
     from hri_intent.detector import PotentialIntentDetector
 
@@ -351,7 +334,7 @@ def test_the_lighter_settings_do_not_depend_on_workers():
     frames = _panning(12)
     runs = []
     for workers in (1, 2):
-        with MediaPipeFrontEnd(max_people=2, workers=workers, input_scale=0.5, refine_landmarks=False, pose_every=2) as fe:
+        with MediaPipeFrontEnd(max_people=2, workers=workers, refine_landmarks=False, pose_every=2) as fe:
             out = [fe.process(img, i / 30, i) for i, img in enumerate(frames)]
         runs.append((np.array([p.joints for f in out for p in f.people]),
                      np.array([p.face.head_position_m for f in out for p in f.people])))
@@ -360,7 +343,7 @@ def test_the_lighter_settings_do_not_depend_on_workers():
 
 
 def test_front_end_rejects_bad_light_settings():
-    with pytest.raises(ValueError, match="input_scale"):
-        MediaPipeFrontEnd(input_scale=0.1)
+    with pytest.raises(ValueError, match="pose_every"):
+        MediaPipeFrontEnd(pose_every=5)
     with pytest.raises(ValueError, match="pose_every"):
         MediaPipeFrontEnd(pose_every=0)

@@ -1,7 +1,7 @@
-"""How far the lighter front-end settings (VisionConfig: input_scale, refine_landmarks, pose_every)
+"""How far the lighter front-end settings (VisionConfig: refine_landmarks, pose_every)
 move the measurements from the default one, on videos made from skimage's astronaut.
 
-    python tools/light_front_end_agreement.py [--frames 90] [--settings light no_iris ...]
+    python tools/light_front_end_agreement.py [--frames 90] [--settings pose_every_2 no_iris ...]
 
 Videos (30 FPS, in memory): the photo still; panning +-24 px; approaching (the
 person grows from 0.45 to 0.9 of the frame's height); rolling the head +-15
@@ -65,8 +65,8 @@ def measure(frames: list[np.ndarray], light: dict) -> dict:
     det = PotentialIntentDetector()
     sys_ = InteractionSystem(robot=RecordingRobot())
     per_frame, events = [], []
-    with MediaPipeFrontEnd(max_people=v.max_faces, workers=1, input_scale=v.input_scale,
-                           refine_landmarks=v.refine_landmarks, pose_every=v.pose_every) as fe:
+    with MediaPipeFrontEnd(max_people=v.max_faces, workers=1, refine_landmarks=v.refine_landmarks,
+                           pose_every=v.pose_every) as fe:
         for i, img in enumerate(frames):
             f = fe.process(img, i / 30, i)
             rows = []

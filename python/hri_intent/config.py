@@ -186,7 +186,6 @@ class VisionConfig:
     fov_deg: float = 60.0  # assumed horizontal field of view without a calibration (degrees)
     camera_calib: str | None = None  # OpenCV YAML / JSON file with camera_matrix; None: from fov_deg
     # A lighter front end for one weak core (README: Weak hardware / aarch64):
-    input_scale: float = 1.0  # the image is scaled by this factor (0.25..1) before the landmark models; landmarks come back in full-size px
     refine_landmarks: bool = True  # face mesh with iris (eye gaze); false: no iris, the gaze is the head's direction
     pose_every: int = 1  # run the pose landmarks on every n-th frame (1..4); between, the last body is held
 
@@ -197,9 +196,6 @@ class VisionConfig:
             raise ConfigError(f"vision.workers must be an integer in 1..16, got {self.workers!r}")
         if not (isinstance(self.fov_deg, (int, float)) and 0 < self.fov_deg < 180):
             raise ConfigError(f"vision.fov_deg must be in (0, 180) degrees, got {self.fov_deg!r}")
-        if not (isinstance(self.input_scale, (int, float)) and not isinstance(self.input_scale, bool)
-                and 0.25 <= self.input_scale <= 1.0):
-            raise ConfigError(f"vision.input_scale must be in 0.25..1, got {self.input_scale!r}")
         if not isinstance(self.refine_landmarks, bool):
             raise ConfigError(f"vision.refine_landmarks must be true or false, got {self.refine_landmarks!r}")
         if not (isinstance(self.pose_every, int) and not isinstance(self.pose_every, bool) and 1 <= self.pose_every <= 4):

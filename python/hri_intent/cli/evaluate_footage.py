@@ -21,10 +21,9 @@ def _cmd(args: argparse.Namespace) -> int:
     intent_cfg = load_config(args.config) if args.config else IntentConfig.for_mode(args.mode)
     cfg = SystemConfig(intent=intent_cfg, engagement=EngagementConfig(args.engage_after, args.disengage_after))
     v = VisionConfig(max_faces=args.max_faces, workers=args.workers, fov_deg=args.fov_deg,
-                     input_scale=args.input_scale, refine_landmarks=args.refine_landmarks,
-                     pose_every=args.pose_every).validate()
+                     refine_landmarks=args.refine_landmarks, pose_every=args.pose_every).validate()
     vision = {"max_people": v.max_faces, "camera_calib": args.camera_calib, "fov_deg": v.fov_deg, "workers": v.workers,
-              "input_scale": v.input_scale, "refine_landmarks": v.refine_landmarks, "pose_every": v.pose_every}
+              "refine_landmarks": v.refine_landmarks, "pose_every": v.pose_every}
 
     def make_system():
         return InteractionSystem(args.model, cfg, RecordingRobot())

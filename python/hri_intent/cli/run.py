@@ -28,7 +28,6 @@ _OVERRIDES = {
     "workers": ("vision", "workers"),
     "fov_deg": ("vision", "fov_deg"),
     "camera_calib": ("vision", "camera_calib"),
-    "input_scale": ("vision", "input_scale"),
     "refine_landmarks": ("vision", "refine_landmarks"),
     "pose_every": ("vision", "pose_every"),
 }
@@ -47,7 +46,7 @@ class _DeprecatedAlias(argparse.Action):
 
 
 log = logging.getLogger("hri_intent")
-_NO_DEFAULTS = argparse.Namespace(input_scale=None, refine_landmarks=None, pose_every=None)
+_NO_DEFAULTS = argparse.Namespace(refine_landmarks=None, pose_every=None)
 
 
 def _add_run_arguments(p: argparse.ArgumentParser) -> None:
@@ -81,11 +80,9 @@ def _add_run_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def add_light_arguments(g, defaults: VisionConfig | None) -> None:
-    """The lighter front-end flags (VisionConfig: input_scale, refine_landmarks, pose_every), defaulting to
+    """The lighter front-end flags (VisionConfig: refine_landmarks, pose_every), defaulting to
     ``defaults``' values, or to None (a flag not given leaves the configuration file's value)."""
     d = defaults or _NO_DEFAULTS
-    g.add_argument("--input-scale", type=float, default=d.input_scale,
-                   help="MediaPipe front end: scale the image by this factor (0.25..1) before the landmark models")
     g.add_argument("--refine-landmarks", action=argparse.BooleanOptionalAction,
                    default=d.refine_landmarks,
                    help="MediaPipe front end: face mesh with iris (eye gaze); --no-refine-landmarks: the gaze is the "
@@ -131,7 +128,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     stats = SourceStats()
     v = cfg.vision
     vision = {"max_people": v.max_faces, "camera_calib": v.camera_calib, "fov_deg": v.fov_deg, "workers": v.workers,
-              "input_scale": v.input_scale, "refine_landmarks": v.refine_landmarks, "pose_every": v.pose_every}
+              "refine_landmarks": v.refine_landmarks, "pose_every": v.pose_every}
     out = args.events.open("w", encoding="utf-8") if args.events else sys.stdout
     try:
         if ros.is_source(source):

@@ -62,7 +62,7 @@ def camera_matrix_from_info(K: Sequence[float]) -> np.ndarray | None:
 
 def make_front_end(max_people: int = 2, camera_calib: Any = None, fov_deg: float = 60.0, workers: int = 1,
                    **light: Any) -> Any:
-    """The MediaPipe front end the other sources use (needs the vision extra; ``light``: input_scale,
+    """The MediaPipe front end the other sources use (needs the vision extra; ``light``:
     refine_landmarks, pose_every)."""
     from .. import vision
 

@@ -22,8 +22,7 @@ body without a face is a person without one. Then, per person:
 * distance: the model's metric pose (|t|).
 
 Lighter settings for one weak core (``VisionConfig``; README: Weak hardware):
-``input_scale`` < 1 runs every graph on the image scaled by that factor
-(landmarks come back in full-size pixels); ``refine_landmarks=False`` runs
+``refine_landmarks=False`` runs
 the face mesh without its iris model, so there is no eye gaze and the
 potential-intent step looks along the head's direction instead (its fallback
 for a face without usable eyes); ``pose_every=n`` runs the pose graph on
@@ -97,8 +96,7 @@ class MediaPipeFrontEnd:
     """BGR images in, :class:`Frame` out (people with body joints and faces)."""
 
     def __init__(self, max_people: int = 2, camera_calib: str | Path | None = None, fov_deg: float = 60.0,
-                 min_visibility: float = 0.5, workers: int = 1, input_scale: float = 1.0,
-                 refine_landmarks: bool = True, pose_every: int = 1):
+                 min_visibility: float = 0.5, workers: int = 1, refine_landmarks: bool = True, pose_every: int = 1):
         from concurrent.futures import ThreadPoolExecutor
 
         mp = _mediapipe()
@@ -106,12 +104,10 @@ class MediaPipeFrontEnd:
             raise ValueError("max_people must be in 1..8")
         if not (1 <= workers <= 8):
             raise ValueError("workers must be in 1..8")
-        if not (0.25 <= input_scale <= 1.0):
-            raise ValueError("input_scale must be in 0.25..1")
         if not (1 <= pose_every <= 4):
             raise ValueError("pose_every must be in 1..4")
-        self.input_scale, self.refine_landmarks, self.pose_every = float(input_scale), bool(refine_landmarks), pose_every
-        self._held_bodies: list | None = None  # per slot, the bodies of the last frame the pose graph ran (graph px)
+        self.refine_landmarks, self.pose_every = bool(refine_landmarks), pose_every
+        self._held_bodies: list | None = None  # per slot, the bodies of the last frame the pose graph ran
         self._held_boxes: list | None = None  # and that frame's face boxes (None: the one-person path)
         self._pose_age = 0  # frames since then
         # threads that run one frame's graphs side by side (MediaPipe releases the GIL)
@@ -244,13 +240,8 @@ class MediaPipeFrontEnd:
         if image_bgr is None or image_bgr.ndim != 3 or image_bgr.shape[2] != 3 or image_bgr.size == 0:
             raise ValueError("expected a BGR image (h, w, 3)")
         h, w = image_bgr.shape[:2]
-        size = (w, h)  # the frame's; the graphs see it scaled by input_scale (h, w, gsize below)
+        size = (w, h)
         rgb = cv2.cvtColor(image_bgr, cv2.COLOR_BGR2RGB)
-        scale = self.input_scale
-        if scale != 1.0:
-            rgb = cv2.resize(rgb, (max(8, round(w * scale)), max(8, round(h * scale))), interpolation=cv2.INTER_AREA)
-            h, w = rgb.shape[:2]
-        gsize = (w, h)
         rgb.flags.writeable = False
         t0 = time.perf_counter()
         boxes = self._face_boxes(rgb) if self._detector is not None else None
@@ -258,7 +249,7 @@ class MediaPipeFrontEnd:
         # sees every frame in order whatever the number of workers, so the
         # results do not depend on it; the workers only run graphs side by side.
         if boxes is None:  # one person: face mesh and pose on the whole frame
-            jobs = [(lambda: self._mesh(0, rgb, 0, 0)), (lambda: self._pose(0, rgb, 0, 0, gsize))]
+            jobs = [(lambda: self._mesh(0, rgb, 0, 0)), (lambda: self._pose(0, rgb, 0, 0, size))]
         else:
             jobs = []
             for k, (x0, y0, x1, y1) in enumerate(boxes):
@@ -267,7 +258,7 @@ class MediaPipeFrontEnd:
                 bx0, bx1 = int(max(0, cx - 3 * half)), int(min(w, cx + 3 * half))
                 by0, by1 = int(max(0, cy - half)), int(min(h, cy + 7 * half))
                 jobs.append(lambda k=k, b=(x0, y0, x1, y1): self._mesh(k, np.ascontiguousarray(rgb[b[1]:b[3], b[0]:b[2]]), b[0], b[1]))
-                jobs.append(lambda k=k, b=(bx0, by0, bx1, by1): self._pose(k, np.ascontiguousarray(rgb[b[1]:b[3], b[0]:b[2]]), b[0], b[1], gsize))
+                jobs.append(lambda k=k, b=(bx0, by0, bx1, by1): self._pose(k, np.ascontiguousarray(rgb[b[1]:b[3], b[0]:b[2]]), b[0], b[1], size))
         # pose_every > 1: between pose frames each slot keeps its last body (same slots only)
         held = self._held_bodies
         hold = (held is not None and self._pose_age + 1 < self.pose_every and len(held) == len(jobs) // 2
@@ -284,9 +275,6 @@ class MediaPipeFrontEnd:
         for k, (pts, body) in enumerate(zip(meshes, bodies)):
             if pts is None and body is not None:  # a body whose face the mesh missed (small, far): look at its head
                 meshes[k] = self._head_mesh(rgb, body)
-        if scale != 1.0:  # graph px -> frame px (a missing joint stays (0, 0, 0))
-            meshes = [None if m is None else m / scale for m in meshes]
-            bodies = [None if b is None else np.column_stack([b[:, :2] / scale, b[:, 2]]) for b in bodies]
         t1 = time.perf_counter()
         K = self.intrinsics(size)
         people = pair_faces_and_bodies(meshes, bodies, lambda pts: self._face_obs(pts, K))
@@ -365,5 +353,5 @@ def pair_faces_and_bodies(meshes: list, bodies: list, face_obs) -> list[PersonOb
 
 
 def _front_end(max_people: int = 2, camera_calib=None, fov_deg: float = 60.0, workers: int = 1, **light):
-    """The front end the sources open (``light``: input_scale, refine_landmarks, pose_every)."""
+    """The front end the sources open (``light``: refine_landmarks, pose_every)."""
     return MediaPipeFrontEnd(max_people=max_people, camera_calib=camera_calib, fov_deg=fov_deg, workers=workers, **light)
