@@ -22,13 +22,13 @@ body without a face is a person without one. Then, per person:
 * distance: the model's metric pose (|t|).
 
 Lighter settings for one weak core (``VisionConfig``; README: Weak hardware):
-``refine_landmarks=False`` runs
-the face mesh without its iris model, so there is no eye gaze and the
-potential-intent step looks along the head's direction instead (its fallback
-for a face without usable eyes); ``pose_every=n`` runs the pose graph on
-every n-th frame and holds each slot's last body on the frames between (a
-new pose runs at once when the person slots change: their number, or a face
-box whose centre left the box it had at the last pose frame).
+``refine_landmarks=False`` runs the face mesh without its iris model, so
+there is no eye gaze and the potential-intent step looks along the head's
+direction instead (its fallback for a face without usable eyes);
+``pose_every=n`` runs the pose graph on every n-th frame and holds each
+slot's last body on the frames between (a new pose runs at once when the
+person slots change: their number, or a face box whose centre left the box
+it had at the last pose frame).
 
 Camera intrinsics come from ``--camera-calib`` (OpenCV YAML / JSON holding
 ``camera_matrix``) or from an assumed horizontal field of view.
