@@ -121,9 +121,9 @@ def main() -> int:
           "|d fused|, per-frame decision agreement; engaged at (s)")
     for name, frames in videos(args.frames).items():
         ref = measure(frames, SETTINGS["default"])
-        print(f"{name}:\n  {'default':13s} {own(ref)}  {'':38s}  {ref['engaged']}")
+        print(f"{name}:\n  {'default':20s} {own(ref)}  {'':38s}  {ref['engaged']}")
         for s in args.settings:
-            print(f"  {s:13s} {compare(ref, measure(frames, SETTINGS[s]))}")
+            print(f"  {s:20s} {compare(ref, measure(frames, SETTINGS[s]))}")
         sys.stdout.flush()
     return 0
 
