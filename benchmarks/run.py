@@ -34,7 +34,8 @@ def main() -> int:
     ap.add_argument("--json", type=Path, help="write the rows as a JSON list")
     args = ap.parse_args()
     require_bench_hooks()
-    rows = bench_intent.run(args.quick) + bench_gesture.run(args.quick) + bench_system.run(args.quick) + bench_onecore.run(args.quick)
+    rows = (bench_intent.run(args.quick) + bench_gesture.run(args.quick) + bench_system.run(args.quick)
+            + bench_onecore.run(args.quick))
     from hri_intent import _core
 
     print(f"{datetime.date.today()}  {platform.machine()} {platform.processor() or ''}, {os.cpu_count()} cores, "
