@@ -347,3 +347,11 @@ def test_front_end_rejects_bad_light_settings():
         MediaPipeFrontEnd(pose_every=5)
     with pytest.raises(ValueError, match="pose_every"):
         MediaPipeFrontEnd(pose_every=0)
+
+
+def test_ros_sources_make_the_front_end_with_every_vision_option():
+    from hri_intent.ros.images import make_front_end
+
+    with make_front_end(max_people=2, workers=2, refine_landmarks=False, pose_every=2) as fe:
+        assert isinstance(fe, MediaPipeFrontEnd) and fe._pool is not None  # two workers: one front end, two threads
+        assert (fe.refine_landmarks, fe.pose_every, fe.max_people) == (False, 2, 2)
