@@ -220,4 +220,4 @@ def test_bad_body_options_are_one_line_errors(tmp_path, capsys):
     (tmp_path / "m.json").write_text('{"items": []}')
     assert main(["evaluate-footage", str(tmp_path / "m.json"), "--body-every", "-3"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and "--body-every must be" in err[0]
+    assert len(err) == 1 and "vision.body_every must be" in err[0]

@@ -185,6 +185,11 @@ class VisionConfig:
     workers: int = 2  # threads of the front end
     fov_deg: float = 60.0  # assumed horizontal field of view without a calibration (degrees)
     camera_calib: str | None = None  # OpenCV YAML / JSON file with camera_matrix; None: from fov_deg
+    # A lighter front end for one weak core (README: Weak hardware / aarch64):
+    refine_landmarks: bool = True  # face mesh with iris (eye gaze); false: no iris, the gaze is the head's direction
+    pose_every: int = 1  # run the pose landmarks on every n-th frame (1..4); between, the last body is held
+    # several faces: people found by their bodies too (OpenCV's HOG people detector), every n-th frame; 0: off
+    body_every: int = 10
 
     def validate(self) -> VisionConfig:
         if not (isinstance(self.max_faces, int) and 1 <= self.max_faces <= 16):
@@ -193,7 +198,20 @@ class VisionConfig:
             raise ConfigError(f"vision.workers must be an integer in 1..16, got {self.workers!r}")
         if not (isinstance(self.fov_deg, (int, float)) and 0 < self.fov_deg < 180):
             raise ConfigError(f"vision.fov_deg must be in (0, 180) degrees, got {self.fov_deg!r}")
+        if not isinstance(self.refine_landmarks, bool):
+            raise ConfigError(f"vision.refine_landmarks must be true or false, got {self.refine_landmarks!r}")
+        if not (isinstance(self.pose_every, int) and not isinstance(self.pose_every, bool) and 1 <= self.pose_every <= 4):
+            raise ConfigError(f"vision.pose_every must be an integer in 1..4, got {self.pose_every!r}")
+        if not (isinstance(self.body_every, int) and not isinstance(self.body_every, bool) and 0 <= self.body_every <= 300):
+            raise ConfigError(f"vision.body_every must be an integer in 0..300 frames (0: no body detector), "
+                              f"got {self.body_every!r}")
         return self
+
+    def front_end_options(self) -> dict:
+        """The keywords of the MediaPipe front end (vision.MediaPipeFrontEnd) and of the sources that open it."""
+        return {"max_people": self.max_faces, "camera_calib": self.camera_calib, "fov_deg": self.fov_deg,
+                "workers": self.workers, "refine_landmarks": self.refine_landmarks, "pose_every": self.pose_every,
+                "body_every": self.body_every}
 
 
 @dataclass(frozen=True)

@@ -21,6 +21,15 @@ body without a face is a person without one. Then, per person:
   frame by R; (0, 0, -1) looks at the camera;
 * distance: the model's metric pose (|t|).
 
+Lighter settings for one weak core (``VisionConfig``; README: Weak hardware):
+``refine_landmarks=False`` runs the face mesh without its iris model, so
+there is no eye gaze and the potential-intent step looks along the head's
+direction instead (its fallback for a face without usable eyes);
+``pose_every=n`` runs the pose graph on every n-th frame and holds each
+slot's last body on the frames between (a new pose runs at once when the
+person slots change: their number, or a face box whose centre left the box
+it had at the last pose frame).
+
 Camera intrinsics come from ``--camera-calib`` (OpenCV YAML / JSON holding
 ``camera_matrix``) or from an assumed horizontal field of view.
 """
@@ -89,12 +98,19 @@ class MediaPipeFrontEnd:
     """BGR images in, :class:`Frame` out (people with body joints and faces)."""
 
     def __init__(self, max_people: int = 2, camera_calib: str | Path | None = None, fov_deg: float = 60.0,
-                 min_visibility: float = 0.5, workers: int = 1, body_every: int = 10, body_detector=None):
+                 min_visibility: float = 0.5, workers: int = 1, refine_landmarks: bool = True, pose_every: int = 1,
+                 body_every: int = 10, body_detector=None):
         mp = _mediapipe()
         if not (1 <= max_people <= 8):
             raise ValueError("max_people must be in 1..8")
         if not (1 <= workers <= 8):
             raise ValueError("workers must be in 1..8")
+        if not (1 <= pose_every <= 4):
+            raise ValueError("pose_every must be in 1..4")
+        self.refine_landmarks, self.pose_every = bool(refine_landmarks), pose_every
+        self._held_bodies: list | None = None  # per slot, the bodies of the last frame the pose graph ran
+        self._held_boxes: list | None = None  # and that frame's face boxes (None: the one-person path)
+        self._pose_age = 0  # frames since then
         # threads that run one frame's graphs side by side (MediaPipe releases the GIL)
         self._pool = ThreadPoolExecutor(workers, thread_name_prefix="hri-intent-vision") if workers > 1 else None
         self.max_people, self.fov_deg, self.min_visibility = max_people, fov_deg, min_visibility
@@ -127,8 +143,8 @@ class MediaPipeFrontEnd:
         return self._mp.solutions.pose.Pose(static_image_mode=False, model_complexity=1, min_detection_confidence=0.5)
 
     def _new_mesh(self):
-        return self._mp.solutions.face_mesh.FaceMesh(static_image_mode=False, max_num_faces=1, refine_landmarks=True,
-                                                     min_detection_confidence=0.5)
+        return self._mp.solutions.face_mesh.FaceMesh(static_image_mode=False, max_num_faces=1,
+                                                     refine_landmarks=self.refine_landmarks, min_detection_confidence=0.5)
 
     def _slot(self, k: int) -> None:
         while len(self._meshes) <= k:
@@ -218,7 +234,8 @@ class MediaPipeFrontEnd:
                               interpolation=cv2.INTER_LINEAR)
         if self._static_mesh is None:
             self._static_mesh = self._mp.solutions.face_mesh.FaceMesh(static_image_mode=True, max_num_faces=1,
-                                                                      refine_landmarks=True, min_detection_confidence=0.5)
+                                                                      refine_landmarks=self.refine_landmarks,
+                                                                      min_detection_confidence=0.5)
         r = self._static_mesh.process(np.ascontiguousarray(crop))
         if not r.multi_face_landmarks:
             return None
@@ -232,6 +249,8 @@ class MediaPipeFrontEnd:
             return None
         if not (t[2] > 0):
             return None
+        if len(pts) <= _IRIS_IDS_FROM:  # a mesh without iris (refine_landmarks off): no eye gaze
+            return FaceObservation(t, R)
         g = {side: eye_gaze(*(pts[i] for i in ids), R) for side, ids in EYE_IDS.items()}
         ok = all(np.all(np.isfinite(v)) for v in g.values())
         return FaceObservation(t, R, g["left"] if ok else None, g["right"] if ok else None)
@@ -261,12 +280,21 @@ class MediaPipeFrontEnd:
                 by0, by1 = int(max(0, cy - half)), int(min(h, cy + 7 * half))
                 jobs.append(lambda k=k, b=(x0, y0, x1, y1): self._mesh(k, np.ascontiguousarray(rgb[b[1]:b[3], b[0]:b[2]]), b[0], b[1]))
                 jobs.append(lambda k=k, b=(bx0, by0, bx1, by1): self._pose(k, np.ascontiguousarray(rgb[b[1]:b[3], b[0]:b[2]]), b[0], b[1], size))
+        # pose_every > 1: between pose frames each slot keeps its last body (same slots only)
+        held = self._held_bodies
+        hold = (held is not None and self._pose_age + 1 < self.pose_every and len(held) == len(jobs) // 2
+                and _same_slots(self._held_boxes, boxes))
+        if hold:
+            jobs[1::2] = [(lambda b=b: b) for b in held]
         for k in range(len(jobs) // 2):  # graphs created here, not inside the worker threads
             self._slot(k)
         n_faces = len(jobs) // 2
         self._body_jobs(image_bgr, rgb, size, jobs)
         results = list(self._pool.map(lambda f: f(), jobs)) if self._pool is not None else [f() for f in jobs]
         meshes, bodies = results[0:2 * n_faces:2], results[1:2 * n_faces:2]
+        self._pose_age = self._pose_age + 1 if hold else 0
+        if not hold:
+            self._held_bodies, self._held_boxes = list(bodies), boxes
         followed = results[2 * n_faces:]  # the bodies found by the body detector, as followed
         if self._bodies is not None:
             others = [b for b in bodies if b is not None]
@@ -317,16 +345,28 @@ class MediaPipeFrontEnd:
                                                           size, graph=g))
 
 
-# Face-mesh points that stand for BODY_25's nose, eyes and ears (a person found by the face alone).
+def _same_slots(before: list | None, now: list | None) -> bool:
+    """Do the person slots hold the same people as at the last pose frame? Both the one-person path,
+    or as many face boxes with each one's centre inside the box the slot had then."""
+    if before is None or now is None:
+        return before is None and now is None
+    return len(before) == len(now) and all(b[0] <= (n[0] + n[2]) / 2 <= b[2] and b[1] <= (n[1] + n[3]) / 2 <= b[3]
+                                           for b, n in zip(before, now))
+
+
+# Face-mesh points that stand for BODY_25's nose, eyes and ears (a person found by the face alone);
+# the eyes are the iris centres, or the midpoint of the eye's corners for a mesh without iris.
 _HEAD_JOINTS_OF_MESH = {0: 1, 15: 468, 16: 473, 17: 234, 18: 454}
+_EYE_CORNERS_OF_MESH = {15: (33, 133), 16: (362, 263)}
+_IRIS_IDS_FROM = 468  # points 468..477 exist only with refine_landmarks
 
 
 def head_joints_from_mesh(pts: np.ndarray) -> np.ndarray:
     """BODY_25 with only the nose, eyes and ears filled from face-mesh points (px), confidence 0.9."""
     j = np.zeros((25, 3))
     for b, m in _HEAD_JOINTS_OF_MESH.items():
-        if m < len(pts):
-            j[b] = (pts[m, 0], pts[m, 1], 0.9)
+        xy = pts[m] if m < len(pts) else pts[list(_EYE_CORNERS_OF_MESH[b])].mean(axis=0)
+        j[b] = (xy[0], xy[1], 0.9)
     return j
 
 
@@ -372,6 +412,7 @@ def pair_faces_and_bodies(meshes: list, bodies: list, face_obs) -> list[PersonOb
     return people
 
 
-def _front_end(max_people: int = 2, camera_calib=None, fov_deg: float = 60.0, workers: int = 1, body_every: int = 10):
+def _front_end(max_people: int = 2, camera_calib=None, fov_deg: float = 60.0, workers: int = 1, **options):
+    """The front end the sources open (``options``: refine_landmarks, pose_every, body_every)."""
     return MediaPipeFrontEnd(max_people=max_people, camera_calib=camera_calib, fov_deg=fov_deg, workers=workers,
-                             body_every=body_every)
+                             **options)
