@@ -61,32 +61,28 @@ def camera_matrix_from_info(K: Sequence[float]) -> np.ndarray | None:
 
 
 def make_front_end(max_people: int = 2, camera_calib: Any = None, fov_deg: float = 60.0, workers: int = 1,
-                   **light: Any) -> Any:
-    """The MediaPipe front end the other sources use (needs the vision extra; ``light``:
-    refine_landmarks, pose_every)."""
+                   **options: Any) -> Any:
+    """The MediaPipe front end the other sources use (needs the vision extra; ``options``:
+    refine_landmarks, pose_every, body_every)."""
     from .. import vision
 
     return vision.MediaPipeFrontEnd(max_people=max_people, camera_calib=camera_calib, fov_deg=fov_deg, workers=workers,
-                                    **light)
+                                    **options)
 
 
 def set_intrinsics(front_end: Any, K: np.ndarray) -> None:
-    """Give a front end (or each of a parallel one's) the camera matrix."""
-    for fe in getattr(front_end, "front_ends", [front_end]):
-        fe.K_file = K
+    """Give the front end the camera matrix (it overrides its own, from fov_deg or a calibration file)."""
+    front_end.K_file = K
 
 
 def front_end_frames(front_end: Any, images: Iterator[tuple[np.ndarray, float, int]]) -> Iterator[Any]:
     """(BGR image, t_s, index) through the front end into frames, in order."""
-    if hasattr(front_end, "map"):
-        yield from front_end.map(images)
-    else:
-        for img, t, i in images:
-            yield front_end.process(img, t, i)
+    for img, t, i in images:
+        yield front_end.process(img, t, i)
 
 
 def close_front_end(front_end: Any) -> None:
-    """Release the MediaPipe graphs (and a parallel front end's threads)."""
+    """Release the MediaPipe graphs and the front end's worker threads."""
     close = getattr(front_end, "close", None)
     if close is not None:
         close()
