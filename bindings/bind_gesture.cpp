@@ -170,15 +170,20 @@ void bind_gesture(py::module_& m) {
 
   py::class_<GestureClassifier>(m, "GestureClassifier", "Segment classifier + HMM bank for finished gestures")
       .def(py::init([](const py::object& seg, const std::vector<DiscreteHmm>& models, int none, int end_symbol,
-                       const GestureConfig& cfg, const std::vector<std::array<int, 3>>& rules) {
+                       const GestureConfig& cfg, const std::vector<std::array<int, 3>>& rules,
+                       const std::vector<std::string>& names, bool collapse_repeats) {
              std::vector<HighHandRule> hr;
              for (const auto& r : rules) hr.push_back({r[0], r[1], r[2]});
-             return GestureClassifier(to_classifier(seg, "segment_classifier"), models, none, end_symbol, cfg, hr);
+             return GestureClassifier(to_classifier(seg, "segment_classifier"), models, none, end_symbol, cfg, hr, names,
+                                      collapse_repeats);
            }),
            py::arg("segment_classifier"), py::arg("models"), py::arg("no_gesture_index"), py::arg("end_symbol"),
            py::arg("config"), py::arg("high_hand_rules") = std::vector<std::array<int, 3>>{},
+           py::arg("model_names") = std::vector<std::string>{}, py::arg("collapse_repeats") = true,
            "high_hand_rules: (from_model, to_model, arm 0=right 1=left) applied when the arm's hand rose above "
-           "config.wave_hand_above_shoulder_bw")
+           "config.wave_hand_above_shoulder_bw; model_names: the models' gesture names (handshake_right, ..., bow, "
+           "pray), which turn on the default mode's structure checks; collapse_repeats: immediate label repeats "
+           "are one symbol, as the models were trained")
       .def("classify", [](const GestureClassifier& c, const DArray& t, const DArray& j) {
              const auto f = to_frames(t, j);
              GestureResult r;

@@ -66,7 +66,45 @@ struct PartSpec {
 // wrist points 90 deg down, hands joined at the chest about 55 deg), anything
 // else is lowering (0).
 constexpr double kHandsToChestDeg = -20.0;
+
+// Gesture structure checks (default mode), in shoulder widths of each frame;
+// measured on the thesis recordings and on the synthetic non-gesture scenes
+// (hri_intent.synth, seeds below 2000).
+// A greeting's hand is not at the face: median over its raised frames of the
+// wrist's distance to the nearest of nose, eyes and ears. Thesis waves and
+// handshakes 0.51-1.0; scratching the head, drinking, a phone <= 0.32.
+constexpr double kHandAtFaceBw = 0.4;
+// A handshake's hand is held out forward, so it is foreshortened: median over
+// its raised frames of the wrist's distance to its shoulder in the image.
+// Thesis handshakes <= 0.79 (synthetic 0.87); an arm stretched sideways
+// (pointing) 1.3, nearly the whole arm (1.39).
+constexpr double kHandshakeReachBw = 1.05;
+// Joined hands are not crossed: the right wrist (image left) further than
+// this to the image's right of the left wrist is crossing the arms.
+constexpr double kCrossedWristsBw = 0.25;
+// A bow or a prayer faces the camera throughout: the shoulder width varies by
+// at most this factor (max / min) over the gesture. A bow towards the camera
+// widths the shoulders 1.3x (bow.csv, synthetic 1.46x); turning and walking
+// towards the camera change them by 2-20x.
+constexpr double kFacingWidthRatio = 1.8;
+// A bow drops the head over shoulders that stay in place: the neck moves at
+// most this far from where it started (bow.csv <= 0.57), and is seen in at
+// least kBowSeenFraction of the frames (sitting down and standing up move it
+// by more than a shoulder width, or out of the image).
+constexpr double kBowNeckTravelBw = 0.8;
+constexpr double kBowSeenFraction = 0.75;
+constexpr int kFace[5] = {body25::kNose, body25::kREye, body25::kLEye, body25::kREar, body25::kLEar};
 }  // namespace
+
+GestureKind gesture_kind(const std::string& name) {
+  if (name == "handshake_right") return GestureKind::HandshakeRight;
+  if (name == "handshake_left") return GestureKind::HandshakeLeft;
+  if (name == "wave_right") return GestureKind::WaveRight;
+  if (name == "wave_left") return GestureKind::WaveLeft;
+  if (name == "bow") return GestureKind::Bow;
+  if (name == "pray") return GestureKind::Pray;
+  return GestureKind::Other;
+}
 
 double body_scale_px(const double* j) {
   if (!present(j, body25::kRShoulder) || !present(j, body25::kLShoulder)) return kNaN;
@@ -74,9 +112,13 @@ double body_scale_px(const double* j) {
 }
 
 GestureClassifier::GestureClassifier(Classifier seg, std::vector<DiscreteHmm> models, int none, int end_symbol,
-                                     GestureConfig cfg, std::vector<HighHandRule> rules)
+                                     GestureConfig cfg, std::vector<HighHandRule> rules,
+                                     const std::vector<std::string>& names, bool collapse_repeats)
     : seg_(std::move(seg)), bank_(models), none_(none), end_symbol_(end_symbol), cfg_(cfg),
-      rules_(std::move(rules)) {
+      rules_(std::move(rules)), collapse_(collapse_repeats) {
+  if (!names.empty() && static_cast<int>(names.size()) != bank_.n_models())
+    throw InvalidArgument("model_names: one name per model");
+  for (const auto& n : names) kinds_.push_back(gesture_kind(n));
   // bank_ has checked the HMMs: at least one, all over the same symbols
   if (classifier_n_features(seg_) != 5) throw InvalidArgument("segment classifier must take the 5 segment angles");
   if (none_ < -1 || none_ >= bank_.n_models()) throw InvalidArgument("no-gesture model index out of range");
@@ -129,6 +171,62 @@ void GestureClassifier::apply_high_hand_rules(GestureResult& r, const std::vecto
     if (r.model == h.from && high) r.model = h.to;
     else if (r.model == h.to && !high) r.model = h.from;
     return;
+  }
+}
+
+void GestureClassifier::check_structure(GestureResult& r, const std::vector<BodyFrame>& f, int first, int last) const {
+  if (r.model < 0 || kinds_.empty() || cfg_.thesis_compatible) return;
+  const GestureKind kind = kinds_[r.model];
+  if (kind == GestureKind::Other) return;
+  auto reject = [&r] { r.model = -1; };
+  if (kind != GestureKind::Bow && kind != GestureKind::Pray) {  // one arm's greeting
+    const bool right = kind == GestureKind::HandshakeRight || kind == GestureKind::WaveRight;
+    const int wrist = right ? body25::kRWrist : body25::kLWrist;
+    const int shoulder = right ? body25::kRShoulder : body25::kLShoulder;
+    std::vector<double> face, reach;
+    for (int i = first; i <= last; ++i) {
+      const double* j = f[i].joints;
+      const double w = body_scale_px(j);
+      if (!(w > 0) || !present(j, wrist) || !present(j, shoulder)) continue;
+      if (j[3 * wrist + 1] - j[3 * shoulder + 1] > kRaisedBelowShoulderBw * w) continue;  // not raised (image y down)
+      reach.push_back((xy(j, wrist) - xy(j, shoulder)).norm() / w);
+      double nearest = std::numeric_limits<double>::infinity();
+      for (int p : kFace)
+        if (present(j, p)) nearest = std::min(nearest, (xy(j, wrist) - xy(j, p)).norm() / w);
+      face.push_back(nearest);  // inf (no face seen) is dropped by median()
+    }
+    if (median(face) < kHandAtFaceBw) return reject();
+    const bool handshake = kind == GestureKind::HandshakeRight || kind == GestureKind::HandshakeLeft;
+    if (handshake && median(reach) > kHandshakeReachBw) return reject();
+    return;
+  }
+  double w_min = std::numeric_limits<double>::infinity(), w_max = 0.0;
+  std::vector<double> widths;
+  for (int i = first; i <= last; ++i) {
+    const double* j = f[i].joints;
+    const double w = body_scale_px(j);
+    if (!(w > 0)) continue;
+    widths.push_back(w);
+    w_min = std::min(w_min, w);
+    w_max = std::max(w_max, w);
+    if (kind == GestureKind::Pray && present(j, body25::kRWrist) && present(j, body25::kLWrist) &&
+        (j[3 * body25::kRWrist] - j[3 * body25::kLWrist]) / w > kCrossedWristsBw)
+      return reject();
+  }
+  if (widths.empty() || w_max > kFacingWidthRatio * w_min) return reject();
+  if (kind == GestureKind::Bow) {
+    const double w = median(widths);
+    int seen = 0;
+    double neck0 = kNaN;
+    for (int i = first; i <= last; ++i) {
+      const double* j = f[i].joints;
+      if (!present(j, body25::kNeck) || !present(j, body25::kRShoulder) || !present(j, body25::kLShoulder)) continue;
+      ++seen;
+      const double y = j[3 * body25::kNeck + 1];
+      if (std::isnan(neck0)) neck0 = y;
+      if (std::abs(y - neck0) > kBowNeckTravelBw * w) return reject();
+    }
+    if (seen < kBowSeenFraction * (last - first + 1)) return reject();
   }
 }
 
@@ -235,8 +333,8 @@ GestureResult GestureClassifier::classify_labels(const std::vector<int>& labels)
   obs.reserve(labels.size() + 1);
   for (size_t i = 0; i < labels.size(); ++i) {
     if (labels[i] == kUnknownSegment) continue;
-    // With an end symbol (our models), immediate repeats are one movement: collapse them.
-    if (end_symbol_ >= 0 && !obs.empty() && labels[i] == obs.back()) continue;
+    // Models trained on collapsed sequences: immediate repeats are one movement.
+    if (collapse_ && !obs.empty() && labels[i] == obs.back()) continue;
     obs.push_back(labels[i]);
   }
   if (obs.empty()) return r;
@@ -273,8 +371,9 @@ GestureResult GestureClassifier::decide(std::vector<GestureSegment> segs, const 
   for (const auto& s : segs) labels.push_back(s.label);
   GestureResult r = classify_labels(labels);
   r.segments = std::move(segs);
-  if (!frames.empty()) apply_high_hand_rules(r, frames, 0, static_cast<int>(frames.size()) - 1);
   if (!frames.empty()) {
+    apply_high_hand_rules(r, frames, 0, static_cast<int>(frames.size()) - 1);
+    check_structure(r, frames, 0, static_cast<int>(frames.size()) - 1);
     r.start_s = frames.front().t;
     r.end_s = frames.back().t;
   }
@@ -292,7 +391,7 @@ std::vector<GestureResult> GestureClassifier::classify_all(const std::vector<Bod
       if (!span.empty()) span.back().second = k;
       continue;
     }
-    if (end_symbol_ >= 0 && !labels.empty() && labels.back() == segs[k].label) {
+    if (collapse_ && !labels.empty() && labels.back() == segs[k].label) {
       span.back().second = k;
       continue;
     }
@@ -304,6 +403,7 @@ std::vector<GestureResult> GestureClassifier::classify_all(const std::vector<Bod
   if (!std::isfinite(cfg_.split_penalty) || n > 64) {  // one gesture per movement (the DP is O(n^2))
     GestureResult r = classify_labels(labels);
     apply_high_hand_rules(r, frames, 0, static_cast<int>(frames.size()) - 1);
+    check_structure(r, frames, 0, static_cast<int>(frames.size()) - 1);
     if (r.model >= 0) {
       r.segments = segs;
       r.start_s = frames.front().t;
@@ -339,6 +439,8 @@ std::vector<GestureResult> GestureClassifier::classify_all(const std::vector<Bod
     if (r.model < 0) continue;
     const int s0 = span[c.first].first, s1 = span[c.second - 1].second;
     apply_high_hand_rules(r, frames, segs[s0].begin, segs[s1].end);
+    check_structure(r, frames, segs[s0].begin, segs[s1].end);
+    if (r.model < 0) continue;
     r.segments.assign(segs.begin() + s0, segs.begin() + s1 + 1);
     r.start_s = frames[segs[s0].begin].t;
     r.end_s = frames[segs[s1].end].t;
@@ -643,11 +745,16 @@ bool GestureStream::feed(const BodyFrame& fr, std::vector<GestureResult>& out) {
     if (!found) found = finish(out);
     else finish(scratch_);
   } else if (too_long) {
-    if (reported_) {
-      buf_.clear();  // a reported gesture going on: keep following it, no new report until it rests
-      buf_.push_back(cur_);
-    } else if (!found) {
-      found = finish(out);
+    // A movement that never rests is followed on from here, without a decision
+    // at the cut: a reported gesture going on is not reported again until it
+    // rests, and endless motion (walking, fidgeting) makes no event by itself;
+    // a gesture within it is still reported early.
+    buf_.clear();
+    buf_.push_back(cur_);
+    if (!reported_) {
+      start_ = cur_;
+      started_raised_ = arm_raised(cur_);
+      confirmed_ = false;
     }
   }
   return found;

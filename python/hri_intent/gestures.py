@@ -133,8 +133,11 @@ class GestureDetector:
             raise BundleError(f"the bundle has no segment classifier for {self.settings.angles!r} angles")
         rules = [(self.names.index(f"handshake_{side}"), self.names.index(f"wave_{side}"), arm)
                  for arm, side in enumerate(("right", "left")) if f"handshake_{side}" in self.names and f"wave_{side}" in self.names]
+        # Sequences were collapsed (immediate repeats dropped) for training unless the bundle says otherwise;
+        # bundles without an end symbol (the thesis's design) were not.
+        collapse = bool(g.get("collapse_repeats", end_symbol >= 0))
         self.classifier = _core.GestureClassifier(g["segment_classifier"][self.settings.angles], models, len(self.names) - 1,
-                                                  end_symbol, self.settings.core(), rules)
+                                                  end_symbol, self.settings.core(), rules, self.names, collapse)
         self._streams: dict[int, Any] = {}
 
     def _stream(self, person: int):

@@ -91,6 +91,13 @@ struct HighHandRule {
   int from, to, arm;
 };
 
+/// What a model's gesture looks like, for the structure checks of the
+/// default mode (GestureClassifier, from the models' names).
+enum class GestureKind { Other, HandshakeRight, HandshakeLeft, WaveRight, WaveLeft, Bow, Pray };
+
+/// The kind of a gesture name ("handshake_right", ..., "bow", "pray"); Other for any other name.
+GestureKind gesture_kind(const std::string& name);
+
 /// One frame of one person: time (s) and 25 BODY_25 joints (x_px, y_px, c).
 struct BodyFrame {
   double t;
@@ -122,8 +129,12 @@ class GestureClassifier {
  public:
   /// @param models one HMM per gesture, then the no-gesture model at `no_gesture_index`
   /// @param end_symbol symbol appended to every sequence (-1: none, as the thesis)
+  /// @param model_names the models' gesture names (gesture_kind); with them the default mode checks each
+  ///        decision against the gesture's structure (check_structure); empty: no checks
+  /// @param collapse_repeats immediate label repeats are one symbol (as the models were trained)
   GestureClassifier(Classifier segment_classifier, std::vector<DiscreteHmm> models, int no_gesture_index,
-                    int end_symbol, GestureConfig config, std::vector<HighHandRule> high_hand_rules = {});
+                    int end_symbol, GestureConfig config, std::vector<HighHandRule> high_hand_rules = {},
+                    const std::vector<std::string>& model_names = {}, bool collapse_repeats = true);
 
   const GestureConfig& config() const { return cfg_; }
   int n_models() const { return bank_.n_models(); }
@@ -141,9 +152,9 @@ class GestureClassifier {
   /// gestures by dynamic programming over the bank (split_penalty); only
   /// recognised gestures are returned, in time order.
   std::vector<GestureResult> classify_all(const std::vector<BodyFrame>& frames) const;
-  /// The bank alone on a label sequence. With an end symbol, immediate
-  /// repeats are collapsed (a raise split by a dip in speed is one raise) and
-  /// the end symbol is appended, as the models were trained. Unknown
+  /// The bank alone on a label sequence. Immediate repeats are collapsed
+  /// when the models were trained so (a raise split by a dip in speed is one
+  /// raise) and the end symbol is appended if there is one. Unknown
   /// segments (kUnknownSegment) are skipped.
   GestureResult classify_labels(const std::vector<int>& labels) const;
 
@@ -152,12 +163,20 @@ class GestureClassifier {
  private:
   GestureResult decide(std::vector<GestureSegment> segs, const std::vector<BodyFrame>& frames) const;
   void apply_high_hand_rules(GestureResult& r, const std::vector<BodyFrame>& frames, int first, int last) const;
+  /// Default mode: the winner is dropped (model -1) when frames [first, last]
+  /// lack its gesture's structure: a wave's or handshake's hand at the face,
+  /// a handshake's arm stretched sideways, a prayer's wrists crossed, a bow or
+  /// prayer of a body that turned or came closer, a bow whose neck rose or
+  /// fell by more than the bow moves it (sitting down, standing up).
+  void check_structure(GestureResult& r, const std::vector<BodyFrame>& frames, int first, int last) const;
   Classifier seg_;
   HmmBank bank_;  // the gesture HMMs, laid out for scoring all at once
   int none_;
   int end_symbol_;
   GestureConfig cfg_;
   std::vector<HighHandRule> rules_;
+  std::vector<GestureKind> kinds_;  // per model; empty: no structure checks
+  bool collapse_;
 };
 
 /// Per-person streaming detector: feed one frame at a time.
