@@ -638,8 +638,7 @@ bool GestureStream::finish(std::vector<GestureResult>& out) {
 bool GestureStream::try_early(std::vector<GestureResult>& out) {
   const GestureConfig& cfg = clf_->config();
   const auto& rules = clf_->high_hand_rules();
-  // Splitting a movement into several gestures needs all of it: no early reports then.
-  if (rules.empty() || buf_.size() < 3 || std::isfinite(cfg.split_penalty)) return false;
+  if (!reports_early() || buf_.size() < 3) return false;
   GestureResult r = clf_->classify_so_far(buf_);
   if (r.model < 0) return false;
   for (const auto& h : rules) {
@@ -660,6 +659,11 @@ bool GestureStream::try_early(std::vector<GestureResult>& out) {
     if (r.model == h.from || r.model == h.to) return false;
   if (still_since_ >= 0 && cur_.t - still_since_ >= cfg.hold_s) return report_early(std::move(r), out);
   return false;
+}
+
+// Splitting a movement into several gestures needs all of it: no early reports then.
+bool GestureStream::reports_early() const {
+  return !clf_->high_hand_rules().empty() && !std::isfinite(clf_->config().split_penalty);
 }
 
 bool GestureStream::report_early(GestureResult r, std::vector<GestureResult>& out) {
@@ -744,6 +748,8 @@ bool GestureStream::feed(const BodyFrame& fr, std::vector<GestureResult>& out) {
   if (still) {
     if (!found) found = finish(out);
     else finish(scratch_);
+  } else if (too_long && !reported_ && !reports_early()) {
+    if (!found) found = finish(out);  // no early reports (a split movement): the cut is decided
   } else if (too_long) {
     // A movement that never rests is followed on from here, without a decision
     // at the cut: a reported gesture going on is not reported again until it

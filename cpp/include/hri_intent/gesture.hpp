@@ -243,6 +243,7 @@ class GestureStream {
   bool bent(const BodyFrame& f) const;  // the trunk bent since the movement's start
   bool arm_raised(const BodyFrame& f, int arm) const;
   bool arm_raised(const BodyFrame& f) const { return arm_raised(f, 0) || arm_raised(f, 1); }
+  bool reports_early() const;  // early reports on (they need the high-hand rules and no splitting)
   bool try_early(std::vector<GestureResult>& out);
   bool report_early(GestureResult r, std::vector<GestureResult>& out);
   bool finish(std::vector<GestureResult>& out);

@@ -1,0 +1,147 @@
+"""The default detector's gesture structure checks (GestureClassifier::
+check_structure) and the 15 s cap: each everyday movement below is taken
+for a gesture by the HMM bank and the hand-height rule alone (the detector
+built without model names, i.e. without the checks) and rejected by exactly
+one structural rule; the real greetings pass them (tests/test_gestures_e2e.py,
+and here on synthetic greetings). Synthetic motion from hri_intent.synth with
+tuning seeds (below 2000, never the evaluation's)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from hri_intent import _core, synth
+from hri_intent.gestures import GestureDetector
+
+from . import synthetic_body as sb
+
+
+@pytest.fixture(scope="module")
+def det():
+    return GestureDetector()
+
+
+@pytest.fixture(scope="module")
+def unchecked(det):
+    """The same detector with the structure checks off (no model names given to the core)."""
+    from hri_intent.bundle import load_bundle
+
+    g = load_bundle(None)["gestures"]
+    models = [g["hmm"][n] for n in det.names]
+    rules = [(det.names.index(f"handshake_{s}"), det.names.index(f"wave_{s}"), arm) for arm, s in enumerate(("right", "left"))]
+    d = GestureDetector()
+    d.classifier = _core.GestureClassifier(g["segment_classifier"]["geometric"], models, len(det.names) - 1, 11,
+                                           d.settings.core(), rules)
+    return d
+
+
+def labels(detector, seq, flush=True):
+    """The labels reported over a sequence; flush=False leaves out a movement
+    cut by the sequence's end (a scene may end mid-activity)."""
+    detector._streams.clear()
+    out = []
+    for k in range(len(seq.time_s)):
+        out += [e.label for e in detector.feed(0, float(seq.time_s[k]), seq.joints[k])]
+    return out + ([e.label for e in detector.flush(0)] if flush else [])
+
+
+def scene(name, seed, seconds=40.0, **kw):
+    return synth.scene(name, seconds, capture=synth.Capture(jitter_px=3.0, seed=seed), **kw)
+
+
+@pytest.mark.parametrize("name", ["scratch_head", "drink", "phone"])
+def test_a_hand_at_the_face_is_no_wave(det, unchecked, name):
+    seq = scene(name, 11)
+    assert labels(unchecked, seq, False).count("wave_right") >= 3  # the bank + hand height: a raised hand is a wave
+    assert labels(det, seq, False) == []
+
+
+def test_an_arm_stretched_sideways_is_no_handshake(det, unchecked):
+    seq = scene("point", 12)
+    assert labels(unchecked, seq, False).count("handshake_right") >= 3
+    assert labels(det, seq, False) == []
+
+
+def test_a_handshake_held_out_forward_passes_and_sideways_does_not(det, unchecked):
+    # Hand-built: the same hold with the wrist 0.35 (forward, foreshortened) or
+    # 1.3 shoulder widths (the arm stretched out sideways) from its shoulder.
+    t, j = sb.render(sb.handshake_right(start=1.0, hold_s=2.0), 5, 10)
+    assert det.classifier.classify(t, j)["model"] == det.names.index("handshake_right")
+    side = j.copy()
+    out = (t > 1.6) & (t < 3.8)
+    side[out, 4, :2] = sb.RS + (-1.28 * sb.W, -0.1 * sb.W)  # wrist out to the side at shoulder height
+    side[out, 3, :2] = sb.RS + (-0.65 * sb.W, -0.05 * sb.W)
+    assert unchecked.classifier.classify(t, side)["model"] == det.names.index("handshake_right")
+    assert det.classifier.classify(t, side)["model"] == -1
+
+
+def test_crossed_arms_are_no_prayer(det, unchecked):
+    seq = scene("cross_arms", 13)
+    assert labels(unchecked, seq, False).count("pray") >= 3  # both wrists rise to the chest: the pray segment
+    assert labels(det, seq, False) == []
+
+
+def test_hands_joined_at_the_chest_are_a_prayer_and_crossed_are_not(det, unchecked):
+    t, j = sb.render(sb.pray(start=1.0, hold_s=1.5), 5, 10, jitter_px=3.0, seed=3)
+    seq = synth.Sequence("pray", t, j, j)
+    assert labels(det, seq) == ["pray"]
+    crossed = j.copy()
+    # the wrists cross over as they come up: at the chest the right one is 0.6 widths right of the left one
+    up = np.clip((sb.SY + 1.35 * sb.W - j[:, 4, 1]) / (0.7 * sb.W), 0, 1)
+    crossed[:, 4, 0] += 0.35 * sb.W * up
+    crossed[:, 7, 0] -= 0.35 * sb.W * up
+    assert labels(unchecked, synth.Sequence("crossed", t, crossed, crossed)) == ["pray"]
+    assert labels(det, synth.Sequence("crossed", t, crossed, crossed)) == []
+
+
+def test_standing_up_and_sitting_down_are_no_bow(det, unchecked):
+    seq = scene("sit_down", 14, seconds=60.0)
+    assert labels(unchecked, seq, False).count("bow") >= 3  # leaning forward to stand up drops the head over the shoulders
+    assert labels(det, seq, False) == []
+
+
+def test_a_bow_passes_and_the_same_bow_while_the_body_rises_does_not(det, unchecked):
+    t, j = sb.render(sb.bow(start=1.0), 5, 10)
+    assert det.classifier.classify(t, j)["model"] == det.names.index("bow")
+    rising = j.copy()
+    rising[..., 1] -= (np.clip(t - 1.0, 0, 2.0) * 0.6 * sb.W)[:, None] * (rising[..., 2] > 0)  # the body rises 1.2 widths
+    assert unchecked.classifier.classify(t, rising)["model"] == det.names.index("bow")
+    assert det.classifier.classify(t, rising)["model"] == -1
+
+
+def test_a_bow_while_turning_away_is_no_bow(det, unchecked):
+    t, j = sb.render(sb.bow(start=1.0), 5, 10)
+    turned = j.copy()
+    narrow = 1.0 - 0.6 * np.clip((t - 1.0) / 1.5, 0, 1)  # the shoulders narrow to 0.4 of their width (a turn)
+    for side in (2, 3, 4, 5, 6, 7):
+        turned[:, side, 0] = 320 + (j[:, side, 0] - 320) * narrow
+    assert unchecked.classifier.classify(t, turned)["model"] == det.names.index("bow")
+    assert det.classifier.classify(t, turned)["model"] == -1
+
+
+@pytest.mark.parametrize("label", ["wave_right", "wave_left", "handshake_right", "handshake_left", "bow", "pray"])
+def test_synthetic_greetings_pass_the_checks(det, label):
+    seq = synth.gesture(label, 4, capture=synth.Capture(jitter_px=3.0, seed=21))
+    assert labels(det, seq) == [label] * 4
+
+
+def test_never_resting_motion_makes_no_event_at_the_cap(det):
+    # The head bobbing without pause (0.4 shoulder widths at 0.6 Hz) for 50 s:
+    # its first 15 s are a bow to the bank, but a movement that never rests is
+    # cut at max_gesture_s without a decision, and nothing was held still for
+    # an early report.
+    def bob(x):
+        return sb.pose(head_drop=0.2 * (1 - np.cos(2 * np.pi * 0.6 * x)))
+
+    t, j = sb.render(bob, 50, 10, jitter_px=1.0)
+    first = t < 15.0
+    assert det.classifier.classify(t[first], j[first])["model"] == det.names.index("bow")
+    s = det._stream(7)
+    s.reset()
+    events, open_frames = [], 0
+    for k in range(len(t)):
+        events += s.feed(float(t[k]), j[k])
+        open_frames += s.recording
+    assert open_frames > 0.9 * len(t)  # the movement was open throughout (cut at the cap, not ended by rests)
+    assert events == []
