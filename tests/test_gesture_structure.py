@@ -127,15 +127,16 @@ def test_synthetic_greetings_pass_the_checks(det, label):
 
 
 def test_never_resting_motion_makes_no_event_at_the_cap(det):
-    # The head bobbing without pause (0.4 shoulder widths at 0.6 Hz) for 50 s:
-    # its first 15 s are a bow to the bank, but a movement that never rests is
-    # cut at max_gesture_s without a decision, and nothing was held still for
-    # an early report.
+    # Bent forward and bobbing without pause (+-0.15 shoulder widths at 0.6 Hz)
+    # for 38 s: the movement's first 15 s are a bow to the bank, but nothing is
+    # held still and the trunk never comes back up (no early report), and a
+    # movement that never rests is cut at max_gesture_s without a decision.
     def bob(x):
-        return sb.pose(head_drop=0.2 * (1 - np.cos(2 * np.pi * 0.6 * x)))
+        down = sb._smooth((x - 1.0) / 1.0)
+        return sb.pose(head_drop=0.45 * down + 0.15 * np.sin(2 * np.pi * 0.6 * max(x - 2.0, 0.0)), shoulder_drop=0.1 * down)
 
-    t, j = sb.render(bob, 50, 10, jitter_px=1.0)
-    first = t < 15.0
+    t, j = sb.render(bob, 40, 10, jitter_px=1.0)
+    first = (t > 0.5) & (t < 15.5)
     assert det.classifier.classify(t[first], j[first])["model"] == det.names.index("bow")
     s = det._stream(7)
     s.reset()
@@ -143,5 +144,5 @@ def test_never_resting_motion_makes_no_event_at_the_cap(det):
     for k in range(len(t)):
         events += s.feed(float(t[k]), j[k])
         open_frames += s.recording
-    assert open_frames > 0.9 * len(t)  # the movement was open throughout (cut at the cap, not ended by rests)
+    assert open_frames > 0.9 * len(t)  # the movement was open throughout: cut at the cap, twice
     assert events == []

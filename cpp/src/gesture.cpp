@@ -474,7 +474,8 @@ GestureStream::GestureStream(const GestureClassifier* c) : clf_(c) {
 
 void GestureStream::reset() {
   buf_.clear();
-  has_prev_ = recording_ = confirmed_ = reported_ = continues_ = false;
+  has_prev_ = recording_ = confirmed_ = reported_ = continues_ = was_bent_ = false;
+  was_raised_[0] = was_raised_[1] = false;
   ring_n_ = 0;
   for (auto& tr : tracks_) tr = JointTrack{};
   held_since_[0] = held_since_[1] = still_since_ = -1;
@@ -618,6 +619,20 @@ bool GestureStream::arm_raised(const BodyFrame& f, int arm) const {
          f.joints[3 * a.wrist + 1] - f.joints[3 * a.shoulder + 1] < kRaisedBelowShoulderBw * scale_px_;
 }
 
+// Every part that left its rest in this movement is seen back there: each arm
+// raised since is seen down, a trunk bent since is seen upright (a joint not
+// seen in this frame is not taken for a part at rest).
+bool GestureStream::back_at_rest(const BodyFrame& f) const {
+  if (!was_raised_[0] && !was_raised_[1] && !was_bent_) return false;
+  for (int arm = 0; arm < 2; ++arm) {
+    const ArmJoints& a = kArms[arm];
+    if (was_raised_[arm] && (!present(f.joints, a.wrist) || !present(f.joints, a.shoulder) || arm_raised(f, arm)))
+      return false;
+  }
+  Vec2 head;
+  return !was_bent_ || (channel(f, kHeadChannel, head) && !bent(f));
+}
+
 bool GestureStream::finish(std::vector<GestureResult>& out) {
   out.clear();
   const bool lowering = clf_->config().ignore_lowering && started_raised_ && !buf_.empty() && !arm_raised(buf_.back());
@@ -654,6 +669,11 @@ bool GestureStream::try_early(std::vector<GestureResult>& out) {
     if (!ready) continue;
     return report_early(std::move(r), out);
   }
+  // Any gesture once the body is back at rest (hands down, trunk upright)
+  // after leaving it: a raised hand without swings lowered, a bow come back
+  // up; deciding now rather than still_end_s later (not a lowering that began
+  // raised: ignore_lowering's case).
+  if (!started_raised_ && back_at_rest(cur_)) return report_early(std::move(r), out);
   // Any other gesture (a bow, a prayer) once its pose has been held still.
   for (const auto& h : rules)
     if (r.model == h.from || r.model == h.to) return false;
@@ -731,6 +751,7 @@ bool GestureStream::feed(const BodyFrame& fr, std::vector<GestureResult>& out) {
     for (int k = first; k >= 0; --k) buf_.push_back(ring_at(k));
     start_ = buf_.front();
     started_raised_ = arm_raised(start_);
+    was_raised_[0] = was_raised_[1] = was_bent_ = false;
     reported_ = continues_ && started_raised_;
     last_move_t_ = cur_.t;
   } else {
@@ -739,9 +760,11 @@ bool GestureStream::feed(const BodyFrame& fr, std::vector<GestureResult>& out) {
   }
   peak_ = std::max(peak_, static_cast<int>(buf_.size()));
   confirmed_ = confirmed_ || displaced(cur_);
-  if (confirmed_ && !reported_) found = try_early(out);
   // A pause with an arm raised or the trunk bent (the hold of a bow) is part of the gesture.
   const bool away = arm_raised(cur_) || bent(cur_);
+  for (int arm = 0; arm < 2; ++arm) was_raised_[arm] = was_raised_[arm] || arm_raised(cur_, arm);
+  was_bent_ = was_bent_ || bent(cur_);
+  if (confirmed_ && !reported_) found = try_early(out);
   const double still_needed = away ? std::max(cfg.still_end_s, cfg.still_end_raised_s) : cfg.still_end_s;
   const bool still = cur_.t - last_move_t_ >= still_needed;
   const bool too_long = cur_.t - buf_.front().t >= cfg.max_gesture_s || static_cast<int>(buf_.size()) >= cfg.max_frames;
@@ -760,7 +783,7 @@ bool GestureStream::feed(const BodyFrame& fr, std::vector<GestureResult>& out) {
     if (!reported_) {
       start_ = cur_;
       started_raised_ = arm_raised(cur_);
-      confirmed_ = false;
+      confirmed_ = was_raised_[0] = was_raised_[1] = was_bent_ = false;
     }
   }
   return found;

@@ -253,7 +253,10 @@ def _validate_gestures(g: Any) -> dict[str, Any]:
     symbols = {h.n_symbols for h in hmms.values()}
     if len(symbols) != 1:
         raise BundleError(f"{where}.hmm: models disagree on the number of symbols {sorted(symbols)}")
-    return {"segment_classifier": segs, "hmm": hmms, "labels": labels, "no_gesture": none}
+    collapse = g.get("collapse_repeats")  # how the HMMs' training sequences were prepared (absent: as the end symbol says)
+    if collapse is not None and not isinstance(collapse, bool):
+        raise BundleError(f"{where}.collapse_repeats: expected true or false")
+    return {"segment_classifier": segs, "hmm": hmms, "labels": labels, "no_gesture": none, "collapse_repeats": collapse}
 
 
 def load_bundle(path: str | Path | None = None) -> dict[str, Any]:

@@ -135,7 +135,8 @@ class GestureDetector:
                  for arm, side in enumerate(("right", "left")) if f"handshake_{side}" in self.names and f"wave_{side}" in self.names]
         # Sequences were collapsed (immediate repeats dropped) for training unless the bundle says otherwise;
         # bundles without an end symbol (the thesis's design) were not.
-        collapse = bool(g.get("collapse_repeats", end_symbol >= 0))
+        collapse = g.get("collapse_repeats")
+        collapse = end_symbol >= 0 if collapse is None else collapse
         self.classifier = _core.GestureClassifier(g["segment_classifier"][self.settings.angles], models, len(self.names) - 1,
                                                   end_symbol, self.settings.core(), rules, self.names, collapse)
         self._streams: dict[int, Any] = {}

@@ -192,7 +192,8 @@ class GestureClassifier {
 /// counts once a watched joint has moved min_move_bw from the start pose. A
 /// wave is reported as soon as it has wave_swings swings, a handshake once its
 /// hand has been held out hold_s, anything else once its pose has been held
-/// hold_s or when the movement ends. One report per gesture: a movement that
+/// hold_s; any gesture once the body is back at rest (hands down, trunk
+/// upright) after leaving it, or when the movement ends. One report per gesture: a movement that
 /// begins with the hand of a reported gesture still up (a wave after a pause) continues it; the next
 /// report needs the hands down first. Thesis mode keeps the thesis's per-frame pixel gate on
 /// the raw joints and reports when the movement ends.
@@ -243,6 +244,7 @@ class GestureStream {
   bool bent(const BodyFrame& f) const;  // the trunk bent since the movement's start
   bool arm_raised(const BodyFrame& f, int arm) const;
   bool arm_raised(const BodyFrame& f) const { return arm_raised(f, 0) || arm_raised(f, 1); }
+  bool back_at_rest(const BodyFrame& f) const;  // every part raised / bent in this movement seen back at rest
   bool reports_early() const;  // early reports on (they need the high-hand rules and no splitting)
   bool try_early(std::vector<GestureResult>& out);
   bool report_early(GestureResult r, std::vector<GestureResult>& out);
@@ -261,6 +263,8 @@ class GestureStream {
   bool reported_ = false;   // this movement's gesture has been reported
   bool continues_ = false;  // the last movement's reported gesture may go on (a hand still up)
   bool started_raised_ = false;
+  bool was_raised_[2] = {false, false};  // per arm: raised since the movement began
+  bool was_bent_ = false;                // the trunk bent since the movement began
   BodyFrame start_{};       // the movement's start pose (filtered)
   double last_move_t_ = 0;
   double held_since_[2] = {-1, -1};  // per arm: raised and still since (s), -1 = not

@@ -35,7 +35,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> dict[str, argparse.Arg
                         "held-out synthetic prays and bows with the hips out of view")
     e.add_argument("--synthetic-gestures", action="store_true",
                    help="also: the table for synthetic recordings of all six gestures (2 x 10 repetitions each)")
-    e.add_argument("--minutes", type=float, default=2.0, help="minutes of each synthetic scene per seed (2 seeds)")
+    e.add_argument("--minutes", type=float, default=2.0, help="minutes of each synthetic scene per seed (4 seeds)")
     e.set_defaults(fn=_cmd_evaluate)
     return {"evaluate": e}
 

@@ -517,7 +517,13 @@ def _synthetic_seed(label: str, k: int) -> int:
     return EVALUATION_SEED + 10 * names.index(label) + k
 
 
-def synthetic_negatives(scenes=NEGATIVE_SCENES, minutes: float = 2.0, jitter_px: float = 3.0, seeds=(0, 1),
+# Seeds 0 and 1 of every scene were looked at while the gesture structure
+# checks (GestureClassifier::check_structure) were chosen: the scenes'
+# figures come from the next four.
+SCENE_SEEDS = (2, 3, 4, 5)
+
+
+def synthetic_negatives(scenes=NEGATIVE_SCENES, minutes: float = 2.0, jitter_px: float = 3.0, seeds=SCENE_SEEDS,
                         bundle_path: str | Path | None = None, settings=None) -> dict:
     """False gestures per minute on non-gesture scenes (every event is false)."""
     from .. import synth

@@ -119,16 +119,19 @@ def _smooth_rows(p: np.ndarray, eps: float) -> np.ndarray:
     return (1 - eps) * p + eps / p.shape[1]
 
 
-def fit_hmm(seqs: list[list[int]], seed: int = 0, n_states: int = N_STATES) -> Any:
-    """CategoricalHMM over the segment labels plus the end symbol."""
+def fit_hmm(seqs: list[list[int]], seed: int = 0, n_states: int = N_STATES, collapse: bool = True, end: bool = True) -> Any:
+    """CategoricalHMM over the segment labels plus the end symbol (the
+    shipped design: repeats collapsed, end symbol appended; ``collapse`` /
+    ``end`` False for the design variants of the README's comparison)."""
     import logging
 
     from hmmlearn.hmm import CategoricalHMM
 
-    ended = [with_end(s) for s in seqs]
+    ended = [(collapse_repeats(s) if collapse else list(s)) + ([END_SYMBOL] if end else []) for s in seqs]
     X = np.concatenate(ended)[:, None]
     lengths = [len(s) for s in ended]
-    m = CategoricalHMM(n_components=n_states, n_features=N_SYMBOLS, n_iter=100, tol=1e-4, random_state=seed)
+    m = CategoricalHMM(n_components=n_states, n_features=N_SYMBOLS if end else N_SEGMENT_LABELS, n_iter=100, tol=1e-4,
+                       random_state=seed)
     log = logging.getLogger("hmmlearn")
     level = log.level
     log.setLevel(logging.ERROR)  # "degenerate solution" / "zero-sum rows" chatter on tiny data
