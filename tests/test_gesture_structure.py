@@ -146,3 +146,48 @@ def test_never_resting_motion_makes_no_event_at_the_cap(det):
         open_frames += s.recording
     assert open_frames > 0.9 * len(t)  # the movement was open throughout: cut at the cap, twice
     assert events == []
+
+
+def raised_hand(start=1.0, hold_s=1.5):
+    """The right hand raised 0.8 widths above the shoulder (as hi_r3, hi_r4: no swings), held, lowered."""
+    up_elbow, up_wrist = sb.RS + (-0.6 * sb.W, 0.05 * sb.W), sb.RS + (-0.55 * sb.W, -0.8 * sb.W)
+
+    def f(x):
+        s = x - start
+        w = sb._smooth(s / 0.8) if s < 0.8 + hold_s else 1.0 - sb._smooth((s - 0.8 - hold_s) / 0.8)
+        return sb.pose(r_elbow=sb._lerp(sb.HANG["r_elbow"], up_elbow, w), r_wrist=sb._lerp(sb.HANG["r_wrist"], up_wrist, w))
+
+    f.down_s = start + 0.8 + hold_s + 0.8
+    return f
+
+
+def reports(det, t, j):
+    s = det._stream(3)
+    s.reset()
+    out = [(float(t[k]), det.names[r["model"]]) for k in range(len(t)) for r in s.feed(float(t[k]), j[k])]
+    return out + [(float(t[-1]), det.names[r["model"]]) for r in s.flush()]
+
+
+@pytest.mark.parametrize("fps", [10, 30])
+def test_a_raised_hand_is_reported_once_it_is_down_again(det, fps):
+    hand = raised_hand()
+    t, j = sb.render(hand, 8, fps, jitter_px=3.0, seed=fps)
+    out = reports(det, t, j)
+    assert [lab for _, lab in out] == ["wave_right"]
+    # as the hand comes down, not still_end_s (1 s) after the movement ends
+    assert hand.down_s - 0.8 < out[0][0] <= hand.down_s + 0.3
+
+
+def test_a_wrist_not_seen_is_not_a_hand_at_rest(det):
+    hand = raised_hand(hold_s=1.5)  # held from 1.8 to 3.3 s
+    t, j = sb.render(hand, 8, 10, jitter_px=3.0, seed=4)
+    j[(t > 2.25) & (t < 2.45), 4] = 0  # the raised wrist not seen for two frames
+    out = reports(det, t, j)
+    assert [lab for _, lab in out] == ["wave_right"] and out[0][0] > hand.down_s - 0.8
+
+
+def test_a_bow_is_reported_once_it_is_back_up(det):
+    b = sb.bow(start=1.0, hold_s=0.0)
+    t, j = sb.render(b, 6, 10, jitter_px=3.0, seed=8)
+    out = reports(det, t, j)
+    assert [lab for _, lab in out] == ["bow"] and out[0][0] <= b.end_s + 0.3
