@@ -88,10 +88,11 @@ constexpr double kCrossedWristsBw = 0.25;
 // towards the camera change them by 2-20x.
 constexpr double kFacingWidthRatio = 1.8;
 // A bow drops the head over shoulders that stay in place: the neck moves at
-// most this far from where it started (bow.csv <= 0.57), and is seen in at
+// most this far from where it started (bow.csv <= 0.51 up to the report, also with 3 px jitter
+// or 10 % missing joints; synthetic bows 0.46), and is seen in at
 // least kBowSeenFraction of the frames (sitting down and standing up move it
 // by more than a shoulder width, or out of the image).
-constexpr double kBowNeckTravelBw = 0.8;
+constexpr double kBowNeckTravelBw = 0.7;
 constexpr double kBowSeenFraction = 0.75;
 constexpr int kFace[5] = {body25::kNose, body25::kREye, body25::kLEye, body25::kREar, body25::kLEar};
 }  // namespace
