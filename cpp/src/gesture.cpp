@@ -70,14 +70,16 @@ constexpr double kHandsToChestDeg = -20.0;
 // Gesture structure checks (default mode), in shoulder widths of each frame;
 // measured on the thesis recordings and on the synthetic non-gesture scenes
 // (hri_intent.synth, seeds below 2000).
-// A greeting's hand is not at the face: median over its raised frames of the
-// wrist's distance to the nearest of nose, eyes and ears. Thesis waves and
-// handshakes 0.51-1.0; scratching the head, drinking, a phone <= 0.32.
+// A greeting's hand is not at the face: in most of its raised frames (of
+// those with a face point seen) the wrist is at least this far from the
+// nearest of nose, eyes and ears. Thesis waves and handshakes 0.51-1.0
+// (medians over the raised frames); scratching the head, drinking, a phone
+// <= 0.32.
 constexpr double kHandAtFaceBw = 0.4;
-// A handshake's hand is held out forward, so it is foreshortened: median over
-// its raised frames of the wrist's distance to its shoulder in the image.
-// Thesis handshakes <= 0.79 (synthetic 0.87); an arm stretched sideways
-// (pointing) 1.3, nearly the whole arm (1.39).
+// A handshake's hand is held out forward, so it is foreshortened: in most of
+// its raised frames the wrist is within this distance of its shoulder in the
+// image. Thesis handshakes <= 0.79 (synthetic 0.87; medians over the raised
+// frames); an arm stretched sideways (pointing) 1.3, nearly the whole arm (1.39).
 constexpr double kHandshakeReachBw = 1.05;
 // Joined hands are not crossed: the right wrist (image left) further than
 // this to the image's right of the left wrist is crossing the arms.
@@ -184,21 +186,25 @@ void GestureClassifier::check_structure(GestureResult& r, const std::vector<Body
     const bool right = kind == GestureKind::HandshakeRight || kind == GestureKind::WaveRight;
     const int wrist = right ? body25::kRWrist : body25::kLWrist;
     const int shoulder = right ? body25::kRShoulder : body25::kLShoulder;
-    std::vector<double> face, reach;
+    // Counted over the raised frames (most of them decide), on squared distances.
+    int raised = 0, faced = 0, at_face = 0, far_reach = 0;
     for (int i = first; i <= last; ++i) {
       const double* j = f[i].joints;
       const double w = body_scale_px(j);
       if (!(w > 0) || !present(j, wrist) || !present(j, shoulder)) continue;
       if (j[3 * wrist + 1] - j[3 * shoulder + 1] > kRaisedBelowShoulderBw * w) continue;  // not raised (image y down)
-      reach.push_back((xy(j, wrist) - xy(j, shoulder)).norm() / w);
-      double nearest = std::numeric_limits<double>::infinity();
+      ++raised;
+      far_reach += (xy(j, wrist) - xy(j, shoulder)).squaredNorm() > kHandshakeReachBw * kHandshakeReachBw * w * w;
+      double nearest2 = std::numeric_limits<double>::infinity();
       for (int p : kFace)
-        if (present(j, p)) nearest = std::min(nearest, (xy(j, wrist) - xy(j, p)).norm() / w);
-      face.push_back(nearest);  // inf (no face seen) is dropped by median()
+        if (present(j, p)) nearest2 = std::min(nearest2, (xy(j, wrist) - xy(j, p)).squaredNorm());
+      if (!std::isfinite(nearest2)) continue;  // no face seen in this frame
+      ++faced;
+      at_face += nearest2 < kHandAtFaceBw * kHandAtFaceBw * w * w;
     }
-    if (median(face) < kHandAtFaceBw) return reject();
+    if (2 * at_face > faced) return reject();
     const bool handshake = kind == GestureKind::HandshakeRight || kind == GestureKind::HandshakeLeft;
-    if (handshake && median(reach) > kHandshakeReachBw) return reject();
+    if (handshake && 2 * far_reach > raised) return reject();
     return;
   }
   double w_min = std::numeric_limits<double>::infinity(), w_max = 0.0;

@@ -674,9 +674,9 @@ class GestureClassifier:
     """
     Segment classifier + HMM bank for finished gestures
     """
-    def __init__(self, segment_classifier: typing.Any, models: collections.abc.Sequence[DiscreteHmm], no_gesture_index: typing.SupportsInt | typing.SupportsIndex, end_symbol: typing.SupportsInt | typing.SupportsIndex, config: GestureConfig, high_hand_rules: collections.abc.Sequence[typing.Annotated[collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], "FixedSize(3)"]] = []) -> None:
+    def __init__(self, segment_classifier: typing.Any, models: collections.abc.Sequence[DiscreteHmm], no_gesture_index: typing.SupportsInt | typing.SupportsIndex, end_symbol: typing.SupportsInt | typing.SupportsIndex, config: GestureConfig, high_hand_rules: collections.abc.Sequence[typing.Annotated[collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], "FixedSize(3)"]] = [], model_names: collections.abc.Sequence[str] = [], collapse_repeats: bool = True) -> None:
         """
-        high_hand_rules: (from_model, to_model, arm 0=right 1=left) applied when the arm's hand rose above config.wave_hand_above_shoulder_bw
+        high_hand_rules: (from_model, to_model, arm 0=right 1=left) applied when the arm's hand rose above config.wave_hand_above_shoulder_bw; model_names: the models' gesture names (handshake_right, ..., bow, pray), which turn on the default mode's structure checks; collapse_repeats: immediate label repeats are one symbol, as the models were trained
         """
     def classify(self, t: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], joints: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> dict:
         """
