@@ -191,3 +191,20 @@ def test_a_bow_is_reported_once_it_is_back_up(det):
     t, j = sb.render(b, 6, 10, jitter_px=3.0, seed=8)
     out = reports(det, t, j)
     assert [lab for _, lab in out] == ["bow"] and out[0][0] <= b.end_s + 0.3
+
+
+def test_a_bundle_says_whether_its_sequences_were_collapsed():
+    import copy
+
+    from hri_intent.bundle import BundleError, load_bundle, validate_bundle
+
+    b = load_bundle(None)
+    assert b["gestures"]["collapse_repeats"] is None  # the shipped bundle: as its end symbol says (collapsed)
+    collapsed = GestureDetector(b).classifier
+    kept = GestureDetector({**b, "gestures": {**b["gestures"], "collapse_repeats": False}}).classifier
+    assert collapsed.classify_labels([1, 1])["log_likelihoods"] == collapsed.classify_labels([1])["log_likelihoods"]
+    assert kept.classify_labels([1, 1])["log_likelihoods"] != kept.classify_labels([1])["log_likelihoods"]
+    raw = copy.deepcopy(b["raw"])
+    raw["models"]["gestures"]["collapse_repeats"] = "yes"
+    with pytest.raises(BundleError, match="collapse_repeats"):
+        validate_bundle(raw)

@@ -10,10 +10,14 @@ segmented (extrema of the smoothed speed per body part), each segment is
 described by the five segment angles from its valid frames and labelled by
 the segment classifier (two-arm segments by rule), and the labels are scored
 by the HMM bank (one model per gesture plus a no-gesture model; the best wins
-unless it is the no-gesture model or the evidence is too weak). A wave is
-reported once it has ``wave_swings`` swings, a handshake once the hand has
-been held out ``hold_s``, a bow or prayer once its pose has been held
-``hold_s`` (or when the movement ends); one report per gesture.
+unless it is the no-gesture model or the evidence is too weak), then checked
+against the gesture's structure (a greeting's hand not at the face, a
+handshake's arm not stretched sideways, a prayer's wrists not crossed, a bow
+or prayer facing the camera, a bow's neck staying put). A wave is reported
+once it has ``wave_swings`` swings, a handshake once the hand has been held
+out ``hold_s``, a bow or prayer once its pose has been held ``hold_s``, any
+gesture once the body is back at rest (or when the movement ends); one
+report per gesture.
 """
 
 from __future__ import annotations
