@@ -190,17 +190,18 @@ void GestureClassifier::check_structure(GestureResult& r, const std::vector<Body
     int raised = 0, faced = 0, at_face = 0, far_reach = 0;
     for (int i = first; i <= last; ++i) {
       const double* j = f[i].joints;
-      const double w = body_scale_px(j);
-      if (!(w > 0) || !present(j, wrist) || !present(j, shoulder)) continue;
-      if (j[3 * wrist + 1] - j[3 * shoulder + 1] > kRaisedBelowShoulderBw * w) continue;  // not raised (image y down)
+      if (!present(j, body25::kRShoulder) || !present(j, body25::kLShoulder) || !present(j, wrist)) continue;
+      const double w2 = (xy(j, body25::kRShoulder) - xy(j, body25::kLShoulder)).squaredNorm();  // shoulder width^2
+      const double below = j[3 * wrist + 1] - j[3 * shoulder + 1];  // image y points down
+      if (!(w2 > 0) || (below > 0 && below * below > kRaisedBelowShoulderBw * kRaisedBelowShoulderBw * w2)) continue;
       ++raised;
-      far_reach += (xy(j, wrist) - xy(j, shoulder)).squaredNorm() > kHandshakeReachBw * kHandshakeReachBw * w * w;
+      far_reach += (xy(j, wrist) - xy(j, shoulder)).squaredNorm() > kHandshakeReachBw * kHandshakeReachBw * w2;
       double nearest2 = std::numeric_limits<double>::infinity();
       for (int p : kFace)
         if (present(j, p)) nearest2 = std::min(nearest2, (xy(j, wrist) - xy(j, p)).squaredNorm());
       if (!std::isfinite(nearest2)) continue;  // no face seen in this frame
       ++faced;
-      at_face += nearest2 < kHandAtFaceBw * kHandAtFaceBw * w * w;
+      at_face += nearest2 < kHandAtFaceBw * kHandAtFaceBw * w2;
     }
     if (2 * at_face > faced) return reject();
     const bool handshake = kind == GestureKind::HandshakeRight || kind == GestureKind::HandshakeLeft;
