@@ -86,7 +86,7 @@ constexpr double kHandshakeReachBw = 1.05;
 constexpr double kCrossedWristsBw = 0.25;
 // A bow or a prayer faces the camera throughout: the shoulder width varies by
 // at most this factor (max / min) over the gesture. A bow towards the camera
-// widths the shoulders 1.3x (bow.csv, synthetic 1.46x); turning and walking
+// widens the shoulders 1.3x (bow.csv, synthetic 1.46x); turning and walking
 // towards the camera change them by 2-20x.
 constexpr double kFacingWidthRatio = 1.8;
 // A bow drops the head over shoulders that stay in place: the neck moves at
