@@ -208,3 +208,13 @@ def test_a_bundle_says_whether_its_sequences_were_collapsed():
     raw["models"]["gestures"]["collapse_repeats"] = "yes"
     with pytest.raises(BundleError, match="collapse_repeats"):
         validate_bundle(raw)
+
+
+def test_a_hand_lowered_out_of_the_image_is_down(det):
+    # A person close to the camera: everything lower than 0.9 shoulder widths
+    # below the shoulders is out of view, so the lowered wrist disappears.
+    hand = raised_hand()
+    t, j = sb.render(hand, 8, 10, jitter_px=3.0, seed=6)
+    j[j[..., 1] > sb.SY + 0.9 * sb.W] = 0
+    out = reports(det, t, j)
+    assert [lab for _, lab in out] == ["wave_right"] and out[0][0] <= hand.down_s + 0.3

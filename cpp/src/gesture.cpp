@@ -483,7 +483,7 @@ GestureStream::GestureStream(const GestureClassifier* c) : clf_(c) {
 void GestureStream::reset() {
   buf_.clear();
   has_prev_ = recording_ = confirmed_ = reported_ = continues_ = was_bent_ = false;
-  was_raised_[0] = was_raised_[1] = false;
+  was_raised_[0] = was_raised_[1] = seen_raised_[0] = seen_raised_[1] = false;
   ring_n_ = 0;
   for (auto& tr : tracks_) tr = JointTrack{};
   held_since_[0] = held_since_[1] = still_since_ = -1;
@@ -627,16 +627,15 @@ bool GestureStream::arm_raised(const BodyFrame& f, int arm) const {
          f.joints[3 * a.wrist + 1] - f.joints[3 * a.shoulder + 1] < kRaisedBelowShoulderBw * scale_px_;
 }
 
-// Every part that left its rest in this movement is seen back there: each arm
-// raised since is seen down, a trunk bent since is seen upright (a joint not
-// seen in this frame is not taken for a part at rest).
+// Every part that left its rest in this movement is back there: each arm
+// raised since was last seen down (a wrist lost while raised is not taken
+// for a hand at rest; one lost below the raised line, e.g. out of the image's
+// bottom as a person close to the camera lowers it, is), a trunk bent since
+// is seen upright.
 bool GestureStream::back_at_rest(const BodyFrame& f) const {
   if (!was_raised_[0] && !was_raised_[1] && !was_bent_) return false;
-  for (int arm = 0; arm < 2; ++arm) {
-    const ArmJoints& a = kArms[arm];
-    if (was_raised_[arm] && (!present(f.joints, a.wrist) || !present(f.joints, a.shoulder) || arm_raised(f, arm)))
-      return false;
-  }
+  for (int arm = 0; arm < 2; ++arm)
+    if (was_raised_[arm] && seen_raised_[arm]) return false;
   Vec2 head;
   return !was_bent_ || (channel(f, kHeadChannel, head) && !bent(f));
 }
@@ -770,7 +769,11 @@ bool GestureStream::feed(const BodyFrame& fr, std::vector<GestureResult>& out) {
   confirmed_ = confirmed_ || displaced(cur_);
   // A pause with an arm raised or the trunk bent (the hold of a bow) is part of the gesture.
   const bool away = arm_raised(cur_) || bent(cur_);
-  for (int arm = 0; arm < 2; ++arm) was_raised_[arm] = was_raised_[arm] || arm_raised(cur_, arm);
+  for (int arm = 0; arm < 2; ++arm) {
+    if (present(cur_.joints, kArms[arm].wrist) && present(cur_.joints, kArms[arm].shoulder))
+      seen_raised_[arm] = arm_raised(cur_, arm);
+    was_raised_[arm] = was_raised_[arm] || arm_raised(cur_, arm);
+  }
   was_bent_ = was_bent_ || bent(cur_);
   if (confirmed_ && !reported_) found = try_early(out);
   const double still_needed = away ? std::max(cfg.still_end_s, cfg.still_end_raised_s) : cfg.still_end_s;

@@ -265,6 +265,7 @@ class GestureStream {
   bool started_raised_ = false;
   bool was_raised_[2] = {false, false};  // per arm: raised since the movement began
   bool was_bent_ = false;                // the trunk bent since the movement began
+  bool seen_raised_[2] = {false, false};  // per arm: raised when its wrist was last seen
   BodyFrame start_{};       // the movement's start pose (filtered)
   double last_move_t_ = 0;
   double held_since_[2] = {-1, -1};  // per arm: raised and still since (s), -1 = not
