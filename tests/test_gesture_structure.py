@@ -218,3 +218,17 @@ def test_a_hand_lowered_out_of_the_image_is_down(det):
     j[j[..., 1] > sb.SY + 0.9 * sb.W] = 0
     out = reports(det, t, j)
     assert [lab for _, lab in out] == ["wave_right"] and out[0][0] <= hand.down_s + 0.3
+
+
+def test_a_bow_whose_neck_is_mostly_unseen_is_no_bow(det, unchecked):
+    # The neck (and so where the shoulders are going) lost in 40 % of the
+    # frames: the body may be leaving the image, not bowing.
+    t, j = sb.render(sb.bow(start=1.0), 5, 10)
+    assert det.classifier.classify(t, j)["model"] == det.names.index("bow")
+    lost = j.copy()
+    lost[np.arange(len(t)) % 5 < 2, 1] = 0
+    assert unchecked.classifier.classify(t, lost)["model"] == det.names.index("bow")
+    assert det.classifier.classify(t, lost)["model"] == -1
+    some = j.copy()
+    some[np.arange(len(t)) % 5 == 0, 1] = 0  # lost in 20 %: still a bow
+    assert det.classifier.classify(t, some)["model"] == det.names.index("bow")
