@@ -66,7 +66,48 @@ struct PartSpec {
 // wrist points 90 deg down, hands joined at the chest about 55 deg), anything
 // else is lowering (0).
 constexpr double kHandsToChestDeg = -20.0;
+
+// Gesture structure checks (default mode), in shoulder widths of each frame;
+// measured on the thesis recordings and on the synthetic non-gesture scenes
+// (hri_intent.synth, seeds below 2000).
+// A greeting's hand is not at the face: in most of its raised frames (of
+// those with a face point seen) the wrist is at least this far from the
+// nearest of nose, eyes and ears. Thesis waves and handshakes 0.51-1.0
+// (medians over the raised frames); scratching the head, drinking, a phone
+// <= 0.32.
+constexpr double kHandAtFaceBw = 0.4;
+// A handshake's hand is held out forward, so it is foreshortened: in most of
+// its raised frames the wrist is within this distance of its shoulder in the
+// image. Thesis handshakes <= 0.79 (synthetic 0.87; medians over the raised
+// frames); an arm stretched sideways (pointing) 1.3, nearly the whole arm (1.39).
+constexpr double kHandshakeReachBw = 1.05;
+// Joined hands are not crossed: the right wrist (image left) further than
+// this to the image's right of the left wrist is crossing the arms.
+constexpr double kCrossedWristsBw = 0.25;
+// A bow or a prayer faces the camera throughout: the shoulder width varies by
+// at most this factor (max / min) over the gesture. A bow towards the camera
+// widens the shoulders 1.3x (bow.csv, synthetic 1.46x); turning and walking
+// towards the camera change them by 2-20x.
+constexpr double kFacingWidthRatio = 1.8;
+// A bow drops the head over shoulders that stay in place: the neck moves at
+// most this far from where it started (bow.csv <= 0.51 up to the report, also with 3 px jitter
+// or 10 % missing joints; synthetic bows 0.46), and is seen in at
+// least kBowSeenFraction of the frames (sitting down and standing up move it
+// by more than a shoulder width, or out of the image).
+constexpr double kBowNeckTravelBw = 0.7;
+constexpr double kBowSeenFraction = 0.75;
+constexpr int kFace[5] = {body25::kNose, body25::kREye, body25::kLEye, body25::kREar, body25::kLEar};
 }  // namespace
+
+GestureKind gesture_kind(const std::string& name) {
+  if (name == "handshake_right") return GestureKind::HandshakeRight;
+  if (name == "handshake_left") return GestureKind::HandshakeLeft;
+  if (name == "wave_right") return GestureKind::WaveRight;
+  if (name == "wave_left") return GestureKind::WaveLeft;
+  if (name == "bow") return GestureKind::Bow;
+  if (name == "pray") return GestureKind::Pray;
+  return GestureKind::Other;
+}
 
 double body_scale_px(const double* j) {
   if (!present(j, body25::kRShoulder) || !present(j, body25::kLShoulder)) return kNaN;
@@ -74,9 +115,13 @@ double body_scale_px(const double* j) {
 }
 
 GestureClassifier::GestureClassifier(Classifier seg, std::vector<DiscreteHmm> models, int none, int end_symbol,
-                                     GestureConfig cfg, std::vector<HighHandRule> rules)
+                                     GestureConfig cfg, std::vector<HighHandRule> rules,
+                                     const std::vector<std::string>& names, bool collapse_repeats)
     : seg_(std::move(seg)), bank_(models), none_(none), end_symbol_(end_symbol), cfg_(cfg),
-      rules_(std::move(rules)) {
+      rules_(std::move(rules)), collapse_(collapse_repeats) {
+  if (!names.empty() && static_cast<int>(names.size()) != bank_.n_models())
+    throw InvalidArgument("model_names: one name per model");
+  for (const auto& n : names) kinds_.push_back(gesture_kind(n));
   // bank_ has checked the HMMs: at least one, all over the same symbols
   if (classifier_n_features(seg_) != 5) throw InvalidArgument("segment classifier must take the 5 segment angles");
   if (none_ < -1 || none_ >= bank_.n_models()) throw InvalidArgument("no-gesture model index out of range");
@@ -129,6 +174,67 @@ void GestureClassifier::apply_high_hand_rules(GestureResult& r, const std::vecto
     if (r.model == h.from && high) r.model = h.to;
     else if (r.model == h.to && !high) r.model = h.from;
     return;
+  }
+}
+
+void GestureClassifier::check_structure(GestureResult& r, const std::vector<BodyFrame>& f, int first, int last) const {
+  if (r.model < 0 || kinds_.empty() || cfg_.thesis_compatible) return;
+  const GestureKind kind = kinds_[r.model];
+  if (kind == GestureKind::Other) return;
+  auto reject = [&r] { r.model = -1; };
+  if (kind != GestureKind::Bow && kind != GestureKind::Pray) {  // one arm's greeting
+    const bool right = kind == GestureKind::HandshakeRight || kind == GestureKind::WaveRight;
+    const int wrist = right ? body25::kRWrist : body25::kLWrist;
+    const int shoulder = right ? body25::kRShoulder : body25::kLShoulder;
+    // Counted over the raised frames (most of them decide), on squared distances.
+    int raised = 0, faced = 0, at_face = 0, far_reach = 0;
+    for (int i = first; i <= last; ++i) {
+      const double* j = f[i].joints;
+      if (!present(j, body25::kRShoulder) || !present(j, body25::kLShoulder) || !present(j, wrist)) continue;
+      const double w2 = (xy(j, body25::kRShoulder) - xy(j, body25::kLShoulder)).squaredNorm();  // shoulder width^2
+      const double below = j[3 * wrist + 1] - j[3 * shoulder + 1];  // image y points down
+      if (!(w2 > 0) || (below > 0 && below * below > kRaisedBelowShoulderBw * kRaisedBelowShoulderBw * w2)) continue;
+      ++raised;
+      far_reach += (xy(j, wrist) - xy(j, shoulder)).squaredNorm() > kHandshakeReachBw * kHandshakeReachBw * w2;
+      double nearest2 = std::numeric_limits<double>::infinity();
+      for (int p : kFace)
+        if (present(j, p)) nearest2 = std::min(nearest2, (xy(j, wrist) - xy(j, p)).squaredNorm());
+      if (!std::isfinite(nearest2)) continue;  // no face seen in this frame
+      ++faced;
+      at_face += nearest2 < kHandAtFaceBw * kHandAtFaceBw * w2;
+    }
+    if (2 * at_face > faced) return reject();
+    const bool handshake = kind == GestureKind::HandshakeRight || kind == GestureKind::HandshakeLeft;
+    if (handshake && 2 * far_reach > raised) return reject();
+    return;
+  }
+  double w_min = std::numeric_limits<double>::infinity(), w_max = 0.0;
+  std::vector<double> widths;
+  for (int i = first; i <= last; ++i) {
+    const double* j = f[i].joints;
+    const double w = body_scale_px(j);
+    if (!(w > 0)) continue;
+    widths.push_back(w);
+    w_min = std::min(w_min, w);
+    w_max = std::max(w_max, w);
+    if (kind == GestureKind::Pray && present(j, body25::kRWrist) && present(j, body25::kLWrist) &&
+        (j[3 * body25::kRWrist] - j[3 * body25::kLWrist]) / w > kCrossedWristsBw)
+      return reject();
+  }
+  if (widths.empty() || w_max > kFacingWidthRatio * w_min) return reject();
+  if (kind == GestureKind::Bow) {
+    const double w = median(widths);
+    int seen = 0;
+    double neck0 = kNaN;
+    for (int i = first; i <= last; ++i) {
+      const double* j = f[i].joints;
+      if (!present(j, body25::kNeck) || !present(j, body25::kRShoulder) || !present(j, body25::kLShoulder)) continue;
+      ++seen;
+      const double y = j[3 * body25::kNeck + 1];
+      if (std::isnan(neck0)) neck0 = y;
+      if (std::abs(y - neck0) > kBowNeckTravelBw * w) return reject();
+    }
+    if (seen < kBowSeenFraction * (last - first + 1)) return reject();
   }
 }
 
@@ -235,8 +341,8 @@ GestureResult GestureClassifier::classify_labels(const std::vector<int>& labels)
   obs.reserve(labels.size() + 1);
   for (size_t i = 0; i < labels.size(); ++i) {
     if (labels[i] == kUnknownSegment) continue;
-    // With an end symbol (our models), immediate repeats are one movement: collapse them.
-    if (end_symbol_ >= 0 && !obs.empty() && labels[i] == obs.back()) continue;
+    // Models trained on collapsed sequences: immediate repeats are one movement.
+    if (collapse_ && !obs.empty() && labels[i] == obs.back()) continue;
     obs.push_back(labels[i]);
   }
   if (obs.empty()) return r;
@@ -273,8 +379,9 @@ GestureResult GestureClassifier::decide(std::vector<GestureSegment> segs, const 
   for (const auto& s : segs) labels.push_back(s.label);
   GestureResult r = classify_labels(labels);
   r.segments = std::move(segs);
-  if (!frames.empty()) apply_high_hand_rules(r, frames, 0, static_cast<int>(frames.size()) - 1);
   if (!frames.empty()) {
+    apply_high_hand_rules(r, frames, 0, static_cast<int>(frames.size()) - 1);
+    check_structure(r, frames, 0, static_cast<int>(frames.size()) - 1);
     r.start_s = frames.front().t;
     r.end_s = frames.back().t;
   }
@@ -292,7 +399,7 @@ std::vector<GestureResult> GestureClassifier::classify_all(const std::vector<Bod
       if (!span.empty()) span.back().second = k;
       continue;
     }
-    if (end_symbol_ >= 0 && !labels.empty() && labels.back() == segs[k].label) {
+    if (collapse_ && !labels.empty() && labels.back() == segs[k].label) {
       span.back().second = k;
       continue;
     }
@@ -304,6 +411,7 @@ std::vector<GestureResult> GestureClassifier::classify_all(const std::vector<Bod
   if (!std::isfinite(cfg_.split_penalty) || n > 64) {  // one gesture per movement (the DP is O(n^2))
     GestureResult r = classify_labels(labels);
     apply_high_hand_rules(r, frames, 0, static_cast<int>(frames.size()) - 1);
+    check_structure(r, frames, 0, static_cast<int>(frames.size()) - 1);
     if (r.model >= 0) {
       r.segments = segs;
       r.start_s = frames.front().t;
@@ -339,6 +447,8 @@ std::vector<GestureResult> GestureClassifier::classify_all(const std::vector<Bod
     if (r.model < 0) continue;
     const int s0 = span[c.first].first, s1 = span[c.second - 1].second;
     apply_high_hand_rules(r, frames, segs[s0].begin, segs[s1].end);
+    check_structure(r, frames, segs[s0].begin, segs[s1].end);
+    if (r.model < 0) continue;
     r.segments.assign(segs.begin() + s0, segs.begin() + s1 + 1);
     r.start_s = frames[segs[s0].begin].t;
     r.end_s = frames[segs[s1].end].t;
@@ -372,7 +482,8 @@ GestureStream::GestureStream(const GestureClassifier* c) : clf_(c) {
 
 void GestureStream::reset() {
   buf_.clear();
-  has_prev_ = recording_ = confirmed_ = reported_ = continues_ = false;
+  has_prev_ = recording_ = confirmed_ = reported_ = continues_ = was_bent_ = false;
+  was_raised_[0] = was_raised_[1] = seen_raised_[0] = seen_raised_[1] = false;
   ring_n_ = 0;
   for (auto& tr : tracks_) tr = JointTrack{};
   held_since_[0] = held_since_[1] = still_since_ = -1;
@@ -516,6 +627,19 @@ bool GestureStream::arm_raised(const BodyFrame& f, int arm) const {
          f.joints[3 * a.wrist + 1] - f.joints[3 * a.shoulder + 1] < kRaisedBelowShoulderBw * scale_px_;
 }
 
+// Every part that left its rest in this movement is back there: each arm
+// raised since was last seen down (a wrist lost while raised is not taken
+// for a hand at rest; one lost below the raised line, e.g. out of the image's
+// bottom as a person close to the camera lowers it, is), a trunk bent since
+// is seen upright.
+bool GestureStream::back_at_rest(const BodyFrame& f) const {
+  if (!was_raised_[0] && !was_raised_[1] && !was_bent_) return false;
+  for (int arm = 0; arm < 2; ++arm)
+    if (was_raised_[arm] && seen_raised_[arm]) return false;
+  Vec2 head;
+  return !was_bent_ || (channel(f, kHeadChannel, head) && !bent(f));
+}
+
 bool GestureStream::finish(std::vector<GestureResult>& out) {
   out.clear();
   const bool lowering = clf_->config().ignore_lowering && started_raised_ && !buf_.empty() && !arm_raised(buf_.back());
@@ -536,8 +660,7 @@ bool GestureStream::finish(std::vector<GestureResult>& out) {
 bool GestureStream::try_early(std::vector<GestureResult>& out) {
   const GestureConfig& cfg = clf_->config();
   const auto& rules = clf_->high_hand_rules();
-  // Splitting a movement into several gestures needs all of it: no early reports then.
-  if (rules.empty() || buf_.size() < 3 || std::isfinite(cfg.split_penalty)) return false;
+  if (!reports_early() || buf_.size() < 3) return false;
   GestureResult r = clf_->classify_so_far(buf_);
   if (r.model < 0) return false;
   for (const auto& h : rules) {
@@ -553,11 +676,21 @@ bool GestureStream::try_early(std::vector<GestureResult>& out) {
     if (!ready) continue;
     return report_early(std::move(r), out);
   }
+  // Any gesture once the body is back at rest (hands down, trunk upright)
+  // after leaving it: a raised hand without swings lowered, a bow come back
+  // up; deciding now rather than still_end_s later (not a lowering that began
+  // raised: ignore_lowering's case).
+  if (!started_raised_ && back_at_rest(cur_)) return report_early(std::move(r), out);
   // Any other gesture (a bow, a prayer) once its pose has been held still.
   for (const auto& h : rules)
     if (r.model == h.from || r.model == h.to) return false;
   if (still_since_ >= 0 && cur_.t - still_since_ >= cfg.hold_s) return report_early(std::move(r), out);
   return false;
+}
+
+// Splitting a movement into several gestures needs all of it: no early reports then.
+bool GestureStream::reports_early() const {
+  return !clf_->high_hand_rules().empty() && !std::isfinite(clf_->config().split_penalty);
 }
 
 bool GestureStream::report_early(GestureResult r, std::vector<GestureResult>& out) {
@@ -625,6 +758,7 @@ bool GestureStream::feed(const BodyFrame& fr, std::vector<GestureResult>& out) {
     for (int k = first; k >= 0; --k) buf_.push_back(ring_at(k));
     start_ = buf_.front();
     started_raised_ = arm_raised(start_);
+    was_raised_[0] = was_raised_[1] = was_bent_ = false;
     reported_ = continues_ && started_raised_;
     last_move_t_ = cur_.t;
   } else {
@@ -633,21 +767,34 @@ bool GestureStream::feed(const BodyFrame& fr, std::vector<GestureResult>& out) {
   }
   peak_ = std::max(peak_, static_cast<int>(buf_.size()));
   confirmed_ = confirmed_ || displaced(cur_);
-  if (confirmed_ && !reported_) found = try_early(out);
   // A pause with an arm raised or the trunk bent (the hold of a bow) is part of the gesture.
   const bool away = arm_raised(cur_) || bent(cur_);
+  for (int arm = 0; arm < 2; ++arm) {
+    if (present(cur_.joints, kArms[arm].wrist) && present(cur_.joints, kArms[arm].shoulder))
+      seen_raised_[arm] = arm_raised(cur_, arm);
+    was_raised_[arm] = was_raised_[arm] || arm_raised(cur_, arm);
+  }
+  was_bent_ = was_bent_ || bent(cur_);
+  if (confirmed_ && !reported_) found = try_early(out);
   const double still_needed = away ? std::max(cfg.still_end_s, cfg.still_end_raised_s) : cfg.still_end_s;
   const bool still = cur_.t - last_move_t_ >= still_needed;
   const bool too_long = cur_.t - buf_.front().t >= cfg.max_gesture_s || static_cast<int>(buf_.size()) >= cfg.max_frames;
   if (still) {
     if (!found) found = finish(out);
     else finish(scratch_);
+  } else if (too_long && !reported_ && !reports_early()) {
+    if (!found) found = finish(out);  // no early reports (a split movement): the cut is decided
   } else if (too_long) {
-    if (reported_) {
-      buf_.clear();  // a reported gesture going on: keep following it, no new report until it rests
-      buf_.push_back(cur_);
-    } else if (!found) {
-      found = finish(out);
+    // A movement that never rests is followed on from here, without a decision
+    // at the cut: a reported gesture going on is not reported again until it
+    // rests, and endless motion (walking, fidgeting) makes no event by itself;
+    // a gesture within it is still reported early.
+    buf_.clear();
+    buf_.push_back(cur_);
+    if (!reported_) {
+      start_ = cur_;
+      started_raised_ = arm_raised(cur_);
+      confirmed_ = was_raised_[0] = was_raised_[1] = was_bent_ = false;
     }
   }
   return found;
