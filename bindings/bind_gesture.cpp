@@ -248,7 +248,19 @@ void bind_gesture(py::module_& m) {
                              [](const GestureStream& s) {
                                return py::array_t<double>({25, 3}, s.last_filtered().joints);
                              },
-                             "The last frame's joints after filtering (25, 3); missing joints (0, 0, 0).");
+                             "The last frame's joints after filtering (25, 3); missing joints (0, 0, 0).")
+      .def_property_readonly("movement",
+                             [](const GestureStream& s) {
+                               const auto& m = s.movement();
+                               py::array_t<double> t(static_cast<py::ssize_t>(m.size()));
+                               py::array_t<double> j({static_cast<py::ssize_t>(m.size()), py::ssize_t{25}, py::ssize_t{3}});
+                               for (size_t i = 0; i < m.size(); ++i) {
+                                 t.mutable_at(i) = m[i].t;
+                                 std::copy(m[i].joints, m[i].joints + 75, j.mutable_data(i));
+                               }
+                               return py::make_tuple(t, j);
+                             },
+                             "The movement in progress as kept (filtered, gaps bridged): (t (n,), joints (n, 25, 3)).");
 }
 
 }  // namespace hri_intent::bind

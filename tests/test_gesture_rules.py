@@ -104,6 +104,26 @@ def test_waves_with_missing_joints(det):
     assert [e.label for _, e in stream_run(det, t, j)[0]] == ["wave_right"]
 
 
+def test_a_raised_hand_whose_wrist_drops_out_keeps_the_waves_pause_open(det):
+    # A wave, then the hand held up still (a pause); the wrist is missing in
+    # every third frame. A dropped wrist is held at its filtered position (up
+    # to max_gap_s), so the arm stays raised and the pause gets
+    # still_end_raised_s (2 s), not still_end_s (1 s): the movement is still
+    # open 1.8 s into the pause, and the wave is one event.
+    wave = sb.wave_right(start=1.0, swings=4, lower=False)
+    swings_end = wave.end_s - 0.8  # the forearm is back in the middle: the hand stops there
+    t, j = sb.render(lambda x: wave(min(x, swings_end)), swings_end + 1.9, 10, jitter_px=1.0, seed=3)
+    j[::3, 4] = 0
+    s = det._stream(0)
+    s.reset()
+    events = []
+    for k in range(len(t)):
+        events += s.feed(float(t[k]), j[k])
+        if t[k] > swings_end + 0.5:  # the last frames (from 0.5 s into the pause): still open
+            assert s.recording, t[k]
+    assert [det.names[e["model"]] for e in events] == ["wave_right"]
+
+
 def test_a_segment_without_its_joints_is_unknown_not_zero(det):
     # The right wrist is not seen until the raise is nearly done: the raise's
     # segment has too little valid data to be labelled (-1, not 0, which the

@@ -415,15 +415,23 @@ void GestureStream::filter(const BodyFrame& raw) {
     JointTrack& tr = tracks_[j];
     const double* z = raw.joints + 3 * j;
     double* o = cur_.joints + 3 * j;
-    o[0] = o[1] = o[2] = 0.0;  // missing unless accepted below
-    if (!present(raw.joints, j) || !(scale > 0)) continue;
+    // Missing unless accepted below; a joint of a live track not seen for at
+    // most max_gap_s is held at its filtered position (bridged linearly once
+    // it is seen again), so the gate does not read a dropped joint as a stop
+    // or the head's reference switching from the nose to the eyes as a bow.
     const double dt = raw.t - tr.last_t;
+    const bool hold = tr.live && dt <= cfg.max_gap_s;
+    o[0] = hold ? tr.ax[0].x : 0.0;
+    o[1] = hold ? tr.ax[1].x : 0.0;
+    o[2] = hold ? tr.c : 0.0;
+    if (!present(raw.joints, j) || !(scale > 0)) continue;
     if (!tr.live || dt > cfg.max_gap_s) {  // first sight, or after a long gap: start afresh
       tr = JointTrack{};
       tr.ax[0].x = z[0];
       tr.ax[1].x = z[1];
       tr.live = true;
       tr.last_t = raw.t;
+      tr.c = z[2];
       o[0] = z[0], o[1] = z[1], o[2] = z[2];
       continue;
     }
@@ -434,7 +442,7 @@ void GestureStream::filter(const BodyFrame& raw) {
       if (!confirmed) {
         tr.held = true;
         tr.held_xy[0] = z[0], tr.held_xy[1] = z[1];
-        continue;  // missing in this frame; bridged if the joint goes on
+        continue;  // held in this frame; bridged if the joint goes on
       }
       tr.ax[0] = Axis{z[0], 0.0};  // a real move: follow it at once
       tr.ax[1] = Axis{z[1], 0.0};
@@ -460,6 +468,7 @@ void GestureStream::filter(const BodyFrame& raw) {
       bridge(j, tr.last_t, p0, raw.t, o);
     }
     tr.last_t = raw.t;
+    tr.c = z[2];
   }
 }
 

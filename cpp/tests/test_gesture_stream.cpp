@@ -174,7 +174,8 @@ static void test_a_raised_arm_held_still_ends_the_movement() {
 
 static void test_short_gaps_are_bridged() {
   // The wrist moves at constant speed, missing for 0.2 s: the kept frames of
-  // the movement hold it on the line between; a 0.6 s gap stays missing.
+  // the movement hold it on the line between; a 0.6 s gap is held at the last
+  // filtered position for max_gap_s (0.3 s), then stays missing.
   const GestureClassifier clf = classifier();
   for (double gap : {0.2, 0.6}) {
     GestureStream s(&clf);
@@ -190,15 +191,24 @@ static void test_short_gaps_are_bridged() {
     }
     CHECK(s.recording());
     const std::vector<BodyFrame>& m = s.movement();
-    int inside = 0, bridged = 0;
+    int inside = 0, bridged = 0, held = 0, missing = 0;
+    double last_seen_y = 0;
     for (const BodyFrame& f : m) {
+      const double y = f.joints[3 * body25::kRWrist + 1];
+      if (f.t <= 1.0 + 1e-9) last_seen_y = y;
       if (!(f.t > 1.0 + 1e-9 && f.t < 1.0 + gap + 1e-9)) continue;
       ++inside;
-      const double y = f.joints[3 * body25::kRWrist + 1];
-      if (y != 0) bridged += std::abs(y - y_at(f.t)) < 25.0;  // the filter lags a little
+      const bool within = f.t - 1.0 < 0.3 - 1e-6, beyond = f.t - 1.0 > 0.3 + 1e-6;  // max_gap_s after the last sighting
+      if (y == 0) missing += !within;
+      else if (y == last_seen_y) held += !beyond;
+      else bridged += std::abs(y - y_at(f.t)) < 25.0;  // the filter lags a little
     }
     CHECK(inside > 0);
-    CHECK(gap < 0.3 ? bridged == inside : bridged == 0);
+    if (gap < 0.3) {
+      CHECK(bridged == inside);
+    } else {
+      CHECK(held >= 8 && held + missing == inside);  // ~0.3 s at 30 FPS held, the rest missing
+    }
   }
 }
 

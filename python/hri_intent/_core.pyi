@@ -712,6 +712,11 @@ class GestureStream:
         The last frame's joints after filtering (25, 3); missing joints (0, 0, 0).
         """
     @property
+    def movement(self) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+        """
+        The movement in progress as kept (filtered, gaps bridged): (t (n,), joints (n, 25, 3)).
+        """
+    @property
     def peak_buffered_frames(self) -> int:
         ...
     @property

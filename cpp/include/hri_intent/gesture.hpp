@@ -208,6 +208,7 @@ class GestureStream {
     Axis ax[2];
     bool live = false;    // the filter holds a position
     double last_t = 0;    // time of the last accepted measurement
+    double c = 0;         // its confidence
     bool held = false;    // a jump waiting for confirmation
     double held_xy[2] = {0, 0};
   };
