@@ -4,6 +4,7 @@ gesture, missing joints and the hips out of view are handled, pray is found."""
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from hri_intent import _core
@@ -143,3 +144,58 @@ def test_walking_and_turning_with_arm_swing_gives_at_most_one_false_gesture_in_t
     walk = sb.walking(speed_bw_per_s=1.0, swing_deg=20.0, freq_hz=1.0, turn_every_s=6.0)
     t, j = sb.render(walk, 120, fps, jitter_px=3.0, seed=fps)
     assert len(stream_run(det, t, j)[0]) <= 1
+
+
+# ---------------------------------------------------------------- the lower body out of view
+
+@pytest.mark.parametrize("label", ["pray", "handshake_right", "handshake_left", "bow"])
+def test_gestures_of_a_close_person_whose_hands_hang_out_of_view(det, label):
+    # crop_hips: every joint lower than neck + 0.9 shoulder widths is missing,
+    # so the hanging wrists are never seen: a prayer's hands appear at the
+    # chest. Each repetition is found once, with its label.
+    from hri_intent import synth
+    from hri_intent.training.evaluation import match_events, run_detector
+
+    seq = synth.gesture(label, 4, capture=synth.Capture(jitter_px=3.0, crop_hips=True, seed=77))
+    assert not (seq.joints[:, [4, 7, 8], 0] != 0).all(axis=1).any()  # never both wrists and the hip in one frame
+    events = run_detector(GestureDetector(), seq.time_s, seq.joints)
+    pairs = match_events(seq.repetitions, events)
+    assert [e.label for e in events] == [label] * 4
+    assert all(i is not None and j is not None for i, j in pairs)
+
+
+def _fed(det, frames):
+    s = det._stream(0)
+    s.reset()
+    for k, j in enumerate(frames):
+        s.feed(k / 10.0, j)
+    return np.array(s.last_filtered)
+
+
+def test_a_wrist_out_of_view_hangs_below_its_elbow_only_when_the_lower_body_is_out_of_view(det):
+    close = sb.pose(hips=False)
+    close[[4, 7]] = 0  # both wrists below the image's edge
+    f = _fed(det, [close] * 10)
+    for wrist, elbow in ((4, 3), (7, 6)):
+        assert f[wrist, 2] > 0 and f[wrist, 0] == pytest.approx(f[elbow, 0])  # straight below the elbow
+        assert f[wrist, 1] - f[elbow, 1] == pytest.approx(0.96 * 0.7 * sb.W, rel=0.05)  # a forearm's length
+    # the hips in view: a missing wrist is occluded, not out of view
+    full = sb.pose(hips=True)
+    full[[4, 7]] = 0
+    assert (_fed(det, [full] * 10)[[4, 7], 2] == 0).all()
+    # a wrist last seen at the ear (a phone call) did not leave the view downwards
+    phone = sb.pose(hips=False, r_wrist=sb.RS + (10, -0.5 * sb.W))
+    lost = phone.copy()
+    lost[4] = 0
+    assert _fed(det, [phone] * 5 + [lost] * 10)[4, 2] == 0
+
+
+def test_a_turn_with_the_hands_out_of_view_gives_no_bow(det):
+    # The wrists hang out of view and follow the elbows while the body turns:
+    # their segments have nearly zero angles, nearest the trunk's in angle
+    # space; an arm segment never takes a trunk label (a bow).
+    from hri_intent import synth
+    from hri_intent.training.evaluation import run_detector
+
+    seq = synth.scene("turn", 120, capture=synth.Capture(jitter_px=3.0, crop_hips=True, seed=2030))
+    assert run_detector(GestureDetector(), seq.time_s, seq.joints) == []

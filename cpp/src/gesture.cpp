@@ -66,6 +66,20 @@ struct PartSpec {
 // wrist points 90 deg down, hands joined at the chest about 55 deg), anything
 // else is lowering (0).
 constexpr double kHandsToChestDeg = -20.0;
+
+// The classifier's label of a one-arm segment, kept only if that arm can
+// make it (Table 5.1: 0 lower, 1 / 2 raise, 4 / 5 and 6 / 7 the right / left
+// forearm's swings): an arm segment whose angles are nearly zero (a wrist
+// carried along by a turn, a step, a bow) lies nearest the trunk segments in
+// angle space, and "trunk down" from an arm would read as a bow. Any other
+// label is of unknown kind (skipped by the HMMs).
+int label_of_part(unsigned part, int label) {
+  switch (part) {
+    case kRightArm: return label == 0 || label == 1 || label == 4 || label == 5 ? label : kUnknownSegment;
+    case kLeftArm: return label == 0 || label == 2 || label == 6 || label == 7 ? label : kUnknownSegment;
+    default: return label;
+  }
+}
 }  // namespace
 
 double body_scale_px(const double* j) {
@@ -221,7 +235,7 @@ std::vector<GestureSegment> GestureClassifier::segment(const std::vector<BodyFra
       if (s.parts == (kRightArm | kLeftArm))
         s.label = s.angles[0] < kHandsToChestDeg && s.angles[1] < kHandsToChestDeg ? 8 : 0;
       else
-        s.label = classifier_predict(seg_, s.angles);
+        s.label = label_of_part(s.parts, classifier_predict(seg_, s.angles));
     }
     segs.push_back(s);
   }
@@ -362,6 +376,16 @@ struct ArmJoints {
 constexpr ArmJoints kArms[2] = {{body25::kRWrist, body25::kRElbow, body25::kRShoulder},
                                 {body25::kLWrist, body25::kLElbow, body25::kLShoulder}};
 constexpr int kHeadChannel = 4;
+// The hanging wrist out of view (impute_hanging_wrist), in shoulder widths:
+// the upper arm points down when the elbow is this far below its shoulder
+// (hanging: 0.7); a wrist last seen more than this above its elbow did not
+// leave the view downwards; a joint seen this far below the elbow means the
+// lower body is in view (the hips hang ~0.7 below the elbows).
+constexpr double kUpperArmDownBw = 0.35;
+constexpr double kWristOutAboveElbowBw = 0.25;
+constexpr double kLowerBodyBelowElbowBw = 0.3;
+constexpr double kForearmPerUpperArm = 0.96;  // forearm / upper arm length (0.68 / 0.71 shoulder widths)
+constexpr double kImputedConfidence = 0.05;   // a guessed joint: present, but weak
 }  // namespace
 
 GestureStream::GestureStream(const GestureClassifier* c) : clf_(c) {
@@ -470,6 +494,31 @@ void GestureStream::filter(const BodyFrame& raw) {
     tr.last_t = raw.t;
     tr.c = z[2];
   }
+  for (int arm = 0; arm < 2; ++arm) impute_hanging_wrist(raw, arm);
+}
+
+// A person about 1 m from the camera has the lower body and hanging hands
+// below the image's bottom edge. A wrist not seen (beyond the gap bridging)
+// whose upper arm points down, while nothing in the frame is seen lower than
+// its elbow, and which went out of view downwards (last seen at most a little
+// above its elbow) or was never seen, hangs out of view: it is put a forearm
+// straight below the elbow (a hanging forearm is vertical). Without it the rest pose of a close
+// person would have no wrist, and a raise (a prayer's hands coming to the
+// chest, a hand held out) would be a wrist appearing from nowhere instead of
+// a movement from rest.
+void GestureStream::impute_hanging_wrist(const BodyFrame& raw, int arm) {
+  const ArmJoints& a = kArms[arm];
+  double* w = cur_.joints + 3 * a.wrist;
+  const double s = scale_px_;
+  if (present(cur_.joints, a.wrist) || !present(cur_.joints, a.elbow) || !present(cur_.joints, a.shoulder) || !(s > 0)) return;
+  const Vec2 shoulder = xy(cur_.joints, a.shoulder), elbow = xy(cur_.joints, a.elbow);
+  if (elbow.y() - shoulder.y() < kUpperArmDownBw * s) return;  // the upper arm does not point down
+  const JointTrack& tr = tracks_[a.wrist];
+  if (tr.live && tr.ax[1].x < elbow.y() - kWristOutAboveElbowBw * s) return;  // last seen well above the elbow
+  for (int j = 0; j < body25::kNumJoints; ++j)
+    if (present(raw.joints, j) && raw.joints[3 * j + 1] > elbow.y() + kLowerBodyBelowElbowBw * s) return;  // in view
+  const Vec2 hand = elbow + Vec2(0.0, kForearmPerUpperArm * (elbow - shoulder).norm());  // image y points down
+  w[0] = hand.x(), w[1] = hand.y(), w[2] = kImputedConfidence;
 }
 
 bool GestureStream::channel(const BodyFrame& f, int ch, Vec2& out) const {

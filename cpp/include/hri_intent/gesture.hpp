@@ -216,6 +216,7 @@ class GestureStream {
   bool moved_thesis(const BodyFrame& a, const BodyFrame& b) const;
   void filter(const BodyFrame& raw);          // raw -> cur_ (and gap fill in ring / buffer)
   void bridge(int joint, double t0, const double* xy0, double t1, const double* xy1);
+  void impute_hanging_wrist(const BodyFrame& raw, int arm);  // a wrist hanging out of view (cur_)
   const BodyFrame& ring_at(int back) const;   // 0 = newest
   int ring_reference(double t, double span) const;  // index back of the frame `span` s before t (or the oldest)
   static constexpr double kSlowSpanS = 1.0;  // a slow bow opens a movement over this span (s)
