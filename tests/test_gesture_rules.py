@@ -199,3 +199,41 @@ def test_a_turn_with_the_hands_out_of_view_gives_no_bow(det):
 
     seq = synth.scene("turn", 120, capture=synth.Capture(jitter_px=3.0, crop_hips=True, seed=2030))
     assert run_detector(GestureDetector(), seq.time_s, seq.joints) == []
+
+
+def _still_image_seen_by_a_camera(jitter_px, seed, seconds=60.0):
+    """A standing person as MediaPipe reports a still image at 30 FPS: white
+    jitter on every joint, the arm joints' visibility flickering around the
+    front end's 0.5 threshold (missing in 30 % of the frames, confidence 0.5-0.6
+    otherwise) and about every 2 s one joint jumping 200 px for one or two frames."""
+    from hri_intent import synth
+
+    seq = synth.scene("stand", seconds, capture=synth.Capture(fps=30, jitter_px=jitter_px, seed=seed))
+    j = seq.joints.copy()
+    rng = np.random.default_rng(seed)
+    n = len(j)
+    for a in (3, 4, 6, 7):
+        gone = rng.random(n) < 0.3
+        j[gone, a] = 0
+        j[~gone, a, 2] = rng.uniform(0.5, 0.6, (~gone).sum())
+    for k in rng.choice(n - 2, n // 60, replace=False):
+        joint, d = rng.integers(0, 8), rng.normal(size=2)
+        for kk in range(k, k + rng.integers(1, 3)):
+            if j[kk, joint, 0] != 0:
+                j[kk, joint, :2] += 200 * d / np.linalg.norm(d)
+    return seq.time_s, j
+
+
+@pytest.mark.parametrize("jitter_px", [8.0, 12.6])
+@pytest.mark.parametrize("seed", [100, 101, 102])
+def test_a_still_image_seen_by_a_camera_gives_no_gesture(jitter_px, seed):
+    # 12.6 px: the wrist "moves" a median 3.7 shoulder widths / s, as MediaPipe's
+    # landmarks on the still COCO image did (README, live footage). The gate's
+    # floor (3 x the RMS speed measured while nothing moves) and jumps followed
+    # only once confirmed for 0.1 s keep it shut; before: 3-4 false gestures in 6 minutes.
+    t, j = _still_image_seen_by_a_camera(jitter_px, seed)
+    ok = (j[1:, 4, 0] != 0) & (j[:-1, 4, 0] != 0)
+    width = np.median(np.hypot(*(j[:, 2, :2] - j[:, 5, :2]).T))
+    wrist_speed = np.median(np.hypot(*np.diff(j[:, 4, :2], axis=0).T)[ok]) / width * 30
+    assert wrist_speed > (3.3 if jitter_px > 10 else 2.0)
+    assert GestureDetector().feed_recording(t, j) == []

@@ -386,6 +386,11 @@ constexpr double kWristOutAboveElbowBw = 0.25;
 constexpr double kLowerBodyBelowElbowBw = 0.3;
 constexpr double kForearmPerUpperArm = 0.96;  // forearm / upper arm length (0.68 / 0.71 shoulder widths)
 constexpr double kImputedConfidence = 0.05;   // a guessed joint: present, but weak
+constexpr double kJumpConfirmS = 0.1;  // a jump beyond the filter's limit is followed once this long confirmed (s)
+// The gate's noise floor: this many times a channel's RMS speed while nothing
+// moves (white noise rarely exceeds 3 RMS), learnt over about kNoiseTauS.
+constexpr double kNoiseFloorRms = 3.0;
+constexpr double kNoiseTauS = 3.0;
 }  // namespace
 
 GestureStream::GestureStream(const GestureClassifier* c) : clf_(c) {
@@ -399,6 +404,7 @@ void GestureStream::reset() {
   has_prev_ = recording_ = confirmed_ = reported_ = continues_ = false;
   ring_n_ = 0;
   for (auto& tr : tracks_) tr = JointTrack{};
+  for (int c = 0; c < kChannels; ++c) noise_ms_[c] = 0, noise_seen_[c] = false;
   held_since_[0] = held_since_[1] = still_since_ = -1;
 }
 
@@ -461,13 +467,14 @@ void GestureStream::filter(const BodyFrame& raw) {
     }
     const double limit = (cfg.jump_bw + cfg.jump_bw_per_s * dt) * scale;
     if (std::hypot(z[0] - tr.ax[0].x, z[1] - tr.ax[1].x) > limit) {
-      // Accept the jump only when this measurement confirms the one held back.
-      const bool confirmed = tr.held && std::hypot(z[0] - tr.held_xy[0], z[1] - tr.held_xy[1]) <= limit;
-      if (!confirmed) {
-        tr.held = true;
-        tr.held_xy[0] = z[0], tr.held_xy[1] = z[1];
-        continue;  // held in this frame; bridged if the joint goes on
-      }
+      // Accept the jump only once the measurements have stayed with it for
+      // kJumpConfirmS (the next frame at 10 FPS; a glitch of MediaPipe's lasts
+      // a frame or two at 30 FPS).
+      const bool consistent = tr.held && std::hypot(z[0] - tr.held_xy[0], z[1] - tr.held_xy[1]) <= limit;
+      if (!consistent) tr.held_t = raw.t;
+      tr.held = true;
+      tr.held_xy[0] = z[0], tr.held_xy[1] = z[1];
+      if (raw.t - tr.held_t < kJumpConfirmS - 1e-6) continue;  // held in this frame; bridged if the joint goes on
       tr.ax[0] = Axis{z[0], 0.0};  // a real move: follow it at once
       tr.ax[1] = Axis{z[1], 0.0};
     }
@@ -646,12 +653,31 @@ bool GestureStream::feed(const BodyFrame& fr, std::vector<GestureResult>& out) {
 
   double v[kChannels];
   speeds(v);
+  // The noise estimate: the mean square speed of each channel outside
+  // movements (clipped at the configured gate, so a gesture's onset adds
+  // little), over about kNoiseTauS; a channel's first speed starts it, so a
+  // noisy start opens no movement before the noise is known.
+  auto base_gate = [&](int c) { return c == kHeadChannel ? cfg.trunk_gate_bw_per_s : cfg.gate_bw_per_s; };
+  if (!recording_) {
+    const double a = std::min(1.0, (cur_.t - noise_t_) / kNoiseTauS);
+    for (int c = 0; c < kChannels; ++c) {
+      if (!std::isfinite(v[c])) continue;
+      const double x = std::min(v[c], base_gate(c));
+      noise_ms_[c] = noise_seen_[c] ? noise_ms_[c] + a * (x * x - noise_ms_[c]) : x * x;
+      noise_seen_[c] = true;
+    }
+  }
+  noise_t_ = cur_.t;
   bool open = false, moving = false;
+  double gate[kChannels];  // this frame's opening level per channel (bw / s)
   for (int c = 0; c < kChannels; ++c) {
+    // The pose estimator's noise sets a floor under the opening level: a
+    // multiple of the channel's RMS speed outside movements (not under the
+    // closing level: a movement under way is not cut short by it).
+    gate[c] = std::max(base_gate(c), kNoiseFloorRms * std::sqrt(noise_ms_[c]));
     if (!std::isfinite(v[c])) continue;
-    const double gate = c == kHeadChannel ? cfg.trunk_gate_bw_per_s : cfg.gate_bw_per_s;
-    open = open || v[c] > gate;
-    moving = moving || v[c] > cfg.gate_close_fraction * gate;
+    open = open || v[c] > gate[c];
+    moving = moving || v[c] > cfg.gate_close_fraction * base_gate(c);
   }
   // A slow bow: the head's height over kSlowSpan, against the closing level.
   const int slow_ref = ring_reference(cur_.t, kSlowSpanS);
@@ -659,7 +685,7 @@ bool GestureStream::feed(const BodyFrame& fr, std::vector<GestureResult>& out) {
   const bool slow = !open && ring_n_ > 1 && cur_.t - ring_at(slow_ref).t >= kSlowSpanS - 1e-9 &&
                     channel(cur_, kHeadChannel, h_now) && channel(ring_at(slow_ref), kHeadChannel, h_then) &&
                     (h_now - h_then).norm() / scale_px_ / (cur_.t - ring_at(slow_ref).t) >
-                        cfg.gate_close_fraction * cfg.trunk_gate_bw_per_s;
+                        cfg.gate_close_fraction * gate[kHeadChannel];
   open = open || slow;
   if (moving) still_since_ = -1;
   else if (still_since_ < 0) still_since_ = cur_.t;

@@ -149,6 +149,24 @@ static void test_a_one_frame_jump_opens_nothing() {
     if (t > 0.5 && std::fmod(t, 2.0) < 0.5 / 30) b.set(body25::kRWrist, b.j[3 * body25::kRWrist] + 216, b.j[3 * body25::kRWrist + 1]);
   });
   CHECK(!r.ever_recording);
+  // ... or for two frames (30 FPS): a jump is followed only once confirmed for 0.1 s
+  const Run r2 = run(clf, 30, 20, 2.0, [](Body& b, double t) {
+    if (t > 0.5 && std::fmod(t, 2.0) < 1.5 / 30) b.set(body25::kRWrist, b.j[3 * body25::kRWrist] + 216, b.j[3 * body25::kRWrist + 1]);
+  });
+  CHECK(!r2.ever_recording);
+  // a real fast move at 10 FPS (0.8 shoulder widths in one frame, then held) is followed on the next frame
+  GestureStream s(&clf);
+  std::mt19937 rng(2);
+  std::vector<GestureResult> out;
+  double followed = -1;
+  for (int i = 0; i < 30; ++i) {
+    const double t = i / 10.0;
+    Body b;
+    if (t > 1.0 + 1e-9) b.set(body25::kRWrist, 320 - kW / 2 - 8, 200 + 0.55 * kW);
+    s.feed(frame(t, b, rng, 0.0), out);
+    if (followed < 0 && std::abs(s.last_filtered().joints[3 * body25::kRWrist + 1] - (200 + 0.55 * kW)) < 0.1 * kW) followed = t;
+  }
+  CHECK(followed > 1.15 && followed < 1.25);
 }
 
 static void test_a_raised_arm_held_still_ends_the_movement() {

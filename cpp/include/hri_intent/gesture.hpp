@@ -210,6 +210,7 @@ class GestureStream {
     double last_t = 0;    // time of the last accepted measurement
     double c = 0;         // its confidence
     bool held = false;    // a jump waiting for confirmation
+    double held_t = 0;    // since (s)
     double held_xy[2] = {0, 0};
   };
   bool feed_thesis(const BodyFrame& fr, std::vector<GestureResult>& out);
@@ -248,6 +249,9 @@ class GestureStream {
   double held_since_[2] = {-1, -1};  // per arm: raised and still since (s), -1 = not
   double still_since_ = -1;          // no watched joint moving since (s), -1 = moving
   double scale_px_ = 0;  // last known shoulder width (px)
+  double noise_ms_[kChannels] = {0, 0, 0, 0, 0};  // per channel: mean square speed without movement ((bw / s)^2)
+  bool noise_seen_[kChannels] = {false, false, false, false, false};
+  double noise_t_ = 0;   // time of the last frame the noise estimate saw (s)
   std::vector<GestureResult> scratch_;
   long skipped_ = 0;
   int peak_ = 0;
