@@ -237,3 +237,23 @@ def test_a_still_image_seen_by_a_camera_gives_no_gesture(jitter_px, seed):
     wrist_speed = np.median(np.hypot(*np.diff(j[:, 4, :2], axis=0).T)[ok]) / width * 30
     assert wrist_speed > (3.3 if jitter_px > 10 else 2.0)
     assert GestureDetector().feed_recording(t, j) == []
+
+
+def test_an_arm_carried_along_is_no_arm_segment(det):
+    # The hanging right wrist comes 0.4 shoulder widths nearer its shoulder
+    # and turns 3 degrees out in 0.4 s, then back (the arms foreshortened by
+    # a bow towards the camera): segments, but turning less than a forearm
+    # swing (15 degrees) or a raise (30) of Table 5.1, so of unknown kind
+    # whatever the classifier's nearest label; turned 12 degrees out (phi 39)
+    # it is a swing again.
+    def carried(deg):
+        def f(t):
+            u = sb._smooth((t - 1.0) / 0.4) - sb._smooth((t - 2.0) / 0.4)
+            a = np.radians(deg) * u
+            return sb.pose(r_wrist=sb.RS + (1.35 - 0.4 * u) * sb.W * np.array([-np.sin(a), np.cos(a)]))
+        return f
+
+    for deg, unknown in ((3.0, True), (12.0, False)):
+        t, j = sb.render(carried(deg), 3.5, 30)
+        segs = [s for s in det.classifier.classify(t, j)["segments"] if s["parts"] == _core.PART_RIGHT_ARM]
+        assert len(segs) == 2 and all((s["label"] == -1) == unknown for s in segs), (deg, segs)

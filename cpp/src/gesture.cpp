@@ -73,6 +73,18 @@ constexpr double kHandsToChestDeg = -20.0;
 // carried along by a turn, a step, a bow) lies nearest the trunk segments in
 // angle space, and "trunk down" from an arm would read as a bow. Any other
 // label is of unknown kind (skipped by the HMMs).
+// A one-arm segment whose wrist turned less than kCarriedAlongDeg both up or
+// down (theta) and sideways (phi) is no arm movement of Table 5.1 (the
+// annotation's smallest angles: a swing turns >= 15 deg, a raise >= 30): the
+// arm was carried along by the trunk (a bow) or moved by the pose
+// estimator's noise. Of unknown kind, not the classifier's nearest label.
+constexpr double kCarriedAlongDeg = 15.0;
+bool arm_carried_along(unsigned part, const double* angles) {
+  if (part != kRightArm && part != kLeftArm) return false;
+  const double theta = part == kRightArm ? angles[0] : angles[1], phi = part == kRightArm ? angles[2] : angles[3];
+  return std::abs(theta) < kCarriedAlongDeg && std::abs(phi) < kCarriedAlongDeg;
+}
+
 int label_of_part(unsigned part, int label) {
   switch (part) {
     case kRightArm: return label == 0 || label == 1 || label == 4 || label == 5 ? label : kUnknownSegment;
@@ -234,6 +246,8 @@ std::vector<GestureSegment> GestureClassifier::segment(const std::vector<BodyFra
       segment_angles(f[b].joints, f[e].joints, s.parts, cfg_.angles, s.angles);
       if (s.parts == (kRightArm | kLeftArm))
         s.label = s.angles[0] < kHandsToChestDeg && s.angles[1] < kHandsToChestDeg ? 8 : 0;
+      else if (arm_carried_along(s.parts, s.angles))
+        s.label = kUnknownSegment;
       else
         s.label = label_of_part(s.parts, classifier_predict(seg_, s.angles));
     }
