@@ -257,3 +257,25 @@ def test_an_arm_carried_along_is_no_arm_segment(det):
         t, j = sb.render(carried(deg), 3.5, 30)
         segs = [s for s in det.classifier.classify(t, j)["segments"] if s["parts"] == _core.PART_RIGHT_ARM]
         assert len(segs) == 2 and all((s["label"] == -1) == unknown for s in segs), (deg, segs)
+
+
+@pytest.mark.parametrize("seed", [2, 3])
+def test_a_slow_bow_opens_as_early_under_noise(seed):
+    # The head drops over 2 s after 4 s of standing with 10 px jitter (the
+    # gate's noise floor well above the trunk gate). The slow-bow opening
+    # (the head's height over 1 s) scales the floor to its span, so the bow
+    # opens a movement when it does without noise, not only once the head
+    # moves fast enough to pass the floor.
+    b = sb.bow(start=4.0, down_s=2.0, hold_s=0.5, up_s=2.0)
+
+    def opened(jitter):
+        t, j = sb.render(b, 10, 30, jitter_px=jitter, seed=seed)
+        s = GestureDetector()._stream(0)
+        for k in range(len(t)):
+            s.feed(float(t[k]), j[k])
+            if s.recording:
+                return t[k]
+        return None
+
+    clean, noisy = opened(0.0), opened(10.0)
+    assert clean is not None and noisy is not None and abs(noisy - clean) <= 0.15, (clean, noisy)

@@ -693,13 +693,16 @@ bool GestureStream::feed(const BodyFrame& fr, std::vector<GestureResult>& out) {
     open = open || v[c] > gate[c];
     moving = moving || v[c] > cfg.gate_close_fraction * base_gate(c);
   }
-  // A slow bow: the head's height over kSlowSpan, against the closing level.
+  // A slow bow: the head's height over kSlowSpan, against the closing level
+  // (and the noise floor, scaled to the longer span: the same noise
+  // displacement over kSlowSpanS is a lower speed).
   const int slow_ref = ring_reference(cur_.t, kSlowSpanS);
   Vec2 h_now, h_then;
+  const double slow_level = std::max(cfg.gate_close_fraction * base_gate(kHeadChannel),
+                                     kNoiseFloorRms * std::sqrt(noise_ms_[kHeadChannel]) * cfg.speed_span_s / kSlowSpanS);
   const bool slow = !open && ring_n_ > 1 && cur_.t - ring_at(slow_ref).t >= kSlowSpanS - 1e-9 &&
                     channel(cur_, kHeadChannel, h_now) && channel(ring_at(slow_ref), kHeadChannel, h_then) &&
-                    (h_now - h_then).norm() / scale_px_ / (cur_.t - ring_at(slow_ref).t) >
-                        cfg.gate_close_fraction * gate[kHeadChannel];
+                    (h_now - h_then).norm() / scale_px_ / (cur_.t - ring_at(slow_ref).t) > slow_level;
   open = open || slow;
   if (moving) still_since_ = -1;
   else if (still_since_ < 0) still_since_ = cur_.t;
