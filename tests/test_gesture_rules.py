@@ -279,3 +279,19 @@ def test_a_slow_bow_opens_as_early_under_noise(seed):
 
     clean, noisy = opened(0.0), opened(10.0)
     assert clean is not None and noisy is not None and abs(noisy - clean) <= 0.15, (clean, noisy)
+
+
+def test_a_reset_stream_starts_afresh(det):
+    # The filter, the noise estimate and the movement state all restart: the
+    # same recording fed again after reset() (its clock back at 0) gives the
+    # same events as a new stream.
+    t, j = _still_image_seen_by_a_camera(8.0, 7, seconds=10.0)
+    wave = sb.wave_right(start=1.0, swings=6)
+    tw, jw = sb.render(wave, 10, 30, jitter_px=3.0, seed=4)
+    t, j = np.r_[t, tw + 10.0 + 1 / 30], np.r_[j, jw]
+    fresh = _core.GestureStream(det.classifier)
+    first = fresh.feed_many(t, j) + fresh.flush()
+    fresh.reset()
+    again = fresh.feed_many(t, j) + fresh.flush()
+    assert [r["model"] for r in first] == [det.names.index("wave_right")]
+    assert again == first

@@ -419,6 +419,7 @@ void GestureStream::reset() {
   ring_n_ = 0;
   for (auto& tr : tracks_) tr = JointTrack{};
   for (int c = 0; c < kChannels; ++c) noise_ms_[c] = 0, noise_seen_[c] = false;
+  noise_t_ = 0;
   held_since_[0] = held_since_[1] = still_since_ = -1;
 }
 
@@ -673,7 +674,7 @@ bool GestureStream::feed(const BodyFrame& fr, std::vector<GestureResult>& out) {
   // noisy start opens no movement before the noise is known.
   auto base_gate = [&](int c) { return c == kHeadChannel ? cfg.trunk_gate_bw_per_s : cfg.gate_bw_per_s; };
   if (!recording_) {
-    const double a = std::min(1.0, (cur_.t - noise_t_) / kNoiseTauS);
+    const double a = std::min(1.0, std::max(0.0, (cur_.t - noise_t_) / kNoiseTauS));
     for (int c = 0; c < kChannels; ++c) {
       if (!std::isfinite(v[c])) continue;
       const double x = std::min(v[c], base_gate(c));
