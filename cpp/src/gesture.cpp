@@ -97,6 +97,31 @@ constexpr double kFacingWidthRatio = 1.8;
 constexpr double kBowNeckTravelBw = 0.7;
 constexpr double kBowSeenFraction = 0.75;
 constexpr int kFace[5] = {body25::kNose, body25::kREye, body25::kLEye, body25::kREar, body25::kLEar};
+// The classifier's label of a one-arm segment, kept only if that arm can
+// make it (Table 5.1: 0 lower, 1 / 2 raise, 4 / 5 and 6 / 7 the right / left
+// forearm's swings): an arm segment whose angles are nearly zero (a wrist
+// carried along by a turn, a step, a bow) lies nearest the trunk segments in
+// angle space, and "trunk down" from an arm would read as a bow. Any other
+// label is of unknown kind (skipped by the HMMs).
+// A one-arm segment whose wrist turned less than kCarriedAlongDeg both up or
+// down (theta) and sideways (phi) is no arm movement of Table 5.1 (the
+// annotation's smallest angles: a swing turns >= 15 deg, a raise >= 30): the
+// arm was carried along by the trunk (a bow) or moved by the pose
+// estimator's noise. Of unknown kind, not the classifier's nearest label.
+constexpr double kCarriedAlongDeg = 15.0;
+bool arm_carried_along(unsigned part, const double* angles) {
+  if (part != kRightArm && part != kLeftArm) return false;
+  const double theta = part == kRightArm ? angles[0] : angles[1], phi = part == kRightArm ? angles[2] : angles[3];
+  return std::abs(theta) < kCarriedAlongDeg && std::abs(phi) < kCarriedAlongDeg;
+}
+
+int label_of_part(unsigned part, int label) {
+  switch (part) {
+    case kRightArm: return label == 0 || label == 1 || label == 4 || label == 5 ? label : kUnknownSegment;
+    case kLeftArm: return label == 0 || label == 2 || label == 6 || label == 7 ? label : kUnknownSegment;
+    default: return label;
+  }
+}
 }  // namespace
 
 GestureKind gesture_kind(const std::string& name) {
@@ -326,8 +351,10 @@ std::vector<GestureSegment> GestureClassifier::segment(const std::vector<BodyFra
       segment_angles(f[b].joints, f[e].joints, s.parts, cfg_.angles, s.angles);
       if (s.parts == (kRightArm | kLeftArm))
         s.label = s.angles[0] < kHandsToChestDeg && s.angles[1] < kHandsToChestDeg ? 8 : 0;
+      else if (arm_carried_along(s.parts, s.angles))
+        s.label = kUnknownSegment;
       else
-        s.label = classifier_predict(seg_, s.angles);
+        s.label = label_of_part(s.parts, classifier_predict(seg_, s.angles));
     }
     segs.push_back(s);
   }
@@ -472,6 +499,21 @@ struct ArmJoints {
 constexpr ArmJoints kArms[2] = {{body25::kRWrist, body25::kRElbow, body25::kRShoulder},
                                 {body25::kLWrist, body25::kLElbow, body25::kLShoulder}};
 constexpr int kHeadChannel = 4;
+// The hanging wrist out of view (impute_hanging_wrist), in shoulder widths:
+// the upper arm points down when the elbow is this far below its shoulder
+// (hanging: 0.7); a wrist last seen more than this above its elbow did not
+// leave the view downwards; a joint seen this far below the elbow means the
+// lower body is in view (the hips hang ~0.7 below the elbows).
+constexpr double kUpperArmDownBw = 0.35;
+constexpr double kWristOutAboveElbowBw = 0.25;
+constexpr double kLowerBodyBelowElbowBw = 0.3;
+constexpr double kForearmPerUpperArm = 0.96;  // forearm / upper arm length (0.68 / 0.71 shoulder widths)
+constexpr double kImputedConfidence = 0.05;   // a guessed joint: present, but weak
+constexpr double kJumpConfirmS = 0.1;  // a jump beyond the filter's limit is followed once this long confirmed (s)
+// The gate's noise floor: this many times a channel's RMS speed while nothing
+// moves (white noise rarely exceeds 3 RMS), learnt over about kNoiseTauS.
+constexpr double kNoiseFloorRms = 3.0;
+constexpr double kNoiseTauS = 3.0;
 }  // namespace
 
 GestureStream::GestureStream(const GestureClassifier* c) : clf_(c) {
@@ -486,6 +528,8 @@ void GestureStream::reset() {
   was_raised_[0] = was_raised_[1] = seen_raised_[0] = seen_raised_[1] = false;
   ring_n_ = 0;
   for (auto& tr : tracks_) tr = JointTrack{};
+  for (int c = 0; c < kChannels; ++c) noise_ms_[c] = 0, noise_seen_[c] = false;
+  noise_t_ = 0;
   held_since_[0] = held_since_[1] = still_since_ = -1;
 }
 
@@ -526,27 +570,36 @@ void GestureStream::filter(const BodyFrame& raw) {
     JointTrack& tr = tracks_[j];
     const double* z = raw.joints + 3 * j;
     double* o = cur_.joints + 3 * j;
-    o[0] = o[1] = o[2] = 0.0;  // missing unless accepted below
-    if (!present(raw.joints, j) || !(scale > 0)) continue;
+    // Missing unless accepted below; a joint of a live track not seen for at
+    // most max_gap_s is held at its filtered position (bridged linearly once
+    // it is seen again), so the gate does not read a dropped joint as a stop
+    // or the head's reference switching from the nose to the eyes as a bow.
     const double dt = raw.t - tr.last_t;
+    const bool hold = tr.live && dt <= cfg.max_gap_s;
+    o[0] = hold ? tr.ax[0].x : 0.0;
+    o[1] = hold ? tr.ax[1].x : 0.0;
+    o[2] = hold ? tr.c : 0.0;
+    if (!present(raw.joints, j) || !(scale > 0)) continue;
     if (!tr.live || dt > cfg.max_gap_s) {  // first sight, or after a long gap: start afresh
       tr = JointTrack{};
       tr.ax[0].x = z[0];
       tr.ax[1].x = z[1];
       tr.live = true;
       tr.last_t = raw.t;
+      tr.c = z[2];
       o[0] = z[0], o[1] = z[1], o[2] = z[2];
       continue;
     }
     const double limit = (cfg.jump_bw + cfg.jump_bw_per_s * dt) * scale;
     if (std::hypot(z[0] - tr.ax[0].x, z[1] - tr.ax[1].x) > limit) {
-      // Accept the jump only when this measurement confirms the one held back.
-      const bool confirmed = tr.held && std::hypot(z[0] - tr.held_xy[0], z[1] - tr.held_xy[1]) <= limit;
-      if (!confirmed) {
-        tr.held = true;
-        tr.held_xy[0] = z[0], tr.held_xy[1] = z[1];
-        continue;  // missing in this frame; bridged if the joint goes on
-      }
+      // Accept the jump only once the measurements have stayed with it for
+      // kJumpConfirmS (the next frame at 10 FPS; a glitch of MediaPipe's lasts
+      // a frame or two at 30 FPS).
+      const bool consistent = tr.held && std::hypot(z[0] - tr.held_xy[0], z[1] - tr.held_xy[1]) <= limit;
+      if (!consistent) tr.held_t = raw.t;
+      tr.held = true;
+      tr.held_xy[0] = z[0], tr.held_xy[1] = z[1];
+      if (raw.t - tr.held_t < kJumpConfirmS - 1e-6) continue;  // held in this frame; bridged if the joint goes on
       tr.ax[0] = Axis{z[0], 0.0};  // a real move: follow it at once
       tr.ax[1] = Axis{z[1], 0.0};
     }
@@ -571,7 +624,33 @@ void GestureStream::filter(const BodyFrame& raw) {
       bridge(j, tr.last_t, p0, raw.t, o);
     }
     tr.last_t = raw.t;
+    tr.c = z[2];
   }
+  for (int arm = 0; arm < 2; ++arm) impute_hanging_wrist(raw, arm);
+}
+
+// A person about 1 m from the camera has the lower body and hanging hands
+// below the image's bottom edge. A wrist not seen (beyond the gap bridging)
+// whose upper arm points down, while nothing in the frame is seen lower than
+// its elbow, and which went out of view downwards (last seen at most a little
+// above its elbow) or was never seen, hangs out of view: it is put a forearm
+// straight below the elbow (a hanging forearm is vertical). Without it the rest pose of a close
+// person would have no wrist, and a raise (a prayer's hands coming to the
+// chest, a hand held out) would be a wrist appearing from nowhere instead of
+// a movement from rest.
+void GestureStream::impute_hanging_wrist(const BodyFrame& raw, int arm) {
+  const ArmJoints& a = kArms[arm];
+  double* w = cur_.joints + 3 * a.wrist;
+  const double s = scale_px_;
+  if (present(cur_.joints, a.wrist) || !present(cur_.joints, a.elbow) || !present(cur_.joints, a.shoulder) || !(s > 0)) return;
+  const Vec2 shoulder = xy(cur_.joints, a.shoulder), elbow = xy(cur_.joints, a.elbow);
+  if (elbow.y() - shoulder.y() < kUpperArmDownBw * s) return;  // the upper arm does not point down
+  const JointTrack& tr = tracks_[a.wrist];
+  if (tr.live && tr.ax[1].x < elbow.y() - kWristOutAboveElbowBw * s) return;  // last seen well above the elbow
+  for (int j = 0; j < body25::kNumJoints; ++j)
+    if (present(raw.joints, j) && raw.joints[3 * j + 1] > elbow.y() + kLowerBodyBelowElbowBw * s) return;  // in view
+  const Vec2 hand = elbow + Vec2(0.0, kForearmPerUpperArm * (elbow - shoulder).norm());  // image y points down
+  w[0] = hand.x(), w[1] = hand.y(), w[2] = kImputedConfidence;
 }
 
 bool GestureStream::channel(const BodyFrame& f, int ch, Vec2& out) const {
@@ -721,20 +800,42 @@ bool GestureStream::feed(const BodyFrame& fr, std::vector<GestureResult>& out) {
 
   double v[kChannels];
   speeds(v);
-  bool open = false, moving = false;
-  for (int c = 0; c < kChannels; ++c) {
-    if (!std::isfinite(v[c])) continue;
-    const double gate = c == kHeadChannel ? cfg.trunk_gate_bw_per_s : cfg.gate_bw_per_s;
-    open = open || v[c] > gate;
-    moving = moving || v[c] > cfg.gate_close_fraction * gate;
+  // The noise estimate: the mean square speed of each channel outside
+  // movements (clipped at the configured gate, so a gesture's onset adds
+  // little), over about kNoiseTauS; a channel's first speed starts it, so a
+  // noisy start opens no movement before the noise is known.
+  auto base_gate = [&](int c) { return c == kHeadChannel ? cfg.trunk_gate_bw_per_s : cfg.gate_bw_per_s; };
+  if (!recording_) {
+    const double a = std::min(1.0, std::max(0.0, (cur_.t - noise_t_) / kNoiseTauS));
+    for (int c = 0; c < kChannels; ++c) {
+      if (!std::isfinite(v[c])) continue;
+      const double x = std::min(v[c], base_gate(c));
+      noise_ms_[c] = noise_seen_[c] ? noise_ms_[c] + a * (x * x - noise_ms_[c]) : x * x;
+      noise_seen_[c] = true;
+    }
   }
-  // A slow bow: the head's height over kSlowSpan, against the closing level.
+  noise_t_ = cur_.t;
+  bool open = false, moving = false;
+  double gate[kChannels];  // this frame's opening level per channel (bw / s)
+  for (int c = 0; c < kChannels; ++c) {
+    // The pose estimator's noise sets a floor under the opening level: a
+    // multiple of the channel's RMS speed outside movements (not under the
+    // closing level: a movement under way is not cut short by it).
+    gate[c] = std::max(base_gate(c), kNoiseFloorRms * std::sqrt(noise_ms_[c]));
+    if (!std::isfinite(v[c])) continue;
+    open = open || v[c] > gate[c];
+    moving = moving || v[c] > cfg.gate_close_fraction * base_gate(c);
+  }
+  // A slow bow: the head's height over kSlowSpan, against the closing level
+  // (and the noise floor, scaled to the longer span: the same noise
+  // displacement over kSlowSpanS is a lower speed).
   const int slow_ref = ring_reference(cur_.t, kSlowSpanS);
   Vec2 h_now, h_then;
+  const double slow_level = std::max(cfg.gate_close_fraction * base_gate(kHeadChannel),
+                                     kNoiseFloorRms * std::sqrt(noise_ms_[kHeadChannel]) * cfg.speed_span_s / kSlowSpanS);
   const bool slow = !open && ring_n_ > 1 && cur_.t - ring_at(slow_ref).t >= kSlowSpanS - 1e-9 &&
                     channel(cur_, kHeadChannel, h_now) && channel(ring_at(slow_ref), kHeadChannel, h_then) &&
-                    (h_now - h_then).norm() / scale_px_ / (cur_.t - ring_at(slow_ref).t) >
-                        cfg.gate_close_fraction * cfg.trunk_gate_bw_per_s;
+                    (h_now - h_then).norm() / scale_px_ / (cur_.t - ring_at(slow_ref).t) > slow_level;
   open = open || slow;
   if (moving) still_since_ = -1;
   else if (still_since_ < 0) still_since_ = cur_.t;

@@ -149,6 +149,24 @@ static void test_a_one_frame_jump_opens_nothing() {
     if (t > 0.5 && std::fmod(t, 2.0) < 0.5 / 30) b.set(body25::kRWrist, b.j[3 * body25::kRWrist] + 216, b.j[3 * body25::kRWrist + 1]);
   });
   CHECK(!r.ever_recording);
+  // ... or for two frames (30 FPS): a jump is followed only once confirmed for 0.1 s
+  const Run r2 = run(clf, 30, 20, 2.0, [](Body& b, double t) {
+    if (t > 0.5 && std::fmod(t, 2.0) < 1.5 / 30) b.set(body25::kRWrist, b.j[3 * body25::kRWrist] + 216, b.j[3 * body25::kRWrist + 1]);
+  });
+  CHECK(!r2.ever_recording);
+  // a real fast move at 10 FPS (0.8 shoulder widths in one frame, then held) is followed on the next frame
+  GestureStream s(&clf);
+  std::mt19937 rng(2);
+  std::vector<GestureResult> out;
+  double followed = -1;
+  for (int i = 0; i < 30; ++i) {
+    const double t = i / 10.0;
+    Body b;
+    if (t > 1.0 + 1e-9) b.set(body25::kRWrist, 320 - kW / 2 - 8, 200 + 0.55 * kW);
+    s.feed(frame(t, b, rng, 0.0), out);
+    if (followed < 0 && std::abs(s.last_filtered().joints[3 * body25::kRWrist + 1] - (200 + 0.55 * kW)) < 0.1 * kW) followed = t;
+  }
+  CHECK(followed > 1.15 && followed < 1.25);
 }
 
 static void test_a_raised_arm_held_still_ends_the_movement() {
@@ -174,7 +192,8 @@ static void test_a_raised_arm_held_still_ends_the_movement() {
 
 static void test_short_gaps_are_bridged() {
   // The wrist moves at constant speed, missing for 0.2 s: the kept frames of
-  // the movement hold it on the line between; a 0.6 s gap stays missing.
+  // the movement hold it on the line between; a 0.6 s gap is held at the last
+  // filtered position for max_gap_s (0.3 s), then stays missing.
   const GestureClassifier clf = classifier();
   for (double gap : {0.2, 0.6}) {
     GestureStream s(&clf);
@@ -190,15 +209,24 @@ static void test_short_gaps_are_bridged() {
     }
     CHECK(s.recording());
     const std::vector<BodyFrame>& m = s.movement();
-    int inside = 0, bridged = 0;
+    int inside = 0, bridged = 0, held = 0, missing = 0;
+    double last_seen_y = 0;
     for (const BodyFrame& f : m) {
+      const double y = f.joints[3 * body25::kRWrist + 1];
+      if (f.t <= 1.0 + 1e-9) last_seen_y = y;
       if (!(f.t > 1.0 + 1e-9 && f.t < 1.0 + gap + 1e-9)) continue;
       ++inside;
-      const double y = f.joints[3 * body25::kRWrist + 1];
-      if (y != 0) bridged += std::abs(y - y_at(f.t)) < 25.0;  // the filter lags a little
+      const bool within = f.t - 1.0 < 0.3 - 1e-6, beyond = f.t - 1.0 > 0.3 + 1e-6;  // max_gap_s after the last sighting
+      if (y == 0) missing += !within;
+      else if (y == last_seen_y) held += !beyond;
+      else bridged += std::abs(y - y_at(f.t)) < 25.0;  // the filter lags a little
     }
     CHECK(inside > 0);
-    CHECK(gap < 0.3 ? bridged == inside : bridged == 0);
+    if (gap < 0.3) {
+      CHECK(bridged == inside);
+    } else {
+      CHECK(held >= 8 && held + missing == inside);  // ~0.3 s at 30 FPS held, the rest missing
+    }
   }
 }
 

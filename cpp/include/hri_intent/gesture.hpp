@@ -228,13 +228,16 @@ class GestureStream {
     Axis ax[2];
     bool live = false;    // the filter holds a position
     double last_t = 0;    // time of the last accepted measurement
+    double c = 0;         // its confidence
     bool held = false;    // a jump waiting for confirmation
+    double held_t = 0;    // since (s)
     double held_xy[2] = {0, 0};
   };
   bool feed_thesis(const BodyFrame& fr, std::vector<GestureResult>& out);
   bool moved_thesis(const BodyFrame& a, const BodyFrame& b) const;
   void filter(const BodyFrame& raw);          // raw -> cur_ (and gap fill in ring / buffer)
   void bridge(int joint, double t0, const double* xy0, double t1, const double* xy1);
+  void impute_hanging_wrist(const BodyFrame& raw, int arm);  // a wrist hanging out of view (cur_)
   const BodyFrame& ring_at(int back) const;   // 0 = newest
   int ring_reference(double t, double span) const;  // index back of the frame `span` s before t (or the oldest)
   static constexpr double kSlowSpanS = 1.0;  // a slow bow opens a movement over this span (s)
@@ -271,6 +274,9 @@ class GestureStream {
   double held_since_[2] = {-1, -1};  // per arm: raised and still since (s), -1 = not
   double still_since_ = -1;          // no watched joint moving since (s), -1 = moving
   double scale_px_ = 0;  // last known shoulder width (px)
+  double noise_ms_[kChannels] = {0, 0, 0, 0, 0};  // per channel: mean square speed without movement ((bw / s)^2)
+  bool noise_seen_[kChannels] = {false, false, false, false, false};
+  double noise_t_ = 0;   // time of the last frame the noise estimate saw (s)
   std::vector<GestureResult> scratch_;
   long skipped_ = 0;
   int peak_ = 0;
