@@ -91,9 +91,9 @@ constexpr double kCrossedWristsBw = 0.25;
 constexpr double kFacingWidthRatio = 1.8;
 // A bow drops the head over shoulders that stay in place: the neck moves at
 // most this far from where it started (bow.csv <= 0.51 up to the report, also with 3 px jitter
-// or 10 % missing joints; synthetic bows 0.46), and is seen in at
-// least kBowSeenFraction of the frames (sitting down and standing up move it
-// by more than a shoulder width, or out of the image).
+// or 10 % missing joints; synthetic bows 0.46), and is measured (not held
+// over a gap) in at least kBowSeenFraction of the frames (sitting down and
+// standing up move it by more than a shoulder width, or out of the image).
 constexpr double kBowNeckTravelBw = 0.7;
 constexpr double kBowSeenFraction = 0.75;
 constexpr int kFace[5] = {body25::kNose, body25::kREye, body25::kLEye, body25::kREar, body25::kLEar};
@@ -254,7 +254,7 @@ void GestureClassifier::check_structure(GestureResult& r, const std::vector<Body
     for (int i = first; i <= last; ++i) {
       const double* j = f[i].joints;
       if (!present(j, body25::kNeck) || !present(j, body25::kRShoulder) || !present(j, body25::kLShoulder)) continue;
-      ++seen;
+      seen += (f[i].measured >> body25::kNeck) & 1u;  // held over a gap: present, not seen
       const double y = j[3 * body25::kNeck + 1];
       if (std::isnan(neck0)) neck0 = y;
       if (std::abs(y - neck0) > kBowNeckTravelBw * w) return reject();
@@ -565,6 +565,7 @@ void GestureStream::bridge(int joint, double t0, const double* p0, double t1, co
 void GestureStream::filter(const BodyFrame& raw) {
   const GestureConfig& cfg = clf_->config();
   cur_.t = raw.t;
+  cur_.measured = 0;
   const double scale = scale_px_;
   for (int j = 0; j < body25::kNumJoints; ++j) {
     JointTrack& tr = tracks_[j];
@@ -588,6 +589,7 @@ void GestureStream::filter(const BodyFrame& raw) {
       tr.last_t = raw.t;
       tr.c = z[2];
       o[0] = z[0], o[1] = z[1], o[2] = z[2];
+      cur_.measured |= std::uint32_t{1} << j;
       continue;
     }
     const double limit = (cfg.jump_bw + cfg.jump_bw_per_s * dt) * scale;
@@ -618,6 +620,7 @@ void GestureStream::filter(const BodyFrame& raw) {
     const double before[3] = {tr.ax[0].x, tr.ax[1].x, 0.0};
     for (int k = 0; k < 2; ++k) tr.ax[k].x += alpha * (z[k] - tr.ax[k].x);
     o[0] = tr.ax[0].x, o[1] = tr.ax[1].x, o[2] = z[2];
+    cur_.measured |= std::uint32_t{1} << j;
     // Frames since the last accepted measurement had the joint missing: bridge them.
     if (has_prev_ && tr.last_t < prev_t_) {
       double p0[3] = {before[0], before[1], z[2]};

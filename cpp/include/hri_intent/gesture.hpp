@@ -3,6 +3,7 @@
 // per-person streaming detector.
 #pragma once
 
+#include <cstdint>
 #include <limits>
 #include <string>
 #include <vector>
@@ -102,6 +103,10 @@ GestureKind gesture_kind(const std::string& name);
 struct BodyFrame {
   double t;
   double joints[75];
+  // Bit j set: joint j was measured in this frame. The stream clears it for a
+  // joint it holds over a short gap, bridges or imputes (the joint present
+  // all the same); frames given whole (classify) have every joint measured.
+  std::uint32_t measured = ~std::uint32_t{0};
 };
 
 /// Label of a segment whose joints were missing in too many of its frames:
