@@ -101,6 +101,14 @@ def test_standing_up_and_sitting_down_are_no_bow(det, unchecked):
     assert labels(det, seq, False) == []
 
 
+@pytest.mark.parametrize("seed", [10, 12, 13])
+def test_standing_up_from_a_chair_is_no_bow(det, seed):
+    # Leaning forward to stand up drops the head, then the neck rises far above
+    # where the movement began (a bow starts upright: kBowNeckRiseBw); these
+    # seeds each gave 2-4 bows before that check.
+    assert "bow" not in labels(det, scene("sit_down", seed, seconds=60.0), False)
+
+
 def test_a_bow_passes_and_the_same_bow_while_the_body_rises_does_not(det, unchecked):
     t, j = sb.render(sb.bow(start=1.0), 5, 10)
     assert det.classifier.classify(t, j)["model"] == det.names.index("bow")

@@ -96,6 +96,10 @@ constexpr double kFacingWidthRatio = 1.8;
 // standing up move it by more than a shoulder width, or out of the image).
 constexpr double kBowNeckTravelBw = 0.7;
 constexpr double kBowSeenFraction = 0.75;
+// A bow starts upright, so its neck never rises far above where it started
+// (bow.csv <= 0.10 shoulder widths, 0.14 with 3 px jitter; synthetic bows
+// 0.03); standing up from a chair leans forward, then the neck rises 0.5 and more.
+constexpr double kBowNeckRiseBw = 0.3;
 constexpr int kFace[5] = {body25::kNose, body25::kREye, body25::kLEye, body25::kREar, body25::kLEar};
 // The classifier's label of a one-arm segment, kept only if that arm can
 // make it (Table 5.1: 0 lower, 1 / 2 raise, 4 / 5 and 6 / 7 the right / left
@@ -257,7 +261,7 @@ void GestureClassifier::check_structure(GestureResult& r, const std::vector<Body
       seen += (f[i].measured >> body25::kNeck) & 1u;  // held over a gap: present, not seen
       const double y = j[3 * body25::kNeck + 1];
       if (std::isnan(neck0)) neck0 = y;
-      if (std::abs(y - neck0) > kBowNeckTravelBw * w) return reject();
+      if (std::abs(y - neck0) > kBowNeckTravelBw * w || neck0 - y > kBowNeckRiseBw * w) return reject();  // y down
     }
     if (seen < kBowSeenFraction * (last - first + 1)) return reject();
   }

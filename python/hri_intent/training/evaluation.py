@@ -518,9 +518,9 @@ def _synthetic_seed(label: str, k: int) -> int:
 
 
 # Seeds 0 and 1 of every scene were looked at while the gesture structure
-# checks (GestureClassifier::check_structure) were chosen: the scenes'
-# figures come from the next four.
-SCENE_SEEDS = (2, 3, 4, 5)
+# checks (GestureClassifier::check_structure) were chosen, seeds 2-5 when the
+# bow's neck-rise check was added: the scenes' figures come from the next four.
+SCENE_SEEDS = (6, 7, 8, 9)
 
 
 def synthetic_negatives(scenes=NEGATIVE_SCENES, minutes: float = 2.0, jitter_px: float = 3.0, seeds=SCENE_SEEDS,
