@@ -62,10 +62,12 @@ class GestureSettings:
     wave_swings: int = 2  # a wave is reported once this many forearm swings are recognised
     gate_px: float = 30.0  # thesis mode: per-frame move (px)
     trunk_gate_px: float = 20.0
-    # A gesture ends after this long without movement (s). The thesis used 2 s;
-    # 1 s separates the ~30 bows of bow.csv (2 s merges pauses shorter than that)
-    # and keeps every wave of hi_r*.csv labelled as a wave where 2 s did.
-    still_end_s: float = 1.0
+    # A gesture ends after this long without movement (s). The thesis used 2 s
+    # (it merges bow.csv's bows); 0.7 s is the shortest that, leave-one-recording-
+    # out, keeps every thesis and synthetic gesture whole under the perturbations
+    # (0.5 splits synthetic bows) and answers a gesture not seen back at rest
+    # within 1.5 s of its end (1.0 s: up to 2.5 s).
+    still_end_s: float = 0.7
     still_end_raised_s: float = 2.0  # the same while an arm is raised (a wave pausing, a hand held out) or the trunk bent
     ignore_lowering: bool = True  # a movement from an arm raised to both arms down ends an earlier gesture
     max_gesture_s: float = 15.0  # longer movements are cut and classified (s)

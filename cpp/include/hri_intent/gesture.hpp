@@ -52,7 +52,7 @@ struct GestureConfig {
   double thesis_dt_s = 0.1;          ///< thesis: frame period (s)
   double gate_bw_per_s = 1.0;        ///< default: arm joint speed (relative to its shoulder) that opens a movement (shoulder widths / s)
   double trunk_gate_bw_per_s = 0.35; ///< default: same for the head's height over the shoulders
-  double still_end_s = 1.0;          ///< a gesture ends after this long without gated movement (s; thesis 2)
+  double still_end_s = 0.7;          ///< a gesture ends after this long without gated movement (s; thesis 2)
   /// ... or after this long while an arm is still raised (a wave pausing, a
   /// hand held out for a handshake) or, in the default mode, the trunk is
   /// still bent (the hold of a bow); <= still_end_s means the same rule.
