@@ -411,8 +411,7 @@ GestureResult GestureClassifier::decide(std::vector<GestureSegment> segs, const 
   GestureResult r = classify_labels(labels);
   r.segments = std::move(segs);
   if (!frames.empty()) {
-    apply_high_hand_rules(r, frames, 0, static_cast<int>(frames.size()) - 1);
-    check_structure(r, frames, 0, static_cast<int>(frames.size()) - 1);
+    apply_kinematic_rules(r, frames, 0, static_cast<int>(frames.size()) - 1);
     r.start_s = frames.front().t;
     r.end_s = frames.back().t;
   }
@@ -441,8 +440,7 @@ std::vector<GestureResult> GestureClassifier::classify_all(const std::vector<Bod
   if (n == 0) return out;
   if (!std::isfinite(cfg_.split_penalty) || n > 64) {  // one gesture per movement (the DP is O(n^2))
     GestureResult r = classify_labels(labels);
-    apply_high_hand_rules(r, frames, 0, static_cast<int>(frames.size()) - 1);
-    check_structure(r, frames, 0, static_cast<int>(frames.size()) - 1);
+    apply_kinematic_rules(r, frames, 0, static_cast<int>(frames.size()) - 1);
     if (r.model >= 0) {
       r.segments = segs;
       r.start_s = frames.front().t;
@@ -477,8 +475,7 @@ std::vector<GestureResult> GestureClassifier::classify_all(const std::vector<Bod
     GestureResult r = classify_labels(std::vector<int>(labels.begin() + c.first, labels.begin() + c.second));
     if (r.model < 0) continue;
     const int s0 = span[c.first].first, s1 = span[c.second - 1].second;
-    apply_high_hand_rules(r, frames, segs[s0].begin, segs[s1].end);
-    check_structure(r, frames, segs[s0].begin, segs[s1].end);
+    apply_kinematic_rules(r, frames, segs[s0].begin, segs[s1].end);
     if (r.model < 0) continue;
     r.segments.assign(segs.begin() + s0, segs.begin() + s1 + 1);
     r.start_s = frames[segs[s0].begin].t;
@@ -822,15 +819,14 @@ bool GestureStream::feed(const BodyFrame& fr, std::vector<GestureResult>& out) {
     }
   }
   noise_t_ = cur_.t;
+  // The pose estimator's noise sets a floor under the opening level: a
+  // multiple of the channel's RMS speed outside movements (not under the
+  // closing level: a movement under way is not cut short by it).
+  auto noise_floor = [&](int c) { return kNoiseFloorRms * std::sqrt(noise_ms_[c]); };
   bool open = false, moving = false;
-  double gate[kChannels];  // this frame's opening level per channel (bw / s)
   for (int c = 0; c < kChannels; ++c) {
-    // The pose estimator's noise sets a floor under the opening level: a
-    // multiple of the channel's RMS speed outside movements (not under the
-    // closing level: a movement under way is not cut short by it).
-    gate[c] = std::max(base_gate(c), kNoiseFloorRms * std::sqrt(noise_ms_[c]));
     if (!std::isfinite(v[c])) continue;
-    open = open || v[c] > gate[c];
+    open = open || v[c] > std::max(base_gate(c), noise_floor(c));
     moving = moving || v[c] > cfg.gate_close_fraction * base_gate(c);
   }
   // A slow bow: the head's height over kSlowSpan, against the closing level
@@ -839,7 +835,7 @@ bool GestureStream::feed(const BodyFrame& fr, std::vector<GestureResult>& out) {
   const int slow_ref = ring_reference(cur_.t, kSlowSpanS);
   Vec2 h_now, h_then;
   const double slow_level = std::max(cfg.gate_close_fraction * base_gate(kHeadChannel),
-                                     kNoiseFloorRms * std::sqrt(noise_ms_[kHeadChannel]) * cfg.speed_span_s / kSlowSpanS);
+                                     noise_floor(kHeadChannel) * cfg.speed_span_s / kSlowSpanS);
   const bool slow = !open && ring_n_ > 1 && cur_.t - ring_at(slow_ref).t >= kSlowSpanS - 1e-9 &&
                     channel(cur_, kHeadChannel, h_now) && channel(ring_at(slow_ref), kHeadChannel, h_then) &&
                     (h_now - h_then).norm() / scale_px_ / (cur_.t - ring_at(slow_ref).t) > slow_level;

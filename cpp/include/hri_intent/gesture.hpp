@@ -167,6 +167,12 @@ class GestureClassifier {
 
  private:
   GestureResult decide(std::vector<GestureSegment> segs, const std::vector<BodyFrame>& frames) const;
+  /// The bank's winner for frames [first, last] against their kinematics:
+  /// the hand-height rules, then the structure checks.
+  void apply_kinematic_rules(GestureResult& r, const std::vector<BodyFrame>& frames, int first, int last) const {
+    apply_high_hand_rules(r, frames, first, last);
+    check_structure(r, frames, first, last);
+  }
   void apply_high_hand_rules(GestureResult& r, const std::vector<BodyFrame>& frames, int first, int last) const;
   /// Default mode: the winner is dropped (model -1) when frames [first, last]
   /// lack its gesture's structure: a wave's or handshake's hand at the face,
