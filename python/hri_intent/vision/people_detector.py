@@ -36,14 +36,17 @@ def _area(b: Box) -> float:
     return max(0.0, b[2] - b[0]) * max(0.0, b[3] - b[1])
 
 
+def _intersection(a: Box, b: Box) -> float:
+    return _area((max(a[0], b[0]), max(a[1], b[1]), min(a[2], b[2]), min(a[3], b[3])))
+
+
 def overlap_of_smaller(a: Box, b: Box) -> float:
     """Intersection area over the smaller box's area (0..1): 1 when one box holds the other."""
-    w = min(a[2], b[2]) - max(a[0], b[0])
-    h = min(a[3], b[3]) - max(a[1], b[1])
-    if w <= 0 or h <= 0:
+    inter = _intersection(a, b)
+    if inter <= 0:
         return 0.0
     small = min(_area(a), _area(b))
-    return w * h / small if small > 0 else 0.0
+    return inter / small if small > 0 else 0.0
 
 
 def suppress_overlaps(boxes: list[tuple[Box, float]], max_overlap: float = 0.6) -> list[tuple[Box, float]]:
@@ -136,8 +139,8 @@ class BodySlots:
 
     The detector runs on the frame of every ``every``-th call and its boxes
     are used ``every`` frames later (so a thread may run it meanwhile; the
-    results are the same whether it does: :meth:`due` / :meth:`add_detections`
-    are called at fixed frames)."""
+    results are the same whether it does: the front end calls
+    :meth:`add_detections` at fixed frames)."""
 
     def __init__(self, max_bodies: int, every: int, max_overlap: float = 0.5):
         if not (1 <= every <= 300):
@@ -203,8 +206,6 @@ def same_person(a: np.ndarray, b: np.ndarray, image_size: tuple[int, int], min_i
     ba, bb = skeleton_box(a, image_size), skeleton_box(b, image_size)
     if ba is None or bb is None:
         return False
-    w = min(ba[2], bb[2]) - max(ba[0], bb[0])
-    h = min(ba[3], bb[3]) - max(ba[1], bb[1])
-    inter = max(0.0, w) * max(0.0, h)
+    inter = _intersection(ba, bb)
     union = _area(ba) + _area(bb) - inter
     return union > 0 and inter / union > min_iou
