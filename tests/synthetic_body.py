@@ -32,6 +32,19 @@ def _smooth(w):  # 0 -> 1 with zero speed at both ends
     return 0.5 - 0.5 * np.cos(np.pi * w)
 
 
+def _envelope(s, up_s, hold_s, down_s, lower=True):
+    """A move's progress at s seconds after its start: 0 at rest (s < 0),
+    rising smoothly to 1 in up_s, 1 for hold_s (for ever unless lower), back
+    to 0 in down_s."""
+    if s < 0:
+        return 0.0
+    if s < up_s:
+        return _smooth(s / up_s)
+    if s < up_s + hold_s or not lower:
+        return 1.0
+    return 1.0 - _smooth((s - up_s - hold_s) / down_s)
+
+
 HANG = {"r_elbow": RS + (-5, 0.7 * W), "r_wrist": RS + (-8, 1.35 * W), "l_elbow": LS + (5, 0.7 * W), "l_wrist": LS + (8, 1.35 * W)}
 
 
@@ -64,16 +77,10 @@ def wave_right(start=1.0, swings=6, freq_hz=1.25, lower=True):
 
     def f(t):
         s = t - start
-        if s < 0:
-            return pose()
-        if s < 0.8:
-            w = _smooth(s / 0.8)
-            return pose(r_elbow=_lerp(HANG["r_elbow"], up_elbow, w), r_wrist=_lerp(HANG["r_wrist"], up_wrist, w))
-        if s < 0.8 + swing_s or not lower:
-            dx = 0.35 * W * np.sin(2 * np.pi * freq_hz * (s - 0.8))
-            return pose(r_elbow=up_elbow, r_wrist=up_wrist + (dx, 0))
-        w = _smooth((s - 0.8 - swing_s) / 0.8)
-        return pose(r_elbow=_lerp(up_elbow, HANG["r_elbow"], w), r_wrist=_lerp(up_wrist, HANG["r_wrist"], w))
+        w = _envelope(s, 0.8, swing_s, 0.8, lower)
+        swinging = s >= 0.8 and (s < 0.8 + swing_s or not lower)
+        dx = 0.35 * W * np.sin(2 * np.pi * freq_hz * (s - 0.8)) if swinging else 0.0
+        return pose(r_elbow=_lerp(HANG["r_elbow"], up_elbow, w), r_wrist=_lerp(HANG["r_wrist"], up_wrist, w) + (dx, 0))
 
     f.second_swing_s = start + 0.8 + 2 / (2 * freq_hz)  # the end of the raise and two half-cycle swings
     f.end_s = start + 0.8 + swing_s + 0.8
@@ -85,16 +92,8 @@ def handshake_right(start=1.0, hold_s=2.0):
     out_elbow, out_wrist = RS + (-0.1 * W, 0.45 * W), RS + (0.15 * W, 0.2 * W)
 
     def f(t):
-        s = t - start
-        if s < 0:
-            return pose()
-        if s < 0.7:
-            w = _smooth(s / 0.7)
-            return pose(r_elbow=_lerp(HANG["r_elbow"], out_elbow, w), r_wrist=_lerp(HANG["r_wrist"], out_wrist, w))
-        if s < 0.7 + hold_s:
-            return pose(r_elbow=out_elbow, r_wrist=out_wrist)
-        w = _smooth((s - 0.7 - hold_s) / 0.7)
-        return pose(r_elbow=_lerp(out_elbow, HANG["r_elbow"], w), r_wrist=_lerp(out_wrist, HANG["r_wrist"], w))
+        w = _envelope(t - start, 0.7, hold_s, 0.7)
+        return pose(r_elbow=_lerp(HANG["r_elbow"], out_elbow, w), r_wrist=_lerp(HANG["r_wrist"], out_wrist, w))
 
     f.end_s = start + 0.7 + hold_s + 0.7
     return f
@@ -104,13 +103,7 @@ def bow(start=1.0, down_s=1.0, hold_s=0.5, up_s=1.0, hips=True):
     """The head drops 0.5 shoulder widths toward the shoulders, which drop 0.2, and back."""
 
     def f(t):
-        s = t - start
-        if s < down_s:
-            w = _smooth(s / down_s)
-        elif s < down_s + hold_s:
-            w = 1.0
-        else:
-            w = 1.0 - _smooth((s - down_s - hold_s) / up_s)
+        w = _envelope(t - start, down_s, hold_s, up_s)
         return pose(head_drop=0.5 * w, shoulder_drop=0.2 * w, hips=hips)
 
     f.end_s = start + down_s + hold_s + up_s
@@ -123,15 +116,7 @@ def pray(start=1.0, hold_s=1.5, lower=True):
     el_r, el_l = RS + (0.05 * W, 0.75 * W), LS + (-0.05 * W, 0.75 * W)
 
     def f(t):
-        s = t - start
-        if s < 0:
-            return pose()
-        if s < 0.8:
-            w = _smooth(s / 0.8)
-        elif s < 0.8 + hold_s or not lower:
-            w = 1.0
-        else:
-            w = 1.0 - _smooth((s - 0.8 - hold_s) / 0.8)
+        w = _envelope(t - start, 0.8, hold_s, 0.8, lower)
         return pose(r_elbow=_lerp(HANG["r_elbow"], el_r, w), r_wrist=_lerp(HANG["r_wrist"], chest_r, w),
                     l_elbow=_lerp(HANG["l_elbow"], el_l, w), l_wrist=_lerp(HANG["l_wrist"], chest_l, w))
 
