@@ -160,6 +160,9 @@ def test_run_reads_the_file(tmp_path, capsys):
         ("[vision]\npose_every = 0\n", "vision.pose_every must be an integer in 1..4"),
         ("[vision]\npose_every = 1.5\n", "vision.pose_every"),
         ("[vision]\npose_every = true\n", "vision.pose_every"),
+        ("[vision]\neye_min_width_px = -2\n", "vision.eye_min_width_px must be a number of pixels"),
+        ("[vision]\neye_min_width_px = 'wide'\n", "vision.eye_min_width_px"),
+        ("[intent.gaze]\neye_max_distance_m = nan\n", "gaze.eye_max_distance_m"),
         ("[fusion\n", "TOML"),
     ],
 )

@@ -114,3 +114,23 @@ def test_a_face_is_never_paired_with_a_back():
     people = pair_faces_and_bodies([mesh], [skeleton(back=True)], lambda pts: face(0.0))
     assert len(people) == 2 and people[0].face is not None and people[1].face is None
     assert people[0].joints[0, 0] == 320  # the face-only person's nose from the mesh
+
+
+def _bent_head_eyes_on_camera(at=(-0.4, -0.39, 1.8), bend_deg=35.0):
+    """COCO 328's boy: 1.9 m away, the face bent down past the camera, the eyes turned up onto it."""
+    p = np.asarray(at, float)
+    R = np.asarray(_core.look_at_alignment(p)) @ np.asarray(_core.rot_x(np.radians(bend_deg)))
+    g = -p / np.linalg.norm(p)
+    return FaceObservation(p, R, g, g)
+
+
+@pytest.mark.parametrize("eyes_checked, engaged", [(False, False), (True, True)])
+def test_eyes_the_source_checked_count_at_any_distance(eyes_checked, engaged):
+    # OpenFace's eye vectors count only nearer than gaze.eye_max_distance_m (1 m);
+    # the camera front end's (eyes_checked) at any distance: this person looks at the robot
+    person = PersonObservation(face=_bent_head_eyes_on_camera(), joints=skeleton())
+    frames = [Frame(i / 30, (640, 480), (person,), i, face_channel=True, eyes_checked=eyes_checked) for i in range(60)]
+    system = InteractionSystem(config=SystemConfig())
+    events = [e for f in frames for e in system.step(f)]
+    assert any(e["type"] == "intent_changed" and e["intent"] for e in events) is engaged
+    assert system.intent.config.gaze.eye_max_distance_m == (np.inf if eyes_checked else 1.0)

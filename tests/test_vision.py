@@ -34,6 +34,7 @@ from hri_intent.vision import (  # noqa: E402
     to_body25,
     video_frames,
 )
+from hri_intent.vision.geometry import EYE_CENTRE_MM, EYE_RADIUS_MM, EYE_WIDTH_MM  # noqa: E402
 
 
 def test_mediapipe_to_body25_mapping():
@@ -66,16 +67,59 @@ def test_solvepnp_recovers_a_known_head_pose(angles_deg):
     assert err < 2.0 and np.allclose(t_est, t, atol=0.01)
 
 
-def test_eye_gaze_geometry():
-    a, b, up, down = np.array([100.0, 200]), np.array([130.0, 200]), np.array([115.0, 195]), np.array([115.0, 205])
-    centred = eye_gaze(a, b, up, down, np.array([115.0, 200]), np.eye(3))
-    assert np.allclose(centred, [0, 0, -1], atol=1e-9)  # looks back along the camera axis
-    right = eye_gaze(a, b, up, down, np.array([121.0, 200]), np.eye(3))
-    assert right[0] > 0.2 and right[2] < 0  # iris toward the image right: gaze toward +x
-    down_g = eye_gaze(a, b, up, down, np.array([115.0, 203]), np.eye(3))
-    assert down_g[1] > 0.1
-    turned = eye_gaze(a, b, up, down, np.array([115.0, 200]), np.asarray(_core.rot_y(0.3)))
-    assert np.allclose(turned, np.asarray(_core.rot_y(0.3)) @ [0, 0, -1])  # the head turns the eye
+def _eye_landmarks(R, corners_mid_mm, eye_dir, K, lid_open_mm=9.0):
+    """One eye's 2D landmarks (corners, lids, iris; px) from the eye model of
+    ``eye_gaze``: the head's rotation R, the corners' midpoint in the camera frame
+    (mm) and the direction the eye looks (camera frame)."""
+    m = np.asarray(corners_mid_mm, float)
+    centre = m + R @ EYE_CENTRE_MM
+    e = np.asarray(eye_dir, float) / np.linalg.norm(eye_dir)
+    iris = centre + EYE_RADIUS_MM * e
+    # the lids ride with the eye: open around the iris whatever its height
+    lift = R.T @ (iris - m)
+    up, down = m + R @ [0, lift[1] - lid_open_mm / 2, 0], m + R @ [0, lift[1] + lid_open_mm / 2, 0]
+    pts = [m - R @ [EYE_WIDTH_MM / 2, 0, 0], m + R @ [EYE_WIDTH_MM / 2, 0, 0], up, down, iris]
+    uv = (K @ np.array(pts).T).T
+    return list(uv[:, :2] / uv[:, 2:])
+
+
+def _degrees_between(u, v):
+    return float(np.degrees(np.arccos(np.clip(np.dot(u, v) / np.linalg.norm(u) / np.linalg.norm(v), -1, 1))))
+
+
+@pytest.mark.parametrize("head_deg,where_mm", [((0, 0, 0), (0, 0, 1500)), ((25, 0, 0), (-400, -390, 1800)),
+                                                 ((-10, 30, 0), (300, 100, 1200)), ((5, -20, 8), (0, 200, 2500))])
+@pytest.mark.parametrize("look", ["camera", "up_left", "down"])
+def test_eye_gaze_recovers_the_direction_of_a_projected_eye(head_deg, where_mm, look):
+    K = camera_matrix((640, 480), 60.0)
+    R = np.asarray(_core.openface_rotation(*np.radians(head_deg)))
+    m = np.asarray(where_mm, float)
+    to_camera = -m / np.linalg.norm(m)
+    e = {"camera": to_camera, "up_left": to_camera + [0.25, -0.2, 0], "down": to_camera + [0, 0.35, 0]}[look]
+    g = eye_gaze(*_eye_landmarks(R, m, e, K), R, K)
+    assert _degrees_between(g, e) < 1e-6
+
+
+def test_an_eye_turned_up_under_a_head_bent_down_looks_at_the_camera():
+    # as COCO 328's boy: head bent 35 degrees down, eyes up on the camera. The lids follow
+    # the eye, so the iris sits mid-opening; only the corners tell the eye's turn.
+    K = camera_matrix((640, 480), 60.0)
+    R = np.asarray(_core.openface_rotation(*np.radians((35, 0, 0))))
+    m = np.array([-400.0, -390, 1800])
+    g = eye_gaze(*_eye_landmarks(R, m, -m, K), R, K)
+    assert _degrees_between(g, -m) < 1e-6
+    assert _degrees_between(-R[:, 2], -m) > 25  # the face itself points well below the camera
+
+
+def test_eye_gaze_of_a_closed_or_degenerate_eye_is_nan():
+    K = camera_matrix((640, 480), 60.0)
+    R, m = np.eye(3), np.array([0.0, 0, 1500])
+    closed = _eye_landmarks(R, m, -m, K, lid_open_mm=2.0)
+    assert np.all(np.isnan(eye_gaze(*closed, R, K)))
+    a = closed[0]
+    assert np.all(np.isnan(eye_gaze(a, a, closed[2], closed[3], closed[4], R, K)))  # corners on one point
+    edge_on = np.asarray(_core.rot_y(np.radians(85)))  # the corner line seen end-on
+    assert np.all(np.isnan(eye_gaze(*_eye_landmarks(R, m, -m, K), edge_on, K)))
 
 
 def test_camera_calibration_files(tmp_path):
@@ -277,6 +321,24 @@ def test_face_mesh_without_iris_gives_no_eye_gaze_and_the_head_direction_instead
     s = InteractionSystem(robot=RecordingRobot())
     changed = [e for f in frames for e in s.step(f) if e["type"] == "intent_changed"]
     assert len(changed) == 1 and changed[0]["intent"] is True
+
+
+def test_eye_vectors_only_for_eyes_wide_enough_and_they_look_at_the_camera():
+    # the astronaut looks into the camera: her eye vectors point at it (within 10 degrees),
+    # the frames say the eyes were checked; eyes narrower than eye_min_width_px give none
+    img = _astronaut_bgr()
+    with MediaPipeFrontEnd(max_people=1) as fe:
+        f = fe.process(img, 0.0, 0)
+    face = f.people[0].face
+    assert f.eyes_checked and face.gaze_left is not None
+    to_camera = -face.head_position_m / np.linalg.norm(face.head_position_m)
+    mean = face.gaze_left + face.gaze_right
+    assert np.degrees(np.arccos(mean @ to_camera / np.linalg.norm(mean))) < 10
+    with MediaPipeFrontEnd(max_people=1, eye_min_width_px=200) as fe:
+        face = fe.process(img, 0.0, 0).people[0].face
+    assert face is not None and face.gaze_left is None and face.gaze_right is None
+    with pytest.raises(ValueError, match="eye_min_width_px"):
+        MediaPipeFrontEnd(eye_min_width_px=-1)
 
 
 def test_head_joints_of_a_mesh_without_iris_put_the_eyes_between_their_corners():

@@ -48,10 +48,12 @@ class HeadPoseConfig:
 @dataclass(frozen=True)
 class GazeConfig:
     # Use the mean of the two eye vectors when the head is nearer than
-    # eye_max_distance_m (thesis text); beyond, or when False, the face direction
-    # (the published code always used the face direction).
+    # eye_max_distance_m (thesis text: OpenFace's eyes); beyond, or when False, the
+    # face direction (the published code always used the face direction). The
+    # camera front end checks its eyes by their size instead (vision.eye_min_width_px)
+    # and its frames lift the distance limit.
     use_eye_gaze: bool = True
-    eye_max_distance_m: float = 1.0  # eye vectors are used nearer than this (m)
+    eye_max_distance_m: float = 1.0  # eye vectors are used nearer than this (m; inf: no limit)
 
 
 @dataclass(frozen=True)
@@ -120,8 +122,8 @@ class IntentConfig:
         if t is not None and not (isinstance(t, (int, float)) and 0 <= t <= 1):
             raise ConfigError(f"fusion.threshold must be in [0, 1] or absent, got {t!r}")
         d = self.gaze.eye_max_distance_m
-        if not (isinstance(d, (int, float)) and math.isfinite(d) and d >= 0):
-            raise ConfigError(f"gaze.eye_max_distance_m must be a finite number >= 0 (metres), got {d!r}")
+        if not (isinstance(d, (int, float)) and not math.isnan(d) and d >= 0):
+            raise ConfigError(f"gaze.eye_max_distance_m must be a number >= 0 (metres; inf: no limit), got {d!r}")
         return self
 
     def to_dict(self) -> dict[str, Any]:
@@ -190,6 +192,9 @@ class VisionConfig:
     pose_every: int = 1  # run the pose landmarks on every n-th frame (1..4); between, the last body is held
     # several faces: people found by their bodies too (OpenCV's HOG people detector), every n-th frame; 0: off
     body_every: int = 10
+    # eye vectors only for open eyes at least this wide (corner to corner, px; about
+    # 2 m from a 640-px-wide 60-degree camera); smaller eyes: the head's direction
+    eye_min_width_px: float = 8.0
 
     def validate(self) -> VisionConfig:
         if not (isinstance(self.max_faces, int) and 1 <= self.max_faces <= 16):
@@ -205,13 +210,16 @@ class VisionConfig:
         if not (isinstance(self.body_every, int) and not isinstance(self.body_every, bool) and 0 <= self.body_every <= 300):
             raise ConfigError(f"vision.body_every must be an integer in 0..300 frames (0: no body detector), "
                               f"got {self.body_every!r}")
+        w = self.eye_min_width_px
+        if not (isinstance(w, (int, float)) and not isinstance(w, bool) and 0 <= w < 1000):
+            raise ConfigError(f"vision.eye_min_width_px must be a number of pixels in [0, 1000), got {w!r}")
         return self
 
     def front_end_options(self) -> dict:
         """The keywords of the MediaPipe front end (vision.MediaPipeFrontEnd) and of the sources that open it."""
         return {"max_people": self.max_faces, "camera_calib": self.camera_calib, "fov_deg": self.fov_deg,
                 "workers": self.workers, "refine_landmarks": self.refine_landmarks, "pose_every": self.pose_every,
-                "body_every": self.body_every}
+                "body_every": self.body_every, "eye_min_width_px": self.eye_min_width_px}
 
 
 @dataclass(frozen=True)

@@ -68,6 +68,10 @@ class Frame:
     # person without a face was not seen facing the camera. False: no face channel
     # at all (thesis CSV, OpenPose alone), the body-only fallback applies.
     face_channel: bool = False
+    # The source gives eye vectors only for eyes it could measure (the camera front
+    # end: open eyes at least vision.eye_min_width_px wide), so the intent step uses
+    # them at any distance; False (OpenFace, thesis CSV): gaze.eye_max_distance_m applies.
+    eyes_checked: bool = False
 
 
 @dataclass

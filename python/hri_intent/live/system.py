@@ -17,6 +17,9 @@ on: a person without a face scores gaze and head 0, and potential intent
 needs the face's own score (gaze and head) to reach the threshold, so posture
 alone (which cannot see where a person looks) never gives it. Sources without
 a face channel (thesis CSV, OpenPose alone) keep the body-only fallback.
+Eyes: on a source that gives eye vectors only for eyes it could measure
+(``Frame.eyes_checked``: the camera front end) they are used at any distance;
+elsewhere (OpenFace) only nearer than ``gaze.eye_max_distance_m``.
 
 Events are the typed dataclasses of :mod:`.events` (``type``, ``t`` in s,
 ``person``): ``person_appeared``, ``person_left``, ``intent_changed``
@@ -117,6 +120,17 @@ class InteractionSystem:
             engagement=self.config.engagement.core(), gate_open=self.config.gate == "open",
             person_unseen_s=self.config.person_unseen_s, max_people=self.config.max_skeletons))
 
+    def _adapt_to_source(self, frame: Frame) -> None:
+        c = self.config.intent
+        if frame.face_channel and c.fusion.missing == "renormalize":
+            # the source looks for faces: a person without one is not facing the camera
+            c = dataclasses.replace(c, fusion=dataclasses.replace(c.fusion, missing="face_required"))
+        if frame.eyes_checked and c.gaze.eye_max_distance_m != math.inf:
+            # the source gives eye vectors only for eyes it could measure: no distance limit
+            c = dataclasses.replace(c, gaze=dataclasses.replace(c.gaze, eye_max_distance_m=math.inf))
+        if c is not self.config.intent:
+            self._use_intent(c)
+
     # ------------------------------------------------------------ helpers
     def _engaged(self, pid: int) -> bool:
         return self.config.gate == "open" or self.people[pid].engaged
@@ -170,10 +184,8 @@ class InteractionSystem:
         if not math.isfinite(t) or (self.frames > 0 and t <= self.t):
             self.skipped_frames += 1
             return []
-        if self.frames == 0 and frame.face_channel and self.config.intent.fusion.missing == "renormalize":
-            # the source looks for faces: a person without one is not facing the camera
-            c = self.config.intent
-            self._use_intent(dataclasses.replace(c, fusion=dataclasses.replace(c.fusion, missing="face_required")))
+        if self.frames == 0:
+            self._adapt_to_source(frame)
         self.t, self.frames = t, self.frames + 1
         people = _one_per_body([p for p in frame.people if p.joints is not None])[: self.config.max_skeletons]
         ids = self.tracker.update(t, [np.asarray(p.joints, float) for p in people], frame.image)

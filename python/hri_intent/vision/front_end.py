@@ -16,9 +16,12 @@ body without a face is a person without one. Then, per person:
 * head pose: ``solvePnP`` of eight face-mesh points against a generic 3D
   face (``FACE_MODEL_MM``), giving R, t in the camera frame (x right, y down,
   z forward; OpenFace's convention: a frontal head has R = I);
-* eye gaze: the iris centre between the eye corners and lids gives the eye's
-  yaw and pitch in the head (eyeball radius 12 mm), turned into the camera
-  frame by R; (0, 0, -1) looks at the camera;
+* eye gaze: an eyeball placed by the eye's corners and R (``eye_gaze``): the
+  camera ray through the iris centre meets it where the eye looks; (0, 0, -1)
+  looks at the camera. Only for two open eyes at least ``eye_min_width_px``
+  wide; the frames say so (``Frame.eyes_checked``), and the intent step then
+  uses these vectors at any distance (OpenFace's are limited to
+  ``gaze.eye_max_distance_m``);
 * distance: the model's metric pose (|t|).
 
 Lighter settings for one weak core (``VisionConfig``; README: Weak hardware):
@@ -99,7 +102,7 @@ class MediaPipeFrontEnd:
 
     def __init__(self, max_people: int = 2, camera_calib: str | Path | None = None, fov_deg: float = 60.0,
                  min_visibility: float = 0.5, workers: int = 1, refine_landmarks: bool = True, pose_every: int = 1,
-                 body_every: int = 10, body_detector=None):
+                 body_every: int = 10, body_detector=None, eye_min_width_px: float = 8.0):
         mp = _mediapipe()
         if not (1 <= max_people <= 8):
             raise ValueError("max_people must be in 1..8")
@@ -107,7 +110,10 @@ class MediaPipeFrontEnd:
             raise ValueError("workers must be in 1..8")
         if not (1 <= pose_every <= 4):
             raise ValueError("pose_every must be in 1..4")
+        if not (isinstance(eye_min_width_px, (int, float)) and 0 <= eye_min_width_px < 1000):
+            raise ValueError(f"eye_min_width_px must be a number of pixels in [0, 1000), got {eye_min_width_px!r}")
         self.refine_landmarks, self.pose_every = bool(refine_landmarks), pose_every
+        self.eye_min_width_px = float(eye_min_width_px)
         self._held_bodies: list | None = None  # per slot, the bodies of the last frame the pose graph ran
         self._held_boxes: list | None = None  # and that frame's face boxes (None: the one-person path)
         self._pose_age = 0  # frames since then
@@ -251,7 +257,10 @@ class MediaPipeFrontEnd:
             return None
         if len(pts) <= _IRIS_IDS_FROM:  # a mesh without iris (refine_landmarks off): no eye gaze
             return FaceObservation(t, R)
-        g = {side: eye_gaze(*(pts[i] for i in ids), R) for side, ids in EYE_IDS.items()}
+        # eye vectors only for two open eyes wide enough to measure (corner to corner, px)
+        if min(float(np.linalg.norm(pts[ids[1]] - pts[ids[0]])) for ids in EYE_IDS.values()) < self.eye_min_width_px:
+            return FaceObservation(t, R)
+        g = {side: eye_gaze(*(pts[i] for i in ids), R, K) for side, ids in EYE_IDS.items()}
         ok = all(np.all(np.isfinite(v)) for v in g.values())
         return FaceObservation(t, R, g["left"] if ok else None, g["right"] if ok else None)
 
@@ -320,7 +329,7 @@ class MediaPipeFrontEnd:
         self.times.graphs_s += t1 - t0
         self.times.geometry_s += t2 - t1
         self._n += 1
-        return Frame(float(t_s), size, tuple(people), index, image_bgr, face_channel=True)
+        return Frame(float(t_s), size, tuple(people), index, image_bgr, face_channel=True, eyes_checked=True)
 
     def _body_jobs(self, image_bgr: np.ndarray, rgb: np.ndarray, size: tuple[int, int], jobs: list) -> None:
         """Appends a pose job per followed body to ``jobs`` (in slot order). On

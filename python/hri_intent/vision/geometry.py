@@ -1,5 +1,5 @@
 """Geometry of the face mesh: the head pose by solvePnP against a generic face,
-the eye gaze from the iris between the eye corners and lids, and the
+the eye gaze from the iris on an eyeball placed by the eye's corners, and the
 MediaPipe pose landmarks as BODY_25; whether two BODY_25 skeletons are one body.
 
 Frames: the camera frame (x right, y down, z forward); rotations in OpenFace's
@@ -78,37 +78,57 @@ def head_pose_from_points(points_px: np.ndarray, K: np.ndarray, model_mm: np.nda
 
 # ---------------------------------------------------------------- gaze
 
-EYEBALL_RADIUS_MM = 12.0
-EYE_WIDTH_MM = 28.0  # corner to corner
-EYE_OPENING_MM = 10.0  # lid to lid
+# The eye as a sphere turning about its centre (mm, head frame: x to the image
+# right of a frontal face, y down, z backward): the centre lies EYE_CENTRE_MM
+# from the midpoint of the eye's two corners (7.5 mm behind it: the rotation
+# centre is ~13.5 mm behind the cornea's apex, the corners' midpoint ~6 mm;
+# 1 mm above the corner line: a level gaze meets the lateral corner's height,
+# which is ~2 mm above the medial one), and the iris centre as the camera sees
+# it lies EYE_RADIUS_MM from that centre (the entrance pupil ~3 mm behind the
+# apex). EYE_WIDTH_MM, corner to corner, gives the eye's depth from its width
+# in pixels. These are a generic adult eye's figures, not fitted to footage.
+EYE_WIDTH_MM = 28.0
+EYE_CENTRE_MM = np.array([0.0, -1.0, 7.5])
+EYE_RADIUS_MM = 10.5
+EYE_MIN_OPENING = 0.12  # lid-to-lid / corner-to-corner below which the eye counts as closed
 # per eye: (image-left corner, image-right corner, upper lid, lower lid, iris centre) for a frontal face
 EYE_IDS = {"right": (33, 133, 159, 145, 468), "left": (362, 263, 386, 374, 473)}
 
 
 def eye_gaze(corner_a: np.ndarray, corner_b: np.ndarray, lid_up: np.ndarray, lid_down: np.ndarray, iris: np.ndarray,
-             R_head: np.ndarray) -> np.ndarray:
+             R_head: np.ndarray, K: np.ndarray) -> np.ndarray:
     """Unit gaze vector in the camera frame from one eye's 2D landmarks (px).
 
-    The iris's place between the corners (0..1, 0.5 centred) and between the
-    lids gives the eye's yaw / pitch in the head: offset (mm, from the eye's
-    size) over the eyeball radius. The head frame's forward is -z.
+    The eye's centre is placed from its corners and the head's rotation
+    (``EYE_CENTRE_MM``), at the depth where they lie ``EYE_WIDTH_MM`` apart; the camera ray
+    through the iris meets the eye's sphere (``EYE_RADIUS_MM``) there, and the
+    gaze runs from the centre through that point. The corners are fixed to the
+    skull, so an eye turned up under a head bent down is seen as such (the lids
+    follow the eye and cannot tell). NaN for a closed eye (lids nearer than
+    ``EYE_MIN_OPENING`` eye widths) or degenerate corners.
     """
-    a, b = np.asarray(corner_a, float), np.asarray(corner_b, float)
-    ab = b - a
-    L2 = float(ab @ ab)
-    if L2 <= 1e-9:
+    a, b, iris = (np.asarray(v, float) for v in (corner_a, corner_b, iris))
+    R, K = np.asarray(R_head, float), np.asarray(K, float)
+    width_px = float(np.linalg.norm(b - a))
+    across = float(np.hypot(R[0, 0], R[1, 0]))  # the corner line's share that faces the camera
+    if width_px <= 1e-6 or across < 0.2:
         return np.full(3, np.nan)
-    rx = float((np.asarray(iris, float) - a) @ ab / L2)
-    up, down = np.asarray(lid_up, float), np.asarray(lid_down, float)
-    span = float(np.linalg.norm(down - up))
-    # vertical: along the eye's own down direction (perpendicular to the corner line)
-    n = np.array([-ab[1], ab[0]]) / np.sqrt(L2)
-    mid = (up + down) / 2
-    ry = float((np.asarray(iris, float) - mid) @ n / span) if span > 1e-6 else 0.0
-    sx = np.clip((rx - 0.5) * EYE_WIDTH_MM / EYEBALL_RADIUS_MM, -0.95, 0.95)
-    sy = np.clip(ry * EYE_OPENING_MM / EYEBALL_RADIUS_MM, -0.95, 0.95)
-    g_head = np.array([sx, sy, -np.sqrt(max(1 - sx * sx - sy * sy, 0.05))])
-    g = np.asarray(R_head, float) @ g_head
+    if float(np.linalg.norm(np.asarray(lid_down, float) - np.asarray(lid_up, float))) < EYE_MIN_OPENING * width_px:
+        return np.full(3, np.nan)
+    K_inv = np.linalg.inv(K)
+    # the corners on their camera rays, EYE_WIDTH_MM apart along the head's x axis (least squares)
+    ray_a, ray_b = K_inv @ np.array([*a, 1.0]), K_inv @ np.array([*b, 1.0])
+    (depth_a, depth_b), *_ = np.linalg.lstsq(np.column_stack([-ray_a, ray_b]), EYE_WIDTH_MM * R[:, 0], rcond=None)
+    if not (depth_a > 0 and depth_b > 0):
+        return np.full(3, np.nan)
+    centre = (depth_a * ray_a + depth_b * ray_b) / 2 + R @ EYE_CENTRE_MM
+    ray = K_inv @ np.array([*iris, 1.0])
+    ray /= np.linalg.norm(ray)
+    along = float(ray @ centre)
+    disc = along * along - float(centre @ centre) + EYE_RADIUS_MM ** 2
+    # the near side of the sphere; a ray that misses it: its closest point (a gaze across the line of sight)
+    surface = (along - math.sqrt(disc) if disc > 0 else along) * ray
+    g = surface - centre
     return g / np.linalg.norm(g)
 
 
