@@ -124,11 +124,22 @@ def _bent_head_eyes_on_camera(at=(-0.4, -0.39, 1.8), bend_deg=35.0):
     return FaceObservation(p, R, g, g)
 
 
-@pytest.mark.parametrize("eyes_checked, engaged", [(False, False), (True, True)])
-def test_eyes_the_source_checked_count_at_any_distance(eyes_checked, engaged):
-    # OpenFace's eye vectors count only nearer than gaze.eye_max_distance_m (1 m);
-    # the camera front end's (eyes_checked) at any distance: this person looks at the robot
-    person = PersonObservation(face=_bent_head_eyes_on_camera(), joints=skeleton())
+def _frontal_head_eyes_aside(at=(0.2, -0.1, 2.0), eyes_deg=35.0):
+    """A face square to the camera 2 m away whose eyes look 35 degrees to the side."""
+    p = np.asarray(at, float)
+    R = np.asarray(_core.look_at_alignment(p))
+    g = R @ np.asarray(_core.rot_y(np.radians(eyes_deg))) @ [0.0, 0.0, -1.0]
+    return FaceObservation(p, R, g, g)
+
+
+@pytest.mark.parametrize("face, eyes_checked, engaged", [("bent", False, False), ("bent", True, True),
+                                                         ("aside", False, True), ("aside", True, False)])
+def test_eyes_the_source_checked_count_at_any_distance(face, eyes_checked, engaged):
+    # OpenFace's eye vectors count only nearer than gaze.eye_max_distance_m (1 m); the camera
+    # front end's (eyes_checked) at any distance: a head bent down with the eyes on the robot
+    # looks at it, a frontal head with the eyes turned aside does not
+    obs = _bent_head_eyes_on_camera() if face == "bent" else _frontal_head_eyes_aside()
+    person = PersonObservation(face=obs, joints=skeleton())
     frames = [Frame(i / 30, (640, 480), (person,), i, face_channel=True, eyes_checked=eyes_checked) for i in range(60)]
     system = InteractionSystem(config=SystemConfig())
     events = [e for f in frames for e in system.step(f)]

@@ -118,3 +118,14 @@ def test_a_cut_between_real_photos_retires_the_id_and_a_still_does_not(before, a
     tr = PersonTracker()
     ids = [tr.update(i / 30, [j], a)[0] for i in range(10)] + [tr.update((10 + i) / 30, [j], b)[0] for i in range(10)]
     assert ids == [0] * 10 + [1] * 10 and tr.scene_cuts == 1
+
+
+def test_a_person_hidden_for_half_a_second_keeps_the_id_while_a_jump_between_frames_does_not():
+    # the cameraman of the OpenPose video: unseen 0.54 s behind passers-by, back 2.5 shoulder widths on
+    tr = PersonTracker()
+    assert tr.update(0.0, [body(300)]) == [0]
+    assert tr.update(0.54, [body(550)]) == [0]
+    # the same distance from one frame to the next is somebody else
+    tr = PersonTracker()
+    assert tr.update(0.0, [body(300)]) == [0]
+    assert tr.update(1 / 30, [body(550)]) == [1]

@@ -3,7 +3,8 @@
 :class:`PersonTracker` assigns ids by the position of the upper body, in
 shoulder widths (or 0.6 torso lengths, for a body in profile) from where its velocity predicts it, and, when the frame's image is given, by the colour of the
 torso (a hue-saturation histogram): the cost of a pair is the distance in
-shoulder widths plus ``appearance_weight`` times the Bhattacharyya distance of
+shoulder widths (a move of at most ``max_jump_bw``, more for a track unseen for
+a while: it may have walked on behind someone) plus ``appearance_weight`` times the Bhattacharyya distance of
 the histograms (a cost, not a gate: an occluded torso shows the colours of whoever
 is in front). Pairs are taken greedily, cheapest first; an id retires
 after ``max_unseen_s`` without a match. A scene cut (the frame's thumbnail
@@ -117,6 +118,9 @@ class PersonTracker:
     """Greedy nearest-first assignment of skeletons to person ids."""
 
     max_jump_bw: float = 1.5  # largest move between frames, in body sizes (shoulder widths, see _anchor)
+    # the largest move widens by this per second a track has gone unseen (an occluded person walks on:
+    # 3 shoulder widths per second is about 1.2 m/s)
+    unseen_walk_bw_per_s: float = 3.0
     max_unseen_s: float = 1.0  # an id retires after this long unseen (s)
     fallback_width_px: float = 80.0  # the scale when neither skeleton shows both shoulders (px)
     appearance_weight: float = 2.0  # shoulder widths of cost per unit of torso-colour distance
@@ -164,7 +168,7 @@ class PersonTracker:
                     continue
                 px, py = tr.predicted(t, self.predict_horizon_s)  # constant velocity: people crossing pass each other
                 d = math.hypot(c[0] - px, c[1] - py) / scale
-                if d > self.max_jump_bw:
+                if d > self.max_jump_bw + self.unseen_walk_bw_per_s * (t - tr.last_t):
                     continue
                 if image is not None:  # unknown colour (no shoulders, overlapping torsos) costs a middling distance
                     known_colour = colours[i] is not None and tr.colour is not None
