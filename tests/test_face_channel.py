@@ -145,3 +145,13 @@ def test_eyes_the_source_checked_count_at_any_distance(face, eyes_checked, engag
     events = [e for f in frames for e in system.step(f)]
     assert any(e["type"] == "intent_changed" and e["intent"] for e in events) is engaged
     assert system.intent.config.gaze.eye_max_distance_m == (np.inf if eyes_checked else 1.0)
+
+
+def test_a_distance_limit_the_user_set_stays_on_every_source():
+    from hri_intent.config import GazeConfig
+
+    cfg = SystemConfig(intent=IntentConfig(gaze=GazeConfig(eye_max_distance_m=0.5), fusion=FusionConfig(missing="zero")))
+    system = InteractionSystem(config=cfg)
+    person = PersonObservation(face=_bent_head_eyes_on_camera(), joints=skeleton())
+    system.step(Frame(0.0, (640, 480), (person,), 0, face_channel=True, eyes_checked=True))
+    assert system.intent.config.gaze.eye_max_distance_m == 0.5 and system.intent.config.fusion.missing == "zero"

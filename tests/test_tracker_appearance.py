@@ -124,7 +124,9 @@ def test_a_person_hidden_for_half_a_second_keeps_the_id_while_a_jump_between_fra
     # the cameraman of the OpenPose video: unseen 0.54 s behind passers-by, back 2.5 shoulder widths on
     tr = PersonTracker()
     assert tr.update(0.0, [body(300)]) == [0]
-    assert tr.update(0.54, [body(550)]) == [0]
+    for i in range(1, 16):  # 30 FPS, nobody seen
+        assert tr.update(i / 30, []) == []
+    assert tr.update(16 / 30, [body(550)]) == [0]
     # the same distance from one frame to the next is somebody else
     tr = PersonTracker()
     assert tr.update(0.0, [body(300)]) == [0]

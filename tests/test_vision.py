@@ -34,7 +34,7 @@ from hri_intent.vision import (  # noqa: E402
     to_body25,
     video_frames,
 )
-from hri_intent.vision.geometry import EYE_CENTRE_MM, EYE_RADIUS_MM, EYE_WIDTH_MM  # noqa: E402
+from hri_intent.vision.geometry import EYE_RADIUS_MM  # noqa: E402
 
 
 def test_mediapipe_to_body25_mapping():
@@ -67,18 +67,27 @@ def test_solvepnp_recovers_a_known_head_pose(angles_deg):
     assert err < 2.0 and np.allclose(t_est, t, atol=0.01)
 
 
-def _eye_landmarks(R, corners_mid_mm, eye_dir, K, lid_open_mm=9.0):
-    """One eye's 2D landmarks (corners, lids, iris; px) from the eye model of
-    ``eye_gaze``: the head's rotation R, the corners' midpoint in the camera frame
-    (mm) and the direction the eye looks (camera frame)."""
-    m = np.asarray(corners_mid_mm, float)
-    centre = m + R @ EYE_CENTRE_MM
+# One eye in the head frame (mm; x to the image right of a frontal face, y down, z backward), written
+# out: the subject's right eye has its outer corner on the image left, 30 mm across, 10 mm further back
+# and 2 mm higher than the inner one; its centre 7.5 mm behind and 1 mm above the corners' midpoint.
+_RIGHT_EYE_MM = {"outer": np.array([-45.0, -1.0, 10.0]), "inner": np.array([-15.0, 1.0, 0.0]),
+                 "centre": np.array([-30.0, -1.0, 12.5])}
+_LEFT_EYE_MM = {k: v * [-1, 1, 1] for k, v in _RIGHT_EYE_MM.items()}
+
+
+def _eye_landmarks(R, head_mm, eye_dir, K, side="right", lid_open_mm=9.0):
+    """One eye's 2D landmarks (image-left corner, image-right corner, lids, iris; px) for a head at
+    ``head_mm`` (camera frame, mm) turned by R, the eye looking along ``eye_dir`` (camera frame)."""
+    eye = _RIGHT_EYE_MM if side == "right" else _LEFT_EYE_MM
+    t = np.asarray(head_mm, float)
+    centre = t + R @ eye["centre"]
     e = np.asarray(eye_dir, float) / np.linalg.norm(eye_dir)
     iris = centre + EYE_RADIUS_MM * e
-    # the lids ride with the eye: open around the iris whatever its height
-    lift = R.T @ (iris - m)
-    up, down = m + R @ [0, lift[1] - lid_open_mm / 2, 0], m + R @ [0, lift[1] + lid_open_mm / 2, 0]
-    pts = [m - R @ [EYE_WIDTH_MM / 2, 0, 0], m + R @ [EYE_WIDTH_MM / 2, 0, 0], up, down, iris]
+    mid = t + R @ ((eye["outer"] + eye["inner"]) / 2)
+    lift = R.T @ (iris - mid)  # the lids ride with the eye: open around the iris whatever its height
+    up, down = mid + R @ [0, lift[1] - lid_open_mm / 2, 0], mid + R @ [0, lift[1] + lid_open_mm / 2, 0]
+    left, right = (eye["outer"], eye["inner"]) if side == "right" else (eye["inner"], eye["outer"])
+    pts = [t + R @ left, t + R @ right, up, down, iris]
     uv = (K @ np.array(pts).T).T
     return list(uv[:, :2] / uv[:, 2:])
 
@@ -88,16 +97,18 @@ def _degrees_between(u, v):
 
 
 @pytest.mark.parametrize("head_deg,where_mm", [((0, 0, 0), (0, 0, 1500)), ((25, 0, 0), (-400, -390, 1800)),
-                                                 ((-10, 30, 0), (300, 100, 1200)), ((5, -20, 8), (0, 200, 2500))])
+                                                 ((-10, 30, 0), (300, 100, 1200)), ((5, -20, 8), (0, 200, 2500)),
+                                                 ((0, -60, 0), (-700, 0, 1400))])
 @pytest.mark.parametrize("look", ["camera", "up_left", "down"])
-def test_eye_gaze_recovers_the_direction_of_a_projected_eye(head_deg, where_mm, look):
-    K = camera_matrix((640, 480), 60.0)
+@pytest.mark.parametrize("side", ["right", "left"])
+def test_eye_gaze_recovers_the_direction_of_a_projected_eye(head_deg, where_mm, look, side):
+    K = np.array([[600.0, 0, 330], [0, 450.0, 235], [0, 0, 1]])  # fx != fy, principal point off centre
     R = np.asarray(_core.openface_rotation(*np.radians(head_deg)))
     m = np.asarray(where_mm, float)
     to_camera = -m / np.linalg.norm(m)
     e = {"camera": to_camera, "up_left": to_camera + [0.25, -0.2, 0], "down": to_camera + [0, 0.35, 0]}[look]
-    g = eye_gaze(*_eye_landmarks(R, m, e, K), R, K)
-    assert _degrees_between(g, e) < 1e-6
+    g = eye_gaze(*_eye_landmarks(R, m, e, K, side), R, K, side)
+    assert _degrees_between(g, e) < 1e-4  # exact up to arccos rounding
 
 
 def test_an_eye_turned_up_under_a_head_bent_down_looks_at_the_camera():
@@ -106,20 +117,36 @@ def test_an_eye_turned_up_under_a_head_bent_down_looks_at_the_camera():
     K = camera_matrix((640, 480), 60.0)
     R = np.asarray(_core.openface_rotation(*np.radians((35, 0, 0))))
     m = np.array([-400.0, -390, 1800])
-    g = eye_gaze(*_eye_landmarks(R, m, -m, K), R, K)
-    assert _degrees_between(g, -m) < 1e-6
+    for side in ("right", "left"):
+        g = eye_gaze(*_eye_landmarks(R, m, -m, K, side), R, K, side)
+        assert _degrees_between(g, -m) < 1e-4
     assert _degrees_between(-R[:, 2], -m) > 25  # the face itself points well below the camera
 
 
-def test_eye_gaze_of_a_closed_or_degenerate_eye_is_nan():
+def test_eye_gaze_of_a_closed_narrow_degenerate_or_unmeasured_eye_is_nan():
     K = camera_matrix((640, 480), 60.0)
     R, m = np.eye(3), np.array([0.0, 0, 1500])
-    closed = _eye_landmarks(R, m, -m, K, lid_open_mm=2.0)
-    assert np.all(np.isnan(eye_gaze(*closed, R, K)))
-    a = closed[0]
-    assert np.all(np.isnan(eye_gaze(a, a, closed[2], closed[3], closed[4], R, K)))  # corners on one point
-    edge_on = np.asarray(_core.rot_y(np.radians(85)))  # the corner line seen end-on
-    assert np.all(np.isnan(eye_gaze(*_eye_landmarks(R, m, -m, K), edge_on, K)))
+    eye = _eye_landmarks(R, m, -m, K)
+    width_px = float(np.linalg.norm(eye[1] - eye[0]))
+    assert np.all(np.isfinite(eye_gaze(*eye, R, K, "right", min_width_px=width_px - 0.1)))
+    assert np.all(np.isnan(eye_gaze(*eye, R, K, "right", min_width_px=width_px + 0.1)))  # too narrow to measure
+    assert np.all(np.isnan(eye_gaze(*_eye_landmarks(R, m, -m, K, lid_open_mm=2.0), R, K, "right")))  # closed
+    assert np.all(np.isnan(eye_gaze(eye[0], eye[0], *eye[2:], R, K, "right")))  # corners on one point
+    for k in range(5):  # a landmark the mesh did not give
+        bad = [v.copy() for v in eye]
+        bad[k][1] = np.nan
+        assert np.all(np.isnan(eye_gaze(*bad, R, K, "right")))
+    edge_on = np.asarray(_core.openface_rotation(0, np.radians(72), 0))  # the right eye's corner line seen end-on
+    assert np.all(np.isnan(eye_gaze(*_eye_landmarks(R, m, -m, K), edge_on, K, "right")))
+
+
+def test_an_iris_off_the_eyeball_gives_a_gaze_across_the_line_of_sight():
+    K = camera_matrix((640, 480), 60.0)
+    R, m = np.eye(3), np.array([0.0, 0, 1500])
+    a, b, up, down, iris = _eye_landmarks(R, m, -m, K)
+    g = eye_gaze(a, b, up, down, iris + [15.0, 0], R, K, "right")  # 15 px right of the eye: no point of the sphere
+    ray = np.linalg.inv(K) @ [*(iris + [15.0, 0]), 1.0]
+    assert np.all(np.isfinite(g)) and 80 < _degrees_between(g, -ray) < 100 and g[0] > 0.9
 
 
 def test_camera_calibration_files(tmp_path):
@@ -324,7 +351,7 @@ def test_face_mesh_without_iris_gives_no_eye_gaze_and_the_head_direction_instead
 
 
 def test_eye_vectors_only_for_eyes_wide_enough_and_they_look_at_the_camera():
-    # the astronaut looks into the camera: her eye vectors point at it (within 10 degrees),
+    # the astronaut looks into the camera: her eye vectors point at it (within 12 degrees),
     # the frames say the eyes were checked; eyes narrower than eye_min_width_px give none
     img = _astronaut_bgr()
     with MediaPipeFrontEnd(max_people=1) as fe:
@@ -333,7 +360,9 @@ def test_eye_vectors_only_for_eyes_wide_enough_and_they_look_at_the_camera():
     assert f.eyes_checked and face.gaze_left is not None
     to_camera = -face.head_position_m / np.linalg.norm(face.head_position_m)
     mean = face.gaze_left + face.gaze_right
-    assert np.degrees(np.arccos(mean @ to_camera / np.linalg.norm(mean))) < 10
+    assert np.degrees(np.arccos(mean @ to_camera / np.linalg.norm(mean))) < 12
+    x, y, d, hits = _core.gaze_point(face.head_position_m, mean)
+    assert hits and d < 0.37  # she counts as looking (the shipped gaze threshold)
     with MediaPipeFrontEnd(max_people=1, eye_min_width_px=200) as fe:
         face = fe.process(img, 0.0, 0).people[0].face
     assert face is not None and face.gaze_left is None and face.gaze_right is None

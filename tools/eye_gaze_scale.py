@@ -1,17 +1,22 @@
 """The camera front end's eye vectors on a face that looks into the camera,
 from large to too small to measure: skimage's astronaut scaled into a 640x480
-frame (her eyes 19 down to 4 px wide, corner to corner) and rolled in the
+frame (her eyes 18 down to 4 px wide, corner to corner) and rolled in the
 image plane.
 
     python tools/eye_gaze_scale.py [OUT.png]
 
+First, for scale, the error of the eye vector of a synthetic eye (the
+model's own) when every landmark carries 0.3 px of Gaussian noise.
+
 Per setting, 6 placements shifted by fractions of a pixel (the landmarks'
-own jitter): the eye width (px; her 18.4 px times the scale), the angle between the mean eye vector and
-the line from her head to the camera, split into horizontal and vertical
-(degrees; + = to the image right / down), its spread, and the same for the
-face's direction; "eyes" counts the placements whose eyes passed the front
-end's checks (open, at least vision.eye_min_width_px wide). Pass OUT.png to
-draw it (needs matplotlib). The astronaut's true gaze is not known to the
+own jitter): the eye width (px; her 18.4 px times the scale), the angle
+between the mean eye vector and the line from her head to the camera, split
+into horizontal and vertical (degrees; + = to the image right / down), its
+spread, and the same for the face's direction. The front end runs here
+without its width gate, to show what lies behind it: "eyes" counts the
+placements with eye vectors, "gated" marks the eyes narrower than
+vision.eye_min_width_px, which the shipped front end gives none. Pass
+OUT.png to draw it (needs matplotlib). The astronaut's true gaze is not known to the
 degree: the figure shows the bias and jitter that scale and roll add.
 """
 
@@ -73,7 +78,40 @@ def measure(scale: float, roll_deg: float = 0.0, placements: int = 6) -> dict:
             "head_h": stat(0), "head_v": stat(1), "gaze_h": stat(2), "gaze_v": stat(3)}
 
 
+def noise_study(widths_px=(19.0, 12.0, 8.0, 6.0, 5.0), noise_px: float = 0.3, trials: int = 2000,
+                seed: int = 0) -> list[tuple[float, float, float]]:
+    """(eye width px, median, 90th percentile of the error in degrees): eyes of the
+    model itself (``eye_gaze``'s figures), frontal, 2 m from a 640x480 60-degree
+    camera scaled so the eye has the given width, looking at random within 20
+    degrees of the camera, every landmark moved by Gaussian noise of ``noise_px``."""
+    from hri_intent.vision.calibration import camera_matrix
+    from hri_intent.vision.geometry import EYE_CENTRE_MM, EYE_RADIUS_MM, EYE_SPAN_MM, eye_gaze
+
+    rng = np.random.default_rng(seed)
+    head = np.array([0.0, 0.0, 2000.0])
+    out = []
+    for width in widths_px:
+        K = camera_matrix((640, 480), 60.0)
+        K[:2, :2] *= width / (K[0, 0] * np.linalg.norm(EYE_SPAN_MM["right"][:2]) / head[2])  # the eye `width` px wide
+        errors = []
+        for _ in range(trials):
+            target = -head / np.linalg.norm(head) + rng.uniform(-0.35, 0.35, 3) * [1, 1, 0]
+            target /= np.linalg.norm(target)
+            a, b = head - EYE_SPAN_MM["right"] / 2, head + EYE_SPAN_MM["right"] / 2
+            iris = head + EYE_CENTRE_MM + EYE_RADIUS_MM * target
+            lids = [head + [0, -4.5, 0], head + [0, 4.5, 0]]
+            uv = [(K @ q)[:2] / (K @ q)[2] + rng.normal(0, noise_px, 2) for q in (a, b, *lids, iris)]
+            g = eye_gaze(*uv, np.eye(3), K, "right")
+            if np.all(np.isfinite(g)):
+                errors.append(np.degrees(np.arccos(np.clip(g @ target, -1, 1))))
+        out.append((width, float(np.median(errors)), float(np.percentile(errors, 90))))
+    return out
+
+
 def main(argv: list[str]) -> int:
+    print("one synthetic eye (the model's own), 0.3 px Gaussian noise on every landmark:")
+    for width, median, p90 in noise_study():
+        print(f"  eye {width:4.1f} px: error median {median:4.1f} deg, 90th percentile {p90:4.1f} deg")
     settings = [(s, 0.0) for s in (1.0, 0.8, 0.6, 0.5, 0.4, 0.33, 0.27, 0.22)] + [(0.6, r) for r in (-15.0, 15.0)]
     results = [measure(s, r) for s, r in settings]
     print("scale  roll  eye px  faces  eyes  gaze h (deg)   gaze v (deg)   head h (deg)   head v (deg)   gated")

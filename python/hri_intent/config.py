@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import numbers
 import sys
 import warnings
 from dataclasses import InitVar, dataclass, field
@@ -51,7 +52,7 @@ class GazeConfig:
     # eye_max_distance_m (thesis text: OpenFace's eyes); beyond, or when False, the
     # face direction (the published code always used the face direction). The
     # camera front end checks its eyes by their size instead (vision.eye_min_width_px)
-    # and its frames lift the distance limit.
+    # and its frames lift the default distance limit (one set here stays).
     use_eye_gaze: bool = True
     eye_max_distance_m: float = 1.0  # eye vectors are used nearer than this (m; inf: no limit)
 
@@ -122,7 +123,7 @@ class IntentConfig:
         if t is not None and not (isinstance(t, (int, float)) and 0 <= t <= 1):
             raise ConfigError(f"fusion.threshold must be in [0, 1] or absent, got {t!r}")
         d = self.gaze.eye_max_distance_m
-        if not (isinstance(d, (int, float)) and not math.isnan(d) and d >= 0):
+        if not (isinstance(d, numbers.Real) and not isinstance(d, bool) and not math.isnan(d) and d >= 0):
             raise ConfigError(f"gaze.eye_max_distance_m must be a number >= 0 (metres; inf: no limit), got {d!r}")
         return self
 
@@ -211,7 +212,7 @@ class VisionConfig:
             raise ConfigError(f"vision.body_every must be an integer in 0..300 frames (0: no body detector), "
                               f"got {self.body_every!r}")
         w = self.eye_min_width_px
-        if not (isinstance(w, (int, float)) and not isinstance(w, bool) and 0 <= w < 1000):
+        if not (isinstance(w, numbers.Real) and not isinstance(w, bool) and 0 <= w < 1000):
             raise ConfigError(f"vision.eye_min_width_px must be a number of pixels in [0, 1000), got {w!r}")
         return self
 

@@ -18,7 +18,8 @@ needs the face's own score (gaze and head) to reach the threshold, so posture
 alone (which cannot see where a person looks) never gives it. Sources without
 a face channel (thesis CSV, OpenPose alone) keep the body-only fallback.
 Eyes: on a source that gives eye vectors only for eyes it could measure
-(``Frame.eyes_checked``: the camera front end) they are used at any distance;
+(``Frame.eyes_checked``: the camera front end) they are used at any distance
+unless ``gaze.eye_max_distance_m`` was set to other than its default;
 elsewhere (OpenFace) only nearer than ``gaze.eye_max_distance_m``.
 
 Events are the typed dataclasses of :mod:`.events` (``type``, ``t`` in s,
@@ -40,7 +41,7 @@ import numpy as np
 
 from .. import _core
 from ..bundle import load_bundle
-from ..config import IntentConfig, SystemConfig
+from ..config import GazeConfig, IntentConfig, SystemConfig
 from ..detector import (
     IntentResult,
     PotentialIntentDetector,
@@ -125,8 +126,9 @@ class InteractionSystem:
         if frame.face_channel and c.fusion.missing == "renormalize":
             # the source looks for faces: a person without one is not facing the camera
             c = dataclasses.replace(c, fusion=dataclasses.replace(c.fusion, missing="face_required"))
-        if frame.eyes_checked and c.gaze.eye_max_distance_m != math.inf:
-            # the source gives eye vectors only for eyes it could measure: no distance limit
+        if frame.eyes_checked and c.gaze.eye_max_distance_m == GazeConfig().eye_max_distance_m:
+            # the source gives eye vectors only for eyes it could measure: no distance limit (a limit
+            # the user set other than the default stays)
             c = dataclasses.replace(c, gaze=dataclasses.replace(c.gaze, eye_max_distance_m=math.inf))
         if c is not self.config.intent:
             self._use_intent(c)

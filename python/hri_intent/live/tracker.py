@@ -118,8 +118,8 @@ class PersonTracker:
     """Greedy nearest-first assignment of skeletons to person ids."""
 
     max_jump_bw: float = 1.5  # largest move between frames, in body sizes (shoulder widths, see _anchor)
-    # the largest move widens by this per second a track has gone unseen (an occluded person walks on:
-    # 3 shoulder widths per second is about 1.2 m/s)
+    # the largest move widens by this per second a track has gone unseen beyond the last frame (an
+    # occluded person walks on: 3 shoulder widths per second is about 1.2 m/s)
     unseen_walk_bw_per_s: float = 3.0
     max_unseen_s: float = 1.0  # an id retires after this long unseen (s)
     fallback_width_px: float = 80.0  # the scale when neither skeleton shows both shoulders (px)
@@ -134,6 +134,7 @@ class PersonTracker:
     _tracks: list[_Track] = field(default_factory=list)
     _next: int = 0
     _scene: np.ndarray | None = None
+    _last_t: float | None = None  # the previous update's time (s)
 
     def active_ids(self) -> set[int]:
         """Ids not yet retired (as of the last update)."""
@@ -157,6 +158,8 @@ class PersonTracker:
             colours = [None if b is None or any(o is not None and k != i and _overlap(b, o) for k, o in enumerate(boxes))
                        else torso_histogram(image, np.asarray(p, float)) for i, (b, p) in enumerate(zip(boxes, people))]
         anchors = [_anchor(p) for p in people]
+        frame_s = t - self._last_t if self._last_t is not None else 0.0  # a track seen last frame is not "unseen"
+        self._last_t = t
         pairs = []
         for i, (c, w) in enumerate(anchors):
             if c is None:
@@ -168,7 +171,7 @@ class PersonTracker:
                     continue
                 px, py = tr.predicted(t, self.predict_horizon_s)  # constant velocity: people crossing pass each other
                 d = math.hypot(c[0] - px, c[1] - py) / scale
-                if d > self.max_jump_bw + self.unseen_walk_bw_per_s * (t - tr.last_t):
+                if d > self.max_jump_bw + self.unseen_walk_bw_per_s * max(0.0, t - tr.last_t - frame_s):
                     continue
                 if image is not None:  # unknown colour (no shoulders, overlapping torsos) costs a middling distance
                     known_colour = colours[i] is not None and tr.colour is not None

@@ -17,8 +17,8 @@ body without a face is a person without one. Then, per person:
   face (``FACE_MODEL_MM``), giving R, t in the camera frame (x right, y down,
   z forward; OpenFace's convention: a frontal head has R = I);
 * eye gaze: an eyeball placed by the eye's corners and R (``eye_gaze``): the
-  camera ray through the iris centre meets it where the eye looks; (0, 0, -1)
-  looks at the camera. Only for two open eyes at least ``eye_min_width_px``
+  camera ray through the iris centre meets it where the eye looks (camera
+  frame; -t / |t| looks at the camera). Only for two open eyes at least ``eye_min_width_px``
   wide; the frames say so (``Frame.eyes_checked``), and the intent step then
   uses these vectors at any distance (OpenFace's are limited to
   ``gaze.eye_max_distance_m``);
@@ -40,6 +40,7 @@ Camera intrinsics come from ``--camera-calib`` (OpenCV YAML / JSON holding
 from __future__ import annotations
 
 import logging
+import numbers
 import os
 import time
 from concurrent.futures import Future, ThreadPoolExecutor
@@ -110,7 +111,8 @@ class MediaPipeFrontEnd:
             raise ValueError("workers must be in 1..8")
         if not (1 <= pose_every <= 4):
             raise ValueError("pose_every must be in 1..4")
-        if not (isinstance(eye_min_width_px, (int, float)) and 0 <= eye_min_width_px < 1000):
+        if not (isinstance(eye_min_width_px, numbers.Real) and not isinstance(eye_min_width_px, bool)
+                and 0 <= eye_min_width_px < 1000):
             raise ValueError(f"eye_min_width_px must be a number of pixels in [0, 1000), got {eye_min_width_px!r}")
         self.refine_landmarks, self.pose_every = bool(refine_landmarks), pose_every
         self.eye_min_width_px = float(eye_min_width_px)
@@ -257,10 +259,8 @@ class MediaPipeFrontEnd:
             return None
         if len(pts) <= _IRIS_IDS_FROM:  # a mesh without iris (refine_landmarks off): no eye gaze
             return FaceObservation(t, R)
-        # eye vectors only for two open eyes wide enough to measure (corner to corner, px)
-        if min(float(np.linalg.norm(pts[ids[1]] - pts[ids[0]])) for ids in EYE_IDS.values()) < self.eye_min_width_px:
-            return FaceObservation(t, R)
-        g = {side: eye_gaze(*(pts[i] for i in ids), R, K) for side, ids in EYE_IDS.items()}
+        # eye vectors only for two open eyes wide enough to measure
+        g = {side: eye_gaze(*(pts[i] for i in ids), R, K, side, self.eye_min_width_px) for side, ids in EYE_IDS.items()}
         ok = all(np.all(np.isfinite(v)) for v in g.values())
         return FaceObservation(t, R, g["left"] if ok else None, g["right"] if ok else None)
 

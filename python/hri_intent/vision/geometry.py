@@ -79,15 +79,17 @@ def head_pose_from_points(points_px: np.ndarray, K: np.ndarray, model_mm: np.nda
 # ---------------------------------------------------------------- gaze
 
 # The eye as a sphere turning about its centre (mm, head frame: x to the image
-# right of a frontal face, y down, z backward): the centre lies EYE_CENTRE_MM
-# from the midpoint of the eye's two corners (7.5 mm behind it: the rotation
-# centre is ~13.5 mm behind the cornea's apex, the corners' midpoint ~6 mm;
-# 1 mm above the corner line: a level gaze meets the lateral corner's height,
-# which is ~2 mm above the medial one), and the iris centre as the camera sees
-# it lies EYE_RADIUS_MM from that centre (the entrance pupil ~3 mm behind the
-# apex). EYE_WIDTH_MM, corner to corner, gives the eye's depth from its width
-# in pixels. These are a generic adult eye's figures, not fitted to footage.
-EYE_WIDTH_MM = 28.0
+# right of a frontal face, y down, z backward). Its corners are where the face
+# model puts them (FACE_MODEL_MM: 30 mm apart across, the outer one 10 mm
+# further back) with the outer one 2 mm higher (the usual upward tilt of the
+# eye, as MediaPipe's corner points show it); EYE_SPAN_MM runs from each eye's
+# image-left corner to its image-right one. The centre lies EYE_CENTRE_MM from
+# the corners' midpoint: 7.5 mm behind it (the rotation centre is ~13.5 mm
+# behind the cornea's apex, the corners' midpoint ~6 mm) and 1 mm above it (a
+# level gaze passes at the outer corner's height); the iris centre as the
+# camera sees it lies EYE_RADIUS_MM from the centre (the entrance pupil ~3 mm
+# behind the apex). A generic adult eye's figures, not fitted to footage.
+EYE_SPAN_MM = {"right": np.array([30.0, 2.0, -10.0]), "left": np.array([30.0, -2.0, 10.0])}
 EYE_CENTRE_MM = np.array([0.0, -1.0, 7.5])
 EYE_RADIUS_MM = 10.5
 EYE_MIN_OPENING = 0.12  # lid-to-lid / corner-to-corner below which the eye counts as closed
@@ -96,37 +98,44 @@ EYE_IDS = {"right": (33, 133, 159, 145, 468), "left": (362, 263, 386, 374, 473)}
 
 
 def eye_gaze(corner_a: np.ndarray, corner_b: np.ndarray, lid_up: np.ndarray, lid_down: np.ndarray, iris: np.ndarray,
-             R_head: np.ndarray, K: np.ndarray) -> np.ndarray:
-    """Unit gaze vector in the camera frame from one eye's 2D landmarks (px).
+             R_head: np.ndarray, K: np.ndarray, side: str, min_width_px: float = 0.0) -> np.ndarray:
+    """Unit gaze vector in the camera frame from one eye's 2D landmarks (px);
+    ``side`` is the subject's "right" or "left" eye (``EYE_IDS``).
 
-    The eye's centre is placed from its corners and the head's rotation
-    (``EYE_CENTRE_MM``), at the depth where they lie ``EYE_WIDTH_MM`` apart; the camera ray
-    through the iris meets the eye's sphere (``EYE_RADIUS_MM``) there, and the
-    gaze runs from the centre through that point. The corners are fixed to the
-    skull, so an eye turned up under a head bent down is seen as such (the lids
-    follow the eye and cannot tell). NaN for a closed eye (lids nearer than
-    ``EYE_MIN_OPENING`` eye widths) or degenerate corners.
+    The corners are put on their camera rays where they lie as ``EYE_SPAN_MM``
+    turned by the head's rotation (least squares), the eye's centre
+    ``EYE_CENTRE_MM`` from their midpoint; the camera ray through the iris
+    meets the eye's sphere (``EYE_RADIUS_MM``) there, and the gaze runs from
+    the centre through that point (a ray that misses the sphere: its closest
+    point, a gaze across the line of sight). The corners are fixed to the
+    skull, so an eye turned up under a head bent down is seen as such (the
+    lids follow the eye and cannot tell). NaN for non-finite input, an eye
+    narrower than ``min_width_px`` (corner to corner), a closed eye (lids
+    nearer than ``EYE_MIN_OPENING`` eye widths), corners seen nearly end-on
+    or placed behind the camera.
     """
-    a, b, iris = (np.asarray(v, float) for v in (corner_a, corner_b, iris))
+    a, b, up, down, iris = (np.asarray(v, float) for v in (corner_a, corner_b, lid_up, lid_down, iris))
     R, K = np.asarray(R_head, float), np.asarray(K, float)
+    nan = np.full(3, np.nan)
+    if not all(np.all(np.isfinite(v)) for v in (a, b, up, down, iris, R, K)):
+        return nan
     width_px = float(np.linalg.norm(b - a))
-    across = float(np.hypot(R[0, 0], R[1, 0]))  # the corner line's share that faces the camera
-    if width_px <= 1e-6 or across < 0.2:
-        return np.full(3, np.nan)
-    if float(np.linalg.norm(np.asarray(lid_down, float) - np.asarray(lid_up, float))) < EYE_MIN_OPENING * width_px:
-        return np.full(3, np.nan)
+    if not width_px >= max(min_width_px, 1e-6) or float(np.linalg.norm(down - up)) < EYE_MIN_OPENING * width_px:
+        return nan
     K_inv = np.linalg.inv(K)
-    # the corners on their camera rays, EYE_WIDTH_MM apart along the head's x axis (least squares)
+    span = R @ EYE_SPAN_MM[side]
+    sight = K_inv @ np.array([*(a + b) / 2, 1.0])
+    if float(np.linalg.norm(np.cross(sight, span))) < 0.2 * float(np.linalg.norm(sight) * np.linalg.norm(span)):
+        return nan  # the corner line nearly along the line of sight: its length says nothing
     ray_a, ray_b = K_inv @ np.array([*a, 1.0]), K_inv @ np.array([*b, 1.0])
-    (depth_a, depth_b), *_ = np.linalg.lstsq(np.column_stack([-ray_a, ray_b]), EYE_WIDTH_MM * R[:, 0], rcond=None)
+    (depth_a, depth_b), *_ = np.linalg.lstsq(np.column_stack([-ray_a, ray_b]), span, rcond=None)
     if not (depth_a > 0 and depth_b > 0):
-        return np.full(3, np.nan)
+        return nan
     centre = (depth_a * ray_a + depth_b * ray_b) / 2 + R @ EYE_CENTRE_MM
     ray = K_inv @ np.array([*iris, 1.0])
     ray /= np.linalg.norm(ray)
     along = float(ray @ centre)
     disc = along * along - float(centre @ centre) + EYE_RADIUS_MM ** 2
-    # the near side of the sphere; a ray that misses it: its closest point (a gaze across the line of sight)
     surface = (along - math.sqrt(disc) if disc > 0 else along) * ray
     g = surface - centre
     return g / np.linalg.norm(g)
