@@ -155,3 +155,33 @@ def test_a_distance_limit_the_user_set_stays_on_every_source():
     person = PersonObservation(face=_bent_head_eyes_on_camera(), joints=skeleton())
     system.step(Frame(0.0, (640, 480), (person,), 0, face_channel=True, eyes_checked=True))
     assert system.intent.config.gaze.eye_max_distance_m == 0.5 and system.intent.config.fusion.missing == "zero"
+
+
+@pytest.mark.parametrize("hold_s, engaged_by_s", [(0.3, 1.2), (0.0, None)])
+def test_a_face_that_drops_out_every_other_frame_is_held(hold_s, engaged_by_s):
+    # a small face the mesh finds in every other frame: held 0.3 s, the person is engaged after
+    # about the 1 s of evidence; without the hold, half the frames count against intent
+    seen = PersonObservation(face=face(0.0), joints=skeleton())
+    missed = PersonObservation(joints=skeleton())
+    frames = [Frame(i / 30, (640, 480), (seen if i % 2 == 0 else missed,), i, face_channel=True) for i in range(60)]
+    system = InteractionSystem(config=SystemConfig(face_hold_s=hold_s))
+    engaged = [e["t"] for f in frames for e in system.step(f) if e["type"] == "intent_changed" and e["intent"]]
+    if engaged_by_s is None:
+        assert engaged == []
+    else:
+        assert engaged and engaged[0] <= engaged_by_s
+    assert system.people[0].face is None  # the last frame's own observation: no face measured
+
+
+def test_a_held_face_ends_after_face_hold_s():
+    seen = PersonObservation(face=face(0.0), joints=skeleton())
+    missed = PersonObservation(joints=skeleton())
+    system = InteractionSystem(config=SystemConfig())
+    for i in range(45):  # 1.5 s seen: engaged
+        system.step(Frame(i / 30, (640, 480), (seen,), i, face_channel=True))
+    assert system.people[0].engaged
+    scores = []
+    for i in range(45, 60):  # then the face is gone (turned away): held 0.3 s, then no face
+        system.step(Frame(i / 30, (640, 480), (missed,), i, face_channel=True))
+        scores.append(system.people[0].intent.potential_intent)
+    assert scores[:8] == [True] * 8 and not any(scores[10:])  # (frame 9 sits on the 0.3 s edge)

@@ -234,6 +234,9 @@ class SystemConfig:
     vision: VisionConfig = field(default_factory=VisionConfig)
     gate: str = "intent"  # "intent": gestures only while engaged (thesis); "open": always
     person_unseen_s: float = 1.0  # an id retires after this long unseen (s)
+    # a person whose face the front end missed keeps the face it last measured for this long (s;
+    # small or blurred faces drop out for a frame or two); 0: a frame without a face has none
+    face_hold_s: float = 0.3
     max_skeletons: int = 16  # skeletons beyond this many per frame are ignored
     max_people: InitVar[int | None] = None  # deprecated spelling of max_skeletons
 
@@ -248,6 +251,9 @@ class SystemConfig:
             raise ConfigError(f"system.gate must be 'intent' or 'open', got {self.gate!r}")
         if not (isinstance(self.person_unseen_s, (int, float)) and self.person_unseen_s > 0):
             raise ConfigError(f"system.person_unseen_s must be > 0 seconds, got {self.person_unseen_s!r}")
+        h = self.face_hold_s
+        if not (isinstance(h, numbers.Real) and not isinstance(h, bool) and 0 <= h <= 10):
+            raise ConfigError(f"system.face_hold_s must be a number of seconds in [0, 10], got {h!r}")
         if not (isinstance(self.max_skeletons, int) and 1 <= self.max_skeletons <= 256):
             raise ConfigError(f"system.max_skeletons must be an integer in 1..256, got {self.max_skeletons!r}")
         self.intent.validate()
@@ -267,7 +273,7 @@ SECTIONS: dict[str, tuple[str | None, type]] = {
     "system": (None, SystemConfig),
     "vision": ("vision", VisionConfig),
 }
-_SYSTEM_KEYS = ("gate", "person_unseen_s", "max_skeletons")
+_SYSTEM_KEYS = ("gate", "person_unseen_s", "face_hold_s", "max_skeletons")
 # Old spellings: (section, old key) -> new key; read with a DeprecationWarning.
 _RENAMED = {("system", "max_people"): "max_skeletons", ("vision", "max_people"): "max_faces"}
 _INTENT_KEYS = {"mode", "head_pose", "gaze", "posture", "fusion"}

@@ -17,6 +17,9 @@ on: a person without a face scores gaze and head 0, and potential intent
 needs the face's own score (gaze and head) to reach the threshold, so posture
 alone (which cannot see where a person looks) never gives it. Sources without
 a face channel (thesis CSV, OpenPose alone) keep the body-only fallback.
+A face the front end misses for at most ``face_hold_s`` (0.3 s) is held at
+its last measurement: a small or blurred face that drops out every other
+frame would otherwise count against intent half the time.
 Eyes: on a source that gives eye vectors only for eyes it could measure
 (``Frame.eyes_checked``: the camera front end) they are used at any distance
 unless ``gaze.eye_max_distance_m`` was set to other than its default;
@@ -76,6 +79,8 @@ class PersonState:
     intent: IntentResult | None = None
     joints: np.ndarray | None = None
     face: FaceObservation | None = None  # this frame's face (None when not seen)
+    last_face: FaceObservation | None = None  # the face last measured, and when (s)
+    last_face_t: float = -math.inf
     last_gesture: GestureEvent | None = None
 
 
@@ -120,6 +125,17 @@ class InteractionSystem:
         self.pipeline = _core.Pipeline(self.intent.model, self.gestures.classifier, _core.PipelineConfig(
             engagement=self.config.engagement.core(), gate_open=self.config.gate == "open",
             person_unseen_s=self.config.person_unseen_s, max_people=self.config.max_skeletons))
+
+    def _with_held_faces(self, t: float, ids: list[int], people: list[PersonObservation]) -> list[PersonObservation]:
+        """The people as scored: one whose face was missed this frame but measured within
+        ``face_hold_s`` keeps that face (its body is this frame's)."""
+        out = []
+        for pid, obs in zip(ids, people):
+            st = self.people.get(pid)
+            if obs.face is None and st is not None and st.last_face is not None and t - st.last_face_t <= self.config.face_hold_s:
+                obs = PersonObservation(face=st.last_face, joints=obs.joints)
+            out.append(obs)
+        return out
 
     def _adapt_to_source(self, frame: Frame) -> None:
         c = self.config.intent
@@ -191,11 +207,12 @@ class InteractionSystem:
         self.t, self.frames = t, self.frames + 1
         people = _one_per_body([p for p in frame.people if p.joints is not None])[: self.config.max_skeletons]
         ids = self.tracker.update(t, [np.asarray(p.joints, float) for p in people], frame.image)
+        scored = self._with_held_faces(t, ids, people)
         gestures: list[GestureEvent] = []
         events: list[Event] = []
         if self.tracker.retired_at_cut:  # a scene cut retired every id: they leave now, not person_unseen_s later
             events = self._core_events(self.pipeline.leave(t, np.asarray(self.tracker.retired_at_cut, np.int32)), gestures)
-        scores, evs = self.pipeline.step(t, np.asarray(ids, np.int32), observation_arrays(people))
+        scores, evs = self.pipeline.step(t, np.asarray(ids, np.int32), observation_arrays(scored))
         events += self._core_events(evs, gestures)
         results = results_from_arrays(scores, len(people))
         for pid, r, obs in zip(ids, results, people):
@@ -203,6 +220,8 @@ class InteractionSystem:
             if st is None:
                 continue
             st.last_t, st.intent, st.joints, st.face = t, r, obs.joints, obs.face
+            if obs.face is not None:
+                st.last_face, st.last_face_t = obs.face, t
             eng = self.pipeline.engagement(pid)
             if eng is not None:
                 st.engaged, st.state = eng[0], state_from_core(eng[1])
