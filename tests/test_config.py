@@ -162,6 +162,7 @@ def test_run_reads_the_file(tmp_path, capsys):
         ("[vision]\npose_every = true\n", "vision.pose_every"),
         ("[vision]\neye_min_width_px = -2\n", "vision.eye_min_width_px must be a number of pixels"),
         ("[vision]\neye_min_width_px = 'wide'\n", "vision.eye_min_width_px"),
+        ("[vision]\nmirror_mesh = 1\n", "vision.mirror_mesh must be true or false"),
         ("[intent.gaze]\neye_max_distance_m = nan\n", "gaze.eye_max_distance_m"),
         ("[fusion\n", "TOML"),
     ],

@@ -370,6 +370,37 @@ def test_eye_vectors_only_for_eyes_wide_enough_and_they_look_at_the_camera():
         MediaPipeFrontEnd(eye_min_width_px=-1)
 
 
+def test_a_mirrored_face_gives_mirrored_measurements():
+    # the mesh on each face and on its mirror image, averaged: the astronaut and her mirror
+    # image read the same distance and pitch, opposite yaw, and mirrored eye vectors
+    img = _astronaut_bgr()
+    flip = np.diag([-1.0, 1.0, 1.0])  # x -> -x in the camera frame (the principal point is the centre)
+    faces = []
+    for image in (img, np.ascontiguousarray(img[:, ::-1])):
+        with MediaPipeFrontEnd(max_people=1) as fe:
+            faces.append(fe.process(image, 0.0, 0).people[0].face)
+    a, b = faces
+    assert np.allclose(flip @ a.head_position_m, b.head_position_m, atol=1e-3)
+    assert np.allclose(flip @ a.head_rotation @ flip, b.head_rotation, atol=1e-3)
+    assert np.allclose(flip @ a.gaze_left, b.gaze_right, atol=1e-3) and np.allclose(flip @ a.gaze_right, b.gaze_left, atol=1e-3)
+    with MediaPipeFrontEnd(max_people=1, mirror_mesh=False) as fe:  # MediaPipe alone is not symmetric
+        c = fe.process(np.ascontiguousarray(img[:, ::-1]), 0.0, 0).people[0].face
+    assert not np.allclose(flip @ a.head_rotation @ flip, c.head_rotation, atol=1e-3)
+
+
+def test_symmetrized_averages_each_point_with_its_mirror_partner():
+    from hri_intent.vision.front_end import symmetrized
+
+    pts = np.arange(478 * 2, dtype=float).reshape(478, 2)
+    of_mirror = pts + 10.0
+    out = symmetrized(pts, of_mirror)
+    assert np.allclose(out[33], (pts[33] + of_mirror[263]) / 2) and np.allclose(out[263], (pts[263] + of_mirror[33]) / 2)
+    assert np.allclose(out[1], pts[1] + 5) and np.allclose(out[468], (pts[468] + of_mirror[473]) / 2)
+    assert np.array_equal(out[10], pts[10])  # a point not used is the face's own
+    no_iris = symmetrized(pts[:468], of_mirror[:468])
+    assert no_iris.shape == (468, 2) and np.allclose(no_iris[33], (pts[33] + of_mirror[263]) / 2)
+
+
 def test_head_joints_of_a_mesh_without_iris_put_the_eyes_between_their_corners():
     from hri_intent.vision.front_end import head_joints_from_mesh
 

@@ -196,6 +196,9 @@ class VisionConfig:
     # eye vectors only for open eyes at least this wide (corner to corner, px; about
     # 2 m from a 640-px-wide 60-degree camera); smaller eyes: the head's direction
     eye_min_width_px: float = 8.0
+    # the face mesh also on each face's mirror image, the two averaged (MediaPipe's mesh is not
+    # mirror-symmetric: a mirrored face reads up to 7 degrees off in head yaw); one more mesh per face
+    mirror_mesh: bool = True
 
     def validate(self) -> VisionConfig:
         if not (isinstance(self.max_faces, int) and 1 <= self.max_faces <= 16):
@@ -211,6 +214,8 @@ class VisionConfig:
         if not (isinstance(self.body_every, int) and not isinstance(self.body_every, bool) and 0 <= self.body_every <= 300):
             raise ConfigError(f"vision.body_every must be an integer in 0..300 frames (0: no body detector), "
                               f"got {self.body_every!r}")
+        if not isinstance(self.mirror_mesh, bool):
+            raise ConfigError(f"vision.mirror_mesh must be true or false, got {self.mirror_mesh!r}")
         w = self.eye_min_width_px
         if not (isinstance(w, numbers.Real) and not isinstance(w, bool) and 0 <= w < 1000):
             raise ConfigError(f"vision.eye_min_width_px must be a number of pixels in [0, 1000), got {w!r}")
@@ -220,7 +225,8 @@ class VisionConfig:
         """The keywords of the MediaPipe front end (vision.MediaPipeFrontEnd) and of the sources that open it."""
         return {"max_people": self.max_faces, "camera_calib": self.camera_calib, "fov_deg": self.fov_deg,
                 "workers": self.workers, "refine_landmarks": self.refine_landmarks, "pose_every": self.pose_every,
-                "body_every": self.body_every, "eye_min_width_px": self.eye_min_width_px}
+                "body_every": self.body_every, "eye_min_width_px": self.eye_min_width_px,
+                "mirror_mesh": self.mirror_mesh}
 
 
 @dataclass(frozen=True)

@@ -13,6 +13,8 @@ without a body is a person with a face (BODY_25 head joints from the mesh), a
 body without a face is a person without one. Then, per person:
 
 * body: the 33 pose landmarks mapped to BODY_25 in pixels (``to_body25``);
+* the mesh points used below are averaged with those of the same face's
+  mirror image (``mirror_mesh``, one more mesh per face: ``symmetrized``);
 * head pose: ``solvePnP`` of eight face-mesh points against a generic 3D
   face (``FACE_MODEL_MM``), giving R, t in the camera frame (x right, y down,
   z forward; OpenFace's convention: a frontal head has R = I);
@@ -103,7 +105,7 @@ class MediaPipeFrontEnd:
 
     def __init__(self, max_people: int = 2, camera_calib: str | Path | None = None, fov_deg: float = 60.0,
                  min_visibility: float = 0.5, workers: int = 1, refine_landmarks: bool = True, pose_every: int = 1,
-                 body_every: int = 10, body_detector=None, eye_min_width_px: float = 8.0):
+                 body_every: int = 10, body_detector=None, eye_min_width_px: float = 8.0, mirror_mesh: bool = True):
         mp = _mediapipe()
         if not (1 <= max_people <= 8):
             raise ValueError("max_people must be in 1..8")
@@ -125,6 +127,8 @@ class MediaPipeFrontEnd:
         self.K_file = load_camera_calib(camera_calib) if camera_calib is not None else None
         self._mp = mp
         self._meshes = [self._new_mesh()]  # one face mesh per person slot
+        self.mirror_mesh = bool(mirror_mesh)
+        self._mirror_meshes = [self._new_mesh()] if self.mirror_mesh else []  # and one for its mirror image
         self._poses = [self._new_pose()]
         self._static_mesh = None  # the face mesh on head crops of bodies without a face (made when first needed)
         # several people: the full-range face detector (faces up to ~5 m, any
@@ -157,6 +161,8 @@ class MediaPipeFrontEnd:
     def _slot(self, k: int) -> None:
         while len(self._meshes) <= k:
             self._meshes.append(self._new_mesh())
+        while self.mirror_mesh and len(self._mirror_meshes) <= k:
+            self._mirror_meshes.append(self._new_mesh())
         while len(self._poses) <= k:
             self._poses.append(self._new_pose())
 
@@ -169,7 +175,7 @@ class MediaPipeFrontEnd:
         for pool in (self._pool, self._body_pool):
             if pool is not None:
                 pool.shutdown(wait=True)
-        for m in (*self._meshes, *self._poses, *self._body_poses, *([self._detector] if self._detector else []),
+        for m in (*self._meshes, *self._mirror_meshes, *self._poses, *self._body_poses, *([self._detector] if self._detector else []),
                   *([self._static_mesh] if self._static_mesh else [])):
             m.close()
 
@@ -213,10 +219,11 @@ class MediaPipeFrontEnd:
         h, w = rgb.shape[:2]
         if h < 8 or w < 8:
             return None
-        r = self._meshes[k].process(rgb)
-        if not r.multi_face_landmarks:
-            return None
-        return np.array([(p.x * w + x0, p.y * h + y0) for p in r.multi_face_landmarks[0].landmark])
+        pts = _landmarks(self._meshes[k].process(rgb), w, h, x0, y0)
+        if pts is None or not self.mirror_mesh:
+            return pts
+        seen = _landmarks(self._mirror_meshes[k].process(np.ascontiguousarray(rgb[:, ::-1])), w, h, x0, y0, mirrored=True)
+        return pts if seen is None else symmetrized(pts, seen)
 
     def _head_mesh(self, rgb: np.ndarray, body: np.ndarray) -> np.ndarray | None:
         """The face mesh (static mode) on a square around a body's head joints,
@@ -244,11 +251,12 @@ class MediaPipeFrontEnd:
             self._static_mesh = self._mp.solutions.face_mesh.FaceMesh(static_image_mode=True, max_num_faces=1,
                                                                       refine_landmarks=self.refine_landmarks,
                                                                       min_detection_confidence=0.5)
-        r = self._static_mesh.process(np.ascontiguousarray(crop))
-        if not r.multi_face_landmarks:
-            return None
         cw, ch = x1 - x0, y1 - y0  # landmarks are relative to the crop, whatever its scale
-        return np.array([(p.x * cw + x0, p.y * ch + y0) for p in r.multi_face_landmarks[0].landmark])
+        pts = _landmarks(self._static_mesh.process(np.ascontiguousarray(crop)), cw, ch, x0, y0)
+        if pts is None or not self.mirror_mesh:
+            return pts
+        seen = _landmarks(self._static_mesh.process(np.ascontiguousarray(crop[:, ::-1])), cw, ch, x0, y0, mirrored=True)
+        return pts if seen is None else symmetrized(pts, seen)
 
     def _face_obs(self, pts: np.ndarray, K: np.ndarray) -> FaceObservation | None:
         try:
@@ -368,6 +376,32 @@ def _same_slots(before: list | None, now: list | None) -> bool:
 _HEAD_JOINTS_OF_MESH = {0: 1, 15: 468, 16: 473, 17: 234, 18: 454}
 _EYE_CORNERS_OF_MESH = {15: (33, 133), 16: (362, 263)}
 _IRIS_IDS_FROM = 468  # points 468..477 exist only with refine_landmarks
+
+
+# Mesh points used for the head pose, the eyes and the head joints, with their mirror partners
+# (the subject's right and left): nose tip, chin, eye corners, mouth corners, lids, iris centres, ears.
+_MIRROR_PAIRS = ((1, 1), (152, 152), (33, 263), (133, 362), (61, 291), (159, 386), (145, 374), (468, 473), (234, 454))
+
+
+def _landmarks(result, w: int, h: int, x0: int, y0: int, mirrored: bool = False) -> np.ndarray | None:
+    """The first face's mesh points in frame px, from a mesh run on a (w, h) crop at (x0, y0);
+    ``mirrored``: the crop was mirrored left-right, the points are put back where they are in the frame."""
+    if not result.multi_face_landmarks:
+        return None
+    lm = result.multi_face_landmarks[0].landmark
+    return np.array([((1.0 - p.x if mirrored else p.x) * w + x0, p.y * h + y0) for p in lm])
+
+
+def symmetrized(pts: np.ndarray, of_mirror: np.ndarray) -> np.ndarray:
+    """The mesh points of a face averaged, at the points used (``_MIRROR_PAIRS``), with those of its
+    mirror image (``of_mirror``: already put back in the frame, so its right eye is the face's left).
+    MediaPipe's mesh is not mirror-symmetric (a mirrored face reads up to 7 degrees off in head yaw,
+    6 in the eyes); the average is, so a mirrored scene gives mirrored measurements."""
+    out = pts.copy()
+    for a, b in _MIRROR_PAIRS:
+        if max(a, b) < min(len(pts), len(of_mirror)):  # no iris points without refine_landmarks
+            out[a], out[b] = (pts[a] + of_mirror[b]) / 2, (pts[b] + of_mirror[a]) / 2
+    return out
 
 
 def head_joints_from_mesh(pts: np.ndarray) -> np.ndarray:
