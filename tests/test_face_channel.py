@@ -184,4 +184,4 @@ def test_a_held_face_ends_after_face_hold_s():
     for i in range(45, 60):  # then the face is gone (turned away): held 0.3 s, then no face
         system.step(Frame(i / 30, (640, 480), (missed,), i, face_channel=True))
         scores.append(system.people[0].intent.potential_intent)
-    assert scores[:8] == [True] * 8 and not any(scores[10:])  # (frame 9 sits on the 0.3 s edge)
+    assert scores[:8] == [True] * 8 and not any(scores[9:])  # frame 9 is 0.3 s + 1e-16 after: past the hold

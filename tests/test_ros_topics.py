@@ -152,6 +152,13 @@ def test_a_face_becomes_its_tf_frame_and_tracked_face():
     pi = out["/hri_intent/potential_intent"].fields
     assert pi["person_id"] == "p3" and pi["fused"] == 0.75 and pi["potential_intent"] is True
     assert (pi["gaze_measured"], pi["head_measured"], pi["posture_measured"]) == (True, True, False)
+    # a frame whose face was missed but held (system.face_hold_s): scored from it, not measured now
+    held = PersonState(3, 0.0, 2.5, engaged=True, state=EngagementState.ENGAGED, intent=r, joints=j, face=None,
+                       last_face=face, last_face_t=2.4)
+    out = {m.topic: m for m in topics.frame_messages(100_500_000_000, F, {3: held}, "cam")}
+    pi = out["/hri_intent/potential_intent"].fields
+    assert pi["fused"] == 0.75 and (pi["gaze_measured"], pi["head_measured"]) == (False, False)
+    assert out["/humans/faces/tracked"].fields["ids"] == [] and "/tf" not in out
 
 
 class Collect:

@@ -388,6 +388,27 @@ def test_a_mirrored_face_gives_mirrored_measurements():
     assert not np.allclose(flip @ a.head_rotation @ flip, c.head_rotation, atol=1e-3)
 
 
+def test_a_mirror_mesh_on_another_face_is_not_averaged_in():
+    # two faces in view: each mesh looks for one, so the mirror's may take the other one;
+    # then the face's own points are kept (never a face made up between the two)
+    from hri_intent.vision.front_end import _same_face
+
+    face = np.zeros((478, 2))
+    face[:, 0] = np.linspace(300, 360, 478)  # a face 60 px wide
+    face[1] = (330, 200)
+    assert _same_face(face, face + [5.0, 2.0]) and not _same_face(face, face + [150.0, 0.0])
+    assert not _same_face(face, None)
+    head = _astronaut_bgr()[0:260, 100:330]  # her head, 230 px wide
+    other = cv2.resize(head, None, fx=0.9, fy=0.9)[:, ::-1]  # a second, smaller head, mirrored
+    canvas = np.full((280, 520, 3), 128, np.uint8)
+    canvas[10:270, 10:240], canvas[10:244, 270:477] = head, other
+    K = camera_matrix((520, 280), 60.0)
+    with MediaPipeFrontEnd(max_people=1) as fe:
+        face = next(p.face for p in fe.process(canvas, 0.0, 0).people if p.face is not None)
+    u = (K @ face.head_position_m)[0] / face.head_position_m[2]
+    assert 60 < u < 200 or 310 < u < 440  # on one of the two heads (between them at about 255 without the check)
+
+
 def test_symmetrized_averages_each_point_with_its_mirror_partner():
     from hri_intent.vision.front_end import symmetrized
 

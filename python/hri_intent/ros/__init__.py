@@ -47,8 +47,7 @@ def is_source(spec: str) -> bool:
 
 def open_source(spec: str, stats: Any = None, **vision_options) -> Iterable[Any]:
     """Frames from a ROS image topic or an MCAP bag's image topic, through the
-    MediaPipe front end (``vision_options``: max_people, camera_calib, fov_deg, workers,
-    refine_landmarks, pose_every, body_every)."""
+    MediaPipe front end (``vision_options``: VisionConfig.front_end_options's keywords)."""
     from .images import make_front_end
 
     def front_end():

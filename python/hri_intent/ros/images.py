@@ -63,7 +63,7 @@ def camera_matrix_from_info(K: Sequence[float]) -> np.ndarray | None:
 def make_front_end(max_people: int = 2, camera_calib: Any = None, fov_deg: float = 60.0, workers: int = 1,
                    **options: Any) -> Any:
     """The MediaPipe front end the other sources use (needs the vision extra; ``options``:
-    refine_landmarks, pose_every, body_every)."""
+    VisionConfig.front_end_options's other keywords)."""
     from .. import vision
 
     return vision.MediaPipeFrontEnd(max_people=max_people, camera_calib=camera_calib, fov_deg=fov_deg, workers=workers,

@@ -152,10 +152,12 @@ def frame_messages(t_ns: int, frame: Any, people: Mapping[int, Any], camera_fram
         r = st.intent
         if r is None:
             continue
+        face_now = st.face is not None  # a face held from an earlier frame (system.face_hold_s) scores, unmeasured now
         out.append(Message(INTENT_TOPIC, "hri_intent/PotentialIntent", {
             "header": hdr, "person_id": person_id(pid), "gaze": r.gaze, "head": r.head, "posture": r.posture,
-            "fused": r.fused, "potential_intent": bool(r.potential_intent), "gaze_measured": "gaze" in r.measured,
-            "head_measured": "head" in r.measured, "posture_measured": "posture" in r.measured,
+            "fused": r.fused, "potential_intent": bool(r.potential_intent),
+            "gaze_measured": "gaze" in r.measured and face_now, "head_measured": "head" in r.measured and face_now,
+            "posture_measured": "posture" in r.measured,
             "gaze_distance_m": r.gaze_distance_m}))
     return out
 

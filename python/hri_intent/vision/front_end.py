@@ -7,7 +7,8 @@ Per frame: the face mesh with iris (``refine_landmarks=True``) finds up to
 body, on the whole frame for one person or on a crop around each face found
 by the face detector for several (the legacy pose model is single-person).
 Face mesh and pose of one frame run side by side on ``workers`` threads; each
-graph sees every frame in order, so results do not depend on ``workers``.
+graph sees its frames in order (a mirror mesh right after its slot's mesh),
+so results do not depend on ``workers``.
 A face goes with a body only when it lies in that body's head region; a face
 without a body is a person with a face (BODY_25 head joints from the mesh), a
 body without a face is a person without one. Then, per person:
@@ -223,7 +224,7 @@ class MediaPipeFrontEnd:
         if pts is None or not self.mirror_mesh:
             return pts
         seen = _landmarks(self._mirror_meshes[k].process(np.ascontiguousarray(rgb[:, ::-1])), w, h, x0, y0, mirrored=True)
-        return pts if seen is None else symmetrized(pts, seen)
+        return symmetrized(pts, seen) if _same_face(pts, seen) else pts
 
     def _head_mesh(self, rgb: np.ndarray, body: np.ndarray) -> np.ndarray | None:
         """The face mesh (static mode) on a square around a body's head joints,
@@ -256,7 +257,7 @@ class MediaPipeFrontEnd:
         if pts is None or not self.mirror_mesh:
             return pts
         seen = _landmarks(self._static_mesh.process(np.ascontiguousarray(crop[:, ::-1])), cw, ch, x0, y0, mirrored=True)
-        return pts if seen is None else symmetrized(pts, seen)
+        return symmetrized(pts, seen) if _same_face(pts, seen) else pts
 
     def _face_obs(self, pts: np.ndarray, K: np.ndarray) -> FaceObservation | None:
         try:
@@ -392,11 +393,20 @@ def _landmarks(result, w: int, h: int, x0: int, y0: int, mirrored: bool = False)
     return np.array([((1.0 - p.x if mirrored else p.x) * w + x0, p.y * h + y0) for p in lm])
 
 
+def _same_face(pts: np.ndarray, of_mirror: np.ndarray | None) -> bool:
+    """Did the mesh on the mirror image find the same face? (Each mesh looks for one face: with two
+    in view the mirror's may take the other.) Their noses within a fifth of the face's width."""
+    if of_mirror is None:
+        return False
+    return float(np.linalg.norm(pts[1] - of_mirror[1])) < 0.2 * float(np.ptp(pts[:468, 0]))
+
+
 def symmetrized(pts: np.ndarray, of_mirror: np.ndarray) -> np.ndarray:
     """The mesh points of a face averaged, at the points used (``_MIRROR_PAIRS``), with those of its
     mirror image (``of_mirror``: already put back in the frame, so its right eye is the face's left).
     MediaPipe's mesh is not mirror-symmetric (a mirrored face reads up to 7 degrees off in head yaw,
-    6 in the eyes); the average is, so a mirrored scene gives mirrored measurements."""
+    6 in the eyes); the average is, so a mirrored scene gives mirrored measurements. The other
+    points stay the face's own (nothing reads them but the mesh's extent)."""
     out = pts.copy()
     for a, b in _MIRROR_PAIRS:
         if max(a, b) < min(len(pts), len(of_mirror)):  # no iris points without refine_landmarks
@@ -456,6 +466,6 @@ def pair_faces_and_bodies(meshes: list, bodies: list, face_obs) -> list[PersonOb
 
 
 def _front_end(max_people: int = 2, camera_calib=None, fov_deg: float = 60.0, workers: int = 1, **options):
-    """The front end the sources open (``options``: refine_landmarks, pose_every, body_every)."""
+    """The front end the sources open (``options``: VisionConfig.front_end_options's other keywords)."""
     return MediaPipeFrontEnd(max_people=max_people, camera_calib=camera_calib, fov_deg=fov_deg, workers=workers,
                              **options)
