@@ -75,3 +75,15 @@ def test_evaluate_footage_on_the_astronaut(footage, tmp_path, capsys):
     # the cut: whatever is found after it gets a new id, and nobody is engaged there
     after = {e["person"] for e in clip["events"] if e["type"] == "person_appeared" and e["frame"] >= 30}
     assert 0 not in after and clip["unlisted_engagements"] == 0
+
+
+def test_evaluate_footage_mirrored_gives_the_same_summary(footage, tmp_path, capsys):
+    # the footage seen mirrored left-right, its ground truth mirrored with it
+    (item, _) = load_manifest(footage / "manifest.json")
+    flipped = item.mirrored(512)
+    assert flipped.persons[0].boxes == ((12.0, 0.0, 452.0, 512.0),) and flipped.source == item.source
+    out = tmp_path / "m.json"
+    assert main(["evaluate-footage", str(footage / "manifest.json"), "--mirror", "--json", str(out)]) == 0
+    assert "intent recall 2/2" in capsys.readouterr().out
+    r = json.loads(out.read_text())
+    assert r["summary"]["precision"] == 1.0 and all(p["on_time"] for it in r["items"] for p in it["persons"])

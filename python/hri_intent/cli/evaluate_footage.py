@@ -13,10 +13,11 @@ from .run import _DeprecatedAlias, add_light_arguments
 
 
 def _cmd(args: argparse.Namespace) -> int:
-    from ..live.footage_eval import evaluate_manifest, format_table
+    from ..live.footage_eval import MirroredFrontEnd, evaluate_manifest, format_table
     from ..live.robot import RecordingRobot
     from ..live.system import InteractionSystem
-    from ..vision.sources import still_frames, video_fps, video_frames
+    from ..vision.front_end import MediaPipeFrontEnd
+    from ..vision.sources import frame_width, still_frames, video_fps, video_frames
 
     intent_cfg = load_config(args.config) if args.config else IntentConfig.for_mode(args.mode)
     cfg = SystemConfig(intent=intent_cfg, engagement=EngagementConfig(args.engage_after, args.disengage_after))
@@ -30,12 +31,20 @@ def _cmd(args: argparse.Namespace) -> int:
         return InteractionSystem(args.model, cfg, RecordingRobot())
 
     def frames_of(item):  # a fresh front end per item (no tracking state carried over), closed at its end
-        if item.still:
-            return still_frames(item.source, item.still_s, item.still_fps, **vision), item.still_fps
-        return video_frames(item.source, **vision), video_fps(item.source)
+        def frames():
+            fe = MediaPipeFrontEnd(**vision)
+            seen = MirroredFrontEnd(fe) if args.mirror else fe
+            try:
+                yield from (still_frames(item.source, item.still_s, item.still_fps, front_end=seen) if item.still
+                            else video_frames(item.source, front_end=seen))
+            finally:
+                fe.close()
+
+        return frames(), item.still_fps if item.still else video_fps(item.source)
 
     results, summary = evaluate_manifest(args.manifest, make_system, frames_of, min_facing_s=args.min_facing,
-                                         within_s=args.within)
+                                         within_s=args.within,
+                                         mirror_width=(lambda item: frame_width(item.source)) if args.mirror else None)
     print(format_table(results, summary))
     if args.json:
         clean = {k: (None if isinstance(v, float) and math.isnan(v) else v) for k, v in summary.items()}
@@ -56,6 +65,8 @@ def add_parser(sub: argparse._SubParsersAction) -> dict[str, argparse.ArgumentPa
     p.add_argument("--camera-calib", type=Path, help="camera intrinsics: OpenCV YAML/JSON with camera_matrix")
     p.add_argument("--fov-deg", type=float, default=60.0, help="assumed horizontal field of view without --camera-calib")
     add_light_arguments(p, VisionConfig())
+    p.add_argument("--mirror", action="store_true",
+                   help="see the footage mirrored left-right (its ground truth mirrored too): a robustness check")
     p.add_argument("--engage-after", type=float, default=1.0, help="seconds of potential intent before a person is engaged")
     p.add_argument("--disengage-after", type=float, default=1.5, help="seconds without it before a person disengages")
     p.add_argument("--min-facing", type=float, default=1.0, help="a person facing the camera this long (s) should be engaged")

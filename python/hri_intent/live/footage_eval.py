@@ -31,6 +31,7 @@ persons (and unlisted tracks) engaged at all.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -40,7 +41,7 @@ import numpy as np
 
 from ..observations import IMAGE_SUFFIXES, VIDEO_SUFFIXES, Frame, RecordingError
 
-__all__ = ["FootagePerson", "FootageItem", "load_manifest", "evaluate_item", "summarise", "format_table"]
+__all__ = ["FootagePerson", "FootageItem", "MirroredFrontEnd", "load_manifest", "evaluate_item", "summarise", "format_table"]
 
 
 @dataclass(frozen=True)
@@ -74,6 +75,27 @@ class FootageItem:
     still: bool
     still_s: float = 3.0
     still_fps: float = 30.0
+
+    def mirrored(self, width_px: int) -> FootageItem:
+        """The ground truth of the footage mirrored left-right (frames ``width_px`` wide)."""
+        flip = tuple(FootagePerson(p.name, p.key_frames, tuple((width_px - x1, y0, width_px - x0, y1)
+                                                                for x0, y0, x1, y1 in p.boxes), p.facing)
+                     for p in self.persons)
+        return dataclasses.replace(self, persons=flip)
+
+
+class MirroredFrontEnd:
+    """A front end that sees every image mirrored left-right (a robustness check: a mirrored scene should
+    give the mirrored result); closes the front end it wraps."""
+
+    def __init__(self, front_end: Any):
+        self.front_end = front_end
+
+    def process(self, image_bgr: np.ndarray, t_s: float, index: int = 0) -> Frame:
+        return self.front_end.process(np.ascontiguousarray(image_bgr[:, ::-1]), t_s, index)
+
+    def close(self) -> None:
+        self.front_end.close()
 
 
 def _box(v: Any, where: str) -> tuple[float, float, float, float]:
@@ -259,12 +281,16 @@ def format_table(results: list[dict[str, Any]], summary: dict[str, Any]) -> str:
 
 
 def evaluate_manifest(path: str | Path, make_system: Callable[[], Any], frames_of: Callable[[FootageItem], tuple[Iterable[Frame], float]],
+                      mirror_width: Callable[[FootageItem], int] | None = None,
                       **rules) -> tuple[list[dict[str, Any]], dict[str, Any]]:
-    """Every item of a manifest through a fresh system; ``frames_of(item)`` gives (frames, fps)."""
+    """Every item of a manifest through a fresh system; ``frames_of(item)`` gives (frames, fps).
+    ``mirror_width(item)``: the footage is seen mirrored (frames_of mirrors the images), so its ground
+    truth is mirrored too, about that width (px)."""
     results = []
     for item in load_manifest(path):
         if not item.source.is_file():
             raise RecordingError(f"footage not found: {item.source}")
         frames, fps = frames_of(item)
-        results.append(evaluate_item(item, run_item(item, make_system(), frames, fps), **rules))
+        truth = item.mirrored(mirror_width(item)) if mirror_width is not None else item
+        results.append(evaluate_item(truth, run_item(truth, make_system(), frames, fps), **rules))
     return results, summarise(results)

@@ -105,6 +105,23 @@ def video_fps(path: str | Path, default: float = 30.0) -> float:
     return fps if 0 < fps < 1000 else default
 
 
+def frame_width(path: str | Path) -> int:
+    """The width (px) of a video's frames or of an image."""
+    import cv2
+
+    if Path(path).suffix.lower() in IMAGE_SUFFIXES:
+        img = cv2.imread(str(path))
+        if img is None:
+            raise RecordingError(f"{path}: not a readable image")
+        return int(img.shape[1])
+    cap = cv2.VideoCapture(str(path))
+    w = int(cap.get(cv2.CAP_PROP_FRAME_WIDTH)) if cap.isOpened() else 0
+    cap.release()
+    if w <= 0:
+        raise RecordingError(f"{path}: OpenCV cannot open this video")
+    return w
+
+
 def image_folder_frames(folder: str | Path, fps: float = 30.0, stats: SourceStats | None = None,
                         front_end=None, **options) -> Iterator[Frame]:
     """The images of a folder in name order, ``1 / fps`` seconds apart; unreadable ones skipped and counted."""
