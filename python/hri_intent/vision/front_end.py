@@ -220,11 +220,7 @@ class MediaPipeFrontEnd:
         h, w = rgb.shape[:2]
         if h < 8 or w < 8:
             return None
-        pts = _landmarks(self._meshes[k].process(rgb), w, h, x0, y0)
-        if pts is None or not self.mirror_mesh:
-            return pts
-        seen = _landmarks(self._mirror_meshes[k].process(np.ascontiguousarray(rgb[:, ::-1])), w, h, x0, y0, mirrored=True)
-        return symmetrized(pts, seen) if _same_face(pts, seen) else pts
+        return self._mesh_points(self._meshes[k], self._mirror_meshes[k] if self.mirror_mesh else None, rgb, w, h, x0, y0)
 
     def _head_mesh(self, rgb: np.ndarray, body: np.ndarray) -> np.ndarray | None:
         """The face mesh (static mode) on a square around a body's head joints,
@@ -252,11 +248,18 @@ class MediaPipeFrontEnd:
             self._static_mesh = self._mp.solutions.face_mesh.FaceMesh(static_image_mode=True, max_num_faces=1,
                                                                       refine_landmarks=self.refine_landmarks,
                                                                       min_detection_confidence=0.5)
-        cw, ch = x1 - x0, y1 - y0  # landmarks are relative to the crop, whatever its scale
-        pts = _landmarks(self._static_mesh.process(np.ascontiguousarray(crop)), cw, ch, x0, y0)
-        if pts is None or not self.mirror_mesh:
+        # landmarks are relative to the crop, whatever its scale; static mode: one graph serves the mirror too
+        return self._mesh_points(self._static_mesh, self._static_mesh if self.mirror_mesh else None,
+                                 np.ascontiguousarray(crop), x1 - x0, y1 - y0, x0, y0)
+
+    @staticmethod
+    def _mesh_points(graph, mirror_graph, image: np.ndarray, w: int, h: int, x0: int, y0: int) -> np.ndarray | None:
+        """The face mesh's points (frame px) on an image that shows the frame's (w, h) region at (x0, y0);
+        with ``mirror_graph``, averaged with those of the image mirrored when it finds the same face."""
+        pts = _landmarks(graph.process(image), w, h, x0, y0)
+        if pts is None or mirror_graph is None:
             return pts
-        seen = _landmarks(self._static_mesh.process(np.ascontiguousarray(crop[:, ::-1])), cw, ch, x0, y0, mirrored=True)
+        seen = _landmarks(mirror_graph.process(np.ascontiguousarray(image[:, ::-1])), w, h, x0, y0, mirrored=True)
         return symmetrized(pts, seen) if _same_face(pts, seen) else pts
 
     def _face_obs(self, pts: np.ndarray, K: np.ndarray) -> FaceObservation | None:
