@@ -33,10 +33,11 @@ def _cmd(args: argparse.Namespace) -> int:
     def frames_of(item):  # a fresh front end per item (no tracking state carried over), closed at its end
         def frames():
             fe = MediaPipeFrontEnd(**vision)
-            seen = MirroredFrontEnd(fe) if args.mirror else fe
+            if args.mirror:
+                fe = MirroredFrontEnd(fe)  # closes the one it wraps
             try:
-                yield from (still_frames(item.source, item.still_s, item.still_fps, front_end=seen) if item.still
-                            else video_frames(item.source, front_end=seen))
+                yield from (still_frames(item.source, item.still_s, item.still_fps, front_end=fe) if item.still
+                            else video_frames(item.source, front_end=fe))
             finally:
                 fe.close()
 
