@@ -22,6 +22,7 @@ else:
     pytest.importorskip("mediapipe")
 
 from hri_intent import _core  # noqa: E402
+from hri_intent.config import SystemConfig, VisionConfig  # noqa: E402
 from hri_intent.live.robot import RecordingRobot  # noqa: E402
 from hri_intent.live.system import InteractionSystem  # noqa: E402
 from hri_intent.vision import (  # noqa: E402
@@ -485,11 +486,50 @@ def test_the_lighter_settings_do_not_depend_on_workers():
     assert np.array_equal(runs[0][0], runs[1][0]) and np.array_equal(runs[0][1], runs[1][1])
 
 
+def _small_astronaut(height_px: int, contrast: float = 1.0):
+    """The astronaut's head and shoulders ``height_px`` tall at the foot of a grey 640x480 frame."""
+    img = cv2.resize(_astronaut_bgr(), (height_px, height_px), interpolation=cv2.INTER_AREA).astype(float)
+    frame = np.full((480, 640, 3), 128, np.uint8)
+    frame[480 - height_px:, 100:100 + height_px] = np.clip(128 + contrast * (img - 128), 0, 255).astype(np.uint8)
+    return frame
+
+
+@pytest.mark.parametrize("height_px,contrast", [(80, 1.0), (120, 0.3)])
+def test_a_small_or_dim_person_is_found_at_the_default_pose_confidence(height_px, contrast):
+    # MediaPipe's own default (0.5) loses her; the front end's 0.3 finds her body
+    img = _small_astronaut(height_px, contrast)
+    for conf, found in ((0.3, True), (0.5, False)):
+        with MediaPipeFrontEnd(max_people=1, pose_min_confidence=conf) as fe:
+            bodies = [p.joints for p in fe.process(img, 0.0, 0).people if p.joints is not None]
+        assert bool(bodies) is found, conf
+    assert VisionConfig().pose_min_confidence == 0.3
+
+
+def test_a_skeleton_on_no_person_gives_no_intent_and_no_gesture():
+    # the pose model at 0.3 puts a skeleton on scikit-image's logo (a snake): without a
+    # face it never gets potential intent, and a still makes no gesture even with the gate open
+    from skimage import data
+
+    logo = np.ascontiguousarray(cv2.cvtColor(data.logo()[..., :3], cv2.COLOR_RGB2BGR))
+    with MediaPipeFrontEnd(max_people=1) as fe:
+        frames = [fe.process(logo, i / 30, i) for i in range(90)]
+    assert sum(p.joints is not None for f in frames for p in f.people) > 60  # the phantom skeleton
+    assert all(p.face is None for f in frames for p in f.people)
+    for gate in ("intent", "open"):  # (the open gate lets every person gesture: its intent_changed says "gate_open")
+        s = InteractionSystem(robot=RecordingRobot(), config=SystemConfig(gate=gate))
+        events = [e for f in frames for e in s.step(f)]
+        assert not [e for e in events if e["type"] == "gesture"], gate
+        assert not [e for e in events if e["type"] == "intent_changed" and e["state"] != "gate_open"], gate
+
+
 def test_front_end_rejects_bad_light_settings():
     with pytest.raises(ValueError, match="pose_every"):
         MediaPipeFrontEnd(pose_every=5)
     with pytest.raises(ValueError, match="pose_every"):
         MediaPipeFrontEnd(pose_every=0)
+    for bad in (0, 1, 1.5, True, "0.3"):
+        with pytest.raises(ValueError, match="pose_min_confidence"):
+            MediaPipeFrontEnd(pose_min_confidence=bad)
 
 
 def test_ros_sources_make_the_front_end_with_every_vision_option():

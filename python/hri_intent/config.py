@@ -199,6 +199,9 @@ class VisionConfig:
     # the face mesh also on each face's mirror image, the two averaged (MediaPipe's mesh is not
     # mirror-symmetric: a mirrored face reads up to 7 degrees off in head yaw); one more mesh per face
     mirror_mesh: bool = True
+    # MediaPipe's pose detector keeps a person from this detection score on (0..1); its own
+    # default 0.5 misses small or dim people that 0.3 finds (README, real footage)
+    pose_min_confidence: float = 0.3
 
     def validate(self) -> VisionConfig:
         if not (isinstance(self.max_faces, int) and 1 <= self.max_faces <= 16):
@@ -216,6 +219,9 @@ class VisionConfig:
                               f"got {self.body_every!r}")
         if not isinstance(self.mirror_mesh, bool):
             raise ConfigError(f"vision.mirror_mesh must be true or false, got {self.mirror_mesh!r}")
+        c = self.pose_min_confidence
+        if not (isinstance(c, numbers.Real) and not isinstance(c, bool) and 0 < c < 1):
+            raise ConfigError(f"vision.pose_min_confidence must be a number in (0, 1), got {c!r}")
         w = self.eye_min_width_px
         if not (isinstance(w, numbers.Real) and not isinstance(w, bool) and 0 <= w < 1000):
             raise ConfigError(f"vision.eye_min_width_px must be a number of pixels in [0, 1000), got {w!r}")
@@ -226,7 +232,7 @@ class VisionConfig:
         return {"max_people": self.max_faces, "camera_calib": self.camera_calib, "fov_deg": self.fov_deg,
                 "workers": self.workers, "refine_landmarks": self.refine_landmarks, "pose_every": self.pose_every,
                 "body_every": self.body_every, "eye_min_width_px": self.eye_min_width_px,
-                "mirror_mesh": self.mirror_mesh}
+                "mirror_mesh": self.mirror_mesh, "pose_min_confidence": self.pose_min_confidence}
 
 
 @dataclass(frozen=True)

@@ -106,7 +106,8 @@ class MediaPipeFrontEnd:
 
     def __init__(self, max_people: int = 2, camera_calib: str | Path | None = None, fov_deg: float = 60.0,
                  min_visibility: float = 0.5, workers: int = 1, refine_landmarks: bool = True, pose_every: int = 1,
-                 body_every: int = 10, body_detector=None, eye_min_width_px: float = 8.0, mirror_mesh: bool = True):
+                 body_every: int = 10, body_detector=None, eye_min_width_px: float = 8.0, mirror_mesh: bool = True,
+                 pose_min_confidence: float = 0.3):
         mp = _mediapipe()
         if not (1 <= max_people <= 8):
             raise ValueError("max_people must be in 1..8")
@@ -117,7 +118,11 @@ class MediaPipeFrontEnd:
         if not (isinstance(eye_min_width_px, numbers.Real) and not isinstance(eye_min_width_px, bool)
                 and 0 <= eye_min_width_px < 1000):
             raise ValueError(f"eye_min_width_px must be a number of pixels in [0, 1000), got {eye_min_width_px!r}")
+        if not (isinstance(pose_min_confidence, numbers.Real) and not isinstance(pose_min_confidence, bool)
+                and 0 < pose_min_confidence < 1):
+            raise ValueError(f"pose_min_confidence must be a number in (0, 1), got {pose_min_confidence!r}")
         self.refine_landmarks, self.pose_every = bool(refine_landmarks), pose_every
+        self.pose_min_confidence = float(pose_min_confidence)
         self.eye_min_width_px = float(eye_min_width_px)
         self._held_bodies: list | None = None  # per slot, the bodies of the last frame the pose graph ran
         self._held_boxes: list | None = None  # and that frame's face boxes (None: the one-person path)
@@ -153,7 +158,8 @@ class MediaPipeFrontEnd:
         self._n = 0  # frames processed
 
     def _new_pose(self):
-        return self._mp.solutions.pose.Pose(static_image_mode=False, model_complexity=1, min_detection_confidence=0.5)
+        return self._mp.solutions.pose.Pose(static_image_mode=False, model_complexity=1,
+                                         min_detection_confidence=self.pose_min_confidence)
 
     def _new_mesh(self):
         return self._mp.solutions.face_mesh.FaceMesh(static_image_mode=False, max_num_faces=1,
