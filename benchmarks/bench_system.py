@@ -232,12 +232,41 @@ def _live_people(img, n: int) -> list[dict]:
         rows.append({"name": f"live_cpu_{people}_people_no_body_detector", "ours_us": no_bodies, "reference_us": cpu,
                      "ratio": cpu / no_bodies, "reference": f"the same without the body detector (body_every=0); "
                                                             f"reference = with it (every 10th frame)"})
+    rows.extend(_people_detectors(tiled(4, 240), 5 if n < 100 else 20))
     cpu, wall, found, bodies = measure(blurred_face_scene(), 2, body_detector=FixedBoxes())
     rows.append({"name": "live_cpu_face_and_body_only_person", "ours_us": cpu, "reference_us": base, "ratio": cpu / base,
                  "reference": f"CPU time per 640x480 frame, one astronaut found by her face, one (face blurred) by the "
                               f"body detector ({found:.1f} faces, {bodies:.1f} bodies without a face per frame), "
                               f"reference = 1 person; wall {wall / 1e3:.1f} ms ({1e6 / wall:.1f} FPS)"})
     return rows
+
+
+def _people_detectors(scene: np.ndarray, calls: int) -> list[dict]:
+    """CPU time of one run of each people detector on a 640x480 frame (the front end runs them every
+    body_every-th frame): OpenCV's HOG, and the face detector on tiles against it and against one
+    run of the face detector on the whole frame (what every frame with several faces costs)."""
+    import mediapipe as mp
+    from hri_intent.vision.people_detector import FaceTilesDetector, HogPeopleDetector
+
+    def cpu_us(f) -> float:
+        f()
+        c0 = time.process_time()
+        for _ in range(calls):
+            f()
+        return (time.process_time() - c0) / calls * 1e6
+
+    scene = np.ascontiguousarray(scene)
+    rgb = np.ascontiguousarray(scene[..., ::-1])
+    with mp.solutions.face_detection.FaceDetection(model_selection=1, min_detection_confidence=0.5) as graph:
+        hog = cpu_us(lambda: HogPeopleDetector().detect(scene))
+        tiles = cpu_us(lambda: FaceTilesDetector(graph).detect(scene))
+        whole = cpu_us(lambda: graph.process(rgb))
+    return [{"name": "people_detector_hog", "ours_us": hog, "reference_us": None, "ratio": None,
+             "reference": "CPU time of one HOG detection, 640x480 frame, 4 astronauts tiled"},
+            {"name": "people_detector_face_tiles", "ours_us": tiles, "reference_us": hog, "ratio": hog / tiles,
+             "reference": "the face detector on the 2 x 2 tiles of the same frame; reference = HOG"},
+            {"name": "people_detector_face_tiles_vs_whole", "ours_us": tiles, "reference_us": whole,
+             "ratio": whole / tiles, "reference": "the same; reference = the face detector once on the whole frame"}]
 
 
 def run(quick: bool) -> list[dict]:

@@ -165,6 +165,7 @@ def test_run_reads_the_file(tmp_path, capsys):
         ("[vision]\nmirror_mesh = 1\n", "vision.mirror_mesh must be true or false"),
         ("[vision]\npose_min_confidence = 1.0\n", "vision.pose_min_confidence must be a number in \\(0, 1\\)"),
         ("[vision]\npose_min_confidence = true\n", "vision.pose_min_confidence"),
+        ("[vision]\nface_tiles = 'yes'\n", "vision.face_tiles must be true or false"),
         ("[intent.gaze]\neye_max_distance_m = nan\n", "gaze.eye_max_distance_m"),
         ("[fusion\n", "TOML"),
     ],

@@ -13,7 +13,10 @@ cv2 = pytest.importorskip("cv2")
 
 from hri_intent.vision.people_detector import (  # noqa: E402
     BodySlots,
+    FaceTilesDetector,
     HogPeopleDetector,
+    body_box_of_face,
+    face_tiles,
     overlap_of_smaller,
     pose_crop,
     same_person,
@@ -123,6 +126,22 @@ def test_followed_bodies_nearest_first_never_two_on_one_body():
     assert [s.box for s in slots.slots] == [tallest, followed] and [s.graph for s in slots.slots] == [1, 0]
 
 
+def test_bodies_below_faces_only_fill_free_slots():
+    slots = BodySlots(max_bodies=3, every=5)
+    body_a, face_person = (100, 100, 160, 300), (400, 50, 480, 300)
+    below = [((90, 80, 170, 480), 0.9),  # on body_a: skipped
+             ((300, 40, 380, 480), 0.8),  # free: added although taller than body_a
+             ((410, 40, 470, 480), 0.7),  # on the person found through a face: skipped
+             ((500, 60, 560, 480), 0.6), ((580, 60, 630, 480), 0.5)]  # the last finds no free slot
+    slots.add_detections([(body_a, 2.0)], others=[face_person], fill_only=below)
+    assert [s.box for s in slots.slots] == [body_a, below[1][0], below[3][0]] and [s.graph for s in slots.slots] == [0, 1, 2]
+    # once followed they rank by height as every body: a taller body the people detector finds displaces
+    # the shortest (body_a); a body below a face never displaces one
+    tall = (200, 0, 260, 470)
+    slots.add_detections([(tall, 1.0)], others=[], fill_only=[((580, 0, 640, 480), 0.9)])
+    assert [s.box for s in slots.slots] == [tall, below[1][0], below[3][0]]
+
+
 def test_same_person_by_shoulders_or_box_overlap():
     a = body(320)
     assert same_person(a, a + [3.0, 3.0, 0.0], (640, 480))
@@ -207,6 +226,102 @@ def test_the_body_detector_gives_the_same_people_whatever_the_workers(two_astron
             np.testing.assert_array_equal(p.joints, q.joints)
             assert (p.face is None) == (q.face is None)
     assert len(one[-1].people) == 2
+
+
+@pytest.mark.parametrize("size,grid", [((640, 480), (2, 2)), ((1280, 720), (4, 2)), ((480, 640), (2, 2)),
+                                       ((1920, 1080), (5, 3))])
+def test_face_tiles_cover_the_frame_with_overlapping_tiles(size, grid):
+    W, H = size
+    tiles = face_tiles(W, H)
+    assert len(tiles) == grid[0] * grid[1]
+    covered = np.zeros((H, W), int)
+    for x0, y0, x1, y1 in tiles:
+        assert 0 <= x0 < x1 <= W and 0 <= y0 < y1 <= H
+        assert max(x1 - x0, y1 - y0) < 0.75 * max(W, H)  # every tile shows faces larger than the whole frame does
+        covered[y0:y1, x0:x1] += 1
+    assert covered.min() >= 1  # no gap
+    xs = sorted({(x0, x1) for x0, _, x1, _ in tiles})
+    for (a0, a1), (b0, b1) in zip(xs, xs[1:]):
+        assert (a1 - b0) == pytest.approx(0.25 * (a1 - a0), abs=2)  # neighbours share a quarter of a tile
+
+
+def test_body_box_of_a_face_lies_below_it_and_is_clipped():
+    assert body_box_of_face((300, 100, 340, 150), (640, 480)) == (250.0, 75.0, 390.0, 480.0)  # 8 faces: cut at 480
+    assert body_box_of_face((300, 10, 320, 35), (640, 480)) == (275.0, 0.0, 345.0, 210.0)  # cut at the top
+
+
+class _SquareFinder:
+    """A stand-in for MediaPipe's face detector: 'faces' are the white squares wholly inside its image."""
+
+    def __init__(self):
+        self.calls = 0
+
+    def process(self, rgb):
+        from types import SimpleNamespace as NS
+
+        self.calls += 1
+        h, w = rgb.shape[:2]
+        n, labels, stats, _ = cv2.connectedComponentsWithStats((rgb[..., 0] > 200).astype(np.uint8))
+        found = []
+        for x, y, bw, bh, _ in stats[1:]:
+            if x > 0 and y > 0 and x + bw < w and y + bh < h:
+                box = NS(xmin=x / w, ymin=y / h, width=bw / w, height=bh / h)
+                found.append(NS(location_data=NS(relative_bounding_box=box), score=[0.9]))
+        return NS(detections=found)
+
+
+def test_face_tiles_detector_maps_each_face_once_to_its_body_box():
+    img = np.zeros((480, 640, 3), np.uint8)
+    faces = [(60, 40, 100, 90), (300, 200, 330, 236), (500, 120, 540, 170)]  # the middle one in four tiles
+    for x0, y0, x1, y1 in faces:
+        img[y0:y1, x0:x1] = 255
+    graph = _SquareFinder()
+    det = FaceTilesDetector(graph)
+    found = det.faces(img)
+    assert graph.calls == 4
+    assert sorted(tuple(round(v) for v in b) for b, _ in found) == faces
+    bodies = det.detect(img)
+    np.testing.assert_allclose(sorted(b for b, _ in bodies), sorted(body_box_of_face(f, (640, 480)) for f in faces), atol=1e-6)
+    with pytest.raises(ValueError, match="BGR image"):
+        det.faces(np.zeros((0, 0, 3), np.uint8))
+
+
+def three_astronauts():
+    """640x480: skimage's astronaut three times, 260, 200 and 170 px (faces ~35-50 px)."""
+    from skimage import data
+
+    ast = cv2.cvtColor(data.astronaut(), cv2.COLOR_RGB2BGR)
+    img, x = np.full((480, 640, 3), 128, np.uint8), 0
+    for side in (260, 200, 170):
+        img[480 - side:, x:x + side] = cv2.resize(ast, (side, side), interpolation=cv2.INTER_AREA)
+        x += side + 5
+    return img
+
+
+def test_small_faces_are_found_on_tiles_and_engaged():
+    # the whole-frame face detector misses some of the three faces; on tiles all three are
+    # found, followed by their bodies, their faces measured and all three engaged
+    mp = pytest.importorskip("mediapipe")
+    from hri_intent.live.robot import RecordingRobot
+    from hri_intent.live.system import InteractionSystem, SystemConfig
+    from hri_intent.vision.front_end import MediaPipeFrontEnd
+
+    img = three_astronauts()
+    with mp.solutions.face_detection.FaceDetection(model_selection=1, min_detection_confidence=0.5) as g:
+        whole = g.process(np.ascontiguousarray(img[..., ::-1])).detections or []
+        tiled = FaceTilesDetector(g).faces(img)
+    assert len(whole) < 3 and len(tiled) == 3
+    engaged = {}
+    for tiles in (True, False):
+        with MediaPipeFrontEnd(max_people=2, face_tiles=tiles, workers=1) as fe:
+            frames = [fe.process(img, i / 30, i) for i in range(60)]
+        system = InteractionSystem(config=SystemConfig(), robot=RecordingRobot())
+        events = [e for f in frames for e in system.step(f)]
+        engaged[tiles] = [e for e in events if e["type"] == "intent_changed" and e["intent"]]
+        faces = max(sum(p.face is not None for p in f.people) for f in frames[12:])
+        assert faces == 3 if tiles else faces < 3
+    assert len(engaged[True]) == 3 and len({e["person"] for e in engaged[True]}) == 3
+    assert len(engaged[False]) < 3
 
 
 def test_bad_body_options_are_one_line_errors(tmp_path, capsys):

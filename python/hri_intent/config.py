@@ -202,6 +202,9 @@ class VisionConfig:
     # MediaPipe's pose detector keeps a person from this detection score on (0..1); its own
     # default 0.5 misses small or dim people that 0.3 finds (README, real footage)
     pose_min_confidence: float = 0.3
+    # several faces: people found by their faces on tiles of the frame too (the face detector
+    # sees a whole frame at 0.3 of its size, a tile at 0.5), with the body detector's every n-th frame
+    face_tiles: bool = True
 
     def validate(self) -> VisionConfig:
         if not (isinstance(self.max_faces, int) and 1 <= self.max_faces <= 16):
@@ -219,6 +222,8 @@ class VisionConfig:
                               f"got {self.body_every!r}")
         if not isinstance(self.mirror_mesh, bool):
             raise ConfigError(f"vision.mirror_mesh must be true or false, got {self.mirror_mesh!r}")
+        if not isinstance(self.face_tiles, bool):
+            raise ConfigError(f"vision.face_tiles must be true or false, got {self.face_tiles!r}")
         c = self.pose_min_confidence
         if not (isinstance(c, numbers.Real) and not isinstance(c, bool) and 0 < c < 1):
             raise ConfigError(f"vision.pose_min_confidence must be a number in (0, 1), got {c!r}")
@@ -232,7 +237,8 @@ class VisionConfig:
         return {"max_people": self.max_faces, "camera_calib": self.camera_calib, "fov_deg": self.fov_deg,
                 "workers": self.workers, "refine_landmarks": self.refine_landmarks, "pose_every": self.pose_every,
                 "body_every": self.body_every, "eye_min_width_px": self.eye_min_width_px,
-                "mirror_mesh": self.mirror_mesh, "pose_min_confidence": self.pose_min_confidence}
+                "mirror_mesh": self.mirror_mesh, "pose_min_confidence": self.pose_min_confidence,
+                "face_tiles": self.face_tiles}
 
 
 @dataclass(frozen=True)

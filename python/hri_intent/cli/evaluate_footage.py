@@ -25,7 +25,7 @@ def _cmd(args: argparse.Namespace) -> int:
     vision = VisionConfig(max_faces=args.max_faces, workers=args.workers, fov_deg=args.fov_deg,
                           camera_calib=None if args.camera_calib is None else str(args.camera_calib),
                           refine_landmarks=args.refine_landmarks, pose_every=args.pose_every,
-                          body_every=args.body_every).validate().front_end_options()
+                          body_every=args.body_every, face_tiles=args.face_tiles).validate().front_end_options()
 
     def make_system():
         return InteractionSystem(args.model, cfg, RecordingRobot())

@@ -31,6 +31,7 @@ _OVERRIDES = {
     "refine_landmarks": ("vision", "refine_landmarks"),
     "pose_every": ("vision", "pose_every"),
     "body_every": ("vision", "body_every"),
+    "face_tiles": ("vision", "face_tiles"),
 }
 
 
@@ -47,7 +48,7 @@ class _DeprecatedAlias(argparse.Action):
 
 
 log = logging.getLogger("hri_intent")
-_NO_DEFAULTS = argparse.Namespace(refine_landmarks=None, pose_every=None, body_every=None)
+_NO_DEFAULTS = argparse.Namespace(refine_landmarks=None, pose_every=None, body_every=None, face_tiles=None)
 
 
 def _add_run_arguments(p: argparse.ArgumentParser) -> None:
@@ -81,7 +82,7 @@ def _add_run_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def add_light_arguments(g, defaults: VisionConfig | None) -> None:
-    """The front end's cost flags (VisionConfig: refine_landmarks, pose_every, body_every), defaulting to
+    """The front end's cost flags (VisionConfig: refine_landmarks, pose_every, body_every, face_tiles), defaulting to
     ``defaults``' values, or to None (a flag not given leaves the configuration file's value)."""
     d = defaults or _NO_DEFAULTS
     g.add_argument("--refine-landmarks", action=argparse.BooleanOptionalAction,
@@ -92,6 +93,9 @@ def add_light_arguments(g, defaults: VisionConfig | None) -> None:
                    help="MediaPipe front end: pose landmarks on every n-th frame (1..4), the last body held between")
     g.add_argument("--body-every", type=int, default=d.body_every,
                    help="MediaPipe front end, several faces: the body (HOG people) detector on every n-th frame; 0: off")
+    g.add_argument("--face-tiles", action=argparse.BooleanOptionalAction, default=d.face_tiles,
+                   help="MediaPipe front end, several faces: with the body detector, people found by their faces on "
+                        "tiles of the frame too (small faces)")
 
 
 def system_config_from_args(args: argparse.Namespace) -> SystemConfig:

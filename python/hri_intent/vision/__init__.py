@@ -3,7 +3,8 @@
 ``front_end``: the MediaPipe graphs and the per-frame measurements;
 ``geometry``: head pose, eye gaze and BODY_25 mapping from landmarks (pure numpy / OpenCV);
 ``calibration``: camera intrinsics; ``sources``: camera, video and image folders as frames;
-``people_detector``: people found by their bodies (OpenCV's HOG) and followed between detections.
+``people_detector``: people found by their bodies (OpenCV's HOG) and by their faces on tiles of the frame,
+followed between detections.
 Importing this package does not import MediaPipe or OpenCV; opening a front end does.
 """
 

@@ -9,6 +9,11 @@ by the face detector for several (the legacy pose model is single-person).
 Face mesh and pose of one frame run side by side on ``workers`` threads; each
 graph sees its frames in order (a mirror mesh right after its slot's mesh),
 so results do not depend on ``workers``.
+With several people, bodies are found too (``people_detector``: OpenCV's HOG
+people detector, and faces too small for the whole-frame face detector found
+on tiles of the frame, ``face_tiles``), every ``body_every``-th frame, and
+followed by their skeletons between; a body whose face no mesh found gets the
+face mesh on its head region.
 A face goes with a body only when it lies in that body's head region; a face
 without a body is a person with a face (BODY_25 head joints from the mesh), a
 body without a face is a person without one. Then, per person:
@@ -56,7 +61,7 @@ from ..extras import ExtraUnavailable, require
 from ..observations import FaceObservation, Frame, PersonObservation
 from .calibration import camera_matrix, load_camera_calib
 from .geometry import EYE_IDS, FACE_MESH_IDS, eye_gaze, head_pose_from_points, to_body25
-from .people_detector import BodySlots, HogPeopleDetector, pose_crop, skeleton_box
+from .people_detector import BodySlots, FaceTilesDetector, HogPeopleDetector, pose_crop, skeleton_box
 
 __all__ = ["VisionUnavailable", "StageTimes", "MediaPipeFrontEnd", "pair_faces_and_bodies", "head_joints_from_mesh",
            "face_in_head_region"]
@@ -107,7 +112,7 @@ class MediaPipeFrontEnd:
     def __init__(self, max_people: int = 2, camera_calib: str | Path | None = None, fov_deg: float = 60.0,
                  min_visibility: float = 0.5, workers: int = 1, refine_landmarks: bool = True, pose_every: int = 1,
                  body_every: int = 10, body_detector=None, eye_min_width_px: float = 8.0, mirror_mesh: bool = True,
-                 pose_min_confidence: float = 0.3):
+                 pose_min_confidence: float = 0.3, face_tiles: bool = True):
         mp = _mediapipe()
         if not (1 <= max_people <= 8):
             raise ValueError("max_people must be in 1..8")
@@ -150,6 +155,11 @@ class MediaPipeFrontEnd:
             raise ValueError(f"body_every must be a whole number of frames in 0..300 (0: no body detector), got {body_every!r}")
         self._bodies = BodySlots(max_people, body_every) if max_people > 1 and body_every > 0 else None
         self._people_detector = (body_detector or HogPeopleDetector()) if self._bodies is not None else None
+        # and, with face_tiles, by their faces on tiles of the frame (faces too small for the whole-frame
+        # detector), at the same frames; these take only the body slots the people detector leaves free
+        self._tile_faces = (mp.solutions.face_detection.FaceDetection(model_selection=1, min_detection_confidence=0.5)
+                            if self._bodies is not None and face_tiles else None)
+        self._face_finder = FaceTilesDetector(self._tile_faces) if self._tile_faces is not None else None
         self._body_pool = (ThreadPoolExecutor(1, thread_name_prefix="hri-intent-bodies")
                            if self._bodies is not None and workers > 1 else None)
         self._pending_bodies = None  # the detection started body_every frames ago (a Future, or its result)
@@ -182,8 +192,8 @@ class MediaPipeFrontEnd:
         for pool in (self._pool, self._body_pool):
             if pool is not None:
                 pool.shutdown(wait=True)
-        for m in (*self._meshes, *self._mirror_meshes, *self._poses, *self._body_poses, *([self._detector] if self._detector else []),
-                  *([self._static_mesh] if self._static_mesh else [])):
+        for m in (*self._meshes, *self._mirror_meshes, *self._poses, *self._body_poses,
+                  *(g for g in (self._detector, self._tile_faces, self._static_mesh) if g is not None)):
             m.close()
 
     def __enter__(self) -> MediaPipeFrontEnd:
@@ -349,6 +359,11 @@ class MediaPipeFrontEnd:
         self._n += 1
         return Frame(float(t_s), size, tuple(people), index, image_bgr, face_channel=True, eyes_checked=True)
 
+    def _detect_people(self, image_bgr: np.ndarray) -> tuple[list, list]:
+        """The people detector's body boxes, and the bodies below the faces found on tiles (or none)."""
+        return (self._people_detector.detect(image_bgr),
+                self._face_finder.detect(image_bgr) if self._face_finder is not None else [])
+
     def _body_jobs(self, image_bgr: np.ndarray, rgb: np.ndarray, size: tuple[int, int], jobs: list) -> None:
         """Appends a pose job per followed body to ``jobs`` (in slot order). On
         every body_every-th frame the detection started body_every frames ago
@@ -358,10 +373,11 @@ class MediaPipeFrontEnd:
         if self._n % self._bodies.every == 0:
             if self._pending_bodies is not None:
                 p = self._pending_bodies
-                self._bodies.add_detections(p.result() if isinstance(p, Future) else p, self._found_boxes)
-            image = image_bgr.copy()  # the caller may draw on its image while the detector reads this one
-            self._pending_bodies = (self._body_pool.submit(self._people_detector.detect, image) if self._body_pool is not None
-                                    else self._people_detector.detect(image))
+                bodies, below_faces = p.result() if isinstance(p, Future) else p
+                self._bodies.add_detections(bodies, self._found_boxes, fill_only=below_faces)
+            image = image_bgr.copy()  # the caller may draw on its image while the detectors read this one
+            self._pending_bodies = (self._body_pool.submit(self._detect_people, image) if self._body_pool is not None
+                                    else self._detect_people(image))
         for slot in self._bodies.slots:
             c = pose_crop(slot.box, size)
             graph = self._body_pose(slot.graph)  # made here, not inside the worker threads

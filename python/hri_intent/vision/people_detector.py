@@ -1,6 +1,6 @@
 """People found by their bodies, for the camera front end (faces are found by
-MediaPipe's face detector; this finds the people whose face it misses: small,
-in profile, turned away).
+MediaPipe's face detector on the whole frame; this finds the people it misses:
+small, in profile, turned away).
 
 The detector is OpenCV's HOG people detector (Dalal and Triggs' histogram of
 oriented gradients with a linear SVM; its weights are part of OpenCV, so
@@ -15,6 +15,13 @@ and follows each body between detections by its pose skeleton
 MediaPipe's selfie segmentation (5 ms, but one mask for people who touch): see
 the README, "The live detector on real footage".
 
+:class:`FaceTilesDetector` finds more people the same way, by their faces:
+the full-range face detector on overlapping tiles of the frame (it scales its
+input to a 192 px square, so on a whole 640x480 frame a face reaches it at
+0.30 of its size, on a tile at 0.5 or more), each face giving the box its
+body would have; those boxes only take the body slots the people detector's
+leave free (:meth:`BodySlots.add_detections`).
+
 Boxes are (x0, y0, x1, y1) in pixels of the frame, x right, y down.
 """
 
@@ -26,7 +33,7 @@ import numpy as np
 
 from .geometry import same_body
 
-__all__ = ["HogPeopleDetector", "BodySlots", "suppress_overlaps", "overlap_of_smaller", "skeleton_box",
+__all__ = ["HogPeopleDetector", "FaceTilesDetector", "face_tiles", "body_box_of_face", "BodySlots", "suppress_overlaps", "overlap_of_smaller", "skeleton_box",
            "pose_crop", "same_person"]
 
 Box = tuple[float, float, float, float]
@@ -125,6 +132,60 @@ class HogPeopleDetector:
         return suppress_overlaps(found)
 
 
+def face_tiles(width: int, height: int, tile_px: int = 360, overlap: float = 0.25) -> list[tuple[int, int, int, int]]:
+    """Tiles (x0, y0, x1, y1) px about ``tile_px`` on a side, neighbours sharing ``overlap`` of
+    a tile, that cover a frame: 2 x 2 on 640x480, 4 x 2 on 1280x720 (never fewer than 2 a side)."""
+    def spans(n_px: int) -> list[tuple[int, int]]:
+        n = max(2, round(n_px / tile_px))
+        size = n_px / (n - (n - 1) * overlap)
+        return [(int(round(i * size * (1 - overlap))), int(round(i * size * (1 - overlap) + size))) for i in range(n)]
+
+    return [(x0, y0, min(x1, width), min(y1, height)) for y0, y1 in spans(height) for x0, x1 in spans(width)]
+
+
+def body_box_of_face(face: Box, image_size: tuple[int, int]) -> Box:
+    """The box a person's body has below a face box (MediaPipe's: brows to chin,
+    cheek to cheek), as the body detector's boxes: from half a face above it
+    to 8 faces below its top (a standing adult is about 7.5 heads tall) and
+    3.5 faces wide, clipped to the frame (a seated or close person's is cut)."""
+    x0, y0, x1, y1 = face
+    w, h = x1 - x0, y1 - y0
+    cx = (x0 + x1) / 2
+    W, H = image_size
+    return (float(max(0.0, cx - 1.75 * w)), float(max(0.0, y0 - 0.5 * h)),
+            float(min(W, cx + 1.75 * w)), float(min(H, y0 + 8.0 * h)))
+
+
+class FaceTilesDetector:
+    """People found by their faces on tiles of the frame (:func:`face_tiles`):
+    ``graph`` is a MediaPipe face detector (``process(rgb)`` -> detections with
+    relative boxes; the front end gives it the full-range model); each face,
+    counted once where tiles overlap, gives its body's box (:func:`body_box_of_face`)."""
+
+    def __init__(self, graph, tile_px: int = 360):
+        self._graph, self.tile_px = graph, tile_px
+
+    def faces(self, image_bgr: np.ndarray) -> list[tuple[Box, float]]:
+        """(face box px, score) per face, best first."""
+        if image_bgr is None or image_bgr.ndim != 3 or image_bgr.size == 0:
+            raise ValueError("expected a BGR image (h, w, 3)")
+        rgb = np.ascontiguousarray(image_bgr[..., ::-1])
+        h, w = rgb.shape[:2]
+        found = []
+        for x0, y0, x1, y1 in face_tiles(w, h, self.tile_px):
+            tw, th = x1 - x0, y1 - y0
+            for d in self._graph.process(np.ascontiguousarray(rgb[y0:y1, x0:x1])).detections or []:
+                b = d.location_data.relative_bounding_box
+                box = (x0 + b.xmin * tw, y0 + b.ymin * th, x0 + (b.xmin + b.width) * tw, y0 + (b.ymin + b.height) * th)
+                found.append((box, float(d.score[0]) if d.score else 0.0))
+        return suppress_overlaps(found, max_overlap=0.5)
+
+    def detect(self, image_bgr: np.ndarray) -> list[tuple[Box, float]]:
+        """(body box px, face score) per face found, best first."""
+        size = (image_bgr.shape[1], image_bgr.shape[0])
+        return [(body_box_of_face(box, size), score) for box, score in self.faces(image_bgr)]
+
+
 @dataclass
 class _Slot:
     box: Box  # where to look in the next frame (px)
@@ -156,15 +217,21 @@ class BodySlots:
         self._graphs += 1
         return self._graphs - 1
 
-    def add_detections(self, detections: list[tuple[Box, float]], others: list[Box]) -> None:
+    def add_detections(self, detections: list[tuple[Box, float]], others: list[Box],
+                       fill_only: list[tuple[Box, float]] = ()) -> None:
         """New bodies from a detection, none on a body followed already or on a
         person in ``others`` (boxes of the people found through faces in the
         last frame); then the ``max_bodies`` tallest (nearest) of the bodies
-        followed and the new ones are followed from here on."""
+        followed and the new ones are followed from here on. ``fill_only``
+        boxes (weaker evidence: bodies placed below faces) then take the slots
+        still free, in their order, never one of a body followed or found."""
+        def free(box: Box, new: list[Box]) -> bool:
+            taken = [s.box for s in self.slots] + list(others) + new
+            return all(overlap_of_smaller(box, o) <= self.max_overlap for o in taken)
+
         new: list[Box] = []
         for box, _ in detections:
-            taken = [s.box for s in self.slots] + list(others) + new
-            if all(overlap_of_smaller(box, o) <= self.max_overlap for o in taken):
+            if free(box, new):
                 new.append(box)
         ranked = sorted([*((s.box, s) for s in self.slots), *((b, None) for b in new)],
                         key=lambda bs: -(bs[0][3] - bs[0][1]))  # stable: a followed body wins a tie
@@ -174,6 +241,13 @@ class BodySlots:
                 self._free_graphs.append(s.graph)
         self._free_graphs.sort()
         self.slots = [s if s is not None else _Slot(b, self._graph()) for b, s in keep]
+        added = [b for b, s in keep if s is None]
+        for box, _ in fill_only:
+            if len(self.slots) >= self.max_bodies:
+                break
+            if free(box, added):
+                added.append(box)
+                self.slots.append(_Slot(box, self._graph()))
 
     def update(self, skeletons: list[np.ndarray | None], others: list[np.ndarray],
                image_size: tuple[int, int]) -> list[bool]:
