@@ -179,7 +179,8 @@ def _live(quick: bool) -> list[dict]:
 def _live_people(img, n: int) -> list[dict]:
     """CPU time per frame with 1, 2 and 4 people (the astronaut tiled), 2 workers: the cost of an extra person;
     the same without the body detector (its cost where it finds nobody new); and a person found only by
-    the body detector (the small astronaut with her face blurred, her box given: HOG finds no portrait)."""
+    the body detector (the small astronaut with her face blurred, her box given: HOG finds no portrait);
+    and the cost of one run of each people detector (``_people_detectors``)."""
     import cv2
     from hri_intent.vision import MediaPipeFrontEnd
 
@@ -257,9 +258,11 @@ def _people_detectors(scene: np.ndarray, calls: int) -> list[dict]:
 
     scene = np.ascontiguousarray(scene)
     rgb = np.ascontiguousarray(scene[..., ::-1])
+    people = HogPeopleDetector()
     with mp.solutions.face_detection.FaceDetection(model_selection=1, min_detection_confidence=0.5) as graph:
-        hog = cpu_us(lambda: HogPeopleDetector().detect(scene))
-        tiles = cpu_us(lambda: FaceTilesDetector(graph).detect(scene))
+        faces = FaceTilesDetector(graph)
+        hog = cpu_us(lambda: people.detect(scene))
+        tiles = cpu_us(lambda: faces.detect(scene))
         whole = cpu_us(lambda: graph.process(rgb))
     return [{"name": "people_detector_hog", "ours_us": hog, "reference_us": None, "ratio": None,
              "reference": "CPU time of one HOG detection, 640x480 frame, 4 astronauts tiled"},

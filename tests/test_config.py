@@ -124,6 +124,24 @@ def test_the_lighter_front_end_from_the_file_and_the_flags(tmp_path):
         system_config_from_args(p.parse_args(["--pose-every", "5"]))
 
 
+def test_the_people_finding_options_from_the_file_and_the_flags(tmp_path):
+    import argparse
+
+    from hri_intent.cli import run
+
+    f = tmp_path / "c.toml"
+    f.write_text("[vision]\nface_tiles = false\npose_min_confidence = 0.5\n")
+    assert load_system_config(f).vision == VisionConfig(face_tiles=False, pose_min_confidence=0.5)
+    assert (VisionConfig().face_tiles, VisionConfig().pose_min_confidence) == (True, 0.3)
+    opts = VisionConfig(face_tiles=False, pose_min_confidence=0.5).front_end_options()
+    assert (opts["face_tiles"], opts["pose_min_confidence"]) == (False, 0.5)
+    p = argparse.ArgumentParser()
+    run._add_run_arguments(p)
+    assert system_config_from_args(p.parse_args(["--config", str(f), "--face-tiles"])).vision.face_tiles is True
+    assert system_config_from_args(p.parse_args(["--config", str(f)])).vision.face_tiles is False
+    assert system_config_from_args(p.parse_args(["--no-face-tiles"])).vision.face_tiles is False
+
+
 def test_bad_light_flags_are_one_line_errors(tmp_path, capsys):
     assert main(["run", "--source", str(tmp_path / "none.csv"), "--robot", "none", "--pose-every", "0"]) == 2
     err = capsys.readouterr().err.strip()

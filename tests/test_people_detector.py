@@ -187,7 +187,7 @@ def _frames(img, n, **options):
     from hri_intent.vision.front_end import MediaPipeFrontEnd
 
     det = FixedBoxes([((400.0, 280.0, 620.0, 480.0), 2.0)])  # around the small astronaut
-    with MediaPipeFrontEnd(max_people=2, body_detector=det, **options) as fe:
+    with MediaPipeFrontEnd(max_people=2, body_detector=det, face_tiles=False, **options) as fe:
         frames = [fe.process(img, i / 15, i) for i in range(n)]
     return frames, det
 
@@ -229,7 +229,8 @@ def test_the_body_detector_gives_the_same_people_whatever_the_workers(two_astron
 
 
 @pytest.mark.parametrize("size,grid", [((640, 480), (2, 2)), ((1280, 720), (4, 2)), ((480, 640), (2, 2)),
-                                       ((1920, 1080), (5, 3))])
+                                       ((1920, 1080), (4, 3)), ((3840, 2160), (4, 4)), ((641, 479), (2, 2)),
+                                       ((100, 80), (2, 2))])
 def test_face_tiles_cover_the_frame_with_overlapping_tiles(size, grid):
     W, H = size
     tiles = face_tiles(W, H)
@@ -240,18 +241,23 @@ def test_face_tiles_cover_the_frame_with_overlapping_tiles(size, grid):
         assert max(x1 - x0, y1 - y0) < 0.75 * max(W, H)  # every tile shows faces larger than the whole frame does
         covered[y0:y1, x0:x1] += 1
     assert covered.min() >= 1  # no gap
-    xs = sorted({(x0, x1) for x0, _, x1, _ in tiles})
-    for (a0, a1), (b0, b1) in zip(xs, xs[1:]):
-        assert (a1 - b0) == pytest.approx(0.25 * (a1 - a0), abs=2)  # neighbours share a quarter of a tile
+    for spans in ({(x0, x1) for x0, _, x1, _ in tiles}, {(y0, y1) for _, y0, _, y1 in tiles}):
+        spans = sorted(spans)
+        assert spans[0][0] == 0 and spans[-1][1] in (W, H)
+        for (a0, a1), (b0, b1) in zip(spans, spans[1:]):
+            assert (a1 - b0) == pytest.approx(0.25 * (a1 - a0), abs=1.5)  # neighbours share a quarter of a tile
 
 
 def test_body_box_of_a_face_lies_below_it_and_is_clipped():
     assert body_box_of_face((300, 100, 340, 150), (640, 480)) == (250.0, 75.0, 390.0, 480.0)  # 8 faces: cut at 480
+    assert body_box_of_face((10, 100, 50, 150), (640, 480))[0] == 0.0  # cut at the left
+    assert body_box_of_face((600, 100, 640, 150), (640, 480))[2] == 640.0  # and at the right
     assert body_box_of_face((300, 10, 320, 35), (640, 480)) == (275.0, 0.0, 345.0, 210.0)  # cut at the top
 
 
 class _SquareFinder:
-    """A stand-in for MediaPipe's face detector: 'faces' are the white squares wholly inside its image."""
+    """A stand-in for MediaPipe's face detector: 'faces' are the white squares in its image, a square
+    cut by the image's border scored lower (as MediaPipe reports a face cut at a tile's seam)."""
 
     def __init__(self):
         self.calls = 0
@@ -261,29 +267,34 @@ class _SquareFinder:
 
         self.calls += 1
         h, w = rgb.shape[:2]
-        n, labels, stats, _ = cv2.connectedComponentsWithStats((rgb[..., 0] > 200).astype(np.uint8))
+        stats = cv2.connectedComponentsWithStats((rgb[..., 0] > 200).astype(np.uint8))[2]
         found = []
         for x, y, bw, bh, _ in stats[1:]:
-            if x > 0 and y > 0 and x + bw < w and y + bh < h:
-                box = NS(xmin=x / w, ymin=y / h, width=bw / w, height=bh / h)
-                found.append(NS(location_data=NS(relative_bounding_box=box), score=[0.9]))
+            whole = x > 0 and y > 0 and x + bw < w and y + bh < h
+            box = NS(xmin=x / w, ymin=y / h, width=bw / w, height=bh / h)
+            found.append(NS(location_data=NS(relative_bounding_box=box), score=[0.9 if whole else 0.6]))
         return NS(detections=found)
 
 
 def test_face_tiles_detector_maps_each_face_once_to_its_body_box():
     img = np.zeros((480, 640, 3), np.uint8)
-    faces = [(60, 40, 100, 90), (300, 200, 330, 236), (500, 120, 540, 170)]  # the middle one in four tiles
+    # the middle one wholly in two tiles and cut by two more (tiles: x 0-366 and 274-640, y 0-274 and 206-480)
+    faces = [(60, 40, 100, 90), (300, 200, 330, 236), (500, 120, 540, 170)]
     for x0, y0, x1, y1 in faces:
         img[y0:y1, x0:x1] = 255
     graph = _SquareFinder()
     det = FaceTilesDetector(graph)
     found = det.faces(img)
     assert graph.calls == 4
-    assert sorted(tuple(round(v) for v in b) for b, _ in found) == faces
+    assert sorted(tuple(round(v) for v in b) for b, _ in found) == faces  # each once, whole: the best score kept
+    assert [s for _, s in found] == [0.9] * 3
     bodies = det.detect(img)
     np.testing.assert_allclose(sorted(b for b, _ in bodies), sorted(body_box_of_face(f, (640, 480)) for f in faces), atol=1e-6)
-    with pytest.raises(ValueError, match="BGR image"):
-        det.faces(np.zeros((0, 0, 3), np.uint8))
+    for bad in (None, np.zeros((0, 0, 3), np.uint8), np.zeros((48, 64), np.uint8), np.zeros((48, 64, 4), np.uint8)):
+        with pytest.raises(ValueError, match="BGR image"):
+            det.detect(bad)
+    with pytest.raises(ValueError, match="tile_px"):
+        FaceTilesDetector(graph, tile_px=0)
 
 
 def three_astronauts():
@@ -314,12 +325,20 @@ def test_small_faces_are_found_on_tiles_and_engaged():
     engaged = {}
     for tiles in (True, False):
         with MediaPipeFrontEnd(max_people=2, face_tiles=tiles, workers=1) as fe:
+            assert (fe._face_finder is not None) is tiles
             frames = [fe.process(img, i / 30, i) for i in range(60)]
+        if tiles:  # the same people with two workers (the detectors on a thread of their own)
+            with MediaPipeFrontEnd(max_people=2, workers=2) as fe:
+                for f in frames[:25]:
+                    g = fe.process(img, f.t_s, f.index)
+                    assert [None if p.joints is None else p.joints.tolist() for p in g.people] == \
+                        [None if p.joints is None else p.joints.tolist() for p in f.people]
+                    assert [p.face is None for p in g.people] == [p.face is None for p in f.people]
         system = InteractionSystem(config=SystemConfig(), robot=RecordingRobot())
         events = [e for f in frames for e in system.step(f)]
         engaged[tiles] = [e for e in events if e["type"] == "intent_changed" and e["intent"]]
         faces = max(sum(p.face is not None for p in f.people) for f in frames[12:])
-        assert faces == 3 if tiles else faces < 3
+        assert (faces == 3) if tiles else (faces < 3)
     assert len(engaged[True]) == 3 and len({e["person"] for e in engaged[True]}) == 3
     assert len(engaged[False]) < 3
 

@@ -199,11 +199,11 @@ class VisionConfig:
     # the face mesh also on each face's mirror image, the two averaged (MediaPipe's mesh is not
     # mirror-symmetric: a mirrored face reads up to 7 degrees off in head yaw); one more mesh per face
     mirror_mesh: bool = True
-    # MediaPipe's pose detector keeps a person from this detection score on (0..1); its own
-    # default 0.5 misses small or dim people that 0.3 finds (README, real footage)
+    # MediaPipe's pose detector keeps a person from this detection score on (between 0 and 1,
+    # both excluded); its own default 0.5 misses small or dim people that 0.3 finds (measured on real footage)
     pose_min_confidence: float = 0.3
-    # several faces: people found by their faces on tiles of the frame too (the face detector
-    # sees a whole frame at 0.3 of its size, a tile at 0.5), with the body detector's every n-th frame
+    # several faces: people found by their faces on tiles of the frame too, at the body detector's
+    # frames (the face detector sees a whole 640x480 frame at 0.30 of its size, a tile at 0.52)
     face_tiles: bool = True
 
     def validate(self) -> VisionConfig:

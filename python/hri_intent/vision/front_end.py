@@ -144,8 +144,7 @@ class MediaPipeFrontEnd:
         self._static_mesh = None  # the face mesh on head crops of bodies without a face (made when first needed)
         # several people: the full-range face detector (faces up to ~5 m, any
         # image shape) finds them; mesh and pose then run on a crop per face
-        self._detector = (mp.solutions.face_detection.FaceDetection(model_selection=1, min_detection_confidence=0.5)
-                          if max_people > 1 else None)
+        self._detector = self._new_face_detector() if max_people > 1 else None
         self.times = StageTimes()
         # several people: bodies found by a people detector too (people whose face the face detector
         # misses; default OpenCV's HOG, any object with detect(image_bgr) -> [(box px, score)]), run on
@@ -157,15 +156,17 @@ class MediaPipeFrontEnd:
         self._people_detector = (body_detector or HogPeopleDetector()) if self._bodies is not None else None
         # and, with face_tiles, by their faces on tiles of the frame (faces too small for the whole-frame
         # detector), at the same frames; these take only the body slots the people detector leaves free
-        self._tile_faces = (mp.solutions.face_detection.FaceDetection(model_selection=1, min_detection_confidence=0.5)
-                            if self._bodies is not None and face_tiles else None)
-        self._face_finder = FaceTilesDetector(self._tile_faces) if self._tile_faces is not None else None
+        self._tile_face_graph = self._new_face_detector() if self._bodies is not None and face_tiles else None
+        self._face_finder = FaceTilesDetector(self._tile_face_graph) if self._tile_face_graph is not None else None
         self._body_pool = (ThreadPoolExecutor(1, thread_name_prefix="hri-intent-bodies")
                            if self._bodies is not None and workers > 1 else None)
         self._pending_bodies = None  # the detection started body_every frames ago (a Future, or its result)
         self._body_poses: list = []  # one pose graph per followed body (BodySlots' graph index)
         self._found_boxes: list = []  # boxes of the last frame's people with a body found through a face (px)
         self._n = 0  # frames processed
+
+    def _new_face_detector(self):  # the full-range model: faces up to ~5 m, any image shape
+        return self._mp.solutions.face_detection.FaceDetection(model_selection=1, min_detection_confidence=0.5)
 
     def _new_pose(self):
         return self._mp.solutions.pose.Pose(static_image_mode=False, model_complexity=1,
@@ -193,7 +194,7 @@ class MediaPipeFrontEnd:
             if pool is not None:
                 pool.shutdown(wait=True)
         for m in (*self._meshes, *self._mirror_meshes, *self._poses, *self._body_poses,
-                  *(g for g in (self._detector, self._tile_faces, self._static_mesh) if g is not None)):
+                  *(g for g in (self._detector, self._tile_face_graph, self._static_mesh) if g is not None)):
             m.close()
 
     def __enter__(self) -> MediaPipeFrontEnd:

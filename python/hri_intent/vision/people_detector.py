@@ -19,14 +19,15 @@ the README, "The live detector on real footage".
 the full-range face detector on overlapping tiles of the frame (it scales its
 input to a 192 px square, so on a whole 640x480 frame a face reaches it at
 0.30 of its size, on a tile at 0.5 or more), each face giving the box its
-body would have; those boxes only take the body slots the people detector's
-leave free (:meth:`BodySlots.add_detections`).
+body would have; those boxes only take the body slots the people detector
+leaves free (:meth:`BodySlots.add_detections`).
 
 Boxes are (x0, y0, x1, y1) in pixels of the frame, x right, y down.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -97,6 +98,11 @@ def pose_crop(box: Box, image_size: tuple[int, int]) -> tuple[int, int, int, int
     return x0, y0, x1, y1
 
 
+def _check_bgr(image_bgr) -> None:
+    if not (isinstance(image_bgr, np.ndarray) and image_bgr.ndim == 3 and image_bgr.shape[2] == 3 and image_bgr.size > 0):
+        raise ValueError("expected a BGR image (h, w, 3)")
+
+
 class HogPeopleDetector:
     """OpenCV's default HOG people detector (upright bodies), boxes in frame pixels."""
 
@@ -116,8 +122,7 @@ class HogPeopleDetector:
         """(box px, SVM score) per person, overlaps suppressed, best first."""
         import cv2
 
-        if image_bgr is None or image_bgr.ndim != 3 or image_bgr.size == 0:
-            raise ValueError("expected a BGR image (h, w, 3)")
+        _check_bgr(image_bgr)
         h, w = image_bgr.shape[:2]
         s = min(1.0, self.width_px / w)  # never enlarged: a larger image only finds smaller people, slower
         small = image_bgr if s == 1.0 else cv2.resize(image_bgr, (int(round(w * s)), int(round(h * s))),
@@ -133,14 +138,17 @@ class HogPeopleDetector:
 
 
 def face_tiles(width: int, height: int, tile_px: int = 360, overlap: float = 0.25) -> list[tuple[int, int, int, int]]:
-    """Tiles (x0, y0, x1, y1) px about ``tile_px`` on a side, neighbours sharing ``overlap`` of
-    a tile, that cover a frame: 2 x 2 on 640x480, 4 x 2 on 1280x720 (never fewer than 2 a side)."""
+    """Tiles (x0, y0, x1, y1) px that cover a frame, neighbours sharing ``overlap`` of a tile:
+    n = round(side / tile_px) a side, at least 2 and at most 4 (at most 16 detector runs), each
+    side / (n - (n - 1) overlap) long: 2 x 2 tiles of 366x274 px on 640x480 (a face reaches the
+    detector's 192 px square at 0.52 of its size), 4 x 2 of 394x411 on 1280x720 (0.47), 4 x 3 of
+    591x432 on 1920x1080 (0.32; the whole frame: 0.30, 0.15, 0.10)."""
     def spans(n_px: int) -> list[tuple[int, int]]:
-        n = max(2, round(n_px / tile_px))
+        n = min(4, max(2, round(n_px / tile_px)))
         size = n_px / (n - (n - 1) * overlap)
-        return [(int(round(i * size * (1 - overlap))), int(round(i * size * (1 - overlap) + size))) for i in range(n)]
+        return [(round(i * size * (1 - overlap)), min(n_px, round(i * size * (1 - overlap) + size))) for i in range(n)]
 
-    return [(x0, y0, min(x1, width), min(y1, height)) for y0, y1 in spans(height) for x0, x1 in spans(width)]
+    return [(x0, y0, x1, y1) for y0, y1 in spans(height) for x0, x1 in spans(width)]
 
 
 def body_box_of_face(face: Box, image_size: tuple[int, int]) -> Box:
@@ -163,12 +171,13 @@ class FaceTilesDetector:
     counted once where tiles overlap, gives its body's box (:func:`body_box_of_face`)."""
 
     def __init__(self, graph, tile_px: int = 360):
+        if not (isinstance(tile_px, int) and 64 <= tile_px <= 4096):
+            raise ValueError(f"tile_px must be a whole number of pixels in 64..4096, got {tile_px!r}")
         self._graph, self.tile_px = graph, tile_px
 
     def faces(self, image_bgr: np.ndarray) -> list[tuple[Box, float]]:
         """(face box px, score) per face, best first."""
-        if image_bgr is None or image_bgr.ndim != 3 or image_bgr.size == 0:
-            raise ValueError("expected a BGR image (h, w, 3)")
+        _check_bgr(image_bgr)
         rgb = np.ascontiguousarray(image_bgr[..., ::-1])
         h, w = rgb.shape[:2]
         found = []
@@ -182,6 +191,7 @@ class FaceTilesDetector:
 
     def detect(self, image_bgr: np.ndarray) -> list[tuple[Box, float]]:
         """(body box px, face score) per face found, best first."""
+        _check_bgr(image_bgr)
         size = (image_bgr.shape[1], image_bgr.shape[0])
         return [(body_box_of_face(box, size), score) for box, score in self.faces(image_bgr)]
 
@@ -218,13 +228,14 @@ class BodySlots:
         return self._graphs - 1
 
     def add_detections(self, detections: list[tuple[Box, float]], others: list[Box],
-                       fill_only: list[tuple[Box, float]] = ()) -> None:
+                       fill_only: Sequence[tuple[Box, float]] = ()) -> None:
         """New bodies from a detection, none on a body followed already or on a
         person in ``others`` (boxes of the people found through faces in the
         last frame); then the ``max_bodies`` tallest (nearest) of the bodies
         followed and the new ones are followed from here on. ``fill_only``
         boxes (weaker evidence: bodies placed below faces) then take the slots
-        still free, in their order, never one of a body followed or found."""
+        still free, in their order, none on a body followed or found; once
+        followed, they rank by height as every body."""
         def free(box: Box, new: list[Box]) -> bool:
             taken = [s.box for s in self.slots] + list(others) + new
             return all(overlap_of_smaller(box, o) <= self.max_overlap for o in taken)
@@ -241,12 +252,10 @@ class BodySlots:
                 self._free_graphs.append(s.graph)
         self._free_graphs.sort()
         self.slots = [s if s is not None else _Slot(b, self._graph()) for b, s in keep]
-        added = [b for b, s in keep if s is None]
         for box, _ in fill_only:
             if len(self.slots) >= self.max_bodies:
                 break
-            if free(box, added):
-                added.append(box)
+            if free(box, []):
                 self.slots.append(_Slot(box, self._graph()))
 
     def update(self, skeletons: list[np.ndarray | None], others: list[np.ndarray],
