@@ -12,7 +12,7 @@ cv2 = pytest.importorskip("cv2")
 pytest.importorskip("mediapipe")
 
 from hri_intent.cli import main  # noqa: E402
-from hri_intent.live.footage_eval import FootagePerson, _owner, load_manifest  # noqa: E402
+from hri_intent.live.footage_eval import FootagePerson, _matched_ids, _owner, load_manifest  # noqa: E402
 from hri_intent.observations import RecordingError  # noqa: E402
 
 
@@ -46,6 +46,14 @@ def test_manifest_boxes_interpolate_and_tracks_match_by_joints():
     j = np.zeros((25, 3))
     j[[0, 1, 2, 5], :2] = [[60, 20], [60, 40], [40, 40], [80, 40]]
     assert _owner(j, (p,), 0) == 0 and _owner(j, (p,), 10) is None  # the box moved away from the joints
+
+
+def test_a_match_holds_while_its_track_stays_on_the_person():
+    # person 0 is seen by track 5, then track 2 shows on the same body now and then (no switch), then
+    # track 5 is lost and track 2 takes over (one switch), then track 5 comes back beside 2 (no switch)
+    owners = [{5: 0}, {5: 0, 2: 0}, {5: 0}, {2: 0, 5: 0}, {}, {2: 0, 7: None}, {2: 0}, {2: 0, 5: 0}, {9: 1}]
+    assert _matched_ids(owners, 0) == [5, 5, 5, 5, 2, 2, 2]
+    assert _matched_ids(owners, 1) == [9] and _matched_ids(owners, 3) == []
 
 
 def test_bad_manifests_give_one_line_errors(tmp_path, capsys):

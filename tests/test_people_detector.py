@@ -17,6 +17,7 @@ from hri_intent.vision.people_detector import (  # noqa: E402
     HogPeopleDetector,
     body_box_of_face,
     face_tiles,
+    fits_face,
     overlap_of_smaller,
     pose_crop,
     same_person,
@@ -129,17 +130,50 @@ def test_followed_bodies_nearest_first_never_two_on_one_body():
 def test_bodies_below_faces_only_fill_free_slots():
     slots = BodySlots(max_bodies=3, every=5)
     body_a, face_person = (100, 100, 160, 300), (400, 50, 480, 300)
-    below = [((90, 80, 170, 480), 0.9),  # on body_a: skipped
-             ((300, 40, 380, 480), 0.8),  # free: added although taller than body_a
-             ((410, 40, 470, 480), 0.7),  # on the person found through a face: skipped
-             ((500, 60, 560, 480), 0.6), ((580, 60, 630, 480), 0.5)]  # the last finds no free slot
-    slots.add_detections([(body_a, 2.0)], others=[face_person], fill_only=below)
+    below = [((90, 80, 170, 480), (120, 90, 140, 110)),  # on body_a: skipped
+             ((300, 40, 380, 480), (330, 50, 350, 70)),  # free: added although taller than body_a
+             ((410, 40, 470, 480), (430, 50, 450, 70)),  # on the person found through a face: skipped
+             ((500, 60, 560, 480), (520, 70, 540, 90)), ((580, 60, 630, 480), (595, 70, 615, 90))]  # no slot left
+    slots.add_detections([(body_a, 2.0)], others=[face_person], below_faces=below)
     assert [s.box for s in slots.slots] == [body_a, below[1][0], below[3][0]] and [s.graph for s in slots.slots] == [0, 1, 2]
+    assert [s.face for s in slots.slots] == [None, below[1][1], below[3][1]]
     # once followed they rank by height as every body: a taller body the people detector finds displaces
     # the shortest (body_a); a body below a face never displaces one
     tall = (200, 0, 260, 470)
-    slots.add_detections([(tall, 1.0)], others=[], fill_only=[((580, 0, 640, 480), 0.9)])
+    slots.add_detections([(tall, 1.0)], others=[], below_faces=[((580, 0, 640, 480), (600, 10, 620, 30))])
     assert [s.box for s in slots.slots] == [tall, below[1][0], below[3][0]]
+
+
+def test_a_body_below_a_face_is_followed_only_while_it_fits_that_face():
+    slots = BodySlots(max_bodies=3, every=5)
+    # body(cx) has its nose at (cx, 150), shoulders 80 px apart, neck to mid-hip 120 px; faces 30 px: one on
+    # that nose, one 60 px above it (the pose model in that crop took someone else), one for a skeleton
+    # without head joints
+    on_face, off_face, headless = (305, 135, 335, 165), (105, 60, 135, 90), (505, 135, 535, 165)
+    slots.add_detections([], others=[], below_faces=[((250, 100, 390, 480), on_face), ((50, 40, 190, 480), off_face),
+                                                     ((450, 100, 590, 480), headless)])
+    no_head = body(520)
+    no_head[0] = 0
+    kept = slots.update([body(320), body(120), no_head], others=[], image_size=(640, 480))
+    assert kept == [True, False, False]
+    # the face follows the head; a step of 10 px is kept, a skeleton whose head jumps 100 px is dropped
+    assert slots.update([body(330)], others=[], image_size=(640, 480)) == [True]
+    assert slots.slots[0].face == pytest.approx((315, 135, 345, 165))
+    assert slots.update([body(430)], others=[], image_size=(640, 480)) == [False] and slots.slots == []
+    # the freed graphs go to the next bodies; a body found by the people detector needs no face
+    slots.add_detections([((450, 100, 590, 480), 1.0)], others=[])
+    assert slots.update([no_head], others=[], image_size=(640, 480)) == [True] and slots.slots[0].face is None
+
+
+def test_a_skeleton_fits_a_face_by_its_head_and_its_scale():
+    face = (305, 135, 335, 165)  # 30 px: shoulders up to 120 px, neck to mid-hip up to 150 px
+    assert fits_face(body(320), face)
+    assert not fits_face(body(320, bw=130), face)  # shoulders 4.3 face widths: two people's shoulders
+    long_arm = body(320)
+    long_arm[3], long_arm[4] = (250, 260, 0.9), (200, 420, 0.9)  # forearm 168 px: on the person in front
+    assert not fits_face(long_arm, face)
+    assert fits_face(body(320), (330, 160, 360, 190))  # the nose outside the box, inside it grown by half its size
+    assert not fits_face(np.zeros((25, 3)), face)
 
 
 def test_same_person_by_shoulders_or_box_overlap():

@@ -23,7 +23,8 @@ Per person: should it be engaged (facing for at least ``min_facing_s``), the
 first ``intent_changed`` to true of any of its tracks, whether that came while
 facing (or within ``grace_s`` after) and within ``within_s`` of the start of
 the facing interval, and its id switches (the matched id changed from one
-frame to the next). An engagement of a track that belongs to no listed person
+frame to the next; a match is kept while its track stays on the person, as in
+CLEAR MOT). An engagement of a track that belongs to no listed person
 is a false engagement of the item. Recall = persons that should be engaged
 and were, on time / persons that should; precision = persons rightly engaged /
 persons (and unlisted tracks) engaged at all.
@@ -195,6 +196,19 @@ def run_item(item: FootageItem, system, frames: Iterable[Frame], fps: float) -> 
     return run
 
 
+def _matched_ids(owners: list[dict[int, int | None]], person: int) -> list[int]:
+    """The track matched to a person in each frame it is seen, as in CLEAR MOT: the
+    track of the last match while it still lies on the person, else the lowest id
+    on the person (a second track that shows on the same body now and then is no
+    switch; the match moving to it for good is one)."""
+    seq: list[int] = []
+    for per_frame in owners:
+        mine = sorted(pid for pid, o in per_frame.items() if o == person)
+        if mine:
+            seq.append(seq[-1] if seq and seq[-1] in mine else mine[0])
+    return seq
+
+
 def evaluate_item(item: FootageItem, run: _Run, min_facing_s: float = 1.0, within_s: float = 2.0,
                   grace_s: float = 0.5) -> dict[str, Any]:
     """Per-person results and the item's counts (see the module docstring)."""
@@ -205,11 +219,7 @@ def evaluate_item(item: FootageItem, run: _Run, min_facing_s: float = 1.0, withi
     for k, pe in enumerate(item.persons):
         ranges = [(a, min(b, n - 1)) for a, b in pe.facing_ranges(n) if a < n]
         should = any((b - a + 1) / fps >= min_facing_s for a, b in ranges)
-        ids_seq = []
-        for fr in range(n):
-            mine = sorted(pid for pid, o in run.owners[fr].items() if o == k)
-            if mine:
-                ids_seq.append(mine[0])
+        ids_seq = _matched_ids(run.owners, k)
         switches = sum(1 for a, b in zip(ids_seq, ids_seq[1:]) if a != b)
         first, right, wrong = None, None, 0
         for e in engagements:

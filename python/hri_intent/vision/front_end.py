@@ -61,7 +61,7 @@ from ..extras import ExtraUnavailable, require
 from ..observations import FaceObservation, Frame, PersonObservation
 from .calibration import camera_matrix, load_camera_calib
 from .geometry import EYE_IDS, FACE_MESH_IDS, eye_gaze, head_pose_from_points, to_body25
-from .people_detector import BodySlots, FaceTilesDetector, HogPeopleDetector, pose_crop, skeleton_box
+from .people_detector import BodySlots, FaceTilesDetector, HogPeopleDetector, body_box_of_face, pose_crop, skeleton_box
 
 __all__ = ["VisionUnavailable", "StageTimes", "MediaPipeFrontEnd", "pair_faces_and_bodies", "head_joints_from_mesh",
            "face_in_head_region"]
@@ -361,9 +361,10 @@ class MediaPipeFrontEnd:
         return Frame(float(t_s), size, tuple(people), index, image_bgr, face_channel=True, eyes_checked=True)
 
     def _detect_people(self, image_bgr: np.ndarray) -> tuple[list, list]:
-        """The people detector's body boxes, and the bodies below the faces found on tiles (or none)."""
-        return (self._people_detector.detect(image_bgr),
-                self._face_finder.detect(image_bgr) if self._face_finder is not None else [])
+        """The people detector's body boxes, and (body box, face box) per face found on tiles (or none)."""
+        size = (image_bgr.shape[1], image_bgr.shape[0])
+        faces = self._face_finder.faces(image_bgr) if self._face_finder is not None else []
+        return self._people_detector.detect(image_bgr), [(body_box_of_face(f, size), f) for f, _ in faces]
 
     def _body_jobs(self, image_bgr: np.ndarray, rgb: np.ndarray, size: tuple[int, int], jobs: list) -> None:
         """Appends a pose job per followed body to ``jobs`` (in slot order). On
@@ -375,7 +376,7 @@ class MediaPipeFrontEnd:
             if self._pending_bodies is not None:
                 p = self._pending_bodies
                 bodies, below_faces = p.result() if isinstance(p, Future) else p
-                self._bodies.add_detections(bodies, self._found_boxes, fill_only=below_faces)
+                self._bodies.add_detections(bodies, self._found_boxes, below_faces=below_faces)
             image = image_bgr.copy()  # the caller may draw on its image while the detectors read this one
             self._pending_bodies = (self._body_pool.submit(self._detect_people, image) if self._body_pool is not None
                                     else self._detect_people(image))

@@ -20,7 +20,8 @@ the full-range face detector on overlapping tiles of the frame (it scales its
 input to a 192 px square, so on a whole 640x480 frame a face reaches it at
 0.30 of its size, on a tile at 0.5 or more), each face giving the box its
 body would have; those boxes only take the body slots the people detector
-leaves free (:meth:`BodySlots.add_detections`).
+leaves free, and keep one only if the skeleton found there is that face's
+body, its head on the face and its limbs in scale (:meth:`BodySlots.add_detections`).
 
 Boxes are (x0, y0, x1, y1) in pixels of the frame, x right, y down.
 """
@@ -200,6 +201,47 @@ class FaceTilesDetector:
 class _Slot:
     box: Box  # where to look in the next frame (px)
     graph: int  # the pose graph this body keeps for its life (its tracking state)
+    face: Box | None = None  # a body placed below a face: its skeleton must fit this face (fits_face) in every frame
+
+
+_HEAD_JOINTS = (0, 15, 16, 17, 18)  # BODY_25 nose, eyes, ears
+# BODY_25 segments and their longest length in widths of the full-range face
+# detector's box. Measured on real people (skimage's astronaut, COCO 241, 294,
+# 415; faces 33-104 px): shoulders up to 2.0, upper arm 2.2, forearm 2.1, neck
+# to mid-hip 3.0, thigh 2.1, shin 2.9; the limits leave 1.6 times that (a view
+# only shortens a segment): a longer one joins two people (an arm on the person in front)
+_SEGMENT_MAX_FACE_WIDTHS = {(2, 5): 4.0, (2, 3): 4.0, (3, 4): 3.5, (5, 6): 4.0, (6, 7): 3.5, (1, 8): 5.0,
+                            (9, 10): 5.0, (10, 11): 5.0, (12, 13): 5.0, (13, 14): 5.0}
+
+
+def fits_face(joints: np.ndarray, face: Box) -> bool:
+    """Is this skeleton the body of this face? The median of its present head
+    joints (nose, eyes, ears) falls in the face's box grown by half its size
+    each way, and none of its segments is longer than a body of that face's
+    size can have (``_SEGMENT_MAX_FACE_WIDTHS``); False without head joints."""
+    j = np.asarray(joints, float)
+
+    def present(i: int) -> bool:
+        return bool(j[i, 0] != 0 or j[i, 1] != 0)
+
+    head = np.array([j[i, :2] for i in _HEAD_JOINTS if present(i)])
+    if len(head) == 0:
+        return False
+    x, y = np.median(head, axis=0)
+    x0, y0, x1, y1 = face
+    fw, fh = x1 - x0, y1 - y0
+    if not (x0 - 0.5 * fw <= x <= x1 + 0.5 * fw and y0 - 0.5 * fh <= y <= y1 + 0.5 * fh):
+        return False
+    return all(float(np.hypot(*(j[a, :2] - j[b, :2]))) <= most * fw
+               for (a, b), most in _SEGMENT_MAX_FACE_WIDTHS.items() if present(a) and present(b))
+
+
+def _face_on_head(joints: np.ndarray, face: Box) -> Box:
+    """The face's box moved to the median of the skeleton's head joints (its size kept)."""
+    j = np.asarray(joints, float)
+    x, y = np.median([j[i, :2] for i in _HEAD_JOINTS if j[i, 0] != 0 or j[i, 1] != 0], axis=0)
+    hw, hh = (face[2] - face[0]) / 2, (face[3] - face[1]) / 2
+    return (float(x - hw), float(y - hh), float(x + hw), float(y + hh))
 
 
 class BodySlots:
@@ -228,14 +270,15 @@ class BodySlots:
         return self._graphs - 1
 
     def add_detections(self, detections: list[tuple[Box, float]], others: list[Box],
-                       fill_only: Sequence[tuple[Box, float]] = ()) -> None:
+                       below_faces: Sequence[tuple[Box, Box]] = ()) -> None:
         """New bodies from a detection, none on a body followed already or on a
         person in ``others`` (boxes of the people found through faces in the
         last frame); then the ``max_bodies`` tallest (nearest) of the bodies
-        followed and the new ones are followed from here on. ``fill_only``
-        boxes (weaker evidence: bodies placed below faces) then take the slots
-        still free, in their order, none on a body followed or found; once
-        followed, they rank by height as every body."""
+        followed and the new ones are followed from here on. ``below_faces``,
+        (body box, face box) pairs (weaker evidence: a body placed below a
+        face), then take the slots still free, in their order, none on a body
+        followed or found; such a body is kept only while its skeleton is
+        that face's body (:meth:`update`); it ranks by height as every body."""
         def free(box: Box, new: list[Box]) -> bool:
             taken = [s.box for s in self.slots] + list(others) + new
             return all(overlap_of_smaller(box, o) <= self.max_overlap for o in taken)
@@ -252,27 +295,33 @@ class BodySlots:
                 self._free_graphs.append(s.graph)
         self._free_graphs.sort()
         self.slots = [s if s is not None else _Slot(b, self._graph()) for b, s in keep]
-        for box, _ in fill_only:
+        for box, face in below_faces:
             if len(self.slots) >= self.max_bodies:
                 break
             if free(box, []):
-                self.slots.append(_Slot(box, self._graph()))
+                self.slots.append(_Slot(box, self._graph(), face))
 
     def update(self, skeletons: list[np.ndarray | None], others: list[np.ndarray],
                image_size: tuple[int, int]) -> list[bool]:
         """After a frame: each slot's skeleton (None = its pose was lost) moves
         its box; a slot on the body of one of ``others`` (people found through a
         face this frame) or of an earlier slot is dropped (no two people on one
-        body). Returns, per slot, whether it was kept."""
+        body), and so is a body placed below a face whose skeleton is not that
+        face's body (:func:`fits_face`: the pose model took someone else in the
+        crop, or joined a limb of the person in front to it), checked in every
+        frame with the face moved to the skeleton's head (its size kept: a
+        body that comes much nearer is lost and found again at a detection). Returns, per slot, whether it was kept."""
         if len(skeletons) != len(self.slots):
             raise ValueError(f"expected {len(self.slots)} skeletons, one per slot, got {len(skeletons)}")
         kept: list[tuple[_Slot, np.ndarray]] = []
         mask = []
         for slot, sk in zip(self.slots, skeletons):
             box = skeleton_box(sk, image_size) if sk is not None else None
-            keep = box is not None and not any(same_person(sk, o, image_size) for o in [*others, *(k for _, k in kept)])
+            keep = (box is not None and (slot.face is None or fits_face(sk, slot.face))
+                    and not any(same_person(sk, o, image_size) for o in [*others, *(k for _, k in kept)]))
             if keep:
-                kept.append((_Slot(box, slot.graph), sk))
+                face = None if slot.face is None else _face_on_head(sk, slot.face)
+                kept.append((_Slot(box, slot.graph, face), sk))
             else:
                 self._free_graphs.append(slot.graph)
             mask.append(keep)
