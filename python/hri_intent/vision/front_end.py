@@ -168,8 +168,8 @@ class MediaPipeFrontEnd:
     def _new_face_detector(self):  # the full-range model: faces up to ~5 m, any image shape
         return self._mp.solutions.face_detection.FaceDetection(model_selection=1, min_detection_confidence=0.5)
 
-    def _new_pose(self):
-        return self._mp.solutions.pose.Pose(static_image_mode=False, model_complexity=1,
+    def _new_pose(self, smooth: bool = True):
+        return self._mp.solutions.pose.Pose(static_image_mode=False, model_complexity=1, smooth_landmarks=smooth,
                                          min_detection_confidence=self.pose_min_confidence)
 
     def _new_mesh(self):
@@ -185,8 +185,12 @@ class MediaPipeFrontEnd:
             self._poses.append(self._new_pose())
 
     def _body_pose(self, g: int):
+        # without MediaPipe's landmark smoothing: a graph passes from body to body as slots free up, and
+        # its filter would carry the last body's joints and low visibilities onto the next one's first
+        # frames (the cameraman of the OpenPose video lost his arms and legs and then himself, at every
+        # detection); resetting the graph instead costs ~200 ms. The crop moves with the body too.
         while len(self._body_poses) <= g:
-            self._body_poses.append(self._new_pose())
+            self._body_poses.append(self._new_pose(smooth=False))
         return self._body_poses[g]
 
     def close(self) -> None:
