@@ -180,6 +180,8 @@ def test_run_reads_the_file(tmp_path, capsys):
         ("[vision]\npose_every = true\n", "vision.pose_every"),
         ("[vision]\neye_min_width_px = -2\n", "vision.eye_min_width_px must be a number of pixels"),
         ("[vision]\neye_min_width_px = 'wide'\n", "vision.eye_min_width_px"),
+        ("[vision]\nface_min_size_px = -1\n", "vision.face_min_size_px must be a number of pixels"),
+        ("[vision]\nface_min_size_px = false\n", "vision.face_min_size_px"),
         ("[vision]\nmirror_mesh = 1\n", "vision.mirror_mesh must be true or false"),
         ("[vision]\npose_min_confidence = 1.0\n", "vision.pose_min_confidence must be a number in \\(0, 1\\)"),
         ("[vision]\npose_min_confidence = true\n", "vision.pose_min_confidence"),

@@ -371,6 +371,22 @@ def test_eye_vectors_only_for_eyes_wide_enough_and_they_look_at_the_camera():
         MediaPipeFrontEnd(eye_min_width_px=-1)
 
 
+def test_faces_too_small_to_measure_give_no_head_pose_and_count_against_intent():
+    # the astronaut's face mesh spans ~170 px: measured by default; with face_min_size_px above that she
+    # is still a person (her body), without a face: no potential intent on a source that sees faces
+    img = _astronaut_bgr()
+    with MediaPipeFrontEnd(max_people=1) as fe:
+        assert fe.process(img, 0.0, 0).people[0].face is not None
+    with MediaPipeFrontEnd(max_people=1, face_min_size_px=999) as fe:
+        frames = [fe.process(img, i / 15, i) for i in range(30)]
+    assert all(len(f.people) == 1 and f.people[0].face is None and f.people[0].joints is not None for f in frames)
+    s = InteractionSystem(robot=RecordingRobot())
+    assert not [e for f in frames for e in s.step(f) if e["type"] == "intent_changed"]
+    for bad in (-1, 1000, True, "24"):
+        with pytest.raises(ValueError, match="face_min_size_px"):
+            MediaPipeFrontEnd(face_min_size_px=bad)
+
+
 def test_a_mirrored_face_gives_mirrored_measurements():
     # the mesh on each face and on its mirror image, averaged: the astronaut and her mirror
     # image read the same distance and pitch, opposite yaw, and mirrored eye vectors

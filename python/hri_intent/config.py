@@ -196,6 +196,10 @@ class VisionConfig:
     # eye vectors only for open eyes at least this wide (corner to corner, px; about
     # 2 m from a 640-px-wide 60-degree camera); smaller eyes: the head's direction
     eye_min_width_px: float = 8.0
+    # a face gives a head pose only if its mesh spans at least this many px (the larger side;
+    # about 2.6 m from a 640-px-wide 60-degree camera): smaller meshes regress toward a frontal
+    # face (a batter looking down under his helmet, meshes of 16-27 px, read 10 degrees off the camera)
+    face_min_size_px: float = 32.0
     # the face mesh also on each face's mirror image, the two averaged (MediaPipe's mesh is not
     # mirror-symmetric: a mirrored face reads up to 7 degrees off in head yaw); one more mesh per face
     mirror_mesh: bool = True
@@ -227,9 +231,10 @@ class VisionConfig:
         c = self.pose_min_confidence
         if not (isinstance(c, numbers.Real) and not isinstance(c, bool) and 0 < c < 1):
             raise ConfigError(f"vision.pose_min_confidence must be a number in (0, 1), got {c!r}")
-        w = self.eye_min_width_px
-        if not (isinstance(w, numbers.Real) and not isinstance(w, bool) and 0 <= w < 1000):
-            raise ConfigError(f"vision.eye_min_width_px must be a number of pixels in [0, 1000), got {w!r}")
+        for name in ("eye_min_width_px", "face_min_size_px"):
+            w = getattr(self, name)
+            if not (isinstance(w, numbers.Real) and not isinstance(w, bool) and 0 <= w < 1000):
+                raise ConfigError(f"vision.{name} must be a number of pixels in [0, 1000), got {w!r}")
         return self
 
     def front_end_options(self) -> dict:
@@ -238,7 +243,7 @@ class VisionConfig:
                 "workers": self.workers, "refine_landmarks": self.refine_landmarks, "pose_every": self.pose_every,
                 "body_every": self.body_every, "eye_min_width_px": self.eye_min_width_px,
                 "mirror_mesh": self.mirror_mesh, "pose_min_confidence": self.pose_min_confidence,
-                "face_tiles": self.face_tiles}
+                "face_tiles": self.face_tiles, "face_min_size_px": self.face_min_size_px}
 
 
 @dataclass(frozen=True)

@@ -21,7 +21,8 @@ body without a face is a person without one. Then, per person:
 * body: the 33 pose landmarks mapped to BODY_25 in pixels (``to_body25``);
 * the mesh points used below are averaged with those of the same face's
   mirror image (``mirror_mesh``, one more mesh per face: ``symmetrized``);
-* head pose: ``solvePnP`` of eight face-mesh points against a generic 3D
+* head pose: only for faces whose mesh spans at least ``face_min_size_px`` (a
+  smaller one reads as frontal whatever its direction); ``solvePnP`` of eight face-mesh points against a generic 3D
   face (``FACE_MODEL_MM``), giving R, t in the camera frame (x right, y down,
   z forward; OpenFace's convention: a frontal head has R = I);
 * eye gaze: an eyeball placed by the eye's corners and R (``eye_gaze``): the
@@ -112,7 +113,7 @@ class MediaPipeFrontEnd:
     def __init__(self, max_people: int = 2, camera_calib: str | Path | None = None, fov_deg: float = 60.0,
                  min_visibility: float = 0.5, workers: int = 1, refine_landmarks: bool = True, pose_every: int = 1,
                  body_every: int = 10, body_detector=None, eye_min_width_px: float = 8.0, mirror_mesh: bool = True,
-                 pose_min_confidence: float = 0.3, face_tiles: bool = True):
+                 pose_min_confidence: float = 0.3, face_tiles: bool = True, face_min_size_px: float = 32.0):
         mp = _mediapipe()
         if not (1 <= max_people <= 8):
             raise ValueError("max_people must be in 1..8")
@@ -120,15 +121,16 @@ class MediaPipeFrontEnd:
             raise ValueError("workers must be in 1..8")
         if not (1 <= pose_every <= 4):
             raise ValueError("pose_every must be in 1..4")
-        if not (isinstance(eye_min_width_px, numbers.Real) and not isinstance(eye_min_width_px, bool)
-                and 0 <= eye_min_width_px < 1000):
-            raise ValueError(f"eye_min_width_px must be a number of pixels in [0, 1000), got {eye_min_width_px!r}")
+        for name, px in (("eye_min_width_px", eye_min_width_px), ("face_min_size_px", face_min_size_px)):
+            if not (isinstance(px, numbers.Real) and not isinstance(px, bool) and 0 <= px < 1000):
+                raise ValueError(f"{name} must be a number of pixels in [0, 1000), got {px!r}")
         if not (isinstance(pose_min_confidence, numbers.Real) and not isinstance(pose_min_confidence, bool)
                 and 0 < pose_min_confidence < 1):
             raise ValueError(f"pose_min_confidence must be a number in (0, 1), got {pose_min_confidence!r}")
         self.refine_landmarks, self.pose_every = bool(refine_landmarks), pose_every
         self.pose_min_confidence = float(pose_min_confidence)
         self.eye_min_width_px = float(eye_min_width_px)
+        self.face_min_size_px = float(face_min_size_px)
         self._held_bodies: list | None = None  # per slot, the bodies of the last frame the pose graph ran
         self._held_boxes: list | None = None  # and that frame's face boxes (None: the one-person path)
         self._pose_age = 0  # frames since then
@@ -284,6 +286,8 @@ class MediaPipeFrontEnd:
         return symmetrized(pts, seen) if _same_face(pts, seen) else pts
 
     def _face_obs(self, pts: np.ndarray, K: np.ndarray) -> FaceObservation | None:
+        if max(np.ptp(pts[:, 0]), np.ptp(pts[:, 1])) < self.face_min_size_px:
+            return None  # too small to give its direction: the mesh regresses toward a frontal face
         try:
             R, t = head_pose_from_points(pts[list(FACE_MESH_IDS)], K)
         except ValueError:

@@ -35,7 +35,7 @@ import numpy as np
 
 from .geometry import same_body
 
-__all__ = ["HogPeopleDetector", "FaceTilesDetector", "face_tiles", "body_box_of_face", "BodySlots", "suppress_overlaps", "overlap_of_smaller", "skeleton_box",
+__all__ = ["HogPeopleDetector", "FaceTilesDetector", "face_tiles", "body_box_of_face", "fits_face", "BodySlots", "suppress_overlaps", "overlap_of_smaller", "skeleton_box",
            "pose_crop", "same_person"]
 
 Box = tuple[float, float, float, float]
