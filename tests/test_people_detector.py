@@ -145,19 +145,25 @@ def test_bodies_below_faces_only_fill_free_slots():
 
 
 def test_a_body_below_a_face_is_followed_only_while_it_fits_that_face():
-    slots = BodySlots(max_bodies=3, every=5)
-    # body(cx) has its nose at (cx, 150), shoulders 80 px apart, neck to mid-hip 120 px; faces 30 px: one on
-    # that nose, one 60 px above it (the pose model in that crop took someone else), one for a skeleton
-    # without head joints
-    on_face, off_face, headless = (305, 135, 335, 165), (105, 60, 135, 90), (505, 135, 535, 165)
-    slots.add_detections([], others=[], below_faces=[((250, 100, 390, 480), on_face), ((50, 40, 190, 480), off_face),
-                                                     ((450, 100, 590, 480), headless)])
+    slots = BodySlots(max_bodies=4, every=5)
+    # body(cx) has its nose at (cx, 150), shoulders 80 px apart, neck to mid-hip 120 px; faces 30 px. The
+    # faces are as old as the detection, so the first skeleton's head may be up to 2 face sizes off the face
+    # (a walk): one face on the nose, one 45 px beside it, one 100 px above it (the pose model in that crop
+    # took someone else), one for a skeleton without head joints
+    on_face, beside, off_face, headless = (305, 135, 335, 165), (380, 135, 410, 165), (105, 20, 135, 50), (505, 135, 535, 165)
+    slots.add_detections([], others=[], below_faces=[((250, 100, 390, 480), on_face), ((330, 100, 470, 480), beside),
+                                                     ((50, 40, 190, 480), off_face), ((450, 100, 590, 480), headless)])
     no_head = body(520)
     no_head[0] = 0
-    kept = slots.update([body(320), body(120), no_head], others=[], image_size=(640, 480))
-    assert kept == [True, False, False]
-    # the face follows the head; a step of 10 px is kept, a skeleton whose head jumps 100 px is dropped
+    kept = slots.update([body(320), body(350), body(120), no_head], others=[], image_size=(640, 480))
+    assert kept == [True, True, False, False]
+    slots.update([body(320), None], others=[], image_size=(640, 480))
+    # from then on the face follows the head: a step of 10 px is kept, a head that jumps 100 px is dropped
     assert slots.update([body(330)], others=[], image_size=(640, 480)) == [True]
+    assert slots.slots[0].face == pytest.approx((315, 135, 345, 165))
+    headless_now = body(335)
+    headless_now[0] = 0  # the head joints under the visibility threshold for a frame: kept, the face stays
+    assert slots.update([headless_now], others=[], image_size=(640, 480)) == [True]
     assert slots.slots[0].face == pytest.approx((315, 135, 345, 165))
     assert slots.update([body(430)], others=[], image_size=(640, 480)) == [False] and slots.slots == []
     # the freed graphs go to the next bodies; a body found by the people detector needs no face
@@ -172,8 +178,17 @@ def test_a_skeleton_fits_a_face_by_its_head_and_its_scale():
     long_arm = body(320)
     long_arm[3], long_arm[4] = (250, 260, 0.9), (200, 420, 0.9)  # forearm 168 px: on the person in front
     assert not fits_face(long_arm, face)
+    long_arm[3] = 0  # no elbow: shoulder to wrist, 281 px, is checked instead
+    assert not fits_face(long_arm, face)
+    far_neck = body(320)
+    far_neck[0] = (320, 80, 0.9)  # nose 120 px above the neck: a head on someone else's body
+    assert not fits_face(far_neck, (305, 65, 335, 95))
     assert fits_face(body(320), (330, 160, 360, 190))  # the nose outside the box, inside it grown by half its size
-    assert not fits_face(np.zeros((25, 3)), face)
+    assert not fits_face(body(320), (370, 135, 400, 165)) and fits_face(body(320), (370, 135, 400, 165), grow=2.0)
+    no_head = body(320)
+    no_head[0] = 0
+    assert not fits_face(no_head, face) and fits_face(no_head, face, head_required=False)
+    assert not fits_face(np.zeros((25, 3)), face) and not fits_face(body(320), (305, 135, 305, 165))
 
 
 def test_same_person_by_shoulders_or_box_overlap():

@@ -27,6 +27,8 @@ from hri_intent.observations import IMAGE_SUFFIXES
 
 def _frames(src: Path):
     cap = cv2.VideoCapture(str(src))
+    if not cap.isOpened():
+        sys.exit(f"variants: cannot read the video {src}")
     fps = cap.get(cv2.CAP_PROP_FPS) or 30.0
     frames = []
     while True:
@@ -35,6 +37,8 @@ def _frames(src: Path):
             break
         frames.append(im)
     cap.release()
+    if not frames:
+        sys.exit(f"variants: no frames in {src}")
     return frames, fps
 
 
@@ -73,6 +77,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("out", type=Path, help="folder for the copies and the two manifests (outside the repository)")
     a = ap.parse_args(argv)
     items = json.loads(a.manifest.read_text())["items"]
+    repo = Path(__file__).resolve().parents[2]
+    if a.out.resolve() == repo or repo in a.out.resolve().parents:
+        sys.exit(f"variants: {a.out} is inside the repository; the copies keep their sources' terms: write them outside")
     a.out.mkdir(parents=True, exist_ok=True)
     rng = np.random.default_rng(0)
     scaled, perturbed = [], []
@@ -81,9 +88,12 @@ def main(argv: list[str] | None = None) -> int:
         persons, still = it.get("persons", []), src.suffix.lower() in IMAGE_SUFFIXES
         if still:
             im = cv2.imread(str(src))
+            if im is None:
+                sys.exit(f"variants: cannot read the image {src}")
             for s in (0.6, 0.8, 1.25):
                 name = f"{src.stem}_x{s}.png"
-                cv2.imwrite(str(a.out / name), cv2.resize(im, None, fx=s, fy=s, interpolation=cv2.INTER_AREA))
+                cv2.imwrite(str(a.out / name), cv2.resize(im, None, fx=s, fy=s,
+                                                          interpolation=cv2.INTER_AREA if s < 1 else cv2.INTER_CUBIC))
                 scaled.append({**it, "source": name, "persons": _scaled_persons(persons, s)})
             for tag, p in (("noise8", _noise(im, rng)), ("dim45", (im * 0.45).astype(np.uint8)),
                            ("blur1.5", cv2.GaussianBlur(im, (0, 0), 1.5)), ("jpeg25", _jpeg(im))):

@@ -202,53 +202,70 @@ class _Slot:
     box: Box  # where to look in the next frame (px)
     graph: int  # the pose graph this body keeps for its life (its tracking state)
     face: Box | None = None  # a body placed below a face: its skeleton must fit this face (fits_face) in every frame
+    fresh: bool = True  # no skeleton followed yet (the face is as old as the detection: every frames)
 
 
 _HEAD_JOINTS = (0, 15, 16, 17, 18)  # BODY_25 nose, eyes, ears
 # BODY_25 segments and their longest length in widths of the full-range face
 # detector's box. Measured on real people (skimage's astronaut, COCO 241, 294,
-# 415; faces 33-104 px): shoulders up to 2.0, upper arm 2.2, forearm 2.1, neck
-# to mid-hip 3.0, thigh 2.1, shin 2.9; the limits leave 1.6 times that (a view
-# only shortens a segment): a longer one joins two people (an arm on the person in front)
-_SEGMENT_MAX_FACE_WIDTHS = {(2, 5): 4.0, (2, 3): 4.0, (3, 4): 3.5, (5, 6): 4.0, (6, 7): 3.5, (1, 8): 5.0,
-                            (9, 10): 5.0, (10, 11): 5.0, (12, 13): 5.0, (13, 14): 5.0}
+# 415; faces 33-104 px): nose to neck up to 1.2, shoulders 2.0, upper arm 2.2,
+# forearm 2.1, shoulder to wrist 4.0, neck to mid-hip 3.0, hips 1.3, thigh 2.1,
+# shin 2.9, hip to ankle 4.6; the limits leave 1.6-2.4 times that (a view only
+# shortens a segment); the joint-skipping ones (the sums of their parts' limits)
+# hold where the middle joint is missing: a longer segment joins two people (an
+# arm on the person in front)
+_SEGMENT_MAX_FACE_WIDTHS = {(0, 1): 2.5, (2, 5): 4.0, (2, 3): 4.0, (3, 4): 3.5, (5, 6): 4.0, (6, 7): 3.5,
+                            (2, 4): 7.5, (5, 7): 7.5, (1, 8): 5.0, (9, 12): 3.0, (9, 10): 5.0, (10, 11): 5.0,
+                            (12, 13): 5.0, (13, 14): 5.0, (9, 11): 10.0, (12, 14): 10.0}
 
 
-def fits_face(joints: np.ndarray, face: Box) -> bool:
+def _head_centre(j: np.ndarray) -> np.ndarray | None:
+    """The median of a skeleton's present head joints (px), None without any."""
+    head = [j[i, :2] for i in _HEAD_JOINTS if j[i, 0] != 0 or j[i, 1] != 0]
+    return np.median(head, axis=0) if head else None
+
+
+def fits_face(joints: np.ndarray, face: Box, grow: float = 0.5, head_required: bool = True) -> bool:
     """Is this skeleton the body of this face? The median of its present head
-    joints (nose, eyes, ears) falls in the face's box grown by half its size
-    each way, and none of its segments is longer than a body of that face's
-    size can have (``_SEGMENT_MAX_FACE_WIDTHS``); False without head joints."""
+    joints (nose, eyes, ears) falls in the face's box grown by ``grow`` of its
+    size each way (without head joints: False, or with ``head_required``
+    off only the next check), and none of its segments is longer than a body
+    of that face's size can have (``_SEGMENT_MAX_FACE_WIDTHS``)."""
     j = np.asarray(joints, float)
 
     def present(i: int) -> bool:
         return bool(j[i, 0] != 0 or j[i, 1] != 0)
 
-    head = np.array([j[i, :2] for i in _HEAD_JOINTS if present(i)])
-    if len(head) == 0:
-        return False
-    x, y = np.median(head, axis=0)
     x0, y0, x1, y1 = face
     fw, fh = x1 - x0, y1 - y0
-    if not (x0 - 0.5 * fw <= x <= x1 + 0.5 * fw and y0 - 0.5 * fh <= y <= y1 + 0.5 * fh):
+    if not (fw > 0 and fh > 0):
+        return False
+    head = _head_centre(j)
+    if head is None:
+        if head_required:
+            return False
+    elif not (x0 - grow * fw <= head[0] <= x1 + grow * fw and y0 - grow * fh <= head[1] <= y1 + grow * fh):
         return False
     return all(float(np.hypot(*(j[a, :2] - j[b, :2]))) <= most * fw
                for (a, b), most in _SEGMENT_MAX_FACE_WIDTHS.items() if present(a) and present(b))
 
 
 def _face_on_head(joints: np.ndarray, face: Box) -> Box:
-    """The face's box moved to the median of the skeleton's head joints (its size kept)."""
-    j = np.asarray(joints, float)
-    x, y = np.median([j[i, :2] for i in _HEAD_JOINTS if j[i, 0] != 0 or j[i, 1] != 0], axis=0)
+    """The face's box moved to the median of the skeleton's head joints (its size kept; kept
+    where it was without head joints)."""
+    c = _head_centre(np.asarray(joints, float))
+    if c is None:
+        return face
     hw, hh = (face[2] - face[0]) / 2, (face[3] - face[1]) / 2
-    return (float(x - hw), float(y - hh), float(x + hw), float(y + hh))
+    return (float(c[0] - hw), float(c[1] - hh), float(c[0] + hw), float(c[1] + hh))
 
 
 class BodySlots:
     """Bodies followed between detections: a detection adds a body unless it
     overlaps one already followed or a person found through a face; each body's
     box follows its skeleton from frame to frame; a body is dropped when its
-    pose is lost or when it turns out to be a person found otherwise.
+    pose is lost, when it turns out to be a person found otherwise, or, placed
+    below a face, when its skeleton stops fitting that face.
 
     The detector runs on the frame of every ``every``-th call and its boxes
     are used ``every`` frames later (so a thread may run it meanwhile; the
@@ -310,18 +327,25 @@ class BodySlots:
         face's body (:func:`fits_face`: the pose model took someone else in the
         crop, or joined a limb of the person in front to it), checked in every
         frame with the face moved to the skeleton's head (its size kept: a
-        body that comes much nearer is lost and found again at a detection). Returns, per slot, whether it was kept."""
+        body that comes much nearer is lost and found again at a
+        detection). Returns, per slot, whether it was kept."""
         if len(skeletons) != len(self.slots):
             raise ValueError(f"expected {len(self.slots)} skeletons, one per slot, got {len(skeletons)}")
         kept: list[tuple[_Slot, np.ndarray]] = []
         mask = []
         for slot, sk in zip(self.slots, skeletons):
             box = skeleton_box(sk, image_size) if sk is not None else None
-            keep = (box is not None and (slot.face is None or fits_face(sk, slot.face))
+            # a fresh slot's face is as old as the detection: its head may have moved by a
+            # face width or two since (walking); it must show, though. Later frames allow
+            # half a face width, and a frame whose head joints dip under the visibility
+            # threshold keeps the body (its limbs still checked)
+            fits = slot.face is None or (sk is not None and fits_face(sk, slot.face, grow=2.0 if slot.fresh else 0.5,
+                                                                       head_required=slot.fresh))
+            keep = (box is not None and fits
                     and not any(same_person(sk, o, image_size) for o in [*others, *(k for _, k in kept)]))
             if keep:
                 face = None if slot.face is None else _face_on_head(sk, slot.face)
-                kept.append((_Slot(box, slot.graph, face), sk))
+                kept.append((_Slot(box, slot.graph, face, fresh=False), sk))
             else:
                 self._free_graphs.append(slot.graph)
             mask.append(keep)
