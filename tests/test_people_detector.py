@@ -277,6 +277,31 @@ def test_the_body_detector_gives_the_same_people_whatever_the_workers(two_astron
     assert len(one[-1].people) == 2
 
 
+def test_body_slot_pose_graphs_run_without_landmark_smoothing(monkeypatch):
+    # a body slot's graph passes from body to body: MediaPipe's landmark filter would carry the last
+    # body's joints and visibilities onto the next; the face slots' graphs keep one person and smooth
+    import mediapipe as mp
+
+    from hri_intent.vision import MediaPipeFrontEnd
+
+    made = []
+
+    class RecordingPose:
+        def __init__(self, **options):
+            made.append(options)
+
+        def close(self):
+            pass
+
+    monkeypatch.setattr(mp.solutions.pose, "Pose", RecordingPose)
+    with MediaPipeFrontEnd(max_people=2) as fe:
+        fe._slot(0)
+        fe._body_pose(0)
+        fe._body_pose(1)
+    assert [m["smooth_landmarks"] for m in made] == [True, False, False]
+    assert all(m["min_detection_confidence"] == 0.3 and not m["static_image_mode"] for m in made)
+
+
 @pytest.mark.parametrize("size,grid", [((640, 480), (2, 2)), ((1280, 720), (4, 2)), ((480, 640), (2, 2)),
                                        ((1920, 1080), (4, 3)), ((3840, 2160), (4, 4)), ((641, 479), (2, 2)),
                                        ((100, 80), (2, 2))])
