@@ -219,9 +219,13 @@ _SEGMENT_MAX_FACE_WIDTHS = {(0, 1): 2.5, (2, 5): 4.0, (2, 3): 4.0, (3, 4): 3.5, 
                             (12, 13): 5.0, (13, 14): 5.0, (9, 11): 10.0, (12, 14): 10.0}
 
 
+def _present(j: np.ndarray, i: int) -> bool:  # a missing BODY_25 joint is (0, 0)
+    return bool(j[i, 0] != 0 or j[i, 1] != 0)
+
+
 def _head_centre(j: np.ndarray) -> np.ndarray | None:
     """The median of a skeleton's present head joints (px), None without any."""
-    head = [j[i, :2] for i in _HEAD_JOINTS if j[i, 0] != 0 or j[i, 1] != 0]
+    head = [j[i, :2] for i in _HEAD_JOINTS if _present(j, i)]
     return np.median(head, axis=0) if head else None
 
 
@@ -232,10 +236,6 @@ def fits_face(joints: np.ndarray, face: Box, grow: float = 0.5, head_required: b
     off only the next check), and none of its segments is longer than a body
     of that face's size can have (``_SEGMENT_MAX_FACE_WIDTHS``)."""
     j = np.asarray(joints, float)
-
-    def present(i: int) -> bool:
-        return bool(j[i, 0] != 0 or j[i, 1] != 0)
-
     x0, y0, x1, y1 = face
     fw, fh = x1 - x0, y1 - y0
     if not (fw > 0 and fh > 0):
@@ -247,7 +247,7 @@ def fits_face(joints: np.ndarray, face: Box, grow: float = 0.5, head_required: b
     elif not (x0 - grow * fw <= head[0] <= x1 + grow * fw and y0 - grow * fh <= head[1] <= y1 + grow * fh):
         return False
     return all(float(np.hypot(*(j[a, :2] - j[b, :2]))) <= most * fw
-               for (a, b), most in _SEGMENT_MAX_FACE_WIDTHS.items() if present(a) and present(b))
+               for (a, b), most in _SEGMENT_MAX_FACE_WIDTHS.items() if _present(j, a) and _present(j, b))
 
 
 def _face_on_head(joints: np.ndarray, face: Box) -> Box:
