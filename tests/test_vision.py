@@ -172,7 +172,10 @@ def astronaut_videos(tmp_path_factory):
     img = cv2.cvtColor(data.astronaut(), cv2.COLOR_RGB2BGR)
     out = tmp_path_factory.mktemp("astro")
     paths = {}
-    for name, im in (("photo", img), ("mirror", np.ascontiguousarray(img[:, ::-1])), ("no_face", np.ascontiguousarray(img[200:]))):
+    # "close": a person close to the camera, her face 45 % of the frame's height, the body cut at the shoulders
+    close = cv2.resize(img[27:256, 72:377], (640, 480), interpolation=cv2.INTER_CUBIC)
+    for name, im in (("photo", img), ("mirror", np.ascontiguousarray(img[:, ::-1])), ("no_face", np.ascontiguousarray(img[200:])),
+                     ("close", close)):
         p = out / f"{name}.mp4"
         w = cv2.VideoWriter(str(p), cv2.VideoWriter_fourcc(*"mp4v"), 15, (im.shape[1], im.shape[0]))
         for _ in range(45):  # 3 s
@@ -198,6 +201,23 @@ def test_astronaut_one_frontal_person_engaged_after_the_hysteresis(astronaut_vid
     changed = [e for e in events if e["type"] == "intent_changed"]
     assert len(changed) == 1 and changed[0]["intent"] is True
     assert 0.9 <= changed[0]["t"] <= 1.5  # engage_after_s = 1 s of held evidence
+
+
+def test_astronaut_close_to_the_camera_engaged_on_her_face(astronaut_videos):
+    # a face filling half the frame, the shoulders at its bottom corners: still one person, frontal,
+    # nearer than in the photo (~0.4 m), engaged after the hysteresis
+    frames = list(video_frames(astronaut_videos["close"], front_end=MediaPipeFrontEnd(max_people=2)))
+    for f in frames[5:]:
+        assert len(f.people) == 1 and f.people[0].face is not None
+        p = f.people[0]
+        yaw, pitch, _ = np.degrees(_core.face_direction_angles(p.face.head_position_m, p.face.head_rotation))
+        assert abs(yaw) < 10 and abs(pitch) < 12
+        assert 0.1 < p.face.head_position_m[2] < 0.5
+    s = InteractionSystem(robot=RecordingRobot())
+    events = [e for f in frames for e in s.step(f)]
+    changed = [e for e in events if e["type"] == "intent_changed"]
+    assert len(changed) == 1 and changed[0]["intent"] is True and 0.9 <= changed[0]["t"] <= 1.5
+    assert s.people[changed[0]["person"]].intent.fused > 0.8
 
 
 def test_astronaut_face_cropped_away_uses_the_fallback(astronaut_videos):
