@@ -10,7 +10,7 @@ frames arrive decoded). Per run: wall frames per second and CPU ms per frame
 run interleaved, several times, and the rows are the medians.
 
     python benchmarks/bench_onecore.py            # the rows alone
-    python benchmarks/bench_onecore.py --child pose_every_2 --frames 150   # one run (what the parent starts)
+    python benchmarks/bench_onecore.py --child pose_every_3 --frames 150   # one run (what the parent starts)
 """
 
 from __future__ import annotations
@@ -29,12 +29,11 @@ from pathlib import Path
 SETTINGS = {
     "default": {},
     "no_iris": {"refine_landmarks": False},
-    "pose_every_2": {"pose_every": 2},
+    "pose_every_1": {"pose_every": 1},
     "pose_every_3": {"pose_every": 3},
-    "no_iris_pose_every_2": {"refine_landmarks": False, "pose_every": 2},
     "no_iris_pose_every_3": {"refine_landmarks": False, "pose_every": 3},
 }
-QUICK_SETTINGS = ("default", "pose_every_2")  # the default and the setting the README recommends for one core
+QUICK_SETTINGS = ("default", "pose_every_1")  # the default (pose_every 2) and a pose on every frame
 WARM_UP = 15  # frames before the timing starts (graph start-up, the detectors' first finds)
 
 

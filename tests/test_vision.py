@@ -522,6 +522,28 @@ def test_the_lighter_settings_do_not_depend_on_workers():
     assert np.array_equal(runs[0][0], runs[1][0]) and np.array_equal(runs[0][1], runs[1][1])
 
 
+def test_the_face_detector_runs_every_third_frame_for_one_face_and_finds_a_second_within_three():
+    # one astronaut for 6 frames, then two side by side: while one face is seen the detector runs on
+    # frames 0, 3, ... beside the graphs, its boxes used from the next frame on; with two, on every frame
+    from hri_intent.vision import front_end
+
+    one = cv2.resize(_astronaut_bgr(), (320, 320))
+    single = np.full((480, 640, 3), 128, np.uint8)
+    single[160:, :320] = one
+    double = single.copy()
+    double[160:, 320:] = one[:, ::-1]
+    frames = [single] * 6 + [double] * 6
+    for workers in (1, 2):
+        with MediaPipeFrontEnd(max_people=2, workers=workers) as fe:
+            detector, ran = fe._detector, []
+            run = detector.process
+            detector.process = lambda rgb: (ran.append(fe._n), run(rgb))[1]
+            out = [fe.process(img, i / 30, i) for i, img in enumerate(frames)]
+        # the first frame waits for its run (its boxes also serve frame 1), then the schedule
+        assert front_end._FACE_SEARCH_EVERY == 3 and ran == [0, 3, 6, 7, 8, 9, 10, 11]
+        assert [sum(p.face is not None for p in f.people) for f in out] == [1] * 7 + [2] * 5
+
+
 def _small_astronaut(height_px: int, contrast: float = 1.0):
     """The astronaut's head and shoulders ``height_px`` tall at the foot of a grey 640x480 frame."""
     img = cv2.resize(_astronaut_bgr(), (height_px, height_px), interpolation=cv2.INTER_AREA).astype(float)

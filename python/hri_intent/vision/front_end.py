@@ -33,14 +33,18 @@ body without a face is a person without one. Then, per person:
   ``gaze.eye_max_distance_m``);
 * distance: the model's metric pose (|t|).
 
+``pose_every=n`` runs the pose graph (three quarters of a frame's CPU) on
+every n-th frame and holds each slot's last body on the frames between (a
+new pose runs at once when the person slots change: their number, or a face
+box whose centre left the box it had at the last pose frame); the default 2
+keeps one person at 30 FPS on two cores, 1 poses every frame. Bodies followed
+from the body detector are posed on every frame.
+
 Lighter settings for one weak core (``VisionConfig``; README: Weak hardware):
 ``refine_landmarks=False`` runs the face mesh without its iris model, so
 there is no eye gaze and the potential-intent step looks along the head's
 direction instead (its fallback for a face without usable eyes);
-``pose_every=n`` runs the pose graph on every n-th frame and holds each
-slot's last body on the frames between (a new pose runs at once when the
-person slots change: their number, or a face box whose centre left the box
-it had at the last pose frame).
+``pose_every=3``.
 
 Camera intrinsics come from ``--camera-calib`` (OpenCV YAML / JSON holding
 ``camera_matrix``) or from an assumed horizontal field of view.
@@ -107,11 +111,14 @@ class StageTimes:
         return {"graphs": 1e3 * self.graphs_s / n, "geometry": 1e3 * self.geometry_s / n}
 
 
+_FACE_SEARCH_EVERY = 3  # frames between the face detector's runs while one face (or none) is seen
+
+
 class MediaPipeFrontEnd:
     """BGR images in, :class:`Frame` out (people with body joints and faces)."""
 
     def __init__(self, max_people: int = 2, camera_calib: str | Path | None = None, fov_deg: float = 60.0,
-                 min_visibility: float = 0.5, workers: int = 1, refine_landmarks: bool = True, pose_every: int = 1,
+                 min_visibility: float = 0.5, workers: int = 1, refine_landmarks: bool = True, pose_every: int = 2,
                  body_every: int = 10, body_detector=None, eye_min_width_px: float = 8.0, mirror_mesh: bool = True,
                  pose_min_confidence: float = 0.3, face_tiles: bool = True, face_min_size_px: float = 32.0):
         mp = _mediapipe()
@@ -147,6 +154,7 @@ class MediaPipeFrontEnd:
         # several people: the full-range face detector (faces up to ~5 m, any
         # image shape) finds them; mesh and pose then run on a crop per face
         self._detector = self._new_face_detector() if max_people > 1 else None
+        self._next_boxes: list | None = None  # its boxes on the last frame, this frame's person slots
         self.times = StageTimes()
         # several people: bodies found by a people detector too (people whose face the face detector
         # misses; default OpenCV's HOG, any object with detect(image_bgr) -> [(box px, score)]), run on
@@ -313,7 +321,13 @@ class MediaPipeFrontEnd:
         rgb = cv2.cvtColor(image_bgr, cv2.COLOR_BGR2RGB)
         rgb.flags.writeable = False
         t0 = time.perf_counter()
-        boxes = self._face_boxes(rgb) if self._detector is not None else None
+        # several people: the person slots come from the face detector's boxes of the frame before
+        # (a face moves a few px a frame; its crops are twice its size), the detector of this frame
+        # runs beside the slots' graphs; the first frame waits for its own
+        first = self._detector is not None and self._n == 0
+        if first:
+            self._next_boxes = self._face_boxes(rgb)  # this frame's and the next one's
+        boxes = self._next_boxes
         # The jobs of this frame: (face mesh, pose) per person slot. Each graph
         # sees every frame in order whatever the number of workers, so the
         # results do not depend on it; the workers only run graphs side by side.
@@ -338,7 +352,14 @@ class MediaPipeFrontEnd:
             self._slot(k)
         n_faces = len(jobs) // 2
         self._body_jobs(image_bgr, rgb, size, jobs)
+        # the next frame's face boxes, last: on every frame while there are several faces, on every
+        # _FACE_SEARCH_EVERY-th while there is one (a second face is found that many frames later at most)
+        search = self._detector is not None and not first and (boxes is not None or self._n % _FACE_SEARCH_EVERY == 0)
+        if search:
+            jobs.append(lambda: self._face_boxes(rgb))
         results = list(self._pool.map(lambda f: f(), jobs)) if self._pool is not None else [f() for f in jobs]
+        if search:
+            self._next_boxes = results.pop()
         meshes, bodies = results[0:2 * n_faces:2], results[1:2 * n_faces:2]
         self._pose_age = self._pose_age + 1 if hold else 0
         if not hold:
