@@ -8,8 +8,8 @@
   scikit-learn/hmmlearn classification of each movement the system found).
 * system_step_{1,4,16}_people: per-frame latency p50 / p99 with that many
   synthetic people in view.
-* live_frame: the MediaPipe front end + system on a 640x480 video (vision
-  extra), per stage; ours only.
+* live_frame: the MediaPipe front end at the [vision] defaults + system on a
+  640x480 video of one person (vision extra), per stage; ours only.
 """
 
 from __future__ import annotations
@@ -27,7 +27,7 @@ from bench_gesture import sklearn_models as gesture_models
 from bench_intent import sklearn_models as intent_models
 from bench_intent import thesis_python_frame
 from hri_intent import load_bundle
-from hri_intent.config import SystemConfig
+from hri_intent.config import SystemConfig, VisionConfig
 from hri_intent.io.sources import thesis_csv_frames
 from hri_intent.live.robot import RecordingRobot
 from hri_intent.live.system import InteractionSystem
@@ -154,8 +154,8 @@ def _live(quick: bool) -> list[dict]:
         for _ in range(n):
             w.write(img)
         w.release()
-        for workers in (1, 2):
-            fe = MediaPipeFrontEnd(max_people=1, workers=workers)
+        for workers in (1, 2):  # the [vision] defaults (max_faces 2: face search, body detector, face tiles)
+            fe = MediaPipeFrontEnd(**VisionConfig(workers=workers).front_end_options())
             s = InteractionSystem(robot=RecordingRobot())
             sys_us = []
             t0 = time.perf_counter()
@@ -167,7 +167,8 @@ def _live(quick: bool) -> list[dict]:
             ms = fe.times.per_frame_ms()
             name = "live_frame" if workers == 2 else "live_frame_one_worker"
             rows.append({"name": name, "ours_us": total, "reference_us": None, "ratio": None,
-                         "reference": f"MediaPipe front end ({workers} worker{'s' if workers > 1 else ''}) + system, 640x480 video, "
+                         "reference": f"MediaPipe front end ([vision] defaults, {workers} worker{'s' if workers > 1 else ''}) + "
+                                      f"system, one person, 640x480 video, "
                                       f"{1e6 / total:.1f} FPS wall; per frame: graphs {ms['graphs']:.1f} ms, "
                                       f"geometry {ms['geometry']:.2f} ms, "
                                       f"system {statistics.median(sys_us) / 1e3:.2f} ms"})
