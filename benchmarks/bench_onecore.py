@@ -25,13 +25,14 @@ import sys
 import time
 from pathlib import Path
 
-# VisionConfig values per setting; the rest are the defaults (max_faces 2, workers 2)
+# VisionConfig values per setting; the rest are the defaults (max_faces 2, workers 2). The default
+# first (the others' reference), then lighter and lighter; last the heavier pose on every frame
 SETTINGS = {
     "default": {},
     "no_iris": {"refine_landmarks": False},
-    "pose_every_1": {"pose_every": 1},
     "pose_every_3": {"pose_every": 3},
     "no_iris_pose_every_3": {"refine_landmarks": False, "pose_every": 3},
+    "pose_every_1": {"pose_every": 1},
 }
 QUICK_SETTINGS = ("default", "pose_every_1")  # the default (pose_every 2) and a pose on every frame
 WARM_UP = 15  # frames before the timing starts (graph start-up, the detectors' first finds)

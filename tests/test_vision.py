@@ -276,7 +276,7 @@ def test_two_people_side_by_side_get_two_stable_ids():
 
 
 def test_workers_run_one_frame_side_by_side_and_change_nothing(astronaut_videos):
-    """--workers 1 and 2: the same frames, people and events (each graph sees every frame in order)."""
+    """--workers 1 and 2: the same frames, people and events (each graph sees its frames in the same order)."""
     runs = []
     for workers in (1, 2):
         fe = MediaPipeFrontEnd(max_people=1, workers=workers)
@@ -522,17 +522,24 @@ def test_the_lighter_settings_do_not_depend_on_workers():
     assert np.array_equal(runs[0][0], runs[1][0]) and np.array_equal(runs[0][1], runs[1][1])
 
 
-def test_the_face_detector_runs_every_third_frame_for_one_face_and_finds_a_second_within_three():
-    # one astronaut for 6 frames, then two side by side: while one face is seen the detector runs on
-    # frames 0, 3, ... beside the graphs, its boxes used from the next frame on; with two, on every frame
-    from hri_intent.vision import front_end
-
+def _one_and_two_astronauts():
     one = cv2.resize(_astronaut_bgr(), (320, 320))
     single = np.full((480, 640, 3), 128, np.uint8)
     single[160:, :320] = one
     double = single.copy()
     double[160:, 320:] = one[:, ::-1]
-    frames = [single] * 6 + [double] * 6
+    return single, double
+
+
+def test_the_face_detector_runs_every_third_frame_for_one_face_and_finds_a_second_within_three():
+    # one astronaut for 4 frames, then two side by side: while one face is seen the detector runs on
+    # frames 0, 3, 6 beside the graphs, its boxes used from the next frame on, so the face that
+    # appears at frame 4 (just after a search) is used at frame 7; with two faces, on every frame
+    from hri_intent.vision import front_end
+
+    single, double = _one_and_two_astronauts()
+    frames = [single] * 4 + [double] * 8
+    runs = []
     for workers in (1, 2):
         with MediaPipeFrontEnd(max_people=2, workers=workers) as fe:
             detector, ran = fe._detector, []
@@ -542,6 +549,20 @@ def test_the_face_detector_runs_every_third_frame_for_one_face_and_finds_a_secon
         # the first frame waits for its run (its boxes also serve frame 1), then the schedule
         assert front_end._FACE_SEARCH_EVERY == 3 and ran == [0, 3, 6, 7, 8, 9, 10, 11]
         assert [sum(p.face is not None for p in f.people) for f in out] == [1] * 7 + [2] * 5
+        runs.append([(p.joints, p.face.head_position_m) for f in out for p in f.people])
+    assert all(np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1]) for a, b in zip(*runs))
+
+
+def test_a_scene_cut_keeps_nothing_of_the_frame_before():
+    # pose_every 2 holds a body on every other frame, but not across a cut: the photo that follows
+    # (here the two astronauts on a dark ground) gets its own face search and its own poses at once
+    single, double = _one_and_two_astronauts()
+    dark = np.where(double == 128, 20, double).astype(np.uint8)
+    with MediaPipeFrontEnd(max_people=2, pose_every=2) as fe:
+        out = [fe.process(img, i / 30, i) for i, img in enumerate([single] * 3 + [dark] * 3)]
+        assert fe._bodies is not None and fe._bodies.slots == []
+    assert [len(f.people) for f in out] == [1, 1, 1, 2, 2, 2]  # frame 3 is a held frame but for the cut
+    assert sorted(int(p.joints[1, 0] // 320) for p in out[3].people) == [0, 1]  # a neck in each half
 
 
 def _small_astronaut(height_px: int, contrast: float = 1.0):

@@ -1,6 +1,6 @@
 """The live system on people close to the camera and on groups, from photos
 of people who look into the camera (the README's "The live detector on real
-footage"): each photo's largest face is cropped so that it fills 30, 45 and
+footage"): each photo's best-scored face is cropped so that it fills 30, 45 and
 60 % of a 640x480 frame (the body cut at the chest or the shoulders), and
 skimage's astronaut is placed 2, 3 and 4 times side by side on a 1280x720
 frame, seen at ``--max-faces`` 2 and 4. A still plays as 3 s at 30 FPS.
@@ -9,9 +9,10 @@ frame, seen at ``--max-faces`` 2 and 4. A still plays as 3 s at 30 FPS.
 
 Per run: when the first engagement came (s; the hysteresis alone takes
 1.0 s), the scores of the engaged person at 1.5 s (gaze, head, posture,
-fused; NaN = not measured), and for groups how many of the people were
-engaged. Needs the vision extra; the photos beside the astronaut are
-optional (e.g. the development footage's COCO 294).
+fused; NaN = not measured), and for groups how many ids are engaged at
+the end (an id that passed from body to body cannot count twice). Needs the
+vision extra; the photos beside the astronaut are optional (e.g. the
+development footage's COCO 294).
 """
 
 from __future__ import annotations
@@ -32,8 +33,8 @@ FRAME_W, FRAME_H = 640, 480
 GROUP_W, GROUP_H = 1280, 720
 
 
-def _largest_face(image_bgr: np.ndarray) -> tuple[float, float, float, float]:
-    """(x, y, w, h) px of the best face of MediaPipe's full-range face detector."""
+def _best_face(image_bgr: np.ndarray) -> tuple[float, float, float, float]:
+    """(x, y, w, h) px of the face MediaPipe's full-range face detector scores highest."""
     import mediapipe as mp
 
     with mp.solutions.face_detection.FaceDetection(model_selection=1, min_detection_confidence=0.5) as det:
@@ -48,7 +49,7 @@ def _largest_face(image_bgr: np.ndarray) -> tuple[float, float, float, float]:
 def close_up(image_bgr: np.ndarray, face_frac: float) -> np.ndarray:
     """A 640x480 frame in which the face is ``face_frac`` of the height, a little above the middle
     (edges replicated where the crop leaves the photo)."""
-    fx, fy, fw, fh = _largest_face(image_bgr)
+    fx, fy, fw, fh = _best_face(image_bgr)
     ch = fh / face_frac
     cw = ch * FRAME_W / FRAME_H
     x0, y0 = int(round(fx + fw / 2 - cw / 2)), int(round(fy + fh / 2 + 0.1 * ch - ch / 2))
@@ -68,7 +69,7 @@ def group(image_bgr: np.ndarray, n: int) -> np.ndarray:
 
 
 def run(image_bgr: np.ndarray, max_faces: int) -> tuple[float | None, int, tuple[float, ...] | None]:
-    """(first engagement s, people engaged, scores of the first engaged person at 1.5 s)."""
+    """(first engagement s, people engaged at the end, scores of the first engaged person at 1.5 s)."""
     with tempfile.TemporaryDirectory() as d:
         path = Path(d) / "still.png"
         cv2.imwrite(str(path), image_bgr)
@@ -83,7 +84,7 @@ def run(image_bgr: np.ndarray, max_faces: int) -> tuple[float | None, int, tuple
                 if frame.index == 45 and engaged:
                     r = system.people[min(engaged)].intent
                     scores = tuple(round(float(v), 2) for v in (r.gaze, r.head, r.posture, r.fused))
-    return first, len(engaged), scores
+    return first, sum(st.engaged for st in system.people.values()), scores
 
 
 def main(photos: list[str]) -> None:

@@ -1,5 +1,5 @@
-"""How far the lighter front-end settings (VisionConfig: refine_landmarks, pose_every)
-move the measurements from the default one, on videos made from skimage's astronaut.
+"""How far the other front-end settings (VisionConfig: refine_landmarks, pose_every; bench_onecore's
+SETTINGS) move the measurements from the default one, on videos made from skimage's astronaut.
 
     python tools/light_front_end_agreement.py [--frames 90] [--settings pose_every_1 pose_every_3 no_iris ...]
 

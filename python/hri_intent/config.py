@@ -188,7 +188,7 @@ class VisionConfig:
     workers: int = 2  # threads of the front end
     fov_deg: float = 60.0  # assumed horizontal field of view without a calibration (degrees)
     camera_calib: str | None = None  # OpenCV YAML / JSON file with camera_matrix; None: from fov_deg
-    # A lighter front end for one weak core (README: Weak hardware / aarch64):
+    # The front end's cost (README: Weak hardware / aarch64; lighter for one weak core: no iris, pose_every 3):
     refine_landmarks: bool = True  # face mesh with iris (eye gaze); false: no iris, the gaze is the head's direction
     # run the pose landmarks on every n-th frame (1..4); between, the last body is held (2: a body at most
     # one frame old, ~12 ms less CPU a frame, one person at 30 FPS on 2 cores; 1: every frame)

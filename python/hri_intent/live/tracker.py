@@ -21,6 +21,7 @@ import numpy as np
 
 from ..io.openpose import OpenPoseFrame
 from ..vision.geometry import same_body  # noqa: F401 (re-exported: one body found twice)
+from ..vision.scene import SCENE_CUT_DISTANCE, bhattacharyya_distance, is_scene_cut, scene_signature
 
 __all__ = ["PersonTracker", "track_people", "torso_histogram", "scene_signature", "bhattacharyya_distance", "same_body"]
 
@@ -99,20 +100,6 @@ def torso_histogram(image: np.ndarray, joints: np.ndarray, bins: tuple[int, int]
     return hist / total if total > 0 else None
 
 
-def bhattacharyya_distance(p: np.ndarray, q: np.ndarray) -> float:
-    """sqrt(1 - sum(sqrt(p q))) for two histograms that sum to 1: 0 same, 1 disjoint."""
-    return math.sqrt(max(0.0, 1.0 - float(np.sum(np.sqrt(p * q)))))
-
-
-def scene_signature(image: np.ndarray) -> np.ndarray:
-    """Grey-level histogram (32 bins, sums to 1) of a 64 x 48 thumbnail."""
-    import cv2
-
-    grey = cv2.cvtColor(cv2.resize(image, (64, 48), interpolation=cv2.INTER_AREA), cv2.COLOR_BGR2GRAY)
-    hist = np.bincount((grey // 8).ravel(), minlength=32).astype(float)
-    return hist / hist.sum()
-
-
 @dataclass
 class PersonTracker:
     """Greedy nearest-first assignment of skeletons to person ids."""
@@ -126,9 +113,7 @@ class PersonTracker:
     appearance_weight: float = 2.0  # shoulder widths of cost per unit of torso-colour distance
     unknown_appearance: float = 0.5  # the colour distance counted when either torso's colour is unknown
     predict_horizon_s: float = 0.2  # the velocity extrapolates at most this far (s)
-    # thumbnail histograms further apart (Bhattacharyya) = a cut; measured: <= 0.09 between frames of a
-    # panning street video, 0.34-0.65 between any two of skimage's photos
-    scene_cut_distance: float = 0.25
+    scene_cut_distance: float = SCENE_CUT_DISTANCE  # thumbnail histograms further apart = a cut (vision.scene)
     scene_cuts: int = 0  # cuts seen
     retired_at_cut: list[int] = field(default_factory=list)  # ids the last update retired because of a cut
     _tracks: list[_Track] = field(default_factory=list)
@@ -148,7 +133,7 @@ class PersonTracker:
         colours: list[np.ndarray | None] = [None] * len(people)
         if image is not None:
             scene = scene_signature(image)
-            if self._scene is not None and bhattacharyya_distance(scene, self._scene) > self.scene_cut_distance:
+            if is_scene_cut(self._scene, scene, self.scene_cut_distance):
                 self.retired_at_cut = sorted(tr.pid for tr in self._tracks)
                 self._tracks = []  # a cut: everybody before it has left
                 self.scene_cuts += 1

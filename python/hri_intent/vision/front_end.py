@@ -5,10 +5,15 @@ with ``pip install hri_intent[vision]``.
 Per frame: the face mesh with iris (``refine_landmarks=True``) finds up to
 ``max_people`` faces; the legacy pose model (``model_complexity=1``) finds a
 body, on the whole frame for one person or on a crop around each face found
-by the face detector for several (the legacy pose model is single-person).
-Face mesh and pose of one frame run side by side on ``workers`` threads; each
-graph sees its frames in order (a mirror mesh right after its slot's mesh),
-so results do not depend on ``workers``.
+by the face detector for several (the legacy pose model is single-person);
+the face detector's boxes of the frame processed before place this frame's
+crops (the first frame and a scene cut wait for their own), and it runs
+beside the frame's graphs: on every frame while several faces are seen, on
+every 3rd while one or none is. Face mesh, pose and face detector of one
+frame run side by side on ``workers`` threads; each graph sees its frames in
+the same order whatever ``workers`` (a mirror mesh right after its slot's
+mesh), so results do not depend on it. At a scene cut (``scene``) nothing of
+the frame before carries over: held bodies, followed bodies, face boxes.
 With several people, bodies are found too (``people_detector``: OpenCV's HOG
 people detector, and faces too small for the whole-frame face detector found
 on tiles of the frame, ``face_tiles``), every ``body_every``-th frame, and
@@ -44,7 +49,7 @@ Lighter settings for one weak core (``VisionConfig``; README: Weak hardware):
 ``refine_landmarks=False`` runs the face mesh without its iris model, so
 there is no eye gaze and the potential-intent step looks along the head's
 direction instead (its fallback for a face without usable eyes);
-``pose_every=3``.
+``pose_every=3`` (a body up to two frames old).
 
 Camera intrinsics come from ``--camera-calib`` (OpenCV YAML / JSON holding
 ``camera_matrix``) or from an assumed horizontal field of view.
@@ -67,6 +72,7 @@ from ..observations import FaceObservation, Frame, PersonObservation
 from .calibration import camera_matrix, load_camera_calib
 from .geometry import EYE_IDS, FACE_MESH_IDS, eye_gaze, head_pose_from_points, to_body25
 from .people_detector import BodySlots, FaceTilesDetector, HogPeopleDetector, body_box_of_face, pose_crop, skeleton_box
+from .scene import is_scene_cut, scene_signature
 
 __all__ = ["VisionUnavailable", "StageTimes", "MediaPipeFrontEnd", "pair_faces_and_bodies", "head_joints_from_mesh",
            "face_in_head_region"]
@@ -174,6 +180,8 @@ class MediaPipeFrontEnd:
         self._body_poses: list = []  # one pose graph per followed body (BodySlots' graph index)
         self._found_boxes: list = []  # boxes of the last frame's people with a body found through a face (px)
         self._n = 0  # frames processed
+        self._scene: np.ndarray | None = None  # the last frame's scene signature and size (scene cuts)
+        self._size: tuple[int, int] | None = None
 
     def _new_face_detector(self):  # the full-range model: faces up to ~5 m, any image shape
         return self._mp.solutions.face_detection.FaceDetection(model_selection=1, min_detection_confidence=0.5)
@@ -321,16 +329,25 @@ class MediaPipeFrontEnd:
         rgb = cv2.cvtColor(image_bgr, cv2.COLOR_BGR2RGB)
         rgb.flags.writeable = False
         t0 = time.perf_counter()
-        # several people: the person slots come from the face detector's boxes of the frame before
-        # (a face moves a few px a frame; its crops are twice its size), the detector of this frame
-        # runs beside the slots' graphs; the first frame waits for its own
-        first = self._detector is not None and self._n == 0
+        # a scene cut (a video's edit, the next photo of a folder) or a new frame size: nothing of the
+        # last frame holds, neither its bodies (pose_every) nor the bodies followed nor its face boxes
+        scene = scene_signature(image_bgr)
+        cut = self._n > 0 and (size != self._size or is_scene_cut(self._scene, scene))
+        self._scene, self._size = scene, size
+        if cut:
+            self._held_bodies, self._pending_bodies = None, None
+            if self._bodies is not None:
+                self._bodies.clear()
+        # several people: the person slots come from the face detector's boxes of the frame processed
+        # before (a face moves a few px a frame at 30 FPS; its crops are twice its size), the detector of
+        # this frame runs beside the slots' graphs; the first frame and a cut wait for their own
+        first = self._detector is not None and (self._n == 0 or cut)
         if first:
             self._next_boxes = self._face_boxes(rgb)  # this frame's and the next one's
         boxes = self._next_boxes
         # The jobs of this frame: (face mesh, pose) per person slot. Each graph
-        # sees every frame in order whatever the number of workers, so the
-        # results do not depend on it; the workers only run graphs side by side.
+        # sees its frames in the same order whatever the number of workers, so
+        # the results do not depend on it; the workers only run graphs side by side.
         if boxes is None:  # one person: face mesh and pose on the whole frame
             jobs = [(lambda: self._mesh(0, rgb, 0, 0)), (lambda: self._pose(0, rgb, 0, 0, size))]
         else:
@@ -353,7 +370,7 @@ class MediaPipeFrontEnd:
         n_faces = len(jobs) // 2
         self._body_jobs(image_bgr, rgb, size, jobs)
         # the next frame's face boxes, last: on every frame while there are several faces, on every
-        # _FACE_SEARCH_EVERY-th while there is one (a second face is found that many frames later at most)
+        # _FACE_SEARCH_EVERY-th while there is one (a second face is used that many frames later at most)
         search = self._detector is not None and not first and (boxes is not None or self._n % _FACE_SEARCH_EVERY == 0)
         if search:
             jobs.append(lambda: self._face_boxes(rgb))

@@ -318,6 +318,11 @@ class BodySlots:
             if free(box, []):
                 self.slots.append(_Slot(box, self._graph(), face))
 
+    def clear(self) -> None:
+        """Follow nobody (a scene cut: the bodies followed are not in the new scene)."""
+        self._free_graphs = sorted(self._free_graphs + [s.graph for s in self.slots])
+        self.slots = []
+
     def update(self, skeletons: list[np.ndarray | None], others: list[np.ndarray],
                image_size: tuple[int, int]) -> list[bool]:
         """After a frame: each slot's skeleton (None = its pose was lost) moves
