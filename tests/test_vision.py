@@ -563,6 +563,9 @@ def test_a_scene_cut_keeps_nothing_of_the_frame_before():
         assert fe._bodies is not None and fe._bodies.slots == []
     assert [len(f.people) for f in out] == [1, 1, 1, 2, 2, 2]  # frame 3 is a held frame but for the cut
     assert sorted(int(p.joints[1, 0] // 320) for p in out[3].people) == [0, 1]  # a neck in each half
+    from hri_intent.vision.scene import scene_signature
+
+    assert np.array_equal(out[3].scene, scene_signature(dark))  # handed to the tracker, not computed again
 
 
 def _small_astronaut(height_px: int, contrast: float = 1.0):

@@ -18,7 +18,6 @@ development footage's COCO 294).
 from __future__ import annotations
 
 import sys
-import tempfile
 from pathlib import Path
 
 import cv2
@@ -27,8 +26,8 @@ import numpy as np
 from hri_intent.live.robot import RecordingRobot
 from hri_intent.live.system import InteractionSystem
 from hri_intent.vision.front_end import MediaPipeFrontEnd
-from hri_intent.vision.sources import still_frames
 
+STILL_FPS, STILL_FRAMES = 30.0, 90  # 3 s
 FRAME_W, FRAME_H = 640, 480
 GROUP_W, GROUP_H = 1280, 720
 
@@ -70,20 +69,18 @@ def group(image_bgr: np.ndarray, n: int) -> np.ndarray:
 
 def run(image_bgr: np.ndarray, max_faces: int) -> tuple[float | None, int, tuple[float, ...] | None]:
     """(first engagement s, people engaged at the end, scores of the first engaged person at 1.5 s)."""
-    with tempfile.TemporaryDirectory() as d:
-        path = Path(d) / "still.png"
-        cv2.imwrite(str(path), image_bgr)
-        system = InteractionSystem(robot=RecordingRobot())
-        first, engaged, scores = None, set(), None
-        with MediaPipeFrontEnd(max_people=max_faces) as fe:
-            for frame in still_frames(path, 3.0, 30.0, front_end=fe):
-                for e in system.step(frame):
-                    if e["type"] == "intent_changed" and e["intent"]:
-                        first = e["t"] if first is None else first
-                        engaged.add(e["person"])
-                if frame.index == 45 and engaged:
-                    r = system.people[min(engaged)].intent
-                    scores = tuple(round(float(v), 2) for v in (r.gaze, r.head, r.posture, r.fused))
+    system = InteractionSystem(robot=RecordingRobot())
+    first, engaged, scores = None, set(), None
+    with MediaPipeFrontEnd(max_people=max_faces) as fe:
+        for i in range(STILL_FRAMES):  # the still played as a video (what still_frames does with a file)
+            frame = fe.process(image_bgr, i / STILL_FPS, i)
+            for e in system.step(frame):
+                if e["type"] == "intent_changed" and e["intent"]:
+                    first = e["t"] if first is None else first
+                    engaged.add(e["person"])
+            if frame.index == 45 and engaged:
+                r = system.people[min(engaged)].intent
+                scores = tuple(round(float(v), 2) for v in (r.gaze, r.head, r.posture, r.fused))
     return first, sum(st.engaged for st in system.people.values()), scores
 
 

@@ -72,6 +72,9 @@ class Frame:
     # end: open eyes at least vision.eye_min_width_px wide), so the intent step uses
     # them at any distance; False (OpenFace, thesis CSV): gaze.eye_max_distance_m applies.
     eyes_checked: bool = False
+    # The image's scene signature (vision.scene.scene_signature) when the source computed it
+    # (the camera front end, for its own cut test), so the tracker does not compute it again.
+    scene: np.ndarray | None = None
 
 
 @dataclass

@@ -206,7 +206,7 @@ class InteractionSystem:
             self._adapt_to_source(frame)
         self.t, self.frames = t, self.frames + 1
         people = _one_per_body([p for p in frame.people if p.joints is not None])[: self.config.max_skeletons]
-        ids = self.tracker.update(t, [np.asarray(p.joints, float) for p in people], frame.image)
+        ids = self.tracker.update(t, [np.asarray(p.joints, float) for p in people], frame.image, frame.scene)
         scored = self._with_held_faces(t, ids, people)
         gestures: list[GestureEvent] = []
         events: list[Event] = []

@@ -125,14 +125,16 @@ class PersonTracker:
         """Ids not yet retired (as of the last update)."""
         return {tr.pid for tr in self._tracks}
 
-    def update(self, t: float, people: list[np.ndarray], image: np.ndarray | None = None) -> list[int]:
+    def update(self, t: float, people: list[np.ndarray], image: np.ndarray | None = None,
+               scene: np.ndarray | None = None) -> list[int]:
         """Ids for this frame's people (same order); -1 for a skeleton with no usable joint.
-        ``image`` (BGR, the frame the skeletons come from) adds torso colour and scene cuts."""
+        ``image`` (BGR, the frame the skeletons come from) adds torso colour and scene cuts;
+        ``scene``: its ``scene_signature`` when the source computed it already (else computed here)."""
         self._tracks = [tr for tr in self._tracks if t - tr.last_t <= self.max_unseen_s]
         self.retired_at_cut = []
         colours: list[np.ndarray | None] = [None] * len(people)
         if image is not None:
-            scene = scene_signature(image)
+            scene = scene_signature(image) if scene is None else scene
             if is_scene_cut(self._scene, scene, self.scene_cut_distance):
                 self.retired_at_cut = sorted(tr.pid for tr in self._tracks)
                 self._tracks = []  # a cut: everybody before it has left

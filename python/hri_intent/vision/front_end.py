@@ -406,7 +406,8 @@ class MediaPipeFrontEnd:
         self.times.graphs_s += t1 - t0
         self.times.geometry_s += t2 - t1
         self._n += 1
-        return Frame(float(t_s), size, tuple(people), index, image_bgr, face_channel=True, eyes_checked=True)
+        return Frame(float(t_s), size, tuple(people), index, image_bgr, face_channel=True, eyes_checked=True,
+                     scene=scene)
 
     def _detect_people(self, image_bgr: np.ndarray) -> tuple[list, list]:
         """The people detector's body boxes, and (body box, face box) per face found on tiles (or none)."""
