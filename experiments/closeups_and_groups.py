@@ -5,7 +5,7 @@ footage"): each photo's best-scored face is cropped so that it fills 30, 45 and
 skimage's astronaut is placed 2, 3 and 4 times side by side on a 1280x720
 frame, seen at ``--max-faces`` 2 and 4. A still plays as 3 s at 30 FPS.
 
-    python tools/closeups_and_groups.py [PHOTO ...]
+    python experiments/closeups_and_groups.py [PHOTO ...]
 
 Per run: when the first engagement came (s; the hysteresis alone takes
 1.0 s), the scores of the engaged person at 1.5 s (gaze, head, posture,

@@ -3,7 +3,7 @@ from large to too small to measure: skimage's astronaut scaled into a 640x480
 frame (her eyes 18 down to 4 px wide, corner to corner) and rolled in the
 image plane.
 
-    python tools/eye_gaze_scale.py [OUT.png]
+    python experiments/eye_gaze_scale.py [OUT.png]
 
 First, for scale, the error of the eye vector of a synthetic eye (the
 model's own) when every landmark carries 0.3 px of Gaussian noise.

@@ -1,6 +1,6 @@
 """Reliability plot of the default head model and its score against the face's turn.
 
-    python tools/head_reliability_plot.py OUT.png
+    python experiments/head_reliability_plot.py OUT.png
 
 Left: out-of-fold predicted head score per bin against the observed frequency
 of "facing" (the training report's reliability table, grouped CV on

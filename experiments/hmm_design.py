@@ -4,7 +4,7 @@ leave-one-recording-out on the thesis recordings (6 perturbations, 2 runs of
 the random ones), synthetic gestures, synthetic scenes (seeds + 2..3) and
 continuing waves. Needs the train extra.
 
-    python tools/hmm_design.py [VARIANT_INDEX ...]
+    python experiments/hmm_design.py [VARIANT_INDEX ...]
 """
 
 from __future__ import annotations

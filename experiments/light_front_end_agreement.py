@@ -1,7 +1,7 @@
 """How far the other front-end settings (VisionConfig: refine_landmarks, pose_every; bench_onecore's
 SETTINGS) move the measurements from the default one, on videos made from skimage's astronaut.
 
-    python tools/light_front_end_agreement.py [--frames 90] [--settings pose_every_1 pose_every_3 no_iris ...]
+    python experiments/light_front_end_agreement.py [--frames 90] [--settings pose_every_1 pose_every_3 no_iris ...]
 
 Videos (30 FPS, in memory): the photo still; panning +-24 px; approaching (the
 person grows from 0.45 to 0.9 of the frame's height); rolling the head +-15

@@ -3,7 +3,7 @@ other people and cameras (the README's "Evaluating gestures": speed 0.8 /
 1.3, amplitude 1.3, 5 px jitter, 30 FPS), on the evaluation's scene seeds
 (hri_intent.training.evaluation.SCENE_SEEDS, 2 minutes each).
 
-    python tools/scene_variants.py
+    python experiments/scene_variants.py
 """
 
 from __future__ import annotations

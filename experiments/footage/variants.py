@@ -1,7 +1,7 @@
 """Scaled and perturbed copies of the footage of an evaluate-footage manifest,
 with the ground truth moved to match, for the README's robustness figures:
 
-    python tools/footage/variants.py tools/footage/dev-footage.json OUT_DIR
+    python experiments/footage/variants.py experiments/footage/dev-footage.json OUT_DIR
     hri-intent evaluate-footage OUT_DIR/scaled.json --max-faces 2
     hri-intent evaluate-footage OUT_DIR/perturbed.json --max-faces 2
 
