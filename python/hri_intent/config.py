@@ -1,7 +1,7 @@
 """The configuration: one typed dataclass per stage, one TOML file for all.
 
 Every field carries its unit and default beside it (README's reference table
-is generated from these comments: ``tools/config_reference.py``). A TOML file
+is generated from these comments: ``python -m hri_intent.config_reference``). A TOML file
 has the sections ``[intent]`` (with sub-tables ``head_pose``, ``gaze``,
 ``posture``, ``fusion``), ``[engagement]``, ``[gestures]``, ``[behaviour]``,
 ``[system]`` and ``[vision]``; :func:`load_system_config` reads it into a
