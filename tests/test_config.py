@@ -160,8 +160,10 @@ def test_run_reads_the_file(tmp_path, capsys):
     assert "system.gate" in capsys.readouterr().err
 
 
+# A bad file or value: one ConfigError line, "file: ...", naming the section and the key (one or more bad values
+# per section and [intent] sub-table).
 @pytest.mark.parametrize(
-    ("text", "match"),
+    ("text", "message"),
     [
         ("[intent.fusion]\nw_gaze = -0.1\n", "w_gaze"),
         ("[intent.fusion]\nthreshold = 3\n", "threshold"),
@@ -170,9 +172,9 @@ def test_run_reads_the_file(tmp_path, capsys):
         ("[nonsense]\n", "unknown sections"),
         ("[intent]\nmode = 'fast'\n", "mode"),
         ("[engagement]\nengage_after_s = -1\n", "engage_after_s"),
-        ("[gestures]\nspeed = 3\n", "unknown keys in \\[gestures\\]"),
+        ("[gestures]\nspeed = 3\n", "unknown keys in [gestures]"),
         ("[system]\nmax_skeletons = 0\n", "max_skeletons"),
-        ("[system]\nfast = true\n", "\\[system\\] holds only"),
+        ("[system]\nfast = true\n", "[system] holds only"),
         ("[vision]\nfov_deg = 200\n", "fov_deg"),
         ("[vision]\nrefine_landmarks = 'no'\n", "vision.refine_landmarks must be true or false"),
         ("[vision]\npose_every = 0\n", "vision.pose_every must be an integer in 1..4"),
@@ -183,18 +185,58 @@ def test_run_reads_the_file(tmp_path, capsys):
         ("[vision]\nface_min_size_px = -1\n", "vision.face_min_size_px must be a number of pixels"),
         ("[vision]\nface_min_size_px = false\n", "vision.face_min_size_px"),
         ("[vision]\nmirror_mesh = 1\n", "vision.mirror_mesh must be true or false"),
-        ("[vision]\npose_min_confidence = 1.0\n", "vision.pose_min_confidence must be a number in \\(0, 1\\)"),
+        ("[vision]\npose_min_confidence = 1.0\n", "vision.pose_min_confidence must be a number in (0, 1)"),
         ("[vision]\npose_min_confidence = true\n", "vision.pose_min_confidence"),
         ("[vision]\nface_tiles = 'yes'\n", "vision.face_tiles must be true or false"),
         ("[intent.gaze]\neye_max_distance_m = nan\n", "gaze.eye_max_distance_m"),
         ("[fusion\n", "TOML"),
+        ("[intent]\nmode = 3\n", "intent.mode must be one of ('default', 'thesis'), got 3"),
+        ("[intent.head_pose]\nalignment = 'sideways'\n", "intent.head_pose.alignment must be one of"),
+        ("[intent.gaze]\nuse_eye_gaze = 'yes'\n", "intent.gaze.use_eye_gaze must be true or false, got 'yes'"),
+        ("[intent.gaze]\neye_max_distance_m = -1\n", "intent.gaze.eye_max_distance_m must be a number of metres >= 0 or inf"),
+        ("[intent.posture]\nmin_joint_confidence = 'high'\n", "intent.posture.min_joint_confidence must be a number in [0, 1]"),
+        ("[intent.fusion]\nw_head = true\n", "intent.fusion.w_head must be a number >= 0, got True"),
+        ("[intent.fusion]\nthreshold = '0.5'\n", "intent.fusion.threshold must be a number in [0, 1]"),
+        ("[engagement]\nmax_gap_s = 'half'\n", "engagement.max_gap_s must be a number of seconds in (0, 1000000), got 'half'"),
+        ("[gestures]\nfilter_beta = -1\n", "gestures.filter_beta must be a number >= 0, got -1"),
+        ("[gestures]\nfilter_min_cutoff_hz = inf\n", "gestures.filter_min_cutoff_hz must be a number > 0, got inf"),
+        ("[gestures]\nspeed_span_s = 0\n", "gestures.speed_span_s must be a number > 0, got 0"),
+        ("[gestures]\nstill_end_s = '1'\n", "gestures.still_end_s must be a number > 0, got '1'"),
+        ("[gestures]\nfilter_full_confidence = 1.5\n", "gestures.filter_full_confidence must be a number in (0, 1]"),
+        ("[gestures]\ngate_close_fraction = 0\n", "gestures.gate_close_fraction must be a number in (0, 1]"),
+        ("[gestures]\nmax_gesture_s = 0.5\n", "gestures.max_gesture_s must be a number > 0.7 (more than still_end_s)"),
+        ("[gestures]\nwave_swings = 2.0\n", "gestures.wave_swings must be an integer >= 1, got 2.0"),
+        ("[gestures]\nmax_frames = 4\n", "gestures.max_frames must be an integer >= 8, got 4"),
+        ("[gestures]\nwindow_frames = true\n", "gestures.window_frames must be an integer >= 1, got True"),
+        ("[gestures]\nwindow = 'gauss'\n", "gestures.window must be one of ('flat', 'hanning', 'hamming', 'bartlett', "
+                                           "'blackman'), got 'gauss'"),
+        ("[gestures]\nangles = 1\n", "gestures.angles must be one of ('geometric', 'published'), got 1"),
+        ("[gestures]\nthesis_compatible = 1\n", "gestures.thesis_compatible must be true or false, got 1"),
+        ("[gestures]\nignore_lowering = 'no'\n", "gestures.ignore_lowering must be true or false"),
+        ("[gestures]\nmin_loglik_per_symbol = nan\n", "gestures.min_loglik_per_symbol must be a finite number, got nan"),
+        ("[gestures]\nsplit_penalty = -1\n", "gestures.split_penalty must be a number >= 0 or inf, got -1"),
+        ("[gestures]\nwave_hand_above_shoulder_bw = nan\n", "gestures.wave_hand_above_shoulder_bw must be a finite number or inf"),
+        ("[gestures]\nhold_s = -0.5\n", "gestures.hold_s must be a number >= 0, got -0.5"),
+        ("[behaviour]\nshake_s = -1\n", "behaviour.shake_s must be a number of seconds in [0, 1000000), got -1"),
+        ("[behaviour]\ngreeting = 5\n", "behaviour.greeting must be a string, got 5"),
+        ("[system]\nperson_unseen_s = inf\n", "system.person_unseen_s must be a number of seconds > 0, got inf"),
+        ("[system]\nmax_skeletons = true\n", "system.max_skeletons must be an integer in 1..256, got True"),
+        ("[system]\ngate = 1\n", "system.gate must be one of ('intent', 'open'), got 1"),
+        ("[vision]\npose_every = 9\n", "vision.pose_every must be an integer in 1..4, got 9"),
+        ("[vision]\nmax_faces = 9\n", "vision.max_faces must be an integer in 1..8, got 9"),
+        ("[vision]\nworkers = 16\n", "vision.workers must be an integer in 1..8, got 16"),
+        ("[vision]\ncamera_calib = 3\n", "vision.camera_calib must be a file name (a string) or absent, got 3"),
+        ("[vision]\nfov_deg = 'wide'\n", "vision.fov_deg must be a number of degrees in (0, 180), got 'wide'"),
+        ("[vision]\nbody_every = -3\n", "vision.body_every must be an integer in 0..300 frames (0: no body detector)"),
     ],
 )
-def test_bad_toml(tmp_path, text, match):
+def test_bad_toml(tmp_path, text, message):
     f = tmp_path / "c.toml"
     f.write_text(text)
-    with pytest.raises(ConfigError, match=match):
+    with pytest.raises(ConfigError) as e:
         load_system_config(f)
+    assert str(e.value).startswith(f"{f}: ") and message in str(e.value), str(e.value)
+    assert len(str(e.value).splitlines()) == 1
 
 
 def test_missing_file(tmp_path):
@@ -210,6 +252,13 @@ def test_python_and_core_defaults_are_one_set():
     assert dataclasses.astuple(e) == (ce.engage_after_s, ce.disengage_after_s, ce.max_gap_s)
     s, cp = SystemConfig(), _core.PipelineConfig()
     assert (cp.gate_open, cp.person_unseen_s, cp.max_people) == (s.gate == "open", s.person_unseen_s, s.max_skeletons)
+
+
+def test_the_system_section_reaches_the_core_pipeline():
+    """SystemConfig.core() is the one place max_skeletons becomes the core's max_people."""
+    s = SystemConfig(gate="open", person_unseen_s=2.5, max_skeletons=5, engagement=EngagementConfig(engage_after_s=0.4))
+    cp = s.core()
+    assert (cp.gate_open, cp.person_unseen_s, cp.max_people, cp.engagement.engage_after_s) == (True, 2.5, 5, 0.4)
 
 
 def test_readme_reference_table_is_generated_from_the_code():
@@ -229,3 +278,27 @@ def test_gesture_defaults_are_one_set():
         assert got == want or (isinstance(want, float) and math.isinf(want) and math.isinf(got)), f.name
     c = GestureSettings.thesis().core()
     assert (c.angles, c.window) == ("published", "bartlett")
+
+
+def test_the_demo_names_the_bad_gesture_key(tmp_path, capsys):
+    f = tmp_path / "bad.toml"
+    f.write_text("[gestures]\nfilter_beta = -1\n")
+    assert main(["-q", "demo", "--config", str(f), "--robot", "none"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.endswith(f"{f}: gestures.filter_beta must be a number >= 0, got -1") and len(err.splitlines()) == 1
+
+
+def test_the_number_check_words_its_bounds():
+    from hri_intent._config_base import number
+
+    number("k", 3, 1, 4, integer=True)
+    number("k", float("inf"), 0, inf=True)
+    for value, kwargs, message in [
+        (0.5, {"lo": 0, "hi": 1, "lo_open": True, "hi_open": True, "integer": True}, "k must be an integer in 0..1, got 0.5"),
+        (1, {"lo": 0, "hi": 1, "hi_open": True}, "k must be a number in [0, 1), got 1"),
+        (-1, {"hi": -2, "unit": "px"}, "k must be a number of px <= -2, got -1"),
+        (float("-inf"), {"inf": True}, "k must be a finite number or inf, got -inf"),
+        (None, {"lo": 0, "note": "seconds"}, "k must be a number >= 0 (seconds), got None"),
+    ]:
+        with pytest.raises(ConfigError, match=re.escape(message)):
+            number("k", value, **kwargs)

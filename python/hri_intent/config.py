@@ -1,19 +1,21 @@
 """The configuration: one typed dataclass per stage, one TOML file for all.
 
 Every field carries its unit and default beside it (README's reference table
-is generated from these comments: ``tools/config_reference.py``). A TOML file
+is generated from these comments by :mod:`hri_intent.config_reference`, and
+tests/test_config.py keeps the two equal). A TOML file
 has the sections ``[intent]`` (with sub-tables ``head_pose``, ``gaze``,
 ``posture``, ``fusion``), ``[engagement]``, ``[gestures]``, ``[behaviour]``,
 ``[system]`` and ``[vision]``; :func:`load_system_config` reads it into a
 :class:`SystemConfig`, missing keys keep their defaults, unknown keys are an
-error. :class:`IntentConfig` alone is stored inside every model bundle.
+error, and a bad value is one :class:`ConfigError` line naming the file, the
+section and the key (``c.toml: vision.pose_every must be ...``). The
+``[gestures]`` section is :class:`~hri_intent.gestures.GestureSettings`.
+:class:`IntentConfig` alone is stored inside every model bundle.
 """
 
 from __future__ import annotations
 
 import dataclasses
-import math
-import numbers
 import sys
 import warnings
 from dataclasses import InitVar, dataclass, field
@@ -26,14 +28,11 @@ else:  # pragma: no cover - Python 3.10
     import tomli as tomllib
 
 from . import _core
+from ._config_base import ConfigError, choice, flag, number, path, text
 from .gestures import GestureSettings
 
 __all__ = ["ConfigError", "GazeConfig", "HeadPoseConfig", "PostureConfig", "FusionConfig", "IntentConfig", "EngagementConfig",
            "BehaviourConfig", "VisionConfig", "SystemConfig", "load_config", "load_system_config", "SECTIONS"]
-
-
-class ConfigError(ValueError):
-    """A configuration value or file is invalid."""
 
 
 @dataclass(frozen=True)
@@ -101,30 +100,24 @@ class IntentConfig:
 
     @staticmethod
     def for_mode(mode: str) -> IntentConfig:
-        if mode == "thesis":
-            return IntentConfig.thesis()
-        if mode == "default":
-            return IntentConfig()
-        raise ConfigError(f"mode must be 'default' or 'thesis', got {mode!r}")
+        choice("intent.mode", mode, _MODES)
+        return IntentConfig.thesis() if mode == "thesis" else IntentConfig()
 
     def validate(self) -> IntentConfig:
-        _choice("head_pose.representation", self.head_pose.representation, ("face_direction", "thesis_euler"))
-        _choice("head_pose.alignment", self.head_pose.alignment, ("look_at", "published"))
-        _choice("posture.feature", self.posture.feature, ("shoulder_width_ratio", "shoulder_width_px"))
-        _choice("fusion.missing", self.fusion.missing, ("renormalize", "zero", "face_required"))
-        _choice("mode", self.mode, ("default", "thesis"))
+        choice("intent.head_pose.representation", self.head_pose.representation, ("face_direction", "thesis_euler"))
+        choice("intent.head_pose.alignment", self.head_pose.alignment, ("look_at", "published"))
+        flag("intent.gaze.use_eye_gaze", self.gaze.use_eye_gaze)
+        number("intent.gaze.eye_max_distance_m", self.gaze.eye_max_distance_m, 0, inf=True, unit="metres")
+        choice("intent.posture.feature", self.posture.feature, ("shoulder_width_ratio", "shoulder_width_px"))
+        number("intent.posture.min_joint_confidence", self.posture.min_joint_confidence, 0, 1)
+        choice("intent.fusion.missing", self.fusion.missing, ("renormalize", "zero", "face_required"))
+        choice("intent.mode", self.mode, _MODES)
         for name in ("w_gaze", "w_posture", "w_head"):
-            v = getattr(self.fusion, name)
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
-                raise ConfigError(f"fusion.{name} must be a finite number >= 0, got {v!r}")
+            number(f"intent.fusion.{name}", getattr(self.fusion, name), 0)
         if self.fusion.w_gaze + self.fusion.w_posture + self.fusion.w_head <= 0:
-            raise ConfigError("fusion weights must not all be 0")
-        t = self.fusion.threshold
-        if t is not None and not (isinstance(t, (int, float)) and 0 <= t <= 1):
-            raise ConfigError(f"fusion.threshold must be in [0, 1] or absent, got {t!r}")
-        d = self.gaze.eye_max_distance_m
-        if not (isinstance(d, numbers.Real) and not isinstance(d, bool) and not math.isnan(d) and d >= 0):
-            raise ConfigError(f"gaze.eye_max_distance_m must be a number >= 0 (metres; inf: no limit), got {d!r}")
+            raise ConfigError("intent.fusion.w_gaze, w_posture and w_head must not all be 0")
+        if self.fusion.threshold is not None:
+            number("intent.fusion.threshold", self.fusion.threshold, 0, 1, note="or absent: the bundle's")
         return self
 
     def to_dict(self) -> dict[str, Any]:
@@ -133,17 +126,20 @@ class IntentConfig:
     @staticmethod
     def from_dict(data: dict[str, Any]) -> IntentConfig:
         if not isinstance(data, dict):
-            raise ConfigError("configuration must be a table/object")
+            raise ConfigError(f"[intent] must be a table, got {data!r}")
         mode = data.get("mode", "default")
         base = IntentConfig.for_mode(mode) if isinstance(mode, str) else IntentConfig()
         sections = {"head_pose": HeadPoseConfig, "gaze": GazeConfig, "posture": PostureConfig, "fusion": FusionConfig}
         unknown = set(data) - set(sections) - {"mode"}
         if unknown:
-            raise ConfigError(f"unknown configuration keys: {sorted(unknown)}")
+            raise ConfigError(f"unknown keys in [intent]: {sorted(unknown)} (known: {sorted(_INTENT_KEYS)})")
         kwargs: dict[str, Any] = {"mode": mode}
         for name, cls in sections.items():
-            kwargs[name] = _section(cls, getattr(base, name), data.get(name, {}), name)
+            kwargs[name] = _section(cls, getattr(base, name), data.get(name, {}), f"intent.{name}")
         return IntentConfig(**kwargs).validate()
+
+
+_MODES = ("default", "thesis")
 
 
 @dataclass(frozen=True)
@@ -154,12 +150,11 @@ class EngagementConfig:
 
     def validate(self) -> EngagementConfig:
         for name in ("engage_after_s", "disengage_after_s", "max_gap_s"):
-            v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and v > 0 and v < 1e6):
-                raise ConfigError(f"engagement.{name} must be a positive number of seconds, got {v!r}")
+            number(f"engagement.{name}", getattr(self, name), 0, 1e6, lo_open=True, hi_open=True, unit="seconds")
         return self
 
     def core(self) -> _core.EngagementParams:
+        """The core's engagement parameters (the live system's; an implementation detail of this section)."""
         return _core.EngagementParams(engage_after_s=self.engage_after_s, disengage_after_s=self.disengage_after_s,
                                       max_gap_s=self.max_gap_s)
 
@@ -174,9 +169,9 @@ class BehaviourConfig:
 
     def validate(self) -> BehaviourConfig:
         for name in ("touch_timeout_s", "shake_s", "hold_s"):
-            v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and 0 <= v < 1e6):
-                raise ConfigError(f"behaviour.{name} must be a number of seconds >= 0, got {v!r}")
+            number(f"behaviour.{name}", getattr(self, name), 0, 1e6, hi_open=True, unit="seconds")
+        text("behaviour.image", self.image)
+        text("behaviour.greeting", self.greeting)
         return self
 
 
@@ -184,8 +179,12 @@ class BehaviourConfig:
 class VisionConfig:
     """The MediaPipe front end (camera, video and image sources)."""
 
-    max_faces: int = 2  # faces (people) looked for per frame
-    workers: int = 2  # threads of the front end
+    # faces (people) looked for per frame, 1..8: each face costs a face mesh, its mirror's and a pose every
+    # frame, 40-50 ms of CPU at 640x480 (README: Live rate), so 8 already take ~0.4 s a frame
+    max_faces: int = 2
+    # threads of the front end, 1..8: a frame's graphs run side by side on them, with the same results whatever
+    # the number (beyond the machine's cores they only wait)
+    workers: int = 2
     fov_deg: float = 60.0  # assumed horizontal field of view without a calibration (degrees)
     camera_calib: str | None = None  # OpenCV YAML / JSON file with camera_matrix; None: from fov_deg
     # The front end's cost (README: Weak hardware / aarch64; lighter for one weak core: no iris, pose_every 3):
@@ -213,30 +212,18 @@ class VisionConfig:
     face_tiles: bool = True
 
     def validate(self) -> VisionConfig:
-        if not (isinstance(self.max_faces, int) and 1 <= self.max_faces <= 16):
-            raise ConfigError(f"vision.max_faces must be an integer in 1..16, got {self.max_faces!r}")
-        if not (isinstance(self.workers, int) and 1 <= self.workers <= 16):
-            raise ConfigError(f"vision.workers must be an integer in 1..16, got {self.workers!r}")
-        if not (isinstance(self.fov_deg, (int, float)) and 0 < self.fov_deg < 180):
-            raise ConfigError(f"vision.fov_deg must be in (0, 180) degrees, got {self.fov_deg!r}")
-        if not isinstance(self.refine_landmarks, bool):
-            raise ConfigError(f"vision.refine_landmarks must be true or false, got {self.refine_landmarks!r}")
-        if not (isinstance(self.pose_every, int) and not isinstance(self.pose_every, bool) and 1 <= self.pose_every <= 4):
-            raise ConfigError(f"vision.pose_every must be an integer in 1..4, got {self.pose_every!r}")
-        if not (isinstance(self.body_every, int) and not isinstance(self.body_every, bool) and 0 <= self.body_every <= 300):
-            raise ConfigError(f"vision.body_every must be an integer in 0..300 frames (0: no body detector), "
-                              f"got {self.body_every!r}")
-        if not isinstance(self.mirror_mesh, bool):
-            raise ConfigError(f"vision.mirror_mesh must be true or false, got {self.mirror_mesh!r}")
-        if not isinstance(self.face_tiles, bool):
-            raise ConfigError(f"vision.face_tiles must be true or false, got {self.face_tiles!r}")
-        c = self.pose_min_confidence
-        if not (isinstance(c, numbers.Real) and not isinstance(c, bool) and 0 < c < 1):
-            raise ConfigError(f"vision.pose_min_confidence must be a number in (0, 1), got {c!r}")
+        number("vision.max_faces", self.max_faces, 1, 8, integer=True)
+        number("vision.workers", self.workers, 1, 8, integer=True)
+        number("vision.fov_deg", self.fov_deg, 0, 180, lo_open=True, hi_open=True, unit="degrees")
+        path("vision.camera_calib", self.camera_calib)
+        flag("vision.refine_landmarks", self.refine_landmarks)
+        number("vision.pose_every", self.pose_every, 1, 4, integer=True)
+        number("vision.body_every", self.body_every, 0, 300, integer=True, unit="frames", note="0: no body detector")
         for name in ("eye_min_width_px", "face_min_size_px"):
-            w = getattr(self, name)
-            if not (isinstance(w, numbers.Real) and not isinstance(w, bool) and 0 <= w < 1000):
-                raise ConfigError(f"vision.{name} must be a number of pixels in [0, 1000), got {w!r}")
+            number(f"vision.{name}", getattr(self, name), 0, 1000, hi_open=True, unit="pixels")
+        flag("vision.mirror_mesh", self.mirror_mesh)
+        number("vision.pose_min_confidence", self.pose_min_confidence, 0, 1, lo_open=True, hi_open=True)
+        flag("vision.face_tiles", self.face_tiles)
         return self
 
     def front_end_options(self) -> dict:
@@ -258,11 +245,11 @@ class SystemConfig:
     gestures: GestureSettings = field(default_factory=GestureSettings)
     vision: VisionConfig = field(default_factory=VisionConfig)
     gate: str = "intent"  # "intent": gestures only while engaged (thesis); "open": always
-    person_unseen_s: float = 1.0  # an id retires after this long unseen (s)
+    person_unseen_s: float = 1.0  # an id retires after this long unseen (s; finite)
     # a person whose face the front end missed keeps the face it last measured for this long (s;
     # small or blurred faces drop out for a frame or two); 0: a frame without a face has none
     face_hold_s: float = 0.3
-    max_skeletons: int = 16  # skeletons beyond this many per frame are ignored
+    max_skeletons: int = 16  # skeletons beyond this many per frame are ignored (1..256)
     max_people: InitVar[int | None] = None  # deprecated spelling of max_skeletons
 
     def __post_init__(self, max_people: int | None) -> None:
@@ -272,20 +259,23 @@ class SystemConfig:
             object.__setattr__(self, "max_skeletons", max_people)
 
     def validate(self) -> SystemConfig:
-        if self.gate not in ("intent", "open"):
-            raise ConfigError(f"system.gate must be 'intent' or 'open', got {self.gate!r}")
-        if not (isinstance(self.person_unseen_s, (int, float)) and self.person_unseen_s > 0):
-            raise ConfigError(f"system.person_unseen_s must be > 0 seconds, got {self.person_unseen_s!r}")
-        h = self.face_hold_s
-        if not (isinstance(h, numbers.Real) and not isinstance(h, bool) and 0 <= h <= 10):
-            raise ConfigError(f"system.face_hold_s must be a number of seconds in [0, 10], got {h!r}")
-        if not (isinstance(self.max_skeletons, int) and 1 <= self.max_skeletons <= 256):
-            raise ConfigError(f"system.max_skeletons must be an integer in 1..256, got {self.max_skeletons!r}")
+        choice("system.gate", self.gate, ("intent", "open"))
+        number("system.person_unseen_s", self.person_unseen_s, 0, lo_open=True, unit="seconds")
+        number("system.face_hold_s", self.face_hold_s, 0, 10, unit="seconds")
+        number("system.max_skeletons", self.max_skeletons, 1, 256, integer=True)
         self.intent.validate()
         self.engagement.validate()
+        self.gestures.validate()
         self.behaviour.validate()
         self.vision.validate()
         return self
+
+    def core(self) -> _core.PipelineConfig:
+        """The core pipeline's settings. The one place the names differ: the core's ``max_people`` is
+        ``max_skeletons`` here (its C++ struct, bindings, fuzzers and soak tools keep the core's name; the
+        front end's faces per frame are ``vision.max_faces``)."""
+        return _core.PipelineConfig(engagement=self.engagement.core(), gate_open=self.gate == "open",
+                                    person_unseen_s=self.person_unseen_s, max_people=self.max_skeletons)
 
 
 # TOML section -> (the SystemConfig field it fills, or None for the [system]
@@ -306,7 +296,7 @@ _INTENT_KEYS = {"mode", "head_pose", "gaze", "posture", "fusion"}
 
 def _section(cls: type, base: Any, data: Any, name: str) -> Any:
     if not isinstance(data, dict):
-        raise ConfigError(f"[{name}] must be a table")
+        raise ConfigError(f"[{name}] must be a table, got {data!r}")
     known = {f.name for f in dataclasses.fields(cls)}
     bad = set(data) - known
     if bad:
@@ -318,22 +308,30 @@ def _section(cls: type, base: Any, data: Any, name: str) -> Any:
 
 
 def system_config_from_dict(data: dict[str, Any], where: str = "configuration") -> SystemConfig:
-    """A :class:`SystemConfig` from the TOML tables (see the module docstring)."""
+    """A :class:`SystemConfig` from the TOML tables (see the module docstring); any error is one
+    ConfigError line that starts with ``where`` (the file)."""
+    try:
+        return _system_config(data, where)
+    except ConfigError as e:
+        raise ConfigError(f"{where}: {e}") from None
+
+
+def _system_config(data: dict[str, Any], where: str) -> SystemConfig:
     if not isinstance(data, dict):
-        raise ConfigError(f"{where}: must be a table")
+        raise ConfigError("must be a table")
     data = dict(data)
     if set(data) & _INTENT_KEYS:  # a potential-intent file of the old layout (no sections)
         warnings.warn(f"{where}: top-level potential-intent keys are deprecated: put them under [intent]",
-                      DeprecationWarning, stacklevel=3)
+                      DeprecationWarning, stacklevel=4)
         legacy = {k: data.pop(k) for k in list(data) if k in _INTENT_KEYS}
         data.setdefault("intent", {}).update(legacy)
     unknown = set(data) - set(SECTIONS)
     if unknown:
-        raise ConfigError(f"{where}: unknown sections {sorted(unknown)} (known: {sorted(SECTIONS)})")
+        raise ConfigError(f"unknown sections {sorted(unknown)} (known: {sorted(SECTIONS)})")
     for (sec, old), new in _RENAMED.items():
         table = data.get(sec)
         if isinstance(table, dict) and old in table:
-            warnings.warn(f"{where}: [{sec}] {old} is deprecated: use {new}", DeprecationWarning, stacklevel=3)
+            warnings.warn(f"{where}: [{sec}] {old} is deprecated: use {new}", DeprecationWarning, stacklevel=4)
             table = dict(table)
             table.setdefault(new, table.pop(old))
             data[sec] = table
@@ -351,10 +349,7 @@ def system_config_from_dict(data: dict[str, Any], where: str = "configuration") 
             kwargs.update(table)
         else:
             kwargs[attr] = _section(cls, getattr(cfg, attr), data[sec], sec)
-    try:
-        return dataclasses.replace(cfg, **kwargs).validate()
-    except (TypeError, ValueError) as e:
-        raise ConfigError(f"{where}: {e}") from None
+    return dataclasses.replace(cfg, **kwargs).validate()
 
 
 MAX_CONFIG_BYTES = 1024 * 1024
@@ -380,11 +375,6 @@ def _read_toml(path: str | Path) -> dict[str, Any]:
 def load_system_config(path: str | Path) -> SystemConfig:
     """Read a :class:`SystemConfig` from a TOML file (missing keys keep their defaults)."""
     return system_config_from_dict(_read_toml(path), str(path))
-
-
-def _choice(name: str, value: object, allowed: tuple[str, ...]) -> None:
-    if value not in allowed:
-        raise ConfigError(f"{name} must be one of {allowed}, got {value!r}")
 
 
 def load_config(path: str | Path) -> IntentConfig:

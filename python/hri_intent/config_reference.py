@@ -1,6 +1,7 @@
 """The configuration reference: every TOML key with its default and meaning,
-read from the dataclasses of :mod:`hri_intent.config` and the comments beside
-their fields (so the code is the one place they are written).
+read from the dataclasses of :mod:`hri_intent.config` (the sections of
+:class:`~hri_intent.config.SystemConfig`) and the comments beside their fields
+(so the code is the one place they are written).
 
 ``python -m hri_intent.config_reference`` prints the Markdown table the README
 holds; a test keeps the two equal.
@@ -9,37 +10,13 @@ holds; a test keeps the two equal.
 from __future__ import annotations
 
 import dataclasses
-import inspect
-import io
 import math
-import tokenize
 from typing import Any
 
+from ._config_base import field_comments
 from .config import SECTIONS, IntentConfig, SystemConfig
 
 __all__ = ["field_comments", "reference_rows", "reference_table"]
-
-
-def field_comments(cls: type) -> dict[str, str]:
-    """Field name -> its comment: the trailing ``# ...`` on its line, else the comment lines just above it."""
-    out: dict[str, str] = {}
-    pending: list[str] = []
-    source = inspect.getsource(cls)
-    lines = source.splitlines()
-    comments = {tok.start[0]: tok.string for tok in tokenize.generate_tokens(io.StringIO(source).readline)
-                if tok.type == tokenize.COMMENT}
-    names = {f.name for f in dataclasses.fields(cls)}
-    for no, line in enumerate(lines, start=1):
-        stripped = line.strip()
-        if stripped.startswith("#"):
-            pending.append(stripped.lstrip("# ").strip())
-            continue
-        name = stripped.split(":", 1)[0].strip() if ":" in stripped else ""
-        if name in names and name not in out:
-            trailing = comments.get(no, "").lstrip("# ").strip()
-            out[name] = trailing or " ".join(pending)
-        pending = []
-    return out
 
 
 def _value(v: Any) -> str:

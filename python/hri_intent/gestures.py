@@ -29,6 +29,7 @@ from typing import Any
 import numpy as np
 
 from . import _core
+from ._config_base import choice, flag, number
 from .bundle import BundleError, load_bundle
 
 # The HMM alphabet: segment labels 0..10 (Table 5.1; 3 unused) and an end
@@ -40,6 +41,9 @@ END_SYMBOL = 11
 N_SYMBOLS = 12
 
 __all__ = ["GestureEvent", "GestureSettings", "GestureDetector"]
+
+WINDOWS = ("flat", "hanning", "hamming", "bartlett", "blackman")  # the core's smoothing windows
+ANGLES = ("geometric", "published")  # the core's segment-angle formulas
 
 
 @dataclass(frozen=True)
@@ -88,6 +92,29 @@ class GestureSettings:
     # thesis recordings reach 0.8-1.0, handshakes at most 0.25. inf disables (thesis mode).
     wave_hand_above_shoulder_bw: float = 0.5
 
+    def validate(self) -> GestureSettings:
+        """Every key (the core checks only part of them, with a message that names none)."""
+        for name in ("thesis_compatible", "ignore_lowering"):
+            flag(f"gestures.{name}", getattr(self, name))
+        for name in ("filter_min_cutoff_hz", "filter_d_cutoff_hz", "speed_span_s", "still_end_s"):
+            number(f"gestures.{name}", getattr(self, name), 0, lo_open=True)
+        for name in ("filter_beta", "jump_bw", "jump_bw_per_s", "max_gap_s", "gate_bw_per_s", "trunk_gate_bw_per_s",
+                     "min_move_bw", "hold_s", "gate_px", "trunk_gate_px", "still_end_raised_s", "window_s",
+                     "min_segment_bw", "reject_margin"):
+            number(f"gestures.{name}", getattr(self, name), 0)
+        for name in ("filter_full_confidence", "gate_close_fraction"):
+            number(f"gestures.{name}", getattr(self, name), 0, 1, lo_open=True)
+        number("gestures.max_gesture_s", self.max_gesture_s, self.still_end_s, lo_open=True, note="more than still_end_s")
+        number("gestures.wave_swings", self.wave_swings, 1, integer=True)
+        number("gestures.max_frames", self.max_frames, 8, integer=True)
+        number("gestures.window_frames", self.window_frames, 1, integer=True)
+        choice("gestures.window", self.window, WINDOWS)
+        choice("gestures.angles", self.angles, ANGLES)
+        number("gestures.min_loglik_per_symbol", self.min_loglik_per_symbol)
+        number("gestures.split_penalty", self.split_penalty, 0, inf=True)
+        number("gestures.wave_hand_above_shoulder_bw", self.wave_hand_above_shoulder_bw, inf=True)
+        return self
+
     def core(self) -> Any:
         c = _core.GestureConfig()
         for name, value in self.__dict__.items():
@@ -130,7 +157,7 @@ class GestureDetector:
         g = b.get("gestures")
         if g is None:
             raise BundleError("the bundle has no gesture models; retrain with `hri-intent train`")
-        self.settings = settings or GestureSettings()
+        self.settings = (settings or GestureSettings()).validate()
         self.names = list(g["labels"]) + [g["no_gesture"]]
         models = [g["hmm"][n] for n in self.names]
         # Models with one symbol beyond the segment labels were trained with the end symbol.

@@ -122,9 +122,7 @@ class InteractionSystem:
 
     def _use_intent(self, intent: IntentConfig) -> None:
         self.intent = PotentialIntentDetector(self._bundle, intent)
-        self.pipeline = _core.Pipeline(self.intent.model, self.gestures.classifier, _core.PipelineConfig(
-            engagement=self.config.engagement.core(), gate_open=self.config.gate == "open",
-            person_unseen_s=self.config.person_unseen_s, max_people=self.config.max_skeletons))
+        self.pipeline = _core.Pipeline(self.intent.model, self.gestures.classifier, self.config.core())
 
     def _with_held_faces(self, t: float, ids: list[int], people: list[PersonObservation]) -> list[PersonObservation]:
         """The people as scored: one whose face was missed this frame but measured within
