@@ -16,7 +16,7 @@ from hri_intent import (
     load_system_config,
 )
 from hri_intent.cli import main
-from hri_intent.gestures import GestureSettings
+from hri_intent.gestures import GestureConfig
 from hri_intent.cli.run import system_config_from_args
 from hri_intent.config_reference import reference_table
 
@@ -268,16 +268,24 @@ def test_readme_reference_table_is_generated_from_the_code():
     assert m.group(1) == reference_table(), "README's configuration table is stale: python -m hri_intent.config_reference"
 
 
-def test_gesture_defaults_are_one_set():
-    """The core's GestureConfig has the package's GestureSettings defaults, and reads back what was set."""
-    import math
+def test_the_gesture_section_has_the_core_fields():
+    """[gestures] is the core's GestureConfig, field for field (its defaults are read from the core), but the
+    thesis frame period, fixed by the thesis's 10 FPS; core() reads back what was set."""
+    core = {name for name, v in vars(_core.GestureConfig).items() if isinstance(v, property)}
+    assert {f.name for f in dataclasses.fields(GestureConfig)} == core - {"thesis_dt_s"}
+    c = GestureConfig.thesis().core()
+    assert (c.angles, c.window, c.still_end_s, c.thesis_compatible) == ("published", "bartlett", 2.0, True)
 
-    core, py = _core.GestureConfig(), GestureSettings()
-    for f in dataclasses.fields(py):
-        want, got = getattr(py, f.name), getattr(core, f.name)
-        assert got == want or (isinstance(want, float) and math.isinf(want) and math.isinf(got)), f.name
-    c = GestureSettings.thesis().core()
-    assert (c.angles, c.window) == ("published", "bartlett")
+
+def test_old_names_keep_working_with_a_deprecation_warning():
+    import hri_intent
+    from hri_intent import gestures
+
+    for module in (hri_intent, gestures):
+        with pytest.deprecated_call(match="GestureSettings is deprecated: use GestureConfig"):
+            assert module.GestureSettings is GestureConfig
+    with pytest.raises(AttributeError):
+        gestures.GestureSetting  # noqa: B018  (only the old names are aliases)
 
 
 def test_the_demo_names_the_bad_gesture_key(tmp_path, capsys):

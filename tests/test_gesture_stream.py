@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from hri_intent import read_thesis_recording
-from hri_intent.gestures import GestureDetector, GestureSettings
+from hri_intent.gestures import GestureConfig, GestureDetector
 
 from .test_segment_angles import body
 
@@ -48,7 +48,7 @@ def test_bad_frames_are_skipped_not_fatal(det):
 
 
 def test_memory_is_bounded_for_endless_movement():
-    d = GestureDetector(settings=GestureSettings(max_gesture_s=3.0, max_frames=64))
+    d = GestureDetector(settings=GestureConfig(max_gesture_s=3.0, max_frames=64))
     n = 2000
     t = np.arange(n) * 0.1
     j = np.stack([body(r_wrist=(270 + 60 * np.sin(k), 330 - 80 * abs(np.cos(k)))) for k in range(n)])

@@ -3,7 +3,7 @@
 Every recording yields exactly one gesture per repetition with the right
 label, on the recording and on its mirror image. hi_r4's one swing happens
 during the raise, so its label sequence is a handshake's; the hand-height rule
-(GestureSettings.wave_hand_above_shoulder_bw) makes it the wave it is.
+(GestureConfig.wave_hand_above_shoulder_bw) makes it the wave it is.
 """
 
 from __future__ import annotations
@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from hri_intent import read_thesis_recording
-from hri_intent.gestures import GestureDetector, GestureSettings
+from hri_intent.gestures import GestureConfig, GestureDetector
 from hri_intent.training.segment_annotation import mirror_joints
 
 WAVES = [f"hi_rigth_gesture/hi_r{i}.csv" for i in range(1, 6)]
@@ -62,7 +62,7 @@ def test_hand_height_rule_is_what_fixes_the_fast_wave(runs):
     # handshake's, and only the hand rising above the shoulder tells the wave.
     rec = runs[WAVES[3]]["rec"]
     t, j = resample(rec.time_s, rec.joints, 30)
-    on, off = detect(t, j), detect(t, j, GestureSettings(wave_hand_above_shoulder_bw=float("inf")))
+    on, off = detect(t, j), detect(t, j, GestureConfig(wave_hand_above_shoulder_bw=float("inf")))
     assert [e.label for e in off] == ["handshake_right"]
     assert [(e.label, e.rule) for e in on] == [("wave_right", "hand_above_shoulder")]
     assert on[0].score == pytest.approx(off[0].score)  # the score stays the bank's evidence
@@ -160,7 +160,7 @@ def test_thirty_fps_gives_the_same_gestures(runs):
 
 def test_thesis_mode_runs_on_the_recordings(runs):
     rec = runs[BOW]["rec"]
-    events = detect(rec.time_s, rec.joints, GestureSettings.thesis())
+    events = detect(rec.time_s, rec.joints, GestureConfig.thesis())
     assert all(e.label in {"bow", "handshake_right", "handshake_left", "wave_right", "wave_left", "pray"} for e in events)
 
 
@@ -168,8 +168,8 @@ def test_splitting_a_movement_recovers_bows_merged_by_a_long_stillness_rule(runs
     # With a 4 s stillness rule bows done in a row merge into one movement
     # ("9 10 9 10"); the optional split over the HMM bank separates them.
     rec = runs[BOW]["rec"]
-    merged = detect(rec.time_s, rec.joints, GestureSettings(still_end_s=4.0))
-    split = detect(rec.time_s, rec.joints, GestureSettings(still_end_s=4.0, split_penalty=6.0))
+    merged = detect(rec.time_s, rec.joints, GestureConfig(still_end_s=4.0))
+    split = detect(rec.time_s, rec.joints, GestureConfig(still_end_s=4.0, split_penalty=6.0))
     assert {e.label for e in merged} == {e.label for e in split} == {"bow"}
     assert len(merged) < 20 and len(split) > 25
     assert all(a.start_s < b.start_s for a, b in zip(split, split[1:]))

@@ -8,6 +8,7 @@ core; see README.md.
 from __future__ import annotations
 
 from . import _core  # noqa: F401  (the low-level kernels: hri_intent._core)
+from ._config_base import deprecated_aliases
 from ._version import __version__
 from .bundle import BundleError, default_bundle_path, load_bundle, save_bundle
 from .config import (
@@ -21,7 +22,7 @@ from .config import (
                      load_system_config,
 )
 from .detector import IntentResult, PotentialIntentDetector
-from .gestures import GestureDetector, GestureEvent, GestureSettings
+from .gestures import GestureConfig, GestureDetector, GestureEvent
 from .io import Recording, open_source, read_thesis_recording
 from .live import (
                      Behaviour,
@@ -49,9 +50,9 @@ __all__ = [
     "EngagementConfig",
     "Frame",
     "FrameSource",
+    "GestureConfig",
     "GestureDetector",
     "GestureEvent",
-    "GestureSettings",
     "InteractionSystem",
     "RecordingRobot",
     "Robot",
@@ -75,3 +76,5 @@ __all__ = [
     "read_thesis_recording",
     "save_bundle",
 ]
+
+__getattr__ = deprecated_aliases(__name__, {"GestureSettings": GestureConfig})

@@ -14,8 +14,10 @@ import math
 import numbers
 import os
 import tokenize
+import warnings
+from typing import Any, Callable
 
-__all__ = ["ConfigError", "number", "choice", "flag", "text", "path", "field_comments"]
+__all__ = ["ConfigError", "number", "choice", "flag", "text", "path", "field_comments", "deprecated_aliases"]
 
 
 class ConfigError(ValueError):
@@ -101,3 +103,16 @@ def field_comments(cls: type) -> dict[str, str]:
             out[name] = trailing or " ".join(pending)
         pending = []
     return out
+
+
+def deprecated_aliases(module: str, aliases: dict[str, Any]) -> Callable[[str], Any]:
+    """A module ``__getattr__`` that gives each old name of ``aliases`` its new object with a DeprecationWarning."""
+
+    def __getattr__(name: str) -> Any:
+        if name in aliases:
+            new = aliases[name]
+            warnings.warn(f"{module}.{name} is deprecated: use {new.__name__}", DeprecationWarning, stacklevel=2)
+            return new
+        raise AttributeError(f"module {module!r} has no attribute {name!r}")
+
+    return __getattr__

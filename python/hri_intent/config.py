@@ -9,7 +9,7 @@ has the sections ``[intent]`` (with sub-tables ``head_pose``, ``gaze``,
 :class:`SystemConfig`, missing keys keep their defaults, unknown keys are an
 error, and a bad value is one :class:`ConfigError` line naming the file, the
 section and the key (``c.toml: vision.pose_every must be ...``). The
-``[gestures]`` section is :class:`~hri_intent.gestures.GestureSettings`.
+``[gestures]`` section is :class:`~hri_intent.gestures.GestureConfig`.
 :class:`IntentConfig` alone is stored inside every model bundle.
 """
 
@@ -29,10 +29,11 @@ else:  # pragma: no cover - Python 3.10
 
 from . import _core
 from ._config_base import ConfigError, choice, flag, number, path, text
-from .gestures import GestureSettings
+from .gestures import GestureConfig
 
 __all__ = ["ConfigError", "GazeConfig", "HeadPoseConfig", "PostureConfig", "FusionConfig", "IntentConfig", "EngagementConfig",
-           "BehaviourConfig", "VisionConfig", "SystemConfig", "load_config", "load_system_config", "SECTIONS"]
+           "BehaviourConfig", "GestureConfig", "VisionConfig", "SystemConfig", "load_config", "load_system_config",
+           "SECTIONS"]
 
 
 @dataclass(frozen=True)
@@ -242,7 +243,7 @@ class SystemConfig:
     intent: IntentConfig = field(default_factory=IntentConfig)
     engagement: EngagementConfig = field(default_factory=EngagementConfig)
     behaviour: BehaviourConfig = field(default_factory=BehaviourConfig)
-    gestures: GestureSettings = field(default_factory=GestureSettings)
+    gestures: GestureConfig = field(default_factory=GestureConfig)
     vision: VisionConfig = field(default_factory=VisionConfig)
     gate: str = "intent"  # "intent": gestures only while engaged (thesis); "open": always
     person_unseen_s: float = 1.0  # an id retires after this long unseen (s; finite)
@@ -283,7 +284,7 @@ class SystemConfig:
 SECTIONS: dict[str, tuple[str | None, type]] = {
     "intent": ("intent", IntentConfig),
     "engagement": ("engagement", EngagementConfig),
-    "gestures": ("gestures", GestureSettings),
+    "gestures": ("gestures", GestureConfig),
     "behaviour": ("behaviour", BehaviourConfig),
     "system": (None, SystemConfig),
     "vision": ("vision", VisionConfig),

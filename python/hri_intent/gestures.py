@@ -29,7 +29,7 @@ from typing import Any
 import numpy as np
 
 from . import _core
-from ._config_base import choice, flag, number
+from ._config_base import choice, deprecated_aliases, flag, number
 from .bundle import BundleError, load_bundle
 
 # The HMM alphabet: segment labels 0..10 (Table 5.1; 3 unused) and an end
@@ -40,59 +40,66 @@ from .bundle import BundleError, load_bundle
 END_SYMBOL = 11
 N_SYMBOLS = 12
 
-__all__ = ["GestureEvent", "GestureSettings", "GestureDetector"]
+__all__ = ["GestureEvent", "GestureConfig", "GestureDetector"]
 
+# The defaults are the core's (cpp/include/hri_intent/gesture.hpp), written there only.
+_CORE = _core.GestureConfig()
 WINDOWS = ("flat", "hanning", "hamming", "bartlett", "blackman")  # the core's smoothing windows
 ANGLES = ("geometric", "published")  # the core's segment-angle formulas
 
 
 @dataclass(frozen=True)
-class GestureSettings:
-    thesis_compatible: bool = False  # thesis pixel gates / 10 FPS instead of body widths per second
+class GestureConfig:
+    """The ``[gestures]`` section: the core's GestureConfig (``core()``), each field checked by ``validate()``."""
+
+    thesis_compatible: bool = _CORE.thesis_compatible  # thesis pixel gates / 10 FPS instead of body widths per second
     # Default mode's landmark filter (One Euro: cutoff = min_cutoff + beta * speed in shoulder widths / s)
-    filter_min_cutoff_hz: float = 1.0
-    filter_beta: float = 1.0
-    filter_d_cutoff_hz: float = 1.0
-    filter_full_confidence: float = 0.3  # joint confidence from which a measurement counts fully
-    jump_bw: float = 0.5  # a jump beyond jump_bw + jump_bw_per_s * dt waits for the next frame to confirm it
-    jump_bw_per_s: float = 5.0
-    max_gap_s: float = 0.3  # joint gaps up to this long are bridged linearly (s)
-    speed_span_s: float = 0.3  # speeds are displacements of the filtered joints over this span (s)
-    gate_bw_per_s: float = 1.0  # elbow / wrist speed relative to its shoulder that opens a movement (shoulder widths / s)
-    trunk_gate_bw_per_s: float = 0.35  # the same for the head's height over the shoulders
-    gate_close_fraction: float = 0.5  # a movement stays open down to this fraction of the gates
-    min_move_bw: float = 0.2  # a movement counts once a watched joint moved this far from its start pose
-    hold_s: float = 0.5  # a handshake is reported once its hand is held out this long, a bow or prayer once held (s)
-    wave_swings: int = 2  # a wave is reported once this many forearm swings are recognised
-    gate_px: float = 30.0  # thesis mode: per-frame move (px)
-    trunk_gate_px: float = 20.0
+    filter_min_cutoff_hz: float = _CORE.filter_min_cutoff_hz
+    filter_beta: float = _CORE.filter_beta
+    filter_d_cutoff_hz: float = _CORE.filter_d_cutoff_hz
+    filter_full_confidence: float = _CORE.filter_full_confidence  # joint confidence from which a measurement counts fully
+    jump_bw: float = _CORE.jump_bw  # a jump beyond jump_bw + jump_bw_per_s * dt waits for the next frame to confirm it
+    jump_bw_per_s: float = _CORE.jump_bw_per_s
+    max_gap_s: float = _CORE.max_gap_s  # joint gaps up to this long are bridged linearly (s)
+    speed_span_s: float = _CORE.speed_span_s  # speeds are displacements of the filtered joints over this span (s)
+    # elbow / wrist speed relative to its shoulder that opens a movement (shoulder widths / s)
+    gate_bw_per_s: float = _CORE.gate_bw_per_s
+    trunk_gate_bw_per_s: float = _CORE.trunk_gate_bw_per_s  # the same for the head's height over the shoulders
+    gate_close_fraction: float = _CORE.gate_close_fraction  # a movement stays open down to this fraction of the gates
+    min_move_bw: float = _CORE.min_move_bw  # a movement counts once a watched joint moved this far from its start pose
+    # a handshake is reported once its hand is held out this long, a bow or prayer once held (s)
+    hold_s: float = _CORE.hold_s
+    wave_swings: int = _CORE.wave_swings  # a wave is reported once this many forearm swings are recognised
+    gate_px: float = _CORE.gate_px  # thesis mode: per-frame move (px)
+    trunk_gate_px: float = _CORE.trunk_gate_px
     # A gesture ends after this long without movement (s). The thesis used 2 s
     # (it merges bow.csv's bows); 0.7 s is the shortest that, leave-one-recording-
     # out, keeps every thesis and synthetic gesture whole under the perturbations
     # (0.5 splits synthetic bows) and answers a gesture not seen back at rest
     # within 1.5 s of its end (1.0 s: up to 2.5 s).
-    still_end_s: float = 0.7
-    still_end_raised_s: float = 2.0  # the same while an arm is raised (a wave pausing, a hand held out) or the trunk bent
-    ignore_lowering: bool = True  # a movement from an arm raised to both arms down ends an earlier gesture
-    max_gesture_s: float = 15.0  # longer movements are cut and classified (s)
-    max_frames: int = 1024  # per-person frame buffer bound
-    window: str = "bartlett"
-    window_s: float = 0.5  # smoothing window (s)
-    window_frames: int = 5  # thesis mode: smoothing window (frames)
-    min_segment_bw: float = 0.2  # minimum joint travel of a segment (shoulder widths)
-    angles: str = "geometric"  # segment-angle formulas: "geometric" (default) or "published" (thesis mode)
-    reject_margin: float = 0.0  # log-likelihood margin over the runner-up below which nothing is reported
-    min_loglik_per_symbol: float = -12.0
-    split_penalty: float = float("inf")  # nats per extra gesture to split one movement's labels (inf: never)
+    still_end_s: float = _CORE.still_end_s
+    # the same while an arm is raised (a wave pausing, a hand held out) or the trunk bent
+    still_end_raised_s: float = _CORE.still_end_raised_s
+    ignore_lowering: bool = _CORE.ignore_lowering  # a movement from an arm raised to both arms down ends an earlier gesture
+    max_gesture_s: float = _CORE.max_gesture_s  # longer movements are cut and classified (s)
+    max_frames: int = _CORE.max_frames  # per-person frame buffer bound
+    window: str = _CORE.window
+    window_s: float = _CORE.window_s  # smoothing window (s)
+    window_frames: int = _CORE.window_frames  # thesis mode: smoothing window (frames)
+    min_segment_bw: float = _CORE.min_segment_bw  # minimum joint travel of a segment (shoulder widths)
+    angles: str = _CORE.angles  # segment-angle formulas: "geometric" (default) or "published" (thesis mode)
+    reject_margin: float = _CORE.reject_margin  # log-likelihood margin over the runner-up below which nothing is reported
+    min_loglik_per_symbol: float = _CORE.min_loglik_per_symbol
+    split_penalty: float = _CORE.split_penalty  # nats per extra gesture to split one movement's labels (inf: never)
     # The hand height tells an arm's wave from its handshake: a handshake
     # whose hand rose this far above its shoulder (shoulder widths) is that
     # arm's wave (a fast wave swings during the raise and segments like a
     # handshake; thesis Fig. 5.11), a wave whose hand never did is that arm's
     # handshake (the shaking segments like a forearm swing). Waves in the
     # thesis recordings reach 0.8-1.0, handshakes at most 0.25. inf disables (thesis mode).
-    wave_hand_above_shoulder_bw: float = 0.5
+    wave_hand_above_shoulder_bw: float = _CORE.wave_hand_above_shoulder_bw
 
-    def validate(self) -> GestureSettings:
+    def validate(self) -> GestureConfig:
         """Every key (the core checks only part of them, with a message that names none)."""
         for name in ("thesis_compatible", "ignore_lowering"):
             flag(f"gestures.{name}", getattr(self, name))
@@ -121,12 +128,14 @@ class GestureSettings:
             setattr(c, name, value)
         return c
 
-
     @staticmethod
-    def thesis() -> GestureSettings:
+    def thesis() -> GestureConfig:
         """Thesis-compatible: pixel gates per frame, 10 FPS timing, published angles and segment table."""
-        return GestureSettings(thesis_compatible=True, angles="published", still_end_s=2.0, ignore_lowering=False,
-                               wave_hand_above_shoulder_bw=float("inf"))
+        return GestureConfig(thesis_compatible=True, angles="published", still_end_s=2.0, ignore_lowering=False,
+                             wave_hand_above_shoulder_bw=float("inf"))
+
+
+__getattr__ = deprecated_aliases(__name__, {"GestureSettings": GestureConfig})
 
 
 @dataclass(frozen=True)
@@ -152,12 +161,12 @@ class GestureEvent:
 class GestureDetector:
     """One streaming detector per person id, sharing one classifier."""
 
-    def __init__(self, bundle: str | Path | dict | None = None, settings: GestureSettings | None = None):
+    def __init__(self, bundle: str | Path | dict | None = None, settings: GestureConfig | None = None):
         b = bundle if isinstance(bundle, dict) else load_bundle(bundle)
         g = b.get("gestures")
         if g is None:
             raise BundleError("the bundle has no gesture models; retrain with `hri-intent train`")
-        self.settings = (settings or GestureSettings()).validate()
+        self.settings = (settings or GestureConfig()).validate()
         self.names = list(g["labels"]) + [g["no_gesture"]]
         models = [g["hmm"][n] for n in self.names]
         # Models with one symbol beyond the segment labels were trained with the end symbol.

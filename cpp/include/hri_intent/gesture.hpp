@@ -82,7 +82,7 @@ struct GestureConfig {
   /// segments like a forearm swing). Either whose hand never came up to
   /// half a width below its shoulder is no greeting (an arm swinging while
   /// walking). +inf disables all three (thesis mode).
-  // The defaults above are the package's (python/hri_intent/gestures.py), tested equal.
+  // These defaults are also the package's: python/hri_intent/gestures.py's GestureConfig reads them.
   double wave_hand_above_shoulder_bw = 0.5;
 };
 

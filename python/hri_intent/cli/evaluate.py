@@ -58,9 +58,9 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
         print("hri-intent: error: --config and --thesis both choose the detector's settings; give one", file=sys.stderr)
         return 2
     from ..config import load_system_config
-    from ..gestures import GestureSettings
+    from ..gestures import GestureConfig
 
-    settings = load_system_config(args.config).gestures if args.config else (GestureSettings.thesis() if args.thesis else None)
+    settings = load_system_config(args.config).gestures if args.config else (GestureConfig.thesis() if args.thesis else None)
     try:
         if args.plots is not None:
             from ..training.evaluation_plots import _pyplot

@@ -30,12 +30,12 @@ def _load_people(path: Path, fps: float) -> tuple[dict[int, tuple[np.ndarray, np
 
 
 def _cmd_gestures(args: argparse.Namespace) -> int:
-    from ..gestures import GestureDetector, GestureSettings
+    from ..gestures import GestureConfig, GestureDetector
 
     people, errors = _load_people(args.recording, args.fps)
     for e in errors:
         log.warning(f"skipped {e}")
-    det = GestureDetector(args.model, GestureSettings.thesis() if args.thesis else GestureSettings())
+    det = GestureDetector(args.model, GestureConfig.thesis() if args.thesis else GestureConfig())
     events = []
     for pid, (t, j) in sorted(people.items()):
         events.extend(det.feed_recording(t, j, person=pid))

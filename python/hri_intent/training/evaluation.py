@@ -465,7 +465,7 @@ def evaluate_recordings(recs: list[LabelledRecording], perturbations: list[pertu
     Random perturbations (jitter, missing) run ``repeats`` times with
     different noise, pooled."""
     from ..bundle import BundleError, load_bundle
-    from ..gestures import GestureDetector, GestureSettings
+    from ..gestures import GestureConfig, GestureDetector
     from ..io.feature_tables import bundled_feature_tables_path, load_feature_tables
 
     raw = load_bundle(bundle_path)["raw"]  # checked: a bad file is a one-line BundleError
@@ -473,7 +473,7 @@ def evaluate_recordings(recs: list[LabelledRecording], perturbations: list[pertu
     if "segment_classifier_geometric" not in g or "chosen" not in g["segment_classifier_geometric"]:
         raise BundleError("the bundle has no default-mode gesture models (segment_classifier_geometric); retrain with `hri-intent train`")
     trainer = FoldTrainer(raw, tables if tables is not None else load_feature_tables(bundled_feature_tables_path()))
-    settings = settings or GestureSettings()
+    settings = settings or GestureConfig()
     # only the default mode's classifier (geometric angles) is trained on the recordings
     loro = loro and settings.angles == "geometric"
     folds = [f for rec in recs for f in trainer.folds(rec, loro)]
@@ -527,9 +527,9 @@ def synthetic_negatives(scenes=NEGATIVE_SCENES, minutes: float = 2.0, jitter_px:
                         bundle_path: str | Path | None = None, settings=None) -> dict:
     """False gestures per minute on non-gesture scenes (every event is false)."""
     from .. import synth
-    from ..gestures import GestureDetector, GestureSettings
+    from ..gestures import GestureConfig, GestureDetector
 
-    settings = settings or GestureSettings()
+    settings = settings or GestureConfig()
     out = {}
     for name in scenes:
         events, total_min = [], 0.0
@@ -548,9 +548,9 @@ def synthetic_held_out(labels=("pray", "bow"), repetitions: int = 10, jitter_px:
     """Recall / precision on synthetic gestures (seeds from EVALUATION_SEED)
     with the hips out of view and jitter."""
     from .. import synth
-    from ..gestures import GestureDetector, GestureSettings
+    from ..gestures import GestureConfig, GestureDetector
 
-    settings = settings or GestureSettings()
+    settings = settings or GestureConfig()
     results = []
     for lab in labels:
         for s in seeds:
@@ -566,9 +566,9 @@ def synthetic_long_waves(repetitions: int = 5, cycles: int = 6, jitter_px: float
     """Waves that go on (``cycles`` full swings, ~1.4 s each): how soon after
     the raise and two swings they are reported (the issue's target: 2 s)."""
     from .. import synth
-    from ..gestures import GestureDetector, GestureSettings
+    from ..gestures import GestureConfig, GestureDetector
 
-    settings = settings or GestureSettings()
+    settings = settings or GestureConfig()
     results = []
     for lab in ("wave_right", "wave_left"):
         for s in seeds:

@@ -31,7 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import _core
-from ..gestures import GestureSettings
+from ..gestures import GestureConfig
 from ..io.recordings import csv_files, read_thesis_recording
 
 __all__ = ["ANNOTATED_RECORDINGS", "annotate", "mirror_joints", "recording_segments", "annotated_segment_table"]
@@ -103,5 +103,5 @@ def segmentation_only(settings=None):
     kept (the default detector ignores them), so lowering segments are annotated too."""
     knn = _core.KnnClassifier(np.zeros((1, 5)), [0], 1)
     hmm = _core.DiscreteHmm([1.0], np.ones((1, 1)), np.full((1, 12), 1 / 12))
-    cfg = replace(settings or GestureSettings(), ignore_lowering=False)
+    cfg = replace(settings or GestureConfig(), ignore_lowering=False)
     return _core.GestureClassifier(knn, [hmm], -1, 11, cfg.core())
