@@ -61,8 +61,7 @@ def child(setting: str, n: int) -> dict:
 
     v = VisionConfig(**SETTINGS[setting]).validate()
     frames = _frames(WARM_UP + n)
-    fe = MediaPipeFrontEnd(max_people=v.max_faces, fov_deg=v.fov_deg, workers=v.workers,
-                           refine_landmarks=v.refine_landmarks, pose_every=v.pose_every)
+    fe = MediaPipeFrontEnd(v)
     s = InteractionSystem(robot=RecordingRobot())
     faces, c0, t0 = 0, 0.0, 0.0
     for i, img in enumerate(frames):

@@ -155,7 +155,7 @@ def _live(quick: bool) -> list[dict]:
             w.write(img)
         w.release()
         for workers in (1, 2):  # the [vision] defaults (max_faces 2: face search, body detector, face tiles)
-            fe = MediaPipeFrontEnd(**VisionConfig(workers=workers).front_end_options())
+            fe = MediaPipeFrontEnd(VisionConfig(workers=workers))
             s = InteractionSystem(robot=RecordingRobot())
             sys_us = []
             t0 = time.perf_counter()
@@ -206,9 +206,9 @@ def _live_people(img, n: int) -> list[dict]:
         def detect(self, image):
             return [((400.0, 280.0, 620.0, 480.0), 2.0)]
 
-    def measure(scene, max_people, **options):
+    def measure(scene, max_faces, body_detector=None, **options):
         scene = np.ascontiguousarray(scene)
-        fe = MediaPipeFrontEnd(max_people=max_people, workers=2, **options)
+        fe = MediaPipeFrontEnd(VisionConfig(max_faces=max_faces, workers=2, **options), body_detector=body_detector)
         s = InteractionSystem(robot=RecordingRobot())
         c0, t0 = time.process_time(), time.perf_counter()
         found = bodies = 0

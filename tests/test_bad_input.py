@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pytest
 from hri_intent.cli import main
-from hri_intent.config import SystemConfig
+from hri_intent.config import SystemConfig, VisionConfig
 from hri_intent.io.openface import read_openface_csv
 from hri_intent.io.recordings import read_thesis_recording
 from hri_intent.io.sources import openpose_frames, thesis_csv_frames
@@ -173,7 +173,7 @@ def test_a_video_that_ends_early_stops_cleanly(tmp_path):
     p.write_bytes(data[: len(data) // 2])  # truncated file
     stats = SourceStats()
     try:
-        frames = list(video_frames(p, stats=stats, max_people=1))
+        frames = list(video_frames(p, stats=stats, vision=VisionConfig(max_faces=1)))
     except RecordingError as e:
         assert "cut.mp4" in str(e)  # nothing readable: a clear error
     else:

@@ -133,7 +133,8 @@ def test_the_people_finding_options_from_the_file_and_the_flags(tmp_path):
     f.write_text("[vision]\nface_tiles = false\npose_min_confidence = 0.5\n")
     assert load_system_config(f).vision == VisionConfig(face_tiles=False, pose_min_confidence=0.5)
     assert (VisionConfig().face_tiles, VisionConfig().pose_min_confidence) == (True, 0.3)
-    opts = VisionConfig(face_tiles=False, pose_min_confidence=0.5).front_end_options()
+    with pytest.deprecated_call(match="pass the VisionConfig itself"):
+        opts = VisionConfig(face_tiles=False, pose_min_confidence=0.5).front_end_options()
     assert (opts["face_tiles"], opts["pose_min_confidence"]) == (False, 0.5)
     p = argparse.ArgumentParser()
     run._add_run_arguments(p)

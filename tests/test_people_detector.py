@@ -11,6 +11,7 @@ import pytest
 
 cv2 = pytest.importorskip("cv2")
 
+from hri_intent.vision.config import VisionConfig  # noqa: E402
 from hri_intent.vision.people_detector import (  # noqa: E402
     BodySlots,
     FaceTilesDetector,
@@ -236,7 +237,7 @@ def _frames(img, n, **options):
     from hri_intent.vision.front_end import MediaPipeFrontEnd
 
     det = FixedBoxes([((400.0, 280.0, 620.0, 480.0), 2.0)])  # around the small astronaut
-    with MediaPipeFrontEnd(max_people=2, body_detector=det, face_tiles=False, **options) as fe:
+    with MediaPipeFrontEnd(VisionConfig(max_faces=2, face_tiles=False, **options), body_detector=det) as fe:
         frames = [fe.process(img, i / 15, i) for i in range(n)]
     return frames, det
 
@@ -294,7 +295,7 @@ def test_body_slot_pose_graphs_run_without_landmark_smoothing(monkeypatch):
             pass
 
     monkeypatch.setattr(mp.solutions.pose, "Pose", RecordingPose)
-    with MediaPipeFrontEnd(max_people=2) as fe:
+    with MediaPipeFrontEnd(VisionConfig(max_faces=2)) as fe:
         fe._slot(0)
         fe._body_pose(0)
         fe._body_pose(1)
@@ -398,11 +399,11 @@ def test_small_faces_are_found_on_tiles_and_engaged():
     assert len(whole) < 3 and len(tiled) == 3
     engaged = {}
     for tiles in (True, False):
-        with MediaPipeFrontEnd(max_people=2, face_tiles=tiles, workers=1) as fe:
+        with MediaPipeFrontEnd(VisionConfig(max_faces=2, face_tiles=tiles, workers=1)) as fe:
             assert (fe._face_finder is not None) is tiles
             frames = [fe.process(img, i / 30, i) for i in range(60)]
         if tiles:  # the same people with two workers (the detectors on a thread of their own)
-            with MediaPipeFrontEnd(max_people=2, workers=2) as fe:
+            with MediaPipeFrontEnd(VisionConfig(max_faces=2, workers=2)) as fe:
                 for f in frames[:25]:
                     g = fe.process(img, f.t_s, f.index)
                     assert [None if p.joints is None else p.joints.tolist() for p in g.people] == \
@@ -424,7 +425,7 @@ def test_bad_body_options_are_one_line_errors(tmp_path, capsys):
 
     for bad in (-1, 301, 2.5):
         with pytest.raises(ValueError, match="body_every must be"):
-            MediaPipeFrontEnd(max_people=2, body_every=bad)
+            MediaPipeFrontEnd(VisionConfig(max_faces=2, body_every=bad))
     (tmp_path / "m.json").write_text('{"items": []}')
     assert main(["evaluate-footage", str(tmp_path / "m.json"), "--body-every", "-3"]) == 2
     err = capsys.readouterr().err.strip().splitlines()

@@ -8,8 +8,10 @@ missing extra is a failure, not a skip.
 
 from __future__ import annotations
 
+import itertools
 import json
 import os
+from contextlib import closing
 
 import numpy as np
 import pytest
@@ -22,7 +24,7 @@ else:
     pytest.importorskip("mediapipe")
 
 from hri_intent import _core  # noqa: E402
-from hri_intent.config import SystemConfig, VisionConfig  # noqa: E402
+from hri_intent.config import ConfigError, SystemConfig, VisionConfig  # noqa: E402
 from hri_intent.live.robot import RecordingRobot  # noqa: E402
 from hri_intent.live.system import InteractionSystem  # noqa: E402
 from hri_intent.vision import (  # noqa: E402
@@ -187,7 +189,7 @@ def astronaut_videos(tmp_path_factory):
 
 @pytest.mark.parametrize("name", ["photo", "mirror"])
 def test_astronaut_one_frontal_person_engaged_after_the_hysteresis(astronaut_videos, name):
-    frames = list(video_frames(astronaut_videos[name], front_end=MediaPipeFrontEnd(max_people=2)))
+    frames = list(video_frames(astronaut_videos[name], front_end=MediaPipeFrontEnd(VisionConfig(max_faces=2))))
     assert len(frames) == 45
     for f in frames[5:]:
         assert len(f.people) == 1
@@ -206,7 +208,7 @@ def test_astronaut_one_frontal_person_engaged_after_the_hysteresis(astronaut_vid
 def test_astronaut_close_to_the_camera_engaged_on_her_face(astronaut_videos):
     # a face filling half the frame, the shoulders at its bottom corners: still one person, frontal,
     # nearer than in the photo (~0.4 m), engaged after the hysteresis
-    frames = list(video_frames(astronaut_videos["close"], front_end=MediaPipeFrontEnd(max_people=2)))
+    frames = list(video_frames(astronaut_videos["close"], front_end=MediaPipeFrontEnd(VisionConfig(max_faces=2))))
     for f in frames[5:]:
         assert len(f.people) == 1 and f.people[0].face is not None
         p = f.people[0]
@@ -261,7 +263,7 @@ def test_two_people_side_by_side_get_two_stable_ids():
 
     img = cv2.cvtColor(data.astronaut(), cv2.COLOR_RGB2BGR)
     two = np.ascontiguousarray(np.hstack([img, img[:, ::-1]]))  # 1024x512, two faces
-    fe = MediaPipeFrontEnd(max_people=2)
+    fe = MediaPipeFrontEnd(VisionConfig(max_faces=2))
     s = InteractionSystem(robot=RecordingRobot())
     events = []
     for i in range(24):
@@ -279,7 +281,7 @@ def test_workers_run_one_frame_side_by_side_and_change_nothing(astronaut_videos)
     """--workers 1 and 2: the same frames, people and events (each graph sees its frames in the same order)."""
     runs = []
     for workers in (1, 2):
-        fe = MediaPipeFrontEnd(max_people=1, workers=workers)
+        fe = MediaPipeFrontEnd(VisionConfig(max_faces=1, workers=workers))
         try:
             frames = list(video_frames(astronaut_videos["photo"], front_end=fe))
         finally:
@@ -300,7 +302,7 @@ def test_live_source_drops_frames_instead_of_queueing(astronaut_videos):
     from hri_intent.vision import camera_frames
 
     stats = SourceStats()
-    frames = list(camera_frames(str(astronaut_videos["photo"]), stats=stats, front_end=MediaPipeFrontEnd(max_people=1)))
+    frames = list(camera_frames(str(astronaut_videos["photo"]), stats=stats, front_end=MediaPipeFrontEnd(VisionConfig(max_faces=1))))
     assert 1 <= len(frames) == stats.frames <= 45
     assert stats.frames + stats.dropped <= 45 and stats.dropped >= 1
     assert all(np.diff([f.t_s for f in frames]) > 0)
@@ -316,7 +318,7 @@ def test_image_folder_source(tmp_path):
         cv2.imwrite(str(tmp_path / f"img_{i:03d}.png"), img)
     (tmp_path / "img_004.png").write_bytes(b"not a png")
     stats = SourceStats()
-    frames = list(open_source(tmp_path, fps=10, stats=stats, max_people=1))
+    frames = list(open_source(tmp_path, fps=10, stats=stats, vision=VisionConfig(max_faces=1)))
     assert [f.t_s for f in frames] == [0.0, 0.1, 0.2, 0.3] and len(stats.skipped) == 1
     assert all(len(f.people) == 1 for f in frames[1:])
 
@@ -354,7 +356,7 @@ def test_face_mesh_without_iris_gives_no_eye_gaze_and_the_head_direction_instead
     from hri_intent.detector import PotentialIntentDetector
 
     img = _astronaut_bgr()
-    with MediaPipeFrontEnd(max_people=1, refine_landmarks=False) as fe:
+    with MediaPipeFrontEnd(VisionConfig(max_faces=1, refine_landmarks=False)) as fe:
         frames = [fe.process(img, i / 15, i) for i in range(24)]
     det = PotentialIntentDetector()
     for f in frames[4:]:
@@ -375,7 +377,7 @@ def test_eye_vectors_only_for_eyes_wide_enough_and_they_look_at_the_camera():
     # the astronaut looks into the camera: her eye vectors point at it (within 12 degrees),
     # the frames say the eyes were checked; eyes narrower than eye_min_width_px give none
     img = _astronaut_bgr()
-    with MediaPipeFrontEnd(max_people=1) as fe:
+    with MediaPipeFrontEnd(VisionConfig(max_faces=1)) as fe:
         f = fe.process(img, 0.0, 0)
     face = f.people[0].face
     assert f.eyes_checked and face.gaze_left is not None
@@ -384,27 +386,27 @@ def test_eye_vectors_only_for_eyes_wide_enough_and_they_look_at_the_camera():
     assert np.degrees(np.arccos(mean @ to_camera / np.linalg.norm(mean))) < 12
     x, y, d, hits = _core.gaze_point(face.head_position_m, mean)
     assert hits and d < 0.37  # she counts as looking (the shipped gaze threshold)
-    with MediaPipeFrontEnd(max_people=1, eye_min_width_px=200) as fe:
+    with MediaPipeFrontEnd(VisionConfig(max_faces=1, eye_min_width_px=200)) as fe:
         face = fe.process(img, 0.0, 0).people[0].face
     assert face is not None and face.gaze_left is None and face.gaze_right is None
     with pytest.raises(ValueError, match="eye_min_width_px"):
-        MediaPipeFrontEnd(eye_min_width_px=-1)
+        MediaPipeFrontEnd(VisionConfig(eye_min_width_px=-1))
 
 
 def test_faces_too_small_to_measure_give_no_head_pose_and_count_against_intent():
     # the astronaut's face mesh spans ~170 px: measured by default; with face_min_size_px above that she
     # is still a person (her body), without a face: no potential intent on a source that sees faces
     img = _astronaut_bgr()
-    with MediaPipeFrontEnd(max_people=1) as fe:
+    with MediaPipeFrontEnd(VisionConfig(max_faces=1)) as fe:
         assert fe.process(img, 0.0, 0).people[0].face is not None
-    with MediaPipeFrontEnd(max_people=1, face_min_size_px=999) as fe:
+    with MediaPipeFrontEnd(VisionConfig(max_faces=1, face_min_size_px=999)) as fe:
         frames = [fe.process(img, i / 15, i) for i in range(30)]
     assert all(len(f.people) == 1 and f.people[0].face is None and f.people[0].joints is not None for f in frames)
     s = InteractionSystem(robot=RecordingRobot())
     assert not [e for f in frames for e in s.step(f) if e["type"] == "intent_changed"]
     for bad in (-1, 1000, True, "24"):
         with pytest.raises(ValueError, match="face_min_size_px"):
-            MediaPipeFrontEnd(face_min_size_px=bad)
+            MediaPipeFrontEnd(VisionConfig(face_min_size_px=bad))
 
 
 def test_a_mirrored_face_gives_mirrored_measurements():
@@ -414,13 +416,13 @@ def test_a_mirrored_face_gives_mirrored_measurements():
     flip = np.diag([-1.0, 1.0, 1.0])  # x -> -x in the camera frame (the principal point is the centre)
     faces = []
     for image in (img, np.ascontiguousarray(img[:, ::-1])):
-        with MediaPipeFrontEnd(max_people=1) as fe:
+        with MediaPipeFrontEnd(VisionConfig(max_faces=1)) as fe:
             faces.append(fe.process(image, 0.0, 0).people[0].face)
     a, b = faces
     assert np.allclose(flip @ a.head_position_m, b.head_position_m, atol=1e-3)
     assert np.allclose(flip @ a.head_rotation @ flip, b.head_rotation, atol=1e-3)
     assert np.allclose(flip @ a.gaze_left, b.gaze_right, atol=1e-3) and np.allclose(flip @ a.gaze_right, b.gaze_left, atol=1e-3)
-    with MediaPipeFrontEnd(max_people=1, mirror_mesh=False) as fe:  # MediaPipe alone is not symmetric
+    with MediaPipeFrontEnd(VisionConfig(max_faces=1, mirror_mesh=False)) as fe:  # MediaPipe alone is not symmetric
         c = fe.process(np.ascontiguousarray(img[:, ::-1]), 0.0, 0).people[0].face
     assert not np.allclose(flip @ a.head_rotation @ flip, c.head_rotation, atol=1e-3)
 
@@ -440,7 +442,7 @@ def test_a_mirror_mesh_on_another_face_is_not_averaged_in():
     canvas = np.full((280, 520, 3), 128, np.uint8)
     canvas[10:270, 10:240], canvas[10:244, 270:477] = head, other
     K = camera_matrix((520, 280), 60.0)
-    with MediaPipeFrontEnd(max_people=1) as fe:
+    with MediaPipeFrontEnd(VisionConfig(max_faces=1)) as fe:
         face = next(p.face for p in fe.process(canvas, 0.0, 0).people if p.face is not None)
     u = (K @ face.head_position_m)[0] / face.head_position_m[2]
     assert 60 < u < 200 or 310 < u < 440  # on one of the two heads (between them at about 255 without the check)
@@ -478,7 +480,7 @@ def _panning(n: int, step_px: float = 3.0):
 
 def test_pose_every_second_frame_holds_the_body_between():
     frames = _panning(16)
-    with MediaPipeFrontEnd(max_people=1, pose_every=2) as fe:
+    with MediaPipeFrontEnd(VisionConfig(max_faces=1, pose_every=2)) as fe:
         pose = fe._poses[0]
         calls = [0]
         run = pose.process
@@ -514,7 +516,7 @@ def test_the_lighter_settings_do_not_depend_on_workers():
     frames = _panning(12)
     runs = []
     for workers in (1, 2):
-        with MediaPipeFrontEnd(max_people=2, workers=workers, refine_landmarks=False, pose_every=2) as fe:
+        with MediaPipeFrontEnd(VisionConfig(max_faces=2, workers=workers, refine_landmarks=False, pose_every=2)) as fe:
             out = [fe.process(img, i / 30, i) for i, img in enumerate(frames)]
         runs.append((np.array([p.joints for f in out for p in f.people]),
                      np.array([p.face.head_position_m for f in out for p in f.people])))
@@ -541,7 +543,7 @@ def test_the_face_detector_runs_every_third_frame_for_one_face_and_finds_a_secon
     frames = [single] * 4 + [double] * 8
     runs = []
     for workers in (1, 2):
-        with MediaPipeFrontEnd(max_people=2, workers=workers) as fe:
+        with MediaPipeFrontEnd(VisionConfig(max_faces=2, workers=workers)) as fe:
             detector, ran = fe._detector, []
             run = detector.process
             detector.process = lambda rgb: (ran.append(fe._n), run(rgb))[1]
@@ -558,7 +560,7 @@ def test_a_scene_cut_keeps_nothing_of_the_frame_before():
     # (here the two astronauts on a dark ground) gets its own face search and its own poses at once
     single, double = _one_and_two_astronauts()
     dark = np.where(double == 128, 20, double).astype(np.uint8)
-    with MediaPipeFrontEnd(max_people=2, pose_every=2) as fe:
+    with MediaPipeFrontEnd(VisionConfig(max_faces=2, pose_every=2)) as fe:
         out = [fe.process(img, i / 30, i) for i, img in enumerate([single] * 3 + [dark] * 3)]
         assert fe._bodies is not None and fe._bodies.slots == []
     assert [len(f.people) for f in out] == [1, 1, 1, 2, 2, 2]  # frame 3 is a held frame but for the cut
@@ -581,7 +583,7 @@ def test_a_small_or_dim_person_is_found_at_the_default_pose_confidence(height_px
     # MediaPipe's own default (0.5) loses her; the front end's 0.3 finds her body
     img = _small_astronaut(height_px, contrast)
     for conf, found in ((0.3, True), (0.5, False)):
-        with MediaPipeFrontEnd(max_people=1, pose_min_confidence=conf) as fe:
+        with MediaPipeFrontEnd(VisionConfig(max_faces=1, pose_min_confidence=conf)) as fe:
             bodies = [p.joints for p in fe.process(img, 0.0, 0).people if p.joints is not None]
         assert bool(bodies) is found, conf
     assert VisionConfig().pose_min_confidence == 0.3
@@ -593,7 +595,7 @@ def test_a_skeleton_on_no_person_gives_no_intent_and_no_gesture():
     from skimage import data
 
     logo = np.ascontiguousarray(cv2.cvtColor(data.logo()[..., :3], cv2.COLOR_RGB2BGR))
-    with MediaPipeFrontEnd(max_people=1) as fe:
+    with MediaPipeFrontEnd(VisionConfig(max_faces=1)) as fe:
         frames = [fe.process(logo, i / 30, i) for i in range(90)]
     assert sum(p.joints is not None for f in frames for p in f.people) > 60  # the phantom skeleton
     assert all(p.face is None for f in frames for p in f.people)
@@ -606,17 +608,46 @@ def test_a_skeleton_on_no_person_gives_no_intent_and_no_gesture():
 
 def test_front_end_rejects_bad_light_settings():
     with pytest.raises(ValueError, match="pose_every"):
-        MediaPipeFrontEnd(pose_every=5)
+        MediaPipeFrontEnd(VisionConfig(pose_every=5))
     with pytest.raises(ValueError, match="pose_every"):
-        MediaPipeFrontEnd(pose_every=0)
+        MediaPipeFrontEnd(VisionConfig(pose_every=0))
     for bad in (0, 1, 1.5, True, "0.3"):
         with pytest.raises(ValueError, match="pose_min_confidence"):
-            MediaPipeFrontEnd(pose_min_confidence=bad)
+            MediaPipeFrontEnd(VisionConfig(pose_min_confidence=bad))
 
 
 def test_ros_sources_make_the_front_end_with_every_vision_option():
     from hri_intent.ros.images import make_front_end
 
-    with make_front_end(max_people=2, workers=2, refine_landmarks=False, pose_every=2) as fe:
+    with make_front_end(VisionConfig(max_faces=2, workers=2, refine_landmarks=False, pose_every=2)) as fe:
         assert isinstance(fe, MediaPipeFrontEnd) and fe._pool is not None  # two workers: one front end, two threads
-        assert (fe.refine_landmarks, fe.pose_every, fe.max_people) == (False, 2, 2)
+        assert (fe.refine_landmarks, fe.pose_every, fe.max_faces) == (False, 2, 2)
+
+
+def test_the_front_end_runs_on_its_vision_config():
+    cfg = VisionConfig(max_faces=3, workers=1, fov_deg=80.0, refine_landmarks=False, pose_every=3, body_every=0,
+                       eye_min_width_px=12.0, face_min_size_px=20.0, mirror_mesh=False, pose_min_confidence=0.4,
+                       face_tiles=False)
+    with MediaPipeFrontEnd(cfg) as fe:
+        assert fe.config is cfg and fe._pool is None and fe._bodies is None and not fe._mirror_meshes
+        assert (fe.max_faces, fe.fov_deg, fe.refine_landmarks, fe.pose_every, fe.eye_min_width_px, fe.face_min_size_px,
+                fe.mirror_mesh, fe.pose_min_confidence) == (3, 80.0, False, 3, 12.0, 20.0, False, 0.4)
+        assert np.allclose(fe.intrinsics((640, 480)), camera_matrix((640, 480), 80.0))
+    with MediaPipeFrontEnd() as fe:
+        assert fe.config == VisionConfig() and fe._pool is not None  # the [vision] defaults: 2 workers
+    with pytest.raises(ConfigError, match=r"vision.max_faces must be an integer in 1\.\.8, got 9"):
+        MediaPipeFrontEnd(VisionConfig(max_faces=9))
+
+
+def test_the_front_end_s_old_keywords_keep_working_with_a_deprecation_warning(astronaut_videos):
+    with pytest.deprecated_call(match=r"MediaPipeFrontEnd\(max_people=, pose_every=\) is deprecated"):
+        fe = MediaPipeFrontEnd(VisionConfig(workers=1), max_people=3, pose_every=3)
+    with fe:
+        assert fe.config == VisionConfig(max_faces=3, workers=1, pose_every=3)
+        with pytest.deprecated_call(match="use max_faces"):
+            assert fe.max_people == 3
+    with pytest.raises(TypeError, match="unexpected keyword arguments"):
+        MediaPipeFrontEnd(max_persons=3)
+    with pytest.deprecated_call(), closing(video_frames(astronaut_videos["photo"], max_people=1)) as source:
+        frames = list(itertools.islice(source, 3))  # the sources pass the old keywords on to the front end
+    assert len(frames) == 3 and all(len(f.people) == 1 for f in frames)

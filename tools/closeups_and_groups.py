@@ -25,6 +25,7 @@ import numpy as np
 
 from hri_intent.live.robot import RecordingRobot
 from hri_intent.live.system import InteractionSystem
+from hri_intent.vision.config import VisionConfig
 from hri_intent.vision.front_end import MediaPipeFrontEnd
 
 STILL_FPS, STILL_FRAMES = 30.0, 90  # 3 s
@@ -71,7 +72,7 @@ def run(image_bgr: np.ndarray, max_faces: int) -> tuple[float | None, int, tuple
     """(first engagement s, people engaged at the end, scores of the first engaged person at 1.5 s)."""
     system = InteractionSystem(robot=RecordingRobot())
     first, engaged, scores = None, set(), None
-    with MediaPipeFrontEnd(max_people=max_faces) as fe:
+    with MediaPipeFrontEnd(VisionConfig(max_faces=max_faces)) as fe:
         for i in range(STILL_FRAMES):  # the still played as a video (what still_frames does with a file)
             frame = fe.process(image_bgr, i / STILL_FPS, i)
             for e in system.step(frame):

@@ -54,7 +54,7 @@ def measure(scale: float, roll_deg: float = 0.0, placements: int = 6) -> dict:
         M = cv2.getRotationMatrix2D((fx, fy), roll_deg, 1.0)
         M[:, 2] += (320 - fx + 0.37 * k, 200 - fy + 0.23 * k)
         cv2.warpAffine(small, M, (640, 480), dst=canvas, borderMode=cv2.BORDER_TRANSPARENT)
-        with MediaPipeFrontEnd(max_people=1, workers=1, eye_min_width_px=0.0) as fe:  # every eye, to see the gate's reason
+        with MediaPipeFrontEnd(VisionConfig(max_faces=1, workers=1, eye_min_width_px=0.0)) as fe:  # every eye, to see the gate's reason
             frame = fe.process(canvas, 0.0, 0)
         face = frame.people[0].face if frame.people else None
         if face is None:

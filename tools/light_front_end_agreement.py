@@ -61,12 +61,11 @@ def measure(frames: list[np.ndarray], light: dict) -> dict:
     from hri_intent.live.system import InteractionSystem
     from hri_intent.vision import MediaPipeFrontEnd
 
-    v = VisionConfig(**light).validate()
+    v = VisionConfig(**light, workers=1).validate()
     det = PotentialIntentDetector()
     sys_ = InteractionSystem(robot=RecordingRobot())
     per_frame, events = [], []
-    with MediaPipeFrontEnd(max_people=v.max_faces, workers=1, refine_landmarks=v.refine_landmarks,
-                           pose_every=v.pose_every) as fe:
+    with MediaPipeFrontEnd(v) as fe:
         for i, img in enumerate(frames):
             f = fe.process(img, i / 30, i)
             rows = []

@@ -17,7 +17,8 @@ import tokenize
 import warnings
 from typing import Any, Callable
 
-__all__ = ["ConfigError", "number", "choice", "flag", "text", "path", "field_comments", "deprecated_aliases"]
+__all__ = ["ConfigError", "number", "choice", "flag", "text", "path", "field_comments", "documented",
+           "deprecated_aliases"]
 
 
 class ConfigError(ValueError):
@@ -103,6 +104,21 @@ def field_comments(cls: type) -> dict[str, str]:
             out[name] = trailing or " ".join(pending)
         pending = []
     return out
+
+
+def documented(cls: type) -> type:
+    """A dataclass decorator: the docstring gains a numpydoc ``Parameters`` section made of the field comments
+    (no section where the source cannot be read, as in a byte-code-only install)."""
+    try:
+        comments = field_comments(cls)
+    except (OSError, TypeError):
+        return cls
+    lines = ["", "", "Parameters", "----------"]
+    for f in dataclasses.fields(cls):
+        default = "" if f.default is dataclasses.MISSING else f", default {f.default!r}"
+        lines += [f"{f.name} : {f.type}{default}", f"    {comments.get(f.name, '')}"]
+    cls.__doc__ = inspect.cleandoc(cls.__doc__ or "") + "\n".join(lines)
+    return cls
 
 
 def deprecated_aliases(module: str, aliases: dict[str, Any]) -> Callable[[str], Any]:

@@ -9,8 +9,10 @@ has the sections ``[intent]`` (with sub-tables ``head_pose``, ``gaze``,
 :class:`SystemConfig`, missing keys keep their defaults, unknown keys are an
 error, and a bad value is one :class:`ConfigError` line naming the file, the
 section and the key (``c.toml: vision.pose_every must be ...``). The
-``[gestures]`` section is :class:`~hri_intent.gestures.GestureConfig`.
-:class:`IntentConfig` alone is stored inside every model bundle.
+``[gestures]`` section is :class:`~hri_intent.gestures.GestureConfig` and
+``[vision]`` :class:`~hri_intent.vision.config.VisionConfig` (each beside the
+code it configures). :class:`IntentConfig` alone is stored inside every model
+bundle.
 """
 
 from __future__ import annotations
@@ -28,8 +30,9 @@ else:  # pragma: no cover - Python 3.10
     import tomli as tomllib
 
 from . import _core
-from ._config_base import ConfigError, choice, flag, number, path, text
+from ._config_base import ConfigError, choice, flag, number, text
 from .gestures import GestureConfig
+from .vision.config import VisionConfig
 
 __all__ = ["ConfigError", "GazeConfig", "HeadPoseConfig", "PostureConfig", "FusionConfig", "IntentConfig", "EngagementConfig",
            "BehaviourConfig", "GestureConfig", "VisionConfig", "SystemConfig", "load_config", "load_system_config",
@@ -174,66 +177,6 @@ class BehaviourConfig:
         text("behaviour.image", self.image)
         text("behaviour.greeting", self.greeting)
         return self
-
-
-@dataclass(frozen=True)
-class VisionConfig:
-    """The MediaPipe front end (camera, video and image sources)."""
-
-    # faces (people) looked for per frame, 1..8: each face costs a face mesh, its mirror's and a pose every
-    # frame, 40-50 ms of CPU at 640x480 (README: Live rate), so 8 already take ~0.4 s a frame
-    max_faces: int = 2
-    # threads of the front end, 1..8: a frame's graphs run side by side on them, with the same results whatever
-    # the number (beyond the machine's cores they only wait)
-    workers: int = 2
-    fov_deg: float = 60.0  # assumed horizontal field of view without a calibration (degrees)
-    camera_calib: str | None = None  # OpenCV YAML / JSON file with camera_matrix; None: from fov_deg
-    # The front end's cost (README: Weak hardware / aarch64; lighter for one weak core: no iris, pose_every 3):
-    refine_landmarks: bool = True  # face mesh with iris (eye gaze); false: no iris, the gaze is the head's direction
-    # run the pose landmarks on every n-th frame (1..4); between, the last body is held (2: a body at most
-    # one frame old, ~12 ms less CPU a frame, one person at 30 FPS on 2 cores; 1: every frame)
-    pose_every: int = 2
-    # several faces: people found by their bodies too (OpenCV's HOG people detector), every n-th frame; 0: off
-    body_every: int = 10
-    # eye vectors only for open eyes at least this wide (corner to corner, px; about
-    # 2 m from a 640-px-wide 60-degree camera); smaller eyes: the head's direction
-    eye_min_width_px: float = 8.0
-    # a face gives a head pose only if its mesh spans at least this many px (the larger side;
-    # about 2.6 m from a 640-px-wide 60-degree camera): smaller meshes regress toward a frontal
-    # face (a batter looking down under his helmet, meshes of 16-27 px, read 10 degrees off the camera)
-    face_min_size_px: float = 32.0
-    # the face mesh also on each face's mirror image, the two averaged (MediaPipe's mesh is not
-    # mirror-symmetric: a mirrored face reads up to 7 degrees off in head yaw); one more mesh per face
-    mirror_mesh: bool = True
-    # MediaPipe's pose detector keeps a person from this detection score on (between 0 and 1,
-    # both excluded); its own default 0.5 misses small or dim people that 0.3 finds (measured on real footage)
-    pose_min_confidence: float = 0.3
-    # several faces: people found by their faces on tiles of the frame too, at the body detector's
-    # frames (the face detector sees a whole 640x480 frame at 0.30 of its size, a tile at 0.52)
-    face_tiles: bool = True
-
-    def validate(self) -> VisionConfig:
-        number("vision.max_faces", self.max_faces, 1, 8, integer=True)
-        number("vision.workers", self.workers, 1, 8, integer=True)
-        number("vision.fov_deg", self.fov_deg, 0, 180, lo_open=True, hi_open=True, unit="degrees")
-        path("vision.camera_calib", self.camera_calib)
-        flag("vision.refine_landmarks", self.refine_landmarks)
-        number("vision.pose_every", self.pose_every, 1, 4, integer=True)
-        number("vision.body_every", self.body_every, 0, 300, integer=True, unit="frames", note="0: no body detector")
-        for name in ("eye_min_width_px", "face_min_size_px"):
-            number(f"vision.{name}", getattr(self, name), 0, 1000, hi_open=True, unit="pixels")
-        flag("vision.mirror_mesh", self.mirror_mesh)
-        number("vision.pose_min_confidence", self.pose_min_confidence, 0, 1, lo_open=True, hi_open=True)
-        flag("vision.face_tiles", self.face_tiles)
-        return self
-
-    def front_end_options(self) -> dict:
-        """The keywords of the MediaPipe front end (vision.MediaPipeFrontEnd) and of the sources that open it."""
-        return {"max_people": self.max_faces, "camera_calib": self.camera_calib, "fov_deg": self.fov_deg,
-                "workers": self.workers, "refine_landmarks": self.refine_landmarks, "pose_every": self.pose_every,
-                "body_every": self.body_every, "eye_min_width_px": self.eye_min_width_px,
-                "mirror_mesh": self.mirror_mesh, "pose_min_confidence": self.pose_min_confidence,
-                "face_tiles": self.face_tiles, "face_min_size_px": self.face_min_size_px}
 
 
 @dataclass(frozen=True)

@@ -25,14 +25,14 @@ def _cmd(args: argparse.Namespace) -> int:
     vision = VisionConfig(max_faces=args.max_faces, workers=args.workers, fov_deg=args.fov_deg,
                           camera_calib=None if args.camera_calib is None else str(args.camera_calib),
                           refine_landmarks=args.refine_landmarks, pose_every=args.pose_every,
-                          body_every=args.body_every, face_tiles=args.face_tiles).validate().front_end_options()
+                          body_every=args.body_every, face_tiles=args.face_tiles).validate()
 
     def make_system():
         return InteractionSystem(args.model, cfg, RecordingRobot())
 
     def frames_of(item):  # a fresh front end per item (no tracking state carried over), closed at its end
         def frames():
-            fe = MediaPipeFrontEnd(**vision)
+            fe = MediaPipeFrontEnd(vision)
             if args.mirror:
                 fe = MirroredFrontEnd(fe)  # closes the one it wraps
             try:

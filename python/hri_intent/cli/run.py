@@ -133,14 +133,13 @@ def _cmd_run(args: argparse.Namespace) -> int:
     robot = ConsoleRobot() if args.robot == "console" else RecordingRobot()
     system = InteractionSystem(args.model, cfg, robot)
     stats = SourceStats()
-    vision = cfg.vision.front_end_options()
     out = args.events.open("w", encoding="utf-8") if args.events else sys.stdout
     try:
         if ros.is_source(source):
-            opened = ros.open_source(source, stats=stats, **vision)
+            opened = ros.open_source(source, stats=stats, vision=cfg.vision)
         else:
             opened = open_source(source, fps=args.fps, openface_csv=args.openface, openface_match=args.openface_match,
-                                 stats=stats, **vision)
+                                 stats=stats, vision=cfg.vision)
         with opened as frames:
             sinks = ros.make_sinks(args, frames, live=source.isdigit() or source.startswith("ros:"))
             progress = None if args.no_progress else ProgressBar(lambda: stats.total_frames, "frames")

@@ -29,6 +29,7 @@ from ..observations import (
     RecordingError,
     SourceStats,
 )
+from ..vision.config import VisionConfig
 from .openface import OpenFaceRow, read_openface_csv
 from .openpose import read_openpose_folder
 from .recordings import read_thesis_recording
@@ -115,15 +116,18 @@ def openpose_frames(folder: str | Path, fps: float = 30.0, openface_csv: str | P
 
 
 def open_source(spec: str | Path, *, fps: float = 30.0, openface_csv: str | Path | None = None,
-                openface_match: str = "frame", stats: SourceStats | None = None, **vision_options) -> FrameSource:
+                openface_match: str = "frame", stats: SourceStats | None = None, vision: VisionConfig | None = None,
+                **vision_options) -> FrameSource:
     """Frames from whatever ``spec`` names: a camera index ("0"), a video
     file, a folder of images, an OpenPose JSON folder or a thesis CSV; use it
-    in a ``with`` block to close what it opens (see :class:`FrameSource`)."""
+    in a ``with`` block to close what it opens (see :class:`FrameSource`).
+    Cameras, videos and images go through the MediaPipe front end with the
+    settings ``vision`` (``vision_options``: its deprecated keywords)."""
     s = str(spec)
     if s.isdigit():
         from ..vision.sources import camera_frames
 
-        return FrameSource(camera_frames(int(s), stats=stats, **vision_options))
+        return FrameSource(camera_frames(int(s), stats=stats, vision=vision, **vision_options))
     p = Path(s)
     if p.is_dir():
         if any(p.glob("*.json")):
@@ -131,7 +135,7 @@ def open_source(spec: str | Path, *, fps: float = 30.0, openface_csv: str | Path
         if any(f.suffix.lower() in IMAGE_SUFFIXES for f in p.iterdir()):
             from ..vision.sources import image_folder_frames
 
-            return FrameSource(image_folder_frames(p, fps=fps, stats=stats, **vision_options))
+            return FrameSource(image_folder_frames(p, fps=fps, stats=stats, vision=vision, **vision_options))
         raise RecordingError(f"{p}: a folder with neither OpenPose *.json files nor images")
     if not p.exists() and not p.with_name(p.name + ".gz").is_file():  # x.csv may be stored as x.csv.gz
         raise RecordingError(f"source not found: {p}")
@@ -140,6 +144,6 @@ def open_source(spec: str | Path, *, fps: float = 30.0, openface_csv: str | Path
     if p.suffix.lower() in VIDEO_SUFFIXES or p.suffix.lower() in IMAGE_SUFFIXES:
         from ..vision.sources import video_frames
 
-        return FrameSource(video_frames(p, stats=stats, **vision_options))
+        return FrameSource(video_frames(p, stats=stats, vision=vision, **vision_options))
     raise RecordingError(f"{p}: unknown source type (expected a camera index, video, image folder, "
                          "OpenPose JSON folder or thesis CSV)")

@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import Any, Iterable
 
 from ..extras import ExtraUnavailable
+from ..vision.config import VisionConfig
 
 __all__ = ["RosUnavailable", "add_arguments", "is_source", "open_source", "make_sinks"]
 
@@ -45,13 +46,13 @@ def is_source(spec: str) -> bool:
     return spec.startswith("ros:") or ".mcap:" in spec
 
 
-def open_source(spec: str, stats: Any = None, **vision_options) -> Iterable[Any]:
+def open_source(spec: str, stats: Any = None, vision: VisionConfig | None = None, **vision_options) -> Iterable[Any]:
     """Frames from a ROS image topic or an MCAP bag's image topic, through the
-    MediaPipe front end (``vision_options``: VisionConfig.front_end_options's keywords)."""
+    MediaPipe front end with the settings ``vision`` (``vision_options``: its deprecated keywords)."""
     from .images import make_front_end
 
     def front_end():
-        return make_front_end(**vision_options)
+        return make_front_end(vision, **vision_options)
 
     if spec.startswith("ros:"):
         from .node import RosImageSource

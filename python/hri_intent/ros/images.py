@@ -14,6 +14,7 @@ from typing import Any, Iterator, Sequence
 import numpy as np
 
 from ..observations import FrameSource, RecordingError
+from ..vision.config import VisionConfig
 
 __all__ = ["camera_info_topic", "image_to_bgr", "camera_matrix_from_info", "make_front_end", "set_intrinsics",
            "front_end_frames", "close_front_end", "FrontEndImageSource"]
@@ -60,14 +61,12 @@ def camera_matrix_from_info(K: Sequence[float]) -> np.ndarray | None:
     return m if m[0, 0] > 0 and m[1, 1] > 0 else None
 
 
-def make_front_end(max_people: int = 2, camera_calib: Any = None, fov_deg: float = 60.0, workers: int = 1,
-                   **options: Any) -> Any:
-    """The MediaPipe front end the other sources use (needs the vision extra; ``options``:
-    VisionConfig.front_end_options's other keywords)."""
-    from .. import vision
+def make_front_end(vision: VisionConfig | None = None, **options: Any) -> Any:
+    """The MediaPipe front end the other sources use, with the settings ``vision`` (needs the vision extra;
+    ``options``: the front end's deprecated keywords)."""
+    from ..vision import MediaPipeFrontEnd
 
-    return vision.MediaPipeFrontEnd(max_people=max_people, camera_calib=camera_calib, fov_deg=fov_deg, workers=workers,
-                                    **options)
+    return MediaPipeFrontEnd(vision, **options)
 
 
 def set_intrinsics(front_end: Any, K: np.ndarray) -> None:

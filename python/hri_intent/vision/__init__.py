@@ -1,5 +1,6 @@
 """The built-in camera / video / image front end (MediaPipe; ``pip install "hri_intent[vision]"``).
 
+``config``: its settings (``VisionConfig``, the ``[vision]`` section);
 ``front_end``: the MediaPipe graphs and the per-frame measurements;
 ``geometry``: head pose, eye gaze and BODY_25 mapping from landmarks (pure numpy / OpenCV);
 ``calibration``: camera intrinsics; ``sources``: camera, video and image folders as frames;
@@ -11,6 +12,7 @@ Importing this package does not import MediaPipe or OpenCV; opening a front end 
 from __future__ import annotations
 
 from .calibration import camera_matrix, load_camera_calib
+from .config import VisionConfig
 from .front_end import MediaPipeFrontEnd, StageTimes, VisionUnavailable
 from .geometry import (
            FACE_MESH_IDS,
@@ -22,5 +24,5 @@ from .geometry import (
 from .sources import camera_frames, image_folder_frames, video_frames
 
 __all__ = ["VisionUnavailable", "to_body25", "camera_matrix", "load_camera_calib", "head_pose_from_points",
-           "eye_gaze", "FACE_MODEL_MM", "FACE_MESH_IDS", "MediaPipeFrontEnd", "StageTimes",
+           "eye_gaze", "FACE_MODEL_MM", "FACE_MESH_IDS", "MediaPipeFrontEnd", "StageTimes", "VisionConfig",
            "video_frames", "camera_frames", "image_folder_frames"]

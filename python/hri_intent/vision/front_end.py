@@ -3,7 +3,7 @@ newest release whose wheel ships its models, so it runs offline), installed
 with ``pip install hri_intent[vision]``.
 
 Per frame: the face mesh with iris (``refine_landmarks=True``) finds up to
-``max_people`` faces; the legacy pose model (``model_complexity=1``) finds a
+``max_faces`` faces; the legacy pose model (``model_complexity=1``) finds a
 body, on the whole frame for one person or on a crop around each face found
 by the face detector for several (the legacy pose model is single-person);
 the face detector's boxes of the frame processed before place this frame's
@@ -45,7 +45,9 @@ box whose centre left the box it had at the last pose frame); the default 2
 keeps one person at 30 FPS on two cores, 1 poses every frame. Bodies followed
 from the body detector are posed on every frame.
 
-Lighter settings for one weak core (``VisionConfig``; README: Weak hardware):
+The settings are a :class:`~hri_intent.vision.config.VisionConfig` (the
+``[vision]`` section), which checks them. Lighter settings for one weak core
+(README: Weak hardware):
 ``refine_landmarks=False`` runs the face mesh without its iris model, so
 there is no eye gaze and the potential-intent step looks along the head's
 direction instead (its fallback for a face without usable eyes);
@@ -57,19 +59,21 @@ Camera intrinsics come from ``--camera-calib`` (OpenCV YAML / JSON holding
 
 from __future__ import annotations
 
+import dataclasses
 import logging
-import numbers
 import os
 import time
+import warnings
 from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass
-from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from ..extras import ExtraUnavailable, require
 from ..observations import FaceObservation, Frame, PersonObservation
 from .calibration import camera_matrix, load_camera_calib
+from .config import VisionConfig
 from .geometry import EYE_IDS, FACE_MESH_IDS, eye_gaze, head_pose_from_points, to_body25
 from .people_detector import BodySlots, FaceTilesDetector, HogPeopleDetector, body_box_of_face, pose_crop, skeleton_box
 from .scene import is_scene_cut, scene_signature
@@ -121,58 +125,67 @@ _FACE_SEARCH_EVERY = 3  # frames between the face detector's runs while one face
 
 
 class MediaPipeFrontEnd:
-    """BGR images in, :class:`Frame` out (people with body joints and faces)."""
+    """BGR images in, :class:`Frame` out (people with body joints and faces).
 
-    def __init__(self, max_people: int = 2, camera_calib: str | Path | None = None, fov_deg: float = 60.0,
-                 min_visibility: float = 0.5, workers: int = 1, refine_landmarks: bool = True, pose_every: int = 2,
-                 body_every: int = 10, body_detector=None, eye_min_width_px: float = 8.0, mirror_mesh: bool = True,
-                 pose_min_confidence: float = 0.3, face_tiles: bool = True, face_min_size_px: float = 32.0):
+    Parameters
+    ----------
+    config : VisionConfig, optional
+        The settings (the ``[vision]`` section), checked here by :meth:`VisionConfig.validate`;
+        default ``VisionConfig()``. The front end keeps it as ``config``.
+    body_detector : object, optional
+        What finds people by their bodies with several faces (``config.body_every > 0``): any object with
+        ``detect(image_bgr) -> [(box px, score)]``; default OpenCV's HOG people detector.
+    min_visibility : float, default 0.5
+        Pose landmarks below this MediaPipe visibility count as missing joints.
+    **keywords
+        Deprecated (a DeprecationWarning): VisionConfig's fields as keywords, ``max_people`` for ``max_faces``;
+        they replace those of ``config``.
+
+    Raises
+    ------
+    ConfigError
+        A setting out of range (one line naming its ``vision.`` key).
+    VisionUnavailable
+        The vision extra is not installed.
+    """
+
+    def __init__(self, config: VisionConfig | None = None, *, body_detector: Any = None, min_visibility: float = 0.5,
+                 **keywords: Any):
+        config = (_with_old_keywords(config, keywords) if keywords else config or VisionConfig()).validate()
         mp = _mediapipe()
-        if not (1 <= max_people <= 8):
-            raise ValueError("max_people must be in 1..8")
-        if not (1 <= workers <= 8):
-            raise ValueError("workers must be in 1..8")
-        if not (1 <= pose_every <= 4):
-            raise ValueError("pose_every must be in 1..4")
-        for name, px in (("eye_min_width_px", eye_min_width_px), ("face_min_size_px", face_min_size_px)):
-            if not (isinstance(px, numbers.Real) and not isinstance(px, bool) and 0 <= px < 1000):
-                raise ValueError(f"{name} must be a number of pixels in [0, 1000), got {px!r}")
-        if not (isinstance(pose_min_confidence, numbers.Real) and not isinstance(pose_min_confidence, bool)
-                and 0 < pose_min_confidence < 1):
-            raise ValueError(f"pose_min_confidence must be a number in (0, 1), got {pose_min_confidence!r}")
-        self.refine_landmarks, self.pose_every = bool(refine_landmarks), pose_every
-        self.pose_min_confidence = float(pose_min_confidence)
-        self.eye_min_width_px = float(eye_min_width_px)
-        self.face_min_size_px = float(face_min_size_px)
+        self.config = config
+        max_faces, workers, body_every = config.max_faces, config.workers, config.body_every
+        self.refine_landmarks, self.pose_every = config.refine_landmarks, config.pose_every
+        self.pose_min_confidence = float(config.pose_min_confidence)
+        self.eye_min_width_px = float(config.eye_min_width_px)
+        self.face_min_size_px = float(config.face_min_size_px)
         self._held_bodies: list | None = None  # per slot, the bodies of the last frame the pose graph ran
         self._held_boxes: list | None = None  # and that frame's face boxes (None: the one-person path)
         self._pose_age = 0  # frames since then
         # threads that run one frame's graphs side by side (MediaPipe releases the GIL)
         self._pool = ThreadPoolExecutor(workers, thread_name_prefix="hri-intent-vision") if workers > 1 else None
-        self.max_people, self.fov_deg, self.min_visibility = max_people, fov_deg, min_visibility
-        self.K_file = load_camera_calib(camera_calib) if camera_calib is not None else None
+        self.max_faces, self.fov_deg, self.min_visibility = max_faces, config.fov_deg, min_visibility
+        self.K_file = load_camera_calib(config.camera_calib) if config.camera_calib is not None else None
         self._mp = mp
         self._meshes = [self._new_mesh()]  # one face mesh per person slot
-        self.mirror_mesh = bool(mirror_mesh)
+        self.mirror_mesh = config.mirror_mesh
         self._mirror_meshes = [self._new_mesh()] if self.mirror_mesh else []  # and one for its mirror image
         self._poses = [self._new_pose()]
         self._static_mesh = None  # the face mesh on head crops of bodies without a face (made when first needed)
         # several people: the full-range face detector (faces up to ~5 m, any
         # image shape) finds them; mesh and pose then run on a crop per face
-        self._detector = self._new_face_detector() if max_people > 1 else None
+        self._detector = self._new_face_detector() if max_faces > 1 else None
         self._next_boxes: list | None = None  # its boxes on the last frame, this frame's person slots
         self.times = StageTimes()
         # several people: bodies found by a people detector too (people whose face the face detector
         # misses; default OpenCV's HOG, any object with detect(image_bgr) -> [(box px, score)]), run on
         # every body_every-th frame, its boxes used body_every frames later (meanwhile on a thread of its
         # own with workers > 1), each body followed by its skeleton between
-        if not (isinstance(body_every, int) and 0 <= body_every <= 300):
-            raise ValueError(f"body_every must be a whole number of frames in 0..300 (0: no body detector), got {body_every!r}")
-        self._bodies = BodySlots(max_people, body_every) if max_people > 1 and body_every > 0 else None
+        self._bodies = BodySlots(max_faces, body_every) if max_faces > 1 and body_every > 0 else None
         self._people_detector = (body_detector or HogPeopleDetector()) if self._bodies is not None else None
         # and, with face_tiles, by their faces on tiles of the frame (faces too small for the whole-frame
         # detector), at the same frames; these take only the body slots the people detector leaves free
-        self._tile_face_graph = self._new_face_detector() if self._bodies is not None and face_tiles else None
+        self._tile_face_graph = self._new_face_detector() if self._bodies is not None and config.face_tiles else None
         self._face_finder = FaceTilesDetector(self._tile_face_graph) if self._tile_face_graph is not None else None
         self._body_pool = (ThreadPoolExecutor(1, thread_name_prefix="hri-intent-bodies")
                            if self._bodies is not None and workers > 1 else None)
@@ -182,6 +195,12 @@ class MediaPipeFrontEnd:
         self._n = 0  # frames processed
         self._scene: np.ndarray | None = None  # the last frame's scene signature and size (scene cuts)
         self._size: tuple[int, int] | None = None
+
+    @property
+    def max_people(self) -> int:
+        """Deprecated: ``max_faces``."""
+        warnings.warn("MediaPipeFrontEnd.max_people is deprecated: use max_faces", DeprecationWarning, stacklevel=2)
+        return self.max_faces
 
     def _new_face_detector(self):  # the full-range model: faces up to ~5 m, any image shape
         return self._mp.solutions.face_detection.FaceDetection(model_selection=1, min_detection_confidence=0.5)
@@ -242,7 +261,7 @@ class MediaPipeFrontEnd:
         return to_body25(lm, vis, size, self.min_visibility)
 
     def _face_boxes(self, rgb: np.ndarray) -> list[tuple[int, int, int, int]] | None:
-        """Face crops (x0, y0, x1, y1) px, left to right, at most max_people;
+        """Face crops (x0, y0, x1, y1) px, left to right, at most max_faces;
         None when fewer than two faces (the one-person path is used)."""
         h, w = rgb.shape[:2]
         r = self._detector.process(rgb)
@@ -254,7 +273,7 @@ class MediaPipeFrontEnd:
             box = (int(max(0, cx - half)), int(max(0, cy - half)), int(min(w, cx + half)), int(min(h, cy + half)))
             if box[2] - box[0] >= 16 and box[3] - box[1] >= 16:
                 boxes.append((d.score[0] if d.score else 0.0, box))
-        boxes = [b for _, b in sorted(boxes, reverse=True)[: self.max_people]]
+        boxes = [b for _, b in sorted(boxes, reverse=True)[: self.max_faces]]
         return sorted(boxes) if len(boxes) >= 2 else None
 
     def _mesh(self, k: int, rgb: np.ndarray, x0: int, y0: int) -> np.ndarray | None:
@@ -541,7 +560,12 @@ def pair_faces_and_bodies(meshes: list, bodies: list, face_obs) -> list[PersonOb
     return people
 
 
-def _front_end(max_people: int = 2, camera_calib=None, fov_deg: float = 60.0, workers: int = 1, **options):
-    """The front end the sources open (``options``: VisionConfig.front_end_options's other keywords)."""
-    return MediaPipeFrontEnd(max_people=max_people, camera_calib=camera_calib, fov_deg=fov_deg, workers=workers,
-                             **options)
+def _with_old_keywords(config: VisionConfig | None, keywords: dict[str, Any]) -> VisionConfig:
+    """``config`` (default VisionConfig()) with the front end's old keywords in, with a DeprecationWarning."""
+    fields = {"max_faces" if k == "max_people" else k: v for k, v in keywords.items()}
+    unknown = sorted(set(fields) - {f.name for f in dataclasses.fields(VisionConfig)})
+    if unknown:
+        raise TypeError(f"MediaPipeFrontEnd() got unexpected keyword arguments {unknown}")
+    warnings.warn(f"MediaPipeFrontEnd({', '.join(f'{k}=' for k in keywords)}) is deprecated: pass a VisionConfig "
+                  "(max_people is its max_faces)", DeprecationWarning, stacklevel=3)
+    return dataclasses.replace(config or VisionConfig(), **fields)

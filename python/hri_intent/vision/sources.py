@@ -1,7 +1,10 @@
 """Camera, video and image-folder sources through the MediaPipe front end.
 
 Each yields :class:`~hri_intent.observations.Frame` objects with the image
-attached (BGR uint8); time in seconds from the start of the source.
+attached (BGR uint8); time in seconds from the start of the source. Each runs
+the ``front_end`` given, or opens (and closes) its own from ``vision`` (a
+:class:`~hri_intent.vision.config.VisionConfig`; default ``VisionConfig()``;
+``**options``: the front end's deprecated keywords).
 """
 
 from __future__ import annotations
@@ -14,7 +17,8 @@ from typing import Iterator
 import numpy as np
 
 from ..observations import IMAGE_SUFFIXES, Frame, RecordingError, SourceStats
-from .front_end import _front_end, _mediapipe
+from .config import VisionConfig
+from .front_end import MediaPipeFrontEnd, _mediapipe
 
 __all__ = ["video_frames", "still_frames", "image_folder_frames", "camera_frames", "video_fps"]
 
@@ -30,13 +34,14 @@ def _close_own(fe, given) -> None:
         fe.close()
 
 
-def video_frames(path: str | Path, stats: SourceStats | None = None, front_end=None, **options) -> Iterator[Frame]:
+def video_frames(path: str | Path, stats: SourceStats | None = None, front_end=None, vision: VisionConfig | None = None,
+                 **options) -> Iterator[Frame]:
     """Every frame of a video file (or one image), time from the file's frame rate."""
     _mediapipe()  # the vision extra, or a one-line VisionUnavailable
     import cv2
 
     p = Path(path)
-    fe = front_end or _front_end(**options)  # closed below when made here
+    fe = front_end or MediaPipeFrontEnd(vision, **options)  # closed below when made here
     if p.suffix.lower() in IMAGE_SUFFIXES:
         img = cv2.imread(str(p))
         if img is None:
@@ -76,7 +81,7 @@ def video_frames(path: str | Path, stats: SourceStats | None = None, front_end=N
 
 
 def still_frames(path: str | Path, duration_s: float = 3.0, fps: float = 30.0, stats: SourceStats | None = None,
-                 front_end=None, **options) -> Iterator[Frame]:
+                 front_end=None, vision: VisionConfig | None = None, **options) -> Iterator[Frame]:
     """One image played as a video: the same image ``duration_s`` seconds long at ``fps``."""
     _mediapipe()  # the vision extra, or a one-line VisionUnavailable
     import cv2
@@ -85,7 +90,7 @@ def still_frames(path: str | Path, duration_s: float = 3.0, fps: float = 30.0, s
     img = cv2.imread(str(p))
     if img is None:
         raise RecordingError(f"{p}: not a readable image")
-    fe = front_end or _front_end(**options)  # closed below when made here
+    fe = front_end or MediaPipeFrontEnd(vision, **options)  # closed below when made here
     n = max(1, int(round(duration_s * fps)))
     if stats is not None:
         stats.frames += n
@@ -123,12 +128,12 @@ def frame_width(path: str | Path) -> int:
 
 
 def image_folder_frames(folder: str | Path, fps: float = 30.0, stats: SourceStats | None = None,
-                        front_end=None, **options) -> Iterator[Frame]:
+                        front_end=None, vision: VisionConfig | None = None, **options) -> Iterator[Frame]:
     """The images of a folder in name order, ``1 / fps`` seconds apart; unreadable ones skipped and counted."""
     _mediapipe()  # the vision extra, or a one-line VisionUnavailable
     import cv2
 
-    fe = front_end or _front_end(**options)  # closed below when made here
+    fe = front_end or MediaPipeFrontEnd(vision, **options)  # closed below when made here
     files = sorted(f for f in Path(folder).iterdir() if f.suffix.lower() in IMAGE_SUFFIXES)
     if stats is not None:
         stats.total_frames = len(files)
@@ -155,7 +160,7 @@ def image_folder_frames(folder: str | Path, fps: float = 30.0, stats: SourceStat
 
 
 def camera_frames(index: int | str, stats: SourceStats | None = None, front_end=None,
-                  max_s: float | None = None, **options) -> Iterator[Frame]:
+                  max_s: float | None = None, vision: VisionConfig | None = None, **options) -> Iterator[Frame]:
     """A live camera (device index) or stream (an OpenCV URL such as rtsp://...).
     A grabber thread keeps only the newest image: when the processing falls
     behind, older images are dropped (counted in ``stats.dropped``), never
@@ -164,7 +169,7 @@ def camera_frames(index: int | str, stats: SourceStats | None = None, front_end=
     _mediapipe()  # the vision extra, or a one-line VisionUnavailable
     import cv2
 
-    fe = front_end or _front_end(**options)  # closed below when made here
+    fe = front_end or MediaPipeFrontEnd(vision, **options)  # closed below when made here
     cap = cv2.VideoCapture(index)
     if not cap.isOpened():
         raise RecordingError(f"camera {index}: cannot open it")
