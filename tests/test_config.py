@@ -143,6 +143,18 @@ def test_the_people_finding_options_from_the_file_and_the_flags(tmp_path):
     assert system_config_from_args(p.parse_args(["--no-face-tiles"])).vision.face_tiles is False
 
 
+def test_evaluate_footage_flags_default_to_the_sections():
+    import argparse
+
+    from hri_intent.cli import evaluate_footage
+
+    p = evaluate_footage.add_parser(argparse.ArgumentParser().add_subparsers())["evaluate-footage"]
+    a, v, e = p.parse_args(["m.json"]), VisionConfig(), EngagementConfig()
+    assert (a.max_faces, a.workers, a.fov_deg, a.refine_landmarks, a.pose_every, a.body_every, a.face_tiles) == \
+        (v.max_faces, v.workers, v.fov_deg, v.refine_landmarks, v.pose_every, v.body_every, v.face_tiles)
+    assert (a.engage_after, a.disengage_after, a.mode) == (e.engage_after_s, e.disengage_after_s, IntentConfig().mode)
+
+
 def test_bad_light_flags_are_one_line_errors(tmp_path, capsys):
     assert main(["run", "--source", str(tmp_path / "none.csv"), "--robot", "none", "--pose-every", "0"]) == 2
     err = capsys.readouterr().err.strip()

@@ -63,7 +63,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
 def add_parser(sub: argparse._SubParsersAction) -> dict[str, argparse.ArgumentParser]:
     d = sub.add_parser("intent-demo", help="the potential-intent detector alone on a scene of real thesis measurements")
     d.add_argument("--model", type=Path, help="bundle JSON (default: shipped)")
-    d.add_argument("--mode", choices=("default", "thesis"), default="default")
+    d.add_argument("--mode", choices=("default", "thesis"), default=IntentConfig().mode)
     d.add_argument("--config", type=Path, help="TOML configuration (overrides --mode)")
     d.add_argument("--frames", type=int, default=50, help="frames per phase")
     d.add_argument("--seed", type=int, default=0)

@@ -55,7 +55,7 @@ def _add_run_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--events", type=Path, help="write the JSON-lines events here instead of stdout")
     p.add_argument("--robot", choices=("console", "none"), default="console", help="robot backend (console logs to stderr)")
     p.add_argument("--model", type=Path, help="bundle JSON (default: shipped)")
-    p.add_argument("--mode", choices=("default", "thesis"), default="default", help="potential-intent configuration")
+    p.add_argument("--mode", choices=("default", "thesis"), default=IntentConfig().mode, help="potential-intent configuration")
     p.add_argument("--config", type=Path, help="TOML configuration of every stage (README: Configuration); "
                                                "its [intent] section overrides --mode")
     p.add_argument("--openface", type=Path, help="OpenFace 2 FeatureExtraction CSV for an OpenPose folder")
