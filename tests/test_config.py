@@ -218,9 +218,10 @@ def test_run_reads_the_file(tmp_path, capsys):
         ("[gestures]\nfilter_full_confidence = 1.5\n", "gestures.filter_full_confidence must be a number in (0, 1]"),
         ("[gestures]\ngate_close_fraction = 0\n", "gestures.gate_close_fraction must be a number in (0, 1]"),
         ("[gestures]\nmax_gesture_s = 0.5\n", "gestures.max_gesture_s must be a number > 0.7 (more than still_end_s)"),
-        ("[gestures]\nwave_swings = 2.0\n", "gestures.wave_swings must be an integer >= 1, got 2.0"),
-        ("[gestures]\nmax_frames = 4\n", "gestures.max_frames must be an integer >= 8, got 4"),
-        ("[gestures]\nwindow_frames = true\n", "gestures.window_frames must be an integer >= 1, got True"),
+        ("[gestures]\nwave_swings = 2.0\n", "gestures.wave_swings must be an integer in 1..2147483647, got 2.0"),
+        ("[gestures]\nmax_frames = 4\n", "gestures.max_frames must be an integer in 8..2147483647, got 4"),
+        ("[gestures]\nwindow_frames = true\n", "gestures.window_frames must be an integer in 1..2147483647, got True"),
+        ("[gestures]\nmax_frames = 99999999999\n", "gestures.max_frames must be an integer in 8..2147483647"),
         ("[gestures]\nwindow = 'gauss'\n", "gestures.window must be one of ('flat', 'hanning', 'hamming', 'bartlett', "
                                            "'blackman'), got 'gauss'"),
         ("[gestures]\nangles = 1\n", "gestures.angles must be one of ('geometric', 'published'), got 1"),

@@ -46,6 +46,7 @@ __all__ = ["GestureEvent", "GestureConfig", "GestureDetector"]
 _CORE = _core.GestureConfig()
 WINDOWS = ("flat", "hanning", "hamming", "bartlett", "blackman")  # the core's smoothing windows
 ANGLES = ("geometric", "published")  # the core's segment-angle formulas
+INT_MAX = 2**31 - 1  # the core's int fields
 
 
 @dataclass(frozen=True)
@@ -112,9 +113,9 @@ class GestureConfig:
         for name in ("filter_full_confidence", "gate_close_fraction"):
             number(f"gestures.{name}", getattr(self, name), 0, 1, lo_open=True)
         number("gestures.max_gesture_s", self.max_gesture_s, self.still_end_s, lo_open=True, note="more than still_end_s")
-        number("gestures.wave_swings", self.wave_swings, 1, integer=True)
-        number("gestures.max_frames", self.max_frames, 8, integer=True)
-        number("gestures.window_frames", self.window_frames, 1, integer=True)
+        number("gestures.wave_swings", self.wave_swings, 1, INT_MAX, integer=True)
+        number("gestures.max_frames", self.max_frames, 8, INT_MAX, integer=True)
+        number("gestures.window_frames", self.window_frames, 1, INT_MAX, integer=True)
         choice("gestures.window", self.window, WINDOWS)
         choice("gestures.angles", self.angles, ANGLES)
         number("gestures.min_loglik_per_symbol", self.min_loglik_per_symbol)
