@@ -1,19 +1,23 @@
 """The configuration: one typed dataclass per stage, one TOML file for all.
 
 Every field carries its unit and default beside it (README's reference table
-is generated from these comments: ``python -m hri_intent.config_reference``). A TOML file
+is generated from these comments by :mod:`hri_intent.config_reference`, and
+tests/test_config.py keeps the two equal). A TOML file
 has the sections ``[intent]`` (with sub-tables ``head_pose``, ``gaze``,
 ``posture``, ``fusion``), ``[engagement]``, ``[gestures]``, ``[behaviour]``,
 ``[system]`` and ``[vision]``; :func:`load_system_config` reads it into a
 :class:`SystemConfig`, missing keys keep their defaults, unknown keys are an
-error. :class:`IntentConfig` alone is stored inside every model bundle.
+error, and a bad value is one :class:`ConfigError` line naming the file, the
+section and the key (``c.toml: vision.pose_every must be ...``). The
+``[gestures]`` section is :class:`~hri_intent.gestures.GestureConfig` and
+``[vision]`` :class:`~hri_intent.vision.config.VisionConfig` (each beside the
+code it configures). :class:`IntentConfig` alone is stored inside every model
+bundle.
 """
 
 from __future__ import annotations
 
 import dataclasses
-import math
-import numbers
 import sys
 import warnings
 from dataclasses import InitVar, dataclass, field
@@ -26,14 +30,13 @@ else:  # pragma: no cover - Python 3.10
     import tomli as tomllib
 
 from . import _core
-from .gestures import GestureSettings
+from ._config_base import ConfigError, choice, flag, number, text
+from .gestures import GestureConfig
+from .vision.config import VisionConfig
 
 __all__ = ["ConfigError", "GazeConfig", "HeadPoseConfig", "PostureConfig", "FusionConfig", "IntentConfig", "EngagementConfig",
-           "BehaviourConfig", "VisionConfig", "SystemConfig", "load_config", "load_system_config", "SECTIONS"]
-
-
-class ConfigError(ValueError):
-    """A configuration value or file is invalid."""
+           "BehaviourConfig", "GestureConfig", "VisionConfig", "SystemConfig", "load_config", "load_system_config",
+           "SECTIONS"]
 
 
 @dataclass(frozen=True)
@@ -101,30 +104,24 @@ class IntentConfig:
 
     @staticmethod
     def for_mode(mode: str) -> IntentConfig:
-        if mode == "thesis":
-            return IntentConfig.thesis()
-        if mode == "default":
-            return IntentConfig()
-        raise ConfigError(f"mode must be 'default' or 'thesis', got {mode!r}")
+        choice("intent.mode", mode, _MODES)
+        return IntentConfig.thesis() if mode == "thesis" else IntentConfig()
 
     def validate(self) -> IntentConfig:
-        _choice("head_pose.representation", self.head_pose.representation, ("face_direction", "thesis_euler"))
-        _choice("head_pose.alignment", self.head_pose.alignment, ("look_at", "published"))
-        _choice("posture.feature", self.posture.feature, ("shoulder_width_ratio", "shoulder_width_px"))
-        _choice("fusion.missing", self.fusion.missing, ("renormalize", "zero", "face_required"))
-        _choice("mode", self.mode, ("default", "thesis"))
+        choice("intent.head_pose.representation", self.head_pose.representation, ("face_direction", "thesis_euler"))
+        choice("intent.head_pose.alignment", self.head_pose.alignment, ("look_at", "published"))
+        flag("intent.gaze.use_eye_gaze", self.gaze.use_eye_gaze)
+        number("intent.gaze.eye_max_distance_m", self.gaze.eye_max_distance_m, 0, inf=True, unit="metres")
+        choice("intent.posture.feature", self.posture.feature, ("shoulder_width_ratio", "shoulder_width_px"))
+        number("intent.posture.min_joint_confidence", self.posture.min_joint_confidence, 0, 1)
+        choice("intent.fusion.missing", self.fusion.missing, ("renormalize", "zero", "face_required"))
+        choice("intent.mode", self.mode, _MODES)
         for name in ("w_gaze", "w_posture", "w_head"):
-            v = getattr(self.fusion, name)
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
-                raise ConfigError(f"fusion.{name} must be a finite number >= 0, got {v!r}")
+            number(f"intent.fusion.{name}", getattr(self.fusion, name), 0)
         if self.fusion.w_gaze + self.fusion.w_posture + self.fusion.w_head <= 0:
-            raise ConfigError("fusion weights must not all be 0")
-        t = self.fusion.threshold
-        if t is not None and not (isinstance(t, (int, float)) and 0 <= t <= 1):
-            raise ConfigError(f"fusion.threshold must be in [0, 1] or absent, got {t!r}")
-        d = self.gaze.eye_max_distance_m
-        if not (isinstance(d, numbers.Real) and not isinstance(d, bool) and not math.isnan(d) and d >= 0):
-            raise ConfigError(f"gaze.eye_max_distance_m must be a number >= 0 (metres; inf: no limit), got {d!r}")
+            raise ConfigError("intent.fusion.w_gaze, w_posture and w_head must not all be 0")
+        if self.fusion.threshold is not None:
+            number("intent.fusion.threshold", self.fusion.threshold, 0, 1, note="or absent: the bundle's")
         return self
 
     def to_dict(self) -> dict[str, Any]:
@@ -133,17 +130,20 @@ class IntentConfig:
     @staticmethod
     def from_dict(data: dict[str, Any]) -> IntentConfig:
         if not isinstance(data, dict):
-            raise ConfigError("configuration must be a table/object")
+            raise ConfigError(f"[intent] must be a table, got {data!r}")
         mode = data.get("mode", "default")
         base = IntentConfig.for_mode(mode) if isinstance(mode, str) else IntentConfig()
         sections = {"head_pose": HeadPoseConfig, "gaze": GazeConfig, "posture": PostureConfig, "fusion": FusionConfig}
         unknown = set(data) - set(sections) - {"mode"}
         if unknown:
-            raise ConfigError(f"unknown configuration keys: {sorted(unknown)}")
+            raise ConfigError(f"unknown keys in [intent]: {sorted(unknown)} (known: {sorted(_INTENT_KEYS)})")
         kwargs: dict[str, Any] = {"mode": mode}
         for name, cls in sections.items():
-            kwargs[name] = _section(cls, getattr(base, name), data.get(name, {}), name)
+            kwargs[name] = _section(cls, getattr(base, name), data.get(name, {}), f"intent.{name}")
         return IntentConfig(**kwargs).validate()
+
+
+_MODES = ("default", "thesis")
 
 
 @dataclass(frozen=True)
@@ -154,12 +154,11 @@ class EngagementConfig:
 
     def validate(self) -> EngagementConfig:
         for name in ("engage_after_s", "disengage_after_s", "max_gap_s"):
-            v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and v > 0 and v < 1e6):
-                raise ConfigError(f"engagement.{name} must be a positive number of seconds, got {v!r}")
+            number(f"engagement.{name}", getattr(self, name), 0, 1e6, lo_open=True, hi_open=True, unit="seconds")
         return self
 
     def core(self) -> _core.EngagementParams:
+        """The core's engagement parameters (the live system's; an implementation detail of this section)."""
         return _core.EngagementParams(engage_after_s=self.engage_after_s, disengage_after_s=self.disengage_after_s,
                                       max_gap_s=self.max_gap_s)
 
@@ -174,78 +173,10 @@ class BehaviourConfig:
 
     def validate(self) -> BehaviourConfig:
         for name in ("touch_timeout_s", "shake_s", "hold_s"):
-            v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and 0 <= v < 1e6):
-                raise ConfigError(f"behaviour.{name} must be a number of seconds >= 0, got {v!r}")
+            number(f"behaviour.{name}", getattr(self, name), 0, 1e6, hi_open=True, unit="seconds")
+        text("behaviour.image", self.image)
+        text("behaviour.greeting", self.greeting)
         return self
-
-
-@dataclass(frozen=True)
-class VisionConfig:
-    """The MediaPipe front end (camera, video and image sources)."""
-
-    max_faces: int = 2  # faces (people) looked for per frame
-    workers: int = 2  # threads of the front end
-    fov_deg: float = 60.0  # assumed horizontal field of view without a calibration (degrees)
-    camera_calib: str | None = None  # OpenCV YAML / JSON file with camera_matrix; None: from fov_deg
-    # The front end's cost (README: Weak hardware / aarch64; lighter for one weak core: no iris, pose_every 3):
-    refine_landmarks: bool = True  # face mesh with iris (eye gaze); false: no iris, the gaze is the head's direction
-    # run the pose landmarks on every n-th frame (1..4); between, the last body is held (2: a body at most
-    # one frame old, ~12 ms less CPU a frame, one person at 30 FPS on 2 cores; 1: every frame)
-    pose_every: int = 2
-    # several faces: people found by their bodies too (OpenCV's HOG people detector), every n-th frame; 0: off
-    body_every: int = 10
-    # eye vectors only for open eyes at least this wide (corner to corner, px; about
-    # 2 m from a 640-px-wide 60-degree camera); smaller eyes: the head's direction
-    eye_min_width_px: float = 8.0
-    # a face gives a head pose only if its mesh spans at least this many px (the larger side;
-    # about 2.6 m from a 640-px-wide 60-degree camera): smaller meshes regress toward a frontal
-    # face (a batter looking down under his helmet, meshes of 16-27 px, read 10 degrees off the camera)
-    face_min_size_px: float = 32.0
-    # the face mesh also on each face's mirror image, the two averaged (MediaPipe's mesh is not
-    # mirror-symmetric: a mirrored face reads up to 7 degrees off in head yaw); one more mesh per face
-    mirror_mesh: bool = True
-    # MediaPipe's pose detector keeps a person from this detection score on (between 0 and 1,
-    # both excluded); its own default 0.5 misses small or dim people that 0.3 finds (measured on real footage)
-    pose_min_confidence: float = 0.3
-    # several faces: people found by their faces on tiles of the frame too, at the body detector's
-    # frames (the face detector sees a whole 640x480 frame at 0.30 of its size, a tile at 0.52)
-    face_tiles: bool = True
-
-    def validate(self) -> VisionConfig:
-        if not (isinstance(self.max_faces, int) and 1 <= self.max_faces <= 16):
-            raise ConfigError(f"vision.max_faces must be an integer in 1..16, got {self.max_faces!r}")
-        if not (isinstance(self.workers, int) and 1 <= self.workers <= 16):
-            raise ConfigError(f"vision.workers must be an integer in 1..16, got {self.workers!r}")
-        if not (isinstance(self.fov_deg, (int, float)) and 0 < self.fov_deg < 180):
-            raise ConfigError(f"vision.fov_deg must be in (0, 180) degrees, got {self.fov_deg!r}")
-        if not isinstance(self.refine_landmarks, bool):
-            raise ConfigError(f"vision.refine_landmarks must be true or false, got {self.refine_landmarks!r}")
-        if not (isinstance(self.pose_every, int) and not isinstance(self.pose_every, bool) and 1 <= self.pose_every <= 4):
-            raise ConfigError(f"vision.pose_every must be an integer in 1..4, got {self.pose_every!r}")
-        if not (isinstance(self.body_every, int) and not isinstance(self.body_every, bool) and 0 <= self.body_every <= 300):
-            raise ConfigError(f"vision.body_every must be an integer in 0..300 frames (0: no body detector), "
-                              f"got {self.body_every!r}")
-        if not isinstance(self.mirror_mesh, bool):
-            raise ConfigError(f"vision.mirror_mesh must be true or false, got {self.mirror_mesh!r}")
-        if not isinstance(self.face_tiles, bool):
-            raise ConfigError(f"vision.face_tiles must be true or false, got {self.face_tiles!r}")
-        c = self.pose_min_confidence
-        if not (isinstance(c, numbers.Real) and not isinstance(c, bool) and 0 < c < 1):
-            raise ConfigError(f"vision.pose_min_confidence must be a number in (0, 1), got {c!r}")
-        for name in ("eye_min_width_px", "face_min_size_px"):
-            w = getattr(self, name)
-            if not (isinstance(w, numbers.Real) and not isinstance(w, bool) and 0 <= w < 1000):
-                raise ConfigError(f"vision.{name} must be a number of pixels in [0, 1000), got {w!r}")
-        return self
-
-    def front_end_options(self) -> dict:
-        """The keywords of the MediaPipe front end (vision.MediaPipeFrontEnd) and of the sources that open it."""
-        return {"max_people": self.max_faces, "camera_calib": self.camera_calib, "fov_deg": self.fov_deg,
-                "workers": self.workers, "refine_landmarks": self.refine_landmarks, "pose_every": self.pose_every,
-                "body_every": self.body_every, "eye_min_width_px": self.eye_min_width_px,
-                "mirror_mesh": self.mirror_mesh, "pose_min_confidence": self.pose_min_confidence,
-                "face_tiles": self.face_tiles, "face_min_size_px": self.face_min_size_px}
 
 
 @dataclass(frozen=True)
@@ -255,14 +186,14 @@ class SystemConfig:
     intent: IntentConfig = field(default_factory=IntentConfig)
     engagement: EngagementConfig = field(default_factory=EngagementConfig)
     behaviour: BehaviourConfig = field(default_factory=BehaviourConfig)
-    gestures: GestureSettings = field(default_factory=GestureSettings)
+    gestures: GestureConfig = field(default_factory=GestureConfig)
     vision: VisionConfig = field(default_factory=VisionConfig)
     gate: str = "intent"  # "intent": gestures only while engaged (thesis); "open": always
-    person_unseen_s: float = 1.0  # an id retires after this long unseen (s)
+    person_unseen_s: float = 1.0  # an id retires after this long unseen (s; finite)
     # a person whose face the front end missed keeps the face it last measured for this long (s;
     # small or blurred faces drop out for a frame or two); 0: a frame without a face has none
     face_hold_s: float = 0.3
-    max_skeletons: int = 16  # skeletons beyond this many per frame are ignored
+    max_skeletons: int = 16  # skeletons beyond this many per frame are ignored (1..256)
     max_people: InitVar[int | None] = None  # deprecated spelling of max_skeletons
 
     def __post_init__(self, max_people: int | None) -> None:
@@ -272,20 +203,23 @@ class SystemConfig:
             object.__setattr__(self, "max_skeletons", max_people)
 
     def validate(self) -> SystemConfig:
-        if self.gate not in ("intent", "open"):
-            raise ConfigError(f"system.gate must be 'intent' or 'open', got {self.gate!r}")
-        if not (isinstance(self.person_unseen_s, (int, float)) and self.person_unseen_s > 0):
-            raise ConfigError(f"system.person_unseen_s must be > 0 seconds, got {self.person_unseen_s!r}")
-        h = self.face_hold_s
-        if not (isinstance(h, numbers.Real) and not isinstance(h, bool) and 0 <= h <= 10):
-            raise ConfigError(f"system.face_hold_s must be a number of seconds in [0, 10], got {h!r}")
-        if not (isinstance(self.max_skeletons, int) and 1 <= self.max_skeletons <= 256):
-            raise ConfigError(f"system.max_skeletons must be an integer in 1..256, got {self.max_skeletons!r}")
+        choice("system.gate", self.gate, ("intent", "open"))
+        number("system.person_unseen_s", self.person_unseen_s, 0, lo_open=True, unit="seconds")
+        number("system.face_hold_s", self.face_hold_s, 0, 10, unit="seconds")
+        number("system.max_skeletons", self.max_skeletons, 1, 256, integer=True)
         self.intent.validate()
         self.engagement.validate()
+        self.gestures.validate()
         self.behaviour.validate()
         self.vision.validate()
         return self
+
+    def core(self) -> _core.PipelineConfig:
+        """The core pipeline's settings. The one place the names differ: the core's ``max_people`` is
+        ``max_skeletons`` here (its C++ struct, bindings, fuzzers and soak tools keep the core's name; the
+        front end's faces per frame are ``vision.max_faces``)."""
+        return _core.PipelineConfig(engagement=self.engagement.core(), gate_open=self.gate == "open",
+                                    person_unseen_s=self.person_unseen_s, max_people=self.max_skeletons)
 
 
 # TOML section -> (the SystemConfig field it fills, or None for the [system]
@@ -293,7 +227,7 @@ class SystemConfig:
 SECTIONS: dict[str, tuple[str | None, type]] = {
     "intent": ("intent", IntentConfig),
     "engagement": ("engagement", EngagementConfig),
-    "gestures": ("gestures", GestureSettings),
+    "gestures": ("gestures", GestureConfig),
     "behaviour": ("behaviour", BehaviourConfig),
     "system": (None, SystemConfig),
     "vision": ("vision", VisionConfig),
@@ -306,7 +240,7 @@ _INTENT_KEYS = {"mode", "head_pose", "gaze", "posture", "fusion"}
 
 def _section(cls: type, base: Any, data: Any, name: str) -> Any:
     if not isinstance(data, dict):
-        raise ConfigError(f"[{name}] must be a table")
+        raise ConfigError(f"[{name}] must be a table, got {data!r}")
     known = {f.name for f in dataclasses.fields(cls)}
     bad = set(data) - known
     if bad:
@@ -318,22 +252,30 @@ def _section(cls: type, base: Any, data: Any, name: str) -> Any:
 
 
 def system_config_from_dict(data: dict[str, Any], where: str = "configuration") -> SystemConfig:
-    """A :class:`SystemConfig` from the TOML tables (see the module docstring)."""
+    """A :class:`SystemConfig` from the TOML tables (see the module docstring); any error is one
+    ConfigError line that starts with ``where`` (the file)."""
+    try:
+        return _system_config(data, where)
+    except ConfigError as e:
+        raise ConfigError(f"{where}: {e}") from None
+
+
+def _system_config(data: dict[str, Any], where: str) -> SystemConfig:
     if not isinstance(data, dict):
-        raise ConfigError(f"{where}: must be a table")
+        raise ConfigError("must be a table")
     data = dict(data)
     if set(data) & _INTENT_KEYS:  # a potential-intent file of the old layout (no sections)
         warnings.warn(f"{where}: top-level potential-intent keys are deprecated: put them under [intent]",
-                      DeprecationWarning, stacklevel=3)
+                      DeprecationWarning, stacklevel=4)
         legacy = {k: data.pop(k) for k in list(data) if k in _INTENT_KEYS}
         data.setdefault("intent", {}).update(legacy)
     unknown = set(data) - set(SECTIONS)
     if unknown:
-        raise ConfigError(f"{where}: unknown sections {sorted(unknown)} (known: {sorted(SECTIONS)})")
+        raise ConfigError(f"unknown sections {sorted(unknown)} (known: {sorted(SECTIONS)})")
     for (sec, old), new in _RENAMED.items():
         table = data.get(sec)
         if isinstance(table, dict) and old in table:
-            warnings.warn(f"{where}: [{sec}] {old} is deprecated: use {new}", DeprecationWarning, stacklevel=3)
+            warnings.warn(f"{where}: [{sec}] {old} is deprecated: use {new}", DeprecationWarning, stacklevel=4)
             table = dict(table)
             table.setdefault(new, table.pop(old))
             data[sec] = table
@@ -351,10 +293,7 @@ def system_config_from_dict(data: dict[str, Any], where: str = "configuration") 
             kwargs.update(table)
         else:
             kwargs[attr] = _section(cls, getattr(cfg, attr), data[sec], sec)
-    try:
-        return dataclasses.replace(cfg, **kwargs).validate()
-    except (TypeError, ValueError) as e:
-        raise ConfigError(f"{where}: {e}") from None
+    return dataclasses.replace(cfg, **kwargs).validate()
 
 
 MAX_CONFIG_BYTES = 1024 * 1024
@@ -380,11 +319,6 @@ def _read_toml(path: str | Path) -> dict[str, Any]:
 def load_system_config(path: str | Path) -> SystemConfig:
     """Read a :class:`SystemConfig` from a TOML file (missing keys keep their defaults)."""
     return system_config_from_dict(_read_toml(path), str(path))
-
-
-def _choice(name: str, value: object, allowed: tuple[str, ...]) -> None:
-    if value not in allowed:
-        raise ConfigError(f"{name} must be one of {allowed}, got {value!r}")
 
 
 def load_config(path: str | Path) -> IntentConfig:
