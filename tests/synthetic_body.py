@@ -6,7 +6,7 @@ the image's left). Each motion is a function of time; :func:`render` samples
 it at a frame rate with optional Gaussian jitter (px) and missing joints.
 
 Not a second motion generator: realistic motion (a 3D figure seen through a
-camera, everyday scenes, perturbations) is :mod:`hri_intent.synth`, which the
+camera, everyday scenes, perturbations) is :mod:`hri_intent.evaluation.synth`, which the
 evaluation and most tests use. These poses are exact 2D placements, so a rule
 test can put a joint a given number of shoulder widths from another (a wrist
 1.28 widths out to the side, hands crossed by 0.6 widths) on either side of

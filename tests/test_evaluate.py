@@ -8,9 +8,16 @@ import sys
 import numpy as np
 import pytest
 
-from hri_intent.training import evaluation as ev
-from hri_intent import perturb, read_thesis_recording, synth
+from hri_intent import read_thesis_recording
 from hri_intent.cli import main
+from hri_intent.evaluation import perturb, synth
+from hri_intent.evaluation.folds import BLOCKS, FoldTrainer, _block_segments
+from hri_intent.evaluation.gestures import evaluate_recordings
+from hri_intent.evaluation.labels import load_labelled
+from hri_intent.evaluation.matching import Event, match_events, score_matches
+from hri_intent.evaluation.repetitions import locate_repetitions
+from hri_intent.evaluation.synthetic_sets import synthetic_held_out, synthetic_long_waves, synthetic_negatives, synthetic_recordings
+from hri_intent.evaluation.tables import summarise_gestures
 from hri_intent.training.segment_annotation import mirror_joints
 
 WAVE, HANDSHAKE, BOW = "hi_rigth_gesture/hi_r1.csv", "handshake_rigth_gesture/handshake_r1.csv", "bow_gesture/bow.csv"
@@ -77,12 +84,12 @@ def test_repetitions_located_on_the_thesis_recordings(thesis_dir):
     for rel in ("hi_rigth_gesture/hi_r2.csv", "hi_rigth_gesture/hi_r4.csv", HANDSHAKE, "handshake_rigth_gesture/handshake_r3.csv"):
         rec = read_thesis_recording(thesis_dir / rel)
         label = "wave_right" if "hi_r" in rel else "handshake_right"
-        reps = ev.locate_repetitions(rec.time_s, rec.joints, label)
+        reps = locate_repetitions(rec.time_s, rec.joints, label)
         assert len(reps) == 1, rel
         assert 1.0 < reps[0].start_s and reps[0].end_s - reps[0].start_s > 2.0
         assert reps[0].start_s <= reps[0].recognisable_s <= reps[0].end_s
     rec = read_thesis_recording(thesis_dir / BOW)
-    reps = ev.locate_repetitions(rec.time_s, rec.joints, "bow")
+    reps = locate_repetitions(rec.time_s, rec.joints, "bow")
     # 27 bows, counted by eye on the nose trajectory (repetitions.png of the README's command)
     assert len(reps) == 27
     dur = np.array([r.end_s - r.start_s for r in reps])
@@ -93,7 +100,7 @@ def test_repetitions_located_on_the_thesis_recordings(thesis_dir):
 @pytest.mark.parametrize("label", synth.GESTURES)
 def test_repetitions_located_on_synthetic_gestures_match_the_script(label):
     seq = synth.gesture(label, 4, capture=synth.Capture(jitter_px=2.0, missing=0.05, seed=7))
-    found = ev.locate_repetitions(seq.time_s, seq.joints, label)
+    found = locate_repetitions(seq.time_s, seq.joints, label)
     assert len(found) == len(seq.repetitions)
     for f, r in zip(found, seq.repetitions):
         # the finder starts where the departure passes 0.12 shoulder widths,
@@ -104,12 +111,12 @@ def test_repetitions_located_on_synthetic_gestures_match_the_script(label):
 
 def test_matching_worked_example():
     reps = [synth.Repetition("bow", 0.0, 2.0, 1.0), synth.Repetition("bow", 3.0, 5.0, 4.0), synth.Repetition("bow", 8.0, 9.0, 8.5)]
-    events = [ev.Event("bow", 0.5, 1.5, 2.5, 1.0), ev.Event("wave_right", 1.8, 3.5, 4.0, 1.0),
-              ev.Event("bow", 3.6, 4.9, 5.5, 1.0), ev.Event("bow", 6.0, 7.0, 7.5, 1.0)]
-    pairs = ev.match_events(reps, events)
+    events = [Event("bow", 0.5, 1.5, 2.5, 1.0), Event("wave_right", 1.8, 3.5, 4.0, 1.0),
+              Event("bow", 3.6, 4.9, 5.5, 1.0), Event("bow", 6.0, 7.0, 7.5, 1.0)]
+    pairs = match_events(reps, events)
     # event 1 overlaps rep 0 by 0.2 s and rep 1 by 0.5 s, but rep 1's best is event 2 (1.3 s): event 1 stays unmatched
     assert sorted(pairs, key=str) == sorted([(0, 0), (1, 2), (2, None), (None, 1), (None, 3)], key=str)
-    s = ev.summarise([{"matches": ev._score_fold(reps, events)}])
+    s = summarise_gestures([{"matches": score_matches(reps, events)}])
     bow = s["per_gesture"]["bow"]
     assert (bow["repetitions"], bow["events"], bow["right"]) == (3, 3, 2)
     assert bow["recall"] == pytest.approx(2 / 3) and bow["precision"] == pytest.approx(2 / 3)
@@ -129,7 +136,7 @@ def trainer():
     from hri_intent.bundle import default_bundle_path
     from hri_intent.io.feature_tables import bundled_feature_tables_path, load_feature_tables
 
-    return ev.FoldTrainer(json.loads(default_bundle_path().read_text()), load_feature_tables(bundled_feature_tables_path()))
+    return FoldTrainer(json.loads(default_bundle_path().read_text()), load_feature_tables(bundled_feature_tables_path()))
 
 
 def _rows(gestures):
@@ -138,7 +145,7 @@ def _rows(gestures):
 
 
 def test_a_held_out_recording_is_not_in_its_classifier(thesis_dir, trainer):
-    (rec,) = ev.load_labelled([thesis_dir / WAVE])
+    (rec,) = load_labelled([thesis_dir / WAVE])
     (fold,) = trainer.folds(rec, loro=True)
     X_all, _ = _rows(trainer.g)
     X, _ = _rows(fold.gestures)
@@ -153,9 +160,9 @@ def test_a_held_out_recording_is_not_in_its_classifier(thesis_dir, trainer):
 
 
 def test_the_bow_recording_is_held_out_in_blocks(thesis_dir, trainer):
-    (rec,) = ev.load_labelled([thesis_dir / BOW])
+    (rec,) = load_labelled([thesis_dir / BOW])
     folds = trainer.folds(rec, loro=True)
-    assert len(folds) == ev.BLOCKS
+    assert len(folds) == BLOCKS
     spans = [f.frames for f in folds]
     assert spans[0][0] == 0 and spans[-1][1] == len(rec.time_s)
     assert all(a[1] == b[0] for a, b in zip(spans, spans[1:]))
@@ -164,7 +171,7 @@ def test_the_bow_recording_is_held_out_in_blocks(thesis_dir, trainer):
         X, y = _rows(f.gestures)
         assert {9, 10} <= set(y.tolist())  # trunk segments from the other blocks
         a, b = f.frames
-        held_X, _ = ev._block_segments(rec.time_s[a:b], rec.joints[a:b])
+        held_X, _ = _block_segments(rec.time_s[a:b], rec.joints[a:b])
         assert len(X) < len(others) + (trainer.src == rec.key).sum() and len(held_X) > 10
         d = np.min(np.linalg.norm(held_X[:, None] - X[None], axis=2), axis=1)
         assert np.all(d > 0)
@@ -250,17 +257,17 @@ def test_bad_input_is_one_line(thesis_dir, tmp_path, capsys, monkeypatch):
 
 
 def test_synthetic_scenes():
-    neg = ev.synthetic_negatives(("stand", "turn"), minutes=0.5, jitter_px=0.0, seeds=(0,))
+    neg = synthetic_negatives(("stand", "turn"), minutes=0.5, jitter_px=0.0, seeds=(0,))
     for name, r in neg.items():
         assert r["minutes"] == pytest.approx(0.5, abs=0.01)
         assert r["per_minute"] == pytest.approx(r["false_gestures"] / r["minutes"])
     assert neg["stand"]["false_gestures"] == 0  # a noise-free still person never gestures
-    held = ev.synthetic_held_out(("bow",), repetitions=3, jitter_px=0.0, crop_hips=False, seeds=(0,))
+    held = synthetic_held_out(("bow",), repetitions=3, jitter_px=0.0, crop_hips=False, seeds=(0,))
     assert held["per_gesture"]["bow"]["repetitions"] == 3
-    long = ev.synthetic_long_waves(repetitions=1, cycles=3, jitter_px=0.0, seeds=(0,))
+    long = synthetic_long_waves(repetitions=1, cycles=3, jitter_px=0.0, seeds=(0,))
     assert long["per_gesture"]["wave_right"]["repetitions"] == long["per_gesture"]["wave_left"]["repetitions"] == 1
-    recs = ev.synthetic_recordings(("wave_left", "bow"), repetitions=2, seeds=(0,))
-    r = ev.evaluate_recordings(recs, [perturb.parse_perturbation("mirror")])
+    recs = synthetic_recordings(("wave_left", "bow"), repetitions=2, seeds=(0,))
+    r = evaluate_recordings(recs, [perturb.parse_perturbation("mirror")])
     assert [f["held_out"] for f in r["perturbations"]["mirror"]["folds"]] == ["nothing (not in the training set)"] * 2
     per = r["perturbations"]["mirror"]["per_gesture"]
     assert per["wave_right"]["repetitions"] == 2 and per["bow"]["repetitions"] == 2 and per["wave_left"]["repetitions"] == 0

@@ -12,7 +12,7 @@ cv2 = pytest.importorskip("cv2")
 pytest.importorskip("mediapipe")
 
 from hri_intent.cli import main  # noqa: E402
-from hri_intent.live.footage_eval import FootagePerson, _matched_ids, _owner, load_manifest  # noqa: E402
+from hri_intent.evaluation.footage import FootagePerson, _matched_ids, _owner, load_manifest  # noqa: E402
 from hri_intent.observations import RecordingError  # noqa: E402
 
 

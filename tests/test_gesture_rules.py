@@ -153,8 +153,8 @@ def test_gestures_of_a_close_person_whose_hands_hang_out_of_view(det, label):
     # crop_hips: every joint lower than neck + 0.9 shoulder widths is missing,
     # so the hanging wrists are never seen: a prayer's hands appear at the
     # chest. Each repetition is found once, with its label.
-    from hri_intent import synth
-    from hri_intent.training.evaluation import match_events, run_detector
+    from hri_intent.evaluation import synth
+    from hri_intent.evaluation.matching import match_events, run_detector
 
     seq = synth.gesture(label, 4, capture=synth.Capture(jitter_px=3.0, crop_hips=True, seed=77))
     assert not (seq.joints[:, [4, 7, 8], 0] != 0).all(axis=1).any()  # never both wrists and the hip in one frame
@@ -194,8 +194,8 @@ def test_a_turn_with_the_hands_out_of_view_gives_no_bow(det):
     # The wrists hang out of view and follow the elbows while the body turns:
     # their segments have nearly zero angles, nearest the trunk's in angle
     # space; an arm segment never takes a trunk label (a bow).
-    from hri_intent import synth
-    from hri_intent.training.evaluation import run_detector
+    from hri_intent.evaluation import synth
+    from hri_intent.evaluation.matching import run_detector
 
     seq = synth.scene("turn", 120, capture=synth.Capture(jitter_px=3.0, crop_hips=True, seed=2030))
     assert run_detector(GestureDetector(), seq.time_s, seq.joints) == []
@@ -206,7 +206,7 @@ def _still_image_seen_by_a_camera(jitter_px, seed, seconds=60.0):
     jitter on every joint, the arm joints' visibility flickering around the
     front end's 0.5 threshold (missing in 30 % of the frames, confidence 0.5-0.6
     otherwise) and about every 2 s one joint jumping 200 px for one or two frames."""
-    from hri_intent import synth
+    from hri_intent.evaluation import synth
 
     seq = synth.scene("stand", seconds, capture=synth.Capture(fps=30, jitter_px=jitter_px, seed=seed))
     j = seq.joints.copy()

@@ -3,7 +3,7 @@ check_structure) and the 15 s cap: each everyday movement below is taken
 for a gesture by the HMM bank and the hand-height rule alone (the detector
 built without model names, i.e. without the checks) and rejected by exactly
 one structural rule; the real greetings pass them (tests/test_gestures_e2e.py,
-and here on synthetic greetings). Synthetic motion from hri_intent.synth with
+and here on synthetic greetings). Synthetic motion from hri_intent.evaluation.synth with
 tuning seeds (below 2000, never the evaluation's)."""
 
 from __future__ import annotations
@@ -11,7 +11,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hri_intent import _core, synth
+from hri_intent import _core
+from hri_intent.evaluation import synth
 from hri_intent.gestures import GestureDetector
 
 from . import synthetic_body as sb

@@ -1,11 +1,12 @@
-"""Properties of the synthetic BODY_25 generator (hri_intent.synth)."""
+"""Properties of the synthetic BODY_25 generator (hri_intent.evaluation.synth)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from hri_intent import perturb, read_thesis_recording, synth
+from hri_intent import read_thesis_recording
+from hri_intent.evaluation import perturb, synth
 
 LIMBS = {"upper arm": [(2, 3), (5, 6)], "forearm": [(3, 4), (6, 7)], "thigh": [(9, 10), (12, 13)], "shank": [(10, 11), (13, 14)]}
 LENGTH_S = {"upper arm": synth.UPPER_ARM, "forearm": synth.FOREARM, "thigh": synth.THIGH, "shank": synth.SHANK}

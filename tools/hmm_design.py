@@ -15,10 +15,12 @@ import sys
 import tempfile
 from pathlib import Path
 
-from hri_intent import perturb
 from hri_intent.bundle import load_bundle
+from hri_intent.evaluation import perturb
+from hri_intent.evaluation.gestures import evaluate_recordings
+from hri_intent.evaluation.labels import load_labelled
+from hri_intent.evaluation.synthetic_sets import synthetic_long_waves, synthetic_negatives, synthetic_recordings
 from hri_intent.io.feature_tables import bundled_feature_tables_path, load_feature_tables
-from hri_intent.training import evaluation as ev
 from hri_intent.training.export import hmm_to_json
 from hri_intent.training.gestures import GESTURES, NO_GESTURE, _unpack, fit_hmm
 
@@ -41,7 +43,7 @@ def totals(report: dict) -> str:
 
 def main() -> None:
     chosen = [VARIANTS[int(i)] for i in sys.argv[1:]] or VARIANTS
-    recs = ev.load_labelled([THESIS / d for d in ("hi_rigth_gesture", "handshake_rigth_gesture", "bow_gesture")], None)
+    recs = load_labelled([THESIS / d for d in ("hi_rigth_gesture", "handshake_rigth_gesture", "bow_gesture")], None)
     perts = [perturb.parse_perturbation(s) for s in ("none", "fps=30", "jitter=3", "missing=0.1", "mirror", "crop=hips")]
     tables = load_feature_tables(bundled_feature_tables_path())
     seqs = {n: _unpack(tables[f"hmm_seq_{n}"]) for n in (*GESTURES, NO_GESTURE)}
@@ -55,10 +57,10 @@ def main() -> None:
         with tempfile.TemporaryDirectory() as tmp:
             path = Path(tmp) / "bundle.json"
             path.write_text(json.dumps(bundle), encoding="utf-8")
-            real = ev.evaluate_recordings(recs, perts, bundle_path=path, repeats=2)
-            syn = ev.evaluate_recordings(ev.synthetic_recordings(), perts, bundle_path=path)
-            neg = ev.synthetic_negatives(seeds=(2, 3), bundle_path=path)
-            waves = ev.synthetic_long_waves(bundle_path=path)
+            real = evaluate_recordings(recs, perts, bundle_path=path, repeats=2)
+            syn = evaluate_recordings(synthetic_recordings(), perts, bundle_path=path)
+            neg = synthetic_negatives(seeds=(2, 3), bundle_path=path)
+            waves = synthetic_long_waves(bundle_path=path)
         print(f"== {name}")
         print("  thesis recordings:", totals(real))
         print("  synthetic gestures:", totals(syn))

@@ -41,8 +41,11 @@ def add_parser(subparsers: argparse._SubParsersAction) -> dict[str, argparse.Arg
 
 
 def _cmd_evaluate(args: argparse.Namespace) -> int:
-    from ..perturb import parse_perturbation
-    from ..training import evaluation as ev
+    from ..evaluation.gestures import evaluate_recordings
+    from ..evaluation.labels import load_labelled
+    from ..evaluation.perturb import parse_perturbation
+    from ..evaluation.synthetic_sets import synthetic_held_out, synthetic_long_waves, synthetic_negatives, synthetic_recordings
+    from ..evaluation.tables import format_gesture_table, format_latency, format_number
 
     if not args.dirs and args.annotations is None and not args.synthetic_negatives and not args.synthetic_gestures:
         print("hri-intent: error: give recordings / folders, --annotations, --synthetic-gestures or --synthetic-negatives",
@@ -63,37 +66,37 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
     settings = load_system_config(args.config).gestures if args.config else (GestureSettings.thesis() if args.thesis else None)
     try:
         if args.plots is not None:
-            from ..training.evaluation_plots import _pyplot
+            from ..evaluation.plots import _pyplot
 
             _pyplot()  # fail before the work, not after
         report: dict = {}
         recs = []
         if args.dirs or args.annotations is not None:
-            recs = ev.load_labelled(args.dirs, args.annotations)
-            report = ev.evaluate_recordings(recs, perts, bundle_path=args.model, settings=settings, loro=not args.no_loro,
+            recs = load_labelled(args.dirs, args.annotations)
+            report = evaluate_recordings(recs, perts, bundle_path=args.model, settings=settings, loro=not args.no_loro,
                                             seed=args.seed, repeats=args.repeats)
             print(f"{report['mode']} mode, {'leave-one-recording-out' if report['leave_one_recording_out'] else 'no hold-out'}; "
                   f"{len(recs)} recording(s), {args.repeats} run(s) of each random perturbation; recall / precision per "
                   "gesture and perturbation (mirror: the same repetitions seen with the other arm):")
-            print(ev.format_table(report))
-            print(ev.format_latency(report))
+            print(format_gesture_table(report))
+            print(format_latency(report))
         if args.synthetic_gestures:
-            syn = ev.evaluate_recordings(ev.synthetic_recordings(), perts, bundle_path=args.model, settings=settings,
+            syn = evaluate_recordings(synthetic_recordings(), perts, bundle_path=args.model, settings=settings,
                                          seed=args.seed, repeats=args.repeats)
             report["synthetic_gestures"] = syn
             print("synthetic recordings (held-out seeds), recall / precision per gesture and perturbation:")
-            print(ev.format_table(syn))
-            long = ev.synthetic_long_waves(bundle_path=args.model, settings=settings)
+            print(format_gesture_table(syn))
+            long = synthetic_long_waves(bundle_path=args.model, settings=settings)
             report["synthetic_long_waves"] = long
             print("synthetic waves of 6 swing cycles (~8 s), 3 px jitter: recall / precision, latency (s) after the "
                   "second swing (median / max)")
             for g in ("wave_right", "wave_left"):
                 m = long["per_gesture"][g]
-                print(f"  {g:14s} {ev._fmt(m['recall'])} / {ev._fmt(m['precision'])}, "
-                      f"{ev._fmt(m['latency_recognisable_s_median'])} / {ev._fmt(m['latency_recognisable_s_max'])}")
+                print(f"  {g:14s} {format_number(m['recall'])} / {format_number(m['precision'])}, "
+                      f"{format_number(m['latency_recognisable_s_median'])} / {format_number(m['latency_recognisable_s_max'])}")
         if args.synthetic_negatives:
-            neg = ev.synthetic_negatives(minutes=args.minutes, bundle_path=args.model, settings=settings)
-            held = ev.synthetic_held_out(bundle_path=args.model, settings=settings)
+            neg = synthetic_negatives(minutes=args.minutes, bundle_path=args.model, settings=settings)
+            held = synthetic_held_out(bundle_path=args.model, settings=settings)
             report["synthetic_negatives"] = neg
             report["synthetic_held_out"] = held
             print("synthetic non-gesture scenes, 3 px jitter: false gestures per minute")
@@ -102,12 +105,12 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
             print("held-out synthetic gestures, hips out of view, 3 px jitter: recall / precision")
             for g, m in held["per_gesture"].items():
                 if m["repetitions"] or m["events"]:
-                    print(f"  {g:14s} {ev._fmt(m['recall'])} / {ev._fmt(m['precision'])}  ({m['right']} of {m['repetitions']}, {m['events']} events)")
+                    print(f"  {g:14s} {format_number(m['recall'])} / {format_number(m['precision'])}  ({m['right']} of {m['repetitions']}, {m['events']} events)")
         if args.report:
             args.report.write_text(json.dumps(report, indent=1) + "\n", encoding="utf-8")
             print(f"wrote {args.report}", file=sys.stderr)
         if args.plots is not None and report.get("perturbations"):
-            from ..training.evaluation_plots import write_plots
+            from ..evaluation.plots import write_plots
 
             for p in write_plots(report, recs, args.plots):
                 print(f"wrote {p}", file=sys.stderr)

@@ -1,5 +1,5 @@
 """``hri-intent evaluate-footage MANIFEST``: the live system on footage with ground truth
-(the manifest format: :mod:`hri_intent.live.footage_eval`)."""
+(the manifest format: :mod:`hri_intent.evaluation.footage`)."""
 
 from __future__ import annotations
 
@@ -13,7 +13,8 @@ from .run import _DeprecatedAlias, add_light_arguments
 
 
 def _cmd(args: argparse.Namespace) -> int:
-    from ..live.footage_eval import MirroredFrontEnd, evaluate_manifest, format_table
+    from ..evaluation.footage import MirroredFrontEnd, evaluate_manifest
+    from ..evaluation.tables import format_footage_table
     from ..live.robot import RecordingRobot
     from ..live.system import InteractionSystem
     from ..vision.front_end import MediaPipeFrontEnd
@@ -46,7 +47,7 @@ def _cmd(args: argparse.Namespace) -> int:
     results, summary = evaluate_manifest(args.manifest, make_system, frames_of, min_facing_s=args.min_facing,
                                          within_s=args.within,
                                          mirror_width=(lambda item: frame_width(item.source)) if args.mirror else None)
-    print(format_table(results, summary))
+    print(format_footage_table(results, summary))
     if args.json:
         clean = {k: (None if isinstance(v, float) and math.isnan(v) else v) for k, v in summary.items()}
         args.json.write_text(json.dumps({"summary": clean, "items": results}, indent=1), encoding="utf-8")

@@ -41,8 +41,9 @@ from typing import Any, Callable, Iterable
 import numpy as np
 
 from ..observations import IMAGE_SUFFIXES, VIDEO_SUFFIXES, Frame, RecordingError
+from .tables import summarise_footage
 
-__all__ = ["FootagePerson", "FootageItem", "MirroredFrontEnd", "load_manifest", "evaluate_item", "summarise", "format_table"]
+__all__ = ["FootagePerson", "FootageItem", "MirroredFrontEnd", "load_manifest", "evaluate_item"]
 
 
 @dataclass(frozen=True)
@@ -247,49 +248,6 @@ def evaluate_item(item: FootageItem, run: _Run, min_facing_s: float = 1.0, withi
             "gestures": gestures, "events": run.events}
 
 
-def summarise(results: list[dict[str, Any]]) -> dict[str, Any]:
-    should = [p for r in results for p in r["persons"] if p["should_engage"]]
-    engaged = [p for r in results for p in r["persons"] if p["engaged_s"] is not None]
-    right = [p for p in engaged if p["wrong_engagements"] == 0]  # engaged only while facing
-    unlisted = sum(r["unlisted_engagements"] for r in results)
-    n_engaged = len(engaged) + unlisted
-    return {
-        "persons": sum(len(r["persons"]) for r in results),
-        "should_engage": len(should),
-        "engaged_on_time": sum(p["on_time"] for p in should),
-        "recall": sum(p["on_time"] for p in should) / len(should) if should else float("nan"),
-        "engaged": n_engaged,
-        "precision": len(right) / n_engaged if n_engaged else float("nan"),
-        "wrong_engagements": sum(p["wrong_engagements"] for r in results for p in r["persons"]) + unlisted,
-        "id_switches": sum(p["id_switches"] for r in results for p in r["persons"]),
-        "gesture_events": sum(len(r["gestures"]) for r in results),
-    }
-
-
-def format_table(results: list[dict[str, Any]], summary: dict[str, Any]) -> str:
-    """Plain-text table: one row per person, one per item's unlisted engagements and gestures, then the summary."""
-    rows = [("source", "person", "facing s", "should", "engaged at s", "on time", "wrong", "tracks", "id sw.")]
-    for r in results:
-        for p in r["persons"]:
-            rows.append((r["source"], p["name"], f"{p['facing_s']:.2f}", "yes" if p["should_engage"] else "no",
-                         "-" if p["engaged_s"] is None else f"{p['engaged_s']:.2f}",
-                         ("yes" if p["on_time"] else "NO") if p["should_engage"] else "-",
-                         str(p["wrong_engagements"]), str(p["tracks"]), str(p["id_switches"])))
-        if r["unlisted_engagements"] or not r["persons"]:
-            rows.append((r["source"], "(anybody else)", "-", "no", "-", "-", str(r["unlisted_engagements"]), "-", "-"))
-    widths = [max(len(row[i]) for row in rows) for i in range(len(rows[0]))]
-    lines = ["  ".join(c.ljust(w) for c, w in zip(row, widths)) for row in rows]
-    lines.insert(1, "  ".join("-" * w for w in widths))
-    gest = {r["source"]: r["gestures"] for r in results if r["gestures"]}
-    lines.append("")
-    lines.append("gesture events: " + (", ".join(f"{s}: {', '.join(g)}" for s, g in gest.items()) if gest else "none"))
-    s = summary
-    lines.append(f"intent recall {s['engaged_on_time']}/{s['should_engage']} persons on time; precision "
-                 f"{s['precision']:.2f} ({s['engaged']} engaged, {s['wrong_engagements']} wrong engagements); "
-                 f"id switches {s['id_switches']}; gesture events {s['gesture_events']}")
-    return "\n".join(lines)
-
-
 def evaluate_manifest(path: str | Path, make_system: Callable[[], Any], frames_of: Callable[[FootageItem], tuple[Iterable[Frame], float]],
                       mirror_width: Callable[[FootageItem], int] | None = None,
                       **rules) -> tuple[list[dict[str, Any]], dict[str, Any]]:
@@ -303,4 +261,4 @@ def evaluate_manifest(path: str | Path, make_system: Callable[[], Any], frames_o
         frames, fps = frames_of(item)
         truth = item.mirrored(mirror_width(item)) if mirror_width is not None else item
         results.append(evaluate_item(truth, run_item(truth, make_system(), frames, fps), **rules))
-    return results, summarise(results)
+    return results, summarise_footage(results)

@@ -2,7 +2,7 @@
 pose estimator or a different camera set-up would produce them.
 
 Used by the evaluation (``hri-intent evaluate --perturb``) on real recordings
-and by the synthetic generator (:mod:`hri_intent.synth`) for its capture
+and by the synthetic generator (:mod:`hri_intent.evaluation.synth`) for its capture
 noise. Every function returns new arrays; inputs are never modified.
 
 Spec strings (``--perturb``): comma-separated items ``fps=R`` (linear

@@ -17,7 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .evaluation import CORE_SW, GESTURE_NAMES, REST_SW, repetition_signal
+from .labels import GESTURE_NAMES
+from .repetitions import CORE_SW, REST_SW, repetition_signal
 
 __all__ = ["PLOTS_EXTRA_MISSING", "write_plots"]
 

@@ -1,0 +1,165 @@
+"""Summaries and text tables of the evaluations' results, the gestures' and the footage's, on one table writer.
+
+Gestures (:func:`summarise_gestures` over the match records of
+:func:`.matching.score_matches`): per gesture recall (repetitions whose
+matched event has the right label), precision (events with that label that
+are right), latencies, and the confusion matrix (rows: the true gesture or
+"none" for events matching no repetition; columns: the reported gesture or
+"missed"). Footage (:func:`summarise_footage` over the per-item results of
+:func:`.footage.evaluate_item`): intent recall and precision over persons,
+wrong engagements, id switches and gesture events.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Iterable, Sequence
+
+import numpy as np
+
+from .labels import GESTURE_NAMES, MISSED, NONE, swap_side
+
+__all__ = ["rate", "format_number", "text_table", "summarise_gestures", "format_gesture_table", "format_latency",
+           "summarise_footage", "format_footage_table"]
+
+
+# ------------------------------------------------------------------ shared
+
+
+def rate(hits, total, empty=None):
+    """``hits / total``; ``empty`` when there is nothing to count (a recall without cases, a precision without reports)."""
+    return hits / total if total else empty
+
+
+def format_number(v) -> str:
+    """Two decimals; a figure that could not be measured (None) as "-"."""
+    return "-" if v is None else f"{v:.2f}"
+
+
+def text_table(header: Sequence[str], rows: Iterable[Sequence[str]], *, markdown: bool) -> list[str]:
+    """The lines of a table of strings: Markdown (``| a | b |``, a ``|---|`` rule
+    under the header, an empty cell ``| |``) or plain (columns padded to their
+    widest cell, two spaces apart, a rule of dashes under the header)."""
+    table = [list(header), *(list(r) for r in rows)]
+    if markdown:
+        lines = ["|" + "|".join(f" {c} " if c else " " for c in row) + "|" for row in table]
+        rule = "|" + "---|" * len(header)
+    else:
+        widths = [max(len(row[i]) for row in table) for i in range(len(header))]
+        lines = ["  ".join(c.ljust(w) for c, w in zip(row, widths)) for row in table]
+        rule = "  ".join("-" * w for w in widths)
+    return [lines[0], rule, *lines[1:]]
+
+
+# ------------------------------------------------------------------ gestures
+
+
+def summarise_gestures(results: list[dict], labels=GESTURE_NAMES) -> dict:
+    """Per-gesture recall / precision / latencies and the confusion matrix over fold results."""
+    rows, cols = [*labels, NONE], [*labels, MISSED]
+    conf = np.zeros((len(rows), len(cols)), int)
+    lat_end: dict[str, list[float]] = {g: [] for g in labels}
+    lat_rec: dict[str, list[float]] = {g: [] for g in labels}
+    for r in results:
+        for m in r["matches"]:
+            true = m["true"] if m["true"] is not None else NONE
+            got = m["label"] if m["label"] is not None else MISSED
+            if true not in rows or got not in cols:
+                continue
+            conf[rows.index(true), cols.index(got)] += 1
+            if m["true"] is not None and m["label"] == m["true"]:
+                lat_end[true].append(m["latency_end_s"])
+                lat_rec[true].append(m["latency_recognisable_s"])
+    per = {}
+    for i, g in enumerate(labels):
+        reps = int(conf[i].sum())
+        reported = int(conf[:, i].sum())
+        per[g] = {"repetitions": reps, "events": reported, "right": int(conf[i, i]),
+                  "recall": rate(conf[i, i], reps), "precision": rate(conf[i, i], reported),
+                  "latency_end_s_median": float(np.median(lat_end[g])) if lat_end[g] else None,
+                  "latency_end_s_max": float(np.max(lat_end[g])) if lat_end[g] else None,
+                  "latency_recognisable_s_median": float(np.median(lat_rec[g])) if lat_rec[g] else None,
+                  "latency_recognisable_s_max": float(np.max(lat_rec[g])) if lat_rec[g] else None}
+    return {"per_gesture": per, "confusion": {"rows": rows, "columns": cols, "counts": conf.tolist()}}
+
+
+def _as_recorded(report: dict, perturbation: str, gesture: str) -> dict:
+    """A perturbation's figures for the gesture as recorded: in a mirrored run
+    it is seen with the other arm, so they are the other side's (wave_right: wave_left)."""
+    mirrored = "mirror" in perturbation.split(",")
+    return report["perturbations"][perturbation]["per_gesture"][swap_side(gesture) if mirrored else gesture]
+
+
+def format_gesture_table(report: dict) -> str:
+    """Recall / precision per gesture (rows, as recorded) and perturbation
+    (columns); in a mirrored column the row's gesture is seen with the other
+    arm, so the cell is the other side's figure (wave_right row: wave_left)."""
+    perts = list(report["perturbations"])
+    present_g = [g for g in GESTURE_NAMES if any(_as_recorded(report, p, g)["repetitions"] for p in perts)]
+    rows = []
+    for g in present_g:
+        reps = max(_as_recorded(report, p, g)["repetitions"] // report["perturbations"][p].get("runs", 1) for p in perts)
+        cells = [f"{format_number(m['recall'])} / {format_number(m['precision'])}"
+                 for m in (_as_recorded(report, p, g) for p in perts)]
+        rows.append([g, str(reps), *cells])
+    fp = [sum(c for c in report["perturbations"][p]["confusion"]["counts"][-1]) for p in perts]
+    rows.append(["false events (no repetition)", "", *(str(v) for v in fp)])
+    return "\n".join(text_table(["gesture", "reps", *perts], rows, markdown=True))
+
+
+def format_latency(report: dict) -> str:
+    """Per gesture and perturbation: latency (s) of the right events from the
+    repetition's end (median / max) and from its recognisable point (median)."""
+    perts = list(report["perturbations"])
+    present_g = [g for g in GESTURE_NAMES if any(_as_recorded(report, p, g)["repetitions"] for p in perts)]
+    rows = []
+    for g in present_g:
+        cells = [f"{format_number(m['latency_end_s_median'])} / {format_number(m['latency_end_s_max'])}, "
+                 f"{format_number(m['latency_recognisable_s_median'])}" for m in (_as_recorded(report, p, g) for p in perts)]
+        rows.append([g, *cells])
+    return "\n".join(text_table(["latency (s): end med / max, recognisable med", *perts], rows, markdown=True))
+
+
+# ------------------------------------------------------------------ footage
+
+
+def summarise_footage(results: list[dict[str, Any]]) -> dict[str, Any]:
+    """Counts over a manifest's items: intent recall and precision over persons, wrong engagements, id switches, gesture events."""
+    should = [p for r in results for p in r["persons"] if p["should_engage"]]
+    engaged = [p for r in results for p in r["persons"] if p["engaged_s"] is not None]
+    right = [p for p in engaged if p["wrong_engagements"] == 0]  # engaged only while facing
+    unlisted = sum(r["unlisted_engagements"] for r in results)
+    n_engaged = len(engaged) + unlisted
+    return {
+        "persons": sum(len(r["persons"]) for r in results),
+        "should_engage": len(should),
+        "engaged_on_time": sum(p["on_time"] for p in should),
+        "recall": rate(sum(p["on_time"] for p in should), len(should), float("nan")),
+        "engaged": n_engaged,
+        "precision": rate(len(right), n_engaged, float("nan")),
+        "wrong_engagements": sum(p["wrong_engagements"] for r in results for p in r["persons"]) + unlisted,
+        "id_switches": sum(p["id_switches"] for r in results for p in r["persons"]),
+        "gesture_events": sum(len(r["gestures"]) for r in results),
+    }
+
+
+def format_footage_table(results: list[dict[str, Any]], summary: dict[str, Any]) -> str:
+    """Plain-text table: one row per person, one per item's unlisted engagements and gestures, then the summary."""
+    rows = []
+    for r in results:
+        for p in r["persons"]:
+            rows.append((r["source"], p["name"], format_number(p["facing_s"]), "yes" if p["should_engage"] else "no",
+                         format_number(p["engaged_s"]),
+                         ("yes" if p["on_time"] else "NO") if p["should_engage"] else "-",
+                         str(p["wrong_engagements"]), str(p["tracks"]), str(p["id_switches"])))
+        if r["unlisted_engagements"] or not r["persons"]:
+            rows.append((r["source"], "(anybody else)", "-", "no", "-", "-", str(r["unlisted_engagements"]), "-", "-"))
+    lines = text_table(("source", "person", "facing s", "should", "engaged at s", "on time", "wrong", "tracks", "id sw."), rows,
+                       markdown=False)
+    gest = {r["source"]: r["gestures"] for r in results if r["gestures"]}
+    lines.append("")
+    lines.append("gesture events: " + (", ".join(f"{s}: {', '.join(g)}" for s, g in gest.items()) if gest else "none"))
+    s = summary
+    lines.append(f"intent recall {s['engaged_on_time']}/{s['should_engage']} persons on time; precision "
+                 f"{s['precision']:.2f} ({s['engaged']} engaged, {s['wrong_engagements']} wrong engagements); "
+                 f"id switches {s['id_switches']}; gesture events {s['gesture_events']}")
+    return "\n".join(lines)
