@@ -1,4 +1,4 @@
-"""The package layout: one direction of dependency, a runtime that never loads training code."""
+"""The package layout: one direction of dependency, a runtime that never loads training or evaluation code."""
 
 from __future__ import annotations
 
@@ -10,11 +10,19 @@ from pathlib import Path
 import hri_intent
 
 PACKAGE = Path(hri_intent.__file__).resolve().parent
+# offline tooling: may import the runtime, which imports none of them
+OFFLINE = ("hri_intent.training", "hri_intent.evaluation", "hri_intent.cli")
+# hri_intent.synth, documented before it moved, is served on demand with a DeprecationWarning
+DEPRECATED_ALIASES = {("hri_intent", "hri_intent.evaluation.synth")}
 
 
 def _module_name(path: Path) -> str:
     parts = list(path.relative_to(PACKAGE.parent).with_suffix("").parts)
     return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def _within(mod: str, *packages: str) -> bool:
+    return any(mod == p or mod.startswith(p + ".") for p in packages)
 
 
 def _import_graph() -> dict[str, set[str]]:
@@ -61,7 +69,7 @@ def test_no_import_circles():
 
 
 def test_layers_point_one_way():
-    """training -> runtime -> core; live -> io / vision -> observations; never back."""
+    """training / evaluation -> runtime -> core; live -> io / vision -> observations; never back."""
     graph = _import_graph()
     below = {  # a layer may import only from these
         "hri_intent.observations": set(),
@@ -76,14 +84,25 @@ def test_layers_point_one_way():
                     if d.startswith("hri_intent._") or d == "hri_intent" or d.startswith(layer):
                         continue
                     assert any(d == a or d.startswith(a + ".") for a in allowed), f"{mod} imports {d}"
-        if not (mod.startswith("hri_intent.training") or mod.startswith("hri_intent.cli")):
-            assert not any(d.startswith("hri_intent.training") for d in deps), f"runtime module {mod} imports training"
+        if not _within(mod, *OFFLINE):
+            assert not any(_within(d, "hri_intent.training") for d in deps), f"runtime module {mod} imports training"
         if not mod.startswith(("hri_intent.cli", "hri_intent.__main__")):
             assert not any(d.startswith("hri_intent.cli") for d in deps), f"{mod} imports the CLI"
 
 
+def test_the_runtime_never_imports_the_evaluation():
+    """hri_intent.evaluation may import the runtime (it runs the detectors); the runtime never imports it."""
+    graph = _import_graph()
+    evaluation = {m for m in graph if _within(m, "hri_intent.evaluation")}
+    assert any(not _within(d, *OFFLINE) for m in evaluation for d in graph[m])  # the package is seen, importing the runtime
+    for mod, deps in graph.items():
+        if not _within(mod, *OFFLINE):
+            for d in deps & evaluation:
+                assert (mod, d) in DEPRECATED_ALIASES, f"runtime module {mod} imports {d}"
+
+
 def test_runtime_loads_no_training_code():
-    """A robot that only runs inference loads neither the training modules nor scikit-learn, hmmlearn or scipy."""
+    """A robot that only runs inference loads neither the training or evaluation modules nor scikit-learn, hmmlearn or scipy."""
     script = """
 import sys
 import numpy as np
@@ -98,7 +117,8 @@ demo = hri_intent.__file__.replace("__init__.py", "data/demo_recording.csv")
 for frame in list(open_source(demo))[:200]:
     system.step(frame)
 GestureDetector()
-bad = sorted(m for m in sys.modules if m.split(".")[0] in ("sklearn", "hmmlearn", "scipy") or m.startswith("hri_intent.training"))
+bad = sorted(m for m in sys.modules if m.split(".")[0] in ("sklearn", "hmmlearn", "scipy")
+             or m.startswith(("hri_intent.training", "hri_intent.evaluation")))
 print(",".join(bad))
 """
     r = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=False)
