@@ -159,3 +159,9 @@ def test_bad_parameters_are_one_line_errors():
         synth.scene("juggle", 5.0)
     with pytest.raises(ValueError, match="fps"):
         synth.gesture("bow", capture=synth.Capture(fps=0))
+
+
+def test_the_old_module_name_still_works_with_a_deprecation_warning():
+    with pytest.deprecated_call(match="use hri_intent.evaluation.synth"):
+        from hri_intent import synth as old
+    assert old is synth

@@ -7,6 +7,8 @@ core; see README.md.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from . import _core  # noqa: F401  (the low-level kernels: hri_intent._core)
 from ._version import __version__
 from .bundle import BundleError, default_bundle_path, load_bundle, save_bundle
@@ -75,3 +77,17 @@ __all__ = [
     "read_thesis_recording",
     "save_bundle",
 ]
+
+
+if not TYPE_CHECKING:  # hidden from type checkers, which would take any misspelt name for it
+
+    def __getattr__(name: str):
+        # hri_intent.synth (so named in the README until it moved) still works, with a warning
+        if name == "synth":
+            import warnings
+
+            from .evaluation import synth
+
+            warnings.warn("hri_intent.synth is deprecated: use hri_intent.evaluation.synth", DeprecationWarning, stacklevel=2)
+            return synth
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
