@@ -69,7 +69,7 @@ constexpr double kHandsToChestDeg = -20.0;
 
 // Gesture structure checks (default mode), in shoulder widths of each frame;
 // measured on the thesis recordings and on the synthetic non-gesture scenes
-// (hri_intent.synth, seeds below 2000).
+// (hri_intent.evaluation.synth, seeds below 2000).
 // A greeting's hand is not at the face: in most of its raised frames (of
 // those with a face point seen) the wrist is at least this far from the
 // nearest of nose, eyes and ears. Thesis waves and handshakes 0.51-1.0
