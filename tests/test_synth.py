@@ -1,11 +1,12 @@
-"""Properties of the synthetic BODY_25 generator (hri_intent.synth)."""
+"""Properties of the synthetic BODY_25 generator (hri_intent.evaluation.synth)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from hri_intent import perturb, read_thesis_recording, synth
+from hri_intent import read_thesis_recording
+from hri_intent.evaluation import perturb, synth
 
 LIMBS = {"upper arm": [(2, 3), (5, 6)], "forearm": [(3, 4), (6, 7)], "thigh": [(9, 10), (12, 13)], "shank": [(10, 11), (13, 14)]}
 LENGTH_S = {"upper arm": synth.UPPER_ARM, "forearm": synth.FOREARM, "thigh": synth.THIGH, "shank": synth.SHANK}
@@ -158,3 +159,9 @@ def test_bad_parameters_are_one_line_errors():
         synth.scene("juggle", 5.0)
     with pytest.raises(ValueError, match="fps"):
         synth.gesture("bow", capture=synth.Capture(fps=0))
+
+
+def test_the_old_module_name_still_works_with_a_deprecation_warning():
+    with pytest.deprecated_call(match="use hri_intent.evaluation.synth"):
+        from hri_intent import synth as old
+    assert old is synth

@@ -7,6 +7,8 @@ core; see README.md.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from . import _core  # noqa: F401  (the low-level kernels: hri_intent._core)
 from ._config_base import deprecated_aliases
 from ._version import __version__
@@ -77,4 +79,17 @@ __all__ = [
     "save_bundle",
 ]
 
-__getattr__ = deprecated_aliases(__name__, {"GestureSettings": GestureConfig})
+_aliases = deprecated_aliases(__name__, {"GestureSettings": GestureConfig})
+
+if not TYPE_CHECKING:  # hidden from type checkers, which would take any misspelt name for it
+
+    def __getattr__(name: str):
+        # hri_intent.synth (so named in the README until it moved) still works, with a warning
+        if name == "synth":
+            import warnings
+
+            from .evaluation import synth
+
+            warnings.warn("hri_intent.synth is deprecated: use hri_intent.evaluation.synth", DeprecationWarning, stacklevel=2)
+            return synth
+        return _aliases(name)
