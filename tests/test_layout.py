@@ -61,13 +61,14 @@ def test_no_import_circles():
 
 
 def test_layers_point_one_way():
-    """training -> runtime -> core; live -> io / vision -> observations; never back."""
+    """training -> runtime -> core; live -> io / vision -> observations, body25; never back."""
     graph = _import_graph()
     below = {  # a layer may import only from these
         "hri_intent.observations": set(),
         "hri_intent.extras": set(),
-        "hri_intent.io": {"hri_intent.observations", "hri_intent.vision"},
-        "hri_intent.vision": {"hri_intent.observations", "hri_intent.extras"},
+        "hri_intent.body25": set(),
+        "hri_intent.io": {"hri_intent.observations", "hri_intent.vision", "hri_intent.body25"},
+        "hri_intent.vision": {"hri_intent.observations", "hri_intent.extras", "hri_intent.body25"},
     }
     for mod, deps in graph.items():
         for layer, allowed in below.items():
