@@ -67,6 +67,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..body25 import HEAD_JOINTS, Joint, present, shoulder_width
 from ..extras import ExtraUnavailable, require
 from ..observations import FaceObservation, Frame, PersonObservation
 from .calibration import camera_matrix, load_camera_calib
@@ -269,10 +270,10 @@ class MediaPipeFrontEnd:
         mesh misses. None without head joints or without a face there."""
         import cv2
 
-        head = np.array([body[i, :2] for i in (0, 15, 16, 17, 18) if body[i, 0] != 0 or body[i, 1] != 0])
+        head = np.array([body[i, :2] for i in HEAD_JOINTS if present(body, i)])
         if len(head) < 2:
             return None
-        sh = float(np.hypot(*(body[2, :2] - body[5, :2]))) if body[2, 2] > 0 and body[5, 2] > 0 else 0.0
+        sh = shoulder_width(body, min_confidence=0.0, missing=0.0)
         side = max(2.5 * float(np.ptp(head[:, 0])), 0.9 * sh, 40.0)
         cx, cy = head.mean(axis=0)
         h, w = rgb.shape[:2]
@@ -450,8 +451,8 @@ def _same_slots(before: list | None, now: list | None) -> bool:
 
 # Face-mesh points that stand for BODY_25's nose, eyes and ears (a person found by the face alone);
 # the eyes are the iris centres, or the midpoint of the eye's corners for a mesh without iris.
-_HEAD_JOINTS_OF_MESH = {0: 1, 15: 468, 16: 473, 17: 234, 18: 454}
-_EYE_CORNERS_OF_MESH = {15: (33, 133), 16: (362, 263)}
+_HEAD_JOINTS_OF_MESH = {Joint.NOSE: 1, Joint.R_EYE: 468, Joint.L_EYE: 473, Joint.R_EAR: 234, Joint.L_EAR: 454}
+_EYE_CORNERS_OF_MESH = {Joint.R_EYE: (33, 133), Joint.L_EYE: (362, 263)}
 _IRIS_IDS_FROM = 468  # points 468..477 exist only with refine_landmarks
 
 
@@ -507,20 +508,16 @@ def face_in_head_region(mesh_pts: np.ndarray, body: np.ndarray) -> bool:
     (a face turned to the camera cannot be its face: a hug, a crowd)."""
     from .. import _core
 
-    def present(i: int) -> bool:
-        return bool(body[i, 0] != 0 or body[i, 1] != 0)
-
     if _core.seen_from_back(np.ascontiguousarray(body, dtype=float)):
         return False
 
     face_w = float(np.ptp(mesh_pts[:, 0]))
-    sh = float(np.hypot(*(body[2, :2] - body[5, :2]))) if present(2) and present(5) else 0.0
-    reach = max(sh, 3 * face_w, 1.0)
+    reach = max(shoulder_width(body, missing=0.0), 3 * face_w, 1.0)
     nose = mesh_pts[1]
-    head = [body[i, :2] for i in (0, 15, 16, 17, 18) if present(i)]
+    head = [body[i, :2] for i in HEAD_JOINTS if present(body, i)]
     if head:
         return min(float(np.hypot(*(nose - p))) for p in head) <= reach / 2
-    return present(1) and float(np.hypot(*(nose - body[1, :2]))) <= reach
+    return present(body, Joint.NECK) and float(np.hypot(*(nose - body[Joint.NECK, :2]))) <= reach
 
 
 def pair_faces_and_bodies(meshes: list, bodies: list, face_obs) -> list[PersonObservation]:

@@ -12,11 +12,18 @@ import math
 
 import numpy as np
 
+from ..body25 import Joint, present
+
 __all__ = ["to_body25", "head_pose_from_points", "eye_gaze", "FACE_MODEL_MM", "FACE_MESH_IDS", "EYE_IDS", "same_body"]
 
 
-# BODY_25 index <- MediaPipe pose landmark index (-1: none; Neck and MidHip are midpoints).
-_MP_OF_BODY25 = [0, -1, 12, 14, 16, 11, 13, 15, -1, 24, 26, 28, 23, 25, 27, 5, 2, 8, 7, 31, -1, 29, 32, -1, 30]
+# BODY_25 joint <- MediaPipe pose landmark index (the small toes have none; Neck and MidHip: _MP_MIDPOINTS).
+_MP_OF_BODY25 = {Joint.NOSE: 0, Joint.R_SHOULDER: 12, Joint.R_ELBOW: 14, Joint.R_WRIST: 16, Joint.L_SHOULDER: 11,
+                 Joint.L_ELBOW: 13, Joint.L_WRIST: 15, Joint.R_HIP: 24, Joint.R_KNEE: 26, Joint.R_ANKLE: 28,
+                 Joint.L_HIP: 23, Joint.L_KNEE: 25, Joint.L_ANKLE: 27, Joint.R_EYE: 5, Joint.L_EYE: 2, Joint.R_EAR: 8,
+                 Joint.L_EAR: 7, Joint.L_BIG_TOE: 31, Joint.L_HEEL: 29, Joint.R_BIG_TOE: 32, Joint.R_HEEL: 30}
+# Neck and MidHip are the midpoints of these two landmarks (the shoulders, the hips).
+_MP_MIDPOINTS = {Joint.NECK: (11, 12), Joint.MID_HIP: (23, 24)}
 
 
 def to_body25(landmarks_px: np.ndarray, visibility: np.ndarray, image_size: tuple[int, int],
@@ -32,10 +39,10 @@ def to_body25(landmarks_px: np.ndarray, visibility: np.ndarray, image_size: tupl
     w, h = image_size
     ok = (vis >= min_visibility) & np.isfinite(lm).all(axis=1) & (lm[:, 0] >= 0) & (lm[:, 0] < w) & (lm[:, 1] >= 0) & (lm[:, 1] < h)
     out = np.zeros((25, 3))
-    for b, m in enumerate(_MP_OF_BODY25):
-        if m >= 0 and ok[m]:
+    for b, m in _MP_OF_BODY25.items():
+        if ok[m]:
             out[b] = (lm[m, 0], lm[m, 1], vis[m])
-    for b, (i, j) in ((1, (11, 12)), (8, (23, 24))):
+    for b, (i, j) in _MP_MIDPOINTS.items():
         if ok[i] and ok[j]:
             out[b] = ((lm[i, 0] + lm[j, 0]) / 2, (lm[i, 1] + lm[j, 1]) / 2, min(vis[i], vis[j]))
     return out
@@ -145,7 +152,9 @@ def same_body(a: np.ndarray, b: np.ndarray, within_bw: float = 0.35) -> bool:
     """Two skeletons of one frame on one body: both shoulders of each within
     ``within_bw`` shoulder widths of the other's (a body found twice, e.g.
     from two face crops)."""
-    if not (a[2, 2] > 0 and a[5, 2] > 0 and b[2, 2] > 0 and b[5, 2] > 0):
+    r, l = Joint.R_SHOULDER, Joint.L_SHOULDER
+    if not all(present(s, j, min_confidence=0.0) for s in (a, b) for j in (r, l)):
         return False
-    width = max(math.hypot(a[2, 0] - a[5, 0], a[2, 1] - a[5, 1]), math.hypot(b[2, 0] - b[5, 0], b[2, 1] - b[5, 1]), 1.0)
-    return all(math.hypot(a[j, 0] - b[j, 0], a[j, 1] - b[j, 1]) <= within_bw * width for j in (2, 5))
+    # math.hypot, not shoulder_width (np.hypot): the two round differently now and then
+    width = max(math.hypot(a[r, 0] - a[l, 0], a[r, 1] - a[l, 1]), math.hypot(b[r, 0] - b[l, 0], b[r, 1] - b[l, 1]), 1.0)
+    return all(math.hypot(a[j, 0] - b[j, 0], a[j, 1] - b[j, 1]) <= within_bw * width for j in (r, l))

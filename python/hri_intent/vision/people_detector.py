@@ -33,6 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..body25 import HEAD_JOINTS, Joint, present
 from .geometry import same_body
 
 __all__ = ["HogPeopleDetector", "FaceTilesDetector", "face_tiles", "body_box_of_face", "fits_face", "BodySlots", "suppress_overlaps", "overlap_of_smaller", "skeleton_box",
@@ -74,7 +75,7 @@ def skeleton_box(joints: np.ndarray, image_size: tuple[int, int]) -> Box | None:
     quarter of its size each way and by half its width above (the top of the
     head lies above the eyes and ears); None with fewer than 3 joints."""
     j = np.asarray(joints, float)
-    pts = j[(j[:, 2] > 0) & ((j[:, 0] != 0) | (j[:, 1] != 0)), :2]
+    pts = j[present(j, min_confidence=0.0) & present(j), :2]
     if len(pts) < 3:
         return None
     x0, y0 = pts.min(axis=0)
@@ -205,7 +206,6 @@ class _Slot:
     fresh: bool = True  # no skeleton followed yet (the face is as old as the detection: every frames)
 
 
-_HEAD_JOINTS = (0, 15, 16, 17, 18)  # BODY_25 nose, eyes, ears
 # BODY_25 segments and their longest length in widths of the full-range face
 # detector's box. Measured on real people (skimage's astronaut, COCO 241, 294,
 # 415; faces 33-104 px): nose to neck up to 1.2, shoulders 2.0, upper arm 2.2,
@@ -214,18 +214,21 @@ _HEAD_JOINTS = (0, 15, 16, 17, 18)  # BODY_25 nose, eyes, ears
 # shortens a segment); the joint-skipping ones (the sums of their parts' limits)
 # hold where the middle joint is missing: a longer segment joins two people (an
 # arm on the person in front)
-_SEGMENT_MAX_FACE_WIDTHS = {(0, 1): 2.5, (2, 5): 4.0, (2, 3): 4.0, (3, 4): 3.5, (5, 6): 4.0, (6, 7): 3.5,
-                            (2, 4): 7.5, (5, 7): 7.5, (1, 8): 5.0, (9, 12): 3.0, (9, 10): 5.0, (10, 11): 5.0,
-                            (12, 13): 5.0, (13, 14): 5.0, (9, 11): 10.0, (12, 14): 10.0}
-
-
-def _present(j: np.ndarray, i: int) -> bool:  # a missing BODY_25 joint is (0, 0)
-    return bool(j[i, 0] != 0 or j[i, 1] != 0)
+_SEGMENT_MAX_FACE_WIDTHS = {
+    (Joint.NOSE, Joint.NECK): 2.5, (Joint.R_SHOULDER, Joint.L_SHOULDER): 4.0,
+    (Joint.R_SHOULDER, Joint.R_ELBOW): 4.0, (Joint.R_ELBOW, Joint.R_WRIST): 3.5,
+    (Joint.L_SHOULDER, Joint.L_ELBOW): 4.0, (Joint.L_ELBOW, Joint.L_WRIST): 3.5,
+    (Joint.R_SHOULDER, Joint.R_WRIST): 7.5, (Joint.L_SHOULDER, Joint.L_WRIST): 7.5,
+    (Joint.NECK, Joint.MID_HIP): 5.0, (Joint.R_HIP, Joint.L_HIP): 3.0,
+    (Joint.R_HIP, Joint.R_KNEE): 5.0, (Joint.R_KNEE, Joint.R_ANKLE): 5.0,
+    (Joint.L_HIP, Joint.L_KNEE): 5.0, (Joint.L_KNEE, Joint.L_ANKLE): 5.0,
+    (Joint.R_HIP, Joint.R_ANKLE): 10.0, (Joint.L_HIP, Joint.L_ANKLE): 10.0,
+}
 
 
 def _head_centre(j: np.ndarray) -> np.ndarray | None:
     """The median of a skeleton's present head joints (px), None without any."""
-    head = [j[i, :2] for i in _HEAD_JOINTS if _present(j, i)]
+    head = [j[i, :2] for i in HEAD_JOINTS if present(j, i)]
     return np.median(head, axis=0) if head else None
 
 
@@ -247,7 +250,7 @@ def fits_face(joints: np.ndarray, face: Box, grow: float = 0.5, head_required: b
     elif not (x0 - grow * fw <= head[0] <= x1 + grow * fw and y0 - grow * fh <= head[1] <= y1 + grow * fh):
         return False
     return all(float(np.hypot(*(j[a, :2] - j[b, :2]))) <= most * fw
-               for (a, b), most in _SEGMENT_MAX_FACE_WIDTHS.items() if _present(j, a) and _present(j, b))
+               for (a, b), most in _SEGMENT_MAX_FACE_WIDTHS.items() if present(j, a) and present(j, b))
 
 
 def _face_on_head(joints: np.ndarray, face: Box) -> Box:
