@@ -19,6 +19,7 @@ from typing import Iterator
 
 import numpy as np
 
+from ..body25 import HEAD_JOINTS, Joint, present
 from ..observations import (
     IMAGE_SUFFIXES,
     THESIS_IMAGE_SIZE,
@@ -36,10 +37,6 @@ from .recordings import read_thesis_recording
 __all__ = ["thesis_csv_frames", "openpose_frames", "open_source"]
 
 
-def _present(j: np.ndarray) -> bool:
-    return bool(np.any((j[:, 0] != 0) | (j[:, 1] != 0)))
-
-
 def thesis_csv_frames(path: str | Path, stats: SourceStats | None = None) -> Iterator[Frame]:
     """A thesis recording as frames; an all-zero row is a frame with nobody in it."""
     rec = read_thesis_recording(path)
@@ -48,7 +45,7 @@ def thesis_csv_frames(path: str | Path, stats: SourceStats | None = None) -> Ite
     for i, (t, j) in enumerate(zip(rec.time_s, rec.joints)):
         if stats is not None:
             stats.frames += 1
-        people = (PersonObservation(joints=j.copy()),) if _present(j) else ()
+        people = (PersonObservation(joints=j.copy()),) if present(j).any() else ()
         yield Frame(float(t), THESIS_IMAGE_SIZE, people, i)
 
 
@@ -67,7 +64,7 @@ def _attach_face(people: list[np.ndarray], row: OpenFaceRow | None, fx: float, s
         at = np.array([fx * X[0] / X[2] + size[0] / 2, fx * X[1] / X[2] + size[1] / 2])
     best, best_d = -1, np.inf
     for k, j in enumerate(people):
-        pts = [j[i, :2] for i in (0, 15, 16, 17, 18, 1) if j[i, 0] != 0 or j[i, 1] != 0]
+        pts = [j[i, :2] for i in (*HEAD_JOINTS, Joint.NECK) if present(j, i)]
         if not pts:
             continue
         d = float(np.hypot(*(pts[0] - at)))
@@ -109,7 +106,7 @@ def openpose_frames(folder: str | Path, fps: float = 30.0, openface_csv: str | P
     for f in frames:
         if stats is not None:
             stats.frames += 1
-        people = [j for j in f.people if _present(j)]
+        people = [j for j in f.people if present(j).any()]
         yield Frame(f.t, image_size, tuple(_attach_face(people, faces.get(f.index + 1), fx, image_size)), f.index,
                     face_channel=openface_csv is not None)
 

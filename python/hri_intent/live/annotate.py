@@ -10,13 +10,18 @@ from pathlib import Path
 
 import numpy as np
 
+from ..body25 import Joint, present
 from ..extras import require
 from ..observations import Frame
 
 __all__ = ["draw_frame", "FrameWriter", "check_video_outputs"]
 
-_BONES = [(0, 1), (1, 2), (2, 3), (3, 4), (1, 5), (5, 6), (6, 7), (1, 8), (8, 9), (9, 10), (10, 11), (8, 12),
-          (12, 13), (13, 14), (0, 15), (0, 16), (15, 17), (16, 18)]
+_BONES = [(Joint.NOSE, Joint.NECK), (Joint.NECK, Joint.R_SHOULDER), (Joint.R_SHOULDER, Joint.R_ELBOW),
+          (Joint.R_ELBOW, Joint.R_WRIST), (Joint.NECK, Joint.L_SHOULDER), (Joint.L_SHOULDER, Joint.L_ELBOW),
+          (Joint.L_ELBOW, Joint.L_WRIST), (Joint.NECK, Joint.MID_HIP), (Joint.MID_HIP, Joint.R_HIP),
+          (Joint.R_HIP, Joint.R_KNEE), (Joint.R_KNEE, Joint.R_ANKLE), (Joint.MID_HIP, Joint.L_HIP),
+          (Joint.L_HIP, Joint.L_KNEE), (Joint.L_KNEE, Joint.L_ANKLE), (Joint.NOSE, Joint.R_EYE),
+          (Joint.NOSE, Joint.L_EYE), (Joint.R_EYE, Joint.R_EAR), (Joint.L_EYE, Joint.L_EAR)]
 
 
 def _cv2():
@@ -58,12 +63,12 @@ def draw_frame(frame: Frame, system, recent_events: list[dict]) -> np.ndarray:
         if st.last_t != frame.t_s or st.joints is None:
             continue
         j = st.joints
-        ok = (j[:, 0] != 0) | (j[:, 1] != 0)
+        ok = present(j)
         colour = (0, 200, 0) if st.engaged or system.config.gate == "open" else (0, 160, 255)
         for a, b in _BONES:
             if ok[a] and ok[b]:
                 cv2.line(img, (int(j[a, 0]), int(j[a, 1])), (int(j[b, 0]), int(j[b, 1])), colour, 2)
-        anchor = j[1] if ok[1] else j[ok][0] if ok.any() else np.array([10, 20])
+        anchor = j[Joint.NECK] if ok[Joint.NECK] else j[ok][0] if ok.any() else np.array([10, 20])
         r = st.intent
         lines = [f"id {pid} {st.state.value}"]
         if r is not None:

@@ -40,6 +40,7 @@ from typing import Any, Callable, Iterable
 
 import numpy as np
 
+from ..body25 import present
 from ..observations import IMAGE_SUFFIXES, VIDEO_SUFFIXES, Frame, RecordingError
 
 __all__ = ["FootagePerson", "FootageItem", "MirroredFrontEnd", "load_manifest", "evaluate_item", "summarise", "format_table"]
@@ -156,7 +157,7 @@ def load_manifest(path: str | Path) -> list[FootageItem]:
 
 def _owner(joints: np.ndarray, persons: tuple[FootagePerson, ...], frame: int) -> int | None:
     """The person whose box at ``frame`` holds most of the skeleton's joints (at least half), else None."""
-    pts = joints[(joints[:, 0] != 0) | (joints[:, 1] != 0), :2]
+    pts = joints[present(joints), :2]
     if len(pts) == 0:
         return None
     best, best_frac = None, 0.5

@@ -19,11 +19,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..body25 import Joint, present
 from ..io.openpose import OpenPoseFrame
 from ..vision.geometry import same_body  # noqa: F401 (re-exported: one body found twice)
 from ..vision.scene import SCENE_CUT_DISTANCE, bhattacharyya_distance, is_scene_cut, scene_signature
 
 __all__ = ["PersonTracker", "track_people", "torso_histogram", "scene_signature", "bhattacharyya_distance", "same_body"]
+
+# The joints whose mean is a skeleton's position (the upper body's centre)
+_ANCHOR_JOINTS = (Joint.NOSE, Joint.NECK, Joint.R_SHOULDER, Joint.L_SHOULDER, Joint.MID_HIP)
 
 
 def _anchor(j: np.ndarray) -> tuple[tuple[float, float] | None, float]:
@@ -32,18 +36,21 @@ def _anchor(j: np.ndarray) -> tuple[tuple[float, float] | None, float]:
     shows its shoulders on top of each other). Plain floats: this runs per
     person and frame, numpy's call overhead would dominate."""
     pts = {}
-    for i in (0, 1, 2, 5, 8):
+    for i in _ANCHOR_JOINTS:
         x, y = float(j[i, 0]), float(j[i, 1])
-        # missing: (0, 0), non-finite or absurd positions
+        # missing (body25.present's rule, on the floats: a call per joint would double the time), non-finite or
+        # absurd positions
         if not (x == 0.0 and y == 0.0) and abs(x) < 1e7 and abs(y) < 1e7:
             pts[i] = (x, y)
     if not pts:
         return None, float("nan")
     cx = sum(p[0] for p in pts.values()) / len(pts)
     cy = sum(p[1] for p in pts.values()) / len(pts)
-    width = math.hypot(pts[2][0] - pts[5][0], pts[2][1] - pts[5][1]) if 2 in pts and 5 in pts else float("nan")
-    if 1 in pts and 8 in pts:
-        torso = 0.6 * math.hypot(pts[1][0] - pts[8][0], pts[1][1] - pts[8][1])
+    r, l, neck, hip = Joint.R_SHOULDER, Joint.L_SHOULDER, Joint.NECK, Joint.MID_HIP
+    # math.hypot, not shoulder_width (np.hypot): the two round differently now and then
+    width = math.hypot(pts[r][0] - pts[l][0], pts[r][1] - pts[l][1]) if r in pts and l in pts else float("nan")
+    if neck in pts and hip in pts:
+        torso = 0.6 * math.hypot(pts[neck][0] - pts[hip][0], pts[neck][1] - pts[hip][1])
         width = torso if math.isnan(width) else max(width, torso)
     return (cx, cy), width
 
@@ -66,11 +73,13 @@ class _Track:
 def torso_box(joints: np.ndarray) -> tuple[float, float, float, float] | None:
     """(x0, y0, x1, y1) px: between the shoulders (the middle 60 % across) and
     down to the hips (or one shoulder width); None without both shoulders."""
-    if not (joints[2, 2] > 0 and joints[5, 2] > 0):
+    r, l = Joint.R_SHOULDER, Joint.L_SHOULDER
+    if not (present(joints, r, min_confidence=0.0) and present(joints, l, min_confidence=0.0)):
         return None
-    xs = sorted((float(joints[2, 0]), float(joints[5, 0])))
-    top = min(float(joints[2, 1]), float(joints[5, 1]))
-    hips = [float(joints[i, 1]) for i in (8, 9, 12) if joints[i, 2] > 0]
+    xs = sorted((float(joints[r, 0]), float(joints[l, 0])))
+    top = min(float(joints[r, 1]), float(joints[l, 1]))
+    hips = [float(joints[i, 1]) for i in (Joint.MID_HIP, Joint.R_HIP, Joint.L_HIP)
+            if present(joints, i, min_confidence=0.0)]
     width = xs[1] - xs[0]
     bottom = max(hips) if hips else top + max(width, 1.0)
     return xs[0] + 0.2 * width, top, xs[1] - 0.2 * width, bottom

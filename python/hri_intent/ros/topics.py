@@ -23,6 +23,8 @@ from typing import Any, Iterable, Mapping
 
 import numpy as np
 
+from ..body25 import Joint, present
+
 __all__ = ["Message", "EVENTS_TOPIC", "INTENT_TOPIC", "TF_TOPIC", "TRACKED_TOPICS", "COCO18_FROM_BODY25",
            "ENGAGEMENT_LEVEL", "person_id", "body_id", "face_id", "stamp", "skeleton_points", "face_axes",
            "quaternion_xyzw", "frame_messages", "event_messages"]
@@ -34,7 +36,9 @@ TRACKED_TOPICS = ("/humans/bodies/tracked", "/humans/faces/tracked", "/humans/pe
 
 # hri_msgs/Skeleton2D keypoint k is BODY_25 joint COCO18_FROM_BODY25[k] (note
 # hri_msgs numbers LEFT_EYE 14 and RIGHT_EYE 15, LEFT_EAR 16 and RIGHT_EAR 17).
-COCO18_FROM_BODY25 = (0, 1, 2, 3, 4, 5, 6, 7, 9, 10, 11, 12, 13, 14, 16, 15, 18, 17)
+COCO18_FROM_BODY25 = (Joint.NOSE, Joint.NECK, Joint.R_SHOULDER, Joint.R_ELBOW, Joint.R_WRIST, Joint.L_SHOULDER,
+                      Joint.L_ELBOW, Joint.L_WRIST, Joint.R_HIP, Joint.R_KNEE, Joint.R_ANKLE, Joint.L_HIP, Joint.L_KNEE,
+                      Joint.L_ANKLE, Joint.L_EYE, Joint.R_EYE, Joint.L_EAR, Joint.R_EAR)
 
 # hri_msgs/EngagementLevel constants by the system's engagement state.
 ENGAGEMENT_LEVEL = {"unknown": 0, "disengaged": 1, "engaging": 2, "engaged": 3, "disengaging": 4}
@@ -75,7 +79,7 @@ def skeleton_points(joints_px: np.ndarray, image_size: tuple[int, int]) -> list[
     out = []
     for j in COCO18_FROM_BODY25:
         x, y, c = (float(v) for v in joints_px[j])
-        if x == 0 and y == 0:
+        if not present(joints_px, j):
             out.append({"x": 0.0, "y": 0.0, "c": 0.0})
         else:
             out.append({"x": min(max(x / w, 0.0), 1.0), "y": min(max(y / h, 0.0), 1.0), "c": c})
