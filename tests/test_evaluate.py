@@ -10,6 +10,7 @@ import pytest
 
 from hri_intent.training import evaluation as ev
 from hri_intent import perturb, read_thesis_recording, synth
+from hri_intent.body25 import present
 from hri_intent.cli import main
 from hri_intent.training.segment_annotation import mirror_joints
 
@@ -36,37 +37,38 @@ def test_resampling_against_scipy(thesis_dir):
     rec = read_thesis_recording(thesis_dir / WAVE)
     t, j = perturb.resample(rec.time_s, rec.joints, 30.0)
     assert np.allclose(np.diff(t), 1 / 30)
-    ok = perturb.present(rec.joints)
+    ok = present(rec.joints)
     for k in (0, 1, 4):
-        both = perturb.present(j)[:, k]
+        both = present(j)[:, k]
         ref = interp1d(rec.time_s, rec.joints[:, k, :2], axis=0)(t[both])
         np.testing.assert_allclose(j[both, k, :2], ref, atol=1e-9)
     # a new frame next to a missing original entry is missing, never a blend with (0, 0)
     gap = np.where(~ok[:, 4])[0]
     assert len(gap)
     near = np.abs(t[:, None] - rec.time_s[gap][None, :]).min(axis=1) < 0.1 - 1e-9
-    assert not perturb.present(j)[near, 4].any()
+    assert not present(j)[near, 4].any()
 
 
 def test_mirror_crop_drop_jitter(thesis_dir):
     j = read_thesis_recording(thesis_dir / BOW).joints
     np.testing.assert_array_equal(perturb.mirror(perturb.mirror(j)), j)
-    np.testing.assert_array_equal(perturb.mirror(j), mirror_joints(j))  # the annotation's mirror, written independently
+    # the annotation's mirror, written independently but for the left/right pairs (body25.LEFT_RIGHT)
+    np.testing.assert_array_equal(perturb.mirror(j), mirror_joints(j))
     c = perturb.crop_hips(j)
-    ok = perturb.present(j)
+    ok = present(j)
     neck = np.median(j[ok[:, 1], 1, 1])
     sw = np.median(np.hypot(*(j[ok[:, 2] & ok[:, 5], 2, :2] - j[ok[:, 2] & ok[:, 5], 5, :2]).T))
     below = ok & (j[..., 1] > neck + 0.9 * sw)
     assert below[:, 8].mean() > 0.95  # the mid-hip is below the line (bow.csv: 242 px under the neck, 175 px shoulders)
-    np.testing.assert_array_equal(perturb.present(c), ok & ~below)
+    np.testing.assert_array_equal(present(c), ok & ~below)
     rng = np.random.default_rng(0)
     d = perturb.drop_joints(j, 0.1, rng)
-    lost = ok & ~perturb.present(d)
+    lost = ok & ~present(d)
     assert lost.sum() / ok.sum() == pytest.approx(0.1, abs=0.01)
     n = perturb.jitter(j, 2.0, rng)
     diff = (n - j)[ok][:, :2]
     assert diff.std() == pytest.approx(2.0, rel=0.03)
-    assert np.array_equal(perturb.present(n), ok)
+    assert np.array_equal(present(n), ok)
     assert np.array_equal(n[..., 2], j[..., 2])  # confidences untouched
 
 

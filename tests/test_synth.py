@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from hri_intent import perturb, read_thesis_recording, synth
+from hri_intent.body25 import present
 
 LIMBS = {"upper arm": [(2, 3), (5, 6)], "forearm": [(3, 4), (6, 7)], "thigh": [(9, 10), (12, 13)], "shank": [(10, 11), (13, 14)]}
 LENGTH_S = {"upper arm": synth.UPPER_ARM, "forearm": synth.FOREARM, "thigh": synth.THIGH, "shank": synth.SHANK}
@@ -73,23 +74,23 @@ def test_motion_is_smooth():
 def test_jitter_statistics():
     clean = synth.gesture("pray", 3, capture=synth.Capture(seed=5))
     noisy = synth.gesture("pray", 3, capture=synth.Capture(jitter_px=3.0, seed=5))
-    both = perturb.present(clean.joints) & perturb.present(noisy.joints)
+    both = present(clean.joints) & present(noisy.joints)
     d = (noisy.joints - clean.joints)[both][:, :2]
     assert len(d) > 2000
     assert np.abs(d.mean(axis=0)).max() < 0.15
     assert d.std(axis=0) == pytest.approx([3.0, 3.0], rel=0.05)
     assert abs(np.corrcoef(d.T)[0, 1]) < 0.05
-    assert np.array_equal(perturb.present(clean.joints), perturb.present(noisy.joints))
+    assert np.array_equal(present(clean.joints), present(noisy.joints))
 
 
 def test_missing_joints_and_hips_out_of_view():
     clean = synth.gesture("bow", 2, capture=synth.Capture(seed=3))
     dropped = synth.gesture("bow", 2, capture=synth.Capture(missing=0.2, seed=3))
-    was = perturb.present(clean.joints)
-    lost = was & ~perturb.present(dropped.joints)
+    was = present(clean.joints)
+    lost = was & ~present(dropped.joints)
     assert lost.sum() / was.sum() == pytest.approx(0.2, abs=0.02)
     cropped = synth.gesture("bow", 2, capture=synth.Capture(crop_hips=True))
-    seen = perturb.present(cropped.joints)
+    seen = present(cropped.joints)
     assert not seen[:, [8, 9, 12]].any()  # hips never in view
     assert seen[:, [0, 1, 2, 5]].all()  # head and shoulders always
     neck = np.median(clean.joints[:, 1, 1])
@@ -100,7 +101,7 @@ def test_missing_joints_and_hips_out_of_view():
 def test_a_turned_away_face_is_not_seen():
     seq = synth.scene("turn", 30.0)
     yaw = np.arctan2(seq.world_m[:, 5, 2] - seq.world_m[:, 2, 2], seq.world_m[:, 5, 0] - seq.world_m[:, 2, 0])
-    nose = perturb.present(seq.joints)[:, 0]
+    nose = present(seq.joints)[:, 0]
     assert nose[np.abs(yaw) < np.radians(30)].all()
     assert not nose[np.abs(yaw) > np.radians(85)].any()
 
@@ -110,7 +111,7 @@ def test_amplitudes_match_the_thesis_recordings(thesis_dir):
     # sideways swing of the raised wrist, and the nose's drop at a bow.
     def wave_stats(j):
         sw = np.median(np.abs(j[:, 2, 0] - j[:, 5, 0]))
-        ok = perturb.present(j)[:, 4]
+        ok = present(j)[:, 4]
         rel = (j[ok, 4, :2] - j[ok, 2, :2]) / sw
         up = rel[:, 1] < -0.3
         return -np.median(rel[up, 1]), np.ptp(rel[up, 0])
@@ -124,7 +125,7 @@ def test_amplitudes_match_the_thesis_recordings(thesis_dir):
     # the rest pose: the hanging wrist below its shoulder (shoulder widths)
     def hanging(j):
         sw = np.median(np.abs(j[:, 2, 0] - j[:, 5, 0]))
-        ok = perturb.present(j)[:, 4] & perturb.present(j)[:, 2]
+        ok = present(j)[:, 4] & present(j)[:, 2]
         return np.percentile((j[ok, 4, 1] - j[ok, 2, 1]) / sw, 90)
 
     real_rest = [hanging(read_thesis_recording(thesis_dir / f).joints) for f in ("hi_rigth_gesture/hi_r1.csv", "bow_gesture/bow.csv")]

@@ -21,22 +21,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["IMAGE_WIDTH_PX", "LEFT_RIGHT", "Perturbation", "parse_perturbation", "present", "resample", "mirror",
+from .body25 import LEFT_RIGHT, Joint, present, shoulder_width
+
+__all__ = ["IMAGE_WIDTH_PX", "Perturbation", "parse_perturbation", "resample", "mirror",
            "crop_hips", "drop_joints", "jitter", "apply"]
 
 IMAGE_WIDTH_PX = 640.0  # the thesis camera's image width (mirror axis)
-# BODY_25 left/right pairs (subject's right <-> left).
-LEFT_RIGHT = {2: 5, 3: 6, 4: 7, 9: 12, 10: 13, 11: 14, 15: 16, 17: 18, 19: 22, 20: 23, 21: 24}
 _SWAP = np.arange(25)
 for _a, _b in LEFT_RIGHT.items():
     _SWAP[_a], _SWAP[_b] = _b, _a
 CROP_BELOW_NECK_SW = 0.9  # crop=hips: joints lower than neck + this many shoulder widths are out of view
-
-
-def present(joints: np.ndarray) -> np.ndarray:
-    """(n, 25) True where the joint was found (not (0, 0) in x, y)."""
-    j = np.asarray(joints, float)
-    return ~((j[..., 0] == 0) & (j[..., 1] == 0))
 
 
 def resample(time_s: np.ndarray, joints: np.ndarray, fps: float) -> tuple[np.ndarray, np.ndarray]:
@@ -74,11 +68,11 @@ def crop_hips(joints: np.ndarray, below_neck_sw: float = CROP_BELOW_NECK_SW) -> 
     recording (frames where neck / both shoulders are present)."""
     j = np.asarray(joints, float).copy()
     ok = present(j)
-    neck = j[ok[:, 1], 1, 1]
-    both = ok[:, 2] & ok[:, 5]
+    neck = j[ok[:, Joint.NECK], Joint.NECK, 1]
+    both = ok[:, Joint.R_SHOULDER] & ok[:, Joint.L_SHOULDER]
     if len(neck) == 0 or not both.any():
         raise ValueError("crop=hips needs the neck and both shoulders in some frame")
-    width = np.hypot(*(j[both, 2, :2] - j[both, 5, :2]).T)
+    width = shoulder_width(j[both])
     limit = np.median(neck) + below_neck_sw * np.median(width)
     j[ok & (j[..., 1] > limit)] = 0.0
     return j

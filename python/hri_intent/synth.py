@@ -38,6 +38,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from . import perturb
+from .body25 import Joint
 
 __all__ = ["GESTURES", "NON_GESTURES", "Camera", "Capture", "Repetition", "Sequence", "gesture", "scene"]
 
@@ -54,7 +55,8 @@ THIGH = 1.25
 SHANK = 1.2
 REACH = UPPER_ARM + FOREARM
 # Head points relative to the neck (trunk frame, S): right side is -x.
-HEAD = {0: (0.0, -0.6, -0.3), 15: (-0.1, -0.68, -0.25), 16: (0.1, -0.68, -0.25), 17: (-0.22, -0.56, 0.05), 18: (0.22, -0.56, 0.05)}
+HEAD = {Joint.NOSE: (0.0, -0.6, -0.3), Joint.R_EYE: (-0.1, -0.68, -0.25), Joint.L_EYE: (0.1, -0.68, -0.25),
+        Joint.R_EAR: (-0.22, -0.56, 0.05), Joint.L_EAR: (0.22, -0.56, 0.05)}
 # Typical OpenPose confidences per joint (face high, hips low).
 CONFIDENCE = np.array([0.88, 0.75, 0.62, 0.7, 0.68, 0.62, 0.7, 0.68, 0.45, 0.4, 0.55, 0.55, 0.4, 0.55, 0.55,
                        0.9, 0.9, 0.85, 0.85, 0.5, 0.5, 0.5, 0.5, 0.5, 0.5])
@@ -208,21 +210,24 @@ def _pose(script: _Script, t: np.ndarray, S: float) -> np.ndarray:
     R_trunk = R_body @ _rot_x(pitch)
     J = np.zeros((n, 25, 3))
     hip = root + np.array([0.0, 0.45, 0.0]) * sit[:, None]  # sitting lowers the pelvis by 0.45 m
-    J[:, 8] = hip
-    J[:, 1] = hip + _apply(R_trunk, [0.0, -NECK_TO_HIP * S, 0.0])
+    J[:, Joint.MID_HIP] = hip
+    J[:, Joint.NECK] = hip + _apply(R_trunk, [0.0, -NECK_TO_HIP * S, 0.0])
     R_head = R_trunk @ _rot_x(v["head"][:, 0])
     for k, p in HEAD.items():
-        J[:, k] = J[:, 1] + _apply(R_head, np.asarray(p) * S)
-    for side, (sh, el, wr, ch, sw) in enumerate(((2, 3, 4, "rw", "rsw"), (5, 6, 7, "lw", "lsw"))):
+        J[:, k] = J[:, Joint.NECK] + _apply(R_head, np.asarray(p) * S)
+    arms = ((Joint.R_SHOULDER, Joint.R_ELBOW, Joint.R_WRIST, "rw", "rsw"),
+            (Joint.L_SHOULDER, Joint.L_ELBOW, Joint.L_WRIST, "lw", "lsw"))
+    for side, (sh, el, wr, ch, sw) in enumerate(arms):
         sign = -1.0 if side == 0 else 1.0  # the right arm is on -x
-        J[:, sh] = J[:, 1] + _apply(R_trunk, [sign * 0.5 * S, 0.0, 0.0])
+        J[:, sh] = J[:, Joint.NECK] + _apply(R_trunk, [sign * 0.5 * S, 0.0, 0.0])
         local = v[ch] * S
         # forearm swing (rad, positive towards the midline) about a point a forearm below the wrist
         a = v[sw][:, 0]
         local = local + np.stack([-sign * FOREARM * S * np.sin(a), FOREARM * S * (1 - np.cos(a)), 0 * a], -1)
         pole = _apply(R_trunk, POLE * [-sign, 1, 1])
         J[:, el], J[:, wr] = two_link_ik(J[:, sh], J[:, sh] + _apply(R_trunk, local), pole, UPPER_ARM * S, FOREARM * S)
-    legs = ((9, 10, 11, 22, 23, 24, "rleg"), (12, 13, 14, 19, 20, 21, "lleg"))
+    legs = ((Joint.R_HIP, Joint.R_KNEE, Joint.R_ANKLE, Joint.R_BIG_TOE, Joint.R_SMALL_TOE, Joint.R_HEEL, "rleg"),
+            (Joint.L_HIP, Joint.L_KNEE, Joint.L_ANKLE, Joint.L_BIG_TOE, Joint.L_SMALL_TOE, Joint.L_HEEL, "lleg"))
     for side, (hp, kn, an, big, small, heel, ch) in enumerate(legs):
         sign = -1.0 if side == 0 else 1.0
         J[:, hp] = hip + _apply(R_body, [sign * HIP_HALF_WIDTH * S, 0.0, 0.0])
@@ -376,9 +381,9 @@ def _capture(name: str, fig: _Figure, duration_s: float, camera: Camera, f: floa
     # points no more than 30 degrees away from the camera (yaw > 0 turns the
     # right ear towards it).
     yaw = fig.s.value("yaw", t)[:, 0]
-    seen[:, [0, 15, 16]] &= (np.cos(yaw) > 0.17)[:, None]
-    seen[:, 17] &= np.sin(yaw) > -0.5
-    seen[:, 18] &= np.sin(yaw) < 0.5
+    seen[:, [Joint.NOSE, Joint.R_EYE, Joint.L_EYE]] &= (np.cos(yaw) > 0.17)[:, None]
+    seen[:, Joint.R_EAR] &= np.sin(yaw) > -0.5
+    seen[:, Joint.L_EAR] &= np.sin(yaw) < 0.5
     J = np.where(seen[..., None], np.concatenate([px, conf[..., None]], -1), 0.0)
     if capture.mirror:
         J = perturb.mirror(J, camera.width_px)
@@ -393,7 +398,7 @@ def _capture(name: str, fig: _Figure, duration_s: float, camera: Camera, f: floa
         swap = {"right": "left", "left": "right"}
         reps = [replace(r, label=r.label.rsplit("_", 1)[0] + "_" + swap[r.label.rsplit("_", 1)[1]]) if "_" in r.label else r
                 for r in reps]
-    return Sequence(name, t, J, W, reps, f * SHOULDER_WIDTH_M / W[0, 8, 2])
+    return Sequence(name, t, J, W, reps, f * SHOULDER_WIDTH_M / W[0, Joint.MID_HIP, 2])
 
 
 def gesture(label: str, repetitions: int = 1, *, rest_s: float = 2.5, lead_s: float = 2.0, tail_s: float = 2.0,

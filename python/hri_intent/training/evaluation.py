@@ -50,6 +50,7 @@ from typing import Any
 import numpy as np
 
 from .. import perturb
+from ..body25 import Joint, present, shoulder_width
 from ..io.recordings import csv_files, read_thesis_recording
 from ..synth import Repetition
 
@@ -160,24 +161,26 @@ def _filled(t: np.ndarray, xy: np.ndarray, ok: np.ndarray) -> np.ndarray:
 
 
 def _shoulder_width(joints: np.ndarray) -> float:
-    ok = perturb.present(joints)
-    both = ok[:, 2] & ok[:, 5]
+    ok = present(joints)
+    both = ok[:, Joint.R_SHOULDER] & ok[:, Joint.L_SHOULDER]
     if not both.any():
         raise ValueError("no frame with both shoulders: cannot scale the kinematics")
-    return float(np.median(np.hypot(*(joints[both, 2, :2] - joints[both, 5, :2]).T)))
+    return float(np.median(shoulder_width(joints[both])))
 
 
 def repetition_signal(t: np.ndarray, joints: np.ndarray, label: str) -> np.ndarray:
     """Departure from rest (shoulder widths): for arm gestures the wrist's
     height above its hanging position (relative to its shoulder; pray: the
     lower of both wrists), for a bow the nose's drop below its usual height."""
-    ok = perturb.present(joints)
+    ok = present(joints)
     sw = _shoulder_width(joints)
-    track = {k: _filled(t, joints[:, k, :2], ok[:, k]) for k in (0, 2, 4, 5, 7)}
+    track = {k: _filled(t, joints[:, k, :2], ok[:, k])
+             for k in (Joint.NOSE, Joint.R_SHOULDER, Joint.R_WRIST, Joint.L_SHOULDER, Joint.L_WRIST)}
     if label == "bow":
-        y = track[0][:, 1] / sw
+        y = track[Joint.NOSE][:, 1] / sw
         return y - np.percentile(y, 30)
-    wrists = {"right": [(4, 2)], "left": [(7, 5)]}.get(label.rsplit("_", 1)[-1], [(4, 2), (7, 5)])
+    right, left = (Joint.R_WRIST, Joint.R_SHOULDER), (Joint.L_WRIST, Joint.L_SHOULDER)
+    wrists = {"right": [right], "left": [left]}.get(label.rsplit("_", 1)[-1], [right, left])
     rises = []
     for w, s in wrists:
         rel = (track[w][:, 1] - track[s][:, 1]) / sw
@@ -225,8 +228,8 @@ def locate_repetitions(t: np.ndarray, joints: np.ndarray, label: str) -> list[Re
 def _second_swing(t, joints, label, a, b) -> float | None:
     """Time of the second turning point of the wrist's sideways swing after
     frame ``a`` (swings smaller than 0.2 shoulder widths ignored)."""
-    w, s = (4, 2) if label.endswith("right") else (7, 5)
-    ok = perturb.present(joints)
+    w, s = (Joint.R_WRIST, Joint.R_SHOULDER) if label.endswith("right") else (Joint.L_WRIST, Joint.L_SHOULDER)
+    ok = present(joints)
     sw = _shoulder_width(joints)
     x = (_filled(t, joints[:, w, :2], ok[:, w])[:, 0] - _filled(t, joints[:, s, :2], ok[:, s])[:, 0])[a : b + 1] / sw
     turns, direction = 0, 0.0

@@ -31,6 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import _core
+from ..body25 import LEFT_RIGHT, present
 from ..gestures import GestureSettings
 from ..io.recordings import csv_files, read_thesis_recording
 
@@ -38,7 +39,6 @@ __all__ = ["ANNOTATED_RECORDINGS", "annotate", "mirror_joints", "recording_segme
 
 UNKNOWN_SEGMENT = -1  # the core's kUnknownSegment
 ANNOTATED_RECORDINGS = ("hi_rigth_gesture/hi_r[0-9].csv", "handshake_rigth_gesture/handshake_r[0-9].csv", "bow_gesture/bow.csv")
-_SWAP = {2: 5, 3: 6, 4: 7, 9: 12, 10: 13, 11: 14, 15: 16, 17: 18, 19: 22, 20: 23, 21: 24}
 
 
 def annotate(parts: int, angles: list[float]) -> int:
@@ -59,11 +59,10 @@ def annotate(parts: int, angles: list[float]) -> int:
 def mirror_joints(joints: np.ndarray, width: float = 640.0) -> np.ndarray:
     """x -> width - x with left and right joints swapped; missing joints stay (0, 0, 0)."""
     j = np.asarray(joints, float)
-    present = ~((j[..., 0] == 0) & (j[..., 1] == 0))
     m = j.copy()
-    m[..., 0] = np.where(present, width - j[..., 0], 0.0)
+    m[..., 0] = np.where(present(j), width - j[..., 0], 0.0)
     out = m.copy()
-    for a, b in _SWAP.items():
+    for a, b in LEFT_RIGHT.items():
         out[:, a], out[:, b] = m[:, b], m[:, a]
     return out
 
