@@ -1,7 +1,9 @@
-"""The BODY_25 layout (hri_intent.body25): joint numbers, when a joint counts as measured, the shoulder width."""
+"""The BODY_25 layout (hri_intent.body25): joint numbers, when a joint counts as measured, the shoulder width,
+and that the package names its joints instead of numbering them."""
 
 from __future__ import annotations
 
+import ast
 import math
 import re
 from pathlib import Path
@@ -9,8 +11,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import hri_intent
 from hri_intent.body25 import HEAD_JOINTS, LEFT_RIGHT, Joint, present, shoulder_width
 
+PACKAGE = Path(hri_intent.__file__).resolve().parent
 CORE_HEADER = Path(__file__).resolve().parents[1] / "cpp" / "include" / "hri_intent" / "common.hpp"
 
 # OpenPose's BODY_25 output order, as its documentation (doc/02_output.md, "Pose Output Format (BODY_25)") lists it
@@ -105,3 +109,104 @@ def test_shoulder_width_is_numpys_hypot_of_the_difference():
     assert [shoulder_width(s) for s in seq[ok]] == ref[ok].tolist()
     by_conf = present(seq, Joint.R_SHOULDER, 0.0) & present(seq, Joint.L_SHOULDER, 0.0)
     np.testing.assert_array_equal(shoulder_width(seq, min_confidence=0.0, missing=-1.0), np.where(by_conf, ref, -1.0))
+
+
+# ---------------------------------------------------------------- no joint numbers outside body25.py
+
+def _ints(node: ast.AST) -> list[int] | None:
+    """The values of a tuple or list literal of two or more int constants, else None."""
+    if isinstance(node, (ast.Tuple, ast.List)) and len(node.elts) >= 2 and all(
+            isinstance(e, ast.Constant) and type(e.value) is int for e in node.elts):
+        return [e.value for e in node.elts]
+    return None
+
+
+def _joint_numbers(values: list[int] | None) -> bool:
+    """All in 0..24, one at least 3 (0, 1, 2 alone are x, y, confidence)."""
+    return values is not None and all(0 <= v <= 24 for v in values) and max(values) >= 3
+
+
+def _names(node: ast.AST) -> set[str]:
+    return {n.id for n in ast.walk(node) if isinstance(n, ast.Name)}
+
+
+def _indexes_with(names: set[str], scope: list[ast.AST]) -> bool:
+    return any(isinstance(n, ast.Subscript) and names & _names(n.slice) for s in scope for n in ast.walk(s))
+
+
+def _int_index(node: ast.AST) -> int | None:
+    return node.value if isinstance(node, ast.Constant) and type(node.value) is int else None
+
+
+def bare_joint_numbers(source: str) -> list[str]:
+    """The places in ``source`` that number BODY_25 joints (see test_no_bare_joint_numbers)."""
+    tree = ast.parse(source)
+    bound = {t.id for n in ast.walk(tree) if isinstance(n, ast.Assign) and _joint_numbers(_ints(n.value))
+             for t in n.targets if isinstance(t, ast.Name)}
+
+    def numbers(it: ast.AST) -> bool:
+        return _joint_numbers(_ints(it)) or (isinstance(it, ast.Name) and it.id in bound)
+
+    found: list[ast.AST] = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.For) and numbers(node.iter) and _indexes_with(_names(node.target), node.body):
+            found.append(node.iter)
+        elif isinstance(node, (ast.ListComp, ast.SetComp, ast.GeneratorExp, ast.DictComp)):
+            body = [node.key, node.value] if isinstance(node, ast.DictComp) else [node.elt]
+            found += [g.iter for g in node.generators if numbers(g.iter) and _indexes_with(_names(g.target), body + g.ifs)]
+        elif isinstance(node, ast.Subscript):
+            index = node.slice.elts if isinstance(node.slice, ast.Tuple) else [node.slice]
+            joint = _int_index(index[-2]) if len(index) >= 2 else None
+            coordinate = isinstance(index[-1], ast.Slice) or _int_index(index[-1]) in (0, 1, 2)
+            if (joint is not None and 3 <= joint <= 24 and coordinate) or any(
+                    isinstance(e, ast.List) and _joint_numbers(_ints(e)) for e in index):
+                found.append(node)
+        elif isinstance(node, ast.Dict) and len(node.keys) >= 2 and None not in node.keys:
+            keys = [_int_index(k) for k in node.keys]
+            pairs = [_ints(k) for k in node.keys]
+            if None not in keys and _joint_numbers(keys) and max(keys) >= 15:
+                found.append(node)
+            elif all(p is not None and len(p) == 2 for p in pairs) and _joint_numbers(sum(pairs, [])):
+                found.append(node)
+        elif isinstance(node, (ast.List, ast.Tuple)) and len(node.elts) >= 2:
+            pairs = [_ints(e) for e in node.elts]
+            if all(p is not None and len(p) == 2 for p in pairs) and _joint_numbers(sum(pairs, [])):
+                found.append(node)
+    return sorted({f"{n.lineno}: {ast.get_source_segment(source, n)}" for n in found})
+
+
+def test_the_check_finds_joint_numbers():
+    for code in ["for i in (0, 1, 2, 5, 8):\n    x = j[i, 0]",
+                 "head = [b[i, :2] for i in (0, 15, 16, 17, 18) if b[i, 0] != 0]",
+                 "HEAD = (0, 15, 16, 17, 18)\nc = [j[i] for i in HEAD]",
+                 "w = joints[both, 5, :2]", "ok = j[4, 2] > 0", "seen[:, [0, 15, 16]] = False",
+                 "LEFT_RIGHT = {2: 5, 3: 6, 15: 16}", "SEGMENTS = {(0, 1): 2.5, (2, 5): 4.0}",
+                 "BONES = [(0, 1), (1, 2), (2, 3)]"]:
+        assert bare_joint_numbers(code), code
+    for code in ["for c in (0, 1):\n    x = xy[:, c]", "m = R[0, 2] * K[1, 1]", "LABELS = {0: 'other', 1: 'raise', 9: 'down'}",
+                 "hist = calcHist([hsv], [0, 1], None, [12, 4], [0, 180, 0, 256])", "MESH = (1, 152, 33, 263)",
+                 "x = j[Joint.R_WRIST, 0]", "for i in HEAD_JOINTS:\n    p = j[i]", "col = seg[:, 5]"]:
+        assert not bare_joint_numbers(code), code
+
+
+def test_no_bare_joint_numbers():
+    """No module of the package but body25.py numbers BODY_25 joints; they use
+    ``Joint.X`` and body25's groups and helpers. A number is a joint number
+    where it is one of 0..24 and:
+
+    * a ``for`` loop or comprehension runs over a literal tuple / list of such
+      numbers (or a name bound to one), one of them at least 3, and indexes
+      with its variable (``for i in (0, 1, 2, 5, 8): j[i, 0]``);
+    * a subscript's second-to-last index is a number 3..24 and its last a
+      coordinate, 0, 1, 2 or a slice (``body[5, :2]``, ``j[both, 5, :2]``), or
+      its index holds a list of such numbers (``seen[:, [0, 15, 16]]``);
+    * a dict's keys are such numbers with one of 15..24 (an eye, ear or foot:
+      beyond the short label tables), or pairs of such numbers
+      (``{(0, 1): 2.5}``); or a list / tuple holds only pairs of them (bones).
+
+    Joint 0, 1 or 2 alone in ``j[2, 2]`` passes (it cannot be told from a
+    matrix entry); tests may number joints.
+    """
+    found = {str(p.relative_to(PACKAGE)): hits for p in sorted(PACKAGE.rglob("*.py")) if p.name != "body25.py"
+             if (hits := bare_joint_numbers(p.read_text(encoding="utf-8")))}
+    assert not found, found
