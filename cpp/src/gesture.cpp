@@ -5,30 +5,20 @@
 #include <limits>
 #include <string>
 
-#include "hri_intent/posture.hpp"
+#include "gesture_joints.hpp"
 
 namespace hri_intent {
 
 namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using detail::kArms;
+using detail::kNaN;
+using detail::kRaisedBelowShoulderBw;
+using detail::median;
+using detail::present;
+using detail::xy;
 
 // The joints the gesture detector watches (thesis: 0..8).
 constexpr int kWatched = 9;
-
-// An arm counts as raised when its wrist is less than this far below its
-// shoulder (shoulder widths; hanging arms are 0.7 widths below with the
-// elbow, the wrist about 1.3).
-constexpr double kRaisedBelowShoulderBw = 0.5;
-
-bool present(const double* j, int i) { return joint_present(j + 3 * i, 0.0); }
-Vec2 xy(const double* j, int i) { return Vec2(j[3 * i], j[3 * i + 1]); }
-
-double median(std::vector<double> v) {
-  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
-  if (v.empty()) return kNaN;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
 
 // A part's reference vector per frame (px): an arm's wrist minus its
 // shoulder; the trunk: the nose over the mid-hip (published) or the head over
@@ -136,11 +126,6 @@ GestureKind gesture_kind(const std::string& name) {
   if (name == "bow") return GestureKind::Bow;
   if (name == "pray") return GestureKind::Pray;
   return GestureKind::Other;
-}
-
-double body_scale_px(const double* j) {
-  if (!present(j, body25::kRShoulder) || !present(j, body25::kLShoulder)) return kNaN;
-  return (xy(j, body25::kRShoulder) - xy(j, body25::kLShoulder)).norm();
 }
 
 GestureClassifier::GestureClassifier(Classifier seg, std::vector<DiscreteHmm> models, int none, int end_symbol,
@@ -488,37 +473,19 @@ std::vector<GestureResult> GestureClassifier::classify_all(const std::vector<Bod
 // ---------------------------------------------------------------- streaming
 
 namespace {
-// One Euro smoothing factor for a step of dt seconds at cutoff fc (Hz).
-double euro_alpha(double dt, double fc) {
-  const double tau = 1.0 / (2.0 * kPi * fc);
-  return 1.0 / (1.0 + tau / dt);
-}
-
-struct ArmJoints {
-  int wrist, elbow, shoulder;
-};
-constexpr ArmJoints kArms[2] = {{body25::kRWrist, body25::kRElbow, body25::kRShoulder},
-                                {body25::kLWrist, body25::kLElbow, body25::kLShoulder}};
 constexpr int kHeadChannel = 4;
-// The hanging wrist out of view (impute_hanging_wrist), in shoulder widths:
-// the upper arm points down when the elbow is this far below its shoulder
-// (hanging: 0.7); a wrist last seen more than this above its elbow did not
-// leave the view downwards; a joint seen this far below the elbow means the
-// lower body is in view (the hips hang ~0.7 below the elbows).
-constexpr double kUpperArmDownBw = 0.35;
-constexpr double kWristOutAboveElbowBw = 0.25;
-constexpr double kLowerBodyBelowElbowBw = 0.3;
-constexpr double kForearmPerUpperArm = 0.96;  // forearm / upper arm length (0.68 / 0.71 shoulder widths)
-constexpr double kImputedConfidence = 0.05;   // a guessed joint: present, but weak
-constexpr double kJumpConfirmS = 0.1;  // a jump beyond the filter's limit is followed once this long confirmed (s)
 // The gate's noise floor: this many times a channel's RMS speed while nothing
 // moves (white noise rarely exceeds 3 RMS), learnt over about kNoiseTauS.
 constexpr double kNoiseFloorRms = 3.0;
 constexpr double kNoiseTauS = 3.0;
+
+const GestureClassifier* required(const GestureClassifier* c) {
+  if (c == nullptr) throw InvalidArgument("GestureStream needs a classifier");
+  return c;
+}
 }  // namespace
 
-GestureStream::GestureStream(const GestureClassifier* c) : clf_(c) {
-  if (c == nullptr) throw InvalidArgument("GestureStream needs a classifier");
+GestureStream::GestureStream(const GestureClassifier* c) : clf_(required(c)), filter_(clf_->config()) {
   buf_.reserve(c->config().max_frames);
   ring_.resize(kRing);
 }
@@ -528,7 +495,7 @@ void GestureStream::reset() {
   has_prev_ = recording_ = confirmed_ = reported_ = continues_ = was_bent_ = false;
   was_raised_[0] = was_raised_[1] = seen_raised_[0] = seen_raised_[1] = false;
   ring_n_ = 0;
-  for (auto& tr : tracks_) tr = JointTrack{};
+  filter_.reset();
   for (int c = 0; c < kChannels; ++c) noise_ms_[c] = 0, noise_seen_[c] = false;
   noise_t_ = 0;
   held_since_[0] = held_since_[1] = still_since_ = -1;
@@ -542,119 +509,17 @@ int GestureStream::ring_reference(double t, double span) const {
   return std::min(k, ring_n_ - 1);
 }
 
-// Linear fill of joint `joint` in the kept frames strictly between t0 and t1.
-void GestureStream::bridge(int joint, double t0, const double* p0, double t1, const double* p1) {
-  auto fill = [&](BodyFrame& f) {
-    if (!(f.t > t0 && f.t < t1)) return;
-    const double w = (f.t - t0) / (t1 - t0);
-    double* q = f.joints + 3 * joint;
-    q[0] = p0[0] + w * (p1[0] - p0[0]);
-    q[1] = p0[1] + w * (p1[1] - p0[1]);
-    q[2] = std::min(p0[2], p1[2]);
-  };
+// A gap the filter closed, in the kept frames (those after its start).
+void GestureStream::bridge(const LandmarkFilter::Bridge& b) {
   for (int k = 0; k < ring_n_; ++k) {
     BodyFrame& f = ring_[(ring_head_ - k + kRing) % kRing];
-    if (f.t <= t0) break;
-    fill(f);
+    if (f.t <= b.t0) break;
+    b.apply(f);
   }
   for (size_t k = buf_.size(); k-- > 0;) {
-    if (buf_[k].t <= t0) break;
-    fill(buf_[k]);
+    if (buf_[k].t <= b.t0) break;
+    b.apply(buf_[k]);
   }
-}
-
-void GestureStream::filter(const BodyFrame& raw) {
-  const GestureConfig& cfg = clf_->config();
-  cur_.t = raw.t;
-  cur_.measured = 0;
-  const double scale = scale_px_;
-  for (int j = 0; j < body25::kNumJoints; ++j) {
-    JointTrack& tr = tracks_[j];
-    const double* z = raw.joints + 3 * j;
-    double* o = cur_.joints + 3 * j;
-    // Missing unless accepted below; a joint of a live track not seen for at
-    // most max_gap_s is held at its filtered position (bridged linearly once
-    // it is seen again), so the gate does not read a dropped joint as a stop
-    // or the head's reference switching from the nose to the eyes as a bow.
-    const double dt = raw.t - tr.last_t;
-    const bool hold = tr.live && dt <= cfg.max_gap_s;
-    o[0] = hold ? tr.ax[0].x : 0.0;
-    o[1] = hold ? tr.ax[1].x : 0.0;
-    o[2] = hold ? tr.c : 0.0;
-    if (!present(raw.joints, j) || !(scale > 0)) continue;
-    if (!tr.live || dt > cfg.max_gap_s) {  // first sight, or after a long gap: start afresh
-      tr = JointTrack{};
-      tr.ax[0].x = z[0];
-      tr.ax[1].x = z[1];
-      tr.live = true;
-      tr.last_t = raw.t;
-      tr.c = z[2];
-      o[0] = z[0], o[1] = z[1], o[2] = z[2];
-      cur_.measured |= std::uint32_t{1} << j;
-      continue;
-    }
-    const double limit = (cfg.jump_bw + cfg.jump_bw_per_s * dt) * scale;
-    if (std::hypot(z[0] - tr.ax[0].x, z[1] - tr.ax[1].x) > limit) {
-      // Accept the jump only once the measurements have stayed with it for
-      // kJumpConfirmS (the next frame at 10 FPS; a glitch of MediaPipe's lasts
-      // a frame or two at 30 FPS).
-      const bool consistent = tr.held && std::hypot(z[0] - tr.held_xy[0], z[1] - tr.held_xy[1]) <= limit;
-      if (!consistent) tr.held_t = raw.t;
-      tr.held = true;
-      tr.held_xy[0] = z[0], tr.held_xy[1] = z[1];
-      if (raw.t - tr.held_t < kJumpConfirmS - 1e-6) continue;  // held in this frame; bridged if the joint goes on
-      tr.ax[0] = Axis{z[0], 0.0};  // a real move: follow it at once
-      tr.ax[1] = Axis{z[1], 0.0};
-    }
-    tr.held = false;
-    // One Euro update, the speed in shoulder widths / s; confidence weighs it.
-    const double weight = std::min(1.0, std::max(z[2], 0.0) / cfg.filter_full_confidence);
-    const double ad = euro_alpha(dt, cfg.filter_d_cutoff_hz);
-    double speed2 = 0;
-    for (int k = 0; k < 2; ++k) {
-      Axis& a = tr.ax[k];
-      a.dx += ad * ((z[k] - a.x) / dt - a.dx);
-      speed2 += a.dx * a.dx;
-    }
-    const double fc = cfg.filter_min_cutoff_hz + cfg.filter_beta * std::sqrt(speed2) / scale;
-    const double alpha = weight * euro_alpha(dt, fc);
-    const double before[3] = {tr.ax[0].x, tr.ax[1].x, 0.0};
-    for (int k = 0; k < 2; ++k) tr.ax[k].x += alpha * (z[k] - tr.ax[k].x);
-    o[0] = tr.ax[0].x, o[1] = tr.ax[1].x, o[2] = z[2];
-    cur_.measured |= std::uint32_t{1} << j;
-    // Frames since the last accepted measurement had the joint missing: bridge them.
-    if (has_prev_ && tr.last_t < prev_t_) {
-      double p0[3] = {before[0], before[1], z[2]};
-      bridge(j, tr.last_t, p0, raw.t, o);
-    }
-    tr.last_t = raw.t;
-    tr.c = z[2];
-  }
-  for (int arm = 0; arm < 2; ++arm) impute_hanging_wrist(raw, arm);
-}
-
-// A person about 1 m from the camera has the lower body and hanging hands
-// below the image's bottom edge. A wrist not seen (beyond the gap bridging)
-// whose upper arm points down, while nothing in the frame is seen lower than
-// its elbow, and which went out of view downwards (last seen at most a little
-// above its elbow) or was never seen, hangs out of view: it is put a forearm
-// straight below the elbow (a hanging forearm is vertical). Without it the rest pose of a close
-// person would have no wrist, and a raise (a prayer's hands coming to the
-// chest, a hand held out) would be a wrist appearing from nowhere instead of
-// a movement from rest.
-void GestureStream::impute_hanging_wrist(const BodyFrame& raw, int arm) {
-  const ArmJoints& a = kArms[arm];
-  double* w = cur_.joints + 3 * a.wrist;
-  const double s = scale_px_;
-  if (present(cur_.joints, a.wrist) || !present(cur_.joints, a.elbow) || !present(cur_.joints, a.shoulder) || !(s > 0)) return;
-  const Vec2 shoulder = xy(cur_.joints, a.shoulder), elbow = xy(cur_.joints, a.elbow);
-  if (elbow.y() - shoulder.y() < kUpperArmDownBw * s) return;  // the upper arm does not point down
-  const JointTrack& tr = tracks_[a.wrist];
-  if (tr.live && tr.ax[1].x < elbow.y() - kWristOutAboveElbowBw * s) return;  // last seen well above the elbow
-  for (int j = 0; j < body25::kNumJoints; ++j)
-    if (present(raw.joints, j) && raw.joints[3 * j + 1] > elbow.y() + kLowerBodyBelowElbowBw * s) return;  // in view
-  const Vec2 hand = elbow + Vec2(0.0, kForearmPerUpperArm * (elbow - shoulder).norm());  // image y points down
-  w[0] = hand.x(), w[1] = hand.y(), w[2] = kImputedConfidence;
 }
 
 bool GestureStream::channel(const BodyFrame& f, int ch, Vec2& out) const {
@@ -665,7 +530,7 @@ bool GestureStream::channel(const BodyFrame& f, int ch, Vec2& out) const {
     return true;
     return true;
   }
-  const ArmJoints& a = kArms[ch / 2];
+  const detail::ArmJoints& a = kArms[ch / 2];
   const int j = ch % 2 == 0 ? a.wrist : a.elbow;
   if (!present(f.joints, j) || !present(f.joints, a.shoulder)) return false;
   out = xy(f.joints, j) - xy(f.joints, a.shoulder);
@@ -705,7 +570,7 @@ bool GestureStream::bent(const BodyFrame& f) const {
 
 bool GestureStream::arm_raised(const BodyFrame& f, int arm) const {
   if (!(scale_px_ > 0)) return false;
-  const ArmJoints& a = kArms[arm];
+  const detail::ArmJoints& a = kArms[arm];
   return present(f.joints, a.wrist) && present(f.joints, a.shoulder) &&
          f.joints[3 * a.wrist + 1] - f.joints[3 * a.shoulder + 1] < kRaisedBelowShoulderBw * scale_px_;
 }
@@ -795,7 +660,8 @@ bool GestureStream::feed(const BodyFrame& fr, std::vector<GestureResult>& out) {
   if (w > 0) scale_px_ = scale_px_ > 0 ? 0.9 * scale_px_ + 0.1 * w : w;  // slow: a body length, not a pose
   if (cfg.thesis_compatible) return feed_thesis(fr, out);
 
-  filter(fr);
+  filter_.filter(fr, scale_px_, cur_);
+  for (int i = 0; i < filter_.n_bridges(); ++i) bridge(filter_.bridge(i));
   ring_head_ = (ring_head_ + 1) % kRing;
   ring_[ring_head_] = cur_;
   ring_n_ = std::min(ring_n_ + 1, kRing);

@@ -3,88 +3,18 @@
 // per-person streaming detector.
 #pragma once
 
-#include <cstdint>
-#include <limits>
 #include <string>
 #include <vector>
 
+#include "hri_intent/body_frame.hpp"
 #include "hri_intent/classifiers.hpp"
+#include "hri_intent/gesture_config.hpp"
 #include "hri_intent/hmm.hpp"
+#include "hri_intent/landmark_filter.hpp"
 #include "hri_intent/segment_angles.hpp"
 #include "hri_intent/signal.hpp"
 
 namespace hri_intent {
-
-struct GestureConfig {
-  /// true: the thesis's pixel gates per frame and a 0.1 s frame period
-  /// (reproduces the 10 FPS / 640x480 behaviour); false: speeds in body
-  /// widths (shoulder width) per second from the frames' timestamps, so the
-  /// detector does not depend on image size, distance or frame rate.
-  bool thesis_compatible = false;
-  // ---- default mode: landmark filtering and the motion gate (unused in thesis mode)
-  /// One Euro filter (Casiez et al., CHI 2012) per joint coordinate, on the
-  /// frames' timestamps: cutoff (Hz) = filter_min_cutoff_hz + filter_beta *
-  /// speed (shoulder widths / s), so a still joint is smoothed hard and a fast
-  /// one follows with little lag. A joint's confidence c weighs its update
-  /// (c / filter_full_confidence, capped at 1).
-  double filter_min_cutoff_hz = 1.0;
-  double filter_beta = 1.0;             ///< Hz per (shoulder width / s)
-  double filter_d_cutoff_hz = 1.0;      ///< cutoff of the speed estimate the filter adapts to (Hz)
-  double filter_full_confidence = 0.3;  ///< confidence from which a joint counts fully
-  /// A joint further than jump_bw + jump_bw_per_s * dt from its filtered
-  /// position is held back a frame: kept only if the next measurement
-  /// confirms it (a real fast move), dropped otherwise (a one-frame glitch).
-  double jump_bw = 0.5;
-  double jump_bw_per_s = 5.0;
-  double max_gap_s = 0.3;         ///< gaps of a joint up to this long are bridged linearly (s)
-  double speed_span_s = 0.3;      ///< speeds are displacements over this span of filtered frames (s)
-  double gate_close_fraction = 0.5;  ///< hysteresis: a movement stays open down to this fraction of the gates
-  /// A movement counts (is classified) only once a watched joint has moved
-  /// this far from the movement's start pose (shoulder widths).
-  double min_move_bw = 0.2;
-  /// Early report of a handshake (its hand held raised and still), a bow or a
-  /// prayer (the whole pose held still) after this long (s).
-  double hold_s = 0.5;
-  /// Early report of a wave: this many forearm swings of its arm recognised.
-  int wave_swings = 2;
-  double gate_px = 30.0;             ///< thesis: per-frame move that counts (px)
-  double trunk_gate_px = 20.0;       ///< thesis: same for the trunk reference joint (px)
-  double thesis_dt_s = 0.1;          ///< thesis: frame period (s)
-  double gate_bw_per_s = 1.0;        ///< default: arm joint speed (relative to its shoulder) that opens a movement (shoulder widths / s)
-  double trunk_gate_bw_per_s = 0.35; ///< default: same for the head's height over the shoulders
-  double still_end_s = 0.7;          ///< a gesture ends after this long without gated movement (s; thesis 2)
-  /// ... or after this long while an arm is still raised (a wave pausing, a
-  /// hand held out for a handshake) or, in the default mode, the trunk is
-  /// still bent (the hold of a bow); <= still_end_s means the same rule.
-  double still_end_raised_s = 2.0;
-  /// A movement that starts with an arm already raised and ends with both arms
-  /// down is the end of an earlier gesture (lowering a held hand), not a new one.
-  bool ignore_lowering = true;
-  double max_gesture_s = 15.0;       ///< longer movements are cut and classified (bounded memory)
-  int max_frames = 1024;             ///< hard bound on buffered frames per person
-  Window window = Window::Bartlett;  ///< smoothing window (thesis choice)
-  double window_s = 0.5;             ///< smoothing window length (s); thesis mode: window_frames
-  int window_frames = 5;
-  double min_segment_bw = 0.2;       ///< a segment must move its joint at least this far (shoulder widths)
-  AngleConvention angles = AngleConvention::Geometric;  ///< thesis mode: Published
-  double reject_margin = 0.0;        ///< best minus second log-likelihood below this -> no gesture
-  double min_loglik_per_symbol = -12.0;  ///< mean log-likelihood per symbol below this -> no gesture
-  /// One movement may hold several gestures (bows in a row): its label
-  /// sequence is split where that raises the summed log-likelihood by more
-  /// than this per extra gesture (nats); +inf keeps one gesture per movement.
-  /// A finite penalty turns the stream's early reports off (it needs the whole movement).
-  double split_penalty = std::numeric_limits<double>::infinity();
-  /// The hand height tells an arm's wave from its handshake: a handshake
-  /// whose hand rose more than this far above its shoulder (shoulder widths,
-  /// second-highest frame) is that arm's wave (a wave done fast swings during
-  /// the raise and segments like a handshake: thesis Fig. 5.11), and a wave
-  /// whose hand never did is that arm's handshake (a handshake's shaking
-  /// segments like a forearm swing). Either whose hand never came up to
-  /// half a width below its shoulder is no greeting (an arm swinging while
-  /// walking). +inf disables all three (thesis mode).
-  // The defaults above are the package's (python/hri_intent/gestures.py), tested equal.
-  double wave_hand_above_shoulder_bw = 0.5;
-};
 
 /// Relabel rule for wave_hand_above_shoulder_bw: model `from` becomes model
 /// `to` when the wrist of `arm` (0 right, 1 left) rose high.
@@ -98,16 +28,6 @@ enum class GestureKind { Other, HandshakeRight, HandshakeLeft, WaveRight, WaveLe
 
 /// The kind of a gesture name ("handshake_right", ..., "bow", "pray"); Other for any other name.
 GestureKind gesture_kind(const std::string& name);
-
-/// One frame of one person: time (s) and 25 BODY_25 joints (x_px, y_px, c).
-struct BodyFrame {
-  double t;
-  double joints[75];
-  // Bit j set: joint j was measured in this frame. The stream clears it for a
-  // joint it holds over a short gap, bridges or imputes (the joint present
-  // all the same); frames given whole (classify) have every joint measured.
-  std::uint32_t measured = ~std::uint32_t{0};
-};
 
 /// Label of a segment whose joints were missing in too many of its frames:
 /// not given to the HMMs (a segment of unknown kind, not "lower an arm").
@@ -232,23 +152,9 @@ class GestureStream {
  private:
   static constexpr int kRing = 64;  // recent filtered frames (>= kSlowSpanS at 60 FPS)
   static constexpr int kChannels = 5;  // R wrist, R elbow, L wrist, L elbow (rel. shoulder), head height
-  struct Axis {  // One Euro state of one coordinate
-    double x = 0, dx = 0;
-  };
-  struct JointTrack {
-    Axis ax[2];
-    bool live = false;    // the filter holds a position
-    double last_t = 0;    // time of the last accepted measurement
-    double c = 0;         // its confidence
-    bool held = false;    // a jump waiting for confirmation
-    double held_t = 0;    // since (s)
-    double held_xy[2] = {0, 0};
-  };
   bool feed_thesis(const BodyFrame& fr, std::vector<GestureResult>& out);
   bool moved_thesis(const BodyFrame& a, const BodyFrame& b) const;
-  void filter(const BodyFrame& raw);          // raw -> cur_ (and gap fill in ring / buffer)
-  void bridge(int joint, double t0, const double* xy0, double t1, const double* xy1);
-  void impute_hanging_wrist(const BodyFrame& raw, int arm);  // a wrist hanging out of view (cur_)
+  void bridge(const LandmarkFilter::Bridge& b);  // a gap the filter closed, in the ring and the buffer
   const BodyFrame& ring_at(int back) const;   // 0 = newest
   int ring_reference(double t, double span) const;  // index back of the frame `span` s before t (or the oldest)
   static constexpr double kSlowSpanS = 1.0;  // a slow bow opens a movement over this span (s)
@@ -267,7 +173,7 @@ class GestureStream {
   std::vector<BodyFrame> buf_;
   std::vector<BodyFrame> ring_;
   int ring_head_ = 0, ring_n_ = 0;
-  JointTrack tracks_[body25::kNumJoints];
+  LandmarkFilter filter_;
   BodyFrame cur_{};
   bool has_prev_ = false;
   BodyFrame prev_{};       // thesis mode: the previous raw frame
@@ -292,8 +198,5 @@ class GestureStream {
   long skipped_ = 0;
   int peak_ = 0;
 };
-
-/// Shoulder width (px, Euclidean) of one frame; NaN if a shoulder is missing.
-double body_scale_px(const double* joints);
 
 }  // namespace hri_intent
