@@ -59,6 +59,8 @@ add_library(hri_intent_core STATIC
   cpp/src/hmm.cpp
   cpp/src/segment_angles.cpp
   cpp/src/landmark_filter.cpp
+  cpp/src/gesture_classifier.cpp
+  cpp/src/gesture_rules.cpp
   cpp/src/gesture.cpp
   cpp/src/pipeline.cpp)
 target_include_directories(hri_intent_core PUBLIC cpp/include)
