@@ -9,7 +9,7 @@
 
 #include <vector>
 
-#include "hri_intent/gesture.hpp"
+#include "hri_intent/gesture_stream.hpp"
 #include "hri_intent/intent.hpp"
 
 namespace hri_intent {

@@ -1,4 +1,4 @@
-#include "hri_intent/gesture.hpp"
+#include "hri_intent/gesture_stream.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -40,8 +40,7 @@ void GestureStream::reset() {
   was_raised_[0] = was_raised_[1] = seen_raised_[0] = seen_raised_[1] = false;
   ring_n_ = 0;
   filter_.reset();
-  for (int c = 0; c < kChannels; ++c) noise_ms_[c] = 0, noise_seen_[c] = false;
-  noise_t_ = 0;
+  noise_ = Noise{};
   held_since_[0] = held_since_[1] = still_since_ = -1;
 }
 
@@ -71,7 +70,6 @@ bool GestureStream::channel(const BodyFrame& f, int ch, Vec2& out) const {
     Vec2 v;
     if (!head_over_shoulders(f.joints, v)) return false;
     out = Vec2(0, v.y());  // the head's height over the shoulders: turning the head is no bow
-    return true;
     return true;
   }
   const detail::ArmJoints& a = kArms[ch / 2];
@@ -194,16 +192,40 @@ bool GestureStream::report_early(GestureResult r, std::vector<GestureResult>& ou
   return true;
 }
 
+// Default mode: the filtered frames through the motion gate; a movement is
+// reported early once recognisable, else when it ends.
 bool GestureStream::feed(const BodyFrame& fr, std::vector<GestureResult>& out) {
-  const GestureConfig& cfg = clf_->config();
   if (!std::isfinite(fr.t) || (has_prev_ && !(fr.t > prev_t_))) {
     ++skipped_;
     return false;
   }
+  follow_body_scale(fr);
+  if (clf_->config().thesis_compatible) return feed_thesis(fr, out);
+  keep_filtered(fr);
+  const Motion m = measure_motion();
+  note_stillness(m);
+  out.clear();
+  if (!recording_) {
+    continues_ = continues_ && arm_raised(cur_);  // the hands came down: the gesture is over
+    if (!m.open) return false;
+    begin_movement(m.first);
+  } else {
+    extend_movement(m.moving);
+  }
+  peak_ = std::max(peak_, static_cast<int>(buf_.size()));
+  note_pose();
+  const bool found = confirmed_ && !reported_ && try_early(out);
+  return end_or_cut(found, out);
+}
+
+void GestureStream::follow_body_scale(const BodyFrame& fr) {
   const double w = body_scale_px(fr.joints);
   if (w > 0) scale_px_ = scale_px_ > 0 ? 0.9 * scale_px_ + 0.1 * w : w;  // slow: a body length, not a pose
-  if (cfg.thesis_compatible) return feed_thesis(fr, out);
+}
 
+// The frame filtered into cur_, the gaps the filter closed bridged in the
+// frames kept, cur_ appended to the ring.
+void GestureStream::keep_filtered(const BodyFrame& fr) {
   filter_.filter(fr, scale_px_, cur_);
   for (int i = 0; i < filter_.n_bridges(); ++i) bridge(filter_.bridge(i));
   ring_head_ = (ring_head_ + 1) % kRing;
@@ -211,85 +233,112 @@ bool GestureStream::feed(const BodyFrame& fr, std::vector<GestureResult>& out) {
   ring_n_ = std::min(ring_n_ + 1, kRing);
   prev_t_ = fr.t;
   has_prev_ = true;
+}
 
-  double v[kChannels];
-  speeds(v);
-  // The noise estimate: the mean square speed of each channel outside
-  // movements (clipped at the configured gate, so a gesture's onset adds
-  // little), over about kNoiseTauS; a channel's first speed starts it, so a
-  // noisy start opens no movement before the noise is known.
-  auto base_gate = [&](int c) { return c == kHeadChannel ? cfg.trunk_gate_bw_per_s : cfg.gate_bw_per_s; };
+double GestureStream::gate(int c) const {
+  const GestureConfig& cfg = clf_->config();
+  return c == kHeadChannel ? cfg.trunk_gate_bw_per_s : cfg.gate_bw_per_s;
+}
+
+// The pose estimator's noise sets a floor under the opening level: a
+// multiple of the channel's RMS speed outside movements (not under the
+// closing level: a movement under way is not cut short by it).
+double GestureStream::noise_floor(int c) const { return kNoiseFloorRms * std::sqrt(noise_.ms[c]); }
+
+// The noise estimate: the mean square speed of each channel outside
+// movements (clipped at the configured gate, so a gesture's onset adds
+// little), over about kNoiseTauS; a channel's first speed starts it, so a
+// noisy start opens no movement before the noise is known.
+void GestureStream::learn_noise(const double v[kChannels]) {
   if (!recording_) {
-    const double a = std::min(1.0, std::max(0.0, (cur_.t - noise_t_) / kNoiseTauS));
+    const double a = std::min(1.0, std::max(0.0, (cur_.t - noise_.t) / kNoiseTauS));
     for (int c = 0; c < kChannels; ++c) {
       if (!std::isfinite(v[c])) continue;
-      const double x = std::min(v[c], base_gate(c));
-      noise_ms_[c] = noise_seen_[c] ? noise_ms_[c] + a * (x * x - noise_ms_[c]) : x * x;
-      noise_seen_[c] = true;
+      const double x = std::min(v[c], gate(c));
+      noise_.ms[c] = noise_.seen[c] ? noise_.ms[c] + a * (x * x - noise_.ms[c]) : x * x;
+      noise_.seen[c] = true;
     }
   }
-  noise_t_ = cur_.t;
-  // The pose estimator's noise sets a floor under the opening level: a
-  // multiple of the channel's RMS speed outside movements (not under the
-  // closing level: a movement under way is not cut short by it).
-  auto noise_floor = [&](int c) { return kNoiseFloorRms * std::sqrt(noise_ms_[c]); };
-  bool open = false, moving = false;
+  noise_.t = cur_.t;
+}
+
+GestureStream::Motion GestureStream::measure_motion() {
+  const GestureConfig& cfg = clf_->config();
+  Motion m;
+  speeds(m.speed);
+  learn_noise(m.speed);
+  m.open = m.moving = false;
   for (int c = 0; c < kChannels; ++c) {
-    if (!std::isfinite(v[c])) continue;
-    open = open || v[c] > std::max(base_gate(c), noise_floor(c));
-    moving = moving || v[c] > cfg.gate_close_fraction * base_gate(c);
+    if (!std::isfinite(m.speed[c])) continue;
+    m.open = m.open || m.speed[c] > std::max(gate(c), noise_floor(c));
+    m.moving = m.moving || m.speed[c] > cfg.gate_close_fraction * gate(c);
   }
   // A slow bow: the head's height over kSlowSpan, against the closing level
   // (and the noise floor, scaled to the longer span: the same noise
   // displacement over kSlowSpanS is a lower speed).
   const int slow_ref = ring_reference(cur_.t, kSlowSpanS);
   Vec2 h_now, h_then;
-  const double slow_level = std::max(cfg.gate_close_fraction * base_gate(kHeadChannel),
+  const double slow_level = std::max(cfg.gate_close_fraction * gate(kHeadChannel),
                                      noise_floor(kHeadChannel) * cfg.speed_span_s / kSlowSpanS);
-  const bool slow = !open && ring_n_ > 1 && cur_.t - ring_at(slow_ref).t >= kSlowSpanS - 1e-9 &&
+  const bool slow = !m.open && ring_n_ > 1 && cur_.t - ring_at(slow_ref).t >= kSlowSpanS - 1e-9 &&
                     channel(cur_, kHeadChannel, h_now) && channel(ring_at(slow_ref), kHeadChannel, h_then) &&
                     (h_now - h_then).norm() / scale_px_ / (cur_.t - ring_at(slow_ref).t) > slow_level;
-  open = open || slow;
-  if (moving) still_since_ = -1;
+  m.open = m.open || slow;
+  // A movement opening now began at the frame its speed was measured from.
+  m.first = slow ? slow_ref : ring_reference(cur_.t, cfg.speed_span_s);
+  return m;
+}
+
+// Since when nothing moves, and since when each hand is held raised and still.
+void GestureStream::note_stillness(const Motion& m) {
+  const GestureConfig& cfg = clf_->config();
+  if (m.moving) still_since_ = -1;
   else if (still_since_ < 0) still_since_ = cur_.t;
-  for (int arm = 0; arm < 2; ++arm) {  // hands held raised and still
-    const double s = v[2 * arm];
+  for (int arm = 0; arm < 2; ++arm) {
+    const double s = m.speed[2 * arm];
     const bool held = arm_raised(cur_, arm) && std::isfinite(s) && s <= cfg.gate_close_fraction * cfg.gate_bw_per_s;
     if (!held) held_since_[arm] = -1;
     else if (held_since_[arm] < 0) held_since_[arm] = cur_.t;
   }
+}
 
-  bool found = false;
-  out.clear();
-  if (!recording_) {
-    continues_ = continues_ && arm_raised(cur_);  // the hands came down: the gesture is over
-    if (!open) return false;
-    // The movement began at the frame its speed was measured from.
-    recording_ = true;
-    confirmed_ = false;
-    buf_.clear();
-    const int first = slow ? slow_ref : ring_reference(cur_.t, cfg.speed_span_s);
-    for (int k = first; k >= 0; --k) buf_.push_back(ring_at(k));
-    start_ = buf_.front();
-    started_raised_ = arm_raised(start_);
-    was_raised_[0] = was_raised_[1] = was_bent_ = false;
-    reported_ = continues_ && started_raised_;
-    last_move_t_ = cur_.t;
-  } else {
-    buf_.push_back(cur_);
-    if (moving) last_move_t_ = cur_.t;
-  }
-  peak_ = std::max(peak_, static_cast<int>(buf_.size()));
+// A movement opens with the ring's frames from `first` back (its start pose) to cur_.
+void GestureStream::begin_movement(int first) {
+  recording_ = true;
+  confirmed_ = false;
+  buf_.clear();
+  for (int k = first; k >= 0; --k) buf_.push_back(ring_at(k));
+  start_ = buf_.front();
+  started_raised_ = arm_raised(start_);
+  was_raised_[0] = was_raised_[1] = was_bent_ = false;
+  reported_ = continues_ && started_raised_;
+  last_move_t_ = cur_.t;
+}
+
+void GestureStream::extend_movement(bool moving) {
+  buf_.push_back(cur_);
+  if (moving) last_move_t_ = cur_.t;
+}
+
+// What the movement has done so far: moved from its start pose, raised an
+// arm, bent the trunk, and where each arm was when last seen.
+void GestureStream::note_pose() {
   confirmed_ = confirmed_ || displaced(cur_);
-  // A pause with an arm raised or the trunk bent (the hold of a bow) is part of the gesture.
-  const bool away = arm_raised(cur_) || bent(cur_);
   for (int arm = 0; arm < 2; ++arm) {
     if (present(cur_.joints, kArms[arm].wrist) && present(cur_.joints, kArms[arm].shoulder))
       seen_raised_[arm] = arm_raised(cur_, arm);
     was_raised_[arm] = was_raised_[arm] || arm_raised(cur_, arm);
   }
   was_bent_ = was_bent_ || bent(cur_);
-  if (confirmed_ && !reported_) found = try_early(out);
+}
+
+// The movement ends after being still long enough (decided then unless
+// `found` already reported it on this frame); one that lasts too long is
+// decided at the cut when it cannot be reported early, else followed on.
+bool GestureStream::end_or_cut(bool found, std::vector<GestureResult>& out) {
+  const GestureConfig& cfg = clf_->config();
+  // A pause with an arm raised or the trunk bent (the hold of a bow) is part of the gesture.
+  const bool away = arm_raised(cur_) || bent(cur_);
   const double still_needed = away ? std::max(cfg.still_end_s, cfg.still_end_raised_s) : cfg.still_end_s;
   const bool still = cur_.t - last_move_t_ >= still_needed;
   const bool too_long = cur_.t - buf_.front().t >= cfg.max_gesture_s || static_cast<int>(buf_.size()) >= cfg.max_frames;
