@@ -78,7 +78,7 @@ endif()
 if(HRI_INTENT_BUILD_TESTS)
   enable_testing()
   # One executable per topic (cpp/tests/test_<topic>.cpp on harness.hpp).
-  foreach(topic geometry classifiers intent vector_kernels hmm pipeline gesture_stream)
+  foreach(topic geometry classifiers intent vector_kernels hmm pipeline landmark_filter gesture_classifier gesture_stream)
     add_executable(test_${topic} cpp/tests/test_${topic}.cpp)
     target_link_libraries(test_${topic} PRIVATE hri_intent_core)
     add_test(NAME test_${topic} COMMAND test_${topic})
