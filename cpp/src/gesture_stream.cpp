@@ -192,8 +192,8 @@ bool GestureStream::report_early(GestureResult r, std::vector<GestureResult>& ou
   return true;
 }
 
-// Default mode: the filtered frames through the motion gate; a movement is
-// reported early once recognisable, else when it ends.
+// Default mode (thesis mode: feed_thesis): the filtered frames through the
+// motion gate; a movement is reported early once recognisable, else when it ends.
 bool GestureStream::feed(const BodyFrame& fr, std::vector<GestureResult>& out) {
   if (!std::isfinite(fr.t) || (has_prev_ && !(fr.t > prev_t_))) {
     ++skipped_;

@@ -22,7 +22,7 @@ class LandmarkFilter {
   struct Bridge {
     int joint;
     double t0, t1;
-    double from[3], to[3];  // x_px, y_px, c at t0 and t1
+    double from[3], to[3];  // (x_px, y_px, c) at t0 and t1; a frame filled gets the smaller c
     /// Puts the joint on the line in `f` if t0 < f.t < t1; other frames unchanged.
     void apply(BodyFrame& f) const;
   };
