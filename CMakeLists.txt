@@ -59,6 +59,7 @@ add_library(hri_intent_core STATIC
   cpp/src/hmm.cpp
   cpp/src/segment_angles.cpp
   cpp/src/landmark_filter.cpp
+  cpp/src/greeting_cues.cpp
   cpp/src/gesture_classifier.cpp
   cpp/src/gesture_rules.cpp
   cpp/src/gesture_stream.cpp
@@ -78,7 +79,7 @@ endif()
 if(HRI_INTENT_BUILD_TESTS)
   enable_testing()
   # One executable per topic (cpp/tests/test_<topic>.cpp on harness.hpp).
-  foreach(topic geometry classifiers intent vector_kernels hmm pipeline landmark_filter gesture_classifier gesture_stream)
+  foreach(topic geometry classifiers intent vector_kernels hmm pipeline landmark_filter greeting_cues gesture_classifier gesture_stream)
     add_executable(test_${topic} cpp/tests/test_${topic}.cpp)
     target_link_libraries(test_${topic} PRIVATE hri_intent_core)
     add_test(NAME test_${topic} COMMAND test_${topic})
