@@ -13,13 +13,12 @@ from pathlib import Path
 
 import numpy as np
 from _timing import median_us, require_bench_hooks
+
 from hri_intent import _core, load_bundle, read_thesis_recording
 from hri_intent.gestures import GestureDetector
 from hri_intent.training.gestures import with_end
 
 THESIS = Path(__file__).resolve().parents[1] / "data" / "thesis"  # the repository's copy (data/thesis/README.md)
-
-
 
 
 def reference_pipeline(t, joints, knn, hmms):
@@ -67,7 +66,9 @@ def sklearn_models(bundle_raw):
     for name, h in g["hmm"].items():
         m = CategoricalHMM(n_components=len(h["startprob"]), init_params="", params="")
         m.n_features = len(h["emissionprob"][0])
-        m.startprob_, m.transmat_, m.emissionprob_ = (np.asarray(h[k]) for k in ("startprob", "transmat", "emissionprob"))
+        m.startprob_, m.transmat_, m.emissionprob_ = (
+            np.asarray(h[k]) for k in ("startprob", "transmat", "emissionprob")
+        )
         hmms[name] = m
     return knn, hmms
 
@@ -88,13 +89,28 @@ def run(quick: bool) -> list[dict]:
     obs = np.asarray(with_end(seq))[:, None]
     bank_ref = median_us(lambda: [m.score(obs) for m in hmms.values()], max(1, number // 10), repeat)
     return [
-        {"name": "gesture_classify", "ours_us": ours, "reference_us": ref, "ratio": ref / ours,
-         "reference": f"numpy/scipy segmentation + Python angles + sklearn KNN + hmmlearn score ({len(t)} frames, "
-                      f"{len(labels)} segments); ours timed in C++ (segments, angles, labels, 7 HMMs)"},
-        {"name": "gesture_classify_python_call", "ours_us": ours_py, "reference_us": ref, "ratio": ref / ours_py,
-         "reference": "the same; ours through one Python call (arrays in, result dict out)"},
-        {"name": "hmm_bank_score", "ours_us": bank_core, "reference_us": bank_ref, "ratio": bank_ref / bank_core,
-         "reference": f"hmmlearn CategoricalHMM.score x {len(hmms)} models"},
+        {
+            "name": "gesture_classify",
+            "ours_us": ours,
+            "reference_us": ref,
+            "ratio": ref / ours,
+            "reference": f"numpy/scipy segmentation + Python angles + sklearn KNN + hmmlearn score ({len(t)} frames, "
+            f"{len(labels)} segments); ours timed in C++ (segments, angles, labels, 7 HMMs)",
+        },
+        {
+            "name": "gesture_classify_python_call",
+            "ours_us": ours_py,
+            "reference_us": ref,
+            "ratio": ref / ours_py,
+            "reference": "the same; ours through one Python call (arrays in, result dict out)",
+        },
+        {
+            "name": "hmm_bank_score",
+            "ours_us": bank_core,
+            "reference_us": bank_ref,
+            "ratio": bank_ref / bank_core,
+            "reference": f"hmmlearn CategoricalHMM.score x {len(hmms)} models",
+        },
     ]
 
 
@@ -106,7 +122,9 @@ def main() -> None:
     require_bench_hooks()
     rows = run(args.quick)
     for r in rows:
-        print(f"{r['name']:22s} ours {r['ours_us']:9.1f} us  ref {r['reference_us']:9.1f} us  ratio {r['ratio']:7.1f}  {r['reference']}")
+        print(
+            f"{r['name']:22s} ours {r['ours_us']:9.1f} us  ref {r['reference_us']:9.1f} us  ratio {r['ratio']:7.1f}  {r['reference']}"
+        )
     if args.json:
         Path(args.json).write_text(json.dumps(rows, indent=1))
 

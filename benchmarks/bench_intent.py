@@ -18,6 +18,7 @@ import warnings
 
 import numpy as np
 from _timing import median_us, require_bench_hooks
+
 from hri_intent import PotentialIntentDetector, _core, load_bundle
 from hri_intent.io.feature_tables import (
     bundled_feature_tables_path,
@@ -32,8 +33,15 @@ def sklearn_models(tables):
     sel = tables["head_session"] == "fit_headpose15"
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", FutureWarning)
-        svc = SVC(C=1, gamma=10, probability=True, random_state=0).fit(tables["head_angles"][sel], tables["head_label"][sel])
-    ps = np.concatenate([np.flatnonzero(tables["posture_session"] == s) for s in ("posture1", "posture2", "pose3", "posture4", "posture5")])
+        svc = SVC(C=1, gamma=10, probability=True, random_state=0).fit(
+            tables["head_angles"][sel], tables["head_label"][sel]
+        )
+    ps = np.concatenate(
+        [
+            np.flatnonzero(tables["posture_session"] == s)
+            for s in ("posture1", "posture2", "pose3", "posture4", "posture5")
+        ]
+    )
     knn = KNeighborsClassifier(9).fit(tables["posture_width_px"][ps, None], tables["posture_label"][ps])
     return svc, knn
 
@@ -47,7 +55,10 @@ def thesis_python_frame(svc, knn, T_mm, R_rad, shoulder_px):
     RY = Rotation.from_euler("y", alfa).as_matrix()
     beta = math.atan(p[1] / (p[2] / math.cos(alfa)))
     RX = Rotation.from_euler("x", beta).as_matrix()
-    Rh = Rotation.from_euler("y", math.pi).as_matrix() @ Rotation.from_euler("ZYX", [-R_rad[2], R_rad[1], -R_rad[0]]).as_matrix()
+    Rh = (
+        Rotation.from_euler("y", math.pi).as_matrix()
+        @ Rotation.from_euler("ZYX", [-R_rad[2], R_rad[1], -R_rad[0]]).as_matrix()
+    )
     z, y, x = Rotation.from_matrix(RY @ RX @ Rh).as_euler("ZYX")
     forward = Rh[:, 2]
     d = min(1.0, math.hypot(p[2] * forward[0] / -forward[2], p[2] * forward[1] / -forward[2]))
@@ -72,45 +83,102 @@ def run(quick: bool) -> list[dict]:
     rows = []
 
     def add(name, ours, ref, reference, per=1):
-        rows.append({"name": name, "ours_us": ours / per, "reference_us": ref / per if ref is not None else None,
-                     "ratio": (ref / ours) if ref is not None else None, "reference": reference})
+        rows.append(
+            {
+                "name": name,
+                "ours_us": ours / per,
+                "reference_us": ref / per if ref is not None else None,
+                "ratio": (ref / ours) if ref is not None else None,
+                "reference": reference,
+            }
+        )
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", FutureWarning)
-        add("head_svc_proba_1", median_us(lambda: core_svc.predict_proba(x_head), number, repeat),
-            median_us(lambda: svc.predict_proba(x_head), number, repeat), "sklearn SVC.predict_proba, 1 sample")
-        add("head_svc_proba_batch1000_per_sample", median_us(lambda: core_svc.predict_proba(batch_head), 3, repeat),
-            median_us(lambda: svc.predict_proba(batch_head), 3, repeat), "sklearn SVC.predict_proba, 1000 samples", per=1000)
-        add("posture_knn_proba_1", median_us(lambda: core_knn.predict_proba(x_post), number, repeat),
-            median_us(lambda: knn.predict_proba(x_post), number, repeat), "sklearn KNeighborsClassifier.predict_proba, 1 sample")
-        add("posture_knn_proba_batch1000_per_sample", median_us(lambda: core_knn.predict_proba(batch_post), 3, repeat),
-            median_us(lambda: knn.predict_proba(batch_post), 3, repeat), "sklearn KNN.predict_proba, 1000 samples", per=1000)
+        add(
+            "head_svc_proba_1",
+            median_us(lambda: core_svc.predict_proba(x_head), number, repeat),
+            median_us(lambda: svc.predict_proba(x_head), number, repeat),
+            "sklearn SVC.predict_proba, 1 sample",
+        )
+        add(
+            "head_svc_proba_batch1000_per_sample",
+            median_us(lambda: core_svc.predict_proba(batch_head), 3, repeat),
+            median_us(lambda: svc.predict_proba(batch_head), 3, repeat),
+            "sklearn SVC.predict_proba, 1000 samples",
+            per=1000,
+        )
+        add(
+            "posture_knn_proba_1",
+            median_us(lambda: core_knn.predict_proba(x_post), number, repeat),
+            median_us(lambda: knn.predict_proba(x_post), number, repeat),
+            "sklearn KNeighborsClassifier.predict_proba, 1 sample",
+        )
+        add(
+            "posture_knn_proba_batch1000_per_sample",
+            median_us(lambda: core_knn.predict_proba(batch_post), 3, repeat),
+            median_us(lambda: knn.predict_proba(batch_post), 3, repeat),
+            "sklearn KNN.predict_proba, 1000 samples",
+            per=1000,
+        )
 
         det = PotentialIntentDetector(config=__import__("hri_intent").IntentConfig.thesis())
         T, R = np.array([40.0, -80.0, 1000.0]), np.array([0.05, -0.1, 0.02])
         face_rot = _core.openface_rotation(*R)[None]
         joints = np.zeros((1, 25, 3))
         joints[0, [1, 2, 5, 8]] = [[320, 200, 0.9], [235, 200, 0.9], [405, 200, 0.9], [320, 350, 0.9]]
-        one = (np.ones(1, bool), T[None] / 1000, face_rot, np.zeros((1, 3)), np.zeros((1, 3)), np.zeros(1, bool), joints, np.ones(1, bool))
+        one = (
+            np.ones(1, bool),
+            T[None] / 1000,
+            face_rot,
+            np.zeros((1, 3)),
+            np.zeros((1, 3)),
+            np.zeros(1, bool),
+            joints,
+            np.ones(1, bool),
+        )
         ref_frame = median_us(lambda: thesis_python_frame(svc, knn, T, R, 170.0), number, repeat)
         for mode, d in (("", PotentialIntentDetector()), ("_thesis_mode", det)):
-            core = _core._bench_intent_person(d.model, T / 1000, face_rot[0], joints[0], 2000 if quick else 20000, repeat)
-            add(f"intent_per_person_frame{mode}", core, ref_frame,
+            core = _core._bench_intent_person(
+                d.model, T / 1000, face_rot[0], joints[0], 2000 if quick else 20000, repeat
+            )
+            add(
+                f"intent_per_person_frame{mode}",
+                core,
+                ref_frame,
                 f"thesis-style Python frame (scipy rotations + sklearn predict_proba), 1 person; ours timed in C++ "
-                f"({'default' if not mode else 'thesis'} mode: features, SVM/KNN scores, fusion)")
+                f"({'default' if not mode else 'thesis'} mode: features, SVM/KNN scores, fusion)",
+            )
         # one frame's arrays into a PeopleBatch (checked once) and scored: the per-frame work of a Python caller
-        fields = ("face_present", "head_position_m", "head_rotation", "gaze_left", "gaze_right", "eyes_valid", "joints",
-                  "body_present")
+        fields = (
+            "face_present",
+            "head_position_m",
+            "head_rotation",
+            "gaze_left",
+            "gaze_right",
+            "eyes_valid",
+            "joints",
+            "body_present",
+        )
 
         def batch(arrays):
             return _core.PeopleBatch(**dict(zip(fields, arrays)))
 
-        add("intent_per_person_frame_python_call", median_us(lambda: det.score_arrays(batch(one)), number, repeat), ref_frame,
-            "the same; ours through one Python call (thesis mode)")
+        add(
+            "intent_per_person_frame_python_call",
+            median_us(lambda: det.score_arrays(batch(one)), number, repeat),
+            ref_frame,
+            "the same; ours through one Python call (thesis mode)",
+        )
         n = 16
         many = tuple(np.repeat(a, n, axis=0) for a in one)
-        add("intent_per_person_frame_batch16", median_us(lambda: det.score_arrays(batch(many)), number, repeat), ref_frame * n,
-            "the same Python frame, 16 people", per=n)
+        add(
+            "intent_per_person_frame_batch16",
+            median_us(lambda: det.score_arrays(batch(many)), number, repeat),
+            ref_frame * n,
+            "the same Python frame, 16 people",
+            per=n,
+        )
     return rows
 
 
@@ -121,7 +189,9 @@ def main() -> None:
     args = ap.parse_args()
     require_bench_hooks()
     rows = run(args.quick)
-    print(f"machine: {platform.machine()} {platform.processor() or ''} python {platform.python_version()}; one process, one thread")
+    print(
+        f"machine: {platform.machine()} {platform.processor() or ''} python {platform.python_version()}; one process, one thread"
+    )
     print(f"{'name':42s} {'ours_us':>10s} {'ref_us':>10s} {'ratio':>8s}  reference")
     for r in rows:
         ref = f"{r['reference_us']:10.2f}" if r["reference_us"] is not None else f"{'-':>10s}"

@@ -79,22 +79,41 @@ def child(setting: str, n: int) -> dict:
 def run(quick: bool) -> list[dict]:
     names = QUICK_SETTINGS if quick else tuple(SETTINGS)
     if shutil.which("taskset") is None or not hasattr(os, "sched_getaffinity"):
-        return [{"name": "live_one_core", "ours_us": None, "reference_us": None, "ratio": None,
-                 "reference": "skipped: no taskset (util-linux) here"}]
+        return [
+            {
+                "name": "live_one_core",
+                "ours_us": None,
+                "reference_us": None,
+                "ratio": None,
+                "reference": "skipped: no taskset (util-linux) here",
+            }
+        ]
     try:
         import cv2  # noqa: F401
         import mediapipe  # noqa: F401
     except ImportError:
-        return [{"name": "live_one_core", "ours_us": None, "reference_us": None, "ratio": None,
-                 "reference": "skipped: the vision extra is not installed"}]
+        return [
+            {
+                "name": "live_one_core",
+                "ours_us": None,
+                "reference_us": None,
+                "ratio": None,
+                "reference": "skipped: the vision extra is not installed",
+            }
+        ]
     repeats, n = (3, 90) if quick else (5, 150)
     env = dict(os.environ, OMP_NUM_THREADS="1")
     runs: dict[str, list[dict]] = {s: [] for s in names}
     load = [os.getloadavg()[0]]
     for _ in range(repeats):
         for s in names:  # interleaved: a neighbour's burst hits every setting alike
-            out = subprocess.run(["taskset", "-c", "0", sys.executable, str(Path(__file__).resolve()), "--child", s,
-                                  "--frames", str(n)], env=env, capture_output=True, text=True, check=True)
+            out = subprocess.run(
+                ["taskset", "-c", "0", sys.executable, str(Path(__file__).resolve()), "--child", s, "--frames", str(n)],
+                env=env,
+                capture_output=True,
+                text=True,
+                check=True,
+            )
             runs[s].append(json.loads(out.stdout.strip().splitlines()[-1]))
         load.append(os.getloadavg()[0])
     rows, base = [], None
@@ -103,14 +122,19 @@ def run(quick: bool) -> list[dict]:
         fps = [r["fps"] for r in runs[s]]
         base = base or cpu_us
         what = ", ".join(f"{k} {v}" for k, v in SETTINGS[s].items()) or "VisionConfig defaults (max_faces 2, workers 2)"
-        rows.append({"name": f"live_one_core_{s}", "ours_us": cpu_us,
-                     "reference_us": None if s == "default" else base,
-                     "ratio": None if s == "default" else base / cpu_us,
-                     "reference": f"taskset -c 0, 640x480, 1 person: {what}; CPU time per frame, median of {repeats} runs "
-                                  f"x {n} frames; wall {statistics.median(fps):.1f} FPS (runs {min(fps):.1f}-{max(fps):.1f}); "
-                                  f"{statistics.median(r['faces'] for r in runs[s]):.2f} faces/frame"
-                                  + ("" if s == "default" else "; reference = default, same run")
-                                  + f"; load avg {min(load):.1f}-{max(load):.1f}"})
+        rows.append(
+            {
+                "name": f"live_one_core_{s}",
+                "ours_us": cpu_us,
+                "reference_us": None if s == "default" else base,
+                "ratio": None if s == "default" else base / cpu_us,
+                "reference": f"taskset -c 0, 640x480, 1 person: {what}; CPU time per frame, median of {repeats} runs "
+                f"x {n} frames; wall {statistics.median(fps):.1f} FPS (runs {min(fps):.1f}-{max(fps):.1f}); "
+                f"{statistics.median(r['faces'] for r in runs[s]):.2f} faces/frame"
+                + ("" if s == "default" else "; reference = default, same run")
+                + f"; load avg {min(load):.1f}-{max(load):.1f}",
+            }
+        )
     return rows
 
 

@@ -26,6 +26,7 @@ from bench_gesture import THESIS, reference_pipeline
 from bench_gesture import sklearn_models as gesture_models
 from bench_intent import sklearn_models as intent_models
 from bench_intent import thesis_python_frame
+
 from hri_intent import load_bundle
 from hri_intent.config import SystemConfig, VisionConfig
 from hri_intent.io.sources import thesis_csv_frames
@@ -33,8 +34,11 @@ from hri_intent.live.robot import RecordingRobot
 from hri_intent.live.system import InteractionSystem
 from hri_intent.observations import Frame, PersonObservation
 
-RECORDINGS = [*(f"hi_rigth_gesture/hi_r{i}.csv" for i in range(1, 6)),
-              *(f"handshake_rigth_gesture/handshake_r{i}.csv" for i in range(1, 5)), "bow_gesture/bow.csv"]
+RECORDINGS = [
+    *(f"hi_rigth_gesture/hi_r{i}.csv" for i in range(1, 6)),
+    *(f"handshake_rigth_gesture/handshake_r{i}.csv" for i in range(1, 5)),
+    "bow_gesture/bow.csv",
+]
 
 
 def _replay(quick: bool) -> list[dict]:
@@ -99,11 +103,23 @@ def _replay(quick: bool) -> list[dict]:
                     reference_pipeline(t[sel], j[sel], gknn, hmms)
     ref = (time.perf_counter() - t0) / n_pf * 1e6
     what = f"thesis-style Python path over the same {n_pf} person-frames ({len(frames)} recordings, {len(movements)} gestures)"
-    return [{"name": "replay_per_person_frame", "ours_us": core_us, "reference_us": ref, "ratio": ref / core_us,
-             "reference": f"{what}; ours = core Pipeline.replay, {1e6 / core_us:,.0f} person-frames/s on one core"},
-            {"name": "replay_python_system_per_person_frame", "ours_us": ours, "reference_us": ref, "ratio": ref / ours,
-             "reference": f"the same; ours = InteractionSystem.step per frame (Python tracker, events, behaviour), "
-                          f"{1e6 / ours:,.0f} person-frames/s"}]
+    return [
+        {
+            "name": "replay_per_person_frame",
+            "ours_us": core_us,
+            "reference_us": ref,
+            "ratio": ref / core_us,
+            "reference": f"{what}; ours = core Pipeline.replay, {1e6 / core_us:,.0f} person-frames/s on one core",
+        },
+        {
+            "name": "replay_python_system_per_person_frame",
+            "ours_us": ours,
+            "reference_us": ref,
+            "ratio": ref / ours,
+            "reference": f"the same; ours = InteractionSystem.step per frame (Python tracker, events, behaviour), "
+            f"{1e6 / ours:,.0f} person-frames/s",
+        },
+    ]
 
 
 def _skeleton(cx, cy, phase):
@@ -125,26 +141,43 @@ def _latency(quick: bool) -> list[dict]:
         xs = np.linspace(60, 1800, people)
         lat = []
         for i in range(n_frames):
-            obs = tuple(PersonObservation(joints=_skeleton(x, 300 + 20 * (k % 3), i * 0.3 + k)) for k, x in enumerate(xs))
+            obs = tuple(
+                PersonObservation(joints=_skeleton(x, 300 + 20 * (k % 3), i * 0.3 + k)) for k, x in enumerate(xs)
+            )
             f = Frame(i / 30, (1920, 1080), obs, i)
             t0 = time.perf_counter()
             s.step(f)
             lat.append((time.perf_counter() - t0) * 1e6)
         lat = np.asarray(lat[50:])
-        rows.append({"name": f"system_step_{people}_people", "ours_us": float(np.median(lat)), "reference_us": None,
-                     "ratio": None, "reference": f"p50 per frame; p99 {np.percentile(lat, 99):.0f} us; "
-                                                 f"{people} people, 30 FPS synthetic waving"})
+        rows.append(
+            {
+                "name": f"system_step_{people}_people",
+                "ours_us": float(np.median(lat)),
+                "reference_us": None,
+                "ratio": None,
+                "reference": f"p50 per frame; p99 {np.percentile(lat, 99):.0f} us; "
+                f"{people} people, 30 FPS synthetic waving",
+            }
+        )
     return rows
 
 
 def _live(quick: bool) -> list[dict]:
     try:
         import cv2
-        from hri_intent.vision import MediaPipeFrontEnd, video_frames
         from skimage import data
+
+        from hri_intent.vision import MediaPipeFrontEnd, video_frames
     except ImportError:
-        return [{"name": "live_frame", "ours_us": None, "reference_us": None, "ratio": None,
-                 "reference": "skipped: the vision extra is not installed"}]
+        return [
+            {
+                "name": "live_frame",
+                "ours_us": None,
+                "reference_us": None,
+                "ratio": None,
+                "reference": "skipped: the vision extra is not installed",
+            }
+        ]
     img = cv2.resize(cv2.cvtColor(data.astronaut(), cv2.COLOR_RGB2BGR), (640, 480))
     n = 40 if quick else 150
     rows = []
@@ -166,12 +199,19 @@ def _live(quick: bool) -> list[dict]:
             total = (time.perf_counter() - t0) / len(sys_us) * 1e6
             ms = fe.times.per_frame_ms()
             name = "live_frame" if workers == 2 else "live_frame_one_worker"
-            rows.append({"name": name, "ours_us": total, "reference_us": None, "ratio": None,
-                         "reference": f"MediaPipe front end ([vision] defaults, {workers} worker{'s' if workers > 1 else ''}) + "
-                                      f"system, one person, 640x480 video, "
-                                      f"{1e6 / total:.1f} FPS wall; per frame: graphs {ms['graphs']:.1f} ms, "
-                                      f"geometry {ms['geometry']:.2f} ms, "
-                                      f"system {statistics.median(sys_us) / 1e3:.2f} ms"})
+            rows.append(
+                {
+                    "name": name,
+                    "ours_us": total,
+                    "reference_us": None,
+                    "ratio": None,
+                    "reference": f"MediaPipe front end ([vision] defaults, {workers} worker{'s' if workers > 1 else ''}) + "
+                    f"system, one person, 640x480 video, "
+                    f"{1e6 / total:.1f} FPS wall; per frame: graphs {ms['graphs']:.1f} ms, "
+                    f"geometry {ms['geometry']:.2f} ms, "
+                    f"system {statistics.median(sys_us) / 1e3:.2f} ms",
+                }
+            )
             fe.close()
     rows.extend(_live_people(img, n))
     return rows
@@ -183,6 +223,7 @@ def _live_people(img, n: int) -> list[dict]:
     the body detector (the small astronaut with her face blurred, her box given: HOG finds no portrait);
     and the cost of one run of each people detector (``_people_detectors``)."""
     import cv2
+
     from hri_intent.vision import MediaPipeFrontEnd
 
     def tiled(k: int, side: int) -> np.ndarray:  # k undistorted astronauts of side x side px on a grey 640x480 frame
@@ -191,7 +232,7 @@ def _live_people(img, n: int) -> list[dict]:
         per_row = 640 // side
         for i in range(k):
             y, x = (i // per_row) * side + (480 - side * ((k - 1) // per_row + 1)) // 2, (i % per_row) * side
-            canvas[y:y + side, x:x + side] = tile if i % 2 == 0 else tile[:, ::-1]
+            canvas[y : y + side, x : x + side] = tile if i % 2 == 0 else tile[:, ::-1]
         return canvas
 
     def blurred_face_scene() -> np.ndarray:  # as tests/test_people_detector.py: one face found, one body only
@@ -228,18 +269,39 @@ def _live_people(img, n: int) -> list[dict]:
         cpu, wall, found, _ = measure(scene, max(people, 2))
         no_bodies, _, _, _ = measure(scene, max(people, 2), body_every=0)
         base = base or cpu
-        rows.append({"name": f"live_cpu_{people}_people", "ours_us": cpu, "reference_us": base, "ratio": cpu / base,
-                     "reference": f"CPU time per 640x480 frame, {people} astronaut(s) tiled ({found:.1f} faces found "
-                                  f"per frame), 2 workers, reference = 1 person; wall {wall / 1e3:.1f} ms ({1e6 / wall:.1f} FPS)"})
-        rows.append({"name": f"live_cpu_{people}_people_no_body_detector", "ours_us": no_bodies, "reference_us": cpu,
-                     "ratio": cpu / no_bodies, "reference": f"the same without the body detector (body_every=0); "
-                                                            f"reference = with it (every 10th frame)"})
+        rows.append(
+            {
+                "name": f"live_cpu_{people}_people",
+                "ours_us": cpu,
+                "reference_us": base,
+                "ratio": cpu / base,
+                "reference": f"CPU time per 640x480 frame, {people} astronaut(s) tiled ({found:.1f} faces found "
+                f"per frame), 2 workers, reference = 1 person; wall {wall / 1e3:.1f} ms ({1e6 / wall:.1f} FPS)",
+            }
+        )
+        rows.append(
+            {
+                "name": f"live_cpu_{people}_people_no_body_detector",
+                "ours_us": no_bodies,
+                "reference_us": cpu,
+                "ratio": cpu / no_bodies,
+                "reference": "the same without the body detector (body_every=0); "
+                "reference = with it (every 10th frame)",
+            }
+        )
     rows.extend(_people_detectors(tiled(4, 240), 5 if n < 100 else 20))
     cpu, wall, found, bodies = measure(blurred_face_scene(), 2, body_detector=FixedBoxes())
-    rows.append({"name": "live_cpu_face_and_body_only_person", "ours_us": cpu, "reference_us": base, "ratio": cpu / base,
-                 "reference": f"CPU time per 640x480 frame, one astronaut found by her face, one (face blurred) by the "
-                              f"body detector ({found:.1f} faces, {bodies:.1f} bodies without a face per frame), "
-                              f"reference = 1 person; wall {wall / 1e3:.1f} ms ({1e6 / wall:.1f} FPS)"})
+    rows.append(
+        {
+            "name": "live_cpu_face_and_body_only_person",
+            "ours_us": cpu,
+            "reference_us": base,
+            "ratio": cpu / base,
+            "reference": f"CPU time per 640x480 frame, one astronaut found by her face, one (face blurred) by the "
+            f"body detector ({found:.1f} faces, {bodies:.1f} bodies without a face per frame), "
+            f"reference = 1 person; wall {wall / 1e3:.1f} ms ({1e6 / wall:.1f} FPS)",
+        }
+    )
     return rows
 
 
@@ -248,6 +310,7 @@ def _people_detectors(scene: np.ndarray, calls: int) -> list[dict]:
     body_every-th frame): OpenCV's HOG, and the face detector on tiles against it and against one
     run of the face detector on the whole frame (what every frame with several faces costs)."""
     import mediapipe as mp
+
     from hri_intent.vision.people_detector import FaceTilesDetector, HogPeopleDetector
 
     def cpu_us(f) -> float:
@@ -265,17 +328,41 @@ def _people_detectors(scene: np.ndarray, calls: int) -> list[dict]:
         hog = cpu_us(lambda: people.detect(scene))
         tiles = cpu_us(lambda: faces.detect(scene))
         whole = cpu_us(lambda: graph.process(rgb))
-    return [{"name": "people_detector_hog", "ours_us": hog, "reference_us": None, "ratio": None,
-             "reference": "CPU time of one HOG detection, 640x480 frame, 4 astronauts tiled"},
-            {"name": "people_detector_face_tiles", "ours_us": tiles, "reference_us": hog, "ratio": hog / tiles,
-             "reference": "the face detector on the 2 x 2 tiles of the same frame; reference = HOG"},
-            {"name": "people_detector_face_tiles_vs_whole", "ours_us": tiles, "reference_us": whole,
-             "ratio": whole / tiles, "reference": "the same; reference = the face detector once on the whole frame"}]
+    return [
+        {
+            "name": "people_detector_hog",
+            "ours_us": hog,
+            "reference_us": None,
+            "ratio": None,
+            "reference": "CPU time of one HOG detection, 640x480 frame, 4 astronauts tiled",
+        },
+        {
+            "name": "people_detector_face_tiles",
+            "ours_us": tiles,
+            "reference_us": hog,
+            "ratio": hog / tiles,
+            "reference": "the face detector on the 2 x 2 tiles of the same frame; reference = HOG",
+        },
+        {
+            "name": "people_detector_face_tiles_vs_whole",
+            "ours_us": tiles,
+            "reference_us": whole,
+            "ratio": whole / tiles,
+            "reference": "the same; reference = the face detector once on the whole frame",
+        },
+    ]
 
 
 def run(quick: bool) -> list[dict]:
     rows = _replay(quick) + _latency(quick) + _live(quick)
     peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-    rows.append({"name": "peak_rss_mb", "ours_us": None, "reference_us": None, "ratio": None,
-                 "reference": f"peak resident memory of the benchmark process: {peak_mb:.0f} MB"})
+    rows.append(
+        {
+            "name": "peak_rss_mb",
+            "ours_us": None,
+            "reference_us": None,
+            "ratio": None,
+            "reference": f"peak resident memory of the benchmark process: {peak_mb:.0f} MB",
+        }
+    )
     return rows

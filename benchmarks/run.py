@@ -34,12 +34,18 @@ def main() -> int:
     ap.add_argument("--json", type=Path, help="write the rows as a JSON list")
     args = ap.parse_args()
     require_bench_hooks()
-    rows = (bench_intent.run(args.quick) + bench_gesture.run(args.quick) + bench_system.run(args.quick)
-            + bench_onecore.run(args.quick))
+    rows = (
+        bench_intent.run(args.quick)
+        + bench_gesture.run(args.quick)
+        + bench_system.run(args.quick)
+        + bench_onecore.run(args.quick)
+    )
     from hri_intent import _core
 
-    print(f"{datetime.date.today()}  {platform.machine()} {platform.processor() or ''}, {os.cpu_count()} cores, "
-          f"python {platform.python_version()}, core kernels {_core.vector_isa()}; medians")
+    print(
+        f"{datetime.date.today()}  {platform.machine()} {platform.processor() or ''}, {os.cpu_count()} cores, "
+        f"python {platform.python_version()}, core kernels {_core.vector_isa()}; medians"
+    )
     print(f"{'name':40s} {'ours_us':>10s} {'ref_us':>11s} {'ratio':>8s}  reference")
     for r in rows:
         o = f"{r['ours_us']:10.2f}" if r["ours_us"] is not None else f"{'-':>10s}"

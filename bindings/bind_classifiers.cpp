@@ -59,14 +59,18 @@ void bind_classifiers(py::module_& m) {
            py::arg("threshold"), py::arg("positive_below"))
       .def_readonly("threshold", &BayesThreshold::threshold)
       .def_readonly("positive_below", &BayesThreshold::positive_below)
-      .def("classify", [](const BayesThreshold& b, const DArray& v) {
-             py::array_t<bool> out(v.size());
-             for (py::ssize_t i = 0; i < v.size(); ++i) out.mutable_data()[i] = b.classify(v.data()[i]);
-             return out;
-           }, py::arg("values"));
+      .def(
+          "classify",
+          [](const BayesThreshold& b, const DArray& v) {
+            py::array_t<bool> out(v.size());
+            for (py::ssize_t i = 0; i < v.size(); ++i) out.mutable_data()[i] = b.classify(v.data()[i]);
+            return out;
+          },
+          py::arg("values"));
 
   py::class_<KnnClassifier>(m, "KnnClassifier", "k-NN, uniform votes, identical to sklearn's KNeighborsClassifier")
-      .def(py::init([](const DArray& X, const std::vector<int>& y, int k) { return KnnClassifier(matrix(X, "X"), y, k); }),
+      .def(py::init(
+               [](const DArray& X, const std::vector<int>& y, int k) { return KnnClassifier(matrix(X, "X"), y, k); }),
            py::arg("X"), py::arg("labels"), py::arg("k"))
       .def_property_readonly("n_features", &KnnClassifier::n_features)
       .def_property_readonly("k", &KnnClassifier::k)
@@ -74,8 +78,9 @@ void bind_classifiers(py::module_& m) {
       .def("predict_proba", &proba_batch<KnnClassifier>, py::arg("X"))
       .def("predict", &predict_batch<KnnClassifier>, py::arg("X"));
 
-  m.def("vector_isa", [] { return std::string(isa_name(best_isa())); },
-        "The vector instructions the SVM and HMM kernels use on this CPU: 'avx512f', 'avx2+fma', 'neon' or 'portable'.");
+  m.def(
+      "vector_isa", [] { return std::string(isa_name(best_isa())); },
+      "The vector instructions the SVM and HMM kernels use on this CPU: 'avx512f', 'avx2+fma', 'neon' or 'portable'.");
   py::class_<SvcClassifier>(m, "SvcClassifier", "RBF SVC (libsvm one-vs-one, Platt), identical to sklearn's SVC")
       .def(py::init([](const DArray& sv, const std::vector<int>& n_support, const DArray& dual_coef,
                        const std::vector<double>& intercept, const std::vector<double>& prob_a,
@@ -101,28 +106,29 @@ void bind_classifiers(py::module_& m) {
       .def_property_readonly("n_features", &SvcClassifier::n_features)
       .def_property_readonly("classes", &SvcClassifier::classes)
       .def_property_readonly("has_probability", &SvcClassifier::has_probability)
-      .def_property_readonly("decision_function_shape",
-                             [](const SvcClassifier& c) {
-                               return c.decision_function_shape() == DecisionShape::Ovr ? "ovr" : "ovo";
-                             })
+      .def_property_readonly(
+          "decision_function_shape",
+          [](const SvcClassifier& c) { return c.decision_function_shape() == DecisionShape::Ovr ? "ovr" : "ovo"; })
       .def_property_readonly("evaluation", &SvcClassifier::evaluation,
                              "How decision values are computed: 'series' (1-D models whose kernel is smooth "
                              "over the support vectors), else the vector kernels in use")
       .def("predict_proba", &proba_batch<SvcClassifier>, py::arg("X"))
       .def("predict", &predict_batch<SvcClassifier>, py::arg("X"))
-      .def("decision_function",
-           [](const SvcClassifier& c, const DArray& X) {
-             const py::ssize_t n = rows_of(X, c.n_features(), "X");
-             const int w = c.decision_function_width(), d = c.n_features();
-             // As sklearn: (n,) for two classes, else (n, n_classes) "ovr" or (n, n_pairs) "ovo".
-             py::array_t<double> out = c.n_classes() == 2 ? py::array_t<double>(n) : py::array_t<double>({n, py::ssize_t(w)});
-             double* o = out.mutable_data();
-             const double* x = X.data();
-             py::gil_scoped_release release;
-             for (py::ssize_t i = 0; i < n; ++i) c.decision_function(x + i * d, o + i * w);
-             return out;
-           },
-           py::arg("X"), "sklearn's SVC.decision_function in this model's decision_function_shape.");
+      .def(
+          "decision_function",
+          [](const SvcClassifier& c, const DArray& X) {
+            const py::ssize_t n = rows_of(X, c.n_features(), "X");
+            const int w = c.decision_function_width(), d = c.n_features();
+            // As sklearn: (n,) for two classes, else (n, n_classes) "ovr" or (n, n_pairs) "ovo".
+            py::array_t<double> out =
+                c.n_classes() == 2 ? py::array_t<double>(n) : py::array_t<double>({n, py::ssize_t(w)});
+            double* o = out.mutable_data();
+            const double* x = X.data();
+            py::gil_scoped_release release;
+            for (py::ssize_t i = 0; i < n; ++i) c.decision_function(x + i * d, o + i * w);
+            return out;
+          },
+          py::arg("X"), "sklearn's SVC.decision_function in this model's decision_function_shape.");
 }
 
 }  // namespace hri_intent::bind

@@ -1,7 +1,7 @@
 // The potential-intent model: feature extraction, scoring and fusion in batch.
 #include "common.hpp"
-#include "people_arrays.hpp"
 #include "hri_intent/intent.hpp"
+#include "people_arrays.hpp"
 
 namespace hri_intent::bind {
 
@@ -16,48 +16,52 @@ py::ssize_t check_len(const DArray& a, py::ssize_t n, const char* name) {
 
 void bind_intent(py::module_& m) {
 #ifdef HRI_INTENT_BENCH_HOOKS
-  m.def("_bench_intent_person",
-        [](const IntentModel& im, const DArray& head_position_m, const DArray& head_rotation, const DArray& joints,
-           int number, int repeat) {
-          FaceObservation fo;
-          fo.head_position_m = vec3(head_position_m, "head_position_m");
-          fo.head_rotation = mat3(head_rotation, "head_rotation");
-          fo.eyes_valid = false;
-          require(joints.ndim() == 2 && joints.shape(0) == 25 && joints.shape(1) == 3, "joints: expected shape (25, 3)");
-          const double* jp = joints.data();
-          py::gil_scoped_release release;
-          volatile double sink = 0;
-          return bench_median_us([&] { sink = sink + score_features(im, extract_features(im, &fo, jp)).fused; },
-                                 number, repeat);
-        },
-        py::arg("model"), py::arg("head_position_m"), py::arg("head_rotation"), py::arg("joints"),
-        py::arg("number") = 10000, py::arg("repeat") = 7,
-        "Benchmark: median microseconds of one person's potential intent (features + scores) timed in C++.");
+  m.def(
+      "_bench_intent_person",
+      [](const IntentModel& im, const DArray& head_position_m, const DArray& head_rotation, const DArray& joints,
+         int number, int repeat) {
+        FaceObservation fo;
+        fo.head_position_m = vec3(head_position_m, "head_position_m");
+        fo.head_rotation = mat3(head_rotation, "head_rotation");
+        fo.eyes_valid = false;
+        require(joints.ndim() == 2 && joints.shape(0) == 25 && joints.shape(1) == 3, "joints: expected shape (25, 3)");
+        const double* jp = joints.data();
+        py::gil_scoped_release release;
+        volatile double sink = 0;
+        return bench_median_us([&] { sink = sink + score_features(im, extract_features(im, &fo, jp)).fused; }, number,
+                               repeat);
+      },
+      py::arg("model"), py::arg("head_position_m"), py::arg("head_rotation"), py::arg("joints"),
+      py::arg("number") = 10000, py::arg("repeat") = 7,
+      "Benchmark: median microseconds of one person's potential intent (features + scores) timed in C++.");
 #endif
   m.attr("MEASURED_GAZE") = int(kGaze);
   m.attr("MEASURED_HEAD") = int(kHead);
   m.attr("MEASURED_POSTURE") = int(kPosture);
 
-  m.def("fuse_scores",
-        [](const DArray& gaze, const DArray& head, const DArray& posture, const FusionConfig& cfg) {
-          cfg.validate();
-          const py::ssize_t n = check_len(gaze, gaze.ndim() == 1 ? gaze.shape(0) : -1, "gaze");
-          check_len(head, n, "head");
-          check_len(posture, n, "posture");
-          ScoreArrays out(n);
-          for (py::ssize_t i = 0; i < n; ++i)
-            out.set(i, fuse_scores(cfg, gaze.data()[i], head.data()[i], posture.data()[i]));
-          return out.to_dict();
-        },
-        py::arg("gaze"), py::arg("head"), py::arg("posture"), py::arg("fusion") = FusionConfig{},
-        "Score-level fusion of (n,) arrays; NaN = modality not measured.");
+  m.def(
+      "fuse_scores",
+      [](const DArray& gaze, const DArray& head, const DArray& posture, const FusionConfig& cfg) {
+        cfg.validate();
+        const py::ssize_t n = check_len(gaze, gaze.ndim() == 1 ? gaze.shape(0) : -1, "gaze");
+        check_len(head, n, "head");
+        check_len(posture, n, "posture");
+        ScoreArrays out(n);
+        for (py::ssize_t i = 0; i < n; ++i)
+          out.set(i, fuse_scores(cfg, gaze.data()[i], head.data()[i], posture.data()[i]));
+        return out.to_dict();
+      },
+      py::arg("gaze"), py::arg("head"), py::arg("posture"), py::arg("fusion") = FusionConfig{},
+      "Score-level fusion of (n,) arrays; NaN = modality not measured.");
 
-  py::class_<PeopleBatch>(m, "PeopleBatch", "n people of one frame as arrays, checked once (absent values are "
-                                            "placeholders with their flag cleared)")
+  py::class_<PeopleBatch>(m, "PeopleBatch",
+                          "n people of one frame as arrays, checked once (absent values are "
+                          "placeholders with their flag cleared)")
       .def(py::init<BArray, DArray, DArray, DArray, DArray, BArray, DArray, BArray>(), py::kw_only(),
            py::arg("face_present"), py::arg("head_position_m"), py::arg("head_rotation"), py::arg("gaze_left"),
            py::arg("gaze_right"), py::arg("eyes_valid"), py::arg("joints"), py::arg("body_present"))
-      .def_property_readonly("n", [](const PeopleBatch& b) { return b.n; }, "number of people")
+      .def_property_readonly(
+          "n", [](const PeopleBatch& b) { return b.n; }, "number of people")
       .def("__len__", [](const PeopleBatch& b) { return b.n; });
 
   py::class_<IntentModel>(m, "IntentModel", "Everything the potential-intent detector needs at inference")
@@ -90,50 +94,52 @@ void bind_intent(py::module_& m) {
       .def_readonly("eye_gaze_max_distance_m", &IntentModel::eye_gaze_max_distance_m)
       .def_readonly("min_joint_confidence", &IntentModel::min_joint_confidence)
       .def_readonly("fusion", &IntentModel::fusion)
-      .def("score_features",
-           [](const IntentModel& im, const DArray& head, const DArray& gaze_d, const DArray& posture) {
-             constexpr int hf = kHeadFeatures;
-             const py::ssize_t n = rows_of(head, hf, "head_features");
-             require(head.ndim() == 2, "head_features: expected shape (n, 3)");
-             check_len(gaze_d, n, "gaze_distance_m");
-             check_len(posture, n, "posture_feature");
-             ScoreArrays out(n);
-             {
-               py::gil_scoped_release release;
-               for (py::ssize_t i = 0; i < n; ++i) {
-                 PersonFeatures f{{0, 0, 0}, gaze_d.data()[i], posture.data()[i]};
-                 for (int j = 0; j < hf; ++j) f.head[j] = head.data()[i * hf + j];
-                 out.set(i, score_features(im, f));
-               }
-             }
-             return out.to_dict();
-           },
-           py::arg("head_features"), py::arg("gaze_distance_m"), py::arg("posture_feature"),
-           "Scores from features (n people); NaN rows/values = modality not measured.")
-      .def("score_people",
-           [](const IntentModel& im, const PeopleBatch& people) {
-             const py::ssize_t n = people.n;
-             ScoreArrays out(n);
-             py::array_t<double> head_feat({n, py::ssize_t(kHeadFeatures)}), gaze_d(n), posture(n);
-             {
-               py::gil_scoped_release release;
-               for (py::ssize_t i = 0; i < n; ++i) {
-                 const FaceObservation fo = people.face(i);
-                 const PersonFeatures f = extract_features(im, people.has_face(i) ? &fo : nullptr,
-                                                           people.has_body(i) ? people.joints_of(i) : nullptr);
-                 for (int j = 0; j < kHeadFeatures; ++j) head_feat.mutable_data()[kHeadFeatures * i + j] = f.head[j];
-                 gaze_d.mutable_data()[i] = f.gaze_distance_m;
-                 posture.mutable_data()[i] = f.posture;
-                 out.set(i, score_features(im, f));
-               }
-             }
-             py::dict d = out.to_dict();
-             d["head_features"] = head_feat;
-             d["gaze_distance_m"] = gaze_d;
-             d["posture_feature"] = posture;
-             return d;
-           },
-           py::arg("people"), "One frame, n people: features, three scores, fused score and decision per person.");
+      .def(
+          "score_features",
+          [](const IntentModel& im, const DArray& head, const DArray& gaze_d, const DArray& posture) {
+            constexpr int hf = kHeadFeatures;
+            const py::ssize_t n = rows_of(head, hf, "head_features");
+            require(head.ndim() == 2, "head_features: expected shape (n, 3)");
+            check_len(gaze_d, n, "gaze_distance_m");
+            check_len(posture, n, "posture_feature");
+            ScoreArrays out(n);
+            {
+              py::gil_scoped_release release;
+              for (py::ssize_t i = 0; i < n; ++i) {
+                PersonFeatures f{{0, 0, 0}, gaze_d.data()[i], posture.data()[i]};
+                for (int j = 0; j < hf; ++j) f.head[j] = head.data()[i * hf + j];
+                out.set(i, score_features(im, f));
+              }
+            }
+            return out.to_dict();
+          },
+          py::arg("head_features"), py::arg("gaze_distance_m"), py::arg("posture_feature"),
+          "Scores from features (n people); NaN rows/values = modality not measured.")
+      .def(
+          "score_people",
+          [](const IntentModel& im, const PeopleBatch& people) {
+            const py::ssize_t n = people.n;
+            ScoreArrays out(n);
+            py::array_t<double> head_feat({n, py::ssize_t(kHeadFeatures)}), gaze_d(n), posture(n);
+            {
+              py::gil_scoped_release release;
+              for (py::ssize_t i = 0; i < n; ++i) {
+                const FaceObservation fo = people.face(i);
+                const PersonFeatures f = extract_features(im, people.has_face(i) ? &fo : nullptr,
+                                                          people.has_body(i) ? people.joints_of(i) : nullptr);
+                for (int j = 0; j < kHeadFeatures; ++j) head_feat.mutable_data()[kHeadFeatures * i + j] = f.head[j];
+                gaze_d.mutable_data()[i] = f.gaze_distance_m;
+                posture.mutable_data()[i] = f.posture;
+                out.set(i, score_features(im, f));
+              }
+            }
+            py::dict d = out.to_dict();
+            d["head_features"] = head_feat;
+            d["gaze_distance_m"] = gaze_d;
+            d["posture_feature"] = posture;
+            return d;
+          },
+          py::arg("people"), "One frame, n people: features, three scores, fused score and decision per person.");
 }
 
 }  // namespace hri_intent::bind

@@ -13,8 +13,8 @@
 #include <string>
 
 #include "hri_intent/classifiers.hpp"
-#include "hri_intent/gesture.hpp"
 #include "hri_intent/common.hpp"
+#include "hri_intent/gesture.hpp"
 
 namespace py = pybind11;
 
@@ -31,8 +31,9 @@ inline void require(bool ok, const std::string& msg) {
 inline py::ssize_t rows_of(const DArray& a, py::ssize_t d, const char* name) {
   if (a.ndim() == 1 && a.shape(0) == d) return 1;
   require(a.ndim() == 2 && a.shape(1) == d,
-          std::string(name) + ": expected shape (" + std::to_string(d) + ",) or (n, " + std::to_string(d) + "), got ndim=" +
-              std::to_string(a.ndim()) + (a.ndim() >= 1 ? " shape[-1]=" + std::to_string(a.shape(a.ndim() - 1)) : ""));
+          std::string(name) + ": expected shape (" + std::to_string(d) + ",) or (n, " + std::to_string(d) +
+              "), got ndim=" + std::to_string(a.ndim()) +
+              (a.ndim() >= 1 ? " shape[-1]=" + std::to_string(a.shape(a.ndim() - 1)) : ""));
   return a.shape(0);
 }
 

@@ -55,7 +55,7 @@ def close_up(image_bgr: np.ndarray, face_frac: float) -> np.ndarray:
     x0, y0 = int(round(fx + fw / 2 - cw / 2)), int(round(fy + fh / 2 + 0.1 * ch - ch / 2))
     pad = int(max(cw, ch))
     padded = cv2.copyMakeBorder(image_bgr, pad, pad, pad, pad, cv2.BORDER_REPLICATE)
-    crop = padded[y0 + pad:y0 + pad + int(ch), x0 + pad:x0 + pad + int(cw)]
+    crop = padded[y0 + pad : y0 + pad + int(ch), x0 + pad : x0 + pad + int(cw)]
     return cv2.resize(crop, (FRAME_W, FRAME_H), interpolation=cv2.INTER_CUBIC)
 
 
@@ -64,7 +64,7 @@ def group(image_bgr: np.ndarray, n: int) -> np.ndarray:
     row = cv2.hconcat([image_bgr] * n)
     h = int(round(GROUP_W * row.shape[0] / row.shape[1]))
     canvas = np.full((GROUP_H, GROUP_W, 3), 90, np.uint8)
-    canvas[GROUP_H - min(h, GROUP_H):] = cv2.resize(row, (GROUP_W, h), interpolation=cv2.INTER_AREA)[-GROUP_H:]
+    canvas[GROUP_H - min(h, GROUP_H) :] = cv2.resize(row, (GROUP_W, h), interpolation=cv2.INTER_AREA)[-GROUP_H:]
     return canvas
 
 

@@ -40,9 +40,10 @@ def _angles_deg(direction: np.ndarray, head_m: np.ndarray) -> tuple[float, float
 
 def measure(scale: float, roll_deg: float = 0.0, placements: int = 6) -> dict:
     import cv2
+    from skimage import data
+
     from hri_intent.config import VisionConfig
     from hri_intent.vision.front_end import MediaPipeFrontEnd
-    from skimage import data
 
     photo = cv2.cvtColor(data.astronaut(), cv2.COLOR_RGB2BGR)
     small = cv2.resize(photo, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA)
@@ -54,7 +55,9 @@ def measure(scale: float, roll_deg: float = 0.0, placements: int = 6) -> dict:
         M = cv2.getRotationMatrix2D((fx, fy), roll_deg, 1.0)
         M[:, 2] += (320 - fx + 0.37 * k, 200 - fy + 0.23 * k)
         cv2.warpAffine(small, M, (640, 480), dst=canvas, borderMode=cv2.BORDER_TRANSPARENT)
-        with MediaPipeFrontEnd(VisionConfig(max_faces=1, workers=1, eye_min_width_px=0.0)) as fe:  # every eye, to see the gate's reason
+        with MediaPipeFrontEnd(
+            VisionConfig(max_faces=1, workers=1, eye_min_width_px=0.0)
+        ) as fe:  # every eye, to see the gate's reason
             frame = fe.process(canvas, 0.0, 0)
         face = frame.people[0].face if frame.people else None
         if face is None:
@@ -73,13 +76,23 @@ def measure(scale: float, roll_deg: float = 0.0, placements: int = 6) -> dict:
         v = a[np.isfinite(a[:, col]), col] if len(a) else np.array([])
         return (float(v.mean()), float(v.std())) if len(v) else (np.nan, np.nan)
 
-    return {"scale": scale, "roll_deg": roll_deg, "faces": len(a), "eyes": eyes,
-            "eye_width_px": eye_width_px, "gated": eye_width_px < VisionConfig().eye_min_width_px,
-            "head_h": stat(0), "head_v": stat(1), "gaze_h": stat(2), "gaze_v": stat(3)}
+    return {
+        "scale": scale,
+        "roll_deg": roll_deg,
+        "faces": len(a),
+        "eyes": eyes,
+        "eye_width_px": eye_width_px,
+        "gated": eye_width_px < VisionConfig().eye_min_width_px,
+        "head_h": stat(0),
+        "head_v": stat(1),
+        "gaze_h": stat(2),
+        "gaze_v": stat(3),
+    }
 
 
-def noise_study(widths_px=(19.0, 12.0, 8.0, 6.0, 5.0), noise_px: float = 0.3, trials: int = 2000,
-                seed: int = 0) -> list[tuple[float, float, float]]:
+def noise_study(
+    widths_px=(19.0, 12.0, 8.0, 6.0, 5.0), noise_px: float = 0.3, trials: int = 2000, seed: int = 0
+) -> list[tuple[float, float, float]]:
     """(eye width px, median, 90th percentile of the error in degrees): eyes of the
     model itself (``eye_gaze``'s figures), frontal, 2 m from a 640x480 60-degree
     camera scaled so the eye has the given width, looking at random within 20
@@ -117,13 +130,16 @@ def main(argv: list[str]) -> int:
     print("scale  roll  eye px  faces  eyes  gaze h (deg)   gaze v (deg)   head h (deg)   head v (deg)   gated")
     for r in results:
         cells = "  ".join(f"{r[k][0]:+6.1f} ±{r[k][1]:4.1f}" for k in ("gaze_h", "gaze_v", "head_h", "head_v"))
-        print(f"{r['scale']:5.2f}  {r['roll_deg']:+4.0f}  {r['eye_width_px']:6.1f}  {r['faces']:5d}  {r['eyes']:4d}  {cells}"
-              f"   {'yes' if r['gated'] else 'no'}")
+        print(
+            f"{r['scale']:5.2f}  {r['roll_deg']:+4.0f}  {r['eye_width_px']:6.1f}  {r['faces']:5d}  {r['eyes']:4d}  {cells}"
+            f"   {'yes' if r['gated'] else 'no'}"
+        )
     if len(argv) > 0:
         import matplotlib
 
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
+
         from hri_intent.config import VisionConfig
 
         by_scale = [r for r in results if r["roll_deg"] == 0.0]

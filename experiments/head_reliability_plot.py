@@ -22,6 +22,7 @@ def main(out: str) -> int:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     from hri_intent import _core
     from hri_intent.detector import PotentialIntentDetector
     from hri_intent.observations import FaceObservation, PersonObservation
@@ -31,20 +32,36 @@ def main(out: str) -> int:
     rel = rep["reliability"]
     fig, ax = plt.subplots(1, 2, figsize=(10, 4.2))
     ax[0].plot([0, 1], [0, 1], "k--", lw=1, label="perfect calibration")
-    ax[0].plot([b["mean_predicted"] for b in rel], [b["observed"] for b in rel], "o-", label=f"out of fold ({rep['folds']})")
+    ax[0].plot(
+        [b["mean_predicted"] for b in rel], [b["observed"] for b in rel], "o-", label=f"out of fold ({rep['folds']})"
+    )
     for b in rel:
-        ax[0].annotate(str(b["n"]), (b["mean_predicted"], b["observed"]), fontsize=7, xytext=(3, -8), textcoords="offset points")
+        ax[0].annotate(
+            str(b["n"]), (b["mean_predicted"], b["observed"]), fontsize=7, xytext=(3, -8), textcoords="offset points"
+        )
     ax[0].set_xlabel("predicted head score")
     ax[0].set_ylabel("observed frequency of 'facing'")
     ax[0].legend(fontsize=8)
-    ax[0].set_title(f"{rep['chosen']}: log loss {rep['log_loss']:.2f}, Brier {rep['brier']:.2f}, "
-                    f"accuracy {rep['cv_accuracy']:.2f}", fontsize=8)
+    ax[0].set_title(
+        f"{rep['chosen']}: log loss {rep['log_loss']:.2f}, Brier {rep['brier']:.2f}, accuracy {rep['cv_accuracy']:.2f}",
+        fontsize=8,
+    )
     det = PotentialIntentDetector()
     p = np.array([0.05, -0.02, 1.2])  # m, camera frame
     angles = np.linspace(-90, 90, 181)
     for name, axis in (("yaw", _core.rot_y), ("pitch", _core.rot_x)):
-        scores = [det.score([PersonObservation(face=FaceObservation(
-            p, np.asarray(_core.look_at_alignment(p)) @ np.asarray(axis(np.radians(a)))))])[0].head for a in angles]
+        scores = [
+            det.score(
+                [
+                    PersonObservation(
+                        face=FaceObservation(
+                            p, np.asarray(_core.look_at_alignment(p)) @ np.asarray(axis(np.radians(a)))
+                        )
+                    )
+                ]
+            )[0].head
+            for a in angles
+        ]
         ax[1].plot(angles, scores, label=name)
     ax[1].axhline(0.8, color="gray", lw=0.5)
     for x in (-15, 15):

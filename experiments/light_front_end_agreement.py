@@ -72,7 +72,9 @@ def measure(frames: list[np.ndarray], light: dict) -> dict:
             for p, r in zip(f.people, det.score(f.people)):
                 yaw = pitch = np.nan
                 if p.face is not None:
-                    yaw, pitch, _ = np.degrees(_core.face_direction_angles(p.face.head_position_m, p.face.head_rotation))
+                    yaw, pitch, _ = np.degrees(
+                        _core.face_direction_angles(p.face.head_position_m, p.face.head_rotation)
+                    )
                 rows.append((p.face is not None, yaw, pitch, r.fused, r.potential_intent))
             per_frame.append(rows)
             events += sys_.step(f)
@@ -107,8 +109,9 @@ def compare(ref: dict, other: dict) -> str:
     def stat(x):
         return f"{np.median(x):5.2f} {np.max(x):5.2f}" if x else "    -     -"
 
-    return (f"{own(other)}  {stat(dyaw)}  {stat(dpitch)}  {stat(dfused)}  {agree / max(total, 1):6.1%}  "
-            f"{other['engaged']}")
+    return (
+        f"{own(other)}  {stat(dyaw)}  {stat(dpitch)}  {stat(dfused)}  {agree / max(total, 1):6.1%}  {other['engaged']}"
+    )
 
 
 def main() -> int:
@@ -116,8 +119,10 @@ def main() -> int:
     ap.add_argument("--frames", type=int, default=90, help="frames per video (30 FPS)")
     ap.add_argument("--settings", nargs="+", default=[s for s in SETTINGS if s != "default"], choices=tuple(SETTINGS))
     args = ap.parse_args()
-    print("faces/frame, std yaw pitch (deg); against the default: |d yaw| deg (median max), |d pitch| deg, "
-          "|d fused|, per-frame decision agreement; engaged at (s)")
+    print(
+        "faces/frame, std yaw pitch (deg); against the default: |d yaw| deg (median max), |d pitch| deg, "
+        "|d fused|, per-frame decision agreement; engaged at (s)"
+    )
     for name, frames in videos(args.frames).items():
         ref = measure(frames, SETTINGS["default"])
         print(f"{name}:\n  {'default':20s} {own(ref)}  {'':38s}  {ref['engaged']}")

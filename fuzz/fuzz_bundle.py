@@ -15,7 +15,15 @@ def mutate(fdp: atheris.FuzzedDataProvider, node, depth=0):
     """Replace one value somewhere in the shipped bundle by a fuzzed one."""
     if depth > 12 or not isinstance(node, (dict, list)) or not node:
         choice = fdp.ConsumeIntInRange(0, 6)
-        return [None, fdp.ConsumeInt(4), fdp.ConsumeFloat(), fdp.ConsumeUnicode(8), [], {}, [fdp.ConsumeFloat()] * fdp.ConsumeIntInRange(0, 40)][choice]
+        return [
+            None,
+            fdp.ConsumeInt(4),
+            fdp.ConsumeFloat(),
+            fdp.ConsumeUnicode(8),
+            [],
+            {},
+            [fdp.ConsumeFloat()] * fdp.ConsumeIntInRange(0, 40),
+        ][choice]
     keys = list(node.keys()) if isinstance(node, dict) else list(range(len(node)))
     k = keys[fdp.ConsumeIntInRange(0, len(keys) - 1)]
     copy = dict(node) if isinstance(node, dict) else list(node)

@@ -7,6 +7,7 @@ import atheris
 
 with atheris.instrument_imports():
     import numpy as np
+
     from hri_intent import _core
     from hri_intent.detector import PotentialIntentDetector
     from hri_intent.gestures import GestureDetector
@@ -18,9 +19,16 @@ SPECIAL = [0.0, -0.0, 1.0, -1.0, np.nan, np.inf, -np.inf, 1e308, -1e308, 5e-324,
 
 def batch(fdp, n, rot):
     bools = lambda: np.array([fdp.ConsumeBool() for _ in range(n)], bool)  # noqa: E731
-    return _core.PeopleBatch(face_present=bools(), head_position_m=floats(fdp, n * 3).reshape(n, 3), head_rotation=rot,
-                             gaze_left=floats(fdp, n * 3).reshape(n, 3), gaze_right=floats(fdp, n * 3).reshape(n, 3),
-                             eyes_valid=bools(), joints=floats(fdp, n * 75).reshape(n, 25, 3), body_present=bools())
+    return _core.PeopleBatch(
+        face_present=bools(),
+        head_position_m=floats(fdp, n * 3).reshape(n, 3),
+        head_rotation=rot,
+        gaze_left=floats(fdp, n * 3).reshape(n, 3),
+        gaze_right=floats(fdp, n * 3).reshape(n, 3),
+        eyes_valid=bools(),
+        joints=floats(fdp, n * 75).reshape(n, 25, 3),
+        body_present=bools(),
+    )
 
 
 def floats(fdp, n):
@@ -35,12 +43,19 @@ def one_input(data: bytes) -> None:
     which = fdp.ConsumeIntInRange(0, 9)
     try:
         if which == 0:
-            _core.segment_angles(floats(fdp, 75).reshape(25, 3), floats(fdp, 75).reshape(25, 3), fdp.ConsumeIntInRange(0, 8),
-                                 ["published", "geometric"][fdp.ConsumeIntInRange(0, 1)])
+            _core.segment_angles(
+                floats(fdp, 75).reshape(25, 3),
+                floats(fdp, 75).reshape(25, 3),
+                fdp.ConsumeIntInRange(0, 8),
+                ["published", "geometric"][fdp.ConsumeIntInRange(0, 1)],
+            )
         elif which == 1:
             n = fdp.ConsumeIntInRange(0, 300)
-            _core.smooth_centered(floats(fdp, n), fdp.ConsumeIntInRange(-3, 400),
-                                  ["flat", "hanning", "hamming", "bartlett", "blackman", "x"][fdp.ConsumeIntInRange(0, 5)])
+            _core.smooth_centered(
+                floats(fdp, n),
+                fdp.ConsumeIntInRange(-3, 400),
+                ["flat", "hanning", "hamming", "bartlett", "blackman", "x"][fdp.ConsumeIntInRange(0, 5)],
+            )
         elif which == 2:
             x = floats(fdp, fdp.ConsumeIntInRange(0, 200))
             _core.segments_from_extrema(x, fdp.ConsumeBool())
@@ -65,7 +80,9 @@ def one_input(data: bytes) -> None:
         elif which == 7:
             DET.score_features(floats(fdp, 3).reshape(1, 3), floats(fdp, 1), floats(fdp, 1))
         elif which == 8:
-            p = _core.Pipeline(DET.model, GEST.classifier, _core.PipelineConfig(gate_open=fdp.ConsumeBool(), max_people=4))
+            p = _core.Pipeline(
+                DET.model, GEST.classifier, _core.PipelineConfig(gate_open=fdp.ConsumeBool(), max_people=4)
+            )
             for _ in range(fdp.ConsumeIntInRange(0, 40)):
                 n = fdp.ConsumeIntInRange(0, 6)
                 ids = np.array([fdp.ConsumeIntInRange(-1, 8) for _ in range(n)], np.int32)

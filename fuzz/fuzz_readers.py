@@ -8,6 +8,7 @@ import atheris
 
 with atheris.instrument_imports():
     import numpy as np
+
     from hri_intent.io.openface import read_openface_csv
     from hri_intent.io.openpose import read_openpose_folder
     from hri_intent.io.recordings import read_thesis_recording

@@ -102,8 +102,13 @@ class _Echo:
         self.K_file = None
 
     def process(self, img, t, i):
-        return {"t": t, "i": i, "bgr": img[0, 0].tolist(), "shape": list(img.shape),
-                "K": None if self.K_file is None else self.K_file.tolist()}
+        return {
+            "t": t,
+            "i": i,
+            "bgr": img[0, 0].tolist(),
+            "shape": list(img.shape),
+            "K": None if self.K_file is None else self.K_file.tolist(),
+        }
 
 
 def consume_images(topic: str) -> None:

@@ -45,7 +45,12 @@ def _envelope(s, up_s, hold_s, down_s, lower=True):
     return 1.0 - _smooth((s - up_s - hold_s) / down_s)
 
 
-HANG = {"r_elbow": RS + (-5, 0.7 * W), "r_wrist": RS + (-8, 1.35 * W), "l_elbow": LS + (5, 0.7 * W), "l_wrist": LS + (8, 1.35 * W)}
+HANG = {
+    "r_elbow": RS + (-5, 0.7 * W),
+    "r_wrist": RS + (-8, 1.35 * W),
+    "l_elbow": LS + (5, 0.7 * W),
+    "l_wrist": LS + (8, 1.35 * W),
+}
 
 
 def pose(r_elbow=None, r_wrist=None, l_elbow=None, l_wrist=None, head_drop=0.0, shoulder_drop=0.0, hips=True):
@@ -53,13 +58,28 @@ def pose(r_elbow=None, r_wrist=None, l_elbow=None, l_wrist=None, head_drop=0.0, 
     j = np.zeros((25, 3))
     d = np.array([0.0, shoulder_drop * W])
     head = np.array([320.0, SY - 0.62 * W + head_drop * W]) + d
-    pts = {0: head, 1: np.array([320.0, SY]) + d, 2: RS + d, 5: LS + d,
-           3: (HANG["r_elbow"] if r_elbow is None else r_elbow) + d, 4: (HANG["r_wrist"] if r_wrist is None else r_wrist) + d,
-           6: (HANG["l_elbow"] if l_elbow is None else l_elbow) + d, 7: (HANG["l_wrist"] if l_wrist is None else l_wrist) + d,
-           15: head + (-15, -0.08 * W), 16: head + (15, -0.08 * W), 17: head + (-35, -0.02 * W), 18: head + (35, -0.02 * W)}
+    pts = {
+        0: head,
+        1: np.array([320.0, SY]) + d,
+        2: RS + d,
+        5: LS + d,
+        3: (HANG["r_elbow"] if r_elbow is None else r_elbow) + d,
+        4: (HANG["r_wrist"] if r_wrist is None else r_wrist) + d,
+        6: (HANG["l_elbow"] if l_elbow is None else l_elbow) + d,
+        7: (HANG["l_wrist"] if l_wrist is None else l_wrist) + d,
+        15: head + (-15, -0.08 * W),
+        16: head + (15, -0.08 * W),
+        17: head + (-35, -0.02 * W),
+        18: head + (35, -0.02 * W),
+    }
     if hips:
-        pts.update({8: np.array([320.0, SY + 1.42 * W]), 9: np.array([320 - 0.3 * W, SY + 1.42 * W]),
-                    12: np.array([320 + 0.3 * W, SY + 1.42 * W])})
+        pts.update(
+            {
+                8: np.array([320.0, SY + 1.42 * W]),
+                9: np.array([320 - 0.3 * W, SY + 1.42 * W]),
+                12: np.array([320 + 0.3 * W, SY + 1.42 * W]),
+            }
+        )
     for k, p in pts.items():
         j[k] = (*p, 0.8)
     return j
@@ -117,8 +137,12 @@ def pray(start=1.0, hold_s=1.5, lower=True):
 
     def f(t):
         w = _envelope(t - start, 0.8, hold_s, 0.8, lower)
-        return pose(r_elbow=_lerp(HANG["r_elbow"], el_r, w), r_wrist=_lerp(HANG["r_wrist"], chest_r, w),
-                    l_elbow=_lerp(HANG["l_elbow"], el_l, w), l_wrist=_lerp(HANG["l_wrist"], chest_l, w))
+        return pose(
+            r_elbow=_lerp(HANG["r_elbow"], el_r, w),
+            r_wrist=_lerp(HANG["r_wrist"], chest_r, w),
+            l_elbow=_lerp(HANG["l_elbow"], el_l, w),
+            l_wrist=_lerp(HANG["l_wrist"], chest_l, w),
+        )
 
     f.end_s = start + 0.8 + hold_s + 0.8
     return f
@@ -150,7 +174,10 @@ def walking(speed_bw_per_s=1.0, swing_deg=20.0, freq_hz=1.0, turn_every_s=0.0):
         else:
             dx = speed_bw_per_s * W * t
         a = np.radians(swing_deg) * np.sin(2 * np.pi * freq_hz * t)
-        arm = lambda s, ang: (s + 0.7 * W * np.array([np.sin(ang), np.cos(ang)]), s + 1.35 * W * np.array([np.sin(ang), np.cos(ang)]))
+        arm = lambda s, ang: (
+            s + 0.7 * W * np.array([np.sin(ang), np.cos(ang)]),
+            s + 1.35 * W * np.array([np.sin(ang), np.cos(ang)]),
+        )
         re, rw = arm(RS, a)
         le, lw = arm(LS, -a)
         j = pose(r_elbow=re, r_wrist=rw, l_elbow=le, l_wrist=lw)

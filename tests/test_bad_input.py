@@ -9,6 +9,7 @@ import math
 
 import numpy as np
 import pytest
+
 from hri_intent.cli import main
 from hri_intent.config import SystemConfig, VisionConfig
 from hri_intent.io.openface import read_openface_csv
@@ -27,7 +28,13 @@ from hri_intent.observations import (
 
 def body(cx=320.0, cy=200.0):
     j = np.zeros((25, 3))
-    j[[0, 1, 2, 5, 8], :] = [[cx, cy - 60, 0.9], [cx, cy, 0.9], [cx - 50, cy, 0.9], [cx + 50, cy, 0.9], [cx, cy + 150, 0.9]]
+    j[[0, 1, 2, 5, 8], :] = [
+        [cx, cy - 60, 0.9],
+        [cx, cy, 0.9],
+        [cx - 50, cy, 0.9],
+        [cx + 50, cy, 0.9],
+        [cx, cy + 150, 0.9],
+    ]
     return j
 
 
@@ -105,13 +112,16 @@ def test_wrong_joint_shapes_are_an_error():
         s.step(Frame(0.0, (640, 480), (PersonObservation(joints=np.zeros((18, 3))),)))
 
 
-@pytest.mark.parametrize("text,match", [
-    ('{"people": [{"pose_keypoints_2d": [1, 2, 3', "not valid JSON"),  # truncated
-    ("\x00\xff garbage", "not valid JSON"),
-    ('{"people": [{"pose_keypoints_2d": [1, 2, 3]}]}', "75 numbers"),  # wrong count
-    ('{"people": [{"pose_keypoints_2d": ' + json.dumps(["a"] * 75) + "}]}", "non-numbers"),
-    ('{"version": 1.3}', "no 'people' list"),
-])
+@pytest.mark.parametrize(
+    "text,match",
+    [
+        ('{"people": [{"pose_keypoints_2d": [1, 2, 3', "not valid JSON"),  # truncated
+        ("\x00\xff garbage", "not valid JSON"),
+        ('{"people": [{"pose_keypoints_2d": [1, 2, 3]}]}', "75 numbers"),  # wrong count
+        ('{"people": [{"pose_keypoints_2d": ' + json.dumps(["a"] * 75) + "}]}", "non-numbers"),
+        ('{"version": 1.3}', "no 'people' list"),
+    ],
+)
 def test_bad_openpose_files_are_skipped_and_counted(tmp_path, text, match):
     d = tmp_path / "op"
     d.mkdir()
@@ -125,13 +135,19 @@ def test_bad_openpose_files_are_skipped_and_counted(tmp_path, text, match):
     assert "a_001.json" in stats.skipped[0] and match in stats.skipped[0]
 
 
-@pytest.mark.parametrize("text,match", [
-    ("", "empty file"),
-    ("time,x\n1,2\n", "missing column"),
-    (",".join(f"pose_keypoints_2d/{i}" for i in range(75)) + "\n" + ",".join(["1"] * 40) + "\n", r":2: 40 columns"),
-    (",".join(f"pose_keypoints_2d/{i}" for i in range(75)) + "\n" + ",".join(["x"] * 75) + "\n", r":2: not a number"),
-    (",".join(f"pose_keypoints_2d/{i}" for i in range(75)) + "\n", "no frames"),
-])
+@pytest.mark.parametrize(
+    "text,match",
+    [
+        ("", "empty file"),
+        ("time,x\n1,2\n", "missing column"),
+        (",".join(f"pose_keypoints_2d/{i}" for i in range(75)) + "\n" + ",".join(["1"] * 40) + "\n", r":2: 40 columns"),
+        (
+            ",".join(f"pose_keypoints_2d/{i}" for i in range(75)) + "\n" + ",".join(["x"] * 75) + "\n",
+            r":2: not a number",
+        ),
+        (",".join(f"pose_keypoints_2d/{i}" for i in range(75)) + "\n", "no frames"),
+    ],
+)
 def test_bad_thesis_csv_is_an_error_naming_file_and_line(tmp_path, text, match):
     p = tmp_path / "rec.csv"
     p.write_text(text)
@@ -143,10 +159,12 @@ def test_bad_thesis_csv_is_an_error_naming_file_and_line(tmp_path, text, match):
 
 
 def test_openface_failed_frames_are_counted(tmp_path):
-    header = ("frame, face_id, timestamp, confidence, success, pose_Tx, pose_Ty, pose_Tz, pose_Rx, pose_Ry, pose_Rz")
+    header = "frame, face_id, timestamp, confidence, success, pose_Tx, pose_Ty, pose_Tz, pose_Rx, pose_Ry, pose_Rz"
     p = tmp_path / "of.csv"
-    p.write_text(header + "\n1, 0, 0.0, 0.9, 1, 0, 0, 800, 0, 0, 0\n2, 0, 0.1, 0.0, 0, 0, 0, 0, 0, 0, 0\n"
-                 "3, 0, 0.2, 0.9, 1, 0, 0, -5, 0, 0, 0\n")
+    p.write_text(
+        header + "\n1, 0, 0.0, 0.9, 1, 0, 0, 800, 0, 0, 0\n2, 0, 0.1, 0.0, 0, 0, 0, 0, 0, 0, 0\n"
+        "3, 0, 0.2, 0.9, 1, 0, 0, -5, 0, 0, 0\n"
+    )
     rows = read_openface_csv(p)
     assert rows[1].face is not None and rows[2].face is None and rows[3].face is None  # z <= 0: no face
 

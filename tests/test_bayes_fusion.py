@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 from hri_intent import _core
 from hri_intent.training.model_selection import bayes_threshold
 
@@ -100,6 +101,8 @@ def test_fusion_bad_config():
 def test_core_threshold_classifies_both_sides():
     v = np.array([0.1, 0.37, 0.370001, 0.9])
     np.testing.assert_array_equal(_core.BayesThreshold(0.37, True).classify(v), [True, True, False, False])
-    np.testing.assert_array_equal(_core.BayesThreshold(0.45, False).classify(np.array([0.44, 0.45, 0.8])), [False, True, True])
+    np.testing.assert_array_equal(
+        _core.BayesThreshold(0.45, False).classify(np.array([0.44, 0.45, 0.8])), [False, True, True]
+    )
     with pytest.raises(ValueError):
         _core.BayesThreshold(float("nan"), True)

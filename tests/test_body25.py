@@ -18,9 +18,33 @@ PACKAGE = Path(hri_intent.__file__).resolve().parent
 CORE_HEADER = Path(__file__).resolve().parents[1] / "cpp" / "include" / "hri_intent" / "common.hpp"
 
 # OpenPose's BODY_25 output order, as its documentation (doc/02_output.md, "Pose Output Format (BODY_25)") lists it
-OPENPOSE_BODY_25 = ["Nose", "Neck", "RShoulder", "RElbow", "RWrist", "LShoulder", "LElbow", "LWrist", "MidHip", "RHip",
-                    "RKnee", "RAnkle", "LHip", "LKnee", "LAnkle", "REye", "LEye", "REar", "LEar", "LBigToe",
-                    "LSmallToe", "LHeel", "RBigToe", "RSmallToe", "RHeel"]
+OPENPOSE_BODY_25 = [
+    "Nose",
+    "Neck",
+    "RShoulder",
+    "RElbow",
+    "RWrist",
+    "LShoulder",
+    "LElbow",
+    "LWrist",
+    "MidHip",
+    "RHip",
+    "RKnee",
+    "RAnkle",
+    "LHip",
+    "LKnee",
+    "LAnkle",
+    "REye",
+    "LEye",
+    "REar",
+    "LEar",
+    "LBigToe",
+    "LSmallToe",
+    "LHeel",
+    "RBigToe",
+    "RSmallToe",
+    "RHeel",
+]
 
 
 def _upper(name: str) -> str:
@@ -113,10 +137,14 @@ def test_shoulder_width_is_numpys_hypot_of_the_difference():
 
 # ---------------------------------------------------------------- no joint numbers outside body25.py
 
+
 def _ints(node: ast.AST) -> list[int] | None:
     """The values of a tuple or list literal of two or more int constants, else None."""
-    if isinstance(node, (ast.Tuple, ast.List)) and len(node.elts) >= 2 and all(
-            isinstance(e, ast.Constant) and type(e.value) is int for e in node.elts):
+    if (
+        isinstance(node, (ast.Tuple, ast.List))
+        and len(node.elts) >= 2
+        and all(isinstance(e, ast.Constant) and type(e.value) is int for e in node.elts)
+    ):
         return [e.value for e in node.elts]
     return None
 
@@ -141,8 +169,13 @@ def _int_index(node: ast.AST) -> int | None:
 def bare_joint_numbers(source: str) -> list[str]:
     """The places in ``source`` that number BODY_25 joints (see test_no_bare_joint_numbers)."""
     tree = ast.parse(source)
-    bound = {t.id for n in ast.walk(tree) if isinstance(n, ast.Assign) and _joint_numbers(_ints(n.value))
-             for t in n.targets if isinstance(t, ast.Name)}
+    bound = {
+        t.id
+        for n in ast.walk(tree)
+        if isinstance(n, ast.Assign) and _joint_numbers(_ints(n.value))
+        for t in n.targets
+        if isinstance(t, ast.Name)
+    }
 
     def numbers(it: ast.AST) -> bool:
         return _joint_numbers(_ints(it)) or (isinstance(it, ast.Name) and it.id in bound)
@@ -153,13 +186,16 @@ def bare_joint_numbers(source: str) -> list[str]:
             found.append(node.iter)
         elif isinstance(node, (ast.ListComp, ast.SetComp, ast.GeneratorExp, ast.DictComp)):
             body = [node.key, node.value] if isinstance(node, ast.DictComp) else [node.elt]
-            found += [g.iter for g in node.generators if numbers(g.iter) and _indexes_with(_names(g.target), body + g.ifs)]
+            found += [
+                g.iter for g in node.generators if numbers(g.iter) and _indexes_with(_names(g.target), body + g.ifs)
+            ]
         elif isinstance(node, ast.Subscript):
             index = node.slice.elts if isinstance(node.slice, ast.Tuple) else [node.slice]
             joint = _int_index(index[-2]) if len(index) >= 2 else None
             coordinate = isinstance(index[-1], ast.Slice) or _int_index(index[-1]) in (0, 1, 2)
             if (joint is not None and 3 <= joint <= 24 and coordinate) or any(
-                    isinstance(e, ast.List) and _joint_numbers(_ints(e)) for e in index):
+                isinstance(e, ast.List) and _joint_numbers(_ints(e)) for e in index
+            ):
                 found.append(node)
         elif isinstance(node, ast.Dict) and len(node.keys) >= 2 and None not in node.keys:
             keys = [_int_index(k) for k in node.keys]
@@ -176,16 +212,28 @@ def bare_joint_numbers(source: str) -> list[str]:
 
 
 def test_the_check_finds_joint_numbers():
-    for code in ["for i in (0, 1, 2, 5, 8):\n    x = j[i, 0]",
-                 "head = [b[i, :2] for i in (0, 15, 16, 17, 18) if b[i, 0] != 0]",
-                 "HEAD = (0, 15, 16, 17, 18)\nc = [j[i] for i in HEAD]",
-                 "w = joints[both, 5, :2]", "ok = j[4, 2] > 0", "seen[:, [0, 15, 16]] = False",
-                 "LEFT_RIGHT = {2: 5, 3: 6, 15: 16}", "SEGMENTS = {(0, 1): 2.5, (2, 5): 4.0}",
-                 "BONES = [(0, 1), (1, 2), (2, 3)]"]:
+    for code in [
+        "for i in (0, 1, 2, 5, 8):\n    x = j[i, 0]",
+        "head = [b[i, :2] for i in (0, 15, 16, 17, 18) if b[i, 0] != 0]",
+        "HEAD = (0, 15, 16, 17, 18)\nc = [j[i] for i in HEAD]",
+        "w = joints[both, 5, :2]",
+        "ok = j[4, 2] > 0",
+        "seen[:, [0, 15, 16]] = False",
+        "LEFT_RIGHT = {2: 5, 3: 6, 15: 16}",
+        "SEGMENTS = {(0, 1): 2.5, (2, 5): 4.0}",
+        "BONES = [(0, 1), (1, 2), (2, 3)]",
+    ]:
         assert bare_joint_numbers(code), code
-    for code in ["for c in (0, 1):\n    x = xy[:, c]", "m = R[0, 2] * K[1, 1]", "LABELS = {0: 'other', 1: 'raise', 9: 'down'}",
-                 "hist = calcHist([hsv], [0, 1], None, [12, 4], [0, 180, 0, 256])", "MESH = (1, 152, 33, 263)",
-                 "x = j[Joint.R_WRIST, 0]", "for i in HEAD_JOINTS:\n    p = j[i]", "col = seg[:, 5]"]:
+    for code in [
+        "for c in (0, 1):\n    x = xy[:, c]",
+        "m = R[0, 2] * K[1, 1]",
+        "LABELS = {0: 'other', 1: 'raise', 9: 'down'}",
+        "hist = calcHist([hsv], [0, 1], None, [12, 4], [0, 180, 0, 256])",
+        "MESH = (1, 152, 33, 263)",
+        "x = j[Joint.R_WRIST, 0]",
+        "for i in HEAD_JOINTS:\n    p = j[i]",
+        "col = seg[:, 5]",
+    ]:
         assert not bare_joint_numbers(code), code
 
 
@@ -207,6 +255,10 @@ def test_no_bare_joint_numbers():
     Joint 0, 1 or 2 alone in ``j[2, 2]`` passes (it cannot be told from a
     matrix entry); tests may number joints.
     """
-    found = {str(p.relative_to(PACKAGE)): hits for p in sorted(PACKAGE.rglob("*.py")) if p.name != "body25.py"
-             if (hits := bare_joint_numbers(p.read_text(encoding="utf-8")))}
+    found = {
+        str(p.relative_to(PACKAGE)): hits
+        for p in sorted(PACKAGE.rglob("*.py"))
+        if p.name != "body25.py"
+        if (hits := bare_joint_numbers(p.read_text(encoding="utf-8")))
+    }
     assert not found, found

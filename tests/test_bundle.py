@@ -7,6 +7,7 @@ import json
 
 import numpy as np
 import pytest
+
 from hri_intent import BundleError, PotentialIntentDetector, load_bundle, save_bundle
 from hri_intent.bundle import default_bundle_path, validate_bundle
 

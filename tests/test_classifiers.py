@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from sklearn.neighbors import KNeighborsClassifier
+from sklearn.svm import SVC
+
 from hri_intent import _core
 from hri_intent.bundle import classifier_from_json
 from hri_intent.training.export import classifier_to_json
@@ -12,8 +15,6 @@ from hri_intent.training.platt import (
     platt_probabilities,
     platt_sigmoids,
 )
-from sklearn.neighbors import KNeighborsClassifier
-from sklearn.svm import SVC
 
 
 def fit_svc(X, y, **kw):
@@ -55,7 +56,9 @@ def test_svc_binary_identical_to_sklearn_on_head_pose(tables, C, gamma):
     np.testing.assert_array_equal(core.predict(Q), ref.predict(Q))
 
 
-@pytest.mark.parametrize(("C", "gamma", "path"), [(0.1, 10.0, "series"), (1.0, 1.0, "series"), (0.1, 1000.0, "kernels")])
+@pytest.mark.parametrize(
+    ("C", "gamma", "path"), [(0.1, 10.0, "series"), (1.0, 1.0, "series"), (0.1, 1000.0, "kernels")]
+)
 def test_svc_one_feature_identical_to_sklearn_on_posture(tables, C, gamma, path):
     """The posture model's 1-D series (and the kernel path where the kernel is too narrow for it)."""
     sel = (tables["posture_session"] == tables["posture_session"][0]) & np.isfinite(tables["posture_ratio"])

@@ -4,6 +4,7 @@ import subprocess
 import sys
 
 import pytest
+
 from hri_intent.cli import main
 
 
@@ -51,11 +52,20 @@ def test_info_lists_every_model_rounded(capsys):
 
     assert main(["info"]) == 0
     out = capsys.readouterr().out
-    for name in ("head_pose.thesis_euler", "head_pose.face_direction", "posture.shoulder_width_px",
-                 "posture.shoulder_width_ratio", "gaze.threshold_m=0.370", "intent.threshold=0.450",
-                 "gestures.segment_classifier (published", "gestures.segment_classifier_geometric (geometric",
-                 *(f"gestures.hmm.{g}: discrete HMM, 11 states" for g in
-                   ("handshake_right", "handshake_left", "wave_right", "wave_left", "bow", "pray", "none"))):
+    for name in (
+        "head_pose.thesis_euler",
+        "head_pose.face_direction",
+        "posture.shoulder_width_px",
+        "posture.shoulder_width_ratio",
+        "gaze.threshold_m=0.370",
+        "intent.threshold=0.450",
+        "gestures.segment_classifier (published",
+        "gestures.segment_classifier_geometric (geometric",
+        *(
+            f"gestures.hmm.{g}: discrete HMM, 11 states"
+            for g in ("handshake_right", "handshake_left", "wave_right", "wave_left", "bow", "pray", "none")
+        ),
+    ):
         assert name in out, name
     assert "head_pose.thesis_euler: SVC (RBF) C=1 gamma=10" in out and "accuracy 0.876" in out
     assert not re.search(r"\d\.\d{4,}", out)  # 3 decimals at most

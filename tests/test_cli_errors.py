@@ -11,6 +11,7 @@ import sys
 from pathlib import Path
 
 import pytest
+
 from hri_intent.cli import main
 
 DEMO_CSV = str(Path(__file__).resolve().parents[1] / "python" / "hri_intent" / "data" / "demo_recording.csv")
@@ -39,6 +40,7 @@ def one_line_error(capsys, code, rc, *needles):
 
 # ------------------------------------------------------------------ missing extras
 
+
 def test_train_without_the_train_extra(monkeypatch, tmp_path, capsys):
     block(monkeypatch, "sklearn")
     code = main(["train", "--out", str(tmp_path / "b.json")])
@@ -48,14 +50,16 @@ def test_train_without_the_train_extra(monkeypatch, tmp_path, capsys):
 
 def test_train_without_the_train_extra_in_a_fresh_interpreter(tmp_path):
     # An import hook in a new process: nothing of sklearn / hmmlearn was ever loaded.
-    code = ("import sys, importlib.abc\n"
-            "class Block(importlib.abc.MetaPathFinder):\n"
-            "    def find_spec(self, name, path=None, target=None):\n"
-            "        if name.split('.')[0] in ('sklearn', 'hmmlearn'):\n"
-            "            raise ModuleNotFoundError(f'No module named {name!r}', name=name)\n"
-            "sys.meta_path.insert(0, Block())\n"
-            "from hri_intent.cli import main\n"
-            f"sys.exit(main(['train', '--out', {str(tmp_path / 'b.json')!r}]))\n")
+    code = (
+        "import sys, importlib.abc\n"
+        "class Block(importlib.abc.MetaPathFinder):\n"
+        "    def find_spec(self, name, path=None, target=None):\n"
+        "        if name.split('.')[0] in ('sklearn', 'hmmlearn'):\n"
+        "            raise ModuleNotFoundError(f'No module named {name!r}', name=name)\n"
+        "sys.meta_path.insert(0, Block())\n"
+        "from hri_intent.cli import main\n"
+        f"sys.exit(main(['train', '--out', {str(tmp_path / 'b.json')!r}]))\n"
+    )
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False)
     assert r.returncode == 2
     assert r.stderr.count("\n") == 1 and "Traceback" not in r.stderr
@@ -91,11 +95,22 @@ def test_save_video_without_opencv(monkeypatch, tmp_path, capsys):
 
 # ------------------------------------------------------------------ outputs checked at the start
 
+
 @pytest.mark.skipif(not HAS_CV2, reason="needs OpenCV to get past the extra check")
 def test_save_video_into_a_missing_folder_fails_at_the_start(tmp_path, capsys):
     events = tmp_path / "events.jsonl"
-    code = main(["run", "--source", DEMO_CSV, "--events", str(events), "--no-progress",
-                 "--save-video", str(tmp_path / "no" / "such" / "out.mp4")])
+    code = main(
+        [
+            "run",
+            "--source",
+            DEMO_CSV,
+            "--events",
+            str(events),
+            "--no-progress",
+            "--save-video",
+            str(tmp_path / "no" / "such" / "out.mp4"),
+        ]
+    )
     one_line_error(capsys, code, 2, "does not exist")
     assert not events.exists()  # no frame was processed
 
@@ -130,6 +145,7 @@ def test_train_outputs_in_a_missing_folder_fail_before_training(tmp_path, capsys
 
 # ------------------------------------------------------------------ bad files
 
+
 def test_a_bundle_of_deeply_nested_brackets(tmp_path, capsys):
     p = tmp_path / "deep.json"
     p.write_text("[" * 100_000 + "]" * 100_000)
@@ -154,18 +170,24 @@ def test_a_configuration_of_deeply_nested_arrays(tmp_path, capsys):
 def test_gestures_on_a_video_says_what_it_reads(tmp_path, capsys):
     p = tmp_path / "clip.mp4"
     p.write_bytes(bytes(range(256)) * 4)  # not UTF-8
-    one_line_error(capsys, main(["gestures", str(p)]), 2, "thesis CSV recording or an OpenPose", "hri-intent run --source")
+    one_line_error(
+        capsys, main(["gestures", str(p)]), 2, "thesis CSV recording or an OpenPose", "hri-intent run --source"
+    )
 
 
 # ------------------------------------------------------------------ bad flags
 
-@pytest.mark.parametrize(("argv", "command"), [
-    (["train", "--out", "b.json", "--bogus"], "train"),
-    (["run", "--source", "x.csv", "--frobnicate", "3"], "run"),
-    (["demo", "--mode", "nonsense"], "demo"),
-    (["info", "extra"], "info"),
-    (["gestures"], "gestures"),
-])
+
+@pytest.mark.parametrize(
+    ("argv", "command"),
+    [
+        (["train", "--out", "b.json", "--bogus"], "train"),
+        (["run", "--source", "x.csv", "--frobnicate", "3"], "run"),
+        (["demo", "--mode", "nonsense"], "demo"),
+        (["info", "extra"], "info"),
+        (["gestures"], "gestures"),
+    ],
+)
 def test_a_bad_flag_prints_the_subcommands_usage(capsys, argv, command):
     with pytest.raises(SystemExit) as e:
         main(argv)
@@ -176,6 +198,7 @@ def test_a_bad_flag_prints_the_subcommands_usage(capsys, argv, command):
 
 
 # ------------------------------------------------------------------ logging
+
 
 def test_quiet_and_verbose(capsys):
     assert main(["demo", "--no-progress", "--robot", "none"]) == 0
@@ -190,12 +213,14 @@ def test_quiet_and_verbose(capsys):
 def test_native_log_lines_silenced_unless_verbose(verbose):
     # MediaPipe / TensorFlow Lite read these when they load: set before the import
     # (here the import then fails, which does not matter for the order).
-    code = ("import logging, os, sys\n"
-            "sys.modules['mediapipe'] = None\n"
-            f"logging.getLogger('hri_intent').setLevel(logging.{'DEBUG' if verbose else 'INFO'})\n"
-            "from hri_intent.vision.front_end import VisionUnavailable, _mediapipe\n"
-            "try:\n    _mediapipe()\nexcept VisionUnavailable:\n    pass\n"
-            "print(os.environ.get('GLOG_minloglevel'), os.environ.get('TF_CPP_MIN_LOG_LEVEL'))\n")
+    code = (
+        "import logging, os, sys\n"
+        "sys.modules['mediapipe'] = None\n"
+        f"logging.getLogger('hri_intent').setLevel(logging.{'DEBUG' if verbose else 'INFO'})\n"
+        "from hri_intent.vision.front_end import VisionUnavailable, _mediapipe\n"
+        "try:\n    _mediapipe()\nexcept VisionUnavailable:\n    pass\n"
+        "print(os.environ.get('GLOG_minloglevel'), os.environ.get('TF_CPP_MIN_LOG_LEVEL'))\n"
+    )
     env = {k: v for k, v in os.environ.items() if k not in ("GLOG_minloglevel", "TF_CPP_MIN_LOG_LEVEL")}
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env)
     assert r.stdout.split() == (["None", "None"] if verbose else ["2", "3"])
@@ -214,8 +239,24 @@ def test_mediapipe_log_lines_only_with_verbose(tmp_path):
     env = {k: v for k, v in os.environ.items() if k not in ("GLOG_minloglevel", "TF_CPP_MIN_LOG_LEVEL")}
 
     def stderr(*flags):
-        r = subprocess.run([sys.executable, "-m", "hri_intent", *flags, "run", "--source", str(photo), "--no-progress",
-                            "--robot", "none"], capture_output=True, text=True, check=True, env=env)
+        r = subprocess.run(
+            [
+                sys.executable,
+                "-m",
+                "hri_intent",
+                *flags,
+                "run",
+                "--source",
+                str(photo),
+                "--no-progress",
+                "--robot",
+                "none",
+            ],
+            capture_output=True,
+            text=True,
+            check=True,
+            env=env,
+        )
         assert '"person_appeared"' in r.stdout
         return r.stderr.splitlines()
 

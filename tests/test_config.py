@@ -5,6 +5,7 @@ import re
 from pathlib import Path
 
 import pytest
+
 from hri_intent import (
     ConfigError,
     EngagementConfig,
@@ -16,9 +17,9 @@ from hri_intent import (
     load_system_config,
 )
 from hri_intent.cli import main
-from hri_intent.gestures import GestureConfig
 from hri_intent.cli.run import system_config_from_args
 from hri_intent.config_reference import reference_table
+from hri_intent.gestures import GestureConfig
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -34,8 +35,10 @@ def test_defaults_and_thesis_mode():
 
 def test_load_toml(tmp_path):
     f = tmp_path / "c.toml"
-    f.write_text('[intent]\nmode = "thesis"\n[intent.fusion]\nthreshold = 0.5\nmissing = "zero"\n'
-                 '[intent.gaze]\neye_max_distance_m = 0.8\n')
+    f.write_text(
+        '[intent]\nmode = "thesis"\n[intent.fusion]\nthreshold = 0.5\nmissing = "zero"\n'
+        "[intent.gaze]\neye_max_distance_m = 0.8\n"
+    )
     c = load_config(f)
     assert c.mode == "thesis" and c.head_pose.representation == "thesis_euler"
     assert c.fusion.threshold == 0.5 and c.fusion.missing == "zero" and c.gaze.eye_max_distance_m == 0.8
@@ -52,9 +55,11 @@ def test_old_intent_layout_still_reads_with_a_deprecation_warning(tmp_path):
 
 def test_every_section(tmp_path):
     f = tmp_path / "c.toml"
-    f.write_text('[intent]\nmode = "default"\n[engagement]\nengage_after_s = 0.8\n[gestures]\nstill_end_s = 1.5\n'
-                 '[behaviour]\ntouch_timeout_s = 4.0\ngreeting = "Hello"\n[system]\ngate = "open"\nmax_skeletons = 4\n'
-                 '[vision]\nmax_faces = 3\nfov_deg = 70.0\n')
+    f.write_text(
+        '[intent]\nmode = "default"\n[engagement]\nengage_after_s = 0.8\n[gestures]\nstill_end_s = 1.5\n'
+        '[behaviour]\ntouch_timeout_s = 4.0\ngreeting = "Hello"\n[system]\ngate = "open"\nmax_skeletons = 4\n'
+        "[vision]\nmax_faces = 3\nfov_deg = 70.0\n"
+    )
     c = load_system_config(f)
     assert c.engagement.engage_after_s == 0.8 and c.gestures.still_end_s == 1.5
     assert c.behaviour.touch_timeout_s == 4.0 and c.behaviour.greeting == "Hello"
@@ -62,8 +67,10 @@ def test_every_section(tmp_path):
     assert c.engagement.disengage_after_s == EngagementConfig().disengage_after_s  # missing keys keep the defaults
 
 
-@pytest.mark.parametrize(("section", "old", "new", "value"), [("system", "max_people", "max_skeletons", 5),
-                                                             ("vision", "max_people", "max_faces", 3)])
+@pytest.mark.parametrize(
+    ("section", "old", "new", "value"),
+    [("system", "max_people", "max_skeletons", 5), ("vision", "max_people", "max_faces", 3)],
+)
 def test_renamed_keys_keep_working_with_a_deprecation_warning(tmp_path, section, old, new, value):
     f = tmp_path / "c.toml"
     f.write_text(f"[{section}]\n{old} = {value}\n")
@@ -111,7 +118,9 @@ def test_the_lighter_front_end_from_the_file_and_the_flags(tmp_path):
     f.write_text("[vision]\nrefine_landmarks = false\npose_every = 2\n")
     light = VisionConfig(refine_landmarks=False, pose_every=2)
     assert load_system_config(f).vision == light
-    assert VisionConfig() == VisionConfig(refine_landmarks=True, pose_every=2)  # default: iris on, a body every 2nd frame
+    assert VisionConfig() == VisionConfig(
+        refine_landmarks=True, pose_every=2
+    )  # default: iris on, a body every 2nd frame
     p = argparse.ArgumentParser()
     run._add_run_arguments(p)
     assert system_config_from_args(p.parse_args(["--no-refine-landmarks", "--pose-every", "2"])).vision == light
@@ -150,8 +159,15 @@ def test_evaluate_footage_flags_default_to_the_sections():
 
     p = evaluate_footage.add_parser(argparse.ArgumentParser().add_subparsers())["evaluate-footage"]
     a, v, e = p.parse_args(["m.json"]), VisionConfig(), EngagementConfig()
-    assert (a.max_faces, a.workers, a.fov_deg, a.refine_landmarks, a.pose_every, a.body_every, a.face_tiles) == \
-        (v.max_faces, v.workers, v.fov_deg, v.refine_landmarks, v.pose_every, v.body_every, v.face_tiles)
+    assert (a.max_faces, a.workers, a.fov_deg, a.refine_landmarks, a.pose_every, a.body_every, a.face_tiles) == (
+        v.max_faces,
+        v.workers,
+        v.fov_deg,
+        v.refine_landmarks,
+        v.pose_every,
+        v.body_every,
+        v.face_tiles,
+    )
     assert (a.engage_after, a.disengage_after, a.mode) == (e.engage_after_s, e.disengage_after_s, IntentConfig().mode)
 
 
@@ -206,11 +222,20 @@ def test_run_reads_the_file(tmp_path, capsys):
         ("[intent]\nmode = 3\n", "intent.mode must be one of ('default', 'thesis'), got 3"),
         ("[intent.head_pose]\nalignment = 'sideways'\n", "intent.head_pose.alignment must be one of"),
         ("[intent.gaze]\nuse_eye_gaze = 'yes'\n", "intent.gaze.use_eye_gaze must be true or false, got 'yes'"),
-        ("[intent.gaze]\neye_max_distance_m = -1\n", "intent.gaze.eye_max_distance_m must be a number of metres >= 0 or inf"),
-        ("[intent.posture]\nmin_joint_confidence = 'high'\n", "intent.posture.min_joint_confidence must be a number in [0, 1]"),
+        (
+            "[intent.gaze]\neye_max_distance_m = -1\n",
+            "intent.gaze.eye_max_distance_m must be a number of metres >= 0 or inf",
+        ),
+        (
+            "[intent.posture]\nmin_joint_confidence = 'high'\n",
+            "intent.posture.min_joint_confidence must be a number in [0, 1]",
+        ),
         ("[intent.fusion]\nw_head = true\n", "intent.fusion.w_head must be a number >= 0, got True"),
         ("[intent.fusion]\nthreshold = '0.5'\n", "intent.fusion.threshold must be a number in [0, 1]"),
-        ("[engagement]\nmax_gap_s = 'half'\n", "engagement.max_gap_s must be a number of seconds in (0, 1000000), got 'half'"),
+        (
+            "[engagement]\nmax_gap_s = 'half'\n",
+            "engagement.max_gap_s must be a number of seconds in (0, 1000000), got 'half'",
+        ),
         ("[gestures]\nfilter_beta = -1\n", "gestures.filter_beta must be a number >= 0, got -1"),
         ("[gestures]\nfilter_min_cutoff_hz = inf\n", "gestures.filter_min_cutoff_hz must be a number > 0, got inf"),
         ("[gestures]\nspeed_span_s = 0\n", "gestures.speed_span_s must be a number > 0, got 0"),
@@ -222,14 +247,22 @@ def test_run_reads_the_file(tmp_path, capsys):
         ("[gestures]\nmax_frames = 4\n", "gestures.max_frames must be an integer in 8..2147483647, got 4"),
         ("[gestures]\nwindow_frames = true\n", "gestures.window_frames must be an integer in 1..2147483647, got True"),
         ("[gestures]\nmax_frames = 99999999999\n", "gestures.max_frames must be an integer in 8..2147483647"),
-        ("[gestures]\nwindow = 'gauss'\n", "gestures.window must be one of ('flat', 'hanning', 'hamming', 'bartlett', "
-                                           "'blackman'), got 'gauss'"),
+        (
+            "[gestures]\nwindow = 'gauss'\n",
+            "gestures.window must be one of ('flat', 'hanning', 'hamming', 'bartlett', 'blackman'), got 'gauss'",
+        ),
         ("[gestures]\nangles = 1\n", "gestures.angles must be one of ('geometric', 'published'), got 1"),
         ("[gestures]\nthesis_compatible = 1\n", "gestures.thesis_compatible must be true or false, got 1"),
         ("[gestures]\nignore_lowering = 'no'\n", "gestures.ignore_lowering must be true or false"),
-        ("[gestures]\nmin_loglik_per_symbol = nan\n", "gestures.min_loglik_per_symbol must be a finite number, got nan"),
+        (
+            "[gestures]\nmin_loglik_per_symbol = nan\n",
+            "gestures.min_loglik_per_symbol must be a finite number, got nan",
+        ),
         ("[gestures]\nsplit_penalty = -1\n", "gestures.split_penalty must be a number >= 0 or inf, got -1"),
-        ("[gestures]\nwave_hand_above_shoulder_bw = nan\n", "gestures.wave_hand_above_shoulder_bw must be a finite number or inf"),
+        (
+            "[gestures]\nwave_hand_above_shoulder_bw = nan\n",
+            "gestures.wave_hand_above_shoulder_bw must be a finite number or inf",
+        ),
         ("[gestures]\nhold_s = -0.5\n", "gestures.hold_s must be a number >= 0, got -0.5"),
         ("[behaviour]\nshake_s = -1\n", "behaviour.shake_s must be a number of seconds in [0, 1000000), got -1"),
         ("[behaviour]\ngreeting = 5\n", "behaviour.greeting must be a string, got 5"),
@@ -279,7 +312,9 @@ def test_readme_reference_table_is_generated_from_the_code():
     readme = (ROOT / "README.md").read_text(encoding="utf-8")
     m = re.search(r"<!-- config-reference:start -->\n(.*?)<!-- config-reference:end -->", readme, re.S)
     assert m is not None
-    assert m.group(1) == reference_table(), "README's configuration table is stale: python -m hri_intent.config_reference"
+    assert m.group(1) == reference_table(), (
+        "README's configuration table is stale: python -m hri_intent.config_reference"
+    )
 
 
 def test_the_gesture_section_has_the_core_fields():
@@ -316,7 +351,11 @@ def test_the_number_check_words_its_bounds():
     number("k", 3, 1, 4, integer=True)
     number("k", float("inf"), 0, inf=True)
     for value, kwargs, message in [
-        (0.5, {"lo": 0, "hi": 1, "lo_open": True, "hi_open": True, "integer": True}, "k must be an integer in 0..1, got 0.5"),
+        (
+            0.5,
+            {"lo": 0, "hi": 1, "lo_open": True, "hi_open": True, "integer": True},
+            "k must be an integer in 0..1, got 0.5",
+        ),
         (1, {"lo": 0, "hi": 1, "hi_open": True}, "k must be a number in [0, 1), got 1"),
         (-1, {"hi": -2, "unit": "px"}, "k must be a number of px <= -2, got -1"),
         (float("-inf"), {"inf": True}, "k must be a finite number or inf, got -inf"),

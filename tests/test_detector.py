@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 from hri_intent import (
     FaceObservation,
     IntentConfig,
@@ -29,10 +30,12 @@ def facing(p, yaw=0.0):
 def test_engaged_person_vs_turned_away(det):
     # 1 m away, facing the camera with square shoulders (ratio 100/150 px ~ the thesis's
     # interaction postures) vs head turned 70 deg and body sideways.
-    ok, away = det.score([
-        PersonObservation(facing([0.05, -0.1, 1.0]), skeleton()),
-        PersonObservation(facing([0.05, -0.1, 1.0], yaw=1.2), skeleton(turn=1.2)),
-    ])
+    ok, away = det.score(
+        [
+            PersonObservation(facing([0.05, -0.1, 1.0]), skeleton()),
+            PersonObservation(facing([0.05, -0.1, 1.0], yaw=1.2), skeleton(turn=1.2)),
+        ]
+    )
     assert ok.potential_intent and ok.fused > 0.6 and ok.measured == {"gaze", "head", "posture"}
     assert not away.potential_intent and away.fused < 0.3
     assert away.gaze == pytest.approx(0.0)
@@ -57,11 +60,13 @@ def test_missing_face_is_scored_from_the_body(det):
 
 
 def test_nothing_measured_and_broken_geometry(det):
-    r1, r2, r3 = det.score([
-        PersonObservation(None, None),
-        PersonObservation(FaceObservation(np.array([0, 0, -1.0]), np.eye(3)), np.zeros((25, 3))),
-        PersonObservation(FaceObservation(np.array([np.nan, 0, 1.0]), np.eye(3)), skeleton()),
-    ])
+    r1, r2, r3 = det.score(
+        [
+            PersonObservation(None, None),
+            PersonObservation(FaceObservation(np.array([0, 0, -1.0]), np.eye(3)), np.zeros((25, 3))),
+            PersonObservation(FaceObservation(np.array([np.nan, 0, 1.0]), np.eye(3)), skeleton()),
+        ]
+    )
     assert np.isnan(r1.fused) and not r1.potential_intent and r1.measured == frozenset()
     assert np.isnan(r2.fused) and not r2.potential_intent
     assert r3.measured == {"posture"}
@@ -90,9 +95,16 @@ def test_bad_arrays(det):
     with pytest.raises(ValueError, match="gaze_distance_m"):
         det.score_features(np.zeros((2, 3)), np.zeros(3), np.zeros(2))
     with pytest.raises(ValueError, match="head_rotation"):
-        _core.PeopleBatch(face_present=np.ones(1, bool), head_position_m=np.zeros((1, 3)), head_rotation=np.zeros((1, 3)),
-                          gaze_left=np.zeros((1, 3)), gaze_right=np.zeros((1, 3)), eyes_valid=np.zeros(1, bool),
-                          joints=np.zeros((1, 25, 3)), body_present=np.zeros(1, bool))
+        _core.PeopleBatch(
+            face_present=np.ones(1, bool),
+            head_position_m=np.zeros((1, 3)),
+            head_rotation=np.zeros((1, 3)),
+            gaze_left=np.zeros((1, 3)),
+            gaze_right=np.zeros((1, 3)),
+            eyes_valid=np.zeros(1, bool),
+            joints=np.zeros((1, 25, 3)),
+            body_present=np.zeros(1, bool),
+        )
 
 
 def test_empty_frame(det):

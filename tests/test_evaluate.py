@@ -17,7 +17,12 @@ from hri_intent.evaluation.gestures import evaluate_recordings
 from hri_intent.evaluation.labels import load_labelled
 from hri_intent.evaluation.matching import Event, match_events, score_matches
 from hri_intent.evaluation.repetitions import locate_repetitions
-from hri_intent.evaluation.synthetic_sets import synthetic_held_out, synthetic_long_waves, synthetic_negatives, synthetic_recordings
+from hri_intent.evaluation.synthetic_sets import (
+    synthetic_held_out,
+    synthetic_long_waves,
+    synthetic_negatives,
+    synthetic_recordings,
+)
 from hri_intent.evaluation.tables import summarise_gestures
 from hri_intent.training.segment_annotation import mirror_joints
 
@@ -32,8 +37,14 @@ def test_perturbation_specs():
     assert (p.fps, p.jitter_px, p.missing, p.mirror, p.crop_hips) == (30.0, 3.0, 0.1, True, True)
     assert p.name == "fps=30,jitter=3,missing=0.1,mirror,crop=hips"
     assert perturb.parse_perturbation("none").name == "none"
-    for bad, msg in (("jitter=-1", "bad perturbation"), ("missing=2", "bad perturbation"), ("fps=0", "bad perturbation"),
-                     ("blur=3", "unknown perturbation"), ("crop=knees", "unknown perturbation"), ("fps=x", "bad perturbation")):
+    for bad, msg in (
+        ("jitter=-1", "bad perturbation"),
+        ("missing=2", "bad perturbation"),
+        ("fps=0", "bad perturbation"),
+        ("blur=3", "unknown perturbation"),
+        ("crop=knees", "unknown perturbation"),
+        ("fps=x", "bad perturbation"),
+    ):
         with pytest.raises(ValueError, match=msg):
             perturb.parse_perturbation(bad)
 
@@ -83,7 +94,12 @@ def test_mirror_crop_drop_jitter(thesis_dir):
 
 
 def test_repetitions_located_on_the_thesis_recordings(thesis_dir):
-    for rel in ("hi_rigth_gesture/hi_r2.csv", "hi_rigth_gesture/hi_r4.csv", HANDSHAKE, "handshake_rigth_gesture/handshake_r3.csv"):
+    for rel in (
+        "hi_rigth_gesture/hi_r2.csv",
+        "hi_rigth_gesture/hi_r4.csv",
+        HANDSHAKE,
+        "handshake_rigth_gesture/handshake_r3.csv",
+    ):
         rec = read_thesis_recording(thesis_dir / rel)
         label = "wave_right" if "hi_r" in rel else "handshake_right"
         reps = locate_repetitions(rec.time_s, rec.joints, label)
@@ -112,9 +128,17 @@ def test_repetitions_located_on_synthetic_gestures_match_the_script(label):
 
 
 def test_matching_worked_example():
-    reps = [synth.Repetition("bow", 0.0, 2.0, 1.0), synth.Repetition("bow", 3.0, 5.0, 4.0), synth.Repetition("bow", 8.0, 9.0, 8.5)]
-    events = [Event("bow", 0.5, 1.5, 2.5, 1.0), Event("wave_right", 1.8, 3.5, 4.0, 1.0),
-              Event("bow", 3.6, 4.9, 5.5, 1.0), Event("bow", 6.0, 7.0, 7.5, 1.0)]
+    reps = [
+        synth.Repetition("bow", 0.0, 2.0, 1.0),
+        synth.Repetition("bow", 3.0, 5.0, 4.0),
+        synth.Repetition("bow", 8.0, 9.0, 8.5),
+    ]
+    events = [
+        Event("bow", 0.5, 1.5, 2.5, 1.0),
+        Event("wave_right", 1.8, 3.5, 4.0, 1.0),
+        Event("bow", 3.6, 4.9, 5.5, 1.0),
+        Event("bow", 6.0, 7.0, 7.5, 1.0),
+    ]
     pairs = match_events(reps, events)
     # event 1 overlaps rep 0 by 0.2 s and rep 1 by 0.5 s, but rep 1's best is event 2 (1.3 s): event 1 stays unmatched
     assert sorted(pairs, key=str) == sorted([(0, 0), (1, 2), (2, None), (None, 1), (None, 3)], key=str)
@@ -138,7 +162,9 @@ def trainer():
     from hri_intent.bundle import default_bundle_path
     from hri_intent.io.feature_tables import bundled_feature_tables_path, load_feature_tables
 
-    return FoldTrainer(json.loads(default_bundle_path().read_text()), load_feature_tables(bundled_feature_tables_path()))
+    return FoldTrainer(
+        json.loads(default_bundle_path().read_text()), load_feature_tables(bundled_feature_tables_path())
+    )
 
 
 def _rows(gestures):
@@ -179,8 +205,9 @@ def test_the_bow_recording_is_held_out_in_blocks(thesis_dir, trainer):
         assert np.all(d > 0)
         # each block starts and ends in a rest: no repetition is cut
         for r in rec.repetitions:
-            assert not (rec.time_s[a] < r.end_s and r.start_s < rec.time_s[b - 1]) or \
-                (rec.time_s[a] <= r.start_s and r.end_s <= rec.time_s[b - 1])
+            assert not (rec.time_s[a] < r.end_s and r.start_s < rec.time_s[b - 1]) or (
+                rec.time_s[a] <= r.start_s and r.end_s <= rec.time_s[b - 1]
+            )
 
 
 # ------------------------------------------------------------------ end to end
@@ -189,8 +216,24 @@ def test_the_bow_recording_is_held_out_in_blocks(thesis_dir, trainer):
 def test_evaluate_cli_on_two_recordings(thesis_dir, tmp_path, capsys):
     pytest.importorskip("matplotlib")
     report, plots = tmp_path / "r.json", tmp_path / "plots"
-    assert main(["evaluate", str(thesis_dir / WAVE), str(thesis_dir / HANDSHAKE), "--perturb", "none", "--perturb", "mirror",
-                 "--report", str(report), "--plots", str(plots)]) == 0
+    assert (
+        main(
+            [
+                "evaluate",
+                str(thesis_dir / WAVE),
+                str(thesis_dir / HANDSHAKE),
+                "--perturb",
+                "none",
+                "--perturb",
+                "mirror",
+                "--report",
+                str(report),
+                "--plots",
+                str(plots),
+            ]
+        )
+        == 0
+    )
     out = capsys.readouterr().out
     assert "| wave_right | 1 |" in out and "leave-one-recording-out" in out
     r = json.loads(report.read_text())
@@ -202,15 +245,25 @@ def test_evaluate_cli_on_two_recordings(thesis_dir, tmp_path, capsys):
     for g in ("wave_left", "handshake_left"):
         assert (mirrored[g]["recall"], mirrored[g]["precision"]) == (1.0, 1.0), g
     assert [f["tested"] for f in r["perturbations"]["none"]["folds"]] == [WAVE, HANDSHAKE]
-    assert [f["held_out"] for f in r["perturbations"]["none"]["folds"]] == [f"{WAVE} and its mirror image", f"{HANDSHAKE} and its mirror image"]
+    assert [f["held_out"] for f in r["perturbations"]["none"]["folds"]] == [
+        f"{WAVE} and its mirror image",
+        f"{HANDSHAKE} and its mirror image",
+    ]
     for name in ("repetitions.png", "confusion_none.png", "timeline_mirror.png"):
         assert (plots / name).read_bytes()[:4] == b"\x89PNG"
 
 
 def test_annotation_file(thesis_dir, tmp_path, capsys):
     ann = tmp_path / "ann.json"
-    ann.write_text(json.dumps({"recordings": [{"path": str(thesis_dir / HANDSHAKE), "label": "handshake_right",
-                                                "repetitions": [[3.0, 6.3, 3.5]]}]}))
+    ann.write_text(
+        json.dumps(
+            {
+                "recordings": [
+                    {"path": str(thesis_dir / HANDSHAKE), "label": "handshake_right", "repetitions": [[3.0, 6.3, 3.5]]}
+                ]
+            }
+        )
+    )
     report = tmp_path / "r.json"
     assert main(["evaluate", "--annotations", str(ann), "--report", str(report)]) == 0
     r = json.loads(report.read_text())
@@ -218,8 +271,15 @@ def test_annotation_file(thesis_dir, tmp_path, capsys):
     m = r["perturbations"]["none"]["per_gesture"]["handshake_right"]
     assert m["recall"] == 1.0
     assert m["latency_recognisable_s_median"] - m["latency_end_s_median"] == pytest.approx(6.3 - 3.5)
-    ann.write_text(json.dumps({"recordings": [{"path": str(thesis_dir / HANDSHAKE), "label": "handshake_right",
-                                                "repetitions": [[3.0, 6.3, 7.0]]}]}))
+    ann.write_text(
+        json.dumps(
+            {
+                "recordings": [
+                    {"path": str(thesis_dir / HANDSHAKE), "label": "handshake_right", "repetitions": [[3.0, 6.3, 7.0]]}
+                ]
+            }
+        )
+    )
     assert main(["evaluate", "--annotations", str(ann)]) == 2
     assert "recognisable_s between them" in capsys.readouterr().err
     ann.write_text(json.dumps({"recordings": [{"path": "x.csv", "label": "salute"}]}))
@@ -241,14 +301,21 @@ def test_detector_settings_from_a_configuration_file(thesis_dir, tmp_path, capsy
     assert "unknown keys in [gestures]" in err and len(err.strip().splitlines()) == 1
     assert main(["evaluate", str(thesis_dir / HANDSHAKE), "--thesis", "--report", str(report)]) == 0
     r = json.loads(report.read_text())
-    assert r["mode"] == "thesis" and not r["leave_one_recording_out"] and r["settings"]["wave_hand_above_shoulder_bw"] == "inf"
+    assert (
+        r["mode"] == "thesis"
+        and not r["leave_one_recording_out"]
+        and r["settings"]["wave_hand_above_shoulder_bw"] == "inf"
+    )
 
 
 def test_bad_input_is_one_line(thesis_dir, tmp_path, capsys, monkeypatch):
-    for argv, msg in ((["evaluate"], "give recordings"), (["evaluate", str(tmp_path / "nope")], "no such file"),
-                      (["evaluate", str(thesis_dir / WAVE), "--perturb", "blur=2"], "unknown perturbation"),
-                      (["evaluate", str(tmp_path)], "no labelled recordings"),
-                      (["evaluate", str(thesis_dir / WAVE), "--model", str(tmp_path / "none.json")], "model bundle not found")):
+    for argv, msg in (
+        (["evaluate"], "give recordings"),
+        (["evaluate", str(tmp_path / "nope")], "no such file"),
+        (["evaluate", str(thesis_dir / WAVE), "--perturb", "blur=2"], "unknown perturbation"),
+        (["evaluate", str(tmp_path)], "no labelled recordings"),
+        (["evaluate", str(thesis_dir / WAVE), "--model", str(tmp_path / "none.json")], "model bundle not found"),
+    ):
         assert main(argv) == 2
         err = capsys.readouterr().err
         assert msg in err and len(err.strip().splitlines()) == 1, err
@@ -272,4 +339,8 @@ def test_synthetic_scenes():
     r = evaluate_recordings(recs, [perturb.parse_perturbation("mirror")])
     assert [f["held_out"] for f in r["perturbations"]["mirror"]["folds"]] == ["nothing (not in the training set)"] * 2
     per = r["perturbations"]["mirror"]["per_gesture"]
-    assert per["wave_right"]["repetitions"] == 2 and per["bow"]["repetitions"] == 2 and per["wave_left"]["repetitions"] == 0
+    assert (
+        per["wave_right"]["repetitions"] == 2
+        and per["bow"]["repetitions"] == 2
+        and per["wave_left"]["repetitions"] == 0
+    )

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 from hri_intent import _core
 from hri_intent.config import FusionConfig, IntentConfig
 from hri_intent.detector import PotentialIntentDetector
@@ -53,8 +54,10 @@ def test_back_view_and_its_sign():
 
 def test_posture_scores_a_back_and_a_profile_as_not_facing():
     det = PotentialIntentDetector()
-    front, back, profile = (det.score([PersonObservation(joints=j)])[0].posture
-                            for j in (skeleton(), skeleton(back=True), skeleton(shoulder_px=15)))
+    front, back, profile = (
+        det.score([PersonObservation(joints=j)])[0].posture
+        for j in (skeleton(), skeleton(back=True), skeleton(shoulder_px=15))
+    )
     assert front > 0.8
     assert back < 0.2 and profile < 0.2
 
@@ -132,8 +135,10 @@ def _frontal_head_eyes_aside(at=(0.2, -0.1, 2.0), eyes_deg=35.0):
     return FaceObservation(p, R, g, g)
 
 
-@pytest.mark.parametrize("face, eyes_checked, engaged", [("bent", False, False), ("bent", True, True),
-                                                         ("aside", False, True), ("aside", True, False)])
+@pytest.mark.parametrize(
+    "face, eyes_checked, engaged",
+    [("bent", False, False), ("bent", True, True), ("aside", False, True), ("aside", True, False)],
+)
 def test_eyes_the_source_checked_count_at_any_distance(face, eyes_checked, engaged):
     # OpenFace's eye vectors count only nearer than gaze.eye_max_distance_m (1 m); the camera
     # front end's (eyes_checked) at any distance: a head bent down with the eyes on the robot
@@ -150,7 +155,9 @@ def test_eyes_the_source_checked_count_at_any_distance(face, eyes_checked, engag
 def test_a_distance_limit_the_user_set_stays_on_every_source():
     from hri_intent.config import GazeConfig
 
-    cfg = SystemConfig(intent=IntentConfig(gaze=GazeConfig(eye_max_distance_m=0.5), fusion=FusionConfig(missing="zero")))
+    cfg = SystemConfig(
+        intent=IntentConfig(gaze=GazeConfig(eye_max_distance_m=0.5), fusion=FusionConfig(missing="zero"))
+    )
     system = InteractionSystem(config=cfg)
     person = PersonObservation(face=_bent_head_eyes_on_camera(), joints=skeleton())
     system.step(Frame(0.0, (640, 480), (person,), 0, face_channel=True, eyes_checked=True))

@@ -29,12 +29,25 @@ def footage(tmp_path_factory):
     for i in range(45):
         w.write(astro if i < 30 else coffee)
     w.release()
-    manifest = {"items": [
-        {"source": "astronaut.png", "still_s": 2.0, "persons": [
-            {"name": "astronaut", "boxes": {"0": [60, 0, 500, 512]}, "facing": "all"}]},
-        {"source": "clip.mp4", "persons": [
-            {"name": "astronaut", "boxes": {"0": [60, 0, 500, 512], "29": [60, 0, 500, 512]}, "facing": [[0, 29]]}]},
-    ]}
+    manifest = {
+        "items": [
+            {
+                "source": "astronaut.png",
+                "still_s": 2.0,
+                "persons": [{"name": "astronaut", "boxes": {"0": [60, 0, 500, 512]}, "facing": "all"}],
+            },
+            {
+                "source": "clip.mp4",
+                "persons": [
+                    {
+                        "name": "astronaut",
+                        "boxes": {"0": [60, 0, 500, 512], "29": [60, 0, 500, 512]},
+                        "facing": [[0, 29]],
+                    }
+                ],
+            },
+        ]
+    }
     (d / "manifest.json").write_text(json.dumps(manifest))
     return d
 
@@ -58,8 +71,11 @@ def test_a_match_holds_while_its_track_stays_on_the_person():
 
 def test_bad_manifests_give_one_line_errors(tmp_path, capsys):
     bad = tmp_path / "m.json"
-    for text, msg in (("{", "not valid JSON"), ('{"items": [{"source": "x.txt"}]}', "neither an image nor a video"),
-                      ('{"items": [{"source": "a.png", "persons": [{"boxes": {"0": [5, 5, 1, 1]}}]}]}', "x1 > x0")):
+    for text, msg in (
+        ("{", "not valid JSON"),
+        ('{"items": [{"source": "x.txt"}]}', "neither an image nor a video"),
+        ('{"items": [{"source": "a.png", "persons": [{"boxes": {"0": [5, 5, 1, 1]}}]}]}', "x1 > x0"),
+    ):
         bad.write_text(text)
         with pytest.raises(RecordingError, match=msg):
             load_manifest(bad)

@@ -87,7 +87,9 @@ def test_bow_with_and_without_the_hips(det, hips):
     assert events[0][0] <= b.end_s + 1.5
 
 
-@pytest.mark.parametrize("fps, mirrored, hips", [(10, False, True), (30, False, True), (10, True, True), (10, False, False)])
+@pytest.mark.parametrize(
+    "fps, mirrored, hips", [(10, False, True), (30, False, True), (10, True, True), (10, False, False)]
+)
 def test_pray_is_one_event(det, fps, mirrored, hips):
     p = sb.pray(start=1.0, hold_s=1.5)
     t, j = sb.render(lambda x: sb.pose(hips=hips) if x < 1.0 else p(x), 7, fps, jitter_px=3.0)
@@ -147,6 +149,7 @@ def test_walking_and_turning_with_arm_swing_gives_at_most_one_false_gesture_in_t
 
 
 # ---------------------------------------------------------------- the lower body out of view
+
 
 @pytest.mark.parametrize("label", ["pray", "handshake_right", "handshake_left", "bow"])
 def test_gestures_of_a_close_person_whose_hands_hang_out_of_view(det, label):
@@ -251,6 +254,7 @@ def test_an_arm_carried_along_is_no_arm_segment(det):
             u = sb._smooth((t - 1.0) / 0.4) - sb._smooth((t - 2.0) / 0.4)
             a = np.radians(deg) * u
             return sb.pose(r_wrist=sb.RS + (1.35 - 0.4 * u) * sb.W * np.array([-np.sin(a), np.cos(a)]))
+
         return f
 
     for deg, unknown in ((3.0, True), (12.0, False)):

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 from hri_intent import read_thesis_recording
 from hri_intent.gestures import GestureConfig, GestureDetector
 

@@ -30,10 +30,14 @@ def unchecked(det):
 
     g = load_bundle(None)["gestures"]
     models = [g["hmm"][n] for n in det.names]
-    rules = [(det.names.index(f"handshake_{s}"), det.names.index(f"wave_{s}"), arm) for arm, s in enumerate(("right", "left"))]
+    rules = [
+        (det.names.index(f"handshake_{s}"), det.names.index(f"wave_{s}"), arm)
+        for arm, s in enumerate(("right", "left"))
+    ]
     d = GestureDetector()
-    d.classifier = _core.GestureClassifier(g["segment_classifier"]["geometric"], models, len(det.names) - 1, 11,
-                                           d.settings.core(), rules)
+    d.classifier = _core.GestureClassifier(
+        g["segment_classifier"]["geometric"], models, len(det.names) - 1, 11, d.settings.core(), rules
+    )
     return d
 
 
@@ -98,7 +102,9 @@ def test_hands_joined_at_the_chest_are_a_prayer_and_crossed_are_not(det, uncheck
 
 def test_standing_up_and_sitting_down_are_no_bow(det, unchecked):
     seq = scene("sit_down", 14, seconds=60.0)
-    assert labels(unchecked, seq, False).count("bow") >= 3  # leaning forward to stand up drops the head over the shoulders
+    assert (
+        labels(unchecked, seq, False).count("bow") >= 3
+    )  # leaning forward to stand up drops the head over the shoulders
     assert labels(det, seq, False) == []
 
 
@@ -114,7 +120,9 @@ def test_a_bow_passes_and_the_same_bow_while_the_body_rises_does_not(det, unchec
     t, j = sb.render(sb.bow(start=1.0), 5, 10)
     assert det.classifier.classify(t, j)["model"] == det.names.index("bow")
     rising = j.copy()
-    rising[..., 1] -= (np.clip(t - 1.0, 0, 2.0) * 0.6 * sb.W)[:, None] * (rising[..., 2] > 0)  # the body rises 1.2 widths
+    rising[..., 1] -= (np.clip(t - 1.0, 0, 2.0) * 0.6 * sb.W)[:, None] * (
+        rising[..., 2] > 0
+    )  # the body rises 1.2 widths
     assert unchecked.classifier.classify(t, rising)["model"] == det.names.index("bow")
     assert det.classifier.classify(t, rising)["model"] == -1
 
@@ -142,7 +150,9 @@ def test_never_resting_motion_makes_no_event_at_the_cap(det):
     # movement that never rests is cut at max_gesture_s without a decision.
     def bob(x):
         down = sb._smooth((x - 1.0) / 1.0)
-        return sb.pose(head_drop=0.45 * down + 0.15 * np.sin(2 * np.pi * 0.6 * max(x - 2.0, 0.0)), shoulder_drop=0.1 * down)
+        return sb.pose(
+            head_drop=0.45 * down + 0.15 * np.sin(2 * np.pi * 0.6 * max(x - 2.0, 0.0)), shoulder_drop=0.1 * down
+        )
 
     t, j = sb.render(bob, 40, 10, jitter_px=1.0)
     first = (t > 0.5) & (t < 15.5)
@@ -164,7 +174,9 @@ def raised_hand(start=1.0, hold_s=1.5):
     def f(x):
         s = x - start
         w = sb._smooth(s / 0.8) if s < 0.8 + hold_s else 1.0 - sb._smooth((s - 0.8 - hold_s) / 0.8)
-        return sb.pose(r_elbow=sb._lerp(sb.HANG["r_elbow"], up_elbow, w), r_wrist=sb._lerp(sb.HANG["r_wrist"], up_wrist, w))
+        return sb.pose(
+            r_elbow=sb._lerp(sb.HANG["r_elbow"], up_elbow, w), r_wrist=sb._lerp(sb.HANG["r_wrist"], up_wrist, w)
+        )
 
     f.down_s = start + 0.8 + hold_s + 0.8
     return f

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 from hri_intent import read_thesis_recording
 from hri_intent.gestures import GestureConfig, GestureDetector
 from hri_intent.training.segment_annotation import mirror_joints
@@ -28,7 +29,11 @@ def runs(thesis_dir):
     out = {}
     for rel in [*WAVES, *HANDSHAKES, BOW]:
         rec = read_thesis_recording(thesis_dir / rel)
-        out[rel] = {"rec": rec, "right": detect(rec.time_s, rec.joints), "mirror": detect(rec.time_s, mirror_joints(rec.joints))}
+        out[rel] = {
+            "rec": rec,
+            "right": detect(rec.time_s, rec.joints),
+            "mirror": detect(rec.time_s, mirror_joints(rec.joints)),
+        }
     return out
 
 
@@ -78,9 +83,10 @@ def test_held_out_recordings(thesis_dir, tables):
     import copy
     import json
 
+    from sklearn.neighbors import KNeighborsClassifier
+
     from hri_intent.bundle import default_bundle_path
     from hri_intent.training.export import classifier_to_json
-    from sklearn.neighbors import KNeighborsClassifier
 
     raw = json.loads(default_bundle_path().read_text())
     chosen = raw["models"]["gestures"]["segment_classifier_geometric"]["chosen"]
@@ -93,14 +99,17 @@ def test_held_out_recordings(thesis_dir, tables):
         assert (~keep).sum() >= 2
         b = copy.deepcopy(raw)
         b["models"]["gestures"]["segment_classifier_geometric"]["classifier"] = classifier_to_json(
-            KNeighborsClassifier(chosen["k"]).fit(X[keep], y[keep]))
+            KNeighborsClassifier(chosen["k"]).fit(X[keep], y[keep])
+        )
         from hri_intent.bundle import validate_bundle
 
         det = GestureDetector(validate_bundle(b))
         rec = read_thesis_recording(thesis_dir / rel)
         kind = "wave" if "hi_r" in rel else "handshake"
-        got = ([e.label for e in det.feed_recording(rec.time_s, rec.joints, person=0)],
-               [e.label for e in det.feed_recording(rec.time_s, mirror_joints(rec.joints), person=1)])
+        got = (
+            [e.label for e in det.feed_recording(rec.time_s, rec.joints, person=0)],
+            [e.label for e in det.feed_recording(rec.time_s, mirror_joints(rec.joints), person=1)],
+        )
         if got != ([f"{kind}_right"], [f"{kind}_left"]):
             wrong.append((rel, got))
     assert not wrong
@@ -114,8 +123,11 @@ def test_waves_never_the_other_arm(runs):
 
 
 def test_label_precision_over_all_recordings(runs):
-    expected = {**{rel: ("wave_right", "wave_left") for rel in WAVES}, **{rel: ("handshake_right", "handshake_left") for rel in HANDSHAKES},
-                BOW: ("bow", "bow")}
+    expected = {
+        **{rel: ("wave_right", "wave_left") for rel in WAVES},
+        **{rel: ("handshake_right", "handshake_left") for rel in HANDSHAKES},
+        BOW: ("bow", "bow"),
+    }
     right = total = 0
     for rel, (exp_r, exp_m) in expected.items():
         for side, exp in (("right", exp_r), ("mirror", exp_m)):
@@ -131,7 +143,9 @@ def test_twice_the_image_size_gives_the_same_gestures(runs, rel):
     j = rec.joints.copy()
     j[..., :2] *= 2
     scaled = detect(rec.time_s, j)
-    assert [(e.label, e.start_s, e.end_s) for e in scaled] == [(e.label, e.start_s, e.end_s) for e in runs[rel]["right"]]
+    assert [(e.label, e.start_s, e.end_s) for e in scaled] == [
+        (e.label, e.start_s, e.end_s) for e in runs[rel]["right"]
+    ]
 
 
 def resample(t, joints, fps):
@@ -161,7 +175,9 @@ def test_thirty_fps_gives_the_same_gestures(runs):
 def test_thesis_mode_runs_on_the_recordings(runs):
     rec = runs[BOW]["rec"]
     events = detect(rec.time_s, rec.joints, GestureConfig.thesis())
-    assert all(e.label in {"bow", "handshake_right", "handshake_left", "wave_right", "wave_left", "pray"} for e in events)
+    assert all(
+        e.label in {"bow", "handshake_right", "handshake_left", "wave_right", "wave_left", "pray"} for e in events
+    )
 
 
 def test_splitting_a_movement_recovers_bows_merged_by_a_long_stillness_rule(runs):

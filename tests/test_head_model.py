@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 from hri_intent import _core
 from hri_intent.detector import PotentialIntentDetector
 from hri_intent.observations import FaceObservation, PersonObservation
@@ -48,8 +49,11 @@ def test_selection_picks_the_lowest_out_of_fold_log_loss():
 
 def _face(yaw_deg: float, pitch_deg: float) -> FaceObservation:
     p = np.array([0.05, -0.02, 1.2])
-    R = np.asarray(_core.look_at_alignment(p)) @ np.asarray(_core.rot_y(np.radians(yaw_deg))) @ \
-        np.asarray(_core.rot_x(np.radians(pitch_deg)))
+    R = (
+        np.asarray(_core.look_at_alignment(p))
+        @ np.asarray(_core.rot_y(np.radians(yaw_deg)))
+        @ np.asarray(_core.rot_x(np.radians(pitch_deg)))
+    )
     return FaceObservation(p, R)
 
 

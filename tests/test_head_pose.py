@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 from hri_intent import _core
 
 
@@ -31,7 +32,9 @@ def test_frontal_on_axis_both_alignments():
 def test_facing_the_camera_from_anywhere_is_frontal(p):
     p = np.array(p, float)
     R = facing_camera(p)
-    np.testing.assert_allclose(wrap(_core.thesis_head_angles(p, R, _core.Alignment.look_at) - FRONTAL_THESIS), 0, atol=1e-9)
+    np.testing.assert_allclose(
+        wrap(_core.thesis_head_angles(p, R, _core.Alignment.look_at) - FRONTAL_THESIS), 0, atol=1e-9
+    )
     np.testing.assert_allclose(_core.face_direction_angles(p, R), 0, atol=1e-9)
 
 
@@ -86,7 +89,9 @@ def test_published_chain_on_an_openface_row_by_hand():
     Rh = Rotation.from_euler("y", np.pi).as_matrix() @ Rotation.from_euler("ZYX", [-Rr[2], Rr[1], -Rr[0]]).as_matrix()
     M = Rotation.from_euler("y", pan).as_matrix() @ Rotation.from_euler("x", tilt).as_matrix() @ Rh
     z, y, x = Rotation.from_matrix(M).as_euler("ZYX")
-    np.testing.assert_allclose(wrap(_core.thesis_head_angles_openface(T, Rr, _core.Alignment.published) - [x, y, z]), 0, atol=1e-12)
+    np.testing.assert_allclose(
+        wrap(_core.thesis_head_angles_openface(T, Rr, _core.Alignment.published) - [x, y, z]), 0, atol=1e-12
+    )
 
 
 def test_face_direction_from_thesis_features_inverts_the_wrapper():

@@ -57,7 +57,7 @@ def test_no_import_circles():
         state[m] = 1
         for n in sorted(graph[m]):
             if state.get(n) == 1:
-                circles.append(stack[stack.index(n):] + [n])
+                circles.append(stack[stack.index(n) :] + [n])
             elif n not in state:
                 visit(n, stack + [n])
         state[m] = 2
@@ -95,7 +95,9 @@ def test_the_runtime_never_imports_the_evaluation():
     """hri_intent.evaluation may import the runtime (it runs the detectors); the runtime never imports it."""
     graph = _import_graph()
     evaluation = {m for m in graph if _within(m, "hri_intent.evaluation")}
-    assert any(not _within(d, *OFFLINE) for m in evaluation for d in graph[m])  # the package is seen, importing the runtime
+    assert any(
+        not _within(d, *OFFLINE) for m in evaluation for d in graph[m]
+    )  # the package is seen, importing the runtime
     for mod, deps in graph.items():
         if not _within(mod, *OFFLINE):
             for d in deps & evaluation:

@@ -7,6 +7,7 @@ import json
 
 import numpy as np
 import pytest
+
 from hri_intent.cli import main
 from hri_intent.config import BehaviourConfig, EngagementConfig, SystemConfig
 from hri_intent.io.openface import read_openface_csv
@@ -17,6 +18,7 @@ from hri_intent.live.system import InteractionSystem
 from hri_intent.observations import Frame, PersonObservation, RecordingError
 
 # ------------------------------------------------------------ engagement
+
 
 @pytest.mark.parametrize("fps", [10, 30])
 def test_engaged_only_after_the_evidence_held(fps):
@@ -104,6 +106,7 @@ def test_callback_robot_calls_the_users_functions():
 
 # ------------------------------------------------------------ tracking, OpenFace
 
+
 def _skeleton(cx, cy, bw=100.0):
     j = np.zeros((25, 3))
     j[0] = (cx, cy - 60, 0.9)
@@ -117,7 +120,10 @@ def _skeleton(cx, cy, bw=100.0):
 def _write_openpose(folder, frames):
     folder.mkdir()
     for i, people in enumerate(frames):
-        data = {"version": 1.3, "people": [{"person_id": [-1], "pose_keypoints_2d": p.ravel().tolist()} for p in people]}
+        data = {
+            "version": 1.3,
+            "people": [{"person_id": [-1], "pose_keypoints_2d": p.ravel().tolist()} for p in people],
+        }
         (folder / f"clip_{i:012d}_keypoints.json").write_text(json.dumps(data))
 
 
@@ -139,15 +145,19 @@ def test_two_people_who_cross_keep_their_ids(tmp_path):
     assert {pid: bool(np.all(m > 0)) or bool(np.all(m < 0)) for pid, m in moves.items()} == {0: True, 1: True}
 
 
-OPENFACE_HEADER = ("frame, face_id, timestamp, confidence, success, gaze_0_x, gaze_0_y, gaze_0_z, gaze_1_x, gaze_1_y, "
-                   "gaze_1_z, pose_Tx, pose_Ty, pose_Tz, pose_Rx, pose_Ry, pose_Rz, x_30, y_30")
+OPENFACE_HEADER = (
+    "frame, face_id, timestamp, confidence, success, gaze_0_x, gaze_0_y, gaze_0_z, gaze_1_x, gaze_1_y, "
+    "gaze_1_z, pose_Tx, pose_Ty, pose_Tz, pose_Rx, pose_Ry, pose_Rz, x_30, y_30"
+)
 
 
 def test_openface_face_goes_to_the_nearest_person_and_failed_rows_count(tmp_path):
     csv = tmp_path / "of.csv"
-    csv.write_text(OPENFACE_HEADER + "\n"
-                   "1, 0, 0.0, 0.98, 1, 0, 0, -1, 0, 0, -1, 10, -50, 900, 0.05, 0.02, 0.0, 402, 141\n"
-                   "2, 0, 0.1, 0.10, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0\n")
+    csv.write_text(
+        OPENFACE_HEADER + "\n"
+        "1, 0, 0.0, 0.98, 1, 0, 0, -1, 0, 0, -1, 10, -50, 900, 0.05, 0.02, 0.0, 402, 141\n"
+        "2, 0, 0.1, 0.10, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0\n"
+    )
     rows = read_openface_csv(csv)
     assert rows[1].face is not None and rows[2].face is None
     assert np.allclose(rows[1].face.head_position_m, [0.01, -0.05, 0.9])
@@ -163,11 +173,14 @@ def test_openface_face_goes_to_the_nearest_person_and_failed_rows_count(tmp_path
 def test_openface_rows_can_be_matched_by_timestamp(tmp_path):
     csv = tmp_path / "of.csv"
     # OpenFace started 0.2 s late: its frame 1 is OpenPose frame 2 (t = 0.2 s at 10 FPS)
-    csv.write_text(OPENFACE_HEADER + "\n"
-                   "1, 0, 0.2, 0.98, 1, 0, 0, -1, 0, 0, -1, 10, -50, 900, 0.05, 0.02, 0.0, 402, 141\n")
+    csv.write_text(
+        OPENFACE_HEADER + "\n1, 0, 0.2, 0.98, 1, 0, 0, -1, 0, 0, -1, 10, -50, 900, 0.05, 0.02, 0.0, 402, 141\n"
+    )
     _write_openpose(tmp_path / "op", [[_skeleton(400, 200)]] * 4)
     by_frame = [bool(f.people[0].face) for f in openpose_frames(tmp_path / "op", fps=10, openface_csv=csv)]
-    by_time = [bool(f.people[0].face) for f in openpose_frames(tmp_path / "op", fps=10, openface_csv=csv, match="timestamp")]
+    by_time = [
+        bool(f.people[0].face) for f in openpose_frames(tmp_path / "op", fps=10, openface_csv=csv, match="timestamp")
+    ]
     assert by_frame == [True, False, False, False] and by_time == [False, False, True, False]
 
 
@@ -183,17 +196,21 @@ def test_openface_reader_errors_name_the_file(tmp_path):
 
 # ------------------------------------------------------------ the whole loop
 
+
 def run(frames, **cfg):
     robot = RecordingRobot()
     events = list(InteractionSystem(config=SystemConfig(**cfg), robot=robot).run(frames))
     return events, robot
 
 
-@pytest.mark.parametrize("rel,label,first_action", [
-    ("hi_rigth_gesture/hi_r1.csv", "wave_right", ("raise_arm", ("right",))),
-    ("handshake_rigth_gesture/handshake_r2.csv", "handshake_right", ("raise_arm", ("right",))),
-    ("bow_gesture/bow.csv", "bow", ("raise_arm", ("both",))),
-])
+@pytest.mark.parametrize(
+    "rel,label,first_action",
+    [
+        ("hi_rigth_gesture/hi_r1.csv", "wave_right", ("raise_arm", ("right",))),
+        ("handshake_rigth_gesture/handshake_r2.csv", "handshake_right", ("raise_arm", ("right",))),
+        ("bow_gesture/bow.csv", "bow", ("raise_arm", ("both",))),
+    ],
+)
 def test_run_on_thesis_recordings_gate_open(thesis_dir, rel, label, first_action):
     events, robot = run(thesis_csv_frames(thesis_dir / rel), gate="open")
     gestures = [e["label"] for e in events if e["type"] == "gesture"]
@@ -260,8 +277,11 @@ def test_core_replay_gives_the_systems_gestures(thesis_dir):
         want = [(e["label"], e["start_s"]) for e in events if e["type"] == "gesture"]
         ids = np.where((rec.joints[..., :2] != 0).any(axis=(1, 2)), 0, -1)[:, None].astype(np.int32)
         p = _core.Pipeline(s.intent.model, s.gestures.classifier, _core.PipelineConfig(gate_open=True))
-        got = [(s.gestures.names[e["gesture"]["model"]], round(e["gesture"]["start_s"], 3))
-               for e in p.replay(rec.time_s, ids, rec.joints[:, None].copy()) if e["type"] == "gesture"]
+        got = [
+            (s.gestures.names[e["gesture"]["model"]], round(e["gesture"]["start_s"], 3))
+            for e in p.replay(rec.time_s, ids, rec.joints[:, None].copy())
+            if e["type"] == "gesture"
+        ]
         assert got == want and len(got) >= 1, rel
 
 
@@ -272,8 +292,11 @@ def test_core_pipeline_rejects_bad_arrays():
     with pytest.raises(ValueError, match="joints: expected shape"):
         s.pipeline.replay(np.zeros(3), np.zeros((3, 1), np.int32), np.zeros((3, 1, 24, 3)))
     with pytest.raises(ValueError, match="engagement times"):
-        _core.Pipeline(s.intent.model, s.gestures.classifier,
-                       _core.PipelineConfig(engagement=_core.EngagementParams(engage_after_s=0.0)))
+        _core.Pipeline(
+            s.intent.model,
+            s.gestures.classifier,
+            _core.PipelineConfig(engagement=_core.EngagementParams(engage_after_s=0.0)),
+        )
 
 
 def test_events_are_typed_and_serialise_to_the_json_contract():
@@ -286,8 +309,16 @@ def test_events_are_typed_and_serialise_to_the_json_contract():
     )
 
     e = GestureDetected(1.23456, 2, "wave_right", 0.9876, 0.5, 1.2, None)
-    assert e.to_dict() == {"type": "gesture", "t": 1.235, "person": 2, "label": "wave_right", "score": 0.9876,
-                           "start_s": 0.5, "end_s": 1.2, "rule": None}
+    assert e.to_dict() == {
+        "type": "gesture",
+        "t": 1.235,
+        "person": 2,
+        "label": "wave_right",
+        "score": 0.9876,
+        "start_s": 0.5,
+        "end_s": 1.2,
+        "rule": None,
+    }
     assert e["label"] == "wave_right" and dict(e) == e.to_dict() and e == e.to_dict()  # the mapping of earlier versions
     assert list(RobotAction(2.0, None, "raise_arm", ("right",)).to_dict()) == ["type", "t", "person", "action", "args"]
     assert RobotAction(2.0, 1, "raise_arm", ("right",))["args"] == ["right"]

@@ -97,8 +97,12 @@ def _cdr(message_type: str, fields: dict) -> bytes:
 
     buf = io.BytesIO()
     w = Writer(buf)
-    w.write_message("/x", w.register_msgdef(f"{message_type.split('/')[0]}/msg/{message_type.split('/')[1]}",
-                                            ros2_msgdef(message_type)), fields, log_time=1)
+    w.write_message(
+        "/x",
+        w.register_msgdef(f"{message_type.split('/')[0]}/msg/{message_type.split('/')[1]}", ros2_msgdef(message_type)),
+        fields,
+        log_time=1,
+    )
     w.finish()
     buf.seek(0)
     (msg,) = [m for _, _, m in mcap_reader.make_reader(buf).iter_messages()]
@@ -130,7 +134,12 @@ def test_cdr_bytes_match_a_hand_encoding():
     # Skeleton2D (ROS 2 release): a fixed array of 18 points, no length before it
     pts = [{"x": k / 18, "y": 1 - k / 18, "c": 0.5} for k in range(18)]
     s, off = _string("cam", 8)
-    expect = struct.pack("<iI", 7, 9) + s + b"\0" * ((-off) % 4) + b"".join(struct.pack("<3f", p["x"], p["y"], p["c"]) for p in pts)
+    expect = (
+        struct.pack("<iI", 7, 9)
+        + s
+        + b"\0" * ((-off) % 4)
+        + b"".join(struct.pack("<3f", p["x"], p["y"], p["c"]) for p in pts)
+    )
     assert _cdr("hri_msgs/Skeleton2D", {"header": header, "skeleton": pts}) == enc + expect
 
 
@@ -146,15 +155,19 @@ MSG: builtin_interfaces/Time
 int32 sec
 uint32 nanosec
 """
-IMAGE_MSGDEF = """std_msgs/Header header
+IMAGE_MSGDEF = (
+    """std_msgs/Header header
 uint32 height
 uint32 width
 string encoding
 uint8 is_bigendian
 uint32 step
 uint8[] data
-""" + HEADER_MSGDEFS
-CAMERA_INFO_MSGDEF = """std_msgs/Header header
+"""
+    + HEADER_MSGDEFS
+)
+CAMERA_INFO_MSGDEF = (
+    """std_msgs/Header header
 uint32 height
 uint32 width
 string distortion_model
@@ -172,30 +185,56 @@ uint32 y_offset
 uint32 height
 uint32 width
 bool do_rectify
-""" + HEADER_MSGDEFS
+"""
+    + HEADER_MSGDEFS
+)
 K = [[500.0, 0, 256], [0, 510.0, 256], [0, 0, 1]]
 
 
-def _write_image_bag(path: Path, images_rgb: list[np.ndarray], t0_ns: int = 1_700_000_000_000_000_000, dt_s: float = 0.1,
-                     pad: int = 0) -> None:
+def _write_image_bag(
+    path: Path, images_rgb: list[np.ndarray], t0_ns: int = 1_700_000_000_000_000_000, dt_s: float = 0.1, pad: int = 0
+) -> None:
     """rgb8 images (rows padded by ``pad`` bytes) on /cam/image_raw, one CameraInfo on /cam/camera_info."""
     with path.open("wb") as f:
         w = Writer(f)
         img_schema = w.register_msgdef("sensor_msgs/msg/Image", IMAGE_MSGDEF)
         info_schema = w.register_msgdef("sensor_msgs/msg/CameraInfo", CAMERA_INFO_MSGDEF)
         h, wd = images_rgb[0].shape[:2]
-        w.write_message("/cam/camera_info", info_schema, {
-            "header": {"stamp": {"sec": 0, "nanosec": 0}, "frame_id": "cam"}, "height": h, "width": wd,
-            "distortion_model": "plumb_bob", "d": [0.0] * 5, "k": sum(K, []), "r": [1.0, 0, 0, 0, 1, 0, 0, 0, 1],
-            "p": [0.0] * 12, "binning_x": 0, "binning_y": 0,
-            "roi": {"x_offset": 0, "y_offset": 0, "height": 0, "width": 0, "do_rectify": False}}, log_time=t0_ns)
+        w.write_message(
+            "/cam/camera_info",
+            info_schema,
+            {
+                "header": {"stamp": {"sec": 0, "nanosec": 0}, "frame_id": "cam"},
+                "height": h,
+                "width": wd,
+                "distortion_model": "plumb_bob",
+                "d": [0.0] * 5,
+                "k": sum(K, []),
+                "r": [1.0, 0, 0, 0, 1, 0, 0, 0, 1],
+                "p": [0.0] * 12,
+                "binning_x": 0,
+                "binning_y": 0,
+                "roi": {"x_offset": 0, "y_offset": 0, "height": 0, "width": 0, "do_rectify": False},
+            },
+            log_time=t0_ns,
+        )
         for i, img in enumerate(images_rgb):
             rows = np.concatenate([img.reshape(h, -1), np.full((h, pad), 7, np.uint8)], axis=1)
             ns = t0_ns + round(i * dt_s * 1e9)
-            w.write_message("/cam/image_raw", img_schema, {
-                "header": {"stamp": {"sec": ns // 10**9, "nanosec": ns % 10**9}, "frame_id": "cam"}, "height": h,
-                "width": wd, "encoding": "rgb8", "is_bigendian": 0, "step": wd * 3 + pad, "data": rows.tobytes()},
-                log_time=ns)
+            w.write_message(
+                "/cam/image_raw",
+                img_schema,
+                {
+                    "header": {"stamp": {"sec": ns // 10**9, "nanosec": ns % 10**9}, "frame_id": "cam"},
+                    "height": h,
+                    "width": wd,
+                    "encoding": "rgb8",
+                    "is_bigendian": 0,
+                    "step": wd * 3 + pad,
+                    "data": rows.tobytes(),
+                },
+                log_time=ns,
+            )
         w.finish()
 
 
@@ -257,6 +296,7 @@ def test_a_sink_writes_what_it_is_given(tmp_path):
 
 # ------------------------------------------------------------------ a bag through MediaPipe
 
+
 def _vision_available() -> bool:
     if os.environ.get("HRI_INTENT_REQUIRE_VISION") == "1":
         return True
@@ -274,8 +314,28 @@ def test_a_bag_of_a_real_photo_through_the_system_gives_a_face_frame(tmp_path):
 
     bag, out, events = tmp_path / "astro.mcap", tmp_path / "out.mcap", tmp_path / "events.jsonl"
     _write_image_bag(bag, [data.astronaut()] * 20, dt_s=1 / 15)  # 512 x 512 RGB, 1.3 s
-    assert main(["run", "--source", f"{bag}:/cam/image_raw", "--record-mcap", str(out), "--events", str(events),
-                 "--robot", "none", "--workers", "1", "--max-faces", "1", "--camera-frame", "cam"]) == 0
+    assert (
+        main(
+            [
+                "run",
+                "--source",
+                f"{bag}:/cam/image_raw",
+                "--record-mcap",
+                str(out),
+                "--events",
+                str(events),
+                "--robot",
+                "none",
+                "--workers",
+                "1",
+                "--max-faces",
+                "1",
+                "--camera-frame",
+                "cam",
+            ]
+        )
+        == 0
+    )
     lines = [json.loads(x) for x in events.read_text().splitlines()]
     assert lines[0]["type"] == "person_appeared" and any(e["type"] == "intent_changed" and e["intent"] for e in lines)
     tfs = [d for *_, d in _decoded(out, ["/tf"])]

@@ -6,6 +6,7 @@ import json
 
 import numpy as np
 import pytest
+
 from hri_intent import RecordingError, read_thesis_recording
 from hri_intent.cli import main
 from hri_intent.io.openpose import read_openpose_folder
@@ -17,7 +18,10 @@ from .test_segment_angles import body
 def write_frames(folder, frames):
     folder.mkdir(parents=True, exist_ok=True)
     for i, people in enumerate(frames):
-        data = {"version": 1.3, "people": [{"person_id": [-1], "pose_keypoints_2d": p.reshape(-1).tolist()} for p in people]}
+        data = {
+            "version": 1.3,
+            "people": [{"person_id": [-1], "pose_keypoints_2d": p.reshape(-1).tolist()} for p in people],
+        }
         (folder / f"clip_{i:012d}_keypoints.json").write_text(json.dumps(data))
 
 

@@ -36,10 +36,20 @@ def figure(height_px: int, x: int = 320, size=(640, 480), bg=200, fg=40) -> tupl
     cv2.circle(img, (x, int(top + u / 2)), int(u / 2), c, -1)
     cv2.rectangle(img, (int(x - 0.9 * u), int(top + 1.1 * u)), (int(x + 0.9 * u), int(top + 4.2 * u)), c, -1)
     for side in (-1, 1):
-        cv2.line(img, (int(x + side * 0.9 * u), int(top + 1.3 * u)), (int(x + side * 1.2 * u), int(top + 4.3 * u)), c,
-                 int(0.45 * u))
-        cv2.line(img, (int(x + side * 0.4 * u), int(top + 4.2 * u)), (int(x + side * 0.5 * u), int(top + 8 * u)), c,
-                 int(0.6 * u))
+        cv2.line(
+            img,
+            (int(x + side * 0.9 * u), int(top + 1.3 * u)),
+            (int(x + side * 1.2 * u), int(top + 4.3 * u)),
+            c,
+            int(0.45 * u),
+        )
+        cv2.line(
+            img,
+            (int(x + side * 0.4 * u), int(top + 4.2 * u)),
+            (int(x + side * 0.5 * u), int(top + 8 * u)),
+            c,
+            int(0.6 * u),
+        )
     return img, (x - 1.5 * u, top, x + 1.5 * u, top + height_px)
 
 
@@ -55,7 +65,7 @@ def test_hog_finds_a_standing_figure_once_and_nothing_on_a_blank_frame(height):
     img, box = figure(height)
     found = det.detect(img)
     assert len(found) == 1  # nested scales suppressed to one box
-    (b, score), = found
+    ((b, score),) = found
     assert score > 1.0 and iou(b, box) > 0.3 and b[0] < 320 < b[2]  # HOG's box has a margin around the body
     assert det.detect(np.full((480, 640, 3), 200, np.uint8)) == []
     # the frame is scaled to 512 wide first: the same scene at twice the size, the box at twice the size
@@ -78,7 +88,10 @@ def test_overlaps_are_suppressed_best_first():
     kept = suppress_overlaps(boxes)
     # the inner box (score 2) wins over the one that holds it; half-overlapping boxes (0.5 shared) both stay
     assert [s for _, s in kept] == [2.0, 0.9, 0.5]
-    assert overlap_of_smaller((0, 0, 10, 10), (0, 0, 100, 100)) == 1.0 and overlap_of_smaller((0, 0, 1, 1), (2, 2, 3, 3)) == 0.0
+    assert (
+        overlap_of_smaller((0, 0, 10, 10), (0, 0, 100, 100)) == 1.0
+        and overlap_of_smaller((0, 0, 1, 1), (2, 2, 3, 3)) == 0.0
+    )
 
 
 def body(cx, cy=200.0, bw=80.0):
@@ -131,12 +144,19 @@ def test_followed_bodies_nearest_first_never_two_on_one_body():
 def test_bodies_below_faces_only_fill_free_slots():
     slots = BodySlots(max_bodies=3, every=5)
     body_a, face_person = (100, 100, 160, 300), (400, 50, 480, 300)
-    below = [((90, 80, 170, 480), (120, 90, 140, 110)),  # on body_a: skipped
-             ((300, 40, 380, 480), (330, 50, 350, 70)),  # free: added although taller than body_a
-             ((410, 40, 470, 480), (430, 50, 450, 70)),  # on the person found through a face: skipped
-             ((500, 60, 560, 480), (520, 70, 540, 90)), ((580, 60, 630, 480), (595, 70, 615, 90))]  # no slot left
+    below = [
+        ((90, 80, 170, 480), (120, 90, 140, 110)),  # on body_a: skipped
+        ((300, 40, 380, 480), (330, 50, 350, 70)),  # free: added although taller than body_a
+        ((410, 40, 470, 480), (430, 50, 450, 70)),  # on the person found through a face: skipped
+        ((500, 60, 560, 480), (520, 70, 540, 90)),
+        ((580, 60, 630, 480), (595, 70, 615, 90)),
+    ]  # no slot left
     slots.add_detections([(body_a, 2.0)], others=[face_person], below_faces=below)
-    assert [s.box for s in slots.slots] == [body_a, below[1][0], below[3][0]] and [s.graph for s in slots.slots] == [0, 1, 2]
+    assert [s.box for s in slots.slots] == [body_a, below[1][0], below[3][0]] and [s.graph for s in slots.slots] == [
+        0,
+        1,
+        2,
+    ]
     assert [s.face for s in slots.slots] == [None, below[1][1], below[3][1]]
     # once followed they rank by height as every body: a taller body the people detector finds displaces
     # the shortest (body_a); a body below a face never displaces one
@@ -151,9 +171,22 @@ def test_a_body_below_a_face_is_followed_only_while_it_fits_that_face():
     # faces are as old as the detection, so the first skeleton's head may be up to 2 face sizes off the face
     # (a walk): one face on the nose, one 45 px beside it, one 100 px above it (the pose model in that crop
     # took someone else), one for a skeleton without head joints
-    on_face, beside, off_face, headless = (305, 135, 335, 165), (380, 135, 410, 165), (105, 20, 135, 50), (505, 135, 535, 165)
-    slots.add_detections([], others=[], below_faces=[((250, 100, 390, 480), on_face), ((330, 100, 470, 480), beside),
-                                                     ((50, 40, 190, 480), off_face), ((450, 100, 590, 480), headless)])
+    on_face, beside, off_face, headless = (
+        (305, 135, 335, 165),
+        (380, 135, 410, 165),
+        (105, 20, 135, 50),
+        (505, 135, 535, 165),
+    )
+    slots.add_detections(
+        [],
+        others=[],
+        below_faces=[
+            ((250, 100, 390, 480), on_face),
+            ((330, 100, 470, 480), beside),
+            ((50, 40, 190, 480), off_face),
+            ((450, 100, 590, 480), headless),
+        ],
+    )
     no_head = body(520)
     no_head[0] = 0
     kept = slots.update([body(320), body(350), body(120), no_head], others=[], image_size=(640, 480))
@@ -203,6 +236,7 @@ def test_same_person_by_shoulders_or_box_overlap():
 
 
 # ---------------------------------------------------------------- the front end, with MediaPipe
+
 
 class FixedBoxes:
     """A people detector that always reports the same boxes (stands for HOG, which finds no portrait)."""
@@ -303,9 +337,18 @@ def test_body_slot_pose_graphs_run_without_landmark_smoothing(monkeypatch):
     assert all(m["min_detection_confidence"] == 0.3 and not m["static_image_mode"] for m in made)
 
 
-@pytest.mark.parametrize("size,grid", [((640, 480), (2, 2)), ((1280, 720), (4, 2)), ((480, 640), (2, 2)),
-                                       ((1920, 1080), (4, 3)), ((3840, 2160), (4, 4)), ((641, 479), (2, 2)),
-                                       ((100, 80), (2, 2))])
+@pytest.mark.parametrize(
+    "size,grid",
+    [
+        ((640, 480), (2, 2)),
+        ((1280, 720), (4, 2)),
+        ((480, 640), (2, 2)),
+        ((1920, 1080), (4, 3)),
+        ((3840, 2160), (4, 4)),
+        ((641, 479), (2, 2)),
+        ((100, 80), (2, 2)),
+    ],
+)
 def test_face_tiles_cover_the_frame_with_overlapping_tiles(size, grid):
     W, H = size
     tiles = face_tiles(W, H)
@@ -364,7 +407,9 @@ def test_face_tiles_detector_maps_each_face_once_to_its_body_box():
     assert sorted(tuple(round(v) for v in b) for b, _ in found) == faces  # each once, whole: the best score kept
     assert [s for _, s in found] == [0.9] * 3
     bodies = det.detect(img)
-    np.testing.assert_allclose(sorted(b for b, _ in bodies), sorted(body_box_of_face(f, (640, 480)) for f in faces), atol=1e-6)
+    np.testing.assert_allclose(
+        sorted(b for b, _ in bodies), sorted(body_box_of_face(f, (640, 480)) for f in faces), atol=1e-6
+    )
     for bad in (None, np.zeros((0, 0, 3), np.uint8), np.zeros((48, 64), np.uint8), np.zeros((48, 64, 4), np.uint8)):
         with pytest.raises(ValueError, match="BGR image"):
             det.detect(bad)
@@ -379,7 +424,7 @@ def three_astronauts():
     ast = cv2.cvtColor(data.astronaut(), cv2.COLOR_RGB2BGR)
     img, x = np.full((480, 640, 3), 128, np.uint8), 0
     for side in (260, 200, 170):
-        img[480 - side:, x:x + side] = cv2.resize(ast, (side, side), interpolation=cv2.INTER_AREA)
+        img[480 - side :, x : x + side] = cv2.resize(ast, (side, side), interpolation=cv2.INTER_AREA)
         x += side + 5
     return img
 
@@ -406,8 +451,9 @@ def test_small_faces_are_found_on_tiles_and_engaged():
             with MediaPipeFrontEnd(VisionConfig(max_faces=2, workers=2)) as fe:
                 for f in frames[:25]:
                     g = fe.process(img, f.t_s, f.index)
-                    assert [None if p.joints is None else p.joints.tolist() for p in g.people] == \
-                        [None if p.joints is None else p.joints.tolist() for p in f.people]
+                    assert [None if p.joints is None else p.joints.tolist() for p in g.people] == [
+                        None if p.joints is None else p.joints.tolist() for p in f.people
+                    ]
                     assert [p.face is None for p in g.people] == [p.face is None for p in f.people]
         system = InteractionSystem(config=SystemConfig(), robot=RecordingRobot())
         events = [e for f in frames for e in system.step(f)]

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 from hri_intent.training.platt import (
     _couple,
     _fold_decision_values,

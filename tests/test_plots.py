@@ -12,14 +12,22 @@ from hri_intent.training.plots import FIGURES, write_plots  # noqa: E402
 
 def test_report_has_the_fold_spread_of_every_grid_cell(trained):
     _, r = trained
-    for part in (r["head_pose"]["thesis_euler"], r["head_pose"]["face_direction"], r["posture"]["shoulder_width_px"],
-                 r["posture"]["shoulder_width_ratio"], r["segments"], r["segments"]["geometric"]):
+    for part in (
+        r["head_pose"]["thesis_euler"],
+        r["head_pose"]["face_direction"],
+        r["posture"]["shoulder_width_px"],
+        r["posture"]["shoulder_width_ratio"],
+        r["segments"],
+        r["segments"]["geometric"],
+    ):
         # the thesis grid (25 SVC + 10 KNN); the default head model's own calibration grid (9 SVC + 3 KNN)
         assert len(part["table"]) == (12 if part is r["head_pose"]["face_direction"] else 35)
         for row in part["table"]:
             folds = np.asarray(row["fold_accuracy"])
             assert len(folds) == 5
-            if part is r["head_pose"]["face_direction"]:  # accuracy over all out-of-fold predictions (folds differ in size)
+            if (
+                part is r["head_pose"]["face_direction"]
+            ):  # accuracy over all out-of-fold predictions (folds differ in size)
                 assert folds.min() <= row["cv_accuracy"] <= folds.max()
             else:  # scikit-learn's cross_val_score: the mean over folds
                 assert row["cv_accuracy"] == pytest.approx(folds.mean(), abs=1e-12)

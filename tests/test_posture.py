@@ -7,6 +7,7 @@ import gzip
 
 import numpy as np
 import pytest
+
 from hri_intent import _core, read_thesis_recording
 
 

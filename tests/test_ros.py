@@ -37,10 +37,12 @@ DEMO_FRAMES = 678
 
 # md5sums of the ROS 1 (noetic) hri_msgs as upstream's generated code states them
 # (the msg packages' generated C++ / Lisp / EusLisp of ros4hri/hri_msgs).
-UPSTREAM_MD5 = {"hri_msgs/IdsList": "84a63f55b5676f78b625e8a8bb809fe5",
-                "hri_msgs/EngagementLevel": "98693df082bea7da40fa598b187373d9",
-                "hri_msgs/NormalizedPointOfInterest2D": "eb224da30b2d872f41cf40e039cdb0d6",
-                "hri_msgs/Skeleton2D": "efedc2dc59671380a1d9b497f0740be4"}
+UPSTREAM_MD5 = {
+    "hri_msgs/IdsList": "84a63f55b5676f78b625e8a8bb809fe5",
+    "hri_msgs/EngagementLevel": "98693df082bea7da40fa598b187373d9",
+    "hri_msgs/NormalizedPointOfInterest2D": "eb224da30b2d872f41cf40e039cdb0d6",
+    "hri_msgs/Skeleton2D": "efedc2dc59671380a1d9b497f0740be4",
+}
 HEADER_MD5 = "2176decaecbce78abc3b96ef049fabed"  # std_msgs/Header
 
 
@@ -80,9 +82,9 @@ def test_tf_and_skeleton_messages_survive_ros1_serialisation():
     from tf2_msgs.msg import TFMessage
 
     from hri_intent import _core
-    from hri_intent.observations import FaceObservation
     from hri_intent.live.engagement import EngagementState
     from hri_intent.live.system import PersonState
+    from hri_intent.observations import FaceObservation
 
     j = np.zeros((25, 3))
     j[2] = (300, 200, 0.8)
@@ -112,6 +114,7 @@ def test_tf_and_skeleton_messages_survive_ros1_serialisation():
 
 # ------------------------------------------------------------------ against a roscore
 
+
 def _free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
@@ -127,12 +130,18 @@ def ros_env(tmp_path_factory):
         pytest.fail("roscore is not installed (apt-get install ros-core)")
     home = tmp_path_factory.mktemp("ros_home")
     port = _free_port()
-    env = {**os.environ, "ROS_MASTER_URI": f"http://127.0.0.1:{port}", "ROS_IP": "127.0.0.1", "ROS_HOME": str(home),
-           "ROS_LOG_DIR": str(home / "log")}
+    env = {
+        **os.environ,
+        "ROS_MASTER_URI": f"http://127.0.0.1:{port}",
+        "ROS_IP": "127.0.0.1",
+        "ROS_HOME": str(home),
+        "ROS_LOG_DIR": str(home / "log"),
+    }
     env.pop("ROS_HOSTNAME", None)
     log = (home / "roscore.log").open("w")
-    core = subprocess.Popen(["roscore", "-p", str(port)], env=env, stdout=log, stderr=subprocess.STDOUT,
-                            start_new_session=True)
+    core = subprocess.Popen(
+        ["roscore", "-p", str(port)], env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True
+    )
     deadline = time.monotonic() + 60
     while True:
         try:
@@ -155,8 +164,13 @@ def ros_env(tmp_path_factory):
 
 class Listener:
     def __init__(self, env, topic_list):
-        self.proc = subprocess.Popen([sys.executable, str(HELPERS), "listen", *topic_list], env=env, text=True,
-                                     stdin=subprocess.PIPE, stdout=subprocess.PIPE)
+        self.proc = subprocess.Popen(
+            [sys.executable, str(HELPERS), "listen", *topic_list],
+            env=env,
+            text=True,
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+        )
         assert self.proc.stdout.readline().strip() == "ready"
 
     def result(self) -> dict:
@@ -165,15 +179,21 @@ class Listener:
         return json.loads(out.strip().splitlines()[-1])
 
 
-HRI_TOPICS = ["/hri_intent/events", "/humans/persons/tracked", "/humans/bodies/tracked", "/humans/faces/tracked",
-              "/hri_intent/potential_intent"]
+HRI_TOPICS = [
+    "/hri_intent/events",
+    "/humans/persons/tracked",
+    "/humans/bodies/tracked",
+    "/humans/faces/tracked",
+    "/hri_intent/potential_intent",
+]
 PERSON0 = ["/humans/persons/p0/engagement_status", "/humans/bodies/b0/skeleton2d", "/humans/persons/p0/body_id"]
 
 
 def _hri_intent(env, *args) -> subprocess.CompletedProcess:
     exe = Path(sys.executable).with_name("hri-intent")
-    return subprocess.run([str(exe), *args, "--robot", "none", "--no-progress"], env=env, capture_output=True,
-                          text=True, timeout=300)
+    return subprocess.run(
+        [str(exe), *args, "--robot", "none", "--no-progress"], env=env, capture_output=True, text=True, timeout=300
+    )
 
 
 def test_demo_fast_delivers_its_events_and_ros4hri_topics(ros_env, tmp_path):
@@ -224,11 +244,21 @@ def test_a_recording_is_published_at_its_own_pace(ros_env, tmp_path):
 
 
 def test_a_ros_image_topic_is_a_source(ros_env):
-    consumer = subprocess.Popen([sys.executable, str(HELPERS), "consume-images", "/cam/image_raw"], env=ros_env,
-                                text=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    consumer = subprocess.Popen(
+        [sys.executable, str(HELPERS), "consume-images", "/cam/image_raw"],
+        env=ros_env,
+        text=True,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
     time.sleep(1.0)  # the consumer subscribes first
-    camera = subprocess.run([sys.executable, str(HELPERS), "publish-images", "/cam/image_raw", "10"], env=ros_env,
-                            timeout=120, capture_output=True, text=True)
+    camera = subprocess.run(
+        [sys.executable, str(HELPERS), "publish-images", "/cam/image_raw", "10"],
+        env=ros_env,
+        timeout=120,
+        capture_output=True,
+        text=True,
+    )
     assert camera.returncode == 0, camera.stderr
     out, err = consumer.communicate(timeout=60)
     assert consumer.returncode == 0, err

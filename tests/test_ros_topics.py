@@ -17,25 +17,80 @@ from hri_intent.io.sources import thesis_csv_frames
 from hri_intent.live.engagement import EngagementState
 from hri_intent.live.robot import RecordingRobot
 from hri_intent.live.system import InteractionSystem, PersonState
-from hri_intent.observations import FaceObservation
+from hri_intent.observations import FaceObservation, RecordingError
 from hri_intent.ros import topics
-from hri_intent.observations import RecordingError
 from hri_intent.ros.images import camera_info_topic, camera_matrix_from_info, image_to_bgr
 
 DEMO = Path(topics.__file__).resolve().parents[1] / "data" / "demo_recording.csv"
 
 # OpenPose BODY_25 joint names (OpenPose doc/output.md) and hri_msgs/Skeleton2D's constants.
-BODY25 = ["Nose", "Neck", "RShoulder", "RElbow", "RWrist", "LShoulder", "LElbow", "LWrist", "MidHip", "RHip", "RKnee",
-          "RAnkle", "LHip", "LKnee", "LAnkle", "REye", "LEye", "REar", "LEar", "LBigToe", "LSmallToe", "LHeel",
-          "RBigToe", "RSmallToe", "RHeel"]
-SKELETON2D = {"NOSE": 0, "NECK": 1, "RIGHT_SHOULDER": 2, "RIGHT_ELBOW": 3, "RIGHT_WRIST": 4, "LEFT_SHOULDER": 5,
-              "LEFT_ELBOW": 6, "LEFT_WRIST": 7, "RIGHT_HIP": 8, "RIGHT_KNEE": 9, "RIGHT_ANKLE": 10, "LEFT_HIP": 11,
-              "LEFT_KNEE": 12, "LEFT_ANKLE": 13, "LEFT_EYE": 14, "RIGHT_EYE": 15, "LEFT_EAR": 16, "RIGHT_EAR": 17}
-SAME_JOINT = {"NOSE": "Nose", "NECK": "Neck", "RIGHT_SHOULDER": "RShoulder", "RIGHT_ELBOW": "RElbow",
-              "RIGHT_WRIST": "RWrist", "LEFT_SHOULDER": "LShoulder", "LEFT_ELBOW": "LElbow", "LEFT_WRIST": "LWrist",
-              "RIGHT_HIP": "RHip", "RIGHT_KNEE": "RKnee", "RIGHT_ANKLE": "RAnkle", "LEFT_HIP": "LHip",
-              "LEFT_KNEE": "LKnee", "LEFT_ANKLE": "LAnkle", "LEFT_EYE": "LEye", "RIGHT_EYE": "REye",
-              "LEFT_EAR": "LEar", "RIGHT_EAR": "REar"}
+BODY25 = [
+    "Nose",
+    "Neck",
+    "RShoulder",
+    "RElbow",
+    "RWrist",
+    "LShoulder",
+    "LElbow",
+    "LWrist",
+    "MidHip",
+    "RHip",
+    "RKnee",
+    "RAnkle",
+    "LHip",
+    "LKnee",
+    "LAnkle",
+    "REye",
+    "LEye",
+    "REar",
+    "LEar",
+    "LBigToe",
+    "LSmallToe",
+    "LHeel",
+    "RBigToe",
+    "RSmallToe",
+    "RHeel",
+]
+SKELETON2D = {
+    "NOSE": 0,
+    "NECK": 1,
+    "RIGHT_SHOULDER": 2,
+    "RIGHT_ELBOW": 3,
+    "RIGHT_WRIST": 4,
+    "LEFT_SHOULDER": 5,
+    "LEFT_ELBOW": 6,
+    "LEFT_WRIST": 7,
+    "RIGHT_HIP": 8,
+    "RIGHT_KNEE": 9,
+    "RIGHT_ANKLE": 10,
+    "LEFT_HIP": 11,
+    "LEFT_KNEE": 12,
+    "LEFT_ANKLE": 13,
+    "LEFT_EYE": 14,
+    "RIGHT_EYE": 15,
+    "LEFT_EAR": 16,
+    "RIGHT_EAR": 17,
+}
+SAME_JOINT = {
+    "NOSE": "Nose",
+    "NECK": "Neck",
+    "RIGHT_SHOULDER": "RShoulder",
+    "RIGHT_ELBOW": "RElbow",
+    "RIGHT_WRIST": "RWrist",
+    "LEFT_SHOULDER": "LShoulder",
+    "LEFT_ELBOW": "LElbow",
+    "LEFT_WRIST": "LWrist",
+    "RIGHT_HIP": "RHip",
+    "RIGHT_KNEE": "RKnee",
+    "RIGHT_ANKLE": "RAnkle",
+    "LEFT_HIP": "LHip",
+    "LEFT_KNEE": "LKnee",
+    "LEFT_ANKLE": "LAnkle",
+    "LEFT_EYE": "LEye",
+    "RIGHT_EYE": "REye",
+    "LEFT_EAR": "LEar",
+    "RIGHT_EAR": "REar",
+}
 
 
 def test_skeleton_points_follow_the_joint_names_and_normalise_by_the_image():
@@ -60,10 +115,14 @@ def test_skeleton_points_follow_the_joint_names_and_normalise_by_the_image():
 @pytest.mark.parametrize("seed", range(5))
 def test_quaternion_matches_scipy(seed):
     rng = np.random.default_rng(seed)
-    mats = [Rotation.random(random_state=seed).as_matrix(),
-            Rotation.from_rotvec(np.pi * np.eye(3)[seed % 3]).as_matrix(),  # 180 degrees: w = 0
-            Rotation.from_rotvec((np.pi - 1e-9) * rng.normal(size=3) / np.linalg.norm(rng.normal(size=3) + 1e-3)).as_matrix(),
-            np.eye(3)]
+    mats = [
+        Rotation.random(random_state=seed).as_matrix(),
+        Rotation.from_rotvec(np.pi * np.eye(3)[seed % 3]).as_matrix(),  # 180 degrees: w = 0
+        Rotation.from_rotvec(
+            (np.pi - 1e-9) * rng.normal(size=3) / np.linalg.norm(rng.normal(size=3) + 1e-3)
+        ).as_matrix(),
+        np.eye(3),
+    ]
     for M in mats:
         q = np.array(topics.quaternion_xyzw(M))
         ref = Rotation.from_matrix(M).as_quat()  # scipy's order is (x, y, z, w) too
@@ -122,8 +181,9 @@ def test_ros_images_become_bgr():
 
 
 def test_camera_info_k_is_row_major_and_zero_means_uncalibrated():
-    assert np.array_equal(camera_matrix_from_info([500, 0, 320, 0, 505, 240, 0, 0, 1]),
-                          [[500, 0, 320], [0, 505, 240], [0, 0, 1]])
+    assert np.array_equal(
+        camera_matrix_from_info([500, 0, 320, 0, 505, 240, 0, 0, 1]), [[500, 0, 320], [0, 505, 240], [0, 0, 1]]
+    )
     assert camera_matrix_from_info([0.0] * 9) is None
 
 
@@ -141,8 +201,10 @@ def test_a_face_becomes_its_tf_frame_and_tracked_face():
     out = {m.topic: m for m in topics.frame_messages(100_500_000_000, F, {3: st}, "cam")}
     assert out["/humans/faces/tracked"].fields["ids"] == ["f3"]
     assert out["/humans/bodies/tracked"].fields["ids"] == ["b3"]
-    assert out["/humans/persons/tracked"].fields == {"header": {"stamp": {"sec": 100, "nanosec": 500_000_000},
-                                                                 "frame_id": "cam"}, "ids": ["p3"]}
+    assert out["/humans/persons/tracked"].fields == {
+        "header": {"stamp": {"sec": 100, "nanosec": 500_000_000}, "frame_id": "cam"},
+        "ids": ["p3"],
+    }
     assert out["/humans/persons/p3/engagement_status"].fields["level"] == 3
     (tf,) = out["/tf"].fields["transforms"]
     assert tf["child_frame_id"] == "face_f3" and tf["header"]["frame_id"] == "cam"
@@ -153,8 +215,18 @@ def test_a_face_becomes_its_tf_frame_and_tracked_face():
     assert pi["person_id"] == "p3" and pi["fused"] == 0.75 and pi["potential_intent"] is True
     assert (pi["gaze_measured"], pi["head_measured"], pi["posture_measured"]) == (True, True, False)
     # a frame whose face was missed but held (system.face_hold_s): scored from it, not measured now
-    held = PersonState(3, 0.0, 2.5, engaged=True, state=EngagementState.ENGAGED, intent=r, joints=j, face=None,
-                       last_face=face, last_face_t=2.4)
+    held = PersonState(
+        3,
+        0.0,
+        2.5,
+        engaged=True,
+        state=EngagementState.ENGAGED,
+        intent=r,
+        joints=j,
+        face=None,
+        last_face=face,
+        last_face_t=2.4,
+    )
     out = {m.topic: m for m in topics.frame_messages(100_500_000_000, F, {3: held}, "cam")}
     pi = out["/hri_intent/potential_intent"].fields
     assert pi["fused"] == 0.75 and (pi["gaze_measured"], pi["head_measured"]) == (False, False)
@@ -217,10 +289,23 @@ def test_demo_skeleton_is_the_recording_normalised(demo):
 
 
 def test_events_are_their_json_lines_and_new_people_get_body_and_face_ids():
-    events = [{"type": "person_appeared", "t": 0.0, "person": 2},
-              {"type": "gesture", "t": 3.1, "person": 2, "label": "bow", "score": 0.9, "start_s": 1.0, "end_s": 3.0,
-               "rule": None}]
+    events = [
+        {"type": "person_appeared", "t": 0.0, "person": 2},
+        {
+            "type": "gesture",
+            "t": 3.1,
+            "person": 2,
+            "label": "bow",
+            "score": 0.9,
+            "start_s": 1.0,
+            "end_s": 3.0,
+            "rule": None,
+        },
+    ]
     out = topics.event_messages(events)
     assert [(m.topic, m.fields["data"]) for m in out] == [
-        ("/hri_intent/events", json.dumps(events[0])), ("/humans/persons/p2/body_id", "b2"),
-        ("/humans/persons/p2/face_id", "f2"), ("/hri_intent/events", json.dumps(events[1]))]
+        ("/hri_intent/events", json.dumps(events[0])),
+        ("/humans/persons/p2/body_id", "b2"),
+        ("/humans/persons/p2/face_id", "f2"),
+        ("/hri_intent/events", json.dumps(events[1])),
+    ]

@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hri_intent import _core
 from scipy.spatial.transform import Rotation
+
+from hri_intent import _core
 
 from .conftest import random_rotations
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 from hri_intent import _core
 
 R, L, T = _core.PART_RIGHT_ARM, _core.PART_LEFT_ARM, _core.PART_TRUNK
@@ -12,7 +13,17 @@ R, L, T = _core.PART_RIGHT_ARM, _core.PART_LEFT_ARM, _core.PART_TRUNK
 def body(r_wrist=(270, 330), r_elbow=(270, 265), l_wrist=(370, 330), l_elbow=(370, 265), nose=(320, 130)):
     """Upright frontal body in pixels (x right, y down): shoulders at y = 200."""
     j = np.zeros((25, 3))
-    pts = {0: nose, 1: (320, 200), 2: (270, 200), 3: r_elbow, 4: r_wrist, 5: (370, 200), 6: l_elbow, 7: l_wrist, 8: (320, 350)}
+    pts = {
+        0: nose,
+        1: (320, 200),
+        2: (270, 200),
+        3: r_elbow,
+        4: r_wrist,
+        5: (370, 200),
+        6: l_elbow,
+        7: l_wrist,
+        8: (320, 350),
+    }
     for i, p in pts.items():
         j[i] = (*p, 0.9)
     return j

@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hri_intent import _core
 from scipy.signal import argrelextrema
+
+from hri_intent import _core
 
 WINDOWS = ["flat", "hanning", "hamming", "bartlett", "blackman"]
 

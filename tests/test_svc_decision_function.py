@@ -10,19 +10,28 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from sklearn import datasets
+from sklearn.svm import SVC
+
 from hri_intent import _core
 from hri_intent.bundle import BundleError, classifier_from_json
 from hri_intent.training.export import classifier_to_json
 from hri_intent.training.platt import platt_sigmoids
-from sklearn import datasets
-from sklearn.svm import SVC
 
 
 def core_svc(ref: SVC, shape: str | None = None):
     """The core SVC from a fitted sklearn SVC without probabilities (libsvm's internal convention)."""
-    return _core.SvcClassifier(ref.support_vectors_, ref.n_support_.tolist(), ref._dual_coef_, ref._intercept_.tolist(),
-                               [], [], ref.classes_.astype(int).tolist(), float(ref._gamma),
-                               ref.decision_function_shape if shape is None else shape)
+    return _core.SvcClassifier(
+        ref.support_vectors_,
+        ref.n_support_.tolist(),
+        ref._dual_coef_,
+        ref._intercept_.tolist(),
+        [],
+        [],
+        ref.classes_.astype(int).tolist(),
+        float(ref._gamma),
+        ref.decision_function_shape if shape is None else shape,
+    )
 
 
 def queries(X, seed, n=300):

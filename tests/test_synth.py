@@ -9,12 +9,21 @@ from hri_intent import read_thesis_recording
 from hri_intent.body25 import present
 from hri_intent.evaluation import perturb, synth
 
-LIMBS = {"upper arm": [(2, 3), (5, 6)], "forearm": [(3, 4), (6, 7)], "thigh": [(9, 10), (12, 13)], "shank": [(10, 11), (13, 14)]}
+LIMBS = {
+    "upper arm": [(2, 3), (5, 6)],
+    "forearm": [(3, 4), (6, 7)],
+    "thigh": [(9, 10), (12, 13)],
+    "shank": [(10, 11), (13, 14)],
+}
 LENGTH_S = {"upper arm": synth.UPPER_ARM, "forearm": synth.FOREARM, "thigh": synth.THIGH, "shank": synth.SHANK}
 
 
-@pytest.mark.parametrize("make", [lambda: synth.gesture(g, 2) for g in synth.GESTURES]
-                         + [lambda n=n: synth.scene(n, 20.0) for n in synth.NON_GESTURES], ids=[*synth.GESTURES, *synth.NON_GESTURES])
+@pytest.mark.parametrize(
+    "make",
+    [lambda: synth.gesture(g, 2) for g in synth.GESTURES]
+    + [lambda n=n: synth.scene(n, 20.0) for n in synth.NON_GESTURES],
+    ids=[*synth.GESTURES, *synth.NON_GESTURES],
+)
 def test_limb_lengths_stay_constant_in_3d(make):
     seq = make()
     for limb, pairs in LIMBS.items():
@@ -60,7 +69,10 @@ def test_the_trajectory_does_not_depend_on_the_frame_rate():
     assert a.repetitions == b.repetitions
     np.testing.assert_allclose(b.time_s[::3], a.time_s, atol=1e-12)
     np.testing.assert_allclose(b.world_m[::3], a.world_m, atol=1e-9)
-    walk10, walk30 = synth.scene("walk", 15.0, capture=synth.Capture(fps=10)), synth.scene("walk", 15.0, capture=synth.Capture(fps=30))
+    walk10, walk30 = (
+        synth.scene("walk", 15.0, capture=synth.Capture(fps=10)),
+        synth.scene("walk", 15.0, capture=synth.Capture(fps=30)),
+    )
     np.testing.assert_allclose(walk30.world_m[::3], walk10.world_m, atol=1e-9)
 
 
@@ -129,7 +141,10 @@ def test_amplitudes_match_the_thesis_recordings(thesis_dir):
         ok = present(j)[:, 4] & present(j)[:, 2]
         return np.percentile((j[ok, 4, 1] - j[ok, 2, 1]) / sw, 90)
 
-    real_rest = [hanging(read_thesis_recording(thesis_dir / f).joints) for f in ("hi_rigth_gesture/hi_r1.csv", "bow_gesture/bow.csv")]
+    real_rest = [
+        hanging(read_thesis_recording(thesis_dir / f).joints)
+        for f in ("hi_rigth_gesture/hi_r1.csv", "bow_gesture/bow.csv")
+    ]
     assert min(real_rest) - 0.1 <= hanging(synth.gesture("wave_right", 1).joints) <= max(real_rest) + 0.1, real_rest
 
     bow = read_thesis_recording(thesis_dir / "bow_gesture/bow.csv").joints
@@ -145,7 +160,9 @@ def test_a_longer_wave_swings_longer_and_is_recognisable_as_early():
     (a,), (b,) = short.repetitions, long.repetitions
     assert a.recognisable_s == pytest.approx(b.recognisable_s)  # same seed, same raise and first cycle
     # three more cycles; one cycle = recognisable - start - the raise (1.2 s +-10 %)
-    assert (b.end_s - b.start_s) - (a.end_s - a.start_s) == pytest.approx(3 * (a.recognisable_s - a.start_s - 1.2), rel=0.3)
+    assert (b.end_s - b.start_s) - (a.end_s - a.start_s) == pytest.approx(
+        3 * (a.recognisable_s - a.start_s - 1.2), rel=0.3
+    )
     # the forearm keeps swinging: the wrist crosses its mean sideways position at least twice per cycle
     x = long.world_m[:, 4, 0] - long.world_m[:, 3, 0]
     up = (long.time_s > b.recognisable_s - 1.0) & (long.time_s < b.end_s - 1.0)

@@ -8,6 +8,7 @@ import shutil
 
 import numpy as np
 import pytest
+
 from hri_intent.cli import main
 from hri_intent.io.recordings import csv_files, open_text, read_thesis_recording
 from hri_intent.observations import RecordingError
@@ -30,7 +31,9 @@ def test_data_folder_holds_only_gzipped_csvs_and_its_readme(thesis_dir):
     csvs = [f for f in files if f != "README.md"]
     assert len(csvs) == 63 and all(f.endswith(".csv.gz") for f in csvs)
     # The held-out recordings stay out of the repository.
-    assert not [f for f in csvs if f.endswith("30.csv.gz") or f.split("/")[-1] in ("seq_conf.csv.gz", "gest_conf.csv.gz")]
+    assert not [
+        f for f in csvs if f.endswith("30.csv.gz") or f.split("/")[-1] in ("seq_conf.csv.gz", "gest_conf.csv.gz")
+    ]
 
 
 def test_csv_files_names_plain_and_gzipped_files_alike(tmp_path):
@@ -68,7 +71,9 @@ def test_feature_tables_from_plain_csvs_equal_those_from_the_gzipped_folder(tmp_
     assert "hi_rigth_gesture/hi_r1.csv" in set(tables["segment_geometric_source"])  # named as published
 
 
-@pytest.mark.parametrize("data", [b"not gzip at all", gzip.compress(b"x,y\n1,2\n")[:-9], gzip.compress(b"\xff\xfe\x00x")])
+@pytest.mark.parametrize(
+    "data", [b"not gzip at all", gzip.compress(b"x,y\n1,2\n")[:-9], gzip.compress(b"\xff\xfe\x00x")]
+)
 def test_a_damaged_gzip_recording_is_an_error_naming_it(tmp_path, capsys, data):
     p = tmp_path / "rec.csv.gz"
     p.write_bytes(data)

@@ -71,14 +71,23 @@ def test_a_scene_cut_ends_every_person_at_the_cut_not_a_second_later():
     a, b = body(200), body(450)
     events = []
     for i in range(10):
-        events += system.step(Frame(i / 30, (640, 480), (PersonObservation(joints=a), PersonObservation(joints=b)), i,
-                                    scene([(a, RED), (b, BLUE)])))
+        events += system.step(
+            Frame(
+                i / 30,
+                (640, 480),
+                (PersonObservation(joints=a), PersonObservation(joints=b)),
+                i,
+                scene([(a, RED), (b, BLUE)]),
+            )
+        )
     cut_t = 10 / 30
-    events += system.step(Frame(cut_t, (640, 480), (PersonObservation(joints=a),), 10,
-                                scene([(a, RED)], background=(240, 240, 240))))
+    events += system.step(
+        Frame(cut_t, (640, 480), (PersonObservation(joints=a),), 10, scene([(a, RED)], background=(240, 240, 240)))
+    )
     for i in range(11, 50):  # 1.3 s more: nothing else leaves
-        events += system.step(Frame(i / 30, (640, 480), (PersonObservation(joints=a),), i,
-                                    scene([(a, RED)], background=(240, 240, 240))))
+        events += system.step(
+            Frame(i / 30, (640, 480), (PersonObservation(joints=a),), i, scene([(a, RED)], background=(240, 240, 240)))
+        )
     left = [(e["person"], e["t"]) for e in events if e["type"] == "person_left"]
     assert left == [(0, pytest.approx(cut_t, abs=1e-3)), (1, pytest.approx(cut_t, abs=1e-3))]
     at_cut = [(e["type"], e["person"]) for e in events if abs(e["t"] - cut_t) < 1e-3]
@@ -105,7 +114,9 @@ def test_one_body_found_twice_gets_one_id():
     img = scene([(a, RED)])
     events = []
     for i in range(10):
-        events += system.step(Frame(i / 30, (640, 480), (PersonObservation(joints=a), PersonObservation(joints=twin)), i, img))
+        events += system.step(
+            Frame(i / 30, (640, 480), (PersonObservation(joints=a), PersonObservation(joints=twin)), i, img)
+        )
     assert [e["person"] for e in events if e["type"] == "person_appeared"] == [0]
 
 

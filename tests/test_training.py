@@ -6,6 +6,7 @@ import json
 
 import numpy as np
 import pytest
+
 from hri_intent import PotentialIntentDetector, load_bundle
 from hri_intent.bundle import default_bundle_path
 
@@ -56,9 +57,10 @@ def test_trained_bundle_loads_and_matches_the_shipped_one(trained):
 
 
 def test_chosen_models_reproduce_sklearn_on_thesis_data(trained, tables):
-    from hri_intent.training.platt import pairwise_decision_values, platt_probabilities
     from sklearn.neighbors import KNeighborsClassifier
     from sklearn.svm import SVC
+
+    from hri_intent.training.platt import pairwise_decision_values, platt_probabilities
 
     path, report = trained
     det = PotentialIntentDetector(path, _thesis())
@@ -71,7 +73,12 @@ def test_chosen_models_reproduce_sklearn_on_thesis_data(trained, tables):
     p_training = platt_probabilities(pairwise_decision_values(svc, X), platt["prob_a"], platt["prob_b"], 2)[:, 1]
     r = det.score_features(X, np.full(len(X), np.nan), np.full(len(X), np.nan))
     np.testing.assert_allclose(r["head"], p_training, rtol=0, atol=1e-12)
-    ps = np.concatenate([np.flatnonzero(tables["posture_session"] == s) for s in ("posture1", "posture2", "pose3", "posture4", "posture5")])
+    ps = np.concatenate(
+        [
+            np.flatnonzero(tables["posture_session"] == s)
+            for s in ("posture1", "posture2", "pose3", "posture4", "posture5")
+        ]
+    )
     w, yp = tables["posture_width_px"][ps], tables["posture_label"][ps]
     knn = KNeighborsClassifier(9).fit(w[:, None], yp)
     r = det.score_features(np.full((len(w), 3), np.nan), np.full(len(w), np.nan), w)

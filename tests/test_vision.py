@@ -73,8 +73,11 @@ def test_solvepnp_recovers_a_known_head_pose(angles_deg):
 # One eye in the head frame (mm; x to the image right of a frontal face, y down, z backward), written
 # out: the subject's right eye has its outer corner on the image left, 30 mm across, 10 mm further back
 # and 2 mm higher than the inner one; its centre 7.5 mm behind and 1 mm above the corners' midpoint.
-_RIGHT_EYE_MM = {"outer": np.array([-45.0, -1.0, 10.0]), "inner": np.array([-15.0, 1.0, 0.0]),
-                 "centre": np.array([-30.0, -1.0, 12.5])}
+_RIGHT_EYE_MM = {
+    "outer": np.array([-45.0, -1.0, 10.0]),
+    "inner": np.array([-15.0, 1.0, 0.0]),
+    "centre": np.array([-30.0, -1.0, 12.5]),
+}
 _LEFT_EYE_MM = {k: v * [-1, 1, 1] for k, v in _RIGHT_EYE_MM.items()}
 
 
@@ -99,9 +102,16 @@ def _degrees_between(u, v):
     return float(np.degrees(np.arccos(np.clip(np.dot(u, v) / np.linalg.norm(u) / np.linalg.norm(v), -1, 1))))
 
 
-@pytest.mark.parametrize("head_deg,where_mm", [((0, 0, 0), (0, 0, 1500)), ((25, 0, 0), (-400, -390, 1800)),
-                                                 ((-10, 30, 0), (300, 100, 1200)), ((5, -20, 8), (0, 200, 2500)),
-                                                 ((0, -60, 0), (-700, 0, 1400))])
+@pytest.mark.parametrize(
+    "head_deg,where_mm",
+    [
+        ((0, 0, 0), (0, 0, 1500)),
+        ((25, 0, 0), (-400, -390, 1800)),
+        ((-10, 30, 0), (300, 100, 1200)),
+        ((5, -20, 8), (0, 200, 2500)),
+        ((0, -60, 0), (-700, 0, 1400)),
+    ],
+)
 @pytest.mark.parametrize("look", ["camera", "up_left", "down"])
 @pytest.mark.parametrize("side", ["right", "left"])
 def test_eye_gaze_recovers_the_direction_of_a_projected_eye(head_deg, where_mm, look, side):
@@ -176,8 +186,12 @@ def astronaut_videos(tmp_path_factory):
     paths = {}
     # "close": a person close to the camera, her face 45 % of the frame's height, the body cut at the shoulders
     close = cv2.resize(img[27:256, 72:377], (640, 480), interpolation=cv2.INTER_CUBIC)
-    for name, im in (("photo", img), ("mirror", np.ascontiguousarray(img[:, ::-1])), ("no_face", np.ascontiguousarray(img[200:])),
-                     ("close", close)):
+    for name, im in (
+        ("photo", img),
+        ("mirror", np.ascontiguousarray(img[:, ::-1])),
+        ("no_face", np.ascontiguousarray(img[200:])),
+        ("close", close),
+    ):
         p = out / f"{name}.mp4"
         w = cv2.VideoWriter(str(p), cv2.VideoWriter_fourcc(*"mp4v"), 15, (im.shape[1], im.shape[0]))
         for _ in range(45):  # 3 s
@@ -247,8 +261,21 @@ def test_run_cli_on_a_video(astronaut_videos, tmp_path, capsys):
     from hri_intent.cli import main
 
     ev = tmp_path / "ev.jsonl"
-    assert main(["run", "--source", str(astronaut_videos["photo"]), "--events", str(ev), "--no-progress",
-                 "--save-video", str(tmp_path / "out.mp4")]) == 0
+    assert (
+        main(
+            [
+                "run",
+                "--source",
+                str(astronaut_videos["photo"]),
+                "--events",
+                str(ev),
+                "--no-progress",
+                "--save-video",
+                str(tmp_path / "out.mp4"),
+            ]
+        )
+        == 0
+    )
     events = [json.loads(x) for x in ev.read_text().splitlines()]
     assert [e["type"] for e in events][:2] == ["person_appeared", "intent_changed"]
     cap = cv2.VideoCapture(str(tmp_path / "out.mp4"))
@@ -302,16 +329,21 @@ def test_live_source_drops_frames_instead_of_queueing(astronaut_videos):
     from hri_intent.vision import camera_frames
 
     stats = SourceStats()
-    frames = list(camera_frames(str(astronaut_videos["photo"]), stats=stats, front_end=MediaPipeFrontEnd(VisionConfig(max_faces=1))))
+    frames = list(
+        camera_frames(
+            str(astronaut_videos["photo"]), stats=stats, front_end=MediaPipeFrontEnd(VisionConfig(max_faces=1))
+        )
+    )
     assert 1 <= len(frames) == stats.frames <= 45
     assert stats.frames + stats.dropped <= 45 and stats.dropped >= 1
     assert all(np.diff([f.t_s for f in frames]) > 0)
 
 
 def test_image_folder_source(tmp_path):
+    from skimage import data
+
     from hri_intent.io.sources import open_source
     from hri_intent.observations import SourceStats
-    from skimage import data
 
     img = cv2.cvtColor(data.astronaut(), cv2.COLOR_RGB2BGR)
     for i in range(4):
@@ -324,8 +356,9 @@ def test_image_folder_source(tmp_path):
 
 
 def test_saved_video_keeps_the_sources_rate(tmp_path):
-    from hri_intent.cli import main
     from skimage import data
+
+    from hri_intent.cli import main
 
     img = cv2.cvtColor(data.astronaut(), cv2.COLOR_RGB2BGR)
     src = tmp_path / "src.mp4"
@@ -333,14 +366,30 @@ def test_saved_video_keeps_the_sources_rate(tmp_path):
     for _ in range(40):
         w.write(img)
     w.release()
-    assert main(["run", "--source", str(src), "--events", str(tmp_path / "ev.jsonl"), "--no-progress",
-                 "--robot", "none", "--save-video", str(tmp_path / "out.mp4")]) == 0
+    assert (
+        main(
+            [
+                "run",
+                "--source",
+                str(src),
+                "--events",
+                str(tmp_path / "ev.jsonl"),
+                "--no-progress",
+                "--robot",
+                "none",
+                "--save-video",
+                str(tmp_path / "out.mp4"),
+            ]
+        )
+        == 0
+    )
     cap = cv2.VideoCapture(str(tmp_path / "out.mp4"))
     assert cap.get(cv2.CAP_PROP_FPS) == pytest.approx(25.0)
     assert int(cap.get(cv2.CAP_PROP_FRAME_COUNT)) == 40
 
 
 # ---------------------------------------------------------------- the lighter settings (issue 16)
+
 
 def _astronaut_bgr():
     from skimage import data
@@ -421,7 +470,9 @@ def test_a_mirrored_face_gives_mirrored_measurements():
     a, b = faces
     assert np.allclose(flip @ a.head_position_m, b.head_position_m, atol=1e-3)
     assert np.allclose(flip @ a.head_rotation @ flip, b.head_rotation, atol=1e-3)
-    assert np.allclose(flip @ a.gaze_left, b.gaze_right, atol=1e-3) and np.allclose(flip @ a.gaze_right, b.gaze_left, atol=1e-3)
+    assert np.allclose(flip @ a.gaze_left, b.gaze_right, atol=1e-3) and np.allclose(
+        flip @ a.gaze_right, b.gaze_left, atol=1e-3
+    )
     with MediaPipeFrontEnd(VisionConfig(max_faces=1, mirror_mesh=False)) as fe:  # MediaPipe alone is not symmetric
         c = fe.process(np.ascontiguousarray(img[:, ::-1]), 0.0, 0).people[0].face
     assert not np.allclose(flip @ a.head_rotation @ flip, c.head_rotation, atol=1e-3)
@@ -454,7 +505,9 @@ def test_symmetrized_averages_each_point_with_its_mirror_partner():
     pts = np.arange(478 * 2, dtype=float).reshape(478, 2)
     of_mirror = pts + 10.0
     out = symmetrized(pts, of_mirror)
-    assert np.allclose(out[33], (pts[33] + of_mirror[263]) / 2) and np.allclose(out[263], (pts[263] + of_mirror[33]) / 2)
+    assert np.allclose(out[33], (pts[33] + of_mirror[263]) / 2) and np.allclose(
+        out[263], (pts[263] + of_mirror[33]) / 2
+    )
     assert np.allclose(out[1], pts[1] + 5) and np.allclose(out[468], (pts[468] + of_mirror[473]) / 2)
     assert np.array_equal(out[10], pts[10])  # a point not used is the face's own
     no_iris = symmetrized(pts[:468], of_mirror[:468])
@@ -474,8 +527,10 @@ def test_head_joints_of_a_mesh_without_iris_put_the_eyes_between_their_corners()
 
 def _panning(n: int, step_px: float = 3.0):
     img = cv2.resize(_astronaut_bgr(), (640, 480))
-    return [cv2.warpAffine(img, np.float32([[1, 0, step_px * i], [0, 1, 0]]), (640, 480), borderMode=cv2.BORDER_REPLICATE)
-            for i in range(n)]
+    return [
+        cv2.warpAffine(img, np.float32([[1, 0, step_px * i], [0, 1, 0]]), (640, 480), borderMode=cv2.BORDER_REPLICATE)
+        for i in range(n)
+    ]
 
 
 def test_pose_every_second_frame_holds_the_body_between():
@@ -518,8 +573,12 @@ def test_the_lighter_settings_do_not_depend_on_workers():
     for workers in (1, 2):
         with MediaPipeFrontEnd(VisionConfig(max_faces=2, workers=workers, refine_landmarks=False, pose_every=2)) as fe:
             out = [fe.process(img, i / 30, i) for i, img in enumerate(frames)]
-        runs.append((np.array([p.joints for f in out for p in f.people]),
-                     np.array([p.face.head_position_m for f in out for p in f.people])))
+        runs.append(
+            (
+                np.array([p.joints for f in out for p in f.people]),
+                np.array([p.face.head_position_m for f in out for p in f.people]),
+            )
+        )
     assert len(runs[0][0]) == 12
     assert np.array_equal(runs[0][0], runs[1][0]) and np.array_equal(runs[0][1], runs[1][1])
 
@@ -574,7 +633,7 @@ def _small_astronaut(height_px: int, contrast: float = 1.0):
     """The astronaut's head and shoulders ``height_px`` tall at the foot of a grey 640x480 frame."""
     img = cv2.resize(_astronaut_bgr(), (height_px, height_px), interpolation=cv2.INTER_AREA).astype(float)
     frame = np.full((480, 640, 3), 128, np.uint8)
-    frame[480 - height_px:, 100:100 + height_px] = np.clip(128 + contrast * (img - 128), 0, 255).astype(np.uint8)
+    frame[480 - height_px :, 100 : 100 + height_px] = np.clip(128 + contrast * (img - 128), 0, 255).astype(np.uint8)
     return frame
 
 
@@ -625,13 +684,31 @@ def test_ros_sources_make_the_front_end_with_every_vision_option():
 
 
 def test_the_front_end_runs_on_its_vision_config():
-    cfg = VisionConfig(max_faces=3, workers=1, fov_deg=80.0, refine_landmarks=False, pose_every=3, body_every=0,
-                       eye_min_width_px=12.0, face_min_size_px=20.0, mirror_mesh=False, pose_min_confidence=0.4,
-                       face_tiles=False)
+    cfg = VisionConfig(
+        max_faces=3,
+        workers=1,
+        fov_deg=80.0,
+        refine_landmarks=False,
+        pose_every=3,
+        body_every=0,
+        eye_min_width_px=12.0,
+        face_min_size_px=20.0,
+        mirror_mesh=False,
+        pose_min_confidence=0.4,
+        face_tiles=False,
+    )
     with MediaPipeFrontEnd(cfg) as fe:
         assert fe.config is cfg and fe._pool is None and fe._bodies is None and not fe._mirror_meshes
-        assert (fe.max_faces, fe.fov_deg, fe.refine_landmarks, fe.pose_every, fe.eye_min_width_px, fe.face_min_size_px,
-                fe.mirror_mesh, fe.pose_min_confidence) == (3, 80.0, False, 3, 12.0, 20.0, False, 0.4)
+        assert (
+            fe.max_faces,
+            fe.fov_deg,
+            fe.refine_landmarks,
+            fe.pose_every,
+            fe.eye_min_width_px,
+            fe.face_min_size_px,
+            fe.mirror_mesh,
+            fe.pose_min_confidence,
+        ) == (3, 80.0, False, 3, 12.0, 20.0, False, 0.4)
         assert np.allclose(fe.intrinsics((640, 480)), camera_matrix((640, 480), 80.0))
     with MediaPipeFrontEnd() as fe:
         assert fe.config == VisionConfig() and fe._pool is not None  # the [vision] defaults: 2 workers

@@ -12,11 +12,16 @@ import sys
 from pathlib import Path
 
 import numpy as np
+
 from hri_intent.io.recordings import read_thesis_recording
 from hri_intent.training.segment_annotation import mirror_joints
 
-PARTS = [("hi_rigth_gesture/hi_r1.csv", False, None), ("handshake_rigth_gesture/handshake_r2.csv", False, None),
-         ("hi_rigth_gesture/hi_r2.csv", True, None), ("bow_gesture/bow.csv", False, 200)]
+PARTS = [
+    ("hi_rigth_gesture/hi_r1.csv", False, None),
+    ("handshake_rigth_gesture/handshake_r2.csv", False, None),
+    ("hi_rigth_gesture/hi_r2.csv", True, None),
+    ("bow_gesture/bow.csv", False, 200),
+]
 GAP_S, STAND_S, FPS = 2.5, 3.0, 10.0  # nobody in view; the person standing still after the gesture
 
 

@@ -85,8 +85,9 @@ def main() -> int:
     from hri_intent.observations import Frame, PersonObservation
 
     system = InteractionSystem(config=SystemConfig(gate="open"), robot=RecordingRobot())
-    pipe = _core.Pipeline(system.intent.model, system.gestures.classifier,
-                          _core.PipelineConfig(gate_open=True, max_people=args.people))
+    pipe = _core.Pipeline(
+        system.intent.model, system.gestures.classifier, _core.PipelineConfig(gate_open=True, max_people=args.people)
+    )
     digest = hashlib.sha256()
     counts: dict[str, int] = {}
     curve = []
@@ -113,8 +114,10 @@ def main() -> int:
             curve.append((done, rss_mb()))
     wall = time.perf_counter() - t0
     active = len(system.people) if args.system else pipe.n_active
-    print(f"{done} frames, {args.people} people max, {'InteractionSystem' if args.system else 'core Pipeline'}: "
-          f"{wall:.1f} s ({done / wall:,.0f} frames/s)")
+    print(
+        f"{done} frames, {args.people} people max, {'InteractionSystem' if args.system else 'core Pipeline'}: "
+        f"{wall:.1f} s ({done / wall:,.0f} frames/s)"
+    )
     print("events:", json.dumps(counts, sort_keys=True))
     print("resident memory (MB) by frame:", ", ".join(f"{n}: {m:.1f}" for n, m in curve))
     warm = next((m for n, m in curve if n >= 50_000), curve[0][1])

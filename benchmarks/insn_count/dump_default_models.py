@@ -18,20 +18,44 @@ def svc_lines(c: dict) -> list[str]:
     nc, sv = len(c["classes"]), c["support_vectors"]
     npair = nc * (nc - 1) // 2
     flat = lambda rows: " ".join(repr(float(v)) for r in rows for v in r)  # noqa: E731
-    return [f"{nc} {len(sv)} {len(sv[0])} {npair} {float(c['gamma'])!r}",
-            " ".join(str(int(v)) for v in c["classes"]), " ".join(str(int(v)) for v in c["n_support"]),
-            flat(sv), flat(c["dual_coef"]), flat([c["intercept"]]), flat([c["prob_a"]]), flat([c["prob_b"]])]
+    return [
+        f"{nc} {len(sv)} {len(sv[0])} {npair} {float(c['gamma'])!r}",
+        " ".join(str(int(v)) for v in c["classes"]),
+        " ".join(str(int(v)) for v in c["n_support"]),
+        flat(sv),
+        flat(c["dual_coef"]),
+        flat([c["intercept"]]),
+        flat([c["prob_a"]]),
+        flat([c["prob_b"]]),
+    ]
 
 
 def main() -> int:
     d = PotentialIntentDetector()  # default mode
     cfg = d.config
     assert (cfg.head_pose.representation, cfg.head_pose.alignment, cfg.posture.feature) == (
-        "face_direction", "look_at", "shoulder_width_ratio"), "intent_frame.cpp builds the default mode"
+        "face_direction",
+        "look_at",
+        "shoulder_width_ratio",
+    ), "intent_frame.cpp builds the default mode"
     f, models = cfg.fusion, d.bundle["raw"]["models"]
-    out = [" ".join(map(repr, [float(d.gaze_threshold_m), float(d.intent_threshold), f.w_gaze, f.w_posture, f.w_head,
-                               cfg.gaze.eye_max_distance_m, cfg.posture.min_joint_confidence]))
-           + f" {int(cfg.gaze.use_eye_gaze)}"]
+    out = [
+        " ".join(
+            map(
+                repr,
+                [
+                    float(d.gaze_threshold_m),
+                    float(d.intent_threshold),
+                    f.w_gaze,
+                    f.w_posture,
+                    f.w_head,
+                    cfg.gaze.eye_max_distance_m,
+                    cfg.posture.min_joint_confidence,
+                ],
+            )
+        )
+        + f" {int(cfg.gaze.use_eye_gaze)}"
+    ]
     for part, key in (("head_pose", "face_direction"), ("posture", "shoulder_width_ratio")):
         c = models[part][key]["classifier"]
         assert c["type"] == "svc", f"{part}/{key}: intent_frame.cpp reads SVCs only"

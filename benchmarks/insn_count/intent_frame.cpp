@@ -47,8 +47,15 @@ int main(int argc, char** argv) {
   int use_eye;
   in >> gaze_m >> threshold >> wg >> wp >> wh >> eye_max >> min_conf >> use_eye;
   SvcClassifier head = read_svc(in, isa), posture = read_svc(in, isa);
-  IntentModel im{head,      HeadRepresentation::FaceDirection, Alignment::LookAt, posture,
-                 PostureFeature::ShoulderWidthRatio, gaze_m, use_eye != 0, eye_max, min_conf,
+  IntentModel im{head,
+                 HeadRepresentation::FaceDirection,
+                 Alignment::LookAt,
+                 posture,
+                 PostureFeature::ShoulderWidthRatio,
+                 gaze_m,
+                 use_eye != 0,
+                 eye_max,
+                 min_conf,
                  FusionConfig{wg, wp, wh, threshold, MissingPolicy::Renormalize}};
   im.validate();
   // The person of benchmarks/bench_intent.py: head 1 m away, slightly turned;
@@ -58,7 +65,9 @@ int main(int argc, char** argv) {
   face.head_rotation = openface_rotation(0.05, -0.1, 0.02);
   face.eyes_valid = false;
   std::vector<double> joints(3 * body25::kNumJoints, 0.0);
-  const int seen[4][3] = {{body25::kNeck, 320, 200}, {body25::kRShoulder, 235, 200}, {body25::kLShoulder, 405, 200},
+  const int seen[4][3] = {{body25::kNeck, 320, 200},
+                          {body25::kRShoulder, 235, 200},
+                          {body25::kLShoulder, 405, 200},
                           {body25::kMidHip, 320, 350}};
   for (const auto& j : seen) {
     joints[3 * j[0]] = j[1];

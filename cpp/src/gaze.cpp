@@ -8,7 +8,8 @@
 namespace hri_intent {
 
 GazePoint gaze_point(const Vec3& p, const Vec3& dir) {
-  if (!dir.allFinite() || dir.norm() < 1e-12) throw InvalidArgument("gaze_point: gaze direction must be finite and non-zero");
+  if (!dir.allFinite() || dir.norm() < 1e-12)
+    throw InvalidArgument("gaze_point: gaze direction must be finite and non-zero");
   const Mat3 Ra = look_at_alignment(p);
   const Vec3 g = Ra.transpose() * dir.normalized();
   // In the aligned frame the head sits at (0, 0, r) and the plane is z = 0.

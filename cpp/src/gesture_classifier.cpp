@@ -28,7 +28,8 @@ std::vector<Vec2> track(const std::vector<BodyFrame>& f, unsigned part, AngleCon
   for (size_t i = 0; i < n; ++i) {
     Vec2 v;
     if (part == kTrunk) {
-      if (c == AngleConvention::Published ? trunk_vector(f[i].joints, c, v) : head_over_shoulders(f[i].joints, v)) out[i] = v;
+      if (c == AngleConvention::Published ? trunk_vector(f[i].joints, c, v) : head_over_shoulders(f[i].joints, v))
+        out[i] = v;
     } else if (present(f[i].joints, a) && present(f[i].joints, b)) {
       out[i] = xy(f[i].joints, a) - xy(f[i].joints, b);
     }
@@ -82,8 +83,8 @@ int label_of_part(unsigned part, int label) {
 GestureClassifier::GestureClassifier(Classifier seg, std::vector<DiscreteHmm> models, int none, int end_symbol,
                                      GestureConfig cfg, std::vector<HighHandRule> rules,
                                      const std::vector<std::string>& names, bool collapse_repeats)
-    : seg_(std::move(seg)), bank_(models), none_(none), end_symbol_(end_symbol), cfg_(cfg),
-      rules_(std::move(rules)), collapse_(collapse_repeats) {
+    : seg_(std::move(seg)), bank_(models), none_(none), end_symbol_(end_symbol), cfg_(cfg), rules_(std::move(rules)),
+      collapse_(collapse_repeats) {
   if (!names.empty() && static_cast<int>(names.size()) != bank_.n_models())
     throw InvalidArgument("model_names: one name per model");
   for (const auto& n : names) kinds_.push_back(gesture_kind(n));
@@ -98,11 +99,13 @@ GestureClassifier::GestureClassifier(Classifier seg, std::vector<DiscreteHmm> mo
     throw InvalidArgument("gesture config: need still_end_s > 0, max_gesture_s > still_end_s, max_frames >= 8");
   if (!(cfg_.window_s >= 0) || cfg_.window_frames < 1) throw InvalidArgument("gesture config: bad smoothing window");
   if (!(cfg_.filter_min_cutoff_hz > 0) || !(cfg_.filter_beta >= 0) || !(cfg_.filter_d_cutoff_hz > 0) ||
-      !(cfg_.filter_full_confidence > 0) || !(cfg_.jump_bw >= 0) || !(cfg_.jump_bw_per_s >= 0) || !(cfg_.max_gap_s >= 0) ||
-      !(cfg_.speed_span_s > 0) || !(cfg_.gate_close_fraction > 0 && cfg_.gate_close_fraction <= 1) ||
-      !(cfg_.min_move_bw >= 0) || !(cfg_.hold_s >= 0) || cfg_.wave_swings < 1)
-    throw InvalidArgument("gesture config: filter cutoffs, confidence, span > 0; jump, gap, move, hold >= 0; "
-                          "0 < gate_close_fraction <= 1; wave_swings >= 1");
+      !(cfg_.filter_full_confidence > 0) || !(cfg_.jump_bw >= 0) || !(cfg_.jump_bw_per_s >= 0) ||
+      !(cfg_.max_gap_s >= 0) || !(cfg_.speed_span_s > 0) ||
+      !(cfg_.gate_close_fraction > 0 && cfg_.gate_close_fraction <= 1) || !(cfg_.min_move_bw >= 0) ||
+      !(cfg_.hold_s >= 0) || cfg_.wave_swings < 1)
+    throw InvalidArgument(
+        "gesture config: filter cutoffs, confidence, span > 0; jump, gap, move, hold >= 0; "
+        "0 < gate_close_fraction <= 1; wave_swings >= 1");
   for (const auto& h : rules_)
     if (h.from < 0 || h.from >= n_models() || h.to < 0 || h.to >= n_models() || h.arm < 0 || h.arm > 1)
       throw InvalidArgument("high-hand rule: model index or arm out of range");
@@ -196,10 +199,8 @@ std::vector<GestureSegment> GestureClassifier::segment(const std::vector<BodyFra
       segment_angles(f[b].joints, f[e].joints, s.parts, cfg_.angles, s.angles);
       if (s.parts == (kRightArm | kLeftArm))
         s.label = s.angles[0] < kHandsToChestDeg && s.angles[1] < kHandsToChestDeg ? 8 : 0;
-      else if (arm_carried_along(s.parts, s.angles))
-        s.label = kUnknownSegment;
-      else
-        s.label = label_of_part(s.parts, classifier_predict(seg_, s.angles));
+      else if (arm_carried_along(s.parts, s.angles)) s.label = kUnknownSegment;
+      else s.label = label_of_part(s.parts, classifier_predict(seg_, s.angles));
     }
     segs.push_back(s);
   }

@@ -97,7 +97,8 @@ void GestureStream::speeds(double out[kChannels]) const {
 bool GestureStream::displaced(const BodyFrame& f) const {
   for (int c = 0; c < kChannels; ++c) {
     Vec2 a, b;
-    if (channel(f, c, a) && channel(start_, c, b) && (a - b).norm() > clf_->config().min_move_bw * scale_px_) return true;
+    if (channel(f, c, a) && channel(start_, c, b) && (a - b).norm() > clf_->config().min_move_bw * scale_px_)
+      return true;
   }
   return false;
 }
@@ -278,8 +279,8 @@ GestureStream::Motion GestureStream::measure_motion() {
   // displacement over kSlowSpanS is a lower speed).
   const int slow_ref = ring_reference(cur_.t, kSlowSpanS);
   Vec2 h_now, h_then;
-  const double slow_level = std::max(cfg.gate_close_fraction * gate(kHeadChannel),
-                                     noise_floor(kHeadChannel) * cfg.speed_span_s / kSlowSpanS);
+  const double slow_level =
+      std::max(cfg.gate_close_fraction * gate(kHeadChannel), noise_floor(kHeadChannel) * cfg.speed_span_s / kSlowSpanS);
   const bool slow = !m.open && ring_n_ > 1 && cur_.t - ring_at(slow_ref).t >= kSlowSpanS - 1e-9 &&
                     channel(cur_, kHeadChannel, h_now) && channel(ring_at(slow_ref), kHeadChannel, h_then) &&
                     (h_now - h_then).norm() / scale_px_ / (cur_.t - ring_at(slow_ref).t) > slow_level;
@@ -396,7 +397,8 @@ bool GestureStream::feed_thesis(const BodyFrame& fr, std::vector<GestureResult>&
       if (mv) last_move_t_ = fr.t;
       const double still_needed = arm_raised(fr) ? std::max(cfg.still_end_s, cfg.still_end_raised_s) : cfg.still_end_s;
       const bool still = fr.t - last_move_t_ >= still_needed;
-      const bool too_long = fr.t - buf_.front().t >= cfg.max_gesture_s || static_cast<int>(buf_.size()) >= cfg.max_frames;
+      const bool too_long =
+          fr.t - buf_.front().t >= cfg.max_gesture_s || static_cast<int>(buf_.size()) >= cfg.max_frames;
       if (still || too_long) ended = finish(out);
     }
   }

@@ -12,9 +12,7 @@ void WaveSwing::reset() {
   turns_ = 0;
 }
 
-double WaveSwing::first_turn_t() const {
-  return turns_ > 0 ? first_turn_t_ : std::numeric_limits<double>::quiet_NaN();
-}
+double WaveSwing::first_turn_t() const { return turns_ > 0 ? first_turn_t_ : std::numeric_limits<double>::quiet_NaN(); }
 
 void WaveSwing::update(double t, double x, bool measured) {
   if (!measured || !std::isfinite(x)) {
@@ -64,7 +62,8 @@ bool hands_joined_at_chest(const double rw[2], const double lw[2], const double 
   if (!(w > 0)) return false;
   if (std::hypot(rw[0] - lw[0], rw[1] - lw[1]) > p.max_wrist_gap_bw * w) return false;
   const double mx = 0.5 * (rw[0] + lw[0]), my = 0.5 * (rw[1] + lw[1]);
-  const double left = std::min(rs[0], ls[0]) - p.side_margin_bw * w, right = std::max(rs[0], ls[0]) + p.side_margin_bw * w;
+  const double left = std::min(rs[0], ls[0]) - p.side_margin_bw * w,
+               right = std::max(rs[0], ls[0]) + p.side_margin_bw * w;
   const double shoulders_y = 0.5 * (rs[1] + ls[1]);
   return mx >= left && mx <= right && my >= shoulders_y - p.max_above_shoulders_bw * w &&
          my <= shoulders_y + p.max_below_shoulders_bw * w;

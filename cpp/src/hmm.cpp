@@ -17,11 +17,13 @@ void check_rows(const RowMatrixXd& M, const char* name, bool allow_zero_rows) {
     double s = 0;
     for (Eigen::Index c = 0; c < M.cols(); ++c) {
       const double v = M(r, c);
-      if (!std::isfinite(v) || v < 0) throw InvalidArgument(std::string(name) + ": probabilities must be finite and >= 0");
+      if (!std::isfinite(v) || v < 0)
+        throw InvalidArgument(std::string(name) + ": probabilities must be finite and >= 0");
       s += v;
     }
     if (!(std::abs(s - 1.0) < 1e-6 || (allow_zero_rows && s == 0.0)))
-      throw InvalidArgument(std::string(name) + ": row " + std::to_string(r) + " sums to " + std::to_string(s) + ", not 1");
+      throw InvalidArgument(std::string(name) + ": row " + std::to_string(r) + " sums to " + std::to_string(s) +
+                            ", not 1");
   }
 }
 void check_observations(const int* obs, int T, int n_symbols) {
@@ -36,7 +38,8 @@ DiscreteHmm::DiscreteHmm(const std::vector<double>& start, const RowMatrixXd& tr
   const Eigen::Index S = static_cast<Eigen::Index>(start.size());
   if (S == 0) throw InvalidArgument("HMM: needs at least one state");
   if (trans.rows() != S || trans.cols() != S) throw InvalidArgument("HMM: transmat must be n_states x n_states");
-  if (emission.rows() != S || emission.cols() == 0) throw InvalidArgument("HMM: emissionprob must be n_states x n_symbols");
+  if (emission.rows() != S || emission.cols() == 0)
+    throw InvalidArgument("HMM: emissionprob must be n_states x n_symbols");
   RowMatrixXd sp(1, S);
   for (Eigen::Index i = 0; i < S; ++i) sp(0, i) = start[i];
   check_rows(sp, "HMM startprob", false);

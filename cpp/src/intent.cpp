@@ -91,8 +91,8 @@ PersonFeatures extract_features(const IntentModel& m, const FaceObservation* fac
         f.head[1] = a.y();
         f.head[2] = a.z();
       }
-      const Vec3 sight = line_of_sight(p, forward, face->gaze_left, face->gaze_right, face->eyes_valid,
-                                       m.use_eye_gaze, m.eye_gaze_max_distance_m);
+      const Vec3 sight = line_of_sight(p, forward, face->gaze_left, face->gaze_right, face->eyes_valid, m.use_eye_gaze,
+                                       m.eye_gaze_max_distance_m);
       f.gaze_distance_m = gaze_point(p, sight).distance_m;
     }
   }

@@ -87,7 +87,8 @@ void KnnClassifier::predict_proba_1d(double x, double* probs) const {
     const double diff = sorted_value_[pos] - x;
     return diff * diff;
   };
-  const int pos = static_cast<int>(std::lower_bound(sorted_value_.begin(), sorted_value_.end(), x) - sorted_value_.begin());
+  const int pos =
+      static_cast<int>(std::lower_bound(sorted_value_.begin(), sorted_value_.end(), x) - sorted_value_.begin());
   int l = pos - 1, r = pos;
   double D = 0;
   for (int taken = 0; taken < k_; ++taken) {  // merge outwards by distance

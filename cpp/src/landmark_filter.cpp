@@ -128,7 +128,8 @@ void LandmarkFilter::filter(const BodyFrame& raw, double scale, BodyFrame& out) 
 void LandmarkFilter::impute_hanging_wrist(const BodyFrame& raw, int arm, double s, BodyFrame& out) const {
   const detail::ArmJoints& a = kArms[arm];
   double* w = out.joints + 3 * a.wrist;
-  if (present(out.joints, a.wrist) || !present(out.joints, a.elbow) || !present(out.joints, a.shoulder) || !(s > 0)) return;
+  if (present(out.joints, a.wrist) || !present(out.joints, a.elbow) || !present(out.joints, a.shoulder) || !(s > 0))
+    return;
   const Vec2 shoulder = xy(out.joints, a.shoulder), elbow = xy(out.joints, a.elbow);
   if (elbow.y() - shoulder.y() < kUpperArmDownBw * s) return;  // the upper arm does not point down
   const JointTrack& tr = tracks_[a.wrist];

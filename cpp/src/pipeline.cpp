@@ -9,7 +9,8 @@ bool Engagement::update(const EngagementParams& p, double t, bool potential_inte
   const double dt = started ? std::min(std::max(t - last_t, 0.0), p.max_gap_s) : 0.0;
   last_t = started ? std::max(t, last_t) : t;
   started = true;
-  level = potential_intent ? std::min(1.0, level + dt / p.engage_after_s) : std::max(0.0, level - dt / p.disengage_after_s);
+  level =
+      potential_intent ? std::min(1.0, level + dt / p.engage_after_s) : std::max(0.0, level - dt / p.disengage_after_s);
   const bool was = engaged;
   if (level >= 1.0) engaged = true;
   else if (level <= 0.0) engaged = false;
@@ -31,7 +32,8 @@ void PipelineConfig::validate() const {
 
 Pipeline::Pipeline(const IntentModel* intent, const GestureClassifier* gestures, PipelineConfig cfg)
     : intent_(intent), gestures_(gestures), cfg_(cfg) {
-  if (intent_ == nullptr || gestures_ == nullptr) throw InvalidArgument("Pipeline needs an intent model and a gesture classifier");
+  if (intent_ == nullptr || gestures_ == nullptr)
+    throw InvalidArgument("Pipeline needs an intent model and a gesture classifier");
   cfg_.validate();
   // Slots are made once (twice max_people: people leaving while others arrive)
   // and reused: no allocation per frame.
@@ -98,7 +100,8 @@ void Pipeline::step(double t, const PersonInput* people, int n, std::vector<Inte
       out.push_back(PipelineEvent{PipelineEvent::kAppeared, t, p.id});
     }
     s->last_t = t;
-    const PersonFeatures f = extract_features(*intent_, p.has_face ? &p.face : nullptr, p.has_body ? p.joints : nullptr);
+    const PersonFeatures f =
+        extract_features(*intent_, p.has_face ? &p.face : nullptr, p.has_body ? p.joints : nullptr);
     const IntentScores sc = score_features(*intent_, f);
     scores[k] = sc;
     if (s->engagement.update(cfg_.engagement, t, sc.potential_intent) && !cfg_.gate_open) {
@@ -130,7 +133,8 @@ bool Pipeline::leave(double t, int id, std::vector<PipelineEvent>& out) {
 
 void Pipeline::finish(std::vector<PipelineEvent>& out) {
   for (auto& s : slots_)
-    if (s.active && (cfg_.gate_open || s.engagement.engaged) && s.stream.flush(found_)) emit_found_gestures(t_, s.id, out);
+    if (s.active && (cfg_.gate_open || s.engagement.engaged) && s.stream.flush(found_))
+      emit_found_gestures(t_, s.id, out);
 }
 
 void Pipeline::emit_found_gestures(double t, int person, std::vector<PipelineEvent>& out) {

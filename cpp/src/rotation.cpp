@@ -1,7 +1,7 @@
 #include "hri_intent/rotation.hpp"
 
-#include <cmath>
 #include <Eigen/Geometry>
+#include <cmath>
 
 namespace hri_intent {
 
@@ -68,7 +68,8 @@ Vec3 euler_from_matrix_thesis(const Mat3& R) {
 
 static void check_head_position(const Vec3& p, const char* who) {
   if (!p.allFinite() || !(p.z() > 0))
-    throw InvalidArgument(std::string(who) + ": head position must be finite with z > 0 (metres, in front of the camera)");
+    throw InvalidArgument(std::string(who) +
+                          ": head position must be finite with z > 0 (metres, in front of the camera)");
 }
 
 ThesisAlignment thesis_alignment(const Vec3& p) {

@@ -45,7 +45,8 @@ bool head_over_shoulders(const double* j, Vec2& out, double* width) {
 bool trunk_vector(const double* j, AngleConvention c, Vec2& out) {
   if (c == AngleConvention::Published) {
     if (!joint_present(j + 3 * body25::kNose, 0.0) || !joint_present(j + 3 * body25::kMidHip, 0.0)) return false;
-    out = Vec2(j[3 * body25::kNose], j[3 * body25::kNose + 1]) - Vec2(j[3 * body25::kMidHip], j[3 * body25::kMidHip + 1]);
+    out =
+        Vec2(j[3 * body25::kNose], j[3 * body25::kNose + 1]) - Vec2(j[3 * body25::kMidHip], j[3 * body25::kMidHip + 1]);
     return true;
   }
   // In shoulder widths of this frame: a bow toward the camera brings the
@@ -118,9 +119,11 @@ void segment_angles(const double* jb, const double* je, unsigned parts, AngleCon
       if (!joint_present(jb + 3 * i, 0.0) || !joint_present(je + 3 * i, 0.0)) return false;
     return true;
   };
-  const struct { unsigned part; int wrist, elbow, shoulder, theta, phi; } arms[2] = {
-      {kRightArm, body25::kRWrist, body25::kRElbow, body25::kRShoulder, 0, 2},
-      {kLeftArm, body25::kLWrist, body25::kLElbow, body25::kLShoulder, 1, 3}};
+  const struct {
+    unsigned part;
+    int wrist, elbow, shoulder, theta, phi;
+  } arms[2] = {{kRightArm, body25::kRWrist, body25::kRElbow, body25::kRShoulder, 0, 2},
+               {kLeftArm, body25::kLWrist, body25::kLElbow, body25::kLShoulder, 1, 3}};
   for (const auto& a : arms) {
     if (!(parts & a.part)) continue;
     if (ok({a.wrist, a.shoulder}))

@@ -60,7 +60,8 @@ static std::vector<double> convolve_reflected(const std::vector<double>& x, int 
 
 std::vector<double> smooth_cookbook(const std::vector<double>& x, int n, Window w) {
   if (n < 3) return x;
-  if (static_cast<int>(x.size()) < n) throw InvalidArgument("smooth: the signal must be at least as long as the window");
+  if (static_cast<int>(x.size()) < n)
+    throw InvalidArgument("smooth: the signal must be at least as long as the window");
   return convolve_reflected(x, n, w, 0, static_cast<int>(x.size()) + n - 1);
 }
 

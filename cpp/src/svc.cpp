@@ -17,7 +17,8 @@ SvcClassifier::SvcClassifier(SvcParams p, VectorIsa max_isa) : p_(std::move(p)) 
   const int nc = static_cast<int>(p_.classes.size());
   const int npair = nc * (nc - 1) / 2;
   if (nc < 2 || nc > kMaxClasses) throw InvalidArgument("SVC: needs 2.." + std::to_string(kMaxClasses) + " classes");
-  if (static_cast<int>(p_.n_support.size()) != nc) throw InvalidArgument("SVC: n_support must have one entry per class");
+  if (static_cast<int>(p_.n_support.size()) != nc)
+    throw InvalidArgument("SVC: n_support must have one entry per class");
   long total = 0;
   for (int n : p_.n_support) {
     if (n < 0) throw InvalidArgument("SVC: negative n_support");
@@ -27,7 +28,8 @@ SvcClassifier::SvcClassifier(SvcParams p, VectorIsa max_isa) : p_(std::move(p)) 
     throw InvalidArgument("SVC: n_support does not add up to the number of support vectors");
   if (p_.dual_coef.rows() != nc - 1 || p_.dual_coef.cols() != total)
     throw InvalidArgument("SVC: dual_coef must be (n_classes - 1) x n_support_vectors");
-  if (static_cast<int>(p_.intercept.size()) != npair) throw InvalidArgument("SVC: intercept must have one value per class pair");
+  if (static_cast<int>(p_.intercept.size()) != npair)
+    throw InvalidArgument("SVC: intercept must have one value per class pair");
   if (!p_.prob_a.empty() || !p_.prob_b.empty()) {
     if (static_cast<int>(p_.prob_a.size()) != npair || static_cast<int>(p_.prob_b.size()) != npair)
       throw InvalidArgument("SVC: probA/probB must have one value per class pair");
@@ -37,7 +39,8 @@ SvcClassifier::SvcClassifier(SvcParams p, VectorIsa max_isa) : p_(std::move(p)) 
   for (double v : p_.intercept)
     if (!std::isfinite(v)) throw InvalidArgument("SVC: non-finite intercept");
   for (size_t i = 0; i < p_.prob_a.size(); ++i)
-    if (!std::isfinite(p_.prob_a[i]) || !std::isfinite(p_.prob_b[i])) throw InvalidArgument("SVC: non-finite probA/probB");
+    if (!std::isfinite(p_.prob_a[i]) || !std::isfinite(p_.prob_b[i]))
+      throw InvalidArgument("SVC: non-finite probA/probB");
   build_blocks();
   build_expansion();
   kernels_ = rbf_kernels(best_isa(max_isa));
@@ -77,7 +80,8 @@ void SvcClassifier::build_blocks() {
   const Eigen::Index nb = (nsv + kSvBlock - 1) / kSvBlock, padded = nb * kSvBlock;
   sv_t_.resize(d, padded);
   coef_t_ = RowMatrixXd::Zero(std::max(1, n_classes() - 1), padded);
-  for (Eigen::Index k = 0; k < padded; ++k) sv_t_.col(k) = p_.support_vectors.row(idx[std::min(k, nsv - 1)]).transpose();
+  for (Eigen::Index k = 0; k < padded; ++k)
+    sv_t_.col(k) = p_.support_vectors.row(idx[std::min(k, nsv - 1)]).transpose();
   for (Eigen::Index k = 0; k < nsv; ++k) coef_t_.col(k) = p_.dual_coef.col(idx[k]);
   box_lo_.resize(nb, d);
   box_hi_.resize(nb, d);

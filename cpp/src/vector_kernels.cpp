@@ -60,8 +60,8 @@ struct PropagatePortable {
 
 #ifdef HRI_INTENT_X86_KERNELS
 struct PropagateAvx2 {
-  __attribute__((target("avx2,fma"))) static void run(const double* a, const double* A, int S, int w,
-                                                      const double* e, double* na) {
+  __attribute__((target("avx2,fma"))) static void run(const double* a, const double* A, int S, int w, const double* e,
+                                                      double* na) {
     for (int c = 0; c < w; c += 8) {
       __m256d lo = _mm256_setzero_pd(), hi = _mm256_setzero_pd();
       for (int i = 0; i < S; ++i) {
@@ -77,8 +77,8 @@ struct PropagateAvx2 {
 };
 
 struct PropagateAvx512 {
-  __attribute__((target("avx512f"))) static void run(const double* a, const double* A, int S, int w,
-                                                     const double* e, double* na) {
+  __attribute__((target("avx512f"))) static void run(const double* a, const double* A, int S, int w, const double* e,
+                                                     double* na) {
     for (int c = 0; c < w; c += 8) {
       __m512d acc = _mm512_setzero_pd();
       for (int i = 0; i < S; ++i)
@@ -186,9 +186,19 @@ constexpr double kLog2e = 1.4426950408889634074;
 constexpr double kLn2Hi = 6.93147180369123816490e-01;  // ln 2 split in two (fdlibm's)
 constexpr double kLn2Lo = 1.90821492927058770002e-10;
 constexpr double kMinArg = -708.0;  // 2^k stays a normal number above it
-constexpr double kTaylor[13] = {1.0 / 479001600.0, 1.0 / 39916800.0, 1.0 / 3628800.0, 1.0 / 362880.0, 1.0 / 40320.0,
-                                1.0 / 5040.0,      1.0 / 720.0,      1.0 / 120.0,     1.0 / 24.0,     1.0 / 6.0,
-                                0.5,               1.0,              1.0};  // highest degree first
+constexpr double kTaylor[13] = {1.0 / 479001600.0,
+                                1.0 / 39916800.0,
+                                1.0 / 3628800.0,
+                                1.0 / 362880.0,
+                                1.0 / 40320.0,
+                                1.0 / 5040.0,
+                                1.0 / 720.0,
+                                1.0 / 120.0,
+                                1.0 / 24.0,
+                                1.0 / 6.0,
+                                0.5,
+                                1.0,
+                                1.0};  // highest degree first
 
 #ifdef HRI_INTENT_X86_KERNELS
 
@@ -280,9 +290,7 @@ __attribute__((target("avx2,fma"))) void values_avx2(const RbfSupport& sv, std::
     _mm256_storeu_pd(kv + (i - begin), exp_avx2(_mm256_mul_pd(dist2_avx2(sv, i, x), ng)));
 }
 
-__attribute__((target("avx2,fma"))) double exp1_avx2(double t) {
-  return _mm256_cvtsd_f64(exp_avx2(_mm256_set1_pd(t)));
-}
+__attribute__((target("avx2,fma"))) double exp1_avx2(double t) { return _mm256_cvtsd_f64(exp_avx2(_mm256_set1_pd(t))); }
 
 #endif  // HRI_INTENT_X86_KERNELS
 

@@ -38,7 +38,8 @@ inline BodyFrame frame(double t, const Body& b, std::mt19937& rng, double jitter
   std::normal_distribution<double> n(0.0, 1.0);
   for (int k = 0; k < 75; ++k) f.joints[k] = b.j[k];
   for (int k = 0; k < 25; ++k)
-    if (f.joints[3 * k + 2] > 0 && jitter_px > 0) f.joints[3 * k] += jitter_px * n(rng), f.joints[3 * k + 1] += jitter_px * n(rng);
+    if (f.joints[3 * k + 2] > 0 && jitter_px > 0)
+      f.joints[3 * k] += jitter_px * n(rng), f.joints[3 * k + 1] += jitter_px * n(rng);
   return f;
 }
 
@@ -56,9 +57,9 @@ inline void wave_right(Body& b, double s) {
 
 // Segment labels by hand-picked angle rows (Table 5.1 meanings): KNN k=1.
 inline Classifier segment_rules() {
-  const double rows[][5] = {{0, 0, 0, 0, 0},    {-60, 0, 0, 0, 0},  {0, -60, 0, 0, 0}, {60, 0, 0, 0, 0},
-                            {0, 60, 0, 0, 0},   {-5, 0, 40, 0, 0},  {-5, 0, -40, 0, 0}, {0, -5, 0, 40, 0},
-                            {0, -5, 0, -40, 0}, {0, 0, 0, 0, 40},   {0, 0, 0, 0, -40}};
+  const double rows[][5] = {{0, 0, 0, 0, 0},    {-60, 0, 0, 0, 0}, {0, -60, 0, 0, 0},  {60, 0, 0, 0, 0},
+                            {0, 60, 0, 0, 0},   {-5, 0, 40, 0, 0}, {-5, 0, -40, 0, 0}, {0, -5, 0, 40, 0},
+                            {0, -5, 0, -40, 0}, {0, 0, 0, 0, 40},  {0, 0, 0, 0, -40}};
   const int labels[] = {0, 1, 2, 0, 0, 4, 5, 6, 7, 9, 10};
   RowMatrixXd X(11, 5);
   for (int i = 0; i < 11; ++i)

@@ -30,11 +30,11 @@ inline int finish(const char* name) {
 
 }  // namespace hri_intent::test
 
-#define CHECK(cond)                                                   \
-  do {                                                                \
-    if (!(cond)) {                                                    \
-      std::printf("FAIL %s:%d: %s\n", __FILE__, __LINE__, #cond);     \
-      ++::hri_intent::test::failures;                                 \
-    }                                                                 \
+#define CHECK(cond)                                               \
+  do {                                                            \
+    if (!(cond)) {                                                \
+      std::printf("FAIL %s:%d: %s\n", __FILE__, __LINE__, #cond); \
+      ++::hri_intent::test::failures;                             \
+    }                                                             \
   } while (0)
 #define CHECK_NEAR(a, b, tol) CHECK(std::abs((a) - (b)) <= (tol))

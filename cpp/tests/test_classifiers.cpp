@@ -1,8 +1,8 @@
 // The KNN and the one-vs-rest decision values on worked examples.
 #include <cmath>
 
-#include "hri_intent/classifiers.hpp"
 #include "harness.hpp"
+#include "hri_intent/classifiers.hpp"
 
 using namespace hri_intent;
 using hri_intent::test::throws;

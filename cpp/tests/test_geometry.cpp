@@ -2,11 +2,11 @@
 #include <cmath>
 #include <utility>
 
+#include "harness.hpp"
 #include "hri_intent/gaze.hpp"
 #include "hri_intent/head_pose.hpp"
 #include "hri_intent/posture.hpp"
 #include "hri_intent/rotation.hpp"
-#include "harness.hpp"
 
 using namespace hri_intent;
 using hri_intent::test::throws;

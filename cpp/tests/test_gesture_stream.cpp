@@ -53,12 +53,14 @@ static void test_a_one_frame_jump_opens_nothing() {
   // A MediaPipe-like glitch: the wrist jumps 216 px for one frame, every 2 s.
   const GestureClassifier clf = classifier();
   const Run r = run(clf, 30, 20, 2.0, [](Body& b, double t) {
-    if (t > 0.5 && std::fmod(t, 2.0) < 0.5 / 30) b.set(body25::kRWrist, b.j[3 * body25::kRWrist] + 216, b.j[3 * body25::kRWrist + 1]);
+    if (t > 0.5 && std::fmod(t, 2.0) < 0.5 / 30)
+      b.set(body25::kRWrist, b.j[3 * body25::kRWrist] + 216, b.j[3 * body25::kRWrist + 1]);
   });
   CHECK(!r.ever_recording);
   // ... or for two frames (30 FPS): a jump is followed only once confirmed for 0.1 s
   const Run r2 = run(clf, 30, 20, 2.0, [](Body& b, double t) {
-    if (t > 0.5 && std::fmod(t, 2.0) < 1.5 / 30) b.set(body25::kRWrist, b.j[3 * body25::kRWrist] + 216, b.j[3 * body25::kRWrist + 1]);
+    if (t > 0.5 && std::fmod(t, 2.0) < 1.5 / 30)
+      b.set(body25::kRWrist, b.j[3 * body25::kRWrist] + 216, b.j[3 * body25::kRWrist + 1]);
   });
   CHECK(!r2.ever_recording);
   // a real fast move at 10 FPS (0.8 shoulder widths in one frame, then held) is followed on the next frame
@@ -71,7 +73,8 @@ static void test_a_one_frame_jump_opens_nothing() {
     Body b;
     if (t > 1.0 + 1e-9) b.set(body25::kRWrist, 320 - kW / 2 - 8, 200 + 0.55 * kW);
     s.feed(frame(t, b, rng, 0.0), out);
-    if (followed < 0 && std::abs(s.last_filtered().joints[3 * body25::kRWrist + 1] - (200 + 0.55 * kW)) < 0.1 * kW) followed = t;
+    if (followed < 0 && std::abs(s.last_filtered().joints[3 * body25::kRWrist + 1] - (200 + 0.55 * kW)) < 0.1 * kW)
+      followed = t;
   }
   CHECK(followed > 1.15 && followed < 1.25);
 }
@@ -88,7 +91,8 @@ static void test_a_raised_arm_held_still_ends_the_movement() {
     const double t = i / 30.0;
     Body b;
     const double up = (t - 1.0) / 0.6;
-    b.set(body25::kRWrist, 320 - kW / 2 - 8 - 0.3 * kW * std::min(1.0, std::max(0.0, up)), lerp(200 + 1.35 * kW, 200 - 0.1 * kW, up));
+    b.set(body25::kRWrist, 320 - kW / 2 - 8 - 0.3 * kW * std::min(1.0, std::max(0.0, up)),
+          lerp(200 + 1.35 * kW, 200 - 0.1 * kW, up));
     s.feed(frame(t, b, rng, 3.0), out);
     if (s.recording() && opened < 0) opened = t;
     if (!s.recording() && opened >= 0 && closed < 0) closed = t;

@@ -12,8 +12,7 @@ namespace {
 
 // The turns counted after feeding a swing x(t) = amp/2 * sin(2 pi f t) for `seconds` at `fps`,
 // plus Gaussian jitter of `jitter_bw` (shoulder widths).
-int turns_of_sine(double f_hz, double amp_bw, double fps, double seconds, double jitter_bw = 0.0,
-                  unsigned seed = 1) {
+int turns_of_sine(double f_hz, double amp_bw, double fps, double seconds, double jitter_bw = 0.0, unsigned seed = 1) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> noise(0.0, jitter_bw > 0 ? jitter_bw : 1.0);
   WaveSwing w;

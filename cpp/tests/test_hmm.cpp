@@ -1,12 +1,12 @@
 // The HMM bank against each model's own forward recursion.
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <vector>
 
-#include "hri_intent/hmm.hpp"
 #include "harness.hpp"
+#include "hri_intent/hmm.hpp"
 
 using namespace hri_intent;
 using hri_intent::test::throws;

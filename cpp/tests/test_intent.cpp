@@ -1,8 +1,8 @@
 // Score-level fusion of the three modalities.
 #include <cmath>
 
-#include "hri_intent/intent.hpp"
 #include "harness.hpp"
+#include "hri_intent/intent.hpp"
 
 using namespace hri_intent;
 

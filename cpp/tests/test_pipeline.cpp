@@ -4,11 +4,11 @@
 #include <new>
 #include <vector>
 
-#include "hri_intent/pipeline.hpp"
-#include "hri_intent/intent.hpp"
-#include "hri_intent/hmm.hpp"
-#include "hri_intent/classifiers.hpp"
 #include "harness.hpp"
+#include "hri_intent/classifiers.hpp"
+#include "hri_intent/hmm.hpp"
+#include "hri_intent/intent.hpp"
+#include "hri_intent/pipeline.hpp"
 
 using namespace hri_intent;
 

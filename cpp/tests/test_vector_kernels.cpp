@@ -4,9 +4,9 @@
 #include <cstdio>
 #include <vector>
 
+#include "harness.hpp"
 #include "hri_intent/classifiers.hpp"
 #include "hri_intent/vector_kernels.hpp"
-#include "harness.hpp"
 
 using namespace hri_intent;
 

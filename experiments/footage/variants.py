@@ -65,10 +65,14 @@ def _scaled_persons(persons: list[dict], s: float) -> list[dict]:
 
 def _half_rate_persons(persons: list[dict]) -> list[dict]:
     """Ground truth of every second frame (frame i becomes i // 2)."""
+
     def fac(f):
         return f if f == "all" else [[a // 2, b // 2] for a, b in f]
-    return [{**p, "boxes": {str(int(k) // 2): b for k, b in p["boxes"].items()}, "facing": fac(p.get("facing", []))}
-            for p in persons]
+
+    return [
+        {**p, "boxes": {str(int(k) // 2): b for k, b in p["boxes"].items()}, "facing": fac(p.get("facing", []))}
+        for p in persons
+    ]
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -79,7 +83,9 @@ def main(argv: list[str] | None = None) -> int:
     items = json.loads(a.manifest.read_text())["items"]
     repo = Path(__file__).resolve().parents[2]
     if a.out.resolve() == repo or repo in a.out.resolve().parents:
-        sys.exit(f"variants: {a.out} is inside the repository; the copies keep their sources' terms: write them outside")
+        sys.exit(
+            f"variants: {a.out} is inside the repository; the copies keep their sources' terms: write them outside"
+        )
     a.out.mkdir(parents=True, exist_ok=True)
     rng = np.random.default_rng(0)
     scaled, perturbed = [], []
@@ -92,11 +98,17 @@ def main(argv: list[str] | None = None) -> int:
                 sys.exit(f"variants: cannot read the image {src}")
             for s in (0.6, 0.8, 1.25):
                 name = f"{src.stem}_x{s}.png"
-                cv2.imwrite(str(a.out / name), cv2.resize(im, None, fx=s, fy=s,
-                                                          interpolation=cv2.INTER_AREA if s < 1 else cv2.INTER_CUBIC))
+                cv2.imwrite(
+                    str(a.out / name),
+                    cv2.resize(im, None, fx=s, fy=s, interpolation=cv2.INTER_AREA if s < 1 else cv2.INTER_CUBIC),
+                )
                 scaled.append({**it, "source": name, "persons": _scaled_persons(persons, s)})
-            for tag, p in (("noise8", _noise(im, rng)), ("dim45", (im * 0.45).astype(np.uint8)),
-                           ("blur1.5", cv2.GaussianBlur(im, (0, 0), 1.5)), ("jpeg25", _jpeg(im))):
+            for tag, p in (
+                ("noise8", _noise(im, rng)),
+                ("dim45", (im * 0.45).astype(np.uint8)),
+                ("blur1.5", cv2.GaussianBlur(im, (0, 0), 1.5)),
+                ("jpeg25", _jpeg(im)),
+            ):
                 name = f"{src.stem}_{tag}.png"
                 cv2.imwrite(str(a.out / name), p)
                 perturbed.append({**it, "source": name})
@@ -104,11 +116,15 @@ def main(argv: list[str] | None = None) -> int:
             frames, fps = _frames(src)
             for s in (0.6, 0.8):
                 name = f"{src.stem}_x{s}.avi"
-                _write_video(a.out / name, [cv2.resize(f, None, fx=s, fy=s, interpolation=cv2.INTER_AREA) for f in frames], fps)
+                _write_video(
+                    a.out / name, [cv2.resize(f, None, fx=s, fy=s, interpolation=cv2.INTER_AREA) for f in frames], fps
+                )
                 scaled.append({**it, "source": name, "persons": _scaled_persons(persons, s)})
-            for tag, fs, rate, ps in (("blur1.5", [cv2.GaussianBlur(f, (0, 0), 1.5) for f in frames], fps, persons),
-                                      ("jpeg25", [_jpeg(f) for f in frames], fps, persons),
-                                      ("half_rate", frames[::2], fps / 2, _half_rate_persons(persons))):
+            for tag, fs, rate, ps in (
+                ("blur1.5", [cv2.GaussianBlur(f, (0, 0), 1.5) for f in frames], fps, persons),
+                ("jpeg25", [_jpeg(f) for f in frames], fps, persons),
+                ("half_rate", frames[::2], fps / 2, _half_rate_persons(persons)),
+            ):
                 name = f"{src.stem}_{tag}.avi"
                 _write_video(a.out / name, fs, rate)
                 perturbed.append({**it, "source": name, "persons": ps})

@@ -14,33 +14,33 @@ from ._config_base import deprecated_aliases
 from ._version import __version__
 from .bundle import BundleError, default_bundle_path, load_bundle, save_bundle
 from .config import (
-                     BehaviourConfig,
-                     ConfigError,
-                     EngagementConfig,
-                     IntentConfig,
-                     SystemConfig,
-                     VisionConfig,
-                     load_config,
-                     load_system_config,
+    BehaviourConfig,
+    ConfigError,
+    EngagementConfig,
+    IntentConfig,
+    SystemConfig,
+    VisionConfig,
+    load_config,
+    load_system_config,
 )
 from .detector import IntentResult, PotentialIntentDetector
 from .gestures import GestureConfig, GestureDetector, GestureEvent
 from .io import Recording, open_source, read_thesis_recording
 from .live import (
-                     Behaviour,
-                     CallbackRobot,
-                     ConsoleRobot,
-                     InteractionSystem,
-                     RecordingRobot,
-                     Robot,
+    Behaviour,
+    CallbackRobot,
+    ConsoleRobot,
+    InteractionSystem,
+    RecordingRobot,
+    Robot,
 )
 from .observations import (
-                     FaceObservation,
-                     Frame,
-                     FrameSource,
-                     PersonObservation,
-                     RecordingError,
-                     face_from_openface,
+    FaceObservation,
+    Frame,
+    FrameSource,
+    PersonObservation,
+    RecordingError,
+    face_from_openface,
 )
 
 __all__ = [
@@ -90,6 +90,8 @@ if not TYPE_CHECKING:  # hidden from type checkers, which would take any misspel
 
             from .evaluation import synth
 
-            warnings.warn("hri_intent.synth is deprecated: use hri_intent.evaluation.synth", DeprecationWarning, stacklevel=2)
+            warnings.warn(
+                "hri_intent.synth is deprecated: use hri_intent.evaluation.synth", DeprecationWarning, stacklevel=2
+            )
             return synth
         return _aliases(name)

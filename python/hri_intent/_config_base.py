@@ -15,10 +15,20 @@ import numbers
 import os
 import tokenize
 import warnings
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
-__all__ = ["ConfigError", "number", "choice", "flag", "text", "path", "field_comments", "documented",
-           "deprecated_aliases"]
+__all__ = [
+    "ConfigError",
+    "number",
+    "choice",
+    "flag",
+    "text",
+    "path",
+    "field_comments",
+    "documented",
+    "deprecated_aliases",
+]
 
 
 class ConfigError(ValueError):
@@ -41,16 +51,30 @@ def _range(lo: float | None, hi: float | None, lo_open: bool, hi_open: bool, int
     return ""
 
 
-def number(name: str, value: object, lo: float | None = None, hi: float | None = None, *, lo_open: bool = False,
-           hi_open: bool = False, integer: bool = False, inf: bool = False, unit: str = "", note: str = "") -> None:
+def number(
+    name: str,
+    value: object,
+    lo: float | None = None,
+    hi: float | None = None,
+    *,
+    lo_open: bool = False,
+    hi_open: bool = False,
+    integer: bool = False,
+    inf: bool = False,
+    unit: str = "",
+    note: str = "",
+) -> None:
     """Refuse ``value`` unless it is a real number (never a bool, never NaN) within the bounds: ``lo`` /
     ``hi`` included, or excluded with ``lo_open`` / ``hi_open``; finite, or also +inf with ``inf``; an
     integer with ``integer``. ``unit`` and ``note`` only word the message."""
     ok = isinstance(value, numbers.Integral if integer else numbers.Real) and not isinstance(value, bool)
     if ok:
         v = float(value)  # type: ignore[arg-type]
-        ok = (math.isfinite(v) or (inf and v == math.inf)) and \
-            (lo is None or (v > lo if lo_open else v >= lo)) and (hi is None or (v < hi if hi_open else v <= hi))
+        ok = (
+            (math.isfinite(v) or (inf and v == math.inf))
+            and (lo is None or (v > lo if lo_open else v >= lo))
+            and (hi is None or (v < hi if hi_open else v <= hi))
+        )
     if ok:
         return
     bounds = _range(lo, hi, lo_open, hi_open, integer)
@@ -90,8 +114,11 @@ def field_comments(cls: type) -> dict[str, str]:
     pending: list[str] = []
     source = inspect.getsource(cls)
     lines = source.splitlines()
-    comments = {tok.start[0]: tok.string for tok in tokenize.generate_tokens(io.StringIO(source).readline)
-                if tok.type == tokenize.COMMENT}
+    comments = {
+        tok.start[0]: tok.string
+        for tok in tokenize.generate_tokens(io.StringIO(source).readline)
+        if tok.type == tokenize.COMMENT
+    }
     names = {f.name for f in dataclasses.fields(cls)}
     for no, line in enumerate(lines, start=1):
         stripped = line.strip()

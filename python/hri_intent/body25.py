@@ -52,10 +52,19 @@ class Joint(enum.IntEnum):
 # The face's joints, nose first (code that takes the first one found wants the nose).
 HEAD_JOINTS = (Joint.NOSE, Joint.R_EYE, Joint.L_EYE, Joint.R_EAR, Joint.L_EAR)
 # Each right joint and its left partner (a mirror image swaps them); the nose, neck and mid-hip have none.
-LEFT_RIGHT = {Joint.R_SHOULDER: Joint.L_SHOULDER, Joint.R_ELBOW: Joint.L_ELBOW, Joint.R_WRIST: Joint.L_WRIST,
-              Joint.R_HIP: Joint.L_HIP, Joint.R_KNEE: Joint.L_KNEE, Joint.R_ANKLE: Joint.L_ANKLE,
-              Joint.R_EYE: Joint.L_EYE, Joint.R_EAR: Joint.L_EAR, Joint.R_BIG_TOE: Joint.L_BIG_TOE,
-              Joint.R_SMALL_TOE: Joint.L_SMALL_TOE, Joint.R_HEEL: Joint.L_HEEL}
+LEFT_RIGHT = {
+    Joint.R_SHOULDER: Joint.L_SHOULDER,
+    Joint.R_ELBOW: Joint.L_ELBOW,
+    Joint.R_WRIST: Joint.L_WRIST,
+    Joint.R_HIP: Joint.L_HIP,
+    Joint.R_KNEE: Joint.L_KNEE,
+    Joint.R_ANKLE: Joint.L_ANKLE,
+    Joint.R_EYE: Joint.L_EYE,
+    Joint.R_EAR: Joint.L_EAR,
+    Joint.R_BIG_TOE: Joint.L_BIG_TOE,
+    Joint.R_SMALL_TOE: Joint.L_SMALL_TOE,
+    Joint.R_HEEL: Joint.L_HEEL,
+}
 
 
 def present(joints: np.ndarray, joint: int | None = None, min_confidence: float | None = None) -> bool | np.ndarray:
@@ -80,8 +89,9 @@ def present(joints: np.ndarray, joint: int | None = None, min_confidence: float 
     return (j[..., 0] != 0) | (j[..., 1] != 0) if min_confidence is None else j[..., 2] > min_confidence
 
 
-def shoulder_width(joints: np.ndarray, min_confidence: float | None = None,
-                   missing: float = math.nan) -> float | np.ndarray:
+def shoulder_width(
+    joints: np.ndarray, min_confidence: float | None = None, missing: float = math.nan
+) -> float | np.ndarray:
     """The distance between the shoulders (px): a float for one skeleton
     (25, 3), an (n,) array for a sequence (n, 25, 3); ``missing`` where a
     shoulder is not :func:`present` (with ``min_confidence``)."""

@@ -77,7 +77,9 @@ def _numbers(v: Any, where: str) -> np.ndarray:
 
 def _int_list(obj: dict, key: str, where: str, length: int | None = None) -> list[int]:
     v = obj.get(key)
-    if not isinstance(v, list) or not all(isinstance(x, int) and not isinstance(x, bool) and -2**31 < x < 2**31 for x in v):
+    if not isinstance(v, list) or not all(
+        isinstance(x, int) and not isinstance(x, bool) and -(2**31) < x < 2**31 for x in v
+    ):
         raise BundleError(f"{where}.{key}: expected a list of 32-bit integers")
     if length is not None and len(v) != length:
         raise BundleError(f"{where}.{key}: expected {length} values, got {len(v)}")
@@ -169,30 +171,46 @@ def validate_bundle(data: Any) -> dict[str, Any]:
         raise BundleError(f"bundle.format: expected {BUNDLE_FORMAT!r}, got {data.get('format')!r}")
     version = data.get("version")
     if version != BUNDLE_VERSION:
-        raise BundleError(f"bundle.version: this hri_intent reads version {BUNDLE_VERSION}, the file is {version!r}; retrain with `hri-intent train`")
+        raise BundleError(
+            f"bundle.version: this hri_intent reads version {BUNDLE_VERSION}, the file is {version!r}; retrain with `hri-intent train`"
+        )
     models = _section(data, "models", "bundle")
     head = _section(models, "head_pose", "bundle.models")
     posture = _section(models, "posture", "bundle.models")
     out: dict[str, Any] = {"head_pose": {}, "posture": {}}
     for rep, n_feat in zip(_HEAD_REPS, (3, 3)):
         if rep in head:
-            clf = classifier_from_json(_section(head, rep, "bundle.models.head_pose").get("classifier"), f"bundle.models.head_pose.{rep}.classifier")
+            clf = classifier_from_json(
+                _section(head, rep, "bundle.models.head_pose").get("classifier"),
+                f"bundle.models.head_pose.{rep}.classifier",
+            )
             if clf.n_features != n_feat:
-                raise BundleError(f"bundle.models.head_pose.{rep}: classifier takes {clf.n_features} features, expected {n_feat}")
+                raise BundleError(
+                    f"bundle.models.head_pose.{rep}: classifier takes {clf.n_features} features, expected {n_feat}"
+                )
             out["head_pose"][rep] = clf
     for feat in _POSTURE_FEATURES:
         if feat in posture:
-            clf = classifier_from_json(_section(posture, feat, "bundle.models.posture").get("classifier"), f"bundle.models.posture.{feat}.classifier")
+            clf = classifier_from_json(
+                _section(posture, feat, "bundle.models.posture").get("classifier"),
+                f"bundle.models.posture.{feat}.classifier",
+            )
             if clf.n_features != 1:
-                raise BundleError(f"bundle.models.posture.{feat}: classifier takes {clf.n_features} features, expected 1")
+                raise BundleError(
+                    f"bundle.models.posture.{feat}: classifier takes {clf.n_features} features, expected 1"
+                )
             out["posture"][feat] = clf
     if not out["head_pose"] or not out["posture"]:
         raise BundleError("bundle.models: needs at least one head_pose and one posture model")
     for part in (*out["head_pose"].values(), *out["posture"].values()):
         if 1 not in part.classes:
             raise BundleError("bundle.models: every modality classifier needs the positive class 1")
-    out["gaze_threshold_m"] = _threshold(_section(models, "gaze", "bundle.models"), "threshold_m", "bundle.models.gaze", 1e-6, 1 - 1e-6)
-    out["intent_threshold"] = _threshold(_section(models, "intent", "bundle.models"), "threshold", "bundle.models.intent", 0.0, 1.0)
+    out["gaze_threshold_m"] = _threshold(
+        _section(models, "gaze", "bundle.models"), "threshold_m", "bundle.models.gaze", 1e-6, 1 - 1e-6
+    )
+    out["intent_threshold"] = _threshold(
+        _section(models, "intent", "bundle.models"), "threshold", "bundle.models.intent", 0.0, 1.0
+    )
     cfg = data.get("config", {})
     if not isinstance(cfg, dict):
         raise BundleError("bundle.config: expected an object")
@@ -238,9 +256,16 @@ def _validate_gestures(g: Any) -> dict[str, Any]:
     if not segs:
         raise BundleError(f"{where}: no segment classifier")
     labels = g.get("labels")
-    if (not isinstance(labels, list) or not labels or not all(isinstance(x, str) for x in labels)
-            or len(set(labels)) != len(labels) or not set(labels) <= set(GESTURE_LABELS)):
-        raise BundleError(f"{where}.labels: expected distinct gesture names from {list(GESTURE_LABELS)}, got {labels!r}"[:300])
+    if (
+        not isinstance(labels, list)
+        or not labels
+        or not all(isinstance(x, str) for x in labels)
+        or len(set(labels)) != len(labels)
+        or not set(labels) <= set(GESTURE_LABELS)
+    ):
+        raise BundleError(
+            f"{where}.labels: expected distinct gesture names from {list(GESTURE_LABELS)}, got {labels!r}"[:300]
+        )
     none = g.get("no_gesture")
     if not isinstance(none, str) or not none or none in labels:
         raise BundleError(f"{where}.no_gesture: expected the no-gesture model's name (a string not among the labels)")
@@ -253,7 +278,9 @@ def _validate_gestures(g: Any) -> dict[str, Any]:
     symbols = {h.n_symbols for h in hmms.values()}
     if len(symbols) != 1:
         raise BundleError(f"{where}.hmm: models disagree on the number of symbols {sorted(symbols)}")
-    collapse = g.get("collapse_repeats")  # how the HMMs' training sequences were prepared (absent: as the end symbol says)
+    collapse = g.get(
+        "collapse_repeats"
+    )  # how the HMMs' training sequences were prepared (absent: as the end symbol says)
     if collapse is not None and not isinstance(collapse, bool):
         raise BundleError(f"{where}.collapse_repeats: expected true or false")
     return {"segment_classifier": segs, "hmm": hmms, "labels": labels, "no_gesture": none, "collapse_repeats": collapse}

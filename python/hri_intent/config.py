@@ -34,9 +34,22 @@ from ._config_base import ConfigError, choice, flag, number, text
 from .gestures import GestureConfig
 from .vision.config import VisionConfig
 
-__all__ = ["ConfigError", "GazeConfig", "HeadPoseConfig", "PostureConfig", "FusionConfig", "IntentConfig", "EngagementConfig",
-           "BehaviourConfig", "GestureConfig", "VisionConfig", "SystemConfig", "load_config", "load_system_config",
-           "SECTIONS"]
+__all__ = [
+    "ConfigError",
+    "GazeConfig",
+    "HeadPoseConfig",
+    "PostureConfig",
+    "FusionConfig",
+    "IntentConfig",
+    "EngagementConfig",
+    "BehaviourConfig",
+    "GestureConfig",
+    "VisionConfig",
+    "SystemConfig",
+    "load_config",
+    "load_system_config",
+    "SECTIONS",
+]
 
 
 @dataclass(frozen=True)
@@ -159,8 +172,9 @@ class EngagementConfig:
 
     def core(self) -> _core.EngagementParams:
         """The core's engagement parameters (the live system's; an implementation detail of this section)."""
-        return _core.EngagementParams(engage_after_s=self.engage_after_s, disengage_after_s=self.disengage_after_s,
-                                      max_gap_s=self.max_gap_s)
+        return _core.EngagementParams(
+            engage_after_s=self.engage_after_s, disengage_after_s=self.disengage_after_s, max_gap_s=self.max_gap_s
+        )
 
 
 @dataclass(frozen=True)
@@ -198,8 +212,12 @@ class SystemConfig:
 
     def __post_init__(self, max_people: int | None) -> None:
         if max_people is not None:
-            warnings.warn("SystemConfig(max_people=...) is deprecated: use max_skeletons (skeletons per frame; the "
-                          "front end's faces per frame are vision.max_faces)", DeprecationWarning, stacklevel=3)
+            warnings.warn(
+                "SystemConfig(max_people=...) is deprecated: use max_skeletons (skeletons per frame; the "
+                "front end's faces per frame are vision.max_faces)",
+                DeprecationWarning,
+                stacklevel=3,
+            )
             object.__setattr__(self, "max_skeletons", max_people)
 
     def validate(self) -> SystemConfig:
@@ -218,8 +236,12 @@ class SystemConfig:
         """The core pipeline's settings. The one place the names differ: the core's ``max_people`` is
         ``max_skeletons`` here (its C++ struct, bindings, fuzzers and soak tools keep the core's name; the
         front end's faces per frame are ``vision.max_faces``)."""
-        return _core.PipelineConfig(engagement=self.engagement.core(), gate_open=self.gate == "open",
-                                    person_unseen_s=self.person_unseen_s, max_people=self.max_skeletons)
+        return _core.PipelineConfig(
+            engagement=self.engagement.core(),
+            gate_open=self.gate == "open",
+            person_unseen_s=self.person_unseen_s,
+            max_people=self.max_skeletons,
+        )
 
 
 # TOML section -> (the SystemConfig field it fills, or None for the [system]
@@ -265,8 +287,11 @@ def _system_config(data: dict[str, Any], where: str) -> SystemConfig:
         raise ConfigError("must be a table")
     data = dict(data)
     if set(data) & _INTENT_KEYS:  # a potential-intent file of the old layout (no sections)
-        warnings.warn(f"{where}: top-level potential-intent keys are deprecated: put them under [intent]",
-                      DeprecationWarning, stacklevel=4)
+        warnings.warn(
+            f"{where}: top-level potential-intent keys are deprecated: put them under [intent]",
+            DeprecationWarning,
+            stacklevel=4,
+        )
         legacy = {k: data.pop(k) for k in list(data) if k in _INTENT_KEYS}
         data.setdefault("intent", {}).update(legacy)
     unknown = set(data) - set(SECTIONS)
@@ -289,7 +314,9 @@ def _system_config(data: dict[str, Any], where: str) -> SystemConfig:
         elif attr is None:
             table = data[sec]
             if not isinstance(table, dict) or set(table) - set(_SYSTEM_KEYS):
-                raise ConfigError(f"[system] holds only {list(_SYSTEM_KEYS)}, got {sorted(table) if isinstance(table, dict) else table!r}")
+                raise ConfigError(
+                    f"[system] holds only {list(_SYSTEM_KEYS)}, got {sorted(table) if isinstance(table, dict) else table!r}"
+                )
             kwargs.update(table)
         else:
             kwargs[attr] = _section(cls, getattr(cfg, attr), data[sec], sec)

@@ -11,9 +11,9 @@ with nothing measured gets ``fused = NaN`` and ``potential_intent = False``.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Sequence
 
 import numpy as np
 
@@ -22,8 +22,15 @@ from .bundle import BundleError, load_bundle
 from .config import IntentConfig
 from .observations import FaceObservation, PersonObservation, face_from_openface
 
-__all__ = ["FaceObservation", "PersonObservation", "IntentResult", "PotentialIntentDetector", "face_from_openface",
-           "observation_arrays", "results_from_arrays"]
+__all__ = [
+    "FaceObservation",
+    "PersonObservation",
+    "IntentResult",
+    "PotentialIntentDetector",
+    "face_from_openface",
+    "observation_arrays",
+    "results_from_arrays",
+]
 
 
 @dataclass(frozen=True)
@@ -60,7 +67,9 @@ class PotentialIntentDetector:
         self.config = (config or IntentConfig()).validate()
         rep, feat = self.config.head_pose.representation, self.config.posture.feature
         if rep not in b["head_pose"]:
-            raise BundleError(f"the bundle has no head-pose model for representation {rep!r} (has {sorted(b['head_pose'])})")
+            raise BundleError(
+                f"the bundle has no head-pose model for representation {rep!r} (has {sorted(b['head_pose'])})"
+            )
         if feat not in b["posture"]:
             raise BundleError(f"the bundle has no posture model for feature {feat!r} (has {sorted(b['posture'])})")
         f = self.config.fusion
@@ -78,15 +87,23 @@ class PotentialIntentDetector:
             use_eye_gaze=self.config.gaze.use_eye_gaze,
             eye_gaze_max_distance_m=self.config.gaze.eye_max_distance_m,
             min_joint_confidence=self.config.posture.min_joint_confidence,
-            fusion=_core.FusionConfig(w_gaze=f.w_gaze, w_posture=f.w_posture, w_head=f.w_head,
-                                      threshold=self.intent_threshold, missing=_core.MissingPolicy.__members__[f.missing]),
+            fusion=_core.FusionConfig(
+                w_gaze=f.w_gaze,
+                w_posture=f.w_posture,
+                w_head=f.w_head,
+                threshold=self.intent_threshold,
+                missing=_core.MissingPolicy.__members__[f.missing],
+            ),
         )
 
-    def score_features(self, head_features: np.ndarray, gaze_distance_m: np.ndarray, posture_feature: np.ndarray) -> dict[str, np.ndarray]:
+    def score_features(
+        self, head_features: np.ndarray, gaze_distance_m: np.ndarray, posture_feature: np.ndarray
+    ) -> dict[str, np.ndarray]:
         """Batch scores from features: head (n, 3) rad, gaze distance (n,) m, posture (n,). NaN = not measured."""
         head = np.atleast_2d(np.asarray(head_features, dtype=float))
-        return self.model.score_features(head, np.atleast_1d(np.asarray(gaze_distance_m, float)),
-                                         np.atleast_1d(np.asarray(posture_feature, float)))
+        return self.model.score_features(
+            head, np.atleast_1d(np.asarray(gaze_distance_m, float)), np.atleast_1d(np.asarray(posture_feature, float))
+        )
 
     def score_arrays(self, people: _core.PeopleBatch) -> dict[str, np.ndarray]:
         """One frame, n people, as arrays (see :func:`observation_arrays` and _core.IntentModel.score_people)."""
@@ -118,23 +135,41 @@ def observation_arrays(people: Sequence[PersonObservation]) -> _core.PeopleBatch
             if person.face.gaze_left is not None and person.face.gaze_right is not None:
                 gl[i] = np.asarray(person.face.gaze_left, float).reshape(3)
                 gr[i] = np.asarray(person.face.gaze_right, float).reshape(3)
-                eyes_valid[i] = bool(np.all(np.isfinite(gl[i])) and np.all(np.isfinite(gr[i])) and
-                                     np.linalg.norm(gl[i]) > 0 and np.linalg.norm(gr[i]) > 0)
+                eyes_valid[i] = bool(
+                    np.all(np.isfinite(gl[i]))
+                    and np.all(np.isfinite(gr[i]))
+                    and np.linalg.norm(gl[i]) > 0
+                    and np.linalg.norm(gr[i]) > 0
+                )
         if person.joints is not None:
             j = np.asarray(person.joints, float)
             if j.shape != (25, 3):
                 raise ValueError(f"person {i}: joints must have shape (25, 3) (BODY_25), got {j.shape}")
             body_present[i] = True
             joints[i] = j
-    return _core.PeopleBatch(face_present=face_present, head_position_m=pos, head_rotation=rot, gaze_left=gl,
-                             gaze_right=gr, eyes_valid=eyes_valid, joints=joints, body_present=body_present)
+    return _core.PeopleBatch(
+        face_present=face_present,
+        head_position_m=pos,
+        head_rotation=rot,
+        gaze_left=gl,
+        gaze_right=gr,
+        eyes_valid=eyes_valid,
+        joints=joints,
+        body_present=body_present,
+    )
 
 
 def results_from_arrays(r: dict, n: int) -> list[IntentResult]:
     gd = r.get("gaze_distance_m")
     return [
-        IntentResult(float(r["gaze"][i]), float(r["head"][i]), float(r["posture"][i]), float(r["fused"][i]),
-                     bool(r["potential_intent"][i]), _measured(int(r["measured"][i])),
-                     float(gd[i]) if gd is not None else float("nan"))
+        IntentResult(
+            float(r["gaze"][i]),
+            float(r["head"][i]),
+            float(r["posture"][i]),
+            float(r["fused"][i]),
+            bool(r["potential_intent"][i]),
+            _measured(int(r["measured"][i])),
+            float(gd[i]) if gd is not None else float("nan"),
+        )
         for i in range(n)
     ]

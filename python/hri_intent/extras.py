@@ -29,5 +29,7 @@ def require(extra: str, *modules: str, what: str) -> list[ModuleType]:
     try:
         return [importlib.import_module(m) for m in modules]
     except ImportError as e:
-        raise ExtraUnavailable(f'{what} needs the {extra} extra ({EXTRAS[extra]}; {e.name or e} is missing): '
-                               f'pip install "hri_intent[{extra}]"') from None
+        raise ExtraUnavailable(
+            f"{what} needs the {extra} extra ({EXTRAS[extra]}; {e.name or e} is missing): "
+            f'pip install "hri_intent[{extra}]"'
+        ) from None

@@ -58,7 +58,9 @@ class GestureConfig:
     filter_min_cutoff_hz: float = _CORE.filter_min_cutoff_hz
     filter_beta: float = _CORE.filter_beta
     filter_d_cutoff_hz: float = _CORE.filter_d_cutoff_hz
-    filter_full_confidence: float = _CORE.filter_full_confidence  # joint confidence from which a measurement counts fully
+    filter_full_confidence: float = (
+        _CORE.filter_full_confidence
+    )  # joint confidence from which a measurement counts fully
     jump_bw: float = _CORE.jump_bw  # a jump beyond jump_bw + jump_bw_per_s * dt waits for the next frame to confirm it
     jump_bw_per_s: float = _CORE.jump_bw_per_s
     max_gap_s: float = _CORE.max_gap_s  # joint gaps up to this long are bridged linearly (s)
@@ -81,7 +83,9 @@ class GestureConfig:
     still_end_s: float = _CORE.still_end_s
     # the same while an arm is raised (a wave pausing, a hand held out) or the trunk bent
     still_end_raised_s: float = _CORE.still_end_raised_s
-    ignore_lowering: bool = _CORE.ignore_lowering  # a movement from an arm raised to both arms down ends an earlier gesture
+    ignore_lowering: bool = (
+        _CORE.ignore_lowering
+    )  # a movement from an arm raised to both arms down ends an earlier gesture
     max_gesture_s: float = _CORE.max_gesture_s  # longer movements are cut and classified (s)
     max_frames: int = _CORE.max_frames  # per-person frame buffer bound
     window: str = _CORE.window
@@ -89,7 +93,9 @@ class GestureConfig:
     window_frames: int = _CORE.window_frames  # thesis mode: smoothing window (frames)
     min_segment_bw: float = _CORE.min_segment_bw  # minimum joint travel of a segment (shoulder widths)
     angles: str = _CORE.angles  # segment-angle formulas: "geometric" (default) or "published" (thesis mode)
-    reject_margin: float = _CORE.reject_margin  # log-likelihood margin over the runner-up below which nothing is reported
+    reject_margin: float = (
+        _CORE.reject_margin
+    )  # log-likelihood margin over the runner-up below which nothing is reported
     min_loglik_per_symbol: float = _CORE.min_loglik_per_symbol
     split_penalty: float = _CORE.split_penalty  # nats per extra gesture to split one movement's labels (inf: never)
     # The hand height tells an arm's wave from its handshake: a handshake
@@ -106,13 +112,28 @@ class GestureConfig:
             flag(f"gestures.{name}", getattr(self, name))
         for name in ("filter_min_cutoff_hz", "filter_d_cutoff_hz", "speed_span_s", "still_end_s"):
             number(f"gestures.{name}", getattr(self, name), 0, lo_open=True)
-        for name in ("filter_beta", "jump_bw", "jump_bw_per_s", "max_gap_s", "gate_bw_per_s", "trunk_gate_bw_per_s",
-                     "min_move_bw", "hold_s", "gate_px", "trunk_gate_px", "still_end_raised_s", "window_s",
-                     "min_segment_bw", "reject_margin"):
+        for name in (
+            "filter_beta",
+            "jump_bw",
+            "jump_bw_per_s",
+            "max_gap_s",
+            "gate_bw_per_s",
+            "trunk_gate_bw_per_s",
+            "min_move_bw",
+            "hold_s",
+            "gate_px",
+            "trunk_gate_px",
+            "still_end_raised_s",
+            "window_s",
+            "min_segment_bw",
+            "reject_margin",
+        ):
             number(f"gestures.{name}", getattr(self, name), 0)
         for name in ("filter_full_confidence", "gate_close_fraction"):
             number(f"gestures.{name}", getattr(self, name), 0, 1, lo_open=True)
-        number("gestures.max_gesture_s", self.max_gesture_s, self.still_end_s, lo_open=True, note="more than still_end_s")
+        number(
+            "gestures.max_gesture_s", self.max_gesture_s, self.still_end_s, lo_open=True, note="more than still_end_s"
+        )
         number("gestures.wave_swings", self.wave_swings, 1, INT_MAX, integer=True)
         number("gestures.max_frames", self.max_frames, 8, INT_MAX, integer=True)
         number("gestures.window_frames", self.window_frames, 1, INT_MAX, integer=True)
@@ -132,8 +153,13 @@ class GestureConfig:
     @staticmethod
     def thesis() -> GestureConfig:
         """Thesis-compatible: pixel gates per frame, 10 FPS timing, published angles and segment table."""
-        return GestureConfig(thesis_compatible=True, angles="published", still_end_s=2.0, ignore_lowering=False,
-                             wave_hand_above_shoulder_bw=float("inf"))
+        return GestureConfig(
+            thesis_compatible=True,
+            angles="published",
+            still_end_s=2.0,
+            ignore_lowering=False,
+            wave_hand_above_shoulder_bw=float("inf"),
+        )
 
 
 __getattr__ = deprecated_aliases(__name__, {"GestureSettings": GestureConfig})
@@ -154,9 +180,17 @@ class GestureEvent:
     rule: str | None = None
 
     def to_json(self) -> dict[str, Any]:
-        return {"person": self.person, "start_s": round(self.start_s, 3), "end_s": round(self.end_s, 3), "label": self.label,
-                "score": round(self.score, 4), "margin": round(self.margin, 4) if np.isfinite(self.margin) else None, "segment_labels": list(self.segment_labels), "rule": self.rule,
-                "log_likelihoods": {k: (round(v, 4) if np.isfinite(v) else None) for k, v in self.log_likelihoods.items()}}
+        return {
+            "person": self.person,
+            "start_s": round(self.start_s, 3),
+            "end_s": round(self.end_s, 3),
+            "label": self.label,
+            "score": round(self.score, 4),
+            "margin": round(self.margin, 4) if np.isfinite(self.margin) else None,
+            "segment_labels": list(self.segment_labels),
+            "rule": self.rule,
+            "log_likelihoods": {k: (round(v, 4) if np.isfinite(v) else None) for k, v in self.log_likelihoods.items()},
+        }
 
 
 class GestureDetector:
@@ -174,14 +208,25 @@ class GestureDetector:
         end_symbol = END_SYMBOL if models[0].n_symbols == END_SYMBOL + 1 else -1
         if self.settings.angles not in g["segment_classifier"]:
             raise BundleError(f"the bundle has no segment classifier for {self.settings.angles!r} angles")
-        rules = [(self.names.index(f"handshake_{side}"), self.names.index(f"wave_{side}"), arm)
-                 for arm, side in enumerate(("right", "left")) if f"handshake_{side}" in self.names and f"wave_{side}" in self.names]
+        rules = [
+            (self.names.index(f"handshake_{side}"), self.names.index(f"wave_{side}"), arm)
+            for arm, side in enumerate(("right", "left"))
+            if f"handshake_{side}" in self.names and f"wave_{side}" in self.names
+        ]
         # Sequences were collapsed (immediate repeats dropped) for training unless the bundle says otherwise;
         # bundles without an end symbol (the thesis's design) were not.
         collapse = g.get("collapse_repeats")
         collapse = end_symbol >= 0 if collapse is None else collapse
-        self.classifier = _core.GestureClassifier(g["segment_classifier"][self.settings.angles], models, len(self.names) - 1,
-                                                  end_symbol, self.settings.core(), rules, self.names, collapse)
+        self.classifier = _core.GestureClassifier(
+            g["segment_classifier"][self.settings.angles],
+            models,
+            len(self.names) - 1,
+            end_symbol,
+            self.settings.core(),
+            rules,
+            self.names,
+            collapse,
+        )
         self._streams: dict[int, Any] = {}
 
     def _stream(self, person: int):
@@ -201,14 +246,27 @@ class GestureDetector:
         rule = None
         if r["hmm_model"] != r["model"]:  # the hand height overruled the bank (wave <-> handshake of one arm)
             rule = "hand_above_shoulder" if self.names[r["model"]].startswith("wave") else "hand_below_shoulder"
-        return GestureEvent(person, self.names[r["model"]], r["start_s"], r["end_s"], posterior,
-                            dict(zip(self.names, ll.tolist())), tuple(s["label"] for s in r["segments"]), float(r["margin"]), rule)
+        return GestureEvent(
+            person,
+            self.names[r["model"]],
+            r["start_s"],
+            r["end_s"],
+            posterior,
+            dict(zip(self.names, ll.tolist())),
+            tuple(s["label"] for s in r["segments"]),
+            float(r["margin"]),
+            rule,
+        )
 
     def feed(self, person: int, t: float, joints: np.ndarray) -> list[GestureEvent]:
         """Feed one frame of one person; returns the gestures decided on it (usually none)."""
-        return [self.event_from_result(person, r) for r in self._stream(person).feed(float(t), np.asarray(joints, float))]
+        return [
+            self.event_from_result(person, r) for r in self._stream(person).feed(float(t), np.asarray(joints, float))
+        ]
 
-    def feed_recording(self, t: np.ndarray, joints: np.ndarray, person: int = 0, flush: bool = True) -> list[GestureEvent]:
+    def feed_recording(
+        self, t: np.ndarray, joints: np.ndarray, person: int = 0, flush: bool = True
+    ) -> list[GestureEvent]:
         s = self._stream(person)
         out = [self.event_from_result(person, r) for r in s.feed_many(np.asarray(t, float), np.asarray(joints, float))]
         if flush:

@@ -9,16 +9,26 @@ rotation in OpenFace 2's convention (frontal = identity).
 
 from __future__ import annotations
 
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 from types import TracebackType
-from typing import Iterator, Sequence
 
 import numpy as np
 
 from . import _core
 
-__all__ = ["FaceObservation", "PersonObservation", "Frame", "SourceStats", "RecordingError", "face_from_openface",
-           "FrameSource", "IMAGE_SUFFIXES", "VIDEO_SUFFIXES", "THESIS_IMAGE_SIZE"]
+__all__ = [
+    "FaceObservation",
+    "PersonObservation",
+    "Frame",
+    "SourceStats",
+    "RecordingError",
+    "face_from_openface",
+    "FrameSource",
+    "IMAGE_SUFFIXES",
+    "VIDEO_SUFFIXES",
+    "THESIS_IMAGE_SIZE",
+]
 
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".webp")
 VIDEO_SUFFIXES = (".mp4", ".avi", ".mov", ".mkv", ".webm", ".m4v", ".mpg", ".mpeg")
@@ -45,16 +55,23 @@ class PersonObservation:
     joints: np.ndarray | None = None  # (25, 3) BODY_25 x_px, y_px, confidence; missing joint = (0, 0, 0)
 
 
-def face_from_openface(pose_T_mm: Sequence[float], pose_R_rad: Sequence[float],
-                       gaze_0: Sequence[float] | None = None, gaze_1: Sequence[float] | None = None) -> FaceObservation:
+def face_from_openface(
+    pose_T_mm: Sequence[float],
+    pose_R_rad: Sequence[float],
+    gaze_0: Sequence[float] | None = None,
+    gaze_1: Sequence[float] | None = None,
+) -> FaceObservation:
     """A FaceObservation from one OpenFace 2 CSV row (pose_Tx/Ty/Tz mm, pose_Rx/Ry/Rz rad, gaze_0_*, gaze_1_*)."""
     T = np.asarray(pose_T_mm, dtype=float)
     R = np.asarray(pose_R_rad, dtype=float)
     if T.shape != (3,) or R.shape != (3,):
         raise ValueError("pose_T_mm and pose_R_rad must have 3 values each")
-    return FaceObservation(T / 1000.0, _core.openface_rotation(*R),
-                           None if gaze_0 is None else np.asarray(gaze_0, float),
-                           None if gaze_1 is None else np.asarray(gaze_1, float))
+    return FaceObservation(
+        T / 1000.0,
+        _core.openface_rotation(*R),
+        None if gaze_0 is None else np.asarray(gaze_0, float),
+        None if gaze_1 is None else np.asarray(gaze_1, float),
+    )
 
 
 @dataclass(frozen=True)
@@ -117,6 +134,7 @@ class FrameSource:
     def __enter__(self) -> FrameSource:
         return self
 
-    def __exit__(self, exc_type: type[BaseException] | None, exc: BaseException | None,
-                 tb: TracebackType | None) -> None:
+    def __exit__(
+        self, exc_type: type[BaseException] | None, exc: BaseException | None, tb: TracebackType | None
+    ) -> None:
         self.close()

@@ -8,7 +8,8 @@ from __future__ import annotations
 
 import sys
 import time
-from typing import Callable, TextIO
+from collections.abc import Callable
+from typing import TextIO
 
 __all__ = ["ProgressBar"]
 
@@ -24,8 +25,14 @@ class ProgressBar:
 
     WIDTH = 24  # characters of the bar
 
-    def __init__(self, total: int | Callable[[], int | None] | None, unit: str, stream: TextIO | None = None,
-                 every_s: float = 0.25, force: bool = False):
+    def __init__(
+        self,
+        total: int | Callable[[], int | None] | None,
+        unit: str,
+        stream: TextIO | None = None,
+        every_s: float = 0.25,
+        force: bool = False,
+    ):
         self.stream = stream if stream is not None else sys.stderr
         self.enabled = force or bool(getattr(self.stream, "isatty", lambda: False)())
         self._total, self.unit, self.every_s = total, unit, every_s
@@ -63,8 +70,10 @@ class ProgressBar:
             frac = min(self.done / total, 1.0)
             bar = "#" * int(frac * self.WIDTH) + "." * (self.WIDTH - int(frac * self.WIDTH))
             left = (total - self.done) / rate if rate > 0 and self.done < total else 0.0
-            text = (f"[{bar}] {self.done}/{total} {self.unit} {frac:4.0%}, {rate:.1f} {self.unit}/s, "
-                    f"{_clock(elapsed_s)} elapsed, ETA {_clock(left) if rate > 0 else '?'}")
+            text = (
+                f"[{bar}] {self.done}/{total} {self.unit} {frac:4.0%}, {rate:.1f} {self.unit}/s, "
+                f"{_clock(elapsed_s)} elapsed, ETA {_clock(left) if rate > 0 else '?'}"
+            )
         return f"{text}, {note}" if note else text
 
     def close(self) -> None:

@@ -22,9 +22,8 @@ class InvalidArgument : public std::invalid_argument {
 
 /// OpenPose BODY_25 joint indices. "Right" is the subject's right (image left).
 namespace body25 {
-constexpr int kNose = 0, kNeck = 1, kRShoulder = 2, kRElbow = 3, kRWrist = 4, kLShoulder = 5,
-              kLElbow = 6, kLWrist = 7, kMidHip = 8, kRHip = 9, kLHip = 12, kREye = 15, kLEye = 16,
-              kREar = 17, kLEar = 18;
+constexpr int kNose = 0, kNeck = 1, kRShoulder = 2, kRElbow = 3, kRWrist = 4, kLShoulder = 5, kLElbow = 6, kLWrist = 7,
+              kMidHip = 8, kRHip = 9, kLHip = 12, kREye = 15, kLEye = 16, kREar = 17, kLEar = 18;
 constexpr int kNumJoints = 25;
 }  // namespace body25
 

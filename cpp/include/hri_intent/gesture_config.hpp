@@ -43,9 +43,10 @@ struct GestureConfig {
   double gate_px = 30.0;             ///< thesis: per-frame move that counts (px)
   double trunk_gate_px = 20.0;       ///< thesis: same for the trunk reference joint (px)
   double thesis_dt_s = 0.1;          ///< thesis: frame period (s)
-  double gate_bw_per_s = 1.0;        ///< default: arm joint speed (relative to its shoulder) that opens a movement (shoulder widths / s)
-  double trunk_gate_bw_per_s = 0.35; ///< default: same for the head's height over the shoulders
-  double still_end_s = 0.7;          ///< a gesture ends after this long without gated movement (s; thesis 2)
+  double gate_bw_per_s =
+      1.0;  ///< default: arm joint speed (relative to its shoulder) that opens a movement (shoulder widths / s)
+  double trunk_gate_bw_per_s = 0.35;  ///< default: same for the head's height over the shoulders
+  double still_end_s = 0.7;  ///< a gesture ends after this long without gated movement (s; thesis 2)
   /// ... or after this long while an arm is still raised (a wave pausing, a
   /// hand held out for a handshake) or, in the default mode, the trunk is
   /// still bent (the hold of a bow); <= still_end_s means the same rule.
@@ -53,14 +54,14 @@ struct GestureConfig {
   /// A movement that starts with an arm already raised and ends with both arms
   /// down is the end of an earlier gesture (lowering a held hand), not a new one.
   bool ignore_lowering = true;
-  double max_gesture_s = 15.0;       ///< longer movements are cut and classified (bounded memory)
-  int max_frames = 1024;             ///< hard bound on buffered frames per person
+  double max_gesture_s = 15.0;  ///< longer movements are cut and classified (bounded memory)
+  int max_frames = 1024;  ///< hard bound on buffered frames per person
   Window window = Window::Bartlett;  ///< smoothing window (thesis choice)
-  double window_s = 0.5;             ///< smoothing window length (s); thesis mode: window_frames
+  double window_s = 0.5;  ///< smoothing window length (s); thesis mode: window_frames
   int window_frames = 5;
-  double min_segment_bw = 0.2;       ///< a segment must move its joint at least this far (shoulder widths)
+  double min_segment_bw = 0.2;  ///< a segment must move its joint at least this far (shoulder widths)
   AngleConvention angles = AngleConvention::Geometric;  ///< thesis mode: Published
-  double reject_margin = 0.0;        ///< best minus second log-likelihood below this -> no gesture
+  double reject_margin = 0.0;  ///< best minus second log-likelihood below this -> no gesture
   double min_loglik_per_symbol = -12.0;  ///< mean log-likelihood per symbol below this -> no gesture
   /// One movement may hold several gestures (bows in a row): its label
   /// sequence is split where that raises the summed log-likelihood by more

@@ -67,8 +67,13 @@ def _silence_native_stderr() -> None:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="hri-intent", description="Visual intention of interaction for HRI")
     ap.add_argument("--version", action="version", version=f"hri-intent {__version__}")
-    ap.add_argument("-v", "--verbose", action="count", default=0,
-                    help="debug messages, and MediaPipe's / TensorFlow Lite's own log lines")
+    ap.add_argument(
+        "-v",
+        "--verbose",
+        action="count",
+        default=0,
+        help="debug messages, and MediaPipe's / TensorFlow Lite's own log lines",
+    )
     ap.add_argument("-q", "--quiet", action="store_true", help="only warnings and errors on stderr")
     sub = ap.add_subparsers(dest="cmd", required=True)
     parsers = {}

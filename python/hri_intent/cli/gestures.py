@@ -23,8 +23,10 @@ def _load_people(path: Path, fps: float) -> tuple[dict[int, tuple[np.ndarray, np
         frames, errors = read_openpose_folder(path, fps=fps, on_error="skip")
         return track_people(frames), errors
     if path.exists() and path.suffix.lower() != ".csv":
-        raise RecordingError(f"{path}: `gestures` reads a thesis CSV recording or an OpenPose --write_json folder; "
-                             f"for a video, camera or image folder use `hri-intent run --source {path} --gate open`")
+        raise RecordingError(
+            f"{path}: `gestures` reads a thesis CSV recording or an OpenPose --write_json folder; "
+            f"for a video, camera or image folder use `hri-intent run --source {path} --gate open`"
+        )
     rec = read_thesis_recording(path)
     return {0: (rec.time_s, rec.joints)}, []
 
@@ -44,7 +46,9 @@ def _cmd_gestures(args: argparse.Namespace) -> int:
         if args.json:
             print(json.dumps(e.to_json()))
         else:
-            print(f"person {e.person}  {e.start_s:7.2f}-{e.end_s:7.2f} s  {e.label:16s} score {e.score:.2f}  segments {list(e.segment_labels)}")
+            print(
+                f"person {e.person}  {e.start_s:7.2f}-{e.end_s:7.2f} s  {e.label:16s} score {e.score:.2f}  segments {list(e.segment_labels)}"
+            )
     log.info(f"{len(events)} gesture(s), {len(people)} person(s), {len(errors)} unreadable frame file(s)")
     return 0
 

@@ -16,8 +16,10 @@ def _number(v: Any) -> str:
 def _classifier(m: dict[str, Any]) -> str:
     c = m.get("classifier", {})
     if c.get("type") == "svc":
-        text = (f"SVC (RBF) C={float(c['C']):g} gamma={float(c['gamma']):g}, "
-                f"{len(c['support_vectors'])} support vectors, classes {c['classes']}")
+        text = (
+            f"SVC (RBF) C={float(c['C']):g} gamma={float(c['gamma']):g}, "
+            f"{len(c['support_vectors'])} support vectors, classes {c['classes']}"
+        )
     else:
         text = f"KNN k={c.get('k')}, {len(c.get('X', []))} training points, classes {sorted(set(c.get('labels', [])))}"
     if "cv_accuracy" in m:
@@ -29,8 +31,10 @@ def _cmd_info(args: argparse.Namespace) -> int:
     b = load_bundle(args.model)
     raw = b["raw"]
     models = raw["models"]
-    print(f"bundle {b['path']}: {raw['format']} v{raw['version']}, {raw.get('created_by', '?')}, "
-          f"created {raw.get('created_utc', '?')}")
+    print(
+        f"bundle {b['path']}: {raw['format']} v{raw['version']}, {raw.get('created_by', '?')}, "
+        f"created {raw.get('created_utc', '?')}"
+    )
     for rep, m in models["head_pose"].items():
         print(f"  head_pose.{rep}: {_classifier(m)}")
     for feat, m in models["posture"].items():
@@ -45,8 +49,10 @@ def _cmd_info(args: argparse.Namespace) -> int:
         if key in g:
             print(f"  gestures.{key} ({g[key].get('angles', '?')} angles): {_classifier(g[key])}")
     for name, h in g["hmm"].items():
-        print(f"  gestures.hmm.{name}: discrete HMM, {len(h['startprob'])} states, {len(h['emissionprob'][0])} symbols, "
-              f"{h.get('n_sequences', '?')} training sequences")
+        print(
+            f"  gestures.hmm.{name}: discrete HMM, {len(h['startprob'])} states, {len(h['emissionprob'][0])} symbols, "
+            f"{h.get('n_sequences', '?')} training sequences"
+        )
     return 0
 
 

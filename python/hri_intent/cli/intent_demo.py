@@ -28,7 +28,14 @@ def _demo_scene(tables: dict[str, np.ndarray], rng: np.random.Generator, frames:
         gi = rng.choice(np.where(gaze12 & (tables["gaze_label"] == g))[0], frames)
         hi = rng.choice(np.where(head15 & (tables["head_label"] == h))[0], frames)
         pi = rng.choice(np.where((tables["posture_label"] == p) & np.isfinite(tables["posture_ratio"]))[0], frames)
-        yield name, expect, tables["gaze_distance_m"][gi], tables["head_angles"][hi], tables["posture_width_px"][pi], tables["posture_ratio"][pi]
+        yield (
+            name,
+            expect,
+            tables["gaze_distance_m"][gi],
+            tables["head_angles"][hi],
+            tables["posture_width_px"][pi],
+            tables["posture_ratio"][pi],
+        )
 
 
 def _cmd_demo(args: argparse.Namespace) -> int:
@@ -42,21 +49,31 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     det = PotentialIntentDetector(args.model, cfg)
     tables = load_feature_tables(bundled_feature_tables_path())
     rng = np.random.default_rng(args.seed)
-    print(f"hri-intent {__version__} demo: potential intent ({cfg.mode} mode; head={cfg.head_pose.representation}, "
-          f"posture={cfg.posture.feature}) on a scene assembled from real thesis measurements")
+    print(
+        f"hri-intent {__version__} demo: potential intent ({cfg.mode} mode; head={cfg.head_pose.representation}, "
+        f"posture={cfg.posture.feature}) on a scene assembled from real thesis measurements"
+    )
     print(f"{'phase':36s} {'frames':>6s} {'gaze':>5s} {'head':>5s} {'post.':>5s} {'fused':>5s} {'intent':>7s} expected")
     correct = total = 0
     for name, expect, d, angles, width, ratio in _demo_scene(tables, rng, args.frames):
-        head = angles if cfg.head_pose.representation == "thesis_euler" else np.asarray(_core.face_direction_angles_from_thesis(angles))
+        head = (
+            angles
+            if cfg.head_pose.representation == "thesis_euler"
+            else np.asarray(_core.face_direction_angles_from_thesis(angles))
+        )
         posture = width if cfg.posture.feature == "shoulder_width_px" else ratio
         r = det.score_features(head, d, posture)
         frac = float(np.mean(r["potential_intent"]))
         correct += int(np.sum(r["potential_intent"] == expect))
         total += len(d)
-        print(f"{name:36s} {len(d):6d} {np.mean(r['gaze']):5.2f} {np.mean(r['head']):5.2f} {np.mean(r['posture']):5.2f} "
-              f"{np.mean(r['fused']):5.2f} {frac:6.0%} {'yes' if expect else 'no'}")
-    print(f"frames decided as expected: {correct}/{total} ({correct / total:.1%}); "
-          f"gaze threshold {det.gaze_threshold_m:.2f} m, fused threshold {det.intent_threshold:.2f}")
+        print(
+            f"{name:36s} {len(d):6d} {np.mean(r['gaze']):5.2f} {np.mean(r['head']):5.2f} {np.mean(r['posture']):5.2f} "
+            f"{np.mean(r['fused']):5.2f} {frac:6.0%} {'yes' if expect else 'no'}"
+        )
+    print(
+        f"frames decided as expected: {correct}/{total} ({correct / total:.1%}); "
+        f"gaze threshold {det.gaze_threshold_m:.2f} m, fused threshold {det.intent_threshold:.2f}"
+    )
     return 0
 
 

@@ -53,27 +53,48 @@ _NO_DEFAULTS = argparse.Namespace(refine_landmarks=None, pose_every=None, body_e
 
 def _add_run_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--events", type=Path, help="write the JSON-lines events here instead of stdout")
-    p.add_argument("--robot", choices=("console", "none"), default="console", help="robot backend (console logs to stderr)")
+    p.add_argument(
+        "--robot", choices=("console", "none"), default="console", help="robot backend (console logs to stderr)"
+    )
     p.add_argument("--model", type=Path, help="bundle JSON (default: shipped)")
-    p.add_argument("--mode", choices=("default", "thesis"), default=IntentConfig().mode, help="potential-intent configuration")
-    p.add_argument("--config", type=Path, help="TOML configuration of every stage (README: Configuration); "
-                                               "its [intent] section overrides --mode")
+    p.add_argument(
+        "--mode", choices=("default", "thesis"), default=IntentConfig().mode, help="potential-intent configuration"
+    )
+    p.add_argument(
+        "--config",
+        type=Path,
+        help="TOML configuration of every stage (README: Configuration); its [intent] section overrides --mode",
+    )
     p.add_argument("--openface", type=Path, help="OpenFace 2 FeatureExtraction CSV for an OpenPose folder")
-    p.add_argument("--openface-match", choices=("frame", "timestamp"), default="frame",
-                   help="match OpenFace rows to OpenPose frames by frame number or by timestamp (index / --fps)")
-    p.add_argument("--fps", type=float, default=30.0, help="frame rate of an OpenPose or image folder (no timestamps there)")
+    p.add_argument(
+        "--openface-match",
+        choices=("frame", "timestamp"),
+        default="frame",
+        help="match OpenFace rows to OpenPose frames by frame number or by timestamp (index / --fps)",
+    )
+    p.add_argument(
+        "--fps", type=float, default=30.0, help="frame rate of an OpenPose or image folder (no timestamps there)"
+    )
     p.add_argument("--save-video", type=Path, help="write the annotated frames to this video (needs the vision extra)")
     p.add_argument("--show", action="store_true", help="show the annotated frames in a window (needs a display)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr (drawn only on a terminal)")
     o = p.add_argument_group("overrides of the configuration file (default: its value, else the built-in default)")
-    o.add_argument("--gate", choices=("intent", "open"), help="open: analyse gestures of everybody seen, whatever their intent")
+    o.add_argument(
+        "--gate", choices=("intent", "open"), help="open: analyse gestures of everybody seen, whatever their intent"
+    )
     o.add_argument("--unseen", type=float, help="seconds unseen before a person has left (the id retires)")
     o.add_argument("--engage-after", type=float, help="seconds of potential intent before a person is engaged")
     o.add_argument("--disengage-after", type=float, help="seconds without it before a person disengages")
     o.add_argument("--touch-timeout", type=float, help="seconds a raised hand waits for the touch sensor")
     o.add_argument("--max-faces", type=int, help="MediaPipe front end: faces (people) looked for per frame")
-    o.add_argument("--max-people", dest="max_faces", type=int, action=_DeprecatedAlias, new_flag="--max-faces",
-                   help=argparse.SUPPRESS)
+    o.add_argument(
+        "--max-people",
+        dest="max_faces",
+        type=int,
+        action=_DeprecatedAlias,
+        new_flag="--max-faces",
+        help=argparse.SUPPRESS,
+    )
     o.add_argument("--workers", type=int, help="MediaPipe front end: threads")
     o.add_argument("--camera-calib", type=Path, help="camera intrinsics: OpenCV YAML/JSON with camera_matrix")
     o.add_argument("--fov-deg", type=float, help="assumed horizontal field of view without --camera-calib (degrees)")
@@ -85,17 +106,32 @@ def add_light_arguments(g, defaults: VisionConfig | None) -> None:
     """The front end's cost flags (VisionConfig: refine_landmarks, pose_every, body_every, face_tiles), defaulting to
     ``defaults``' values, or to None (a flag not given leaves the configuration file's value)."""
     d = defaults or _NO_DEFAULTS
-    g.add_argument("--refine-landmarks", action=argparse.BooleanOptionalAction,
-                   default=d.refine_landmarks,
-                   help="MediaPipe front end: face mesh with iris (eye gaze); --no-refine-landmarks: the gaze is the "
-                        "head's direction")
-    g.add_argument("--pose-every", type=int, default=d.pose_every,
-                   help="MediaPipe front end: pose landmarks on every n-th frame (1..4), the last body held between")
-    g.add_argument("--body-every", type=int, default=d.body_every,
-                   help="MediaPipe front end, several faces: the body (HOG people) detector on every n-th frame; 0: off")
-    g.add_argument("--face-tiles", action=argparse.BooleanOptionalAction, default=d.face_tiles,
-                   help="MediaPipe front end, several faces: with the body detector, people found by their faces on "
-                        "tiles of the frame too (small faces)")
+    g.add_argument(
+        "--refine-landmarks",
+        action=argparse.BooleanOptionalAction,
+        default=d.refine_landmarks,
+        help="MediaPipe front end: face mesh with iris (eye gaze); --no-refine-landmarks: the gaze is the "
+        "head's direction",
+    )
+    g.add_argument(
+        "--pose-every",
+        type=int,
+        default=d.pose_every,
+        help="MediaPipe front end: pose landmarks on every n-th frame (1..4), the last body held between",
+    )
+    g.add_argument(
+        "--body-every",
+        type=int,
+        default=d.body_every,
+        help="MediaPipe front end, several faces: the body (HOG people) detector on every n-th frame; 0: off",
+    )
+    g.add_argument(
+        "--face-tiles",
+        action=argparse.BooleanOptionalAction,
+        default=d.face_tiles,
+        help="MediaPipe front end, several faces: with the body detector, people found by their faces on "
+        "tiles of the frame too (small faces)",
+    )
 
 
 def system_config_from_args(args: argparse.Namespace) -> SystemConfig:
@@ -127,8 +163,10 @@ def _cmd_run(args: argparse.Namespace) -> int:
     source = args.source
     if source is None:  # demo
         source = str(Path(__file__).resolve().parents[1] / "data" / "demo_recording.csv")
-        log.info(f"hri-intent {__version__} demo: the whole system on {Path(source).name} (real thesis recordings, one "
-                 "after another: a right wave, a right handshake, a left wave, bows); events on stdout, robot on stderr")
+        log.info(
+            f"hri-intent {__version__} demo: the whole system on {Path(source).name} (real thesis recordings, one "
+            "after another: a right wave, a right handshake, a left wave, bows); events on stdout, robot on stderr"
+        )
     cfg = system_config_from_args(args)
     robot = ConsoleRobot() if args.robot == "console" else RecordingRobot()
     system = InteractionSystem(args.model, cfg, robot)
@@ -138,21 +176,30 @@ def _cmd_run(args: argparse.Namespace) -> int:
         if ros.is_source(source):
             opened = ros.open_source(source, stats=stats, vision=cfg.vision)
         else:
-            opened = open_source(source, fps=args.fps, openface_csv=args.openface, openface_match=args.openface_match,
-                                 stats=stats, vision=cfg.vision)
+            opened = open_source(
+                source,
+                fps=args.fps,
+                openface_csv=args.openface,
+                openface_match=args.openface_match,
+                stats=stats,
+                vision=cfg.vision,
+            )
         with opened as frames:
             sinks = ros.make_sinks(args, frames, live=source.isdigit() or source.startswith("ros:"))
             progress = None if args.no_progress else ProgressBar(lambda: stats.total_frames, "frames")
-            summary = run_system(system, frames, out, progress=progress, save_video=args.save_video, show=args.show,
-                                 sinks=sinks)
+            summary = run_system(
+                system, frames, out, progress=progress, save_video=args.save_video, show=args.show, sinks=sinks
+            )
     finally:
         if args.events:
             out.close()
     skipped = len(stats.skipped)
-    log.info(f"{summary['frames']} frames in {summary['wall_s']:.2f} s ({summary['fps']:.1f} FPS); "
-             f"{summary['events']} events, {summary['gestures']} gestures, {summary['robot_actions']} robot actions; "
-             f"{skipped} unreadable, {stats.dropped} dropped, {system.skipped_frames} out-of-order frames skipped"
-             + (f", {stats.faces_failed} failed OpenFace rows" if stats.faces_failed else ""))
+    log.info(
+        f"{summary['frames']} frames in {summary['wall_s']:.2f} s ({summary['fps']:.1f} FPS); "
+        f"{summary['events']} events, {summary['gestures']} gestures, {summary['robot_actions']} robot actions; "
+        f"{skipped} unreadable, {stats.dropped} dropped, {system.skipped_frames} out-of-order frames skipped"
+        + (f", {stats.faces_failed} failed OpenFace rows" if stats.faces_failed else "")
+    )
     for e in stats.skipped[:20]:
         log.warning(f"skipped {e}")
     return 0
@@ -161,8 +208,12 @@ def _cmd_run(args: argparse.Namespace) -> int:
 def add_parser(sub: argparse._SubParsersAction) -> dict[str, argparse.ArgumentParser]:
     r = sub.add_parser("run", help="the whole system on a source: people, intent, gestures, robot behaviour")
     _add_run_arguments(r)
-    r.add_argument("--source", required=True, help="camera index, video file, image folder, OpenPose JSON folder, thesis CSV, "
-                   "ros:/image_topic or bag.mcap:/image_topic")
+    r.add_argument(
+        "--source",
+        required=True,
+        help="camera index, video file, image folder, OpenPose JSON folder, thesis CSV, "
+        "ros:/image_topic or bag.mcap:/image_topic",
+    )
     r.set_defaults(fn=_cmd_run)
     dm = sub.add_parser("demo", help="the whole system on the bundled recording (offline, no arguments)")
     _add_run_arguments(dm)

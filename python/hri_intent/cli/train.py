@@ -59,26 +59,42 @@ def _cmd_train(args: argparse.Namespace) -> int:
         for path in write_plots(report, args.plots):
             log.info(f"wrote {path}")
     h, p = report["head_pose"], report["posture"]
-    print(f"head_pose: {h['chosen']} cv_accuracy={h['cv_accuracy']:.3f} (fit_headpose15)"
-          + (f", {h['cv_accuracy_pooled']:.3f} pooled over all sessions" if "cv_accuracy_pooled" in h else ""))
-    print(f"head_pose face_direction: {h['face_direction']['chosen']} cv_accuracy={h['face_direction']['cv_accuracy']:.3f}")
-    print(f"posture: {p['chosen']} cv_accuracy={p['cv_accuracy']:.3f}; ratio feature: "
-          f"{p['shoulder_width_ratio']['chosen']} cv_accuracy={p['shoulder_width_ratio']['cv_accuracy']:.3f}")
-    print(f"gaze threshold: {report['gaze']['threshold_m']:.2f} m; fused threshold: {report['intent']['threshold']:.2f}")
-    print(f"segments: {report['segments']['chosen']} cv_accuracy={report['segments']['cv_accuracy']:.3f}; "
-          f"geometric (real recordings): {report['segments']['geometric']['chosen']} "
-          f"cv_accuracy={report['segments']['geometric']['cv_accuracy']:.3f}; "
-          f"HMM bank cv_accuracy={report['hmm']['cv_accuracy']:.3f}")
+    print(
+        f"head_pose: {h['chosen']} cv_accuracy={h['cv_accuracy']:.3f} (fit_headpose15)"
+        + (f", {h['cv_accuracy_pooled']:.3f} pooled over all sessions" if "cv_accuracy_pooled" in h else "")
+    )
+    print(
+        f"head_pose face_direction: {h['face_direction']['chosen']} cv_accuracy={h['face_direction']['cv_accuracy']:.3f}"
+    )
+    print(
+        f"posture: {p['chosen']} cv_accuracy={p['cv_accuracy']:.3f}; ratio feature: "
+        f"{p['shoulder_width_ratio']['chosen']} cv_accuracy={p['shoulder_width_ratio']['cv_accuracy']:.3f}"
+    )
+    print(
+        f"gaze threshold: {report['gaze']['threshold_m']:.2f} m; fused threshold: {report['intent']['threshold']:.2f}"
+    )
+    print(
+        f"segments: {report['segments']['chosen']} cv_accuracy={report['segments']['cv_accuracy']:.3f}; "
+        f"geometric (real recordings): {report['segments']['geometric']['chosen']} "
+        f"cv_accuracy={report['segments']['geometric']['cv_accuracy']:.3f}; "
+        f"HMM bank cv_accuracy={report['hmm']['cv_accuracy']:.3f}"
+    )
     return 0
 
 
 def add_parser(sub: argparse._SubParsersAction) -> dict[str, argparse.ArgumentParser]:
     t = sub.add_parser("train", help="train every model from the thesis data into a bundle (the train extra)")
-    t.add_argument("--data", type=Path, help="thesis data folder (default: the feature tables shipped with the package)")
+    t.add_argument(
+        "--data", type=Path, help="thesis data folder (default: the feature tables shipped with the package)"
+    )
     t.add_argument("--out", type=Path, required=True, help="bundle JSON to write")
     t.add_argument("--report", type=Path, help="JSON report with the cross-validation tables")
-    t.add_argument("--plots", type=Path, metavar="DIR",
-                   help="write the thesis's figures here as PNG: CV grids, Bayes histograms, confusion matrices (the plots extra)")
+    t.add_argument(
+        "--plots",
+        type=Path,
+        metavar="DIR",
+        help="write the thesis's figures here as PNG: CV grids, Bayes histograms, confusion matrices (the plots extra)",
+    )
     t.add_argument("--jobs", type=int, default=-1, help="parallel CV jobs (default: all cores)")
     t.add_argument("--no-pooled", action="store_true", help="skip the pooled-sessions head-pose figure (faster)")
     t.set_defaults(fn=_cmd_train)

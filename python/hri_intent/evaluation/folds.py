@@ -95,7 +95,9 @@ class FoldTrainer:
         if keep.all():  # not a training recording: the shipped classifier never saw it
             return [_Fold(rec, whole, self.g, rec.key, "nothing (not in the training set)")]
         if set(np.unique(self.y)) <= set(np.unique(self.y[keep])):
-            return [_Fold(rec, whole, self._refit(self.X[keep], self.y[keep]), rec.key, f"{rec.key} and its mirror image")]
+            return [
+                _Fold(rec, whole, self._refit(self.X[keep], self.y[keep]), rec.key, f"{rec.key} and its mirror image")
+            ]
         blocks = _cut_blocks(rec, BLOCKS)
         parts = [_block_segments(rec.time_s[a:b], rec.joints[a:b]) for a, b in blocks]
         out = []
@@ -108,8 +110,10 @@ class FoldTrainer:
 
     def _refit(self, X, y) -> dict:
         g = copy.copy(self.g)
-        g["segment_classifier_geometric"] = {**g["segment_classifier_geometric"],
-                                             "classifier": _fit_segment_classifier(self.chosen, X, y)}
+        g["segment_classifier_geometric"] = {
+            **g["segment_classifier_geometric"],
+            "classifier": _fit_segment_classifier(self.chosen, X, y),
+        }
         return g
 
     def bundle(self, gestures: dict) -> dict:

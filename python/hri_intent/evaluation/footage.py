@@ -34,9 +34,10 @@ from __future__ import annotations
 
 import dataclasses
 import json
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Iterable
+from typing import Any
 
 import numpy as np
 
@@ -81,9 +82,15 @@ class FootageItem:
 
     def mirrored(self, width_px: int) -> FootageItem:
         """The ground truth of the footage mirrored left-right (frames ``width_px`` wide)."""
-        flip = tuple(FootagePerson(p.name, p.key_frames, tuple((width_px - x1, y0, width_px - x0, y1)
-                                                                for x0, y0, x1, y1 in p.boxes), p.facing)
-                     for p in self.persons)
+        flip = tuple(
+            FootagePerson(
+                p.name,
+                p.key_frames,
+                tuple((width_px - x1, y0, width_px - x0, y1) for x0, y0, x1, y1 in p.boxes),
+                p.facing,
+            )
+            for p in self.persons
+        )
         return dataclasses.replace(self, persons=flip)
 
 
@@ -149,10 +156,20 @@ def load_manifest(path: str | Path) -> list[FootageItem]:
                     facing = tuple((int(a), int(b)) for a, b in fac)
                 except (TypeError, ValueError):
                     raise RecordingError(f'{w}: "facing" is "all" or a list of [first_frame, last_frame]') from None
-            persons.append(FootagePerson(str(pe.get("name", f"person {m}")), tuple(k for k, _ in keyed),
-                                         tuple(b for _, b in keyed), facing))
-        items.append(FootageItem(src, tuple(persons), suffix in IMAGE_SUFFIXES,
-                                 float(it.get("still_s", 3.0)), float(it.get("still_fps", 30.0))))
+            persons.append(
+                FootagePerson(
+                    str(pe.get("name", f"person {m}")), tuple(k for k, _ in keyed), tuple(b for _, b in keyed), facing
+                )
+            )
+        items.append(
+            FootageItem(
+                src,
+                tuple(persons),
+                suffix in IMAGE_SUFFIXES,
+                float(it.get("still_s", 3.0)),
+                float(it.get("still_fps", 30.0)),
+            )
+        )
     return items
 
 
@@ -211,8 +228,9 @@ def _matched_ids(owners: list[dict[int, int | None]], person: int) -> list[int]:
     return seq
 
 
-def evaluate_item(item: FootageItem, run: _Run, min_facing_s: float = 1.0, within_s: float = 2.0,
-                  grace_s: float = 0.5) -> dict[str, Any]:
+def evaluate_item(
+    item: FootageItem, run: _Run, min_facing_s: float = 1.0, within_s: float = 2.0, grace_s: float = 0.5
+) -> dict[str, Any]:
     """Per-person results and the item's counts (see the module docstring)."""
     fps, n = run.fps, run.frames
     persons = []
@@ -235,23 +253,42 @@ def evaluate_item(item: FootageItem, run: _Run, min_facing_s: float = 1.0, withi
             if ok and right is None:
                 right = fr
             wrong += not ok
-        on_time = right is not None and any(a <= right <= a + within_s * fps for a, b in ranges
-                                            if (b - a + 1) / fps >= min_facing_s)
+        on_time = right is not None and any(
+            a <= right <= a + within_s * fps for a, b in ranges if (b - a + 1) / fps >= min_facing_s
+        )
         facing_s = round(sum(b - a + 1 for a, b in ranges) / fps, 2)
-        persons.append({"name": pe.name, "facing_s": facing_s, "should_engage": should,
-                        "engaged_s": None if first is None else round(first / fps, 2),
-                        "on_time": bool(should and on_time), "wrong_engagements": wrong,
-                        "tracks": len(set(ids_seq)), "id_switches": switches,
-                        "seen_frames": len(ids_seq)})
+        persons.append(
+            {
+                "name": pe.name,
+                "facing_s": facing_s,
+                "should_engage": should,
+                "engaged_s": None if first is None else round(first / fps, 2),
+                "on_time": bool(should and on_time),
+                "wrong_engagements": wrong,
+                "tracks": len(set(ids_seq)),
+                "id_switches": switches,
+                "seen_frames": len(ids_seq),
+            }
+        )
     unlisted = [e for e in engagements if id(e) not in claimed]
     gestures = [e["label"] for e in run.events if e["type"] == "gesture"]
-    return {"source": item.source.name, "frames": n, "persons": persons, "unlisted_engagements": len(unlisted),
-            "gestures": gestures, "events": run.events}
+    return {
+        "source": item.source.name,
+        "frames": n,
+        "persons": persons,
+        "unlisted_engagements": len(unlisted),
+        "gestures": gestures,
+        "events": run.events,
+    }
 
 
-def evaluate_manifest(path: str | Path, make_system: Callable[[], Any], frames_of: Callable[[FootageItem], tuple[Iterable[Frame], float]],
-                      mirror_width: Callable[[FootageItem], int] | None = None,
-                      **rules) -> tuple[list[dict[str, Any]], dict[str, Any]]:
+def evaluate_manifest(
+    path: str | Path,
+    make_system: Callable[[], Any],
+    frames_of: Callable[[FootageItem], tuple[Iterable[Frame], float]],
+    mirror_width: Callable[[FootageItem], int] | None = None,
+    **rules,
+) -> tuple[list[dict[str, Any]], dict[str, Any]]:
     """Every item of a manifest through a fresh system; ``frames_of(item)`` gives (frames, fps).
     ``mirror_width(item)``: the footage is seen mirrored (frames_of mirrors the images), so its ground
     truth is mirrored too, about that width (px)."""

@@ -24,8 +24,17 @@ from ..io.recordings import csv_files, read_thesis_recording
 from .repetitions import locate_repetitions
 from .synth import Repetition
 
-__all__ = ["FOLDER_LABELS", "GESTURE_NAMES", "NONE", "MISSED", "LabelledRecording", "find_recordings", "read_annotations",
-           "load_labelled", "swap_side"]
+__all__ = [
+    "FOLDER_LABELS",
+    "GESTURE_NAMES",
+    "NONE",
+    "MISSED",
+    "LabelledRecording",
+    "find_recordings",
+    "read_annotations",
+    "load_labelled",
+    "swap_side",
+]
 
 FOLDER_LABELS = {
     "hi_rigth_gesture": "wave_right",
@@ -66,7 +75,10 @@ def find_recordings(paths: list[str | Path]) -> list[tuple[Path, str]]:
                 raise FileNotFoundError(f"no such recording: {p}")
             files, single = [p], True
         elif p.is_dir():
-            files, single = [f for d in (p, *sorted(q for q in p.rglob("*") if q.is_dir())) for f in csv_files(d, "*.csv")], False
+            files, single = (
+                [f for d in (p, *sorted(q for q in p.rglob("*") if q.is_dir())) for f in csv_files(d, "*.csv")],
+                False,
+            )
         else:
             raise FileNotFoundError(f"no such file or folder: {p}")
         for f in files:
@@ -75,7 +87,9 @@ def find_recordings(paths: list[str | Path]) -> list[tuple[Path, str]]:
             label = FOLDER_LABELS.get(f.parent.name)
             if label is None:
                 if single:
-                    raise ValueError(f"{f}: no label (folder {f.parent.name!r} is not a thesis gesture folder; use --annotations)")
+                    raise ValueError(
+                        f"{f}: no label (folder {f.parent.name!r} is not a thesis gesture folder; use --annotations)"
+                    )
                 continue
             out.append((f, label))
     return out
@@ -91,7 +105,7 @@ def read_annotations(path: str | Path) -> list[tuple[Path, str, list[tuple[float
         raise ValueError(f"{p}: not valid JSON: {e}") from None
     recs = data.get("recordings") if isinstance(data, dict) else None
     if not isinstance(recs, list) or not recs:
-        raise ValueError(f"{p}: expected {{\"recordings\": [{{\"path\", \"label\", \"repetitions\"}}, ...]}}")
+        raise ValueError(f'{p}: expected {{"recordings": [{{"path", "label", "repetitions"}}, ...]}}')
     out = []
     for i, r in enumerate(recs):
         where = f"{p}: recordings[{i}]"
@@ -108,7 +122,9 @@ def read_annotations(path: str | Path) -> list[tuple[Path, str, list[tuple[float
             except (TypeError, ValueError):
                 raise ValueError(f"{where}: repetitions must be [[start_s, end_s(, recognisable_s)], ...]") from None
             if any(not (np.all(np.isfinite(r)) and r[0] < r[1] and r[0] <= r[-1] <= r[1]) for r in reps):
-                raise ValueError(f"{where}: each repetition needs finite start_s < end_s (and recognisable_s between them)")
+                raise ValueError(
+                    f"{where}: each repetition needs finite start_s < end_s (and recognisable_s between them)"
+                )
         out.append(((p.parent / r["path"]).resolve(), r["label"], reps))
     return out
 

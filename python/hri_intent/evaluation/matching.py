@@ -16,6 +16,7 @@ from .synth import Repetition
 
 __all__ = ["Event", "run_detector", "match_events", "score_matches"]
 
+
 @dataclass
 class Event:
     label: str
@@ -65,9 +66,14 @@ def score_matches(reps: list[Repetition], events: list[Event]) -> list[dict]:
     for i, j in match_events(reps, events):
         r = reps[i] if i is not None else None
         e = events[j] if j is not None else None
-        out.append({"true": r.label if r else None, "label": e.label if e else None,
-                    "repetition": [round(r.start_s, 3), round(r.end_s, 3)] if r else None,
-                    "event": e.to_json() if e else None,
-                    "latency_end_s": round(e.emitted_s - r.end_s, 3) if r and e else None,
-                    "latency_recognisable_s": round(e.emitted_s - r.recognisable_s, 3) if r and e else None})
+        out.append(
+            {
+                "true": r.label if r else None,
+                "label": e.label if e else None,
+                "repetition": [round(r.start_s, 3), round(r.end_s, 3)] if r else None,
+                "event": e.to_json() if e else None,
+                "latency_end_s": round(e.emitted_s - r.end_s, 3) if r and e else None,
+                "latency_recognisable_s": round(e.emitted_s - r.recognisable_s, 3) if r and e else None,
+            }
+        )
     return out

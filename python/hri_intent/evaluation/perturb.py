@@ -23,8 +23,17 @@ import numpy as np
 
 from ..body25 import LEFT_RIGHT, Joint, present, shoulder_width
 
-__all__ = ["IMAGE_WIDTH_PX", "Perturbation", "parse_perturbation", "resample", "mirror",
-           "crop_hips", "drop_joints", "jitter", "apply"]
+__all__ = [
+    "IMAGE_WIDTH_PX",
+    "Perturbation",
+    "parse_perturbation",
+    "resample",
+    "mirror",
+    "crop_hips",
+    "drop_joints",
+    "jitter",
+    "apply",
+]
 
 IMAGE_WIDTH_PX = 640.0  # the thesis camera's image width (mirror axis)
 _SWAP = np.arange(25)
@@ -151,12 +160,15 @@ def parse_perturbation(spec: str) -> Perturbation:
         except ValueError:
             raise ValueError(f"bad perturbation value {item!r} (fps > 0, jitter >= 0 px, 0 <= missing <= 1)") from None
         except KeyError:
-            raise ValueError(f"unknown perturbation {item!r}; expected fps=R, jitter=S, missing=F, mirror, crop=hips") from None
+            raise ValueError(
+                f"unknown perturbation {item!r}; expected fps=R, jitter=S, missing=F, mirror, crop=hips"
+            ) from None
     return Perturbation(**kw)
 
 
-def apply(p: Perturbation, time_s: np.ndarray, joints: np.ndarray, rng: np.random.Generator,
-          width_px: float = IMAGE_WIDTH_PX) -> tuple[np.ndarray, np.ndarray]:
+def apply(
+    p: Perturbation, time_s: np.ndarray, joints: np.ndarray, rng: np.random.Generator, width_px: float = IMAGE_WIDTH_PX
+) -> tuple[np.ndarray, np.ndarray]:
     """The perturbation applied to one recording: (time_s, joints)."""
     t, j = np.asarray(time_s, float), np.asarray(joints, float)
     if p.fps is not None:

@@ -23,7 +23,9 @@ from .repetitions import CORE_SW, REST_SW, repetition_signal
 __all__ = ["PLOTS_EXTRA_MISSING", "write_plots"]
 
 PLOTS_EXTRA_MISSING = "plots need matplotlib: pip install 'hri_intent[plots]'"
-COLOURS = dict(zip((*GESTURE_NAMES, "none"), ("tab:blue", "tab:cyan", "tab:red", "tab:orange", "tab:green", "tab:purple", "grey")))
+COLOURS = dict(
+    zip((*GESTURE_NAMES, "none"), ("tab:blue", "tab:cyan", "tab:red", "tab:orange", "tab:green", "tab:purple", "grey"))
+)
 
 
 def _pyplot():
@@ -46,15 +48,25 @@ def confusion_png(summary: dict, title: str, path: Path) -> None:
     c = summary["confusion"]
     counts = np.asarray(c["counts"])
     keep_r = [i for i in range(len(c["rows"])) if counts[i].sum() or c["rows"][i] == "none"]
-    keep_c = [j for j in range(len(c["columns"])) if counts[:, j].sum() or c["columns"][j] == "missed"
-              or c["columns"][j] in [c["rows"][i] for i in keep_r]]
+    keep_c = [
+        j
+        for j in range(len(c["columns"]))
+        if counts[:, j].sum() or c["columns"][j] == "missed" or c["columns"][j] in [c["rows"][i] for i in keep_r]
+    ]
     m = counts[np.ix_(keep_r, keep_c)]
     fig, ax = plt.subplots(figsize=(max(5.0, 1.6 + 0.9 * len(keep_c)), 1.4 + 0.6 * len(keep_r)))
     rows = m.sum(axis=1, keepdims=True)
     ax.imshow(np.where(rows > 0, m / np.maximum(rows, 1), 0), cmap="Blues", vmin=0, vmax=1)
     for i in range(m.shape[0]):
         for j in range(m.shape[1]):
-            ax.text(j, i, str(m[i, j]), ha="center", va="center", color="white" if rows[i, 0] and m[i, j] / rows[i, 0] > 0.6 else "black")
+            ax.text(
+                j,
+                i,
+                str(m[i, j]),
+                ha="center",
+                va="center",
+                color="white" if rows[i, 0] and m[i, j] / rows[i, 0] > 0.6 else "black",
+            )
     ax.set_xticks(range(len(keep_c)), [c["columns"][j] for j in keep_c], rotation=30, ha="right")
     ax.set_yticks(range(len(keep_r)), [c["rows"][i] for i in keep_r])
     ax.set_xlabel("reported")
@@ -80,7 +92,12 @@ def timeline_png(folds: list[dict], title: str, path: Path) -> None:
         ax.tick_params(axis="x", labelsize=7)
         ax.set_title(f["tested"], fontsize=7, loc="left", pad=2)
     handles = [plt.Rectangle((0, 0), 1, 1, color=c) for c in COLOURS.values()]
-    fig.suptitle(title + "; time (s); grey: repetitions, coloured: events, black tick: when reported", fontsize=9, x=0.01, ha="left")
+    fig.suptitle(
+        title + "; time (s); grey: repetitions, coloured: events, black tick: when reported",
+        fontsize=9,
+        x=0.01,
+        ha="left",
+    )
     fig.tight_layout(rect=(0, 0.03, 1, 0.98))
     fig.legend(handles, list(COLOURS), loc="lower right", fontsize=7, ncol=7, frameon=False)
     fig.savefig(path, dpi=100)
@@ -100,8 +117,12 @@ def repetitions_png(recs, path: Path) -> None:
         ax.axhline(REST_SW, color="grey", lw=0.5, ls=":")
         ax.set_xlim(r.time_s[0], r.time_s[-1])
         ax.tick_params(labelsize=7)
-        ax.set_title(f"{r.key}: {len(r.repetitions)} {r.label} ({'located' if r.located else 'annotated'}; dashed: recognisable)",
-                     fontsize=7, loc="left", pad=2)
+        ax.set_title(
+            f"{r.key}: {len(r.repetitions)} {r.label} ({'located' if r.located else 'annotated'}; dashed: recognisable)",
+            fontsize=7,
+            loc="left",
+            pad=2,
+        )
     fig.supylabel("departure from rest (shoulder widths)", fontsize=8)
     fig.supxlabel("time (s)", fontsize=8)
     fig.tight_layout()
@@ -119,7 +140,9 @@ def write_plots(report: dict, recs, folder: str | Path) -> list[Path]:
         repetitions_png(recs, out_dir / "repetitions.png")
         written.append(out_dir / "repetitions.png")
     for name, res in report.get("perturbations", {}).items():
-        title = f"{report['mode']} mode, perturbation {name}" + (", leave-one-recording-out" if report["leave_one_recording_out"] else "")
+        title = f"{report['mode']} mode, perturbation {name}" + (
+            ", leave-one-recording-out" if report["leave_one_recording_out"] else ""
+        )
         p = out_dir / f"confusion_{_safe(name)}.png"
         confusion_png(res, title, p)
         written.append(p)

@@ -36,8 +36,10 @@ def repetition_signal(t: np.ndarray, joints: np.ndarray, label: str) -> np.ndarr
     lower of both wrists), for a bow the nose's drop below its usual height."""
     ok = present(joints)
     sw = _shoulder_width(joints)
-    track = {k: _filled(t, joints[:, k, :2], ok[:, k])
-             for k in (Joint.NOSE, Joint.R_SHOULDER, Joint.R_WRIST, Joint.L_SHOULDER, Joint.L_WRIST)}
+    track = {
+        k: _filled(t, joints[:, k, :2], ok[:, k])
+        for k in (Joint.NOSE, Joint.R_SHOULDER, Joint.R_WRIST, Joint.L_SHOULDER, Joint.L_WRIST)
+    }
     if label == "bow":
         y = track[Joint.NOSE][:, 1] / sw
         return y - np.percentile(y, 30)

@@ -37,13 +37,24 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from . import perturb
 from ..body25 import Joint
+from . import perturb
 
 __all__ = ["GESTURES", "NON_GESTURES", "Camera", "Capture", "Repetition", "Sequence", "gesture", "scene"]
 
 GESTURES = ("handshake_right", "handshake_left", "wave_right", "wave_left", "bow", "pray")
-NON_GESTURES = ("stand", "walk", "walk_towards", "scratch_head", "point", "cross_arms", "drink", "phone", "turn", "sit_down")
+NON_GESTURES = (
+    "stand",
+    "walk",
+    "walk_towards",
+    "scratch_head",
+    "point",
+    "cross_arms",
+    "drink",
+    "phone",
+    "turn",
+    "sit_down",
+)
 
 SHOULDER_WIDTH_M = 0.36  # S in metres (OpenPose shoulder keypoints, an adult)
 # Body proportions in S (measured on the thesis recordings where they show, anthropometric otherwise).
@@ -55,11 +66,43 @@ THIGH = 1.25
 SHANK = 1.2
 REACH = UPPER_ARM + FOREARM
 # Head points relative to the neck (trunk frame, S): right side is -x.
-HEAD = {Joint.NOSE: (0.0, -0.6, -0.3), Joint.R_EYE: (-0.1, -0.68, -0.25), Joint.L_EYE: (0.1, -0.68, -0.25),
-        Joint.R_EAR: (-0.22, -0.56, 0.05), Joint.L_EAR: (0.22, -0.56, 0.05)}
+HEAD = {
+    Joint.NOSE: (0.0, -0.6, -0.3),
+    Joint.R_EYE: (-0.1, -0.68, -0.25),
+    Joint.L_EYE: (0.1, -0.68, -0.25),
+    Joint.R_EAR: (-0.22, -0.56, 0.05),
+    Joint.L_EAR: (0.22, -0.56, 0.05),
+}
 # Typical OpenPose confidences per joint (face high, hips low).
-CONFIDENCE = np.array([0.88, 0.75, 0.62, 0.7, 0.68, 0.62, 0.7, 0.68, 0.45, 0.4, 0.55, 0.55, 0.4, 0.55, 0.55,
-                       0.9, 0.9, 0.85, 0.85, 0.5, 0.5, 0.5, 0.5, 0.5, 0.5])
+CONFIDENCE = np.array(
+    [
+        0.88,
+        0.75,
+        0.62,
+        0.7,
+        0.68,
+        0.62,
+        0.7,
+        0.68,
+        0.45,
+        0.4,
+        0.55,
+        0.55,
+        0.4,
+        0.55,
+        0.55,
+        0.9,
+        0.9,
+        0.85,
+        0.85,
+        0.5,
+        0.5,
+        0.5,
+        0.5,
+        0.5,
+        0.5,
+    ]
+)
 
 # Wrist targets of the right arm relative to the right shoulder (trunk frame, S).
 # The left arm uses the same targets reflected (x -> -x).
@@ -215,8 +258,10 @@ def _pose(script: _Script, t: np.ndarray, S: float) -> np.ndarray:
     R_head = R_trunk @ _rot_x(v["head"][:, 0])
     for k, p in HEAD.items():
         J[:, k] = J[:, Joint.NECK] + _apply(R_head, np.asarray(p) * S)
-    arms = ((Joint.R_SHOULDER, Joint.R_ELBOW, Joint.R_WRIST, "rw", "rsw"),
-            (Joint.L_SHOULDER, Joint.L_ELBOW, Joint.L_WRIST, "lw", "lsw"))
+    arms = (
+        (Joint.R_SHOULDER, Joint.R_ELBOW, Joint.R_WRIST, "rw", "rsw"),
+        (Joint.L_SHOULDER, Joint.L_ELBOW, Joint.L_WRIST, "lw", "lsw"),
+    )
     for side, (sh, el, wr, ch, sw) in enumerate(arms):
         sign = -1.0 if side == 0 else 1.0  # the right arm is on -x
         J[:, sh] = J[:, Joint.NECK] + _apply(R_trunk, [sign * 0.5 * S, 0.0, 0.0])
@@ -226,8 +271,10 @@ def _pose(script: _Script, t: np.ndarray, S: float) -> np.ndarray:
         local = local + np.stack([-sign * FOREARM * S * np.sin(a), FOREARM * S * (1 - np.cos(a)), 0 * a], -1)
         pole = _apply(R_trunk, POLE * [-sign, 1, 1])
         J[:, el], J[:, wr] = two_link_ik(J[:, sh], J[:, sh] + _apply(R_trunk, local), pole, UPPER_ARM * S, FOREARM * S)
-    legs = ((Joint.R_HIP, Joint.R_KNEE, Joint.R_ANKLE, Joint.R_BIG_TOE, Joint.R_SMALL_TOE, Joint.R_HEEL, "rleg"),
-            (Joint.L_HIP, Joint.L_KNEE, Joint.L_ANKLE, Joint.L_BIG_TOE, Joint.L_SMALL_TOE, Joint.L_HEEL, "lleg"))
+    legs = (
+        (Joint.R_HIP, Joint.R_KNEE, Joint.R_ANKLE, Joint.R_BIG_TOE, Joint.R_SMALL_TOE, Joint.R_HEEL, "rleg"),
+        (Joint.L_HIP, Joint.L_KNEE, Joint.L_ANKLE, Joint.L_BIG_TOE, Joint.L_SMALL_TOE, Joint.L_HEEL, "lleg"),
+    )
     for side, (hp, kn, an, big, small, heel, ch) in enumerate(legs):
         sign = -1.0 if side == 0 else 1.0
         J[:, hp] = hip + _apply(R_body, [sign * HIP_HALF_WIDTH * S, 0.0, 0.0])
@@ -250,8 +297,19 @@ class _Figure:
     """A script with the figure's channels at rest, and the repetitions it performs."""
 
     def __init__(self, root_m, speed: float, amplitude: float, rng: np.random.Generator):
-        self.s = _Script(root=root_m, yaw=[0.0], pitch=[0.0], head=[0.0], sit=[0.0], rw=REST, lw=_mirror_target(REST),
-                         rsw=[0.0], lsw=[0.0], rleg=[0.0, 0.0], lleg=[0.0, 0.0])
+        self.s = _Script(
+            root=root_m,
+            yaw=[0.0],
+            pitch=[0.0],
+            head=[0.0],
+            sit=[0.0],
+            rw=REST,
+            lw=_mirror_target(REST),
+            rsw=[0.0],
+            lsw=[0.0],
+            rleg=[0.0, 0.0],
+            lleg=[0.0, 0.0],
+        )
         self.speed, self.amp, self.rng = speed, amplitude, rng
         self.reps: list[Repetition] = []
 
@@ -274,7 +332,9 @@ class _Figure:
             s.move(self.d(0.9), **{f"{side}w": tgt(HANDSHAKE)})
             recognisable = s.t
             hold = self.d(2.0)
-            s.osc(f"{side}w", hold, 0.4, [0.0, 0.02 * a, 0.0], 0.2)  # a slight shake, ~2.5 Hz (no partner to shake with)
+            s.osc(
+                f"{side}w", hold, 0.4, [0.0, 0.02 * a, 0.0], 0.2
+            )  # a slight shake, ~2.5 Hz (no partner to shake with)
             s.hold(hold)
         elif label == "bow":
             s.move(self.d(1.0), pitch=[np.radians(45) * a], head=[np.radians(10) * a])
@@ -330,7 +390,9 @@ class _Figure:
         # start at one end, facing the way to go (yaw 90 deg: to the image's right; 180: away from the camera)
         s.keys["root"] = [(0.0, root_m + axis * pos)]
         s.keys["yaw"] = [(0.0, np.array([np.pi / 2 if not towards else np.pi]))]
-        s.move(self.d(0.5), rleg=[0.0, leg[1] / 2], lleg=[0.0, leg[1] / 2])  # knees bent by half the swing: flexion stays >= 0
+        s.move(
+            self.d(0.5), rleg=[0.0, leg[1] / 2], lleg=[0.0, leg[1] / 2]
+        )  # knees bent by half the swing: flexion stays >= 0
         while s.t < duration_s:
             leg_s = 2 * half / speed_m_s
             for ch, ph in (("rleg", 1), ("lleg", -1)):
@@ -396,15 +458,32 @@ def _capture(name: str, fig: _Figure, duration_s: float, camera: Camera, f: floa
     reps = fig.reps
     if capture.mirror:
         swap = {"right": "left", "left": "right"}
-        reps = [replace(r, label=r.label.rsplit("_", 1)[0] + "_" + swap[r.label.rsplit("_", 1)[1]]) if "_" in r.label else r
-                for r in reps]
+        reps = [
+            replace(r, label=r.label.rsplit("_", 1)[0] + "_" + swap[r.label.rsplit("_", 1)[1]]) if "_" in r.label else r
+            for r in reps
+        ]
     return Sequence(name, t, J, W, reps, f * SHOULDER_WIDTH_M / W[0, Joint.MID_HIP, 2])
 
 
-def gesture(label: str, repetitions: int = 1, *, rest_s: float = 2.5, lead_s: float = 2.0, tail_s: float = 2.0,
-            speed: float = 1.0, amplitude: float = 1.0, shoulder_width_px: float | None = 170.0, distance_m: float = 1.5,
-            position_px: tuple[float, float] | None = None, scale: float = 1.0, lower: bool = True, sway_m: float = 0.01,
-            wave_cycles: int = 2, camera: Camera = Camera(), capture: Capture = Capture()) -> Sequence:
+def gesture(
+    label: str,
+    repetitions: int = 1,
+    *,
+    rest_s: float = 2.5,
+    lead_s: float = 2.0,
+    tail_s: float = 2.0,
+    speed: float = 1.0,
+    amplitude: float = 1.0,
+    shoulder_width_px: float | None = 170.0,
+    distance_m: float = 1.5,
+    position_px: tuple[float, float] | None = None,
+    scale: float = 1.0,
+    lower: bool = True,
+    sway_m: float = 0.01,
+    wave_cycles: int = 2,
+    camera: Camera = Camera(),
+    capture: Capture = Capture(),
+) -> Sequence:
     """``repetitions`` of one gesture with rests (``rest_s`` +-30 %) between them.
 
     ``shoulder_width_px`` is the body's size in the image at ``distance_m``
@@ -430,10 +509,21 @@ def gesture(label: str, repetitions: int = 1, *, rest_s: float = 2.5, lead_s: fl
     return _capture(label, fig, fig.s.t, camera, f, capture)
 
 
-def scene(name: str, duration_s: float = 60.0, *, speed: float = 1.0, amplitude: float = 1.0,
-          shoulder_width_px: float | None = 170.0, distance_m: float = 1.5, position_px: tuple[float, float] | None = None,
-          scale: float = 1.0, sway_m: float = 0.01, walk_distance_m: float = 3.0, camera: Camera = Camera(),
-          capture: Capture = Capture()) -> Sequence:
+def scene(
+    name: str,
+    duration_s: float = 60.0,
+    *,
+    speed: float = 1.0,
+    amplitude: float = 1.0,
+    shoulder_width_px: float | None = 170.0,
+    distance_m: float = 1.5,
+    position_px: tuple[float, float] | None = None,
+    scale: float = 1.0,
+    sway_m: float = 0.01,
+    walk_distance_m: float = 3.0,
+    camera: Camera = Camera(),
+    capture: Capture = Capture(),
+) -> Sequence:
     """A non-gesture scene lasting ``duration_s``: the activity repeated with
     standing pauses (1-3 s) between bouts. The camera and the person's height
     relative to it are those of a person standing at ``distance_m`` with

@@ -12,11 +12,29 @@ from .labels import GESTURE_NAMES, LabelledRecording
 from .matching import run_detector, score_matches
 from .tables import summarise_gestures
 
-__all__ = ["NEGATIVE_SCENES", "EVALUATION_SEED", "SCENE_SEEDS", "synthetic_negatives", "synthetic_held_out",
-           "synthetic_long_waves", "synthetic_recordings"]
+__all__ = [
+    "NEGATIVE_SCENES",
+    "EVALUATION_SEED",
+    "SCENE_SEEDS",
+    "synthetic_negatives",
+    "synthetic_held_out",
+    "synthetic_long_waves",
+    "synthetic_recordings",
+]
 
 # The issue's three scenes first (standing, walking, turning), then the other everyday movements.
-NEGATIVE_SCENES = ("stand", "walk", "walk_towards", "turn", "scratch_head", "point", "cross_arms", "drink", "phone", "sit_down")
+NEGATIVE_SCENES = (
+    "stand",
+    "walk",
+    "walk_towards",
+    "turn",
+    "scratch_head",
+    "point",
+    "cross_arms",
+    "drink",
+    "phone",
+    "sit_down",
+)
 EVALUATION_SEED = 2000  # synthetic test data use seeds from here on; never train on them
 
 
@@ -32,8 +50,14 @@ def _synthetic_seed(label: str, k: int) -> int:
 SCENE_SEEDS = (6, 7, 8, 9)
 
 
-def synthetic_negatives(scenes=NEGATIVE_SCENES, minutes: float = 2.0, jitter_px: float = 3.0, seeds=SCENE_SEEDS,
-                        bundle_path: str | Path | None = None, settings=None) -> dict:
+def synthetic_negatives(
+    scenes=NEGATIVE_SCENES,
+    minutes: float = 2.0,
+    jitter_px: float = 3.0,
+    seeds=SCENE_SEEDS,
+    bundle_path: str | Path | None = None,
+    settings=None,
+) -> dict:
     """False gestures per minute on non-gesture scenes (every event is false)."""
     from ..gestures import GestureConfig, GestureDetector
 
@@ -42,17 +66,30 @@ def synthetic_negatives(scenes=NEGATIVE_SCENES, minutes: float = 2.0, jitter_px:
     for name in scenes:
         events, total_min = [], 0.0
         for s in seeds:
-            seq = synth.scene(name, minutes * 60.0, capture=synth.Capture(jitter_px=jitter_px, seed=_synthetic_seed(name, s)))
+            seq = synth.scene(
+                name, minutes * 60.0, capture=synth.Capture(jitter_px=jitter_px, seed=_synthetic_seed(name, s))
+            )
             ev = run_detector(GestureDetector(bundle_path, settings), seq.time_s, seq.joints)
             events += [e.label for e in ev]
             total_min += (seq.time_s[-1] - seq.time_s[0]) / 60.0
-        out[name] = {"minutes": round(total_min, 2), "false_gestures": len(events),
-                     "per_minute": len(events) / total_min, "labels": sorted(set(events))}
+        out[name] = {
+            "minutes": round(total_min, 2),
+            "false_gestures": len(events),
+            "per_minute": len(events) / total_min,
+            "labels": sorted(set(events)),
+        }
     return out
 
 
-def synthetic_held_out(labels=("pray", "bow"), repetitions: int = 10, jitter_px: float = 3.0, crop_hips: bool = True,
-                       seeds=(0, 1), bundle_path: str | Path | None = None, settings=None) -> dict:
+def synthetic_held_out(
+    labels=("pray", "bow"),
+    repetitions: int = 10,
+    jitter_px: float = 3.0,
+    crop_hips: bool = True,
+    seeds=(0, 1),
+    bundle_path: str | Path | None = None,
+    settings=None,
+) -> dict:
     """Recall / precision on synthetic gestures (seeds from EVALUATION_SEED)
     with the hips out of view and jitter."""
     from ..gestures import GestureConfig, GestureDetector
@@ -62,14 +99,22 @@ def synthetic_held_out(labels=("pray", "bow"), repetitions: int = 10, jitter_px:
     for lab in labels:
         for s in seeds:
             seed = _synthetic_seed(lab, s)
-            seq = synth.gesture(lab, repetitions, capture=synth.Capture(jitter_px=jitter_px, crop_hips=crop_hips, seed=seed))
+            seq = synth.gesture(
+                lab, repetitions, capture=synth.Capture(jitter_px=jitter_px, crop_hips=crop_hips, seed=seed)
+            )
             ev = run_detector(GestureDetector(bundle_path, settings), seq.time_s, seq.joints)
             results.append({"recording": f"synthetic {lab} seed {seed}", "matches": score_matches(seq.repetitions, ev)})
     return summarise_gestures(results)
 
 
-def synthetic_long_waves(repetitions: int = 5, cycles: int = 6, jitter_px: float = 3.0, seeds=(0, 1),
-                         bundle_path: str | Path | None = None, settings=None) -> dict:
+def synthetic_long_waves(
+    repetitions: int = 5,
+    cycles: int = 6,
+    jitter_px: float = 3.0,
+    seeds=(0, 1),
+    bundle_path: str | Path | None = None,
+    settings=None,
+) -> dict:
     """Waves that go on (``cycles`` full swings, ~1.4 s each): how soon after
     the raise and two swings they are reported (the issue's target: 2 s)."""
     from ..gestures import GestureConfig, GestureDetector
@@ -79,9 +124,13 @@ def synthetic_long_waves(repetitions: int = 5, cycles: int = 6, jitter_px: float
     for lab in ("wave_right", "wave_left"):
         for s in seeds:
             seed = _synthetic_seed(lab, s) + 5
-            seq = synth.gesture(lab, repetitions, wave_cycles=cycles, capture=synth.Capture(jitter_px=jitter_px, seed=seed))
+            seq = synth.gesture(
+                lab, repetitions, wave_cycles=cycles, capture=synth.Capture(jitter_px=jitter_px, seed=seed)
+            )
             ev = run_detector(GestureDetector(bundle_path, settings), seq.time_s, seq.joints)
-            results.append({"recording": f"synthetic long {lab} seed {seed}", "matches": score_matches(seq.repetitions, ev)})
+            results.append(
+                {"recording": f"synthetic long {lab} seed {seed}", "matches": score_matches(seq.repetitions, ev)}
+            )
     return summarise_gestures(results)
 
 
@@ -94,6 +143,14 @@ def synthetic_recordings(labels=GESTURE_NAMES, repetitions: int = 10, seeds=(0, 
         for s in seeds:
             seed = _synthetic_seed(lab, s)
             seq = synth.gesture(lab, repetitions, capture=synth.Capture(seed=seed))
-            out.append(LabelledRecording(Path("synthetic") / f"{lab}_seed{seed}.csv", lab, seq.time_s,
-                                         seq.joints, list(seq.repetitions), located=False))
+            out.append(
+                LabelledRecording(
+                    Path("synthetic") / f"{lab}_seed{seed}.csv",
+                    lab,
+                    seq.time_s,
+                    seq.joints,
+                    list(seq.repetitions),
+                    located=False,
+                )
+            )
     return out

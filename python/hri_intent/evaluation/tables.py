@@ -12,14 +12,23 @@ wrong engagements, id switches and gesture events.
 
 from __future__ import annotations
 
-from typing import Any, Iterable, Sequence
+from collections.abc import Iterable, Sequence
+from typing import Any
 
 import numpy as np
 
 from .labels import GESTURE_NAMES, MISSED, NONE, swap_side
 
-__all__ = ["rate", "format_number", "text_table", "summarise_gestures", "format_gesture_table", "format_latency",
-           "summarise_footage", "format_footage_table"]
+__all__ = [
+    "rate",
+    "format_number",
+    "text_table",
+    "summarise_gestures",
+    "format_gesture_table",
+    "format_latency",
+    "summarise_footage",
+    "format_footage_table",
+]
 
 
 # ------------------------------------------------------------------ shared
@@ -73,12 +82,17 @@ def summarise_gestures(results: list[dict], labels=GESTURE_NAMES) -> dict:
     for i, g in enumerate(labels):
         reps = int(conf[i].sum())
         reported = int(conf[:, i].sum())
-        per[g] = {"repetitions": reps, "events": reported, "right": int(conf[i, i]),
-                  "recall": rate(conf[i, i], reps), "precision": rate(conf[i, i], reported),
-                  "latency_end_s_median": float(np.median(lat_end[g])) if lat_end[g] else None,
-                  "latency_end_s_max": float(np.max(lat_end[g])) if lat_end[g] else None,
-                  "latency_recognisable_s_median": float(np.median(lat_rec[g])) if lat_rec[g] else None,
-                  "latency_recognisable_s_max": float(np.max(lat_rec[g])) if lat_rec[g] else None}
+        per[g] = {
+            "repetitions": reps,
+            "events": reported,
+            "right": int(conf[i, i]),
+            "recall": rate(conf[i, i], reps),
+            "precision": rate(conf[i, i], reported),
+            "latency_end_s_median": float(np.median(lat_end[g])) if lat_end[g] else None,
+            "latency_end_s_max": float(np.max(lat_end[g])) if lat_end[g] else None,
+            "latency_recognisable_s_median": float(np.median(lat_rec[g])) if lat_rec[g] else None,
+            "latency_recognisable_s_max": float(np.max(lat_rec[g])) if lat_rec[g] else None,
+        }
     return {"per_gesture": per, "confusion": {"rows": rows, "columns": cols, "counts": conf.tolist()}}
 
 
@@ -97,9 +111,13 @@ def format_gesture_table(report: dict) -> str:
     present_g = [g for g in GESTURE_NAMES if any(_as_recorded(report, p, g)["repetitions"] for p in perts)]
     rows = []
     for g in present_g:
-        reps = max(_as_recorded(report, p, g)["repetitions"] // report["perturbations"][p].get("runs", 1) for p in perts)
-        cells = [f"{format_number(m['recall'])} / {format_number(m['precision'])}"
-                 for m in (_as_recorded(report, p, g) for p in perts)]
+        reps = max(
+            _as_recorded(report, p, g)["repetitions"] // report["perturbations"][p].get("runs", 1) for p in perts
+        )
+        cells = [
+            f"{format_number(m['recall'])} / {format_number(m['precision'])}"
+            for m in (_as_recorded(report, p, g) for p in perts)
+        ]
         rows.append([g, str(reps), *cells])
     fp = [sum(c for c in report["perturbations"][p]["confusion"]["counts"][-1]) for p in perts]
     rows.append(["false events (no repetition)", "", *(str(v) for v in fp)])
@@ -113,8 +131,11 @@ def format_latency(report: dict) -> str:
     present_g = [g for g in GESTURE_NAMES if any(_as_recorded(report, p, g)["repetitions"] for p in perts)]
     rows = []
     for g in present_g:
-        cells = [f"{format_number(m['latency_end_s_median'])} / {format_number(m['latency_end_s_max'])}, "
-                 f"{format_number(m['latency_recognisable_s_median'])}" for m in (_as_recorded(report, p, g) for p in perts)]
+        cells = [
+            f"{format_number(m['latency_end_s_median'])} / {format_number(m['latency_end_s_max'])}, "
+            f"{format_number(m['latency_recognisable_s_median'])}"
+            for m in (_as_recorded(report, p, g) for p in perts)
+        ]
         rows.append([g, *cells])
     return "\n".join(text_table(["latency (s): end med / max, recognisable med", *perts], rows, markdown=True))
 
@@ -147,19 +168,33 @@ def format_footage_table(results: list[dict[str, Any]], summary: dict[str, Any])
     rows = []
     for r in results:
         for p in r["persons"]:
-            rows.append((r["source"], p["name"], format_number(p["facing_s"]), "yes" if p["should_engage"] else "no",
-                         format_number(p["engaged_s"]),
-                         ("yes" if p["on_time"] else "NO") if p["should_engage"] else "-",
-                         str(p["wrong_engagements"]), str(p["tracks"]), str(p["id_switches"])))
+            rows.append(
+                (
+                    r["source"],
+                    p["name"],
+                    format_number(p["facing_s"]),
+                    "yes" if p["should_engage"] else "no",
+                    format_number(p["engaged_s"]),
+                    ("yes" if p["on_time"] else "NO") if p["should_engage"] else "-",
+                    str(p["wrong_engagements"]),
+                    str(p["tracks"]),
+                    str(p["id_switches"]),
+                )
+            )
         if r["unlisted_engagements"] or not r["persons"]:
             rows.append((r["source"], "(anybody else)", "-", "no", "-", "-", str(r["unlisted_engagements"]), "-", "-"))
-    lines = text_table(("source", "person", "facing s", "should", "engaged at s", "on time", "wrong", "tracks", "id sw."), rows,
-                       markdown=False)
+    lines = text_table(
+        ("source", "person", "facing s", "should", "engaged at s", "on time", "wrong", "tracks", "id sw."),
+        rows,
+        markdown=False,
+    )
     gest = {r["source"]: r["gestures"] for r in results if r["gestures"]}
     lines.append("")
     lines.append("gesture events: " + (", ".join(f"{s}: {', '.join(g)}" for s, g in gest.items()) if gest else "none"))
     s = summary
-    lines.append(f"intent recall {s['engaged_on_time']}/{s['should_engage']} persons on time; precision "
-                 f"{s['precision']:.2f} ({s['engaged']} engaged, {s['wrong_engagements']} wrong engagements); "
-                 f"id switches {s['id_switches']}; gesture events {s['gesture_events']}")
+    lines.append(
+        f"intent recall {s['engaged_on_time']}/{s['should_engage']} persons on time; precision "
+        f"{s['precision']:.2f} ({s['engaged']} engaged, {s['wrong_engagements']} wrong engagements); "
+        f"id switches {s['id_switches']}; gesture events {s['gesture_events']}"
+    )
     return "\n".join(lines)

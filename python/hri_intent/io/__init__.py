@@ -10,5 +10,15 @@ from .openpose import OpenPoseFrame, read_openpose_folder
 from .recordings import THESIS_FPS, Recording, read_thesis_recording
 from .sources import open_source, openpose_frames, thesis_csv_frames
 
-__all__ = ["OpenFaceRow", "read_openface_csv", "OpenPoseFrame", "read_openpose_folder", "THESIS_FPS", "Recording",
-           "read_thesis_recording", "open_source", "openpose_frames", "thesis_csv_frames"]
+__all__ = [
+    "OpenFaceRow",
+    "read_openface_csv",
+    "OpenPoseFrame",
+    "read_openpose_folder",
+    "THESIS_FPS",
+    "Recording",
+    "read_thesis_recording",
+    "open_source",
+    "openpose_frames",
+    "thesis_csv_frames",
+]

@@ -34,8 +34,10 @@ def _parse(path: Path, data: object) -> list[np.ndarray]:
     for k, person in enumerate(data["people"]):
         kp = person.get("pose_keypoints_2d") if isinstance(person, dict) else None
         if not isinstance(kp, list) or len(kp) != 75:
-            raise RecordingError(f"{path}: person {k}: pose_keypoints_2d must hold 75 numbers (BODY_25), got "
-                                 f"{len(kp) if isinstance(kp, list) else type(kp).__name__}")
+            raise RecordingError(
+                f"{path}: person {k}: pose_keypoints_2d must hold 75 numbers (BODY_25), got "
+                f"{len(kp) if isinstance(kp, list) else type(kp).__name__}"
+            )
         try:
             a = np.asarray(kp, dtype=np.float64).reshape(25, 3)
         except (TypeError, ValueError):
@@ -45,7 +47,9 @@ def _parse(path: Path, data: object) -> list[np.ndarray]:
     return people
 
 
-def read_openpose_folder(folder: str | Path, fps: float = 10.0, on_error: str = "raise") -> tuple[list[OpenPoseFrame], list[str]]:
+def read_openpose_folder(
+    folder: str | Path, fps: float = 10.0, on_error: str = "raise"
+) -> tuple[list[OpenPoseFrame], list[str]]:
     """All ``*.json`` frames of a folder in name order.
 
     ``on_error="skip"`` skips unreadable files (truncated, garbled, wrong

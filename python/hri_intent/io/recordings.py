@@ -93,7 +93,9 @@ def read_thesis_recording(path: str | Path) -> Recording:
         try:
             cols = [by_key[f"{_POSE}{i}"] for i in range(75)]
         except KeyError as e:
-            raise RecordingError(f"{p}: missing column {e.args[0]!r}; expected [people/]{_POSE}0..74 (OpenPose BODY_25)") from None
+            raise RecordingError(
+                f"{p}: missing column {e.args[0]!r}; expected [people/]{_POSE}0..74 (OpenPose BODY_25)"
+            ) from None
         t_col = index.get("time")
         y_col = index.get("target", index.get("classification"))
         need = max([*cols, t_col or 0, y_col or 0])

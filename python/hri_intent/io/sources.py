@@ -14,8 +14,8 @@ faces in the camera frame (x right, y down, z forward, metres).
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from pathlib import Path
-from typing import Iterator
 
 import numpy as np
 
@@ -50,7 +50,9 @@ def thesis_csv_frames(path: str | Path, stats: SourceStats | None = None) -> Ite
         yield Frame(float(t), THESIS_IMAGE_SIZE, people, i)
 
 
-def _attach_face(people: list[np.ndarray], row: OpenFaceRow | None, fx: float, size: tuple[int, int]) -> list[PersonObservation]:
+def _attach_face(
+    people: list[np.ndarray], row: OpenFaceRow | None, fx: float, size: tuple[int, int]
+) -> list[PersonObservation]:
     """The face goes to the person whose nose is nearest the face (OpenFace
     tracks one face): its landmark 30 when present, else the projection of the
     head position with focal length ``fx`` px and the principal point at the
@@ -76,9 +78,15 @@ def _attach_face(people: list[np.ndarray], row: OpenFaceRow | None, fx: float, s
     return obs
 
 
-def openpose_frames(folder: str | Path, fps: float = 30.0, openface_csv: str | Path | None = None,
-                    image_size: tuple[int, int] = THESIS_IMAGE_SIZE, fx: float = 500.0,
-                    stats: SourceStats | None = None, match: str = "frame") -> Iterator[Frame]:
+def openpose_frames(
+    folder: str | Path,
+    fps: float = 30.0,
+    openface_csv: str | Path | None = None,
+    image_size: tuple[int, int] = THESIS_IMAGE_SIZE,
+    fx: float = 500.0,
+    stats: SourceStats | None = None,
+    match: str = "frame",
+) -> Iterator[Frame]:
     """An OpenPose folder as frames (unreadable files are skipped and counted in ``stats``).
 
     ``match``: how OpenFace rows meet OpenPose frames: ``"frame"`` (OpenFace
@@ -108,13 +116,25 @@ def openpose_frames(folder: str | Path, fps: float = 30.0, openface_csv: str | P
         if stats is not None:
             stats.frames += 1
         people = [j for j in f.people if present(j).any()]
-        yield Frame(f.t, image_size, tuple(_attach_face(people, faces.get(f.index + 1), fx, image_size)), f.index,
-                    face_channel=openface_csv is not None)
+        yield Frame(
+            f.t,
+            image_size,
+            tuple(_attach_face(people, faces.get(f.index + 1), fx, image_size)),
+            f.index,
+            face_channel=openface_csv is not None,
+        )
 
 
-def open_source(spec: str | Path, *, fps: float = 30.0, openface_csv: str | Path | None = None,
-                openface_match: str = "frame", stats: SourceStats | None = None, vision: VisionConfig | None = None,
-                **vision_options) -> FrameSource:
+def open_source(
+    spec: str | Path,
+    *,
+    fps: float = 30.0,
+    openface_csv: str | Path | None = None,
+    openface_match: str = "frame",
+    stats: SourceStats | None = None,
+    vision: VisionConfig | None = None,
+    **vision_options,
+) -> FrameSource:
     """Frames from whatever ``spec`` names: a camera index ("0"), a video
     file, a folder of images, an OpenPose JSON folder or a thesis CSV; use it
     in a ``with`` block to close what it opens (see :class:`FrameSource`).
@@ -128,7 +148,9 @@ def open_source(spec: str | Path, *, fps: float = 30.0, openface_csv: str | Path
     p = Path(s)
     if p.is_dir():
         if any(p.glob("*.json")):
-            return FrameSource(openpose_frames(p, fps=fps, openface_csv=openface_csv, stats=stats, match=openface_match))
+            return FrameSource(
+                openpose_frames(p, fps=fps, openface_csv=openface_csv, stats=stats, match=openface_match)
+            )
         if any(f.suffix.lower() in IMAGE_SUFFIXES for f in p.iterdir()):
             from ..vision.sources import image_folder_frames
 
@@ -142,5 +164,6 @@ def open_source(spec: str | Path, *, fps: float = 30.0, openface_csv: str | Path
         from ..vision.sources import video_frames
 
         return FrameSource(video_frames(p, stats=stats, vision=vision, **vision_options))
-    raise RecordingError(f"{p}: unknown source type (expected a camera index, video, image folder, "
-                         "OpenPose JSON folder or thesis CSV)")
+    raise RecordingError(
+        f"{p}: unknown source type (expected a camera index, video, image folder, OpenPose JSON folder or thesis CSV)"
+    )

@@ -14,5 +14,15 @@ from .robot import Behaviour, CallbackRobot, ConsoleRobot, RecordingRobot, Robot
 from .system import InteractionSystem, PersonState
 from .tracker import PersonTracker, track_people
 
-__all__ = ["EngagementState", "Behaviour", "CallbackRobot", "ConsoleRobot", "RecordingRobot", "Robot", "InteractionSystem",
-           "PersonState", "PersonTracker", "track_people"]
+__all__ = [
+    "EngagementState",
+    "Behaviour",
+    "CallbackRobot",
+    "ConsoleRobot",
+    "RecordingRobot",
+    "Robot",
+    "InteractionSystem",
+    "PersonState",
+    "PersonTracker",
+    "track_people",
+]

@@ -16,12 +16,26 @@ from ..observations import Frame
 
 __all__ = ["draw_frame", "FrameWriter", "check_video_outputs"]
 
-_BONES = [(Joint.NOSE, Joint.NECK), (Joint.NECK, Joint.R_SHOULDER), (Joint.R_SHOULDER, Joint.R_ELBOW),
-          (Joint.R_ELBOW, Joint.R_WRIST), (Joint.NECK, Joint.L_SHOULDER), (Joint.L_SHOULDER, Joint.L_ELBOW),
-          (Joint.L_ELBOW, Joint.L_WRIST), (Joint.NECK, Joint.MID_HIP), (Joint.MID_HIP, Joint.R_HIP),
-          (Joint.R_HIP, Joint.R_KNEE), (Joint.R_KNEE, Joint.R_ANKLE), (Joint.MID_HIP, Joint.L_HIP),
-          (Joint.L_HIP, Joint.L_KNEE), (Joint.L_KNEE, Joint.L_ANKLE), (Joint.NOSE, Joint.R_EYE),
-          (Joint.NOSE, Joint.L_EYE), (Joint.R_EYE, Joint.R_EAR), (Joint.L_EYE, Joint.L_EAR)]
+_BONES = [
+    (Joint.NOSE, Joint.NECK),
+    (Joint.NECK, Joint.R_SHOULDER),
+    (Joint.R_SHOULDER, Joint.R_ELBOW),
+    (Joint.R_ELBOW, Joint.R_WRIST),
+    (Joint.NECK, Joint.L_SHOULDER),
+    (Joint.L_SHOULDER, Joint.L_ELBOW),
+    (Joint.L_ELBOW, Joint.L_WRIST),
+    (Joint.NECK, Joint.MID_HIP),
+    (Joint.MID_HIP, Joint.R_HIP),
+    (Joint.R_HIP, Joint.R_KNEE),
+    (Joint.R_KNEE, Joint.R_ANKLE),
+    (Joint.MID_HIP, Joint.L_HIP),
+    (Joint.L_HIP, Joint.L_KNEE),
+    (Joint.L_KNEE, Joint.L_ANKLE),
+    (Joint.NOSE, Joint.R_EYE),
+    (Joint.NOSE, Joint.L_EYE),
+    (Joint.R_EYE, Joint.R_EAR),
+    (Joint.L_EYE, Joint.L_EAR),
+]
 
 
 def _cv2():
@@ -40,8 +54,10 @@ def check_video_outputs(save_video: Path | None, show: bool) -> None:
         return
     _cv2()
     if show and not has_display():
-        raise ValueError("--show needs a display (neither DISPLAY nor WAYLAND_DISPLAY is set); "
-                         "write the annotated frames with --save-video FILE.mp4 instead")
+        raise ValueError(
+            "--show needs a display (neither DISPLAY nor WAYLAND_DISPLAY is set); "
+            "write the annotated frames with --save-video FILE.mp4 instead"
+        )
     if save_video is not None:
         folder = Path(save_video).resolve().parent
         if not folder.is_dir():
@@ -58,7 +74,9 @@ def draw_frame(frame: Frame, system, recent_events: list[dict]) -> np.ndarray:
     cv2 = _cv2()
     w, h = frame.image_size
     img = frame.image.copy() if frame.image is not None else np.zeros((h, w, 3), np.uint8)
-    K = np.array([[(w / 2) / math.tan(math.radians(30)), 0, w / 2], [0, (w / 2) / math.tan(math.radians(30)), h / 2], [0, 0, 1]])
+    K = np.array(
+        [[(w / 2) / math.tan(math.radians(30)), 0, w / 2], [0, (w / 2) / math.tan(math.radians(30)), h / 2], [0, 0, 1]]
+    )
     for pid, st in sorted(system.people.items()):
         if st.last_t != frame.t_s or st.joints is None:
             continue
@@ -76,7 +94,15 @@ def draw_frame(frame: Frame, system, recent_events: list[dict]) -> np.ndarray:
         if st.last_gesture is not None:
             lines.append(f"gesture {st.last_gesture.label}")
         for k, text in enumerate(lines):
-            cv2.putText(img, text, (int(anchor[0]) - 80, int(anchor[1]) - 90 + 16 * k), cv2.FONT_HERSHEY_SIMPLEX, 0.45, colour, 1)
+            cv2.putText(
+                img,
+                text,
+                (int(anchor[0]) - 80, int(anchor[1]) - 90 + 16 * k),
+                cv2.FONT_HERSHEY_SIMPLEX,
+                0.45,
+                colour,
+                1,
+            )
     # the gaze of each face: from the eyes' midpoint, 0.3 m along the mean eye direction
     for p in frame.people:
         f = p.face
@@ -88,9 +114,21 @@ def draw_frame(frame: Frame, system, recent_events: list[dict]) -> np.ndarray:
             pa, pb = (K @ a)[:2] / a[2], (K @ b)[:2] / b[2]
             cv2.arrowedLine(img, tuple(int(v) for v in pa), tuple(int(v) for v in pb), (255, 0, 255), 2)
     for k, e in enumerate(recent_events[-4:]):
-        text = e["type"] + " " + " ".join(f"{key}={e[key]}" for key in ("person", "label", "action", "intent") if e.get(key) is not None)
+        text = (
+            e["type"]
+            + " "
+            + " ".join(f"{key}={e[key]}" for key in ("person", "label", "action", "intent") if e.get(key) is not None)
+        )
         cv2.putText(img, text, (8, h - 10 - 16 * k), cv2.FONT_HERSHEY_SIMPLEX, 0.45, (255, 255, 255), 1)
-    cv2.putText(img, f"t {frame.t_s:6.2f} s  robot {system.behaviour.state}", (8, 18), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (255, 255, 255), 1)
+    cv2.putText(
+        img,
+        f"t {frame.t_s:6.2f} s  robot {system.behaviour.state}",
+        (8, 18),
+        cv2.FONT_HERSHEY_SIMPLEX,
+        0.5,
+        (255, 255, 255),
+        1,
+    )
     return img
 
 

@@ -20,8 +20,9 @@ loop keeps running while the robot waits for a touch. A person who leaves
 from __future__ import annotations
 
 import sys
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, Callable, Protocol, TextIO
+from typing import Any, Protocol, TextIO
 
 from ..config import BehaviourConfig
 
@@ -74,10 +75,22 @@ class CallbackRobot:
     >>> robot = CallbackRobot(say=my_tts, touched=lambda: my_sensor.read() > 0.5)
     """
 
-    def __init__(self, raise_arm: Callable[[str], Any] | None = None, lower_arms: Callable[[], Any] | None = None,
-                 shake: Callable[[str], Any] | None = None, say: Callable[[str], Any] | None = None,
-                 show_image: Callable[[str], Any] | None = None, touched: Callable[[], bool] | None = None):
-        self._cb = {"raise_arm": raise_arm, "lower_arms": lower_arms, "shake": shake, "say": say, "show_image": show_image}
+    def __init__(
+        self,
+        raise_arm: Callable[[str], Any] | None = None,
+        lower_arms: Callable[[], Any] | None = None,
+        shake: Callable[[str], Any] | None = None,
+        say: Callable[[str], Any] | None = None,
+        show_image: Callable[[str], Any] | None = None,
+        touched: Callable[[], bool] | None = None,
+    ):
+        self._cb = {
+            "raise_arm": raise_arm,
+            "lower_arms": lower_arms,
+            "shake": shake,
+            "say": say,
+            "show_image": show_image,
+        }
         self._touched = touched
 
     def _call(self, name: str, *args: Any) -> None:

@@ -5,8 +5,9 @@ from __future__ import annotations
 
 import json
 import time
+from collections.abc import Iterable, Sequence
 from pathlib import Path
-from typing import Any, Iterable, Sequence, TextIO
+from typing import Any, TextIO
 
 from ..observations import Frame
 from ..progress import ProgressBar
@@ -37,8 +38,15 @@ def _open_writer(held: list, save_video: Path | None, show: bool):
     return writer
 
 
-def run_system(system: InteractionSystem, frames: Iterable[Frame], out: TextIO, progress: ProgressBar | None = None,
-               save_video: Path | None = None, show: bool = False, sinks: Sequence[Any] = ()) -> dict[str, Any]:
+def run_system(
+    system: InteractionSystem,
+    frames: Iterable[Frame],
+    out: TextIO,
+    progress: ProgressBar | None = None,
+    save_video: Path | None = None,
+    show: bool = False,
+    sinks: Sequence[Any] = (),
+) -> dict[str, Any]:
     """``sinks`` (e.g. hri_intent.ros's publishers): ``on_frame(frame, system)``
     after each step, ``on_events(events)`` with each batch of events, ``close()`` at the end."""
     writer = None

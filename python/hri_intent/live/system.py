@@ -36,9 +36,9 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Iterable, Iterator
 
 import numpy as np
 
@@ -105,8 +105,9 @@ class InteractionSystem:
     here and the behaviour runs here.
     """
 
-    def __init__(self, bundle: str | Path | dict | None = None, config: SystemConfig | None = None,
-                 robot: Robot | None = None):
+    def __init__(
+        self, bundle: str | Path | dict | None = None, config: SystemConfig | None = None, robot: Robot | None = None
+    ):
         self.config = (config or SystemConfig()).validate()
         b = bundle if isinstance(bundle, dict) else load_bundle(bundle)
         self._bundle = b
@@ -130,7 +131,12 @@ class InteractionSystem:
         out = []
         for pid, obs in zip(ids, people):
             st = self.people.get(pid)
-            if obs.face is None and st is not None and st.last_face is not None and t - st.last_face_t <= self.config.face_hold_s:
+            if (
+                obs.face is None
+                and st is not None
+                and st.last_face is not None
+                and t - st.last_face_t <= self.config.face_hold_s
+            ):
                 obs = PersonObservation(face=st.last_face, joints=obs.joints)
             out.append(obs)
         return out
@@ -169,7 +175,9 @@ class InteractionSystem:
         return [RobotAction(t, self.behaviour.person, a, tuple(args)) for a, args in actions]
 
     def _gesture_event(self, e: GestureEvent, t: float) -> GestureDetected:
-        return GestureDetected(t, e.person, e.label, score_or_none(e.score), round(e.start_s, 3), round(e.end_s, 3), e.rule)
+        return GestureDetected(
+            t, e.person, e.label, score_or_none(e.score), round(e.start_s, 3), round(e.end_s, 3), e.rule
+        )
 
     def _core_events(self, evs: list[dict], gestures: list[GestureEvent]) -> list[Event]:
         out: list[Event] = []
@@ -184,8 +192,9 @@ class InteractionSystem:
                 st = self.people.pop(pid, None)
                 out.append(PersonLeft(t, pid, round(st.last_t - st.first_t, 3) if st is not None else None))
             elif kind == "intent_changed":
-                out.append(IntentChanged(t, pid, e["intent"], score_or_none(e["score"]),
-                                         state_from_core(e["state"]).value))
+                out.append(
+                    IntentChanged(t, pid, e["intent"], score_or_none(e["score"]), state_from_core(e["state"]).value)
+                )
             else:  # the core reports recognised gestures only (never the no-gesture model)
                 g = self.gestures.event_from_result(pid, e["gesture"])
                 gestures.append(g)
@@ -209,7 +218,9 @@ class InteractionSystem:
         gestures: list[GestureEvent] = []
         events: list[Event] = []
         if self.tracker.retired_at_cut:  # a scene cut retired every id: they leave now, not person_unseen_s later
-            events = self._core_events(self.pipeline.leave(t, np.asarray(self.tracker.retired_at_cut, np.int32)), gestures)
+            events = self._core_events(
+                self.pipeline.leave(t, np.asarray(self.tracker.retired_at_cut, np.int32)), gestures
+            )
         scores, evs = self.pipeline.step(t, np.asarray(ids, np.int32), observation_arrays(scored))
         events += self._core_events(evs, gestures)
         results = results_from_arrays(scores, len(people))

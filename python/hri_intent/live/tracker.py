@@ -78,8 +78,9 @@ def torso_box(joints: np.ndarray) -> tuple[float, float, float, float] | None:
         return None
     xs = sorted((float(joints[r, 0]), float(joints[l, 0])))
     top = min(float(joints[r, 1]), float(joints[l, 1]))
-    hips = [float(joints[i, 1]) for i in (Joint.MID_HIP, Joint.R_HIP, Joint.L_HIP)
-            if present(joints, i, min_confidence=0.0)]
+    hips = [
+        float(joints[i, 1]) for i in (Joint.MID_HIP, Joint.R_HIP, Joint.L_HIP) if present(joints, i, min_confidence=0.0)
+    ]
     width = xs[1] - xs[0]
     bottom = max(hips) if hips else top + max(width, 1.0)
     return xs[0] + 0.2 * width, top, xs[1] - 0.2 * width, bottom
@@ -134,8 +135,9 @@ class PersonTracker:
         """Ids not yet retired (as of the last update)."""
         return {tr.pid for tr in self._tracks}
 
-    def update(self, t: float, people: list[np.ndarray], image: np.ndarray | None = None,
-               scene: np.ndarray | None = None) -> list[int]:
+    def update(
+        self, t: float, people: list[np.ndarray], image: np.ndarray | None = None, scene: np.ndarray | None = None
+    ) -> list[int]:
         """Ids for this frame's people (same order); -1 for a skeleton with no usable joint.
         ``image`` (BGR, the frame the skeletons come from) adds torso colour and scene cuts;
         ``scene``: its ``scene_signature`` when the source computed it already (else computed here)."""
@@ -151,8 +153,12 @@ class PersonTracker:
             self._scene = scene
             # a torso that overlaps another one shows both: its colour says nothing
             boxes = [torso_box(np.asarray(p, float)) for p in people]
-            colours = [None if b is None or any(o is not None and k != i and _overlap(b, o) for k, o in enumerate(boxes))
-                       else torso_histogram(image, np.asarray(p, float)) for i, (b, p) in enumerate(zip(boxes, people))]
+            colours = [
+                None
+                if b is None or any(o is not None and k != i and _overlap(b, o) for k, o in enumerate(boxes))
+                else torso_histogram(image, np.asarray(p, float))
+                for i, (b, p) in enumerate(zip(boxes, people))
+            ]
         anchors = [_anchor(p) for p in people]
         frame_s = t - self._last_t if self._last_t is not None else 0.0  # a track seen last frame is not "unseen"
         self._last_t = t
@@ -203,7 +209,9 @@ class PersonTracker:
         return ids
 
 
-def track_people(frames: list[OpenPoseFrame], tracker: PersonTracker | None = None) -> dict[int, tuple[np.ndarray, np.ndarray]]:
+def track_people(
+    frames: list[OpenPoseFrame], tracker: PersonTracker | None = None
+) -> dict[int, tuple[np.ndarray, np.ndarray]]:
     """Per person id: (times (n,), joints (n, 25, 3)) over the frames it was seen in."""
     tr = tracker or PersonTracker()
     per: dict[int, tuple[list[float], list[np.ndarray]]] = {}

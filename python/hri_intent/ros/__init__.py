@@ -17,8 +17,9 @@ loop's hook), :mod:`.messages` (definitions, genpy), :mod:`.node` (rospy),
 from __future__ import annotations
 
 import argparse
+from collections.abc import Iterable
 from pathlib import Path
-from typing import Any, Iterable
+from typing import Any
 
 from ..extras import ExtraUnavailable
 from ..vision.config import VisionConfig
@@ -33,12 +34,22 @@ class RosUnavailable(ExtraUnavailable):
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group("ROS")
-    g.add_argument("--ros", action="store_true",
-                   help="run as a ROS 1 node publishing the ROS4HRI topics (needs rospy and a running roscore)")
-    g.add_argument("--record-mcap", type=Path, metavar="OUT.mcap", help="write the same topics to a ROS 2 bag (MCAP, CDR)")
-    g.add_argument("--fast", action="store_true", help="with --ros: publish a recording as fast as it runs, not at its own pace")
-    g.add_argument("--camera-frame", default="camera",
-                   help="frame id of the camera (optical frame: x right, y down, z forward) for headers and TF")
+    g.add_argument(
+        "--ros",
+        action="store_true",
+        help="run as a ROS 1 node publishing the ROS4HRI topics (needs rospy and a running roscore)",
+    )
+    g.add_argument(
+        "--record-mcap", type=Path, metavar="OUT.mcap", help="write the same topics to a ROS 2 bag (MCAP, CDR)"
+    )
+    g.add_argument(
+        "--fast", action="store_true", help="with --ros: publish a recording as fast as it runs, not at its own pace"
+    )
+    g.add_argument(
+        "--camera-frame",
+        default="camera",
+        help="frame id of the camera (optical frame: x right, y down, z forward) for headers and TF",
+    )
 
 
 def is_source(spec: str) -> bool:
@@ -57,7 +68,7 @@ def open_source(spec: str, stats: Any = None, vision: VisionConfig | None = None
     if spec.startswith("ros:"):
         from .node import RosImageSource
 
-        return RosImageSource(spec[len("ros:"):], front_end, stats=stats)
+        return RosImageSource(spec[len("ros:") :], front_end, stats=stats)
     from .mcap_io import BagImageSource
 
     path, topic = spec.split(".mcap:", 1)

@@ -9,20 +9,37 @@ CameraInfo: K in ROS 1, k in ROS 2, row-major 3 x 3).
 
 from __future__ import annotations
 
-from typing import Any, Iterator, Sequence
+from collections.abc import Iterator, Sequence
+from typing import Any
 
 import numpy as np
 
 from ..observations import FrameSource, RecordingError
 from ..vision.config import VisionConfig
 
-__all__ = ["camera_info_topic", "image_to_bgr", "camera_matrix_from_info", "make_front_end", "set_intrinsics",
-           "front_end_frames", "close_front_end", "FrontEndImageSource"]
+__all__ = [
+    "camera_info_topic",
+    "image_to_bgr",
+    "camera_matrix_from_info",
+    "make_front_end",
+    "set_intrinsics",
+    "front_end_frames",
+    "close_front_end",
+    "FrontEndImageSource",
+]
 
 # sensor_msgs/image_encodings with 8-bit channels: channels and the order that
 # turns them into BGR.
-_ENCODINGS = {"bgr8": (3, [0, 1, 2]), "rgb8": (3, [2, 1, 0]), "bgra8": (4, [0, 1, 2]), "rgba8": (4, [2, 1, 0]),
-              "8UC3": (3, [0, 1, 2]), "8UC4": (4, [0, 1, 2]), "mono8": (1, [0, 0, 0]), "8UC1": (1, [0, 0, 0])}
+_ENCODINGS = {
+    "bgr8": (3, [0, 1, 2]),
+    "rgb8": (3, [2, 1, 0]),
+    "bgra8": (4, [0, 1, 2]),
+    "rgba8": (4, [2, 1, 0]),
+    "8UC3": (3, [0, 1, 2]),
+    "8UC4": (4, [0, 1, 2]),
+    "mono8": (1, [0, 0, 0]),
+    "8UC1": (1, [0, 0, 0]),
+}
 
 
 def camera_info_topic(image_topic: str) -> str:

@@ -10,13 +10,14 @@ it. A message's log time is its stamp (ns since the epoch).
 from __future__ import annotations
 
 import logging
+from collections.abc import Callable, Iterator
 from pathlib import Path
-from typing import Any, Callable, Iterator
+from typing import Any
 
 import numpy as np
 
-from . import RosUnavailable
 from ..observations import RecordingError
+from . import RosUnavailable
 from .images import FrontEndImageSource, camera_info_topic, camera_matrix_from_info, image_to_bgr, set_intrinsics
 from .messages import ros2_msgdef
 from .sink import MessageSink
@@ -35,8 +36,9 @@ def _mcap():
         import mcap_ros2.decoder  # noqa: F401
         import mcap_ros2.writer  # noqa: F401
     except ImportError as e:
-        raise RosUnavailable("MCAP files need the mcap extra: pip install 'hri_intent[mcap]' "
-                             "(mcap, mcap-ros2-support)") from e
+        raise RosUnavailable(
+            "MCAP files need the mcap extra: pip install 'hri_intent[mcap]' (mcap, mcap-ros2-support)"
+        ) from e
 
 
 def ros2_name(msg_type: str) -> str:
@@ -64,8 +66,9 @@ class McapSink(MessageSink):
     def write(self, message: Message, t_ns: int) -> None:
         schema = self._schemas.get(message.type)
         if schema is None:
-            schema = self._schemas[message.type] = self._writer.register_msgdef(ros2_name(message.type),
-                                                                                ros2_msgdef(message.type))
+            schema = self._schemas[message.type] = self._writer.register_msgdef(
+                ros2_name(message.type), ros2_msgdef(message.type)
+            )
         self._writer.write_message(message.topic, schema, message.fields, log_time=t_ns, publish_time=t_ns)
 
     def close(self) -> None:
@@ -107,8 +110,10 @@ def _topics(path: Path) -> dict[str, str]:
         raise RecordingError(f"{path}: not a readable MCAP file: {e}") from None
     if summary is None:
         raise RecordingError(f"{path}: an MCAP file without a summary (not closed properly?)")
-    return {c.topic: summary.schemas[c.schema_id].name if c.schema_id in summary.schemas else ""
-            for c in summary.channels.values()}
+    return {
+        c.topic: summary.schemas[c.schema_id].name if c.schema_id in summary.schemas else ""
+        for c in summary.channels.values()
+    }
 
 
 class BagImageSource(FrontEndImageSource):
@@ -126,7 +131,9 @@ class BagImageSource(FrontEndImageSource):
             images = [t for t, s in topics.items() if s in IMAGE_TYPES]
             raise RecordingError(f"{self.path}: no topic {topic} (image topics: {', '.join(images) or 'none'})")
         if topics[topic] not in IMAGE_TYPES:
-            raise RecordingError(f"{self.path}: {topic} carries {topics[topic]}, not sensor_msgs/msg/Image or CompressedImage")
+            raise RecordingError(
+                f"{self.path}: {topic} carries {topics[topic]}, not sensor_msgs/msg/Image or CompressedImage"
+            )
         self.info_topic = camera_info_topic(topic)
         self.K: np.ndarray | None = None
         if self.info_topic in topics:

@@ -22,10 +22,32 @@ from pathlib import Path
 __all__ = ["MSG_DIR", "HRI_TYPES", "definition", "dependencies", "ros2_msgdef", "ros1_classes"]
 
 MSG_DIR = Path(__file__).resolve().parent / "msg"
-HRI_TYPES = ("hri_msgs/IdsList", "hri_msgs/EngagementLevel", "hri_msgs/NormalizedPointOfInterest2D",
-             "hri_msgs/Skeleton2D", "hri_intent/PotentialIntent")
-_PRIMITIVES = {"bool", "byte", "char", "int8", "uint8", "int16", "uint16", "int32", "uint32", "int64", "uint64",
-               "float32", "float64", "string", "wstring", "time", "duration"}
+HRI_TYPES = (
+    "hri_msgs/IdsList",
+    "hri_msgs/EngagementLevel",
+    "hri_msgs/NormalizedPointOfInterest2D",
+    "hri_msgs/Skeleton2D",
+    "hri_intent/PotentialIntent",
+)
+_PRIMITIVES = {
+    "bool",
+    "byte",
+    "char",
+    "int8",
+    "uint8",
+    "int16",
+    "uint16",
+    "int32",
+    "uint32",
+    "int64",
+    "uint64",
+    "float32",
+    "float64",
+    "string",
+    "wstring",
+    "time",
+    "duration",
+}
 _SEPARATOR = "=" * 80
 
 
@@ -80,8 +102,11 @@ def _concatenate(parts: list[tuple[str, str]], ros: int) -> str:
     def name(t: str) -> str:
         return t if ros == 1 else t.replace("/", "/msg/", 1)
 
-    return core[1].rstrip("\n") + "\n" + "".join(f"{_SEPARATOR}\nMSG: {name(t)}\n{text.rstrip(chr(10))}\n"
-                                                   for t, text in deps)
+    return (
+        core[1].rstrip("\n")
+        + "\n"
+        + "".join(f"{_SEPARATOR}\nMSG: {name(t)}\n{text.rstrip(chr(10))}\n" for t, text in deps)
+    )
 
 
 @functools.cache
@@ -112,7 +137,14 @@ def ros1_classes() -> dict[str, type]:
     for t in HRI_TYPES:
         if t not in classes:
             classes.update(genpy.dynamic.generate_dynamic(t, _concatenate(_closure(t, _ros1_text), 1)))
-    for t in ("std_msgs/Header", "std_msgs/String", "tf2_msgs/TFMessage", "geometry_msgs/TransformStamped",
-              "geometry_msgs/Transform", "geometry_msgs/Vector3", "geometry_msgs/Quaternion"):
+    for t in (
+        "std_msgs/Header",
+        "std_msgs/String",
+        "tf2_msgs/TFMessage",
+        "geometry_msgs/TransformStamped",
+        "geometry_msgs/Transform",
+        "geometry_msgs/Vector3",
+        "geometry_msgs/Quaternion",
+    ):
         classes[t] = roslib.message.get_message_class(t)
     return classes

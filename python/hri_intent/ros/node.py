@@ -18,7 +18,8 @@ import logging
 import threading
 import time
 import warnings
-from typing import Any, Callable, Iterator
+from collections.abc import Callable, Iterator
+from typing import Any
 
 import numpy as np
 
@@ -38,9 +39,11 @@ def _rospy():
         import rosgraph
         import rospy
     except ImportError as e:
-        raise RosUnavailable("--ros needs ROS 1's rospy (Debian: apt-get install ros-core python3-rospy python3-genpy "
-                             "python3-std-msgs python3-sensor-msgs python3-tf2-msgs; a venv made with "
-                             "/usr/bin/python3 -m venv --system-site-packages)") from e
+        raise RosUnavailable(
+            "--ros needs ROS 1's rospy (Debian: apt-get install ros-core python3-rospy python3-genpy "
+            "python3-std-msgs python3-sensor-msgs python3-tf2-msgs; a venv made with "
+            "/usr/bin/python3 -m venv --system-site-packages)"
+        ) from e
     return rospy, rosgraph
 
 
@@ -91,7 +94,10 @@ class Ros1Sink(MessageSink):
         self._classes = ros1_classes()
         self._pubs: dict[str, Any] = {}
         fixed = [(t, "hri_msgs/IdsList") for t in TRACKED_TOPICS] + [
-            (EVENTS_TOPIC, "std_msgs/String"), (INTENT_TOPIC, "hri_intent/PotentialIntent"), (TF_TOPIC, "tf2_msgs/TFMessage")]
+            (EVENTS_TOPIC, "std_msgs/String"),
+            (INTENT_TOPIC, "hri_intent/PotentialIntent"),
+            (TF_TOPIC, "tf2_msgs/TFMessage"),
+        ]
         for topic, msg_type in fixed:
             self._publisher(topic, msg_type)
         self._wait_for_subscribers(connect_timeout_s)
@@ -103,8 +109,9 @@ class Ros1Sink(MessageSink):
                 warnings.simplefilter("ignore", SyntaxWarning)
                 # a person's body_id / face_id are said once: latched for later subscribers (REP-155)
                 latch = topic.endswith(("/body_id", "/face_id"))
-                pub = self._pubs[topic] = self._rospy.Publisher(topic, self._classes[msg_type], queue_size=None,
-                                                                latch=latch)
+                pub = self._pubs[topic] = self._rospy.Publisher(
+                    topic, self._classes[msg_type], queue_size=None, latch=latch
+                )
         return pub
 
     def _wait_for_subscribers(self, timeout_s: float, settle_s: float = 0.5) -> None:
@@ -171,8 +178,10 @@ class RosImageSource(FrontEndImageSource):
             raise RecordingError(f"{topic} carries {msg_type}, not sensor_msgs/Image or CompressedImage")
         self._cond = threading.Condition()
         self._slot: Any = None
-        self._subs = [rospy.Subscriber(topic, cls, self._on_image, queue_size=1),
-                      rospy.Subscriber(camera_info_topic(topic), CameraInfo, self._on_info, queue_size=1)]
+        self._subs = [
+            rospy.Subscriber(topic, cls, self._on_image, queue_size=1),
+            rospy.Subscriber(camera_info_topic(topic), CameraInfo, self._on_info, queue_size=1),
+        ]
         self._rospy = rospy
         super().__init__(make_front_end())
 
@@ -212,4 +221,3 @@ class RosImageSource(FrontEndImageSource):
     def _release_source(self) -> None:
         for s in self._subs:
             s.unregister()
-

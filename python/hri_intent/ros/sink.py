@@ -15,7 +15,8 @@ waits until the wall clock reaches the frame's time.
 from __future__ import annotations
 
 import time
-from typing import Any, Callable, Mapping
+from collections.abc import Callable, Mapping
+from typing import Any
 
 from .topics import Message, event_messages, frame_messages
 
@@ -23,8 +24,12 @@ __all__ = ["MessageSink"]
 
 
 class MessageSink:
-    def __init__(self, camera_frame: str = "camera", pace: bool = False,
-                 source_origin_s: Callable[[], float | None] | None = None):
+    def __init__(
+        self,
+        camera_frame: str = "camera",
+        pace: bool = False,
+        source_origin_s: Callable[[], float | None] | None = None,
+    ):
         self.camera_frame, self.pace = camera_frame, pace
         self._source_origin_s = source_origin_s
         self.origin_ns: int | None = None

@@ -18,16 +18,32 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
-from typing import Any, Iterable, Mapping
+from typing import Any
 
 import numpy as np
 
 from ..body25 import Joint, present
 
-__all__ = ["Message", "EVENTS_TOPIC", "INTENT_TOPIC", "TF_TOPIC", "TRACKED_TOPICS", "COCO18_FROM_BODY25",
-           "ENGAGEMENT_LEVEL", "person_id", "body_id", "face_id", "stamp", "skeleton_points", "face_axes",
-           "quaternion_xyzw", "frame_messages", "event_messages"]
+__all__ = [
+    "Message",
+    "EVENTS_TOPIC",
+    "INTENT_TOPIC",
+    "TF_TOPIC",
+    "TRACKED_TOPICS",
+    "COCO18_FROM_BODY25",
+    "ENGAGEMENT_LEVEL",
+    "person_id",
+    "body_id",
+    "face_id",
+    "stamp",
+    "skeleton_points",
+    "face_axes",
+    "quaternion_xyzw",
+    "frame_messages",
+    "event_messages",
+]
 
 EVENTS_TOPIC = "/hri_intent/events"
 INTENT_TOPIC = "/hri_intent/potential_intent"
@@ -36,9 +52,26 @@ TRACKED_TOPICS = ("/humans/bodies/tracked", "/humans/faces/tracked", "/humans/pe
 
 # hri_msgs/Skeleton2D keypoint k is BODY_25 joint COCO18_FROM_BODY25[k] (note
 # hri_msgs numbers LEFT_EYE 14 and RIGHT_EYE 15, LEFT_EAR 16 and RIGHT_EAR 17).
-COCO18_FROM_BODY25 = (Joint.NOSE, Joint.NECK, Joint.R_SHOULDER, Joint.R_ELBOW, Joint.R_WRIST, Joint.L_SHOULDER,
-                      Joint.L_ELBOW, Joint.L_WRIST, Joint.R_HIP, Joint.R_KNEE, Joint.R_ANKLE, Joint.L_HIP, Joint.L_KNEE,
-                      Joint.L_ANKLE, Joint.L_EYE, Joint.R_EYE, Joint.L_EAR, Joint.R_EAR)
+COCO18_FROM_BODY25 = (
+    Joint.NOSE,
+    Joint.NECK,
+    Joint.R_SHOULDER,
+    Joint.R_ELBOW,
+    Joint.R_WRIST,
+    Joint.L_SHOULDER,
+    Joint.L_ELBOW,
+    Joint.L_WRIST,
+    Joint.R_HIP,
+    Joint.R_KNEE,
+    Joint.R_ANKLE,
+    Joint.L_HIP,
+    Joint.L_KNEE,
+    Joint.L_ANKLE,
+    Joint.L_EYE,
+    Joint.R_EYE,
+    Joint.L_EAR,
+    Joint.R_EAR,
+)
 
 # hri_msgs/EngagementLevel constants by the system's engagement state.
 ENGAGEMENT_LEVEL = {"unknown": 0, "disengaged": 1, "engaging": 2, "engaged": 3, "disengaging": 4}
@@ -124,9 +157,14 @@ def _face_transform(face: Any, t_ns: int, camera_frame: str, fid: str) -> dict[s
     if not (np.all(np.isfinite(p)) and np.all(np.isfinite(R))):
         return None
     x, y, z, w = quaternion_xyzw(face_axes(R))
-    return {"header": _header(t_ns, camera_frame), "child_frame_id": f"face_{fid}",
-            "transform": {"translation": {"x": float(p[0]), "y": float(p[1]), "z": float(p[2])},
-                          "rotation": {"x": x, "y": y, "z": z, "w": w}}}
+    return {
+        "header": _header(t_ns, camera_frame),
+        "child_frame_id": f"face_{fid}",
+        "transform": {
+            "translation": {"x": float(p[0]), "y": float(p[1]), "z": float(p[2])},
+            "rotation": {"x": x, "y": y, "z": z, "w": w},
+        },
+    }
 
 
 def frame_messages(t_ns: int, frame: Any, people: Mapping[int, Any], camera_frame: str = "camera") -> list[Message]:
@@ -140,15 +178,27 @@ def frame_messages(t_ns: int, frame: Any, people: Mapping[int, Any], camera_fram
     bodies = [pid for pid, st in seen.items() if st.joints is not None]
     faces = [pid for pid, st in seen.items() if st.face is not None]
     hdr = _header(t_ns, camera_frame)
-    out = [Message(TRACKED_TOPICS[0], "hri_msgs/IdsList", {"header": hdr, "ids": [body_id(p) for p in bodies]}),
-           Message(TRACKED_TOPICS[1], "hri_msgs/IdsList", {"header": hdr, "ids": [face_id(p) for p in faces]}),
-           Message(TRACKED_TOPICS[2], "hri_msgs/IdsList", {"header": hdr, "ids": [person_id(p) for p in sorted(people)]})]
+    out = [
+        Message(TRACKED_TOPICS[0], "hri_msgs/IdsList", {"header": hdr, "ids": [body_id(p) for p in bodies]}),
+        Message(TRACKED_TOPICS[1], "hri_msgs/IdsList", {"header": hdr, "ids": [face_id(p) for p in faces]}),
+        Message(TRACKED_TOPICS[2], "hri_msgs/IdsList", {"header": hdr, "ids": [person_id(p) for p in sorted(people)]}),
+    ]
     for pid in sorted(people):
-        out.append(Message(f"/humans/persons/{person_id(pid)}/engagement_status", "hri_msgs/EngagementLevel",
-                           {"header": hdr, "level": ENGAGEMENT_LEVEL[people[pid].state.value]}))
+        out.append(
+            Message(
+                f"/humans/persons/{person_id(pid)}/engagement_status",
+                "hri_msgs/EngagementLevel",
+                {"header": hdr, "level": ENGAGEMENT_LEVEL[people[pid].state.value]},
+            )
+        )
     for pid in bodies:
-        out.append(Message(f"/humans/bodies/{body_id(pid)}/skeleton2d", "hri_msgs/Skeleton2D",
-                           {"header": hdr, "skeleton": skeleton_points(seen[pid].joints, frame.image_size)}))
+        out.append(
+            Message(
+                f"/humans/bodies/{body_id(pid)}/skeleton2d",
+                "hri_msgs/Skeleton2D",
+                {"header": hdr, "skeleton": skeleton_points(seen[pid].joints, frame.image_size)},
+            )
+        )
     transforms = [tf for tf in (_face_transform(seen[p].face, t_ns, camera_frame, face_id(p)) for p in faces) if tf]
     if transforms:
         out.append(Message(TF_TOPIC, "tf2_msgs/TFMessage", {"transforms": transforms}))
@@ -157,12 +207,25 @@ def frame_messages(t_ns: int, frame: Any, people: Mapping[int, Any], camera_fram
         if r is None:
             continue
         face_now = st.face is not None  # a face held from an earlier frame (system.face_hold_s) scores, unmeasured now
-        out.append(Message(INTENT_TOPIC, "hri_intent/PotentialIntent", {
-            "header": hdr, "person_id": person_id(pid), "gaze": r.gaze, "head": r.head, "posture": r.posture,
-            "fused": r.fused, "potential_intent": bool(r.potential_intent),
-            "gaze_measured": "gaze" in r.measured and face_now, "head_measured": "head" in r.measured and face_now,
-            "posture_measured": "posture" in r.measured,
-            "gaze_distance_m": r.gaze_distance_m}))
+        out.append(
+            Message(
+                INTENT_TOPIC,
+                "hri_intent/PotentialIntent",
+                {
+                    "header": hdr,
+                    "person_id": person_id(pid),
+                    "gaze": r.gaze,
+                    "head": r.head,
+                    "posture": r.posture,
+                    "fused": r.fused,
+                    "potential_intent": bool(r.potential_intent),
+                    "gaze_measured": "gaze" in r.measured and face_now,
+                    "head_measured": "head" in r.measured and face_now,
+                    "posture_measured": "posture" in r.measured,
+                    "gaze_distance_m": r.gaze_distance_m,
+                },
+            )
+        )
     return out
 
 

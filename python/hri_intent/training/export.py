@@ -49,7 +49,11 @@ def classifier_to_json(clf: Any, platt: tuple[Any, Any] | None = None) -> dict[s
             "prob_a": np.asarray(platt[0], dtype=float).tolist(),
             "prob_b": np.asarray(platt[1], dtype=float).tolist(),
             # written only when not scikit-learn's default "ovr" (bundles without it read as "ovr")
-            **({} if clf.decision_function_shape == "ovr" else {"decision_function_shape": str(clf.decision_function_shape)}),
+            **(
+                {}
+                if clf.decision_function_shape == "ovr"
+                else {"decision_function_shape": str(clf.decision_function_shape)}
+            ),
         }
     raise BundleError(f"cannot serialise a {name}")
 

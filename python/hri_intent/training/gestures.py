@@ -17,8 +17,9 @@ from __future__ import annotations
 
 import csv
 import warnings
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 
@@ -119,7 +120,9 @@ def _smooth_rows(p: np.ndarray, eps: float) -> np.ndarray:
     return (1 - eps) * p + eps / p.shape[1]
 
 
-def fit_hmm(seqs: list[list[int]], seed: int = 0, n_states: int = N_STATES, collapse: bool = True, end: bool = True) -> Any:
+def fit_hmm(
+    seqs: list[list[int]], seed: int = 0, n_states: int = N_STATES, collapse: bool = True, end: bool = True
+) -> Any:
     """CategoricalHMM over the segment labels plus the end symbol (the
     shipped design: repeats collapsed, end symbol appended; ``collapse`` /
     ``end`` False for the design variants of the README's comparison)."""
@@ -130,8 +133,13 @@ def fit_hmm(seqs: list[list[int]], seed: int = 0, n_states: int = N_STATES, coll
     ended = [(collapse_repeats(s) if collapse else list(s)) + ([END_SYMBOL] if end else []) for s in seqs]
     X = np.concatenate(ended)[:, None]
     lengths = [len(s) for s in ended]
-    m = CategoricalHMM(n_components=n_states, n_features=N_SYMBOLS if end else N_SEGMENT_LABELS, n_iter=100, tol=1e-4,
-                       random_state=seed)
+    m = CategoricalHMM(
+        n_components=n_states,
+        n_features=N_SYMBOLS if end else N_SEGMENT_LABELS,
+        n_iter=100,
+        tol=1e-4,
+        random_state=seed,
+    )
     log = logging.getLogger("hmmlearn")
     level = log.level
     log.setLevel(logging.ERROR)  # "degenerate solution" / "zero-sum rows" chatter on tiny data
@@ -171,7 +179,10 @@ def hmm_cross_validation(seqs: dict[str, list[list[int]]], folds: int = 5, seed:
     confusion = np.zeros((len(names), len(names)), dtype=int)  # rows: true gesture, columns: the bank's answer
     per: dict[str, list[int]] = {name: [0, 0] for name in seqs}
     for k in range(folds):
-        bank = {name: _core_hmm(fit_hmm([s for s, f in zip(ss, fold_of[name]) if f != k], seed)) for name, ss in seqs.items()}
+        bank = {
+            name: _core_hmm(fit_hmm([s for s, f in zip(ss, fold_of[name]) if f != k], seed))
+            for name, ss in seqs.items()
+        }
         for name, ss in seqs.items():
             for s, f in zip(ss, fold_of[name]):
                 if f == k:
@@ -182,8 +193,12 @@ def hmm_cross_validation(seqs: dict[str, list[list[int]]], folds: int = 5, seed:
                     total += 1
                     per[name][0] += ok
                     per[name][1] += 1
-    return {"cv_accuracy": correct / total, "folds": folds, "per_gesture": {n: c / t for n, (c, t) in per.items()},
-            "confusion": {"labels": names, "matrix": confusion.tolist()}}
+    return {
+        "cv_accuracy": correct / total,
+        "folds": folds,
+        "per_gesture": {n: c / t for n, (c, t) in per.items()},
+        "confusion": {"labels": names, "matrix": confusion.tolist()},
+    }
 
 
 def _segment_confusion(chosen: dict, X: np.ndarray, y: np.ndarray, n_jobs: int | None) -> dict[str, Any]:
@@ -199,8 +214,9 @@ def _segment_confusion(chosen: dict, X: np.ndarray, y: np.ndarray, n_jobs: int |
     return {"labels": labels.astype(int).tolist(), "matrix": confusion_matrix(y, pred, labels=labels).tolist()}
 
 
-def train_gesture_models(tables: dict[str, np.ndarray], n_jobs: int | None = -1,
-                         progress: Callable[[], None] | None = None) -> tuple[dict, dict]:
+def train_gesture_models(
+    tables: dict[str, np.ndarray], n_jobs: int | None = -1, progress: Callable[[], None] | None = None
+) -> tuple[dict, dict]:
     """Segment classifier + HMM bank from the feature tables (:mod:`.thesis_data`);
     returns (bundle section, report section). ``progress``: called once per cross-validation."""
     X, y = tables["segment_angles_deg"], tables["segment_label"]
@@ -216,21 +232,39 @@ def train_gesture_models(tables: dict[str, np.ndarray], n_jobs: int | None = -1,
         progress()
     section = {
         # thesis mode: the published segment table and angle convention
-        "segment_classifier": {"classifier": classifier_to_json(sel["classifier"], sel["platt"]), "chosen": sel["chosen"],
-                               "cv_accuracy": sel["cv_accuracy"], "angles": "published"},
+        "segment_classifier": {
+            "classifier": classifier_to_json(sel["classifier"], sel["platt"]),
+            "chosen": sel["chosen"],
+            "cv_accuracy": sel["cv_accuracy"],
+            "angles": "published",
+        },
         # default mode: segments of the real recordings, geometric angles (segment_annotation)
-        "segment_classifier_geometric": {"classifier": classifier_to_json(sel_g["classifier"], sel_g["platt"]), "chosen": sel_g["chosen"],
-                                         "cv_accuracy": sel_g["cv_accuracy"], "angles": "geometric"},
-        "hmm": {name: {**hmm_to_json(m), "source": source[name], "n_sequences": len(seqs[name])} for name, m in models.items()},
+        "segment_classifier_geometric": {
+            "classifier": classifier_to_json(sel_g["classifier"], sel_g["platt"]),
+            "chosen": sel_g["chosen"],
+            "cv_accuracy": sel_g["cv_accuracy"],
+            "angles": "geometric",
+        },
+        "hmm": {
+            name: {**hmm_to_json(m), "source": source[name], "n_sequences": len(seqs[name])}
+            for name, m in models.items()
+        },
         "labels": list(GESTURES),
         "no_gesture": NO_GESTURE,
     }
     report = {
-        "segments": {**selection_report(sel), "n_segments": int(len(y)),
-                     "confusion": _segment_confusion(sel["chosen"], X, y, n_jobs),
-                     "geometric": {**selection_report(sel_g), "confusion": _segment_confusion(sel_g["chosen"], Xg, yg, n_jobs),
-                                   "cv_accuracy_leave_one_recording_out": loro,
-                                   "n_segments": int(len(yg)), "label_counts": {int(k): int(v) for k, v in zip(*np.unique(yg, return_counts=True))}}},
+        "segments": {
+            **selection_report(sel),
+            "n_segments": int(len(y)),
+            "confusion": _segment_confusion(sel["chosen"], X, y, n_jobs),
+            "geometric": {
+                **selection_report(sel_g),
+                "confusion": _segment_confusion(sel_g["chosen"], Xg, yg, n_jobs),
+                "cv_accuracy_leave_one_recording_out": loro,
+                "n_segments": int(len(yg)),
+                "label_counts": {int(k): int(v) for k, v in zip(*np.unique(yg, return_counts=True))},
+            },
+        },
         "hmm": {**cv, "n_states": N_STATES, "sources": source},
     }
     return section, report
@@ -249,7 +283,9 @@ def _leave_one_recording_out(chosen: dict, X: np.ndarray, y: np.ndarray, source:
         if "bow" in g:
             continue
         test = groups == g
-        est = SVC(C=chosen["C"], gamma=chosen["gamma"]) if chosen["model"] == "svc" else KNeighborsClassifier(chosen["k"])
+        est = (
+            SVC(C=chosen["C"], gamma=chosen["gamma"]) if chosen["model"] == "svc" else KNeighborsClassifier(chosen["k"])
+        )
         est.fit(X[~test], y[~test])
         right += int(np.sum(est.predict(X[test]) == y[test]))
         total += int(test.sum())

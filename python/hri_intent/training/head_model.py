@@ -82,8 +82,14 @@ def reliability_table(p: np.ndarray, y: np.ndarray, bins: int = 10) -> list[dict
     for b in range(bins):
         m = k == b
         if m.any():
-            out.append({"bin": [float(edges[b]), float(edges[b + 1])], "mean_predicted": float(p[m].mean()),
-                        "observed": float(y[m].mean()), "n": int(m.sum())})
+            out.append(
+                {
+                    "bin": [float(edges[b]), float(edges[b + 1])],
+                    "mean_predicted": float(p[m].mean()),
+                    "observed": float(y[m].mean()),
+                    "n": int(m.sum()),
+                }
+            )
     return out
 
 
@@ -95,8 +101,9 @@ def select_head_model(X: np.ndarray, y: np.ndarray) -> dict[str, Any]:
     X, y = np.asarray(X, float), np.asarray(y)
     n = len(y)
     groups = np.arange(n) * N_BLOCKS // n  # contiguous blocks of the recording
-    cands = [{"model": "svc", "C": C, "gamma": g} for C in C_GRID for g in GAMMA_GRID] + \
-            [{"model": "knn", "k": k} for k in KNN_KS]
+    cands = [{"model": "svc", "C": C, "gamma": g} for C in C_GRID for g in GAMMA_GRID] + [
+        {"model": "knn", "k": k} for k in KNN_KS
+    ]
     table, oof = [], []
     for cand in cands:
         p = np.zeros(n)
@@ -104,14 +111,28 @@ def select_head_model(X: np.ndarray, y: np.ndarray) -> dict[str, Any]:
         for tr, te in GroupKFold(N_BLOCKS).split(X, y, groups):
             p[te] = _proba_facing(_fit(cand, X[tr], y[tr]), X[te])
             fold_accuracy.append(float(accuracy_score(y[te], p[te] >= 0.5)))
-        table.append({**cand, "log_loss": float(log_loss(y, np.clip(p, 1e-6, 1 - 1e-6))),
-                      "brier": float(brier_score_loss(y, p)), "cv_accuracy": float(accuracy_score(y, p >= 0.5)),
-                      "fold_accuracy": fold_accuracy, "cv_accuracy_std": float(np.std(fold_accuracy))})
+        table.append(
+            {
+                **cand,
+                "log_loss": float(log_loss(y, np.clip(p, 1e-6, 1 - 1e-6))),
+                "brier": float(brier_score_loss(y, p)),
+                "cv_accuracy": float(accuracy_score(y, p >= 0.5)),
+                "fold_accuracy": fold_accuracy,
+                "cv_accuracy_std": float(np.std(fold_accuracy)),
+            }
+        )
         oof.append(p)
     best = min(range(len(table)), key=lambda i: (table[i]["log_loss"], i))
     chosen = {k: v for k, v in table[best].items() if k in ("model", "C", "gamma", "k")}
-    return {"table": table, "chosen": chosen, "cv_accuracy": table[best]["cv_accuracy"],
-            "cv_accuracy_std": table[best]["cv_accuracy_std"],
-            "log_loss": table[best]["log_loss"], "brier": table[best]["brier"], "folds": f"{N_BLOCKS} contiguous blocks",
-            "reliability": reliability_table(oof[best], y), "out_of_fold": oof[best],
-            **dict(zip(("classifier", "platt"), _fit(chosen, X, y)))}
+    return {
+        "table": table,
+        "chosen": chosen,
+        "cv_accuracy": table[best]["cv_accuracy"],
+        "cv_accuracy_std": table[best]["cv_accuracy_std"],
+        "log_loss": table[best]["log_loss"],
+        "brier": table[best]["brier"],
+        "folds": f"{N_BLOCKS} contiguous blocks",
+        "reliability": reliability_table(oof[best], y),
+        "out_of_fold": oof[best],
+        **dict(zip(("classifier", "platt"), _fit(chosen, X, y))),
+    }

@@ -9,7 +9,8 @@ Bayes-risk minimisation. Needs the ``train`` extra (scikit-learn).
 from __future__ import annotations
 
 import datetime as _dt
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -39,12 +40,21 @@ def _histograms(values: np.ndarray, label: np.ndarray, bins: int, positive: str,
     """Per-class counts over [0, 1] (the histograms the Bayes threshold is chosen on)."""
     hp, edges = np.histogram(values[label == 1], bins=bins, range=(0.0, 1.0))
     hn, _ = np.histogram(values[label == 0], bins=bins, range=(0.0, 1.0))
-    return {"edges": edges.tolist(), "positive": hp.tolist(), "negative": hn.tolist(),
-            "positive_name": positive, "negative_name": negative}
+    return {
+        "edges": edges.tolist(),
+        "positive": hp.tolist(),
+        "negative": hn.tolist(),
+        "positive_name": positive,
+        "negative_name": negative,
+    }
 
 
-def train_intent_models(tables: dict[str, np.ndarray], n_jobs: int | None = -1, pooled: bool = True,
-                        progress: Callable[[], None] | None = None) -> tuple[dict, dict]:
+def train_intent_models(
+    tables: dict[str, np.ndarray],
+    n_jobs: int | None = -1,
+    pooled: bool = True,
+    progress: Callable[[], None] | None = None,
+) -> tuple[dict, dict]:
     """Train every potential-intent model from feature tables.
 
     Returns (bundle, report). The report has, per modality, the CV table and the
@@ -62,19 +72,38 @@ def train_intent_models(tables: dict[str, np.ndarray], n_jobs: int | None = -1, 
     for rep, X in reps.items():
         if rep == "face_direction":  # the default: grouped CV on calibration (head_model.py)
             r = select_head_model(X, y_head)
-            entry = {k: r[k] for k in ("table", "chosen", "cv_accuracy", "cv_accuracy_std", "log_loss", "brier", "folds",
-                                       "reliability")}
+            entry = {
+                k: r[k]
+                for k in (
+                    "table",
+                    "chosen",
+                    "cv_accuracy",
+                    "cv_accuracy_std",
+                    "log_loss",
+                    "brier",
+                    "folds",
+                    "reliability",
+                )
+            }
         else:  # the thesis's selection, reproduced
             r = select_model(X, y_head, n_jobs, progress)
             entry = selection_report(r)
         if pooled:
-            Xp = tables["head_angles"] if rep == "thesis_euler" else np.asarray(_core.face_direction_angles_from_thesis(tables["head_angles"]))
+            Xp = (
+                tables["head_angles"]
+                if rep == "thesis_euler"
+                else np.asarray(_core.face_direction_angles_from_thesis(tables["head_angles"]))
+            )
             entry["cv_accuracy_pooled"] = cv_accuracy_of(r["chosen"], Xp, tables["head_label"], n_jobs)
             entry["n_samples_pooled"] = int(len(Xp))
             if progress:
                 progress()
         head_report[rep] = entry
-        models["head_pose"][rep] = {"classifier": classifier_to_json(r["classifier"], r["platt"]), "chosen": r["chosen"], "cv_accuracy": r["cv_accuracy"]}
+        models["head_pose"][rep] = {
+            "classifier": classifier_to_json(r["classifier"], r["platt"]),
+            "chosen": r["chosen"],
+            "cv_accuracy": r["cv_accuracy"],
+        }
     # The top-level keys describe the thesis representation (the thesis's selection).
     for key in ("chosen", "cv_accuracy", "cv_accuracy_pooled"):
         if key in head_report["thesis_euler"]:
@@ -91,7 +120,11 @@ def train_intent_models(tables: dict[str, np.ndarray], n_jobs: int | None = -1, 
         ok = np.isfinite(x)
         r = select_model(x[ok, None], y[ok], n_jobs, progress)
         posture_report[feat] = {**selection_report(r), "n_samples": int(ok.sum())}
-        models["posture"][feat] = {"classifier": classifier_to_json(r["classifier"], r["platt"]), "chosen": r["chosen"], "cv_accuracy": r["cv_accuracy"]}
+        models["posture"][feat] = {
+            "classifier": classifier_to_json(r["classifier"], r["platt"]),
+            "chosen": r["chosen"],
+            "cv_accuracy": r["cv_accuracy"],
+        }
     posture_report["chosen"] = posture_report["shoulder_width_px"]["chosen"]
     posture_report["cv_accuracy"] = posture_report["shoulder_width_px"]["cv_accuracy"]
     report["posture"] = posture_report
@@ -102,9 +135,15 @@ def train_intent_models(tables: dict[str, np.ndarray], n_jobs: int | None = -1, 
     t_gaze, err = bayes_threshold(d[lab == 1], d[lab == 0], bins=100, positive_below=True)
     t_strict, _ = bayes_threshold(d[lab == 1], d[lab == 0], bins=100, positive_below=True, rule="strict")
     acc = float(np.mean((d <= t_gaze) == (lab == 1)))
-    report["gaze"] = {"session": THESIS_GAZE_SESSION, "threshold_m": t_gaze, "min_error": float(err.min()), "accuracy": acc,
-                      "threshold_m_strict_rule": t_strict, "bins": 100,
-                      "histogram": _histograms(d, lab, 100, "looking", "not looking")}
+    report["gaze"] = {
+        "session": THESIS_GAZE_SESSION,
+        "threshold_m": t_gaze,
+        "min_error": float(err.min()),
+        "accuracy": acc,
+        "threshold_m_strict_rule": t_strict,
+        "bins": 100,
+        "histogram": _histograms(d, lab, 100, "looking", "not looking"),
+    }
     models["gaze"] = {"threshold_m": t_gaze}
 
     # Fused-score threshold: potential intent = positive, at high scores.
@@ -113,9 +152,15 @@ def train_intent_models(tables: dict[str, np.ndarray], n_jobs: int | None = -1, 
     t_int, err = bayes_threshold(s[lab == 1], s[lab == 0], bins=20, positive_below=False)
     t_strict, _ = bayes_threshold(s[lab == 1], s[lab == 0], bins=20, positive_below=False, rule="strict")
     acc = float(np.mean((s >= t_int) == (lab == 1)))
-    report["intent"] = {"session": THESIS_INTENT_SESSION, "threshold": t_int, "min_error": float(err.min()), "accuracy": acc,
-                        "threshold_strict_rule": t_strict, "bins": 20,
-                        "histogram": _histograms(s, lab, 20, "potential intent", "no intent")}
+    report["intent"] = {
+        "session": THESIS_INTENT_SESSION,
+        "threshold": t_int,
+        "min_error": float(err.min()),
+        "accuracy": acc,
+        "threshold_strict_rule": t_strict,
+        "bins": 20,
+        "histogram": _histograms(s, lab, 20, "potential intent", "no intent"),
+    }
     models["intent"] = {"threshold": t_int}
 
     bundle = {

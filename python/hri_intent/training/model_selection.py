@@ -11,7 +11,8 @@ histograms. The chosen SVC's probabilities: :mod:`.platt`. Needs the
 
 from __future__ import annotations
 
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -67,11 +68,16 @@ def _fold_scores(est: Any, X: np.ndarray, y: np.ndarray, n_jobs: int | None) -> 
 
     scores = cross_val_score(est, X, y, cv=5, n_jobs=n_jobs)
     # mean and spread (population std, ddof=0) of the 5 fold accuracies
-    return {"cv_accuracy": float(np.mean(scores)), "cv_accuracy_std": float(np.std(scores)),
-            "fold_accuracy": [float(v) for v in scores]}
+    return {
+        "cv_accuracy": float(np.mean(scores)),
+        "cv_accuracy_std": float(np.std(scores)),
+        "fold_accuracy": [float(v) for v in scores],
+    }
 
 
-def select_model(X: np.ndarray, y: np.ndarray, n_jobs: int | None = None, progress: Callable[[], None] | None = None) -> dict[str, Any]:
+def select_model(
+    X: np.ndarray, y: np.ndarray, n_jobs: int | None = None, progress: Callable[[], None] | None = None
+) -> dict[str, Any]:
     """Cross-validate the thesis grid and fit the winner (an SVC with its Platt sigmoids).
 
     Returns ``{"table": [...], "chosen": {...}, "cv_accuracy": float, "cv_accuracy_std": float,
@@ -99,15 +105,26 @@ def select_model(X: np.ndarray, y: np.ndarray, n_jobs: int | None = None, progre
         platt = platt_sigmoids(X, y, chosen["C"], chosen["gamma"], seed=0)
     else:
         clf = KNeighborsClassifier(n_neighbors=chosen["k"]).fit(X, y)
-    return {"table": table, "chosen": chosen, "cv_accuracy": table[best]["cv_accuracy"],
-            "cv_accuracy_std": table[best]["cv_accuracy_std"], "classifier": clf, "platt": platt}
+    return {
+        "table": table,
+        "chosen": chosen,
+        "cv_accuracy": table[best]["cv_accuracy"],
+        "cv_accuracy_std": table[best]["cv_accuracy_std"],
+        "classifier": clf,
+        "platt": platt,
+    }
 
 
 def selection_report(r: dict[str, Any]) -> dict[str, Any]:
     """The JSON-able part of :func:`select_model`'s result (the Platt sigmoids of an SVC included)."""
     out = {key: r[key] for key in ("table", "chosen", "cv_accuracy", "cv_accuracy_std")}
     if r["platt"] is not None:
-        out["platt"] = {"prob_a": r["platt"][0].tolist(), "prob_b": r["platt"][1].tolist(), "folds": PLATT_FOLDS, "seed": 0}
+        out["platt"] = {
+            "prob_a": r["platt"][0].tolist(),
+            "prob_b": r["platt"][1].tolist(),
+            "folds": PLATT_FOLDS,
+            "seed": 0,
+        }
     return out
 
 

@@ -37,7 +37,9 @@ def _sigmoid_objective(f: np.ndarray, t: np.ndarray, A: float, B: float) -> floa
     """Cross-entropy of targets t under P = 1 / (1 + exp(A f + B)), overflow-safe."""
     z = A * f + B
     # -t log P - (1 - t) log(1 - P) = t z + log(1 + exp(-z))  (written per sign of z)
-    return float(np.sum(np.where(z >= 0, t * z + np.log1p(np.exp(-np.abs(z))), (t - 1) * z + np.log1p(np.exp(-np.abs(z))))))
+    return float(
+        np.sum(np.where(z >= 0, t * z + np.log1p(np.exp(-np.abs(z))), (t - 1) * z + np.log1p(np.exp(-np.abs(z)))))
+    )
 
 
 def fit_sigmoid(decision: np.ndarray, positive: np.ndarray, max_iter: int = 100) -> tuple[float, float]:
@@ -83,7 +85,9 @@ def fit_sigmoid(decision: np.ndarray, positive: np.ndarray, max_iter: int = 100)
     return float(A), float(B)
 
 
-def _fold_decision_values(X: np.ndarray, first: np.ndarray, C: float, gamma: float, folds: int, rng: np.random.Generator) -> np.ndarray:
+def _fold_decision_values(
+    X: np.ndarray, first: np.ndarray, C: float, gamma: float, folds: int, rng: np.random.Generator
+) -> np.ndarray:
     """Cross-validated decision values of a two-class problem (``first``: the +1 class)."""
     from sklearn.svm import SVC
 
@@ -91,7 +95,7 @@ def _fold_decision_values(X: np.ndarray, first: np.ndarray, C: float, gamma: flo
     perm = rng.permutation(n)
     dec = np.empty(n)
     for k in range(folds):
-        test = perm[k * n // folds:(k + 1) * n // folds]
+        test = perm[k * n // folds : (k + 1) * n // folds]
         train = np.setdiff1d(perm, test, assume_unique=True)
         n_first = int(first[train].sum())
         if n_first == 0 or n_first == len(train):  # one class left to learn from: libsvm's +-1
@@ -102,8 +106,9 @@ def _fold_decision_values(X: np.ndarray, first: np.ndarray, C: float, gamma: flo
     return dec
 
 
-def platt_sigmoids(X: np.ndarray, y: np.ndarray, C: float, gamma: float, folds: int = PLATT_FOLDS,
-                   seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
+def platt_sigmoids(
+    X: np.ndarray, y: np.ndarray, C: float, gamma: float, folds: int = PLATT_FOLDS, seed: int = 0
+) -> tuple[np.ndarray, np.ndarray]:
     """libsvm's Platt parameters (prob_a, prob_b), one per class pair in libsvm order
     (0,1), (0,2), ..., (1,2), ...; P(pair's first class | f) = 1 / (1 + exp(a f + b))."""
     X = np.asarray(X, dtype=float)

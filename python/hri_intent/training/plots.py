@@ -20,15 +20,29 @@ from typing import Any
 
 import numpy as np
 
-
 __all__ = ["write_plots", "FIGURES"]
 
-FIGURES = ("cv_grid_head_pose.png", "cv_grid_posture.png", "cv_grid_segments.png", "gaze_threshold.png",
-           "intent_threshold.png", "confusion_segments.png", "confusion_hmm.png")
+FIGURES = (
+    "cv_grid_head_pose.png",
+    "cv_grid_posture.png",
+    "cv_grid_segments.png",
+    "gaze_threshold.png",
+    "intent_threshold.png",
+    "confusion_segments.png",
+    "confusion_hmm.png",
+)
 SEGMENT_NAMES = {  # thesis Table 5.1 as segment_annotation reads it (R / L: the subject's right / left arm)
-    0: "0 other", 1: "1 raise R arm", 2: "2 raise L arm", 3: "3 (unused)", 4: "4 R forearm, phi>0",
-    5: "5 R forearm, phi<0", 6: "6 L forearm, phi>0", 7: "7 L forearm, phi<0", 8: "8 hands to chest",
-    9: "9 trunk down", 10: "10 trunk up",
+    0: "0 other",
+    1: "1 raise R arm",
+    2: "2 raise L arm",
+    3: "3 (unused)",
+    4: "4 R forearm, phi>0",
+    5: "5 R forearm, phi<0",
+    6: "6 L forearm, phi>0",
+    7: "7 L forearm, phi<0",
+    8: "8 hands to chest",
+    9: "9 trunk down",
+    10: "10 trunk up",
 }
 
 
@@ -60,8 +74,15 @@ def _grid_row(fig, axes, part: dict[str, Any], title: str) -> None:
     for i in range(len(Cs)):
         for j in range(len(gammas)):
             light = mean[i, j] < lo + 0.6 * (1.0 - lo)
-            ax.text(j, i, f"{mean[i, j]:.3f}\n±{std[i, j]:.3f}", ha="center", va="center", fontsize=7,
-                    color="white" if light else "black")
+            ax.text(
+                j,
+                i,
+                f"{mean[i, j]:.3f}\n±{std[i, j]:.3f}",
+                ha="center",
+                va="center",
+                fontsize=7,
+                color="white" if light else "black",
+            )
     ax.set_xticks(range(len(gammas)), [f"{g:g}" for g in gammas])
     ax.set_yticks(range(len(Cs)), [f"{C:g}" for C in Cs])
     ax.set_xlabel("gamma")
@@ -74,13 +95,26 @@ def _grid_row(fig, axes, part: dict[str, Any], title: str) -> None:
         ax.add_patch(Rectangle((j - 0.5, i - 0.5), 1, 1, fill=False, edgecolor="red", linewidth=2.5))
     ax = axes[1]
     ks = sorted(knn)
-    ax.errorbar(ks, [knn[k]["cv_accuracy"] for k in ks], yerr=[knn[k].get("cv_accuracy_std", 0.0) for k in ks],
-                marker="o", capsize=3, label="KNN, mean ± std over 5 folds")
+    ax.errorbar(
+        ks,
+        [knn[k]["cv_accuracy"] for k in ks],
+        yerr=[knn[k].get("cv_accuracy_std", 0.0) for k in ks],
+        marker="o",
+        capsize=3,
+        label="KNN, mean ± std over 5 folds",
+    )
     best_svc = mean.max()
     ax.axhline(best_svc, color="grey", linestyle="--", linewidth=1, label=f"best SVC {best_svc:.3f}")
     if chosen["model"] == "knn":
-        ax.plot([chosen["k"]], [knn[chosen["k"]]["cv_accuracy"]], "o", markersize=12, markerfacecolor="none",
-                markeredgecolor="red", markeredgewidth=2)
+        ax.plot(
+            [chosen["k"]],
+            [knn[chosen["k"]]["cv_accuracy"]],
+            "o",
+            markersize=12,
+            markerfacecolor="none",
+            markeredgecolor="red",
+            markeredgewidth=2,
+        )
     ax.set_xticks(ks)
     ax.set_xlabel("k (neighbours)")
     ax.set_ylabel("CV accuracy")
@@ -90,8 +124,9 @@ def _grid_row(fig, axes, part: dict[str, Any], title: str) -> None:
 
 
 def _grid_figure(plt, parts: list[tuple[str, dict[str, Any]]], suptitle: str, path: Path) -> Path:
-    fig, axes = plt.subplots(len(parts), 2, figsize=(11, 4.4 * len(parts)), squeeze=False,
-                             gridspec_kw={"width_ratios": [1.1, 1]})
+    fig, axes = plt.subplots(
+        len(parts), 2, figsize=(11, 4.4 * len(parts)), squeeze=False, gridspec_kw={"width_ratios": [1.1, 1]}
+    )
     for row, (title, part) in zip(axes, parts):
         _grid_row(fig, row, part, title)
     fig.suptitle(suptitle, fontsize=11)
@@ -101,16 +136,33 @@ def _grid_figure(plt, parts: list[tuple[str, dict[str, Any]]], suptitle: str, pa
     return path
 
 
-def _histogram_figure(plt, part: dict[str, Any], threshold: float, strict: float, xlabel: str, title: str,
-                      path: Path) -> Path:
+def _histogram_figure(
+    plt, part: dict[str, Any], threshold: float, strict: float, xlabel: str, title: str, path: Path
+) -> Path:
     h = part["histogram"]
     edges = np.asarray(h["edges"])
     pos, neg = np.asarray(h["positive"], float), np.asarray(h["negative"], float)
     width = np.diff(edges)
     fig, ax = plt.subplots(figsize=(8, 4.2))
-    ax.bar(edges[:-1], pos / pos.sum(), width=width, align="edge", alpha=0.6, label=f"{h['positive_name']} (n={int(pos.sum())})")
-    ax.bar(edges[:-1], neg / neg.sum(), width=width, align="edge", alpha=0.6, label=f"{h['negative_name']} (n={int(neg.sum())})")
-    ax.axvline(threshold, color="red", linewidth=2, label=f"Bayes threshold {threshold:.2f} (error {part['min_error']:.3f})")
+    ax.bar(
+        edges[:-1],
+        pos / pos.sum(),
+        width=width,
+        align="edge",
+        alpha=0.6,
+        label=f"{h['positive_name']} (n={int(pos.sum())})",
+    )
+    ax.bar(
+        edges[:-1],
+        neg / neg.sum(),
+        width=width,
+        align="edge",
+        alpha=0.6,
+        label=f"{h['negative_name']} (n={int(neg.sum())})",
+    )
+    ax.axvline(
+        threshold, color="red", linewidth=2, label=f"Bayes threshold {threshold:.2f} (error {part['min_error']:.3f})"
+    )
     if strict != threshold:
         ax.axvline(strict, color="red", linestyle=":", linewidth=1.5, label=f"strict-rule threshold {strict:.2f}")
     ax.set_xlabel(xlabel)
@@ -132,8 +184,15 @@ def _confusion(fig, ax, conf: dict[str, Any], names: list[str], title: str) -> N
     for i in range(len(m)):
         for j in range(len(m)):
             if m[i, j]:
-                ax.text(j, i, f"{int(m[i, j])}", ha="center", va="center", fontsize=7,
-                        color="white" if frac[i, j] > 0.5 else "black")
+                ax.text(
+                    j,
+                    i,
+                    f"{int(m[i, j])}",
+                    ha="center",
+                    va="center",
+                    fontsize=7,
+                    color="white" if frac[i, j] > 0.5 else "black",
+                )
     ax.set_xticks(range(len(names)), names, rotation=45, ha="right", fontsize=7)
     ax.set_yticks(range(len(names)), names, fontsize=7)
     ax.set_xlabel("predicted")
@@ -149,41 +208,80 @@ def write_plots(report: dict[str, Any], out_dir: str | Path) -> list[Path]:
     out.mkdir(parents=True, exist_ok=True)
     h, p, s = report["head_pose"], report["posture"], report["segments"]
     paths = [
-        _grid_figure(plt, [("head pose, thesis Euler angles", h["thesis_euler"]),
-                           ("head pose, face direction", h["face_direction"])],
-                     f"Head pose (session {h['session']}, {h['n_samples']} frames): 5-fold CV accuracy",
-                     out / "cv_grid_head_pose.png"),
-        _grid_figure(plt, [("posture, shoulder width (px)", p["shoulder_width_px"]),
-                           ("posture, shoulder width ratio", p["shoulder_width_ratio"])],
-                     f"Posture ({', '.join(p['sessions'])}): 5-fold CV accuracy", out / "cv_grid_posture.png"),
-        _grid_figure(plt, [("segments, published angles", s), ("segments, geometric angles", s["geometric"])],
-                     f"Gesture segments ({s['n_segments']} published, {s['geometric']['n_segments']} geometric): "
-                     "5-fold CV accuracy", out / "cv_grid_segments.png"),
-        _histogram_figure(plt, report["gaze"], report["gaze"]["threshold_m"], report["gaze"]["threshold_m_strict_rule"],
-                          "distance of the gaze point on the robot plane from the camera (m, clipped at 1)",
-                          f"Gaze (session {report['gaze']['session']}): looking if distance <= threshold; "
-                          f"accuracy {report['gaze']['accuracy']:.3f}", out / "gaze_threshold.png"),
-        _histogram_figure(plt, report["intent"], report["intent"]["threshold"], report["intent"]["threshold_strict_rule"],
-                          "fused score 0.47 gaze + 0.38 posture + 0.15 head",
-                          f"Potential intent (session {report['intent']['session']}): intent if score >= threshold; "
-                          f"accuracy {report['intent']['accuracy']:.3f}", out / "intent_threshold.png"),
+        _grid_figure(
+            plt,
+            [("head pose, thesis Euler angles", h["thesis_euler"]), ("head pose, face direction", h["face_direction"])],
+            f"Head pose (session {h['session']}, {h['n_samples']} frames): 5-fold CV accuracy",
+            out / "cv_grid_head_pose.png",
+        ),
+        _grid_figure(
+            plt,
+            [
+                ("posture, shoulder width (px)", p["shoulder_width_px"]),
+                ("posture, shoulder width ratio", p["shoulder_width_ratio"]),
+            ],
+            f"Posture ({', '.join(p['sessions'])}): 5-fold CV accuracy",
+            out / "cv_grid_posture.png",
+        ),
+        _grid_figure(
+            plt,
+            [("segments, published angles", s), ("segments, geometric angles", s["geometric"])],
+            f"Gesture segments ({s['n_segments']} published, {s['geometric']['n_segments']} geometric): "
+            "5-fold CV accuracy",
+            out / "cv_grid_segments.png",
+        ),
+        _histogram_figure(
+            plt,
+            report["gaze"],
+            report["gaze"]["threshold_m"],
+            report["gaze"]["threshold_m_strict_rule"],
+            "distance of the gaze point on the robot plane from the camera (m, clipped at 1)",
+            f"Gaze (session {report['gaze']['session']}): looking if distance <= threshold; "
+            f"accuracy {report['gaze']['accuracy']:.3f}",
+            out / "gaze_threshold.png",
+        ),
+        _histogram_figure(
+            plt,
+            report["intent"],
+            report["intent"]["threshold"],
+            report["intent"]["threshold_strict_rule"],
+            "fused score 0.47 gaze + 0.38 posture + 0.15 head",
+            f"Potential intent (session {report['intent']['session']}): intent if score >= threshold; "
+            f"accuracy {report['intent']['accuracy']:.3f}",
+            out / "intent_threshold.png",
+        ),
     ]
     fig, axes = plt.subplots(1, 2, figsize=(14, 6.2))
-    for ax, part, title in ((axes[0], s, "published angles (thesis mode)"), (axes[1], s["geometric"], "geometric angles (default mode)")):
+    for ax, part, title in (
+        (axes[0], s, "published angles (thesis mode)"),
+        (axes[1], s["geometric"], "geometric angles (default mode)"),
+    ):
         names = [SEGMENT_NAMES.get(int(v), str(v)) for v in part["confusion"]["labels"]]
-        _confusion(fig, ax, part["confusion"], names, f"segments, {title}\n{_chosen_text(part['chosen'])}, "
-                   f"5-fold CV accuracy {part['cv_accuracy']:.3f}")
-    fig.suptitle("Segment classifiers: 5-fold cross-validated predictions (counts; colour: fraction of the true class)",
-                 fontsize=10)
+        _confusion(
+            fig,
+            ax,
+            part["confusion"],
+            names,
+            f"segments, {title}\n{_chosen_text(part['chosen'])}, 5-fold CV accuracy {part['cv_accuracy']:.3f}",
+        )
+    fig.suptitle(
+        "Segment classifiers: 5-fold cross-validated predictions (counts; colour: fraction of the true class)",
+        fontsize=10,
+    )
     fig.tight_layout(w_pad=4)
     fig.savefig(out / "confusion_segments.png", dpi=90, bbox_inches="tight")
     plt.close(fig)
     paths.append(out / "confusion_segments.png")
     hmm = report["hmm"]
     fig, ax = plt.subplots(figsize=(6.8, 5.8))
-    _confusion(fig, ax, hmm["confusion"], hmm["confusion"]["labels"],
-               f"HMM bank ({hmm['n_states']} hidden states): {hmm['folds']}-fold CV\nover the training sequences, "
-               f"accuracy {hmm['cv_accuracy']:.3f}")
+    _confusion(
+        fig,
+        ax,
+        hmm["confusion"],
+        hmm["confusion"]["labels"],
+        f"HMM bank ({hmm['n_states']} hidden states): {hmm['folds']}-fold CV\nover the training sequences, "
+        f"accuracy {hmm['cv_accuracy']:.3f}",
+    )
     fig.tight_layout()
     fig.savefig(out / "confusion_hmm.png", dpi=90, bbox_inches="tight")
     plt.close(fig)

@@ -38,7 +38,11 @@ from ..io.recordings import csv_files, read_thesis_recording
 __all__ = ["ANNOTATED_RECORDINGS", "annotate", "mirror_joints", "recording_segments", "annotated_segment_table"]
 
 UNKNOWN_SEGMENT = -1  # the core's kUnknownSegment
-ANNOTATED_RECORDINGS = ("hi_rigth_gesture/hi_r[0-9].csv", "handshake_rigth_gesture/handshake_r[0-9].csv", "bow_gesture/bow.csv")
+ANNOTATED_RECORDINGS = (
+    "hi_rigth_gesture/hi_r[0-9].csv",
+    "handshake_rigth_gesture/handshake_r[0-9].csv",
+    "bow_gesture/bow.csv",
+)
 
 
 def annotate(parts: int, angles: list[float]) -> int:

@@ -78,7 +78,9 @@ def extract_feature_tables(data_dir: str | Path) -> dict[str, np.ndarray]:
         t["head_label"].append(c.astype(np.int64))
         t["head_session"].append(np.full(len(c), f.stem))
 
-    posture: dict[str, list] = {k: [] for k in ("posture_width_px", "posture_ratio", "posture_label", "posture_session")}
+    posture: dict[str, list] = {
+        k: [] for k in ("posture_width_px", "posture_ratio", "posture_label", "posture_session")
+    }
     for f in _sessions(root / "pose", "*.csv"):
         rec = read_thesis_recording(f)
         if rec.target is None:

@@ -15,14 +15,27 @@ from .calibration import camera_matrix, load_camera_calib
 from .config import VisionConfig
 from .front_end import MediaPipeFrontEnd, StageTimes, VisionUnavailable
 from .geometry import (
-           FACE_MESH_IDS,
-           FACE_MODEL_MM,
-           eye_gaze,
-           head_pose_from_points,
-           to_body25,
+    FACE_MESH_IDS,
+    FACE_MODEL_MM,
+    eye_gaze,
+    head_pose_from_points,
+    to_body25,
 )
 from .sources import camera_frames, image_folder_frames, video_frames
 
-__all__ = ["VisionUnavailable", "to_body25", "camera_matrix", "load_camera_calib", "head_pose_from_points",
-           "eye_gaze", "FACE_MODEL_MM", "FACE_MESH_IDS", "MediaPipeFrontEnd", "StageTimes", "VisionConfig",
-           "video_frames", "camera_frames", "image_folder_frames"]
+__all__ = [
+    "VisionUnavailable",
+    "to_body25",
+    "camera_matrix",
+    "load_camera_calib",
+    "head_pose_from_points",
+    "eye_gaze",
+    "FACE_MODEL_MM",
+    "FACE_MESH_IDS",
+    "MediaPipeFrontEnd",
+    "StageTimes",
+    "VisionConfig",
+    "video_frames",
+    "camera_frames",
+    "image_folder_frames",
+]

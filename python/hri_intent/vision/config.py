@@ -68,9 +68,12 @@ class VisionConfig:
     def front_end_options(self) -> dict[str, Any]:
         """Deprecated: the front end takes the VisionConfig itself (``MediaPipeFrontEnd(config)``). The
         front end's old keywords (``max_people`` for ``max_faces``)."""
-        warnings.warn("VisionConfig.front_end_options() is deprecated: pass the VisionConfig itself "
-                      "(MediaPipeFrontEnd(config), video_frames(..., vision=config), ...)", DeprecationWarning,
-                      stacklevel=2)
+        warnings.warn(
+            "VisionConfig.front_end_options() is deprecated: pass the VisionConfig itself "
+            "(MediaPipeFrontEnd(config), video_frames(..., vision=config), ...)",
+            DeprecationWarning,
+            stacklevel=2,
+        )
         options = dataclasses.asdict(self)
         options["max_people"] = options.pop("max_faces")
         return options

@@ -79,8 +79,14 @@ from .geometry import EYE_IDS, FACE_MESH_IDS, eye_gaze, head_pose_from_points, t
 from .people_detector import BodySlots, FaceTilesDetector, HogPeopleDetector, body_box_of_face, pose_crop, skeleton_box
 from .scene import is_scene_cut, scene_signature
 
-__all__ = ["VisionUnavailable", "StageTimes", "MediaPipeFrontEnd", "pair_faces_and_bodies", "head_joints_from_mesh",
-           "face_in_head_region"]
+__all__ = [
+    "VisionUnavailable",
+    "StageTimes",
+    "MediaPipeFrontEnd",
+    "pair_faces_and_bodies",
+    "head_joints_from_mesh",
+    "face_in_head_region",
+]
 
 
 class VisionUnavailable(ExtraUnavailable):
@@ -108,6 +114,7 @@ def _mediapipe():
 
 
 # ---------------------------------------------------------------- the front end
+
 
 @dataclass
 class StageTimes:
@@ -150,8 +157,14 @@ class MediaPipeFrontEnd:
         The vision extra is not installed.
     """
 
-    def __init__(self, config: VisionConfig | None = None, *, body_detector: Any = None, min_visibility: float = 0.5,
-                 **keywords: Any):
+    def __init__(
+        self,
+        config: VisionConfig | None = None,
+        *,
+        body_detector: Any = None,
+        min_visibility: float = 0.5,
+        **keywords: Any,
+    ):
         config = (_with_old_keywords(config, keywords) if keywords else config or VisionConfig()).validate()
         mp = _mediapipe()
         self.config = config
@@ -188,8 +201,11 @@ class MediaPipeFrontEnd:
         # detector), at the same frames; these take only the body slots the people detector leaves free
         self._tile_face_graph = self._new_face_detector() if self._bodies is not None and config.face_tiles else None
         self._face_finder = FaceTilesDetector(self._tile_face_graph) if self._tile_face_graph is not None else None
-        self._body_pool = (ThreadPoolExecutor(1, thread_name_prefix="hri-intent-bodies")
-                           if self._bodies is not None and workers > 1 else None)
+        self._body_pool = (
+            ThreadPoolExecutor(1, thread_name_prefix="hri-intent-bodies")
+            if self._bodies is not None and workers > 1
+            else None
+        )
         self._pending_bodies = None  # the detection started body_every frames ago (a Future, or its result)
         self._body_poses: list = []  # one pose graph per followed body (BodySlots' graph index)
         self._found_boxes: list = []  # boxes of the last frame's people with a body found through a face (px)
@@ -207,12 +223,20 @@ class MediaPipeFrontEnd:
         return self._mp.solutions.face_detection.FaceDetection(model_selection=1, min_detection_confidence=0.5)
 
     def _new_pose(self, smooth: bool = True):
-        return self._mp.solutions.pose.Pose(static_image_mode=False, model_complexity=1, smooth_landmarks=smooth,
-                                         min_detection_confidence=self.pose_min_confidence)
+        return self._mp.solutions.pose.Pose(
+            static_image_mode=False,
+            model_complexity=1,
+            smooth_landmarks=smooth,
+            min_detection_confidence=self.pose_min_confidence,
+        )
 
     def _new_mesh(self):
-        return self._mp.solutions.face_mesh.FaceMesh(static_image_mode=False, max_num_faces=1,
-                                                     refine_landmarks=self.refine_landmarks, min_detection_confidence=0.5)
+        return self._mp.solutions.face_mesh.FaceMesh(
+            static_image_mode=False,
+            max_num_faces=1,
+            refine_landmarks=self.refine_landmarks,
+            min_detection_confidence=0.5,
+        )
 
     def _slot(self, k: int) -> None:
         while len(self._meshes) <= k:
@@ -237,8 +261,13 @@ class MediaPipeFrontEnd:
         for pool in (self._pool, self._body_pool):
             if pool is not None:
                 pool.shutdown(wait=True)
-        for m in (*self._meshes, *self._mirror_meshes, *self._poses, *self._body_poses,
-                  *(g for g in (self._detector, self._tile_face_graph, self._static_mesh) if g is not None)):
+        for m in (
+            *self._meshes,
+            *self._mirror_meshes,
+            *self._poses,
+            *self._body_poses,
+            *(g for g in (self._detector, self._tile_face_graph, self._static_mesh) if g is not None),
+        ):
             m.close()
 
     def __enter__(self) -> MediaPipeFrontEnd:
@@ -281,7 +310,9 @@ class MediaPipeFrontEnd:
         h, w = rgb.shape[:2]
         if h < 8 or w < 8:
             return None
-        return self._mesh_points(self._meshes[k], self._mirror_meshes[k] if self.mirror_mesh else None, rgb, w, h, x0, y0)
+        return self._mesh_points(
+            self._meshes[k], self._mirror_meshes[k] if self.mirror_mesh else None, rgb, w, h, x0, y0
+        )
 
     def _head_mesh(self, rgb: np.ndarray, body: np.ndarray) -> np.ndarray | None:
         """The face mesh (static mode) on a square around a body's head joints,
@@ -303,15 +334,28 @@ class MediaPipeFrontEnd:
         crop = rgb[y0:y1, x0:x1]
         scale = max(1.0, 256.0 / max(crop.shape[:2]))
         if scale > 1:
-            crop = cv2.resize(crop, (int(round(crop.shape[1] * scale)), int(round(crop.shape[0] * scale))),
-                              interpolation=cv2.INTER_LINEAR)
+            crop = cv2.resize(
+                crop,
+                (int(round(crop.shape[1] * scale)), int(round(crop.shape[0] * scale))),
+                interpolation=cv2.INTER_LINEAR,
+            )
         if self._static_mesh is None:
-            self._static_mesh = self._mp.solutions.face_mesh.FaceMesh(static_image_mode=True, max_num_faces=1,
-                                                                      refine_landmarks=self.refine_landmarks,
-                                                                      min_detection_confidence=0.5)
+            self._static_mesh = self._mp.solutions.face_mesh.FaceMesh(
+                static_image_mode=True,
+                max_num_faces=1,
+                refine_landmarks=self.refine_landmarks,
+                min_detection_confidence=0.5,
+            )
         # landmarks are relative to the crop, whatever its scale; static mode: one graph serves the mirror too
-        return self._mesh_points(self._static_mesh, self._static_mesh if self.mirror_mesh else None,
-                                 np.ascontiguousarray(crop), x1 - x0, y1 - y0, x0, y0)
+        return self._mesh_points(
+            self._static_mesh,
+            self._static_mesh if self.mirror_mesh else None,
+            np.ascontiguousarray(crop),
+            x1 - x0,
+            y1 - y0,
+            x0,
+            y0,
+        )
 
     @staticmethod
     def _mesh_points(graph, mirror_graph, image: np.ndarray, w: int, h: int, x0: int, y0: int) -> np.ndarray | None:
@@ -377,12 +421,24 @@ class MediaPipeFrontEnd:
                 cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
                 bx0, bx1 = int(max(0, cx - 3 * half)), int(min(w, cx + 3 * half))
                 by0, by1 = int(max(0, cy - half)), int(min(h, cy + 7 * half))
-                jobs.append(lambda k=k, b=(x0, y0, x1, y1): self._mesh(k, np.ascontiguousarray(rgb[b[1]:b[3], b[0]:b[2]]), b[0], b[1]))
-                jobs.append(lambda k=k, b=(bx0, by0, bx1, by1): self._pose(k, np.ascontiguousarray(rgb[b[1]:b[3], b[0]:b[2]]), b[0], b[1], size))
+                jobs.append(
+                    lambda k=k, b=(x0, y0, x1, y1): self._mesh(
+                        k, np.ascontiguousarray(rgb[b[1] : b[3], b[0] : b[2]]), b[0], b[1]
+                    )
+                )
+                jobs.append(
+                    lambda k=k, b=(bx0, by0, bx1, by1): self._pose(
+                        k, np.ascontiguousarray(rgb[b[1] : b[3], b[0] : b[2]]), b[0], b[1], size
+                    )
+                )
         # pose_every > 1: between pose frames each slot keeps its last body (same slots only)
         held = self._held_bodies
-        hold = (held is not None and self._pose_age + 1 < self.pose_every and len(held) == len(jobs) // 2
-                and _same_slots(self._held_boxes, boxes))
+        hold = (
+            held is not None
+            and self._pose_age + 1 < self.pose_every
+            and len(held) == len(jobs) // 2
+            and _same_slots(self._held_boxes, boxes)
+        )
         if hold:
             jobs[1::2] = [(lambda b=b: b) for b in held]
         for k in range(len(jobs) // 2):  # graphs created here, not inside the worker threads
@@ -397,19 +453,25 @@ class MediaPipeFrontEnd:
         results = list(self._pool.map(lambda f: f(), jobs)) if self._pool is not None else [f() for f in jobs]
         if search:
             self._next_boxes = results.pop()
-        meshes, bodies = results[0:2 * n_faces:2], results[1:2 * n_faces:2]
+        meshes, bodies = results[0 : 2 * n_faces : 2], results[1 : 2 * n_faces : 2]
         self._pose_age = self._pose_age + 1 if hold else 0
         if not hold:
             self._held_bodies, self._held_boxes = list(bodies), boxes
-        followed = results[2 * n_faces:]  # the bodies found by the body detector, as followed
+        followed = results[2 * n_faces :]  # the bodies found by the body detector, as followed
         if self._bodies is not None:
             others = [b for b in bodies if b is not None]
             kept = self._bodies.update(followed, others, size)
             followed = [b for b, k in zip(followed, kept) if k]
             self._found_boxes = [bx for bx in (skeleton_box(b, size) for b in others) if bx is not None]
         for body in followed:  # a followed body takes a face found without a body (its face, by geometry)
-            k = next((i for i, (pts, b) in enumerate(zip(meshes, bodies))
-                      if b is None and pts is not None and face_in_head_region(pts, body)), None)
+            k = next(
+                (
+                    i
+                    for i, (pts, b) in enumerate(zip(meshes, bodies))
+                    if b is None and pts is not None and face_in_head_region(pts, body)
+                ),
+                None,
+            )
             if k is not None:
                 bodies[k] = body
             else:
@@ -426,8 +488,9 @@ class MediaPipeFrontEnd:
         self.times.graphs_s += t1 - t0
         self.times.geometry_s += t2 - t1
         self._n += 1
-        return Frame(float(t_s), size, tuple(people), index, image_bgr, face_channel=True, eyes_checked=True,
-                     scene=scene)
+        return Frame(
+            float(t_s), size, tuple(people), index, image_bgr, face_channel=True, eyes_checked=True, scene=scene
+        )
 
     def _detect_people(self, image_bgr: np.ndarray) -> tuple[list, list]:
         """The people detector's body boxes, and (body box, face box) per face found on tiles (or none)."""
@@ -447,16 +510,22 @@ class MediaPipeFrontEnd:
                 bodies, below_faces = p.result() if isinstance(p, Future) else p
                 self._bodies.add_detections(bodies, self._found_boxes, below_faces=below_faces)
             image = image_bgr.copy()  # the caller may draw on its image while the detectors read this one
-            self._pending_bodies = (self._body_pool.submit(self._detect_people, image) if self._body_pool is not None
-                                    else self._detect_people(image))
+            self._pending_bodies = (
+                self._body_pool.submit(self._detect_people, image)
+                if self._body_pool is not None
+                else self._detect_people(image)
+            )
         for slot in self._bodies.slots:
             c = pose_crop(slot.box, size)
             graph = self._body_pose(slot.graph)  # made here, not inside the worker threads
             if c is None:
                 jobs.append(lambda: None)
                 continue
-            jobs.append(lambda c=c, g=graph: self._pose(-1, np.ascontiguousarray(rgb[c[1]:c[3], c[0]:c[2]]), c[0], c[1],
-                                                          size, graph=g))
+            jobs.append(
+                lambda c=c, g=graph: self._pose(
+                    -1, np.ascontiguousarray(rgb[c[1] : c[3], c[0] : c[2]]), c[0], c[1], size, graph=g
+                )
+            )
 
 
 def _same_slots(before: list | None, now: list | None) -> bool:
@@ -464,8 +533,9 @@ def _same_slots(before: list | None, now: list | None) -> bool:
     or as many face boxes with each one's centre inside the box the slot had then."""
     if before is None or now is None:
         return before is None and now is None
-    return len(before) == len(now) and all(b[0] <= (n[0] + n[2]) / 2 <= b[2] and b[1] <= (n[1] + n[3]) / 2 <= b[3]
-                                           for b, n in zip(before, now))
+    return len(before) == len(now) and all(
+        b[0] <= (n[0] + n[2]) / 2 <= b[2] and b[1] <= (n[1] + n[3]) / 2 <= b[3] for b, n in zip(before, now)
+    )
 
 
 # Face-mesh points that stand for BODY_25's nose, eyes and ears (a person found by the face alone);
@@ -563,6 +633,10 @@ def _with_old_keywords(config: VisionConfig | None, keywords: dict[str, Any]) ->
     unknown = sorted(set(fields) - {f.name for f in dataclasses.fields(VisionConfig)})
     if unknown:
         raise TypeError(f"MediaPipeFrontEnd() got unexpected keyword arguments {unknown}")
-    warnings.warn(f"MediaPipeFrontEnd({', '.join(f'{k}=' for k in keywords)}) is deprecated: pass a VisionConfig "
-                  "(max_people is its max_faces)", DeprecationWarning, stacklevel=3)
+    warnings.warn(
+        f"MediaPipeFrontEnd({', '.join(f'{k}=' for k in keywords)}) is deprecated: pass a VisionConfig "
+        "(max_people is its max_faces)",
+        DeprecationWarning,
+        stacklevel=3,
+    )
     return dataclasses.replace(config or VisionConfig(), **fields)

@@ -18,16 +18,36 @@ __all__ = ["to_body25", "head_pose_from_points", "eye_gaze", "FACE_MODEL_MM", "F
 
 
 # BODY_25 joint <- MediaPipe pose landmark index (the small toes have none; Neck and MidHip: _MP_MIDPOINTS).
-_MP_OF_BODY25 = {Joint.NOSE: 0, Joint.R_SHOULDER: 12, Joint.R_ELBOW: 14, Joint.R_WRIST: 16, Joint.L_SHOULDER: 11,
-                 Joint.L_ELBOW: 13, Joint.L_WRIST: 15, Joint.R_HIP: 24, Joint.R_KNEE: 26, Joint.R_ANKLE: 28,
-                 Joint.L_HIP: 23, Joint.L_KNEE: 25, Joint.L_ANKLE: 27, Joint.R_EYE: 5, Joint.L_EYE: 2, Joint.R_EAR: 8,
-                 Joint.L_EAR: 7, Joint.L_BIG_TOE: 31, Joint.L_HEEL: 29, Joint.R_BIG_TOE: 32, Joint.R_HEEL: 30}
+_MP_OF_BODY25 = {
+    Joint.NOSE: 0,
+    Joint.R_SHOULDER: 12,
+    Joint.R_ELBOW: 14,
+    Joint.R_WRIST: 16,
+    Joint.L_SHOULDER: 11,
+    Joint.L_ELBOW: 13,
+    Joint.L_WRIST: 15,
+    Joint.R_HIP: 24,
+    Joint.R_KNEE: 26,
+    Joint.R_ANKLE: 28,
+    Joint.L_HIP: 23,
+    Joint.L_KNEE: 25,
+    Joint.L_ANKLE: 27,
+    Joint.R_EYE: 5,
+    Joint.L_EYE: 2,
+    Joint.R_EAR: 8,
+    Joint.L_EAR: 7,
+    Joint.L_BIG_TOE: 31,
+    Joint.L_HEEL: 29,
+    Joint.R_BIG_TOE: 32,
+    Joint.R_HEEL: 30,
+}
 # Neck and MidHip are the midpoints of these two landmarks (the shoulders, the hips).
 _MP_MIDPOINTS = {Joint.NECK: (11, 12), Joint.MID_HIP: (23, 24)}
 
 
-def to_body25(landmarks_px: np.ndarray, visibility: np.ndarray, image_size: tuple[int, int],
-              min_visibility: float = 0.5) -> np.ndarray:
+def to_body25(
+    landmarks_px: np.ndarray, visibility: np.ndarray, image_size: tuple[int, int], min_visibility: float = 0.5
+) -> np.ndarray:
     """MediaPipe's 33 pose landmarks (pixels, (33, 2)) and visibilities -> BODY_25 (25, 3).
 
     A landmark below ``min_visibility`` or outside the image is missing
@@ -37,7 +57,14 @@ def to_body25(landmarks_px: np.ndarray, visibility: np.ndarray, image_size: tupl
     lm = np.asarray(landmarks_px, float).reshape(33, 2)
     vis = np.asarray(visibility, float).reshape(33)
     w, h = image_size
-    ok = (vis >= min_visibility) & np.isfinite(lm).all(axis=1) & (lm[:, 0] >= 0) & (lm[:, 0] < w) & (lm[:, 1] >= 0) & (lm[:, 1] < h)
+    ok = (
+        (vis >= min_visibility)
+        & np.isfinite(lm).all(axis=1)
+        & (lm[:, 0] >= 0)
+        & (lm[:, 0] < w)
+        & (lm[:, 1] >= 0)
+        & (lm[:, 1] < h)
+    )
     out = np.zeros((25, 3))
     for b, m in _MP_OF_BODY25.items():
         if ok[m]:
@@ -57,19 +84,23 @@ def to_body25(landmarks_px: np.ndarray, visibility: np.ndarray, image_size: tupl
 # photo (skimage's astronaut): a model with the lower face ~15 % taller
 # reads it ~20 degrees face-up, this one within 5 degrees of frontal.
 FACE_MESH_IDS = (1, 152, 33, 263, 133, 362, 61, 291)  # nose tip, chin, eye outer R/L, eye inner R/L, mouth R/L
-FACE_MODEL_MM = np.array([
-    [0.0, 38.0, -32.0],     # nose tip
-    [0.0, 105.0, -5.0],     # chin
-    [-45.0, 2.0, 10.0],     # right eye, outer corner (subject's right: image left)
-    [45.0, 2.0, 10.0],      # left eye, outer corner
-    [-15.0, 0.0, 0.0],      # right eye, inner corner
-    [15.0, 0.0, 0.0],       # left eye, inner corner
-    [-25.0, 62.0, -10.0],   # mouth, right corner
-    [25.0, 62.0, -10.0],    # mouth, left corner
-])
+FACE_MODEL_MM = np.array(
+    [
+        [0.0, 38.0, -32.0],  # nose tip
+        [0.0, 105.0, -5.0],  # chin
+        [-45.0, 2.0, 10.0],  # right eye, outer corner (subject's right: image left)
+        [45.0, 2.0, 10.0],  # left eye, outer corner
+        [-15.0, 0.0, 0.0],  # right eye, inner corner
+        [15.0, 0.0, 0.0],  # left eye, inner corner
+        [-25.0, 62.0, -10.0],  # mouth, right corner
+        [25.0, 62.0, -10.0],  # mouth, left corner
+    ]
+)
 
 
-def head_pose_from_points(points_px: np.ndarray, K: np.ndarray, model_mm: np.ndarray = FACE_MODEL_MM) -> tuple[np.ndarray, np.ndarray]:
+def head_pose_from_points(
+    points_px: np.ndarray, K: np.ndarray, model_mm: np.ndarray = FACE_MODEL_MM
+) -> tuple[np.ndarray, np.ndarray]:
     """(R, t_m): X_cam = R X_head + t, from the 2D points matching ``model_mm`` rows."""
     import cv2
 
@@ -104,8 +135,17 @@ EYE_MIN_OPENING = 0.12  # lid-to-lid / corner-to-corner below which the eye coun
 EYE_IDS = {"right": (33, 133, 159, 145, 468), "left": (362, 263, 386, 374, 473)}
 
 
-def eye_gaze(corner_a: np.ndarray, corner_b: np.ndarray, lid_up: np.ndarray, lid_down: np.ndarray, iris: np.ndarray,
-             R_head: np.ndarray, K: np.ndarray, side: str, min_width_px: float = 0.0) -> np.ndarray:
+def eye_gaze(
+    corner_a: np.ndarray,
+    corner_b: np.ndarray,
+    lid_up: np.ndarray,
+    lid_down: np.ndarray,
+    iris: np.ndarray,
+    R_head: np.ndarray,
+    K: np.ndarray,
+    side: str,
+    min_width_px: float = 0.0,
+) -> np.ndarray:
     """Unit gaze vector in the camera frame from one eye's 2D landmarks (px);
     ``side`` is the subject's "right" or "left" eye (``EYE_IDS``).
 
@@ -142,7 +182,7 @@ def eye_gaze(corner_a: np.ndarray, corner_b: np.ndarray, lid_up: np.ndarray, lid
     ray = K_inv @ np.array([*iris, 1.0])
     ray /= np.linalg.norm(ray)
     along = float(ray @ centre)
-    disc = along * along - float(centre @ centre) + EYE_RADIUS_MM ** 2
+    disc = along * along - float(centre @ centre) + EYE_RADIUS_MM**2
     surface = (along - math.sqrt(disc) if disc > 0 else along) * ray
     g = surface - centre
     return g / np.linalg.norm(g)

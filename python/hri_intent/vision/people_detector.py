@@ -36,8 +36,19 @@ import numpy as np
 from ..body25 import HEAD_JOINTS, Joint, present
 from .geometry import same_body
 
-__all__ = ["HogPeopleDetector", "FaceTilesDetector", "face_tiles", "body_box_of_face", "fits_face", "BodySlots", "suppress_overlaps", "overlap_of_smaller", "skeleton_box",
-           "pose_crop", "same_person"]
+__all__ = [
+    "HogPeopleDetector",
+    "FaceTilesDetector",
+    "face_tiles",
+    "body_box_of_face",
+    "fits_face",
+    "BodySlots",
+    "suppress_overlaps",
+    "overlap_of_smaller",
+    "skeleton_box",
+    "pose_crop",
+    "same_person",
+]
 
 Box = tuple[float, float, float, float]
 
@@ -82,8 +93,12 @@ def skeleton_box(joints: np.ndarray, image_size: tuple[int, int]) -> Box | None:
     x1, y1 = pts.max(axis=0)
     w, h = max(x1 - x0, 1.0), max(y1 - y0, 1.0)
     W, H = image_size
-    return (float(max(0.0, x0 - 0.25 * w)), float(max(0.0, y0 - 0.25 * h - 0.5 * w)),
-            float(min(W, x1 + 0.25 * w)), float(min(H, y1 + 0.25 * h)))
+    return (
+        float(max(0.0, x0 - 0.25 * w)),
+        float(max(0.0, y0 - 0.25 * h - 0.5 * w)),
+        float(min(W, x1 + 0.25 * w)),
+        float(min(H, y1 + 0.25 * h)),
+    )
 
 
 def pose_crop(box: Box, image_size: tuple[int, int]) -> tuple[int, int, int, int] | None:
@@ -101,15 +116,16 @@ def pose_crop(box: Box, image_size: tuple[int, int]) -> tuple[int, int, int, int
 
 
 def _check_bgr(image_bgr) -> None:
-    if not (isinstance(image_bgr, np.ndarray) and image_bgr.ndim == 3 and image_bgr.shape[2] == 3 and image_bgr.size > 0):
+    if not (
+        isinstance(image_bgr, np.ndarray) and image_bgr.ndim == 3 and image_bgr.shape[2] == 3 and image_bgr.size > 0
+    ):
         raise ValueError("expected a BGR image (h, w, 3)")
 
 
 class HogPeopleDetector:
     """OpenCV's default HOG people detector (upright bodies), boxes in frame pixels."""
 
-    def __init__(self, width_px: int = 512, min_score: float = 0.5, scale_step: float = 1.1,
-                 stride_px: int = 8):
+    def __init__(self, width_px: int = 512, min_score: float = 0.5, scale_step: float = 1.1, stride_px: int = 8):
         import cv2
 
         if not (64 <= width_px <= 4096):
@@ -127,15 +143,20 @@ class HogPeopleDetector:
         _check_bgr(image_bgr)
         h, w = image_bgr.shape[:2]
         s = min(1.0, self.width_px / w)  # never enlarged: a larger image only finds smaller people, slower
-        small = image_bgr if s == 1.0 else cv2.resize(image_bgr, (int(round(w * s)), int(round(h * s))),
-                                                       interpolation=cv2.INTER_AREA)
+        small = (
+            image_bgr
+            if s == 1.0
+            else cv2.resize(image_bgr, (int(round(w * s)), int(round(h * s))), interpolation=cv2.INTER_AREA)
+        )
         if small.shape[0] < 128 or small.shape[1] < 64:  # smaller than the detection window
             return []
         stride = (self.stride_px, self.stride_px)
         rects, weights = self._hog.detectMultiScale(small, winStride=stride, padding=(8, 8), scale=self.scale_step)
-        found = [((x / s, y / s, (x + bw) / s, (y + bh) / s), float(c))
-                 for (x, y, bw, bh), c in zip(np.asarray(rects).reshape(-1, 4), np.ravel(weights))
-                 if float(c) >= self.min_score]
+        found = [
+            ((x / s, y / s, (x + bw) / s, (y + bh) / s), float(c))
+            for (x, y, bw, bh), c in zip(np.asarray(rects).reshape(-1, 4), np.ravel(weights))
+            if float(c) >= self.min_score
+        ]
         return suppress_overlaps(found)
 
 
@@ -145,6 +166,7 @@ def face_tiles(width: int, height: int, tile_px: int = 360, overlap: float = 0.2
     side / (n - (n - 1) overlap) long: 2 x 2 tiles of 366x274 px on 640x480 (a face reaches the
     detector's 192 px square at 0.52 of its size), 4 x 2 of 394x411 on 1280x720 (0.47), 4 x 3 of
     591x432 on 1920x1080 (0.32; the whole frame: 0.30, 0.15, 0.10)."""
+
     def spans(n_px: int) -> list[tuple[int, int]]:
         n = min(4, max(2, round(n_px / tile_px)))
         size = n_px / (n - (n - 1) * overlap)
@@ -162,8 +184,12 @@ def body_box_of_face(face: Box, image_size: tuple[int, int]) -> Box:
     w, h = x1 - x0, y1 - y0
     cx = (x0 + x1) / 2
     W, H = image_size
-    return (float(max(0.0, cx - 1.75 * w)), float(max(0.0, y0 - 0.5 * h)),
-            float(min(W, cx + 1.75 * w)), float(min(H, y0 + 8.0 * h)))
+    return (
+        float(max(0.0, cx - 1.75 * w)),
+        float(max(0.0, y0 - 0.5 * h)),
+        float(min(W, cx + 1.75 * w)),
+        float(min(H, y0 + 8.0 * h)),
+    )
 
 
 class FaceTilesDetector:
@@ -215,14 +241,22 @@ class _Slot:
 # hold where the middle joint is missing: a longer segment joins two people (an
 # arm on the person in front)
 _SEGMENT_MAX_FACE_WIDTHS = {
-    (Joint.NOSE, Joint.NECK): 2.5, (Joint.R_SHOULDER, Joint.L_SHOULDER): 4.0,
-    (Joint.R_SHOULDER, Joint.R_ELBOW): 4.0, (Joint.R_ELBOW, Joint.R_WRIST): 3.5,
-    (Joint.L_SHOULDER, Joint.L_ELBOW): 4.0, (Joint.L_ELBOW, Joint.L_WRIST): 3.5,
-    (Joint.R_SHOULDER, Joint.R_WRIST): 7.5, (Joint.L_SHOULDER, Joint.L_WRIST): 7.5,
-    (Joint.NECK, Joint.MID_HIP): 5.0, (Joint.R_HIP, Joint.L_HIP): 3.0,
-    (Joint.R_HIP, Joint.R_KNEE): 5.0, (Joint.R_KNEE, Joint.R_ANKLE): 5.0,
-    (Joint.L_HIP, Joint.L_KNEE): 5.0, (Joint.L_KNEE, Joint.L_ANKLE): 5.0,
-    (Joint.R_HIP, Joint.R_ANKLE): 10.0, (Joint.L_HIP, Joint.L_ANKLE): 10.0,
+    (Joint.NOSE, Joint.NECK): 2.5,
+    (Joint.R_SHOULDER, Joint.L_SHOULDER): 4.0,
+    (Joint.R_SHOULDER, Joint.R_ELBOW): 4.0,
+    (Joint.R_ELBOW, Joint.R_WRIST): 3.5,
+    (Joint.L_SHOULDER, Joint.L_ELBOW): 4.0,
+    (Joint.L_ELBOW, Joint.L_WRIST): 3.5,
+    (Joint.R_SHOULDER, Joint.R_WRIST): 7.5,
+    (Joint.L_SHOULDER, Joint.L_WRIST): 7.5,
+    (Joint.NECK, Joint.MID_HIP): 5.0,
+    (Joint.R_HIP, Joint.L_HIP): 3.0,
+    (Joint.R_HIP, Joint.R_KNEE): 5.0,
+    (Joint.R_KNEE, Joint.R_ANKLE): 5.0,
+    (Joint.L_HIP, Joint.L_KNEE): 5.0,
+    (Joint.L_KNEE, Joint.L_ANKLE): 5.0,
+    (Joint.R_HIP, Joint.R_ANKLE): 10.0,
+    (Joint.L_HIP, Joint.L_ANKLE): 10.0,
 }
 
 
@@ -249,8 +283,11 @@ def fits_face(joints: np.ndarray, face: Box, grow: float = 0.5, head_required: b
             return False
     elif not (x0 - grow * fw <= head[0] <= x1 + grow * fw and y0 - grow * fh <= head[1] <= y1 + grow * fh):
         return False
-    return all(float(np.hypot(*(j[a, :2] - j[b, :2]))) <= most * fw
-               for (a, b), most in _SEGMENT_MAX_FACE_WIDTHS.items() if present(j, a) and present(j, b))
+    return all(
+        float(np.hypot(*(j[a, :2] - j[b, :2]))) <= most * fw
+        for (a, b), most in _SEGMENT_MAX_FACE_WIDTHS.items()
+        if present(j, a) and present(j, b)
+    )
 
 
 def _face_on_head(joints: np.ndarray, face: Box) -> Box:
@@ -289,8 +326,9 @@ class BodySlots:
         self._graphs += 1
         return self._graphs - 1
 
-    def add_detections(self, detections: list[tuple[Box, float]], others: list[Box],
-                       below_faces: Sequence[tuple[Box, Box]] = ()) -> None:
+    def add_detections(
+        self, detections: list[tuple[Box, float]], others: list[Box], below_faces: Sequence[tuple[Box, Box]] = ()
+    ) -> None:
         """New bodies from a detection, none on a body followed already or on a
         person in ``others`` (boxes of the people found through faces in the
         last frame); then the ``max_bodies`` tallest (nearest) of the bodies
@@ -299,6 +337,7 @@ class BodySlots:
         face), then take the slots still free, in their order, none on a body
         followed or found; such a body is kept only while its skeleton is
         that face's body (:meth:`update`); it ranks by height as every body."""
+
         def free(box: Box, new: list[Box]) -> bool:
             taken = [s.box for s in self.slots] + list(others) + new
             return all(overlap_of_smaller(box, o) <= self.max_overlap for o in taken)
@@ -307,10 +346,11 @@ class BodySlots:
         for box, _ in detections:
             if free(box, new):
                 new.append(box)
-        ranked = sorted([*((s.box, s) for s in self.slots), *((b, None) for b in new)],
-                        key=lambda bs: -(bs[0][3] - bs[0][1]))  # stable: a followed body wins a tie
+        ranked = sorted(
+            [*((s.box, s) for s in self.slots), *((b, None) for b in new)], key=lambda bs: -(bs[0][3] - bs[0][1])
+        )  # stable: a followed body wins a tie
         keep = ranked[: self.max_bodies]
-        for _, s in ranked[self.max_bodies:]:
+        for _, s in ranked[self.max_bodies :]:
             if s is not None:
                 self._free_graphs.append(s.graph)
         self._free_graphs.sort()
@@ -326,8 +366,9 @@ class BodySlots:
         self._free_graphs = sorted(self._free_graphs + [s.graph for s in self.slots])
         self.slots = []
 
-    def update(self, skeletons: list[np.ndarray | None], others: list[np.ndarray],
-               image_size: tuple[int, int]) -> list[bool]:
+    def update(
+        self, skeletons: list[np.ndarray | None], others: list[np.ndarray], image_size: tuple[int, int]
+    ) -> list[bool]:
         """After a frame: each slot's skeleton (None = its pose was lost) moves
         its box; a slot on the body of one of ``others`` (people found through a
         face this frame) or of an earlier slot is dropped (no two people on one
@@ -347,10 +388,14 @@ class BodySlots:
             # face width or two since (walking); it must show, though. Later frames allow
             # half a face width, and a frame whose head joints dip under the visibility
             # threshold keeps the body (its limbs still checked)
-            fits = slot.face is None or (sk is not None and fits_face(sk, slot.face, grow=2.0 if slot.fresh else 0.5,
-                                                                       head_required=slot.fresh))
-            keep = (box is not None and fits
-                    and not any(same_person(sk, o, image_size) for o in [*others, *(k for _, k in kept)]))
+            fits = slot.face is None or (
+                sk is not None and fits_face(sk, slot.face, grow=2.0 if slot.fresh else 0.5, head_required=slot.fresh)
+            )
+            keep = (
+                box is not None
+                and fits
+                and not any(same_person(sk, o, image_size) for o in [*others, *(k for _, k in kept)])
+            )
             if keep:
                 face = None if slot.face is None else _face_on_head(sk, slot.face)
                 kept.append((_Slot(box, slot.graph, face, fresh=False), sk))

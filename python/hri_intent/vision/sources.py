@@ -11,8 +11,8 @@ from __future__ import annotations
 
 import threading
 import time
+from collections.abc import Iterator
 from pathlib import Path
-from typing import Iterator
 
 import numpy as np
 
@@ -34,8 +34,9 @@ def _close_own(fe, given) -> None:
         fe.close()
 
 
-def video_frames(path: str | Path, stats: SourceStats | None = None, front_end=None, vision: VisionConfig | None = None,
-                 **options) -> Iterator[Frame]:
+def video_frames(
+    path: str | Path, stats: SourceStats | None = None, front_end=None, vision: VisionConfig | None = None, **options
+) -> Iterator[Frame]:
     """Every frame of a video file (or one image), time from the file's frame rate."""
     _mediapipe()  # the vision extra, or a one-line VisionUnavailable
     import cv2
@@ -54,7 +55,9 @@ def video_frames(path: str | Path, stats: SourceStats | None = None, front_end=N
     cap = cv2.VideoCapture(str(p))
     if not cap.isOpened():
         raise RecordingError(f"{p}: OpenCV cannot open this video")
-    if stats is not None and cap.get(cv2.CAP_PROP_FRAME_COUNT) > 0:  # the container's count (an estimate for some codecs)
+    if (
+        stats is not None and cap.get(cv2.CAP_PROP_FRAME_COUNT) > 0
+    ):  # the container's count (an estimate for some codecs)
         stats.total_frames = int(cap.get(cv2.CAP_PROP_FRAME_COUNT))
     fps = cap.get(cv2.CAP_PROP_FPS) or 30.0
     if not (0 < fps < 1000):
@@ -80,8 +83,15 @@ def video_frames(path: str | Path, stats: SourceStats | None = None, front_end=N
         raise RecordingError(f"{p}: the video has no readable frame")
 
 
-def still_frames(path: str | Path, duration_s: float = 3.0, fps: float = 30.0, stats: SourceStats | None = None,
-                 front_end=None, vision: VisionConfig | None = None, **options) -> Iterator[Frame]:
+def still_frames(
+    path: str | Path,
+    duration_s: float = 3.0,
+    fps: float = 30.0,
+    stats: SourceStats | None = None,
+    front_end=None,
+    vision: VisionConfig | None = None,
+    **options,
+) -> Iterator[Frame]:
     """One image played as a video: the same image ``duration_s`` seconds long at ``fps``."""
     _mediapipe()  # the vision extra, or a one-line VisionUnavailable
     import cv2
@@ -127,8 +137,14 @@ def frame_width(path: str | Path) -> int:
     return w
 
 
-def image_folder_frames(folder: str | Path, fps: float = 30.0, stats: SourceStats | None = None,
-                        front_end=None, vision: VisionConfig | None = None, **options) -> Iterator[Frame]:
+def image_folder_frames(
+    folder: str | Path,
+    fps: float = 30.0,
+    stats: SourceStats | None = None,
+    front_end=None,
+    vision: VisionConfig | None = None,
+    **options,
+) -> Iterator[Frame]:
     """The images of a folder in name order, ``1 / fps`` seconds apart; unreadable ones skipped and counted."""
     _mediapipe()  # the vision extra, or a one-line VisionUnavailable
     import cv2
@@ -159,8 +175,14 @@ def image_folder_frames(folder: str | Path, fps: float = 30.0, stats: SourceStat
         raise RecordingError(f"{folder}: none of its {len(files)} image files is a readable image")
 
 
-def camera_frames(index: int | str, stats: SourceStats | None = None, front_end=None,
-                  max_s: float | None = None, vision: VisionConfig | None = None, **options) -> Iterator[Frame]:
+def camera_frames(
+    index: int | str,
+    stats: SourceStats | None = None,
+    front_end=None,
+    max_s: float | None = None,
+    vision: VisionConfig | None = None,
+    **options,
+) -> Iterator[Frame]:
     """A live camera (device index) or stream (an OpenCV URL such as rtsp://...).
     A grabber thread keeps only the newest image: when the processing falls
     behind, older images are dropped (counted in ``stats.dropped``), never
