@@ -52,6 +52,13 @@ py::dict gesture_result_dict(const GestureResult& r) {
   d["log_likelihoods"] = r.log_likelihoods;
   d["margin"] = r.margin;
   d["hmm_model"] = r.hmm_model;
+  // The greeting cue that decided it (GreetingCue): "wave_swing", "hands_joined", or None (the bank).
+  switch (r.cue) {
+    case GreetingCue::WaveRight:
+    case GreetingCue::WaveLeft: d["cue"] = "wave_swing"; break;
+    case GreetingCue::Pray: d["cue"] = "hands_joined"; break;
+    default: d["cue"] = py::none();
+  }
   py::list segs;
   for (const auto& s : r.segments) {
     py::dict g;

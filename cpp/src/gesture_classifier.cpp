@@ -327,4 +327,14 @@ std::vector<GestureResult> GestureClassifier::classify_all(const std::vector<Bod
   return out;
 }
 
+GestureKind GestureClassifier::kind_of(int m) const {
+  return m >= 0 && m < static_cast<int>(kinds_.size()) ? kinds_[m] : GestureKind::Other;
+}
+
+int GestureClassifier::model_of(GestureKind k) const {
+  for (int m = 0; m < static_cast<int>(kinds_.size()); ++m)
+    if (kinds_[m] == k) return m;
+  return -1;
+}
+
 }  // namespace hri_intent

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "gesture_joints.hpp"
 
@@ -40,6 +41,7 @@ void GestureStream::reset() {
   was_raised_[0] = was_raised_[1] = seen_raised_[0] = seen_raised_[1] = false;
   ring_n_ = 0;
   filter_.reset();
+  cues_.reset();
   noise_ = Noise{};
   held_since_[0] = held_since_[1] = still_since_ = -1;
 }
@@ -203,20 +205,89 @@ bool GestureStream::feed(const BodyFrame& fr, std::vector<GestureResult>& out) {
   follow_body_scale(fr);
   if (clf_->config().thesis_compatible) return feed_thesis(fr, out);
   keep_filtered(fr);
+  if (cues_on()) cues_.update(cur_.t, cur_.joints);
   const Motion m = measure_motion();
   note_stillness(m);
   out.clear();
   if (!recording_) {
     continues_ = continues_ && arm_raised(cur_);  // the hands came down: the gesture is over
-    if (!m.open) return false;
-    begin_movement(m.first);
+    if (m.open) begin_movement(m.first);
   } else {
     extend_movement(m.moving);
   }
-  peak_ = std::max(peak_, static_cast<int>(buf_.size()));
-  note_pose();
-  const bool found = confirmed_ && !reported_ && try_early(out);
-  return end_or_cut(found, out);
+  if (recording_) {
+    peak_ = std::max(peak_, static_cast<int>(buf_.size()));
+    note_pose();
+    const bool found = confirmed_ && !reported_ && try_early(out);
+    end_or_cut(found, out);
+  }
+  return answer_with_cues(fr.t, out);
+}
+
+bool GestureStream::cues_on() const {
+  return !clf_->config().thesis_compatible && clf_->model_of(GestureKind::WaveRight) >= 0;
+}
+
+namespace {
+GreetingCue cue_of(GestureKind k) {
+  switch (k) {
+    case GestureKind::WaveRight: return GreetingCue::WaveRight;
+    case GestureKind::WaveLeft: return GreetingCue::WaveLeft;
+    case GestureKind::Pray: return GreetingCue::Pray;
+    default: return GreetingCue::None;
+  }
+}
+GestureKind kind_of_cue(GreetingCue c) {
+  switch (c) {
+    case GreetingCue::WaveRight: return GestureKind::WaveRight;
+    case GreetingCue::WaveLeft: return GestureKind::WaveLeft;
+    case GreetingCue::Pray: return GestureKind::Pray;
+    default: return GestureKind::Other;
+  }
+}
+}  // namespace
+
+// The bank's answers meet the cues: a handshake of an arm that swings sideways
+// is that arm's wave, a handshake with the hands joined at the chest a prayer
+// (the bank's commonest confusions on real footage), and a greeting the cues
+// already answered is not answered again. Then the cues' own answer, if due.
+bool GestureStream::answer_with_cues(double t, std::vector<GestureResult>& out) {
+  if (!cues_on() || !answering_) return !out.empty();
+  auto relabel = [&](GestureResult& r, GreetingCue c) {
+    const int m = clf_->model_of(kind_of_cue(c));
+    if (m >= 0) r.model = m, r.cue = c;
+  };
+  size_t kept = 0;
+  for (size_t i = 0; i < out.size(); ++i) {
+    GestureResult& r = out[i];
+    const GestureKind k = clf_->kind_of(r.model);
+    if (k == GestureKind::HandshakeRight || k == GestureKind::HandshakeLeft) {
+      const int arm = k == GestureKind::HandshakeRight ? 0 : 1;
+      if (cues_.swinging(arm)) relabel(r, arm == 0 ? GreetingCue::WaveRight : GreetingCue::WaveLeft);
+      else if (cues_.joined()) relabel(r, GreetingCue::Pray);
+    }
+    const GreetingCue c = cue_of(clf_->kind_of(r.model));
+    if (c != GreetingCue::None) {
+      if (cues_.reported(c)) continue;
+      cues_.mark_reported(c);
+    }
+    if (kept != i) out[kept] = std::move(r);  // (a self-move would empty the result's vectors)
+    ++kept;
+  }
+  out.resize(kept);
+  const GreetingCue due = cues_.take(t);
+  const int model = clf_->model_of(kind_of_cue(due));
+  if (due != GreetingCue::None && model >= 0) {
+    GestureResult r;
+    r.model = model;
+    r.cue = due;
+    r.start_s = cues_.start_of(due);
+    r.end_s = t;
+    r.margin = std::numeric_limits<double>::infinity();
+    out.push_back(std::move(r));
+    if (recording_) reported_ = true;  // the movement under way is this greeting: answered
+  }
+  return !out.empty();
 }
 
 void GestureStream::follow_body_scale(const BodyFrame& fr) {

@@ -1,5 +1,7 @@
 #include "hri_intent/greeting_cues.hpp"
 
+#include "hri_intent/common.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -14,7 +16,7 @@ void WaveSwing::reset() {
 
 double WaveSwing::first_turn_t() const { return turns_ > 0 ? first_turn_t_ : std::numeric_limits<double>::quiet_NaN(); }
 
-void WaveSwing::update(double t, double x, bool measured) {
+void WaveSwing::update(double t, double x, double y, bool measured) {
   if (!measured || !std::isfinite(x)) {
     if (live_ && t - last_t_ > p_.max_gap_s) reset();
     return;
@@ -43,6 +45,7 @@ void WaveSwing::update(double t, double x, bool measured) {
       turns_ = 1;  // a first turn, or one out of rhythm: the count starts again from it
       first_turn_t_ = ext_t_;
       lo_ = hi_ = ext_;
+      y_lo_ = y_hi_ = y;
     } else {
       ++turns_;
       lo_ = std::min(lo_, ext_);
@@ -52,6 +55,7 @@ void WaveSwing::update(double t, double x, bool measured) {
     dir_ = -dir_;
     ext_ = x, ext_t_ = t;
   }
+  if (turns_ > 0) y_lo_ = std::min(y_lo_, y), y_hi_ = std::max(y_hi_, y);
   // No turn for longer than a slow wave's half period: the rhythm is lost.
   if (turns_ > 0 && t - last_turn_t_ > 2 * p_.max_half_period_s) turns_ = 0;
 }
@@ -77,6 +81,80 @@ void JoinedHandsHold::update(double t, bool joined, double x, double y) {
   if (since_ >= 0 && std::hypot(x - x0_, y - y0_) <= p_.max_drift_bw) return;
   since_ = t;  // joined now, or moved away from where the hold began: a new hold
   x0_ = x, y0_ = y;
+}
+
+namespace {
+bool seen(const double* j, int i) { return j[3 * i + 2] > 0 && std::isfinite(j[3 * i]) && std::isfinite(j[3 * i + 1]); }
+}  // namespace
+
+GreetingCues::GreetingCues(GreetingCueParams p)
+    : p_(p), swing_{WaveSwing(p.swing), WaveSwing(p.swing)}, hold_(p.joined) {}
+
+void GreetingCues::reset() {
+  swing_[0].reset();
+  swing_[1].reset();
+  hold_.reset();
+  wave_reported_ = pray_reported_ = false;
+  wave_quiet_since_ = pray_quiet_since_ = -1;
+}
+
+void GreetingCues::update(double t, const double* j) {
+  using namespace body25;
+  const bool shoulders = seen(j, kRShoulder) && seen(j, kLShoulder);
+  const double w =
+      shoulders ? std::hypot(j[3 * kRShoulder] - j[3 * kLShoulder], j[3 * kRShoulder + 1] - j[3 * kLShoulder + 1])
+                : 0.0;
+  constexpr int kArm[2][2] = {{kRWrist, kRShoulder}, {kLWrist, kLShoulder}};
+  for (int arm = 0; arm < 2; ++arm) {
+    const int wr = kArm[arm][0], sh = kArm[arm][1];
+    const bool ok = w > 0 && seen(j, wr) && seen(j, sh);
+    const double dx = ok ? (j[3 * wr] - j[3 * sh]) / w : 0.0, dy = ok ? (j[3 * wr + 1] - j[3 * sh + 1]) / w : 0.0;
+    swing_[arm].update(t, dx, dy, ok && dy < p_.raised_below_shoulder_bw);  // image y points down
+  }
+  bool joined =
+      w > 0 && seen(j, kRWrist) && seen(j, kLWrist) &&
+      hands_joined_at_chest(j + 3 * kRWrist, j + 3 * kLWrist, j + 3 * kRShoulder, j + 3 * kLShoulder, p_.joined);
+  const double mid_x = 0.5 * (j[3 * kRWrist] + j[3 * kLWrist]), mid_y = 0.5 * (j[3 * kRWrist + 1] + j[3 * kLWrist + 1]);
+  for (int el : {kRElbow, kLElbow})
+    if (joined && seen(j, el)) joined = j[3 * el + 1] - mid_y >= p_.wrists_above_elbows_bw * w;
+  const double neck_x = 0.5 * (j[3 * kRShoulder] + j[3 * kLShoulder]),
+               neck_y = 0.5 * (j[3 * kRShoulder + 1] + j[3 * kLShoulder + 1]);
+  hold_.update(t, joined, joined ? (mid_x - neck_x) / w : 0.0, joined ? (mid_y - neck_y) / w : 0.0);
+  // Episodes: a greeting's report is allowed again once its cue has been absent for episode_gap_s.
+  const bool swinging_now = swing_[0].turns() > 0 || swing_[1].turns() > 0;
+  if (swinging_now) wave_quiet_since_ = -1;
+  else if (wave_quiet_since_ < 0) wave_quiet_since_ = t;
+  if (wave_quiet_since_ >= 0 && t - wave_quiet_since_ >= p_.episode_gap_s) wave_reported_ = false;
+  if (joined) pray_quiet_since_ = -1;
+  else if (pray_quiet_since_ < 0) pray_quiet_since_ = t;
+  if (pray_quiet_since_ >= 0 && t - pray_quiet_since_ >= p_.episode_gap_s) pray_reported_ = false;
+}
+
+GreetingCue GreetingCues::take(double t) {
+  if (!wave_reported_ && (swing_[0].waving() || swing_[1].waving())) {
+    wave_reported_ = true;
+    const bool right = swing_[0].waving() && (!swing_[1].waving() || swing_[0].swing_bw() >= swing_[1].swing_bw());
+    return right ? GreetingCue::WaveRight : GreetingCue::WaveLeft;
+  }
+  if (!pray_reported_ && hold_.held(t)) {
+    pray_reported_ = true;
+    return GreetingCue::Pray;
+  }
+  return GreetingCue::None;
+}
+
+double GreetingCues::start_of(GreetingCue c) const {
+  switch (c) {
+    case GreetingCue::WaveRight: return swing_[0].first_turn_t();
+    case GreetingCue::WaveLeft: return swing_[1].first_turn_t();
+    case GreetingCue::Pray: return hold_.since();
+    default: return std::numeric_limits<double>::quiet_NaN();
+  }
+}
+
+void GreetingCues::mark_reported(GreetingCue c) {
+  if (c == GreetingCue::Pray) pray_reported_ = true;
+  else if (c != GreetingCue::None) wave_reported_ = true;
 }
 
 }  // namespace hri_intent

@@ -117,7 +117,9 @@ void Pipeline::step(double t, const PersonInput* people, int n, std::vector<Inte
       BodyFrame fr;
       fr.t = t;
       std::copy(p.joints, p.joints + 75, fr.joints);
-      if (s->stream.feed(fr, found_) && (cfg_.gate_open || s->engagement.engaged)) emit_found_gestures(t, p.id, out);
+      const bool answered = cfg_.gate_open || s->engagement.engaged;
+      s->stream.answer_greetings(answered);
+      if (s->stream.feed(fr, found_) && answered) emit_found_gestures(t, p.id, out);
     }
   }
 }

@@ -176,7 +176,10 @@ class GestureEvent:
     segment_labels: tuple[int, ...] = ()
     margin: float = float("inf")  # log-likelihood of the winner minus the runner-up
     # "hand_above_shoulder": the bank said handshake, the hand height says wave;
-    # "hand_below_shoulder": the bank said wave, the hand never rose above the shoulder
+    # "hand_below_shoulder": the bank said wave, the hand never rose above the shoulder;
+    # "wave_swing": the arm swung sideways in rhythm (a wave, whatever the bank said, or before it decided);
+    # "hands_joined": the hands were held joined at the chest (a prayer); None: the bank's own answer
+    # (score: the bank's posterior; 1.0 when a cue decided alone)
     rule: str | None = None
 
     def to_json(self) -> dict[str, Any]:
@@ -239,12 +242,15 @@ class GestureDetector:
         """A GestureEvent from a core result dict (GestureStream / Pipeline)."""
         ll = np.asarray(r["log_likelihoods"], float)
         finite = ll[np.isfinite(ll)]
-        top = finite.max()
-        # Score: the bank's posterior of its own winner (equal priors); after a
-        # hand-height relabel that is the evidence for "a greeting with this arm".
-        posterior = float(np.exp(ll[r["hmm_model"]] - top) / np.exp(finite - top).sum())
-        rule = None
-        if r["hmm_model"] != r["model"]:  # the hand height overruled the bank (wave <-> handshake of one arm)
+        rule = r.get("cue")
+        if finite.size and r["hmm_model"] >= 0:
+            # Score: the bank's posterior of its own winner (equal priors); after a
+            # relabel that is the evidence for "a greeting with this arm".
+            top = finite.max()
+            posterior = float(np.exp(ll[r["hmm_model"]] - top) / np.exp(finite - top).sum())
+        else:  # decided by a greeting cue alone (no movement scored by the bank)
+            posterior = 1.0
+        if rule is None and r["hmm_model"] != r["model"]:  # the hand height overruled the bank
             rule = "hand_above_shoulder" if self.names[r["model"]].startswith("wave") else "hand_below_shoulder"
         return GestureEvent(
             person,

@@ -9,6 +9,7 @@
 #include "hri_intent/body_frame.hpp"
 #include "hri_intent/classifiers.hpp"
 #include "hri_intent/gesture_config.hpp"
+#include "hri_intent/greeting_cues.hpp"
 #include "hri_intent/hmm.hpp"
 #include "hri_intent/segment_angles.hpp"
 
@@ -45,6 +46,9 @@ struct GestureResult {
   std::vector<GestureSegment> segments;
   double margin = 0;              ///< best minus second log-likelihood
   int hmm_model = -1;             ///< the bank's own winner (differs from model after a HighHandRule)
+  /// The greeting cue that decided the gesture (GestureStream): a wave's swing
+  /// or joined hands, whether the bank said otherwise or nothing; None: the bank.
+  GreetingCue cue = GreetingCue::None;
 };
 
 /// Segment classifier + HMM bank: classifies one finished gesture.
@@ -60,6 +64,10 @@ class GestureClassifier {
                     const std::vector<std::string>& model_names = {}, bool collapse_repeats = true);
 
   const GestureConfig& config() const { return cfg_; }
+  /// The gesture kind of model m (Other when the models were not named or m is out of range).
+  GestureKind kind_of(int m) const;
+  /// The first model of a gesture kind, or -1.
+  int model_of(GestureKind k) const;
   int n_models() const { return bank_.n_models(); }
 
   /// The segments of a finished gesture (frames in time order). With

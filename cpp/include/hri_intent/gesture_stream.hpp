@@ -28,8 +28,13 @@ namespace hri_intent {
 /// hold_s; any gesture once the body is back at rest (hands down, trunk
 /// upright) after leaving it, or when the movement ends. One report per gesture: a movement that
 /// begins with the hand of a reported gesture still up (a wave after a pause) continues it; the next
-/// report needs the hands down first. Thesis mode keeps the thesis's per-frame pixel gate on
-/// the raw joints and reports when the movement ends.
+/// report needs the hands down first. With named models the greeting cues
+/// (GreetingCues, on the filtered joints) answer a wave as soon as an arm
+/// swings sideways in rhythm and a prayer once the hands are held joined at
+/// the chest, whether or not a movement opened; they also overrule the bank's
+/// handshake of a swinging arm (a wave) or of joined hands (a prayer); one
+/// report per greeting either way. Thesis mode keeps the thesis's per-frame
+/// pixel gate on the raw joints and reports when the movement ends.
 class GestureStream {
  public:
   explicit GestureStream(const GestureClassifier* classifier);
@@ -39,6 +44,11 @@ class GestureStream {
   /// max_frames). Frames with a repeated or earlier timestamp are skipped
   /// (counted).
   bool feed(const BodyFrame& frame, std::vector<GestureResult>& out);
+  /// Whether the gestures found are answered (the pipeline: the person is
+  /// engaged, or the gate is open). While not, the greeting cues follow the
+  /// body but take nothing, so a wave begun before the person engaged is
+  /// answered once they do.
+  void answer_greetings(bool on) { answering_ = on; }
   /// Ends the current movement now (end of a recording).
   bool flush(std::vector<GestureResult>& out);
   void reset();
@@ -75,18 +85,20 @@ class GestureStream {
   void extend_movement(bool moving);
   void note_pose();  // confirmed_, seen_raised_, was_raised_, was_bent_
   bool end_or_cut(bool found, std::vector<GestureResult>& out);
+  bool cues_on() const;  // default mode with named models
+  bool answer_with_cues(double t, std::vector<GestureResult>& out);  // the bank's answers against the cues, then theirs
   // the frames kept
   void bridge(const LandmarkFilter::Bridge& b);  // a gap the filter closed, in the ring and the buffer
-  const BodyFrame& ring_at(int back) const;   // 0 = newest
+  const BodyFrame& ring_at(int back) const;  // 0 = newest
   int ring_reference(double t, double span) const;  // index back of the frame `span` s before t (or the oldest)
   // the gate
   bool channel(const BodyFrame& f, int ch, Vec2& out) const;  // channel vector (px)
-  void speeds(double out[kChannels]) const;   // bw / s; NaN where unknown
-  double gate(int ch) const;                  // the configured opening level (bw / s)
-  double noise_floor(int ch) const;           // the opening level the noise allows (bw / s)
+  void speeds(double out[kChannels]) const;  // bw / s; NaN where unknown
+  double gate(int ch) const;  // the configured opening level (bw / s)
+  double noise_floor(int ch) const;  // the opening level the noise allows (bw / s)
   void learn_noise(const double v[kChannels]);
   // the movement's pose
-  bool displaced(const BodyFrame& f) const;    // moved min_move_bw from the start pose
+  bool displaced(const BodyFrame& f) const;  // moved min_move_bw from the start pose
   bool bent(const BodyFrame& f) const;  // the trunk bent since the movement's start
   bool arm_raised(const BodyFrame& f, int arm) const;
   bool arm_raised(const BodyFrame& f) const { return arm_raised(f, 0) || arm_raised(f, 1); }
@@ -105,22 +117,24 @@ class GestureStream {
   std::vector<BodyFrame> ring_;
   int ring_head_ = 0, ring_n_ = 0;
   LandmarkFilter filter_;
+  GreetingCues cues_;
+  bool answering_ = true;
   BodyFrame cur_{};
   bool has_prev_ = false;
-  BodyFrame prev_{};       // thesis mode: the previous raw frame
+  BodyFrame prev_{};  // thesis mode: the previous raw frame
   double prev_t_ = 0;
   bool recording_ = false;
   bool confirmed_ = false;  // moved min_move_bw from the start pose
-  bool reported_ = false;   // this movement's gesture has been reported
+  bool reported_ = false;  // this movement's gesture has been reported
   bool continues_ = false;  // the last movement's reported gesture may go on (a hand still up)
   bool started_raised_ = false;
   bool was_raised_[2] = {false, false};  // per arm: raised since the movement began
-  bool was_bent_ = false;                // the trunk bent since the movement began
+  bool was_bent_ = false;  // the trunk bent since the movement began
   bool seen_raised_[2] = {false, false};  // per arm: raised when its wrist was last seen
-  BodyFrame start_{};       // the movement's start pose (filtered)
+  BodyFrame start_{};  // the movement's start pose (filtered)
   double last_move_t_ = 0;
   double held_since_[2] = {-1, -1};  // per arm: raised and still since (s), -1 = not
-  double still_since_ = -1;          // no watched joint moving since (s), -1 = moving
+  double still_since_ = -1;  // no watched joint moving since (s), -1 = moving
   double scale_px_ = 0;  // last known shoulder width (px)
   Noise noise_;
   std::vector<GestureResult> scratch_;

@@ -2,8 +2,9 @@
 // cannot see on their own: a wave's side-to-side swing of the wrist about the
 // elbow (wherever the hand is: beside the face, at the shoulder, over the
 // head), and hands joined in front of the chest and held (a prayer).
-// The stream (gesture_stream) feeds them its filtered frames; the cues are
-// pure state machines over scalar inputs, testable alone.
+// The stream (gesture_stream) feeds GreetingCues each frame's filtered joints;
+// WaveSwing and JoinedHandsHold are pure state machines over scalar inputs,
+// testable alone.
 #pragma once
 
 namespace hri_intent {
@@ -11,9 +12,10 @@ namespace hri_intent {
 /// Parameters of the wave swing (defaults: GestureConfig's wave_* fields).
 struct WaveSwingParams {
   /// A swing counts once the wrist turned back by at least this much
-  /// (hysteresis, shoulder widths): MediaPipe's wrist jitters by about 0.05 on
-  /// a still arm; a natural wave swings 0.3-1.0.
-  double min_swing_bw = 0.15;
+  /// (hysteresis, shoulder widths): MediaPipe's wrist jitters by 0.02-0.05 on
+  /// a still arm; a wave pivoting at the wrist moves it 0.13-0.3, one
+  /// pivoting at the elbow 0.5-1.0.
+  double min_swing_bw = 0.1;
   /// People wave at 1-4 Hz (the thesis recordings' slow waves at 0.6 Hz): the
   /// time between two turns of the wrist lies in this range (s).
   double min_half_period_s = 0.1;
@@ -22,11 +24,15 @@ struct WaveSwingParams {
   int min_turns = 3;
   /// A wrist unseen (or not raised) for longer than this restarts the count (s).
   double max_gap_s = 0.4;
+  /// A wave swings sideways at about one height: the wrist's vertical range
+  /// over the counted turns is at most this fraction of their lateral swing
+  /// (signing and talking hands move up and down as much as sideways).
+  double max_rise_per_swing = 0.75;
 };
 
 /// The lateral swing of one arm's wrist. Feed it, per frame, the wrist's
-/// horizontal position relative to its elbow (or shoulder) in shoulder widths
-/// and whether the hand is up; it counts the turns of that position.
+/// position relative to its shoulder in shoulder widths and whether the hand
+/// is up; it counts the turns of the horizontal position.
 class WaveSwing {
  public:
   explicit WaveSwing(WaveSwingParams p = {}) : p_(p) {}
@@ -34,11 +40,11 @@ class WaveSwing {
   /// One frame at time t (s). `measured`: the wrist (and the joint it is
   /// measured from) were seen this frame and the hand is raised; frames that
   /// are not measured leave the state alone until max_gap_s has passed.
-  void update(double t, double x_bw, bool measured);
+  void update(double t, double x_bw, double y_bw, bool measured);
   /// Turns in a row at a waving rate, the last of them within
   /// max_half_period_s of the last measured frame.
   int turns() const { return turns_; }
-  bool waving() const { return turns_ >= p_.min_turns; }
+  bool waving() const { return turns_ >= p_.min_turns && y_hi_ - y_lo_ <= p_.max_rise_per_swing * (hi_ - lo_); }
   /// Peak-to-peak swing of the turns counted (shoulder widths; 0 without turns).
   double swing_bw() const { return turns_ > 0 ? hi_ - lo_ : 0.0; }
   /// Time of the first of the turns counted (s; the wave's start), or NaN.
@@ -55,6 +61,7 @@ class WaveSwing {
   double first_turn_t_ = 0;
   int turns_ = 0;
   double lo_ = 0, hi_ = 0;  // range of the counted turns
+  double y_lo_ = 0, y_hi_ = 0;  // the wrist's height range since the first counted turn
 };
 
 /// Parameters of joined hands (defaults: GestureConfig's pray_* fields).
@@ -95,6 +102,54 @@ class JoinedHandsHold {
   JoinedHandsParams p_;
   double since_ = -1;
   double x0_ = 0, y0_ = 0;
+};
+
+/// What the cues recognise (GreetingCues::take).
+enum class GreetingCue { None, WaveRight, WaveLeft, Pray };
+
+/// Parameters of GreetingCues.
+struct GreetingCueParams {
+  WaveSwingParams swing;
+  JoinedHandsParams joined;
+  /// An arm is raised when its wrist is less than this far below its shoulder (shoulder widths).
+  double raised_below_shoulder_bw = 0.5;
+  /// Joined hands of a prayer are raised: the wrists at least this far above the elbows (shoulder widths;
+  /// hands clasped at rest hang below them).
+  double wrists_above_elbows_bw = 0.1;
+  double episode_gap_s = 1.0;  ///< a greeting ends after this long without its cue (s)
+};
+
+/// Both arms' swings and the joined hands of one person, with one report per
+/// greeting: a wave is due when an arm waves (both arms: the one that swings
+/// more) and no wave was reported since the swinging last stopped for
+/// episode_gap_s; a prayer when the hands are held joined and none was
+/// reported since they last parted for episode_gap_s.
+class GreetingCues {
+ public:
+  explicit GreetingCues(GreetingCueParams p = {});
+  void reset();
+  /// One frame at t (s): BODY_25 joints (x_px, y_px, c); a joint counts only with c > 0.
+  void update(double t, const double* joints);
+  /// The greeting recognised now and not yet reported in its episode (marked
+  /// reported), or None.
+  GreetingCue take(double t);
+  /// An arm waving (WaveSwing::waving): no handshake.
+  bool swinging(int arm) const { return swing_[arm].waving(); }
+  /// The hands joined at the chest now.
+  bool joined() const { return hold_.since() >= 0; }
+  /// When the cue's greeting began (s): the first counted turn of the arm, or the start of the hold.
+  double start_of(GreetingCue c) const;
+  /// The greeting was reported by other means (the HMMs): no second report in its episode.
+  void mark_reported(GreetingCue c);
+  /// Whether a greeting of this kind was reported in the current episode.
+  bool reported(GreetingCue c) const { return c == GreetingCue::Pray ? pray_reported_ : wave_reported_; }
+
+ private:
+  GreetingCueParams p_;
+  WaveSwing swing_[2];
+  JoinedHandsHold hold_;
+  bool wave_reported_ = false, pray_reported_ = false;
+  double wave_quiet_since_ = -1, pray_quiet_since_ = -1;  // no swing / no joined hands since (s), -1 = active
 };
 
 }  // namespace hri_intent

@@ -41,8 +41,9 @@ body without a face is a person without one. Then, per person:
 ``pose_every=n`` runs the pose graph (three quarters of a frame's CPU) on
 every n-th frame and holds each slot's last body on the frames between (a
 new pose runs at once when the person slots change: their number, or a face
-box whose centre left the box it had at the last pose frame); the default 2
-keeps one person at 30 FPS on two cores, 1 poses every frame. Bodies followed
+box whose centre left the box it had at the last pose frame, or a body's
+hand is raised: a wave's swing needs every frame); the default 2 keeps one
+person at 30 FPS on two cores, 1 poses every frame. Bodies followed
 from the body detector are posed on every frame.
 
 The settings are a :class:`~hri_intent.vision.config.VisionConfig` (the
@@ -438,6 +439,7 @@ class MediaPipeFrontEnd:
             and self._pose_age + 1 < self.pose_every
             and len(held) == len(jobs) // 2
             and _same_slots(self._held_boxes, boxes)
+            and not any(_hand_raised(b) for b in held if b is not None)
         )
         if hold:
             jobs[1::2] = [(lambda b=b: b) for b in held]
@@ -526,6 +528,22 @@ class MediaPipeFrontEnd:
                     -1, np.ascontiguousarray(rgb[c[1] : c[3], c[0] : c[2]]), c[0], c[1], size, graph=g
                 )
             )
+
+
+# A hand is raised when its wrist is less than this far below its shoulder (shoulder widths): the
+# gesture core's raised arm (kRaisedBelowShoulderBw), where greetings happen.
+_RAISED_BELOW_SHOULDER_BW = 0.5
+
+
+def _hand_raised(body: np.ndarray) -> bool:
+    """Is either wrist of a BODY_25 body raised (see _RAISED_BELOW_SHOULDER_BW)?"""
+    w = shoulder_width(body, missing=0.0)
+    return w > 0 and any(
+        present(body, wrist)
+        and present(body, shoulder)
+        and body[wrist, 1] - body[shoulder, 1] < _RAISED_BELOW_SHOULDER_BW * w
+        for wrist, shoulder in ((Joint.R_WRIST, Joint.R_SHOULDER), (Joint.L_WRIST, Joint.L_SHOULDER))
+    )
 
 
 def _same_slots(before: list | None, now: list | None) -> bool:
