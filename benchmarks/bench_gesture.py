@@ -123,7 +123,8 @@ def main() -> None:
     rows = run(args.quick)
     for r in rows:
         print(
-            f"{r['name']:22s} ours {r['ours_us']:9.1f} us  ref {r['reference_us']:9.1f} us  ratio {r['ratio']:7.1f}  {r['reference']}"
+            f"{r['name']:22s} ours {r['ours_us']:9.1f} us  ref {r['reference_us']:9.1f} us  ratio {r['ratio']:7.1f}  "
+            f"{r['reference']}"
         )
     if args.json:
         Path(args.json).write_text(json.dumps(rows, indent=1))

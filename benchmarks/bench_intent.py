@@ -190,7 +190,8 @@ def main() -> None:
     require_bench_hooks()
     rows = run(args.quick)
     print(
-        f"machine: {platform.machine()} {platform.processor() or ''} python {platform.python_version()}; one process, one thread"
+        f"machine: {platform.machine()} {platform.processor() or ''} python {platform.python_version()}; "
+        "one process, one thread"
     )
     print(f"{'name':42s} {'ours_us':>10s} {'ref_us':>10s} {'ratio':>8s}  reference")
     for r in rows:

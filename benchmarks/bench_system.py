@@ -102,7 +102,10 @@ def _replay(quick: bool) -> list[dict]:
                 if sel.sum() >= 6:
                     reference_pipeline(t[sel], j[sel], gknn, hmms)
     ref = (time.perf_counter() - t0) / n_pf * 1e6
-    what = f"thesis-style Python path over the same {n_pf} person-frames ({len(frames)} recordings, {len(movements)} gestures)"
+    what = (
+        f"thesis-style Python path over the same {n_pf} person-frames "
+        f"({len(frames)} recordings, {len(movements)} gestures)"
+    )
     return [
         {
             "name": "replay_per_person_frame",
@@ -205,8 +208,8 @@ def _live(quick: bool) -> list[dict]:
                     "ours_us": total,
                     "reference_us": None,
                     "ratio": None,
-                    "reference": f"MediaPipe front end ([vision] defaults, {workers} worker{'s' if workers > 1 else ''}) + "
-                    f"system, one person, 640x480 video, "
+                    "reference": "MediaPipe front end ([vision] defaults, "
+                    f"{workers} worker{'s' if workers > 1 else ''}) + system, one person, 640x480 video, "
                     f"{1e6 / total:.1f} FPS wall; per frame: graphs {ms['graphs']:.1f} ms, "
                     f"geometry {ms['geometry']:.2f} ms, "
                     f"system {statistics.median(sys_us) / 1e3:.2f} ms",

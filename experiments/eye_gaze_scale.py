@@ -131,7 +131,8 @@ def main(argv: list[str]) -> int:
     for r in results:
         cells = "  ".join(f"{r[k][0]:+6.1f} ±{r[k][1]:4.1f}" for k in ("gaze_h", "gaze_v", "head_h", "head_v"))
         print(
-            f"{r['scale']:5.2f}  {r['roll_deg']:+4.0f}  {r['eye_width_px']:6.1f}  {r['faces']:5d}  {r['eyes']:4d}  {cells}"
+            f"{r['scale']:5.2f}  {r['roll_deg']:+4.0f}  {r['eye_width_px']:6.1f}  {r['faces']:5d}  {r['eyes']:4d}  "
+            f"{cells}"
             f"   {'yes' if r['gated'] else 'no'}"
         )
     if len(argv) > 0:

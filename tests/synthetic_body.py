@@ -174,10 +174,13 @@ def walking(speed_bw_per_s=1.0, swing_deg=20.0, freq_hz=1.0, turn_every_s=0.0):
         else:
             dx = speed_bw_per_s * W * t
         a = np.radians(swing_deg) * np.sin(2 * np.pi * freq_hz * t)
-        arm = lambda s, ang: (
-            s + 0.7 * W * np.array([np.sin(ang), np.cos(ang)]),
-            s + 1.35 * W * np.array([np.sin(ang), np.cos(ang)]),
-        )
+
+        def arm(s, ang):
+            return (
+                s + 0.7 * W * np.array([np.sin(ang), np.cos(ang)]),
+                s + 1.35 * W * np.array([np.sin(ang), np.cos(ang)]),
+            )
+
         re, rw = arm(RS, a)
         le, lw = arm(LS, -a)
         j = pose(r_elbow=re, r_wrist=rw, l_elbow=le, l_wrist=lw)

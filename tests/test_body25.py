@@ -71,7 +71,7 @@ def test_joint_numbers_and_names_equal_the_cores():
 
 def test_head_joints_and_left_right_pairs():
     assert HEAD_JOINTS == (Joint.NOSE, Joint.R_EYE, Joint.L_EYE, Joint.R_EAR, Joint.L_EAR)
-    assert all(r.name == "R_" + l.name[2:] for r, l in LEFT_RIGHT.items() if r.name.startswith("R_"))
+    assert all(right.name == "R_" + left.name[2:] for right, left in LEFT_RIGHT.items() if right.name.startswith("R_"))
     assert all(r.name.startswith("R_") for r in LEFT_RIGHT)
     sided = {j for j in Joint if j.name[:2] in ("R_", "L_")}
     assert set(LEFT_RIGHT) | set(LEFT_RIGHT.values()) == sided and len(LEFT_RIGHT) * 2 == len(sided)

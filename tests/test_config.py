@@ -118,9 +118,8 @@ def test_the_lighter_front_end_from_the_file_and_the_flags(tmp_path):
     f.write_text("[vision]\nrefine_landmarks = false\npose_every = 2\n")
     light = VisionConfig(refine_landmarks=False, pose_every=2)
     assert load_system_config(f).vision == light
-    assert VisionConfig() == VisionConfig(
-        refine_landmarks=True, pose_every=2
-    )  # default: iris on, a body every 2nd frame
+    # default: iris on, a body every 2nd frame
+    assert VisionConfig() == VisionConfig(refine_landmarks=True, pose_every=2)
     p = argparse.ArgumentParser()
     run._add_run_arguments(p)
     assert system_config_from_args(p.parse_args(["--no-refine-landmarks", "--pose-every", "2"])).vision == light

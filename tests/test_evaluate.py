@@ -327,7 +327,7 @@ def test_bad_input_is_one_line(thesis_dir, tmp_path, capsys, monkeypatch):
 
 def test_synthetic_scenes():
     neg = synthetic_negatives(("stand", "turn"), minutes=0.5, jitter_px=0.0, seeds=(0,))
-    for name, r in neg.items():
+    for _name, r in neg.items():
         assert r["minutes"] == pytest.approx(0.5, abs=0.01)
         assert r["per_minute"] == pytest.approx(r["false_gestures"] / r["minutes"])
     assert neg["stand"]["false_gestures"] == 0  # a noise-free still person never gestures

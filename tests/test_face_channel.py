@@ -33,7 +33,8 @@ def skeleton(cx=320.0, cy=200.0, shoulder_px=110.0, back=False, face_joints=True
 
 
 def face(yaw_deg=0.0, at=(0.0, 0.0, 1.2)):
-    """A face at `at` (m) turned by yaw about the vertical axis from facing the camera; eyes on the camera when frontal."""
+    """A face at `at` (m) turned by yaw about the vertical axis from facing
+    the camera; eyes on the camera when frontal."""
     p = np.asarray(at, float)
     R = np.asarray(_core.look_at_alignment(p)) @ np.asarray(_core.rot_y(np.radians(yaw_deg)))
     g = -p / np.linalg.norm(p)  # toward the camera

@@ -102,9 +102,8 @@ def test_hands_joined_at_the_chest_are_a_prayer_and_crossed_are_not(det, uncheck
 
 def test_standing_up_and_sitting_down_are_no_bow(det, unchecked):
     seq = scene("sit_down", 14, seconds=60.0)
-    assert (
-        labels(unchecked, seq, False).count("bow") >= 3
-    )  # leaning forward to stand up drops the head over the shoulders
+    # leaning forward to stand up drops the head over the shoulders
+    assert labels(unchecked, seq, False).count("bow") >= 3
     assert labels(det, seq, False) == []
 
 
@@ -120,9 +119,8 @@ def test_a_bow_passes_and_the_same_bow_while_the_body_rises_does_not(det, unchec
     t, j = sb.render(sb.bow(start=1.0), 5, 10)
     assert det.classifier.classify(t, j)["model"] == det.names.index("bow")
     rising = j.copy()
-    rising[..., 1] -= (np.clip(t - 1.0, 0, 2.0) * 0.6 * sb.W)[:, None] * (
-        rising[..., 2] > 0
-    )  # the body rises 1.2 widths
+    # the body rises 1.2 widths
+    rising[..., 1] -= (np.clip(t - 1.0, 0, 2.0) * 0.6 * sb.W)[:, None] * (rising[..., 2] > 0)
     assert unchecked.classifier.classify(t, rising)["model"] == det.names.index("bow")
     assert det.classifier.classify(t, rising)["model"] == -1
 

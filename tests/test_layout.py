@@ -95,9 +95,8 @@ def test_the_runtime_never_imports_the_evaluation():
     """hri_intent.evaluation may import the runtime (it runs the detectors); the runtime never imports it."""
     graph = _import_graph()
     evaluation = {m for m in graph if _within(m, "hri_intent.evaluation")}
-    assert any(
-        not _within(d, *OFFLINE) for m in evaluation for d in graph[m]
-    )  # the package is seen, importing the runtime
+    # the package is seen, importing the runtime
+    assert any(not _within(d, *OFFLINE) for m in evaluation for d in graph[m])
     for mod, deps in graph.items():
         if not _within(mod, *OFFLINE):
             for d in deps & evaluation:
@@ -105,7 +104,8 @@ def test_the_runtime_never_imports_the_evaluation():
 
 
 def test_runtime_loads_no_training_code():
-    """A robot that only runs inference loads neither the training or evaluation modules nor scikit-learn, hmmlearn or scipy."""
+    """A robot that only runs inference loads neither the training or
+    evaluation modules nor scikit-learn, hmmlearn or scipy."""
     script = """
 import sys
 import numpy as np

@@ -48,7 +48,7 @@ def test_demo_events_decode_to_the_events_lines(demo_bag):
     assert [d.data for _, _, _, d in got] == lines
     gestures = [json.loads(x)["label"] for x in lines if json.loads(x)["type"] == "gesture"]
     assert gestures == DEMO_GESTURES
-    for schema, channel, message, _ in got:
+    for schema, channel, _message, _ in got:
         assert schema.name == "std_msgs/msg/String" and schema.encoding == "ros2msg"
         assert channel.message_encoding == "cdr"
     # a message's log time is the event's time on the recording's clock
@@ -258,7 +258,7 @@ def test_bag_images_reach_the_front_end_as_bgr_with_the_bag_intrinsics(tmp_path)
     src = BagImageSource(bag, "/cam/image_raw", lambda: fe)
     assert [f for f in src] == [(pytest.approx(0.1 * i), i) for i in range(4)]
     assert src.origin_s == pytest.approx(1.7e9)
-    for (img, t, i, k), rgb in zip(fe.seen, images):
+    for (img, _t, _i, k), rgb in zip(fe.seen, images):
         assert np.array_equal(img, rgb[:, :, ::-1]) and np.array_equal(k, K)
 
 

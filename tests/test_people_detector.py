@@ -148,9 +148,9 @@ def test_bodies_below_faces_only_fill_free_slots():
         ((90, 80, 170, 480), (120, 90, 140, 110)),  # on body_a: skipped
         ((300, 40, 380, 480), (330, 50, 350, 70)),  # free: added although taller than body_a
         ((410, 40, 470, 480), (430, 50, 450, 70)),  # on the person found through a face: skipped
-        ((500, 60, 560, 480), (520, 70, 540, 90)),
-        ((580, 60, 630, 480), (595, 70, 615, 90)),
-    ]  # no slot left
+        ((500, 60, 560, 480), (520, 70, 540, 90)),  # no slot left
+        ((580, 60, 630, 480), (595, 70, 615, 90)),  # no slot left
+    ]
     slots.add_detections([(body_a, 2.0)], others=[face_person], below_faces=below)
     assert [s.box for s in slots.slots] == [body_a, below[1][0], below[3][0]] and [s.graph for s in slots.slots] == [
         0,
@@ -362,7 +362,7 @@ def test_face_tiles_cover_the_frame_with_overlapping_tiles(size, grid):
     for spans in ({(x0, x1) for x0, _, x1, _ in tiles}, {(y0, y1) for _, y0, _, y1 in tiles}):
         spans = sorted(spans)
         assert spans[0][0] == 0 and spans[-1][1] in (W, H)
-        for (a0, a1), (b0, b1) in zip(spans, spans[1:]):
+        for (a0, a1), (b0, _b1) in zip(spans, spans[1:]):
             assert (a1 - b0) == pytest.approx(0.25 * (a1 - a0), abs=1.5)  # neighbours share a quarter of a tile
 
 

@@ -264,7 +264,7 @@ def test_demo_topics_agree_with_the_system_state(demo):
         bodies = by_topic["/humans/bodies/tracked"][0].fields["ids"]
         assert len(bodies) == len(f.people)  # one skeleton per frame in a thesis recording, or none
         assert by_topic["/humans/faces/tracked"][0].fields["ids"] == []  # thesis recordings have no face
-        for pid, (intent, state) in people.items():
+        for pid, (_intent, state) in people.items():
             (eng,) = by_topic[f"/humans/persons/p{pid}/engagement_status"]
             assert eng.fields["level"] == topics.ENGAGEMENT_LEVEL[state.value]
             n_engaged += state == EngagementState.ENGAGED

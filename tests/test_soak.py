@@ -23,8 +23,8 @@ def _core_run(frames, people):
     s = InteractionSystem(config=SystemConfig(gate="open"), robot=RecordingRobot())
     p = _core.Pipeline(s.intent.model, s.gestures.classifier, _core.PipelineConfig(gate_open=True, max_people=people))
     h, kinds, present = hashlib.sha256(), {}, set()
-    for T, I, J in soak.chunks(frames, people, seed=1):
-        for e in p.replay(T, I, J, finish=False):
+    for T, pids, J in soak.chunks(frames, people, seed=1):
+        for e in p.replay(T, pids, J, finish=False):
             kinds[e["type"]] = kinds.get(e["type"], 0) + 1
             present.add(e["person"]) if e["type"] == "person_appeared" else present.discard(e["person"])
             if e["type"] == "gesture":
@@ -45,9 +45,9 @@ def test_core_stream_is_deterministic_and_forgets_who_left():
 def test_system_forgets_who_left():
     s = InteractionSystem(config=SystemConfig(gate="open"), robot=RecordingRobot())
     n = 0
-    for T, I, J in soak.chunks(6_000, 3, seed=2):
+    for T, pids, J in soak.chunks(6_000, 3, seed=2):
         for f in range(len(T)):
-            people = tuple(PersonObservation(joints=J[f, k]) for k in range(3) if I[f, k] >= 0)
+            people = tuple(PersonObservation(joints=J[f, k]) for k in range(3) if pids[f, k] >= 0)
             s.step(Frame(float(T[f]), (1920, 1080), people, n))
             n += 1
     assert len(s.people) <= 3 and len(s.tracker.active_ids()) <= 3

@@ -605,7 +605,7 @@ def test_the_face_detector_runs_every_third_frame_for_one_face_and_finds_a_secon
         with MediaPipeFrontEnd(VisionConfig(max_faces=2, workers=workers)) as fe:
             detector, ran = fe._detector, []
             run = detector.process
-            detector.process = lambda rgb: (ran.append(fe._n), run(rgb))[1]
+            detector.process = lambda rgb, ran=ran, run=run: (ran.append(fe._n), run(rgb))[1]
             out = [fe.process(img, i / 30, i) for i, img in enumerate(frames)]
         # the first frame waits for its run (its boxes also serve frame 1), then the schedule
         assert front_end._FACE_SEARCH_EVERY == 3 and ran == [0, 3, 6, 7, 8, 9, 10, 11]

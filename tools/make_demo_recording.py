@@ -1,7 +1,8 @@
 """Builds the bundled demo recording (python/hri_intent/data/demo_recording.csv)
 from real thesis recordings, one after another with nobody in view between
-them, each followed by the person standing still for 3 s: a right wave (hi_r1), a right handshake (handshake_r2), a left wave
-(hi_r2 mirrored) and the first bows of bow.csv.
+them, each followed by the person standing still for 3 s: a right wave (hi_r1),
+a right handshake (handshake_r2), a left wave (hi_r2 mirrored) and the first
+bows of bow.csv.
 
     python tools/make_demo_recording.py data/thesis
 """

@@ -51,7 +51,7 @@ def chunks(frames: int, people: int, seed: int, chunk: int = 2_000):
     for start in range(0, frames, chunk):
         n = min(chunk, frames - start)
         T = (start + np.arange(n)) / 30.0
-        I = np.full((n, P), -1, np.int32)
+        pids = np.full((n, P), -1, np.int32)
         J = np.zeros((n, P, 25, 3))
         for f in range(n):
             for k in range(P):
@@ -65,9 +65,9 @@ def chunks(frames: int, people: int, seed: int, chunk: int = 2_000):
                 if present[k]:
                     t = T[f]
                     wave = (t * 8.0) if (int(t / 4 + k) % 3 == 0) else -1.0
-                    I[f, k] = ids[k]
+                    pids[f, k] = ids[k]
                     J[f, k] = skeleton(200 + 400 * k, 300, wave)
-        yield T, I, J
+        yield T, pids, J
 
 
 def main() -> int:
@@ -94,14 +94,14 @@ def main() -> int:
     done = 0
     marks = sorted({min(50_000, args.frames), *range(args.frames // 10, args.frames + 1, max(args.frames // 10, 1))})
     t0 = time.perf_counter()
-    for T, I, J in chunks(args.frames, args.people, args.seed):
+    for T, pids, J in chunks(args.frames, args.people, args.seed):
         if args.system:
             events = []
             for f in range(len(T)):
-                people = tuple(PersonObservation(joints=J[f, k]) for k in range(args.people) if I[f, k] >= 0)
+                people = tuple(PersonObservation(joints=J[f, k]) for k in range(args.people) if pids[f, k] >= 0)
                 events.extend(system.step(Frame(float(T[f]), (1920, 1080), people, done + f)))
         else:
-            events = pipe.replay(T, I, J, finish=False)
+            events = pipe.replay(T, pids, J, finish=False)
             for e in events:
                 if e["type"] == "gesture":
                     e["gesture"] = {k: e["gesture"][k] for k in ("model", "start_s", "end_s", "log_likelihoods")}

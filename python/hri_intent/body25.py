@@ -96,12 +96,12 @@ def shoulder_width(
     (25, 3), an (n,) array for a sequence (n, 25, 3); ``missing`` where a
     shoulder is not :func:`present` (with ``min_confidence``)."""
     j = np.asarray(joints)
-    r, l = Joint.R_SHOULDER, Joint.L_SHOULDER
+    rs, ls = Joint.R_SHOULDER, Joint.L_SHOULDER
     if j.ndim == 2:
-        if not (present(j, r, min_confidence) and present(j, l, min_confidence)):
+        if not (present(j, rs, min_confidence) and present(j, ls, min_confidence)):
             return missing
-        return float(np.hypot(*(j[r, :2] - j[l, :2])))
-    both = present(j, r, min_confidence) & present(j, l, min_confidence)
+        return float(np.hypot(*(j[rs, :2] - j[ls, :2])))
+    both = present(j, rs, min_confidence) & present(j, ls, min_confidence)
     width = np.full(both.shape, missing)
-    width[both] = np.hypot(*(j[both, r, :2] - j[both, l, :2]).T)
+    width[both] = np.hypot(*(j[both, rs, :2] - j[both, ls, :2]).T)
     return width

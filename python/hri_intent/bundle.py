@@ -172,7 +172,8 @@ def validate_bundle(data: Any) -> dict[str, Any]:
     version = data.get("version")
     if version != BUNDLE_VERSION:
         raise BundleError(
-            f"bundle.version: this hri_intent reads version {BUNDLE_VERSION}, the file is {version!r}; retrain with `hri-intent train`"
+            f"bundle.version: this hri_intent reads version {BUNDLE_VERSION}, the file is {version!r}; "
+            "retrain with `hri-intent train`"
         )
     models = _section(data, "models", "bundle")
     head = _section(models, "head_pose", "bundle.models")
@@ -278,9 +279,8 @@ def _validate_gestures(g: Any) -> dict[str, Any]:
     symbols = {h.n_symbols for h in hmms.values()}
     if len(symbols) != 1:
         raise BundleError(f"{where}.hmm: models disagree on the number of symbols {sorted(symbols)}")
-    collapse = g.get(
-        "collapse_repeats"
-    )  # how the HMMs' training sequences were prepared (absent: as the end symbol says)
+    # how the HMMs' training sequences were prepared (absent: as the end symbol says)
+    collapse = g.get("collapse_repeats")
     if collapse is not None and not isinstance(collapse, bool):
         raise BundleError(f"{where}.collapse_repeats: expected true or false")
     return {"segment_classifier": segs, "hmm": hmms, "labels": labels, "no_gesture": none, "collapse_repeats": collapse}

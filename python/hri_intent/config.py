@@ -315,7 +315,8 @@ def _system_config(data: dict[str, Any], where: str) -> SystemConfig:
             table = data[sec]
             if not isinstance(table, dict) or set(table) - set(_SYSTEM_KEYS):
                 raise ConfigError(
-                    f"[system] holds only {list(_SYSTEM_KEYS)}, got {sorted(table) if isinstance(table, dict) else table!r}"
+                    f"[system] holds only {list(_SYSTEM_KEYS)}, "
+                    f"got {sorted(table) if isinstance(table, dict) else table!r}"
                 )
             kwargs.update(table)
         else:

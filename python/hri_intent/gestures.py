@@ -58,9 +58,8 @@ class GestureConfig:
     filter_min_cutoff_hz: float = _CORE.filter_min_cutoff_hz
     filter_beta: float = _CORE.filter_beta
     filter_d_cutoff_hz: float = _CORE.filter_d_cutoff_hz
-    filter_full_confidence: float = (
-        _CORE.filter_full_confidence
-    )  # joint confidence from which a measurement counts fully
+    # joint confidence from which a measurement counts fully
+    filter_full_confidence: float = _CORE.filter_full_confidence
     jump_bw: float = _CORE.jump_bw  # a jump beyond jump_bw + jump_bw_per_s * dt waits for the next frame to confirm it
     jump_bw_per_s: float = _CORE.jump_bw_per_s
     max_gap_s: float = _CORE.max_gap_s  # joint gaps up to this long are bridged linearly (s)
@@ -83,9 +82,8 @@ class GestureConfig:
     still_end_s: float = _CORE.still_end_s
     # the same while an arm is raised (a wave pausing, a hand held out) or the trunk bent
     still_end_raised_s: float = _CORE.still_end_raised_s
-    ignore_lowering: bool = (
-        _CORE.ignore_lowering
-    )  # a movement from an arm raised to both arms down ends an earlier gesture
+    # a movement from an arm raised to both arms down ends an earlier gesture
+    ignore_lowering: bool = _CORE.ignore_lowering
     max_gesture_s: float = _CORE.max_gesture_s  # longer movements are cut and classified (s)
     max_frames: int = _CORE.max_frames  # per-person frame buffer bound
     window: str = _CORE.window
@@ -93,9 +91,8 @@ class GestureConfig:
     window_frames: int = _CORE.window_frames  # thesis mode: smoothing window (frames)
     min_segment_bw: float = _CORE.min_segment_bw  # minimum joint travel of a segment (shoulder widths)
     angles: str = _CORE.angles  # segment-angle formulas: "geometric" (default) or "published" (thesis mode)
-    reject_margin: float = (
-        _CORE.reject_margin
-    )  # log-likelihood margin over the runner-up below which nothing is reported
+    # log-likelihood margin over the runner-up below which nothing is reported
+    reject_margin: float = _CORE.reject_margin
     min_loglik_per_symbol: float = _CORE.min_loglik_per_symbol
     split_penalty: float = _CORE.split_penalty  # nats per extra gesture to split one movement's labels (inf: never)
     # The hand height tells an arm's wave from its handshake: a handshake

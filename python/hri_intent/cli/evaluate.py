@@ -81,7 +81,8 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
 
     if not args.dirs and args.annotations is None and not args.synthetic_negatives and not args.synthetic_gestures:
         print(
-            "hri-intent: error: give recordings / folders, --annotations, --synthetic-gestures or --synthetic-negatives",
+            "hri-intent: error: give recordings / folders, --annotations, --synthetic-gestures or "
+            "--synthetic-negatives",
             file=sys.stderr,
         )
         return 2
@@ -119,7 +120,8 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
                 repeats=args.repeats,
             )
             print(
-                f"{report['mode']} mode, {'leave-one-recording-out' if report['leave_one_recording_out'] else 'no hold-out'}; "
+                f"{report['mode']} mode, "
+                f"{'leave-one-recording-out' if report['leave_one_recording_out'] else 'no hold-out'}; "
                 f"{len(recs)} recording(s), {args.repeats} run(s) of each random perturbation; recall / precision per "
                 "gesture and perturbation (mirror: the same repetitions seen with the other arm):"
             )
@@ -147,7 +149,8 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
                 m = long["per_gesture"][g]
                 print(
                     f"  {g:14s} {format_number(m['recall'])} / {format_number(m['precision'])}, "
-                    f"{format_number(m['latency_recognisable_s_median'])} / {format_number(m['latency_recognisable_s_max'])}"
+                    f"{format_number(m['latency_recognisable_s_median'])} / "
+                    f"{format_number(m['latency_recognisable_s_max'])}"
                 )
         if args.synthetic_negatives:
             neg = synthetic_negatives(minutes=args.minutes, bundle_path=args.model, settings=settings)
@@ -157,13 +160,15 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
             print("synthetic non-gesture scenes, 3 px jitter: false gestures per minute")
             for name, r in neg.items():
                 print(
-                    f"  {name:14s} {r['per_minute']:5.2f}  ({r['false_gestures']} in {r['minutes']:.1f} min{': ' + ', '.join(r['labels']) if r['labels'] else ''})"
+                    f"  {name:14s} {r['per_minute']:5.2f}  ({r['false_gestures']} in {r['minutes']:.1f} min"
+                    f"{': ' + ', '.join(r['labels']) if r['labels'] else ''})"
                 )
             print("held-out synthetic gestures, hips out of view, 3 px jitter: recall / precision")
             for g, m in held["per_gesture"].items():
                 if m["repetitions"] or m["events"]:
                     print(
-                        f"  {g:14s} {format_number(m['recall'])} / {format_number(m['precision'])}  ({m['right']} of {m['repetitions']}, {m['events']} events)"
+                        f"  {g:14s} {format_number(m['recall'])} / {format_number(m['precision'])}  "
+                        f"({m['right']} of {m['repetitions']}, {m['events']} events)"
                     )
         if args.report:
             args.report.write_text(json.dumps(report, indent=1) + "\n", encoding="utf-8")

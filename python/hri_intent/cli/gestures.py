@@ -47,7 +47,8 @@ def _cmd_gestures(args: argparse.Namespace) -> int:
             print(json.dumps(e.to_json()))
         else:
             print(
-                f"person {e.person}  {e.start_s:7.2f}-{e.end_s:7.2f} s  {e.label:16s} score {e.score:.2f}  segments {list(e.segment_labels)}"
+                f"person {e.person}  {e.start_s:7.2f}-{e.end_s:7.2f} s  {e.label:16s} score {e.score:.2f}  "
+                f"segments {list(e.segment_labels)}"
             )
     log.info(f"{len(events)} gesture(s), {len(people)} person(s), {len(errors)} unreadable frame file(s)")
     return 0

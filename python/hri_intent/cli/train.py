@@ -64,7 +64,8 @@ def _cmd_train(args: argparse.Namespace) -> int:
         + (f", {h['cv_accuracy_pooled']:.3f} pooled over all sessions" if "cv_accuracy_pooled" in h else "")
     )
     print(
-        f"head_pose face_direction: {h['face_direction']['chosen']} cv_accuracy={h['face_direction']['cv_accuracy']:.3f}"
+        f"head_pose face_direction: {h['face_direction']['chosen']} "
+        f"cv_accuracy={h['face_direction']['cv_accuracy']:.3f}"
     )
     print(
         f"posture: {p['chosen']} cv_accuracy={p['cv_accuracy']:.3f}; ratio feature: "

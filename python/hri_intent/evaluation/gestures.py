@@ -59,7 +59,8 @@ def evaluate_recordings(
     g = raw["models"].get("gestures", {})
     if "segment_classifier_geometric" not in g or "chosen" not in g["segment_classifier_geometric"]:
         raise BundleError(
-            "the bundle has no default-mode gesture models (segment_classifier_geometric); retrain with `hri-intent train`"
+            "the bundle has no default-mode gesture models (segment_classifier_geometric); "
+            "retrain with `hri-intent train`"
         )
     trainer = FoldTrainer(raw, tables if tables is not None else load_feature_tables(bundled_feature_tables_path()))
     settings = settings or GestureConfig()

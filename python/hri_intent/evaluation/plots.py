@@ -118,7 +118,8 @@ def repetitions_png(recs, path: Path) -> None:
         ax.set_xlim(r.time_s[0], r.time_s[-1])
         ax.tick_params(labelsize=7)
         ax.set_title(
-            f"{r.key}: {len(r.repetitions)} {r.label} ({'located' if r.located else 'annotated'}; dashed: recognisable)",
+            f"{r.key}: {len(r.repetitions)} {r.label} "
+            f"({'located' if r.located else 'annotated'}; dashed: recognisable)",
             fontsize=7,
             loc="left",
             pad=2,

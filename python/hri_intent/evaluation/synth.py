@@ -147,7 +147,8 @@ class Repetition:
     label: str
     start_s: float  # the body starts to leave the rest pose
     end_s: float  # back at rest (or the last movement ended)
-    recognisable_s: float  # the gesture can be told: a wave's raise and two swings, the hand held out, the bow's bottom, hands joined
+    # the gesture can be told: a wave's raise and two swings, the hand held out, the bow's bottom, hands joined
+    recognisable_s: float
 
 
 @dataclass(frozen=True)
@@ -332,9 +333,8 @@ class _Figure:
             s.move(self.d(0.9), **{f"{side}w": tgt(HANDSHAKE)})
             recognisable = s.t
             hold = self.d(2.0)
-            s.osc(
-                f"{side}w", hold, 0.4, [0.0, 0.02 * a, 0.0], 0.2
-            )  # a slight shake, ~2.5 Hz (no partner to shake with)
+            # a slight shake, ~2.5 Hz (no partner to shake with)
+            s.osc(f"{side}w", hold, 0.4, [0.0, 0.02 * a, 0.0], 0.2)
             s.hold(hold)
         elif label == "bow":
             s.move(self.d(1.0), pitch=[np.radians(45) * a], head=[np.radians(10) * a])
@@ -390,9 +390,8 @@ class _Figure:
         # start at one end, facing the way to go (yaw 90 deg: to the image's right; 180: away from the camera)
         s.keys["root"] = [(0.0, root_m + axis * pos)]
         s.keys["yaw"] = [(0.0, np.array([np.pi / 2 if not towards else np.pi]))]
-        s.move(
-            self.d(0.5), rleg=[0.0, leg[1] / 2], lleg=[0.0, leg[1] / 2]
-        )  # knees bent by half the swing: flexion stays >= 0
+        # knees bent by half the swing: flexion stays >= 0
+        s.move(self.d(0.5), rleg=[0.0, leg[1] / 2], lleg=[0.0, leg[1] / 2])
         while s.t < duration_s:
             leg_s = 2 * half / speed_m_s
             for ch, ph in (("rleg", 1), ("lleg", -1)):

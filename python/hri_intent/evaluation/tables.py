@@ -35,7 +35,8 @@ __all__ = [
 
 
 def rate(hits, total, empty=None):
-    """``hits / total``; ``empty`` when there is nothing to count (a recall without cases, a precision without reports)."""
+    """``hits / total``; ``empty`` when there is nothing to count (a recall
+    without cases, a precision without reports)."""
     return hits / total if total else empty
 
 
@@ -144,7 +145,8 @@ def format_latency(report: dict) -> str:
 
 
 def summarise_footage(results: list[dict[str, Any]]) -> dict[str, Any]:
-    """Counts over a manifest's items: intent recall and precision over persons, wrong engagements, id switches, gesture events."""
+    """Counts over a manifest's items: intent recall and precision over
+    persons, wrong engagements, id switches, gesture events."""
     should = [p for r in results for p in r["persons"] if p["should_engage"]]
     engaged = [p for r in results for p in r["persons"] if p["engaged_s"] is not None]
     right = [p for p in engaged if p["wrong_engagements"] == 0]  # engaged only while facing

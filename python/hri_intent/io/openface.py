@@ -64,7 +64,7 @@ def read_openface_csv(path: str | Path) -> dict[int, OpenFaceRow]:
             if len(row) != len(header):
                 raise RecordingError(f"{p}:{line_no}: {len(row)} columns, header has {len(header)}")
 
-            def num(name: str) -> float:
+            def num(name: str, row: list[str] = row) -> float:
                 return float(row[col[name]])
 
             try:

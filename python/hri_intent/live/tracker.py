@@ -1,12 +1,13 @@
 """A tracker that gives skeletons stable person ids across frames.
 
 :class:`PersonTracker` assigns ids by the position of the upper body, in
-shoulder widths (or 0.6 torso lengths, for a body in profile) from where its velocity predicts it, and, when the frame's image is given, by the colour of the
-torso (a hue-saturation histogram): the cost of a pair is the distance in
+shoulder widths (or 0.6 torso lengths, for a body in profile) from where its
+velocity predicts it, and, when the frame's image is given, by the colour of
+the torso (a hue-saturation histogram): the cost of a pair is the distance in
 shoulder widths (a move of at most ``max_jump_bw``, more for a track unseen for
-a while: it may have walked on behind someone) plus ``appearance_weight`` times the Bhattacharyya distance of
-the histograms (a cost, not a gate: an occluded torso shows the colours of whoever
-is in front). Pairs are taken greedily, cheapest first; an id retires
+a while: it may have walked on behind someone) plus ``appearance_weight`` times
+the Bhattacharyya distance of the histograms (a cost, not a gate: an occluded
+torso shows the colours of whoever is in front). Pairs are taken greedily, cheapest first; an id retires
 after ``max_unseen_s`` without a match. A scene cut (the frame's thumbnail
 changes its grey-level histogram at once) retires every id: nobody walks
 through a cut.
@@ -46,9 +47,9 @@ def _anchor(j: np.ndarray) -> tuple[tuple[float, float] | None, float]:
         return None, float("nan")
     cx = sum(p[0] for p in pts.values()) / len(pts)
     cy = sum(p[1] for p in pts.values()) / len(pts)
-    r, l, neck, hip = Joint.R_SHOULDER, Joint.L_SHOULDER, Joint.NECK, Joint.MID_HIP
+    rs, ls, neck, hip = Joint.R_SHOULDER, Joint.L_SHOULDER, Joint.NECK, Joint.MID_HIP
     # math.hypot, not shoulder_width (np.hypot): the two round differently now and then
-    width = math.hypot(pts[r][0] - pts[l][0], pts[r][1] - pts[l][1]) if r in pts and l in pts else float("nan")
+    width = math.hypot(pts[rs][0] - pts[ls][0], pts[rs][1] - pts[ls][1]) if rs in pts and ls in pts else float("nan")
     if neck in pts and hip in pts:
         torso = 0.6 * math.hypot(pts[neck][0] - pts[hip][0], pts[neck][1] - pts[hip][1])
         width = torso if math.isnan(width) else max(width, torso)
@@ -73,11 +74,11 @@ class _Track:
 def torso_box(joints: np.ndarray) -> tuple[float, float, float, float] | None:
     """(x0, y0, x1, y1) px: between the shoulders (the middle 60 % across) and
     down to the hips (or one shoulder width); None without both shoulders."""
-    r, l = Joint.R_SHOULDER, Joint.L_SHOULDER
-    if not (present(joints, r, min_confidence=0.0) and present(joints, l, min_confidence=0.0)):
+    rs, ls = Joint.R_SHOULDER, Joint.L_SHOULDER
+    if not (present(joints, rs, min_confidence=0.0) and present(joints, ls, min_confidence=0.0)):
         return None
-    xs = sorted((float(joints[r, 0]), float(joints[l, 0])))
-    top = min(float(joints[r, 1]), float(joints[l, 1]))
+    xs = sorted((float(joints[rs, 0]), float(joints[ls, 0])))
+    top = min(float(joints[rs, 1]), float(joints[ls, 1]))
     hips = [
         float(joints[i, 1]) for i in (Joint.MID_HIP, Joint.R_HIP, Joint.L_HIP) if present(joints, i, min_confidence=0.0)
     ]
@@ -182,7 +183,7 @@ class PersonTracker:
                 pairs.append((d, i, k))
         ids = [-1] * len(people)
         used_tracks = set()
-        for d, i, k in sorted(pairs):
+        for _d, i, k in sorted(pairs):
             if ids[i] >= 0 or k in used_tracks:
                 continue
             ids[i] = self._tracks[k].pid

@@ -192,9 +192,11 @@ def same_body(a: np.ndarray, b: np.ndarray, within_bw: float = 0.35) -> bool:
     """Two skeletons of one frame on one body: both shoulders of each within
     ``within_bw`` shoulder widths of the other's (a body found twice, e.g.
     from two face crops)."""
-    r, l = Joint.R_SHOULDER, Joint.L_SHOULDER
-    if not all(present(s, j, min_confidence=0.0) for s in (a, b) for j in (r, l)):
+    rs, ls = Joint.R_SHOULDER, Joint.L_SHOULDER
+    if not all(present(s, j, min_confidence=0.0) for s in (a, b) for j in (rs, ls)):
         return False
     # math.hypot, not shoulder_width (np.hypot): the two round differently now and then
-    width = max(math.hypot(a[r, 0] - a[l, 0], a[r, 1] - a[l, 1]), math.hypot(b[r, 0] - b[l, 0], b[r, 1] - b[l, 1]), 1.0)
-    return all(math.hypot(a[j, 0] - b[j, 0], a[j, 1] - b[j, 1]) <= within_bw * width for j in (r, l))
+    width = max(
+        math.hypot(a[rs, 0] - a[ls, 0], a[rs, 1] - a[ls, 1]), math.hypot(b[rs, 0] - b[ls, 0], b[rs, 1] - b[ls, 1]), 1.0
+    )
+    return all(math.hypot(a[j, 0] - b[j, 0], a[j, 1] - b[j, 1]) <= within_bw * width for j in (rs, ls))

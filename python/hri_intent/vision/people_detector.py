@@ -346,9 +346,10 @@ class BodySlots:
         for box, _ in detections:
             if free(box, new):
                 new.append(box)
+        # stable: a followed body wins a tie
         ranked = sorted(
             [*((s.box, s) for s in self.slots), *((b, None) for b in new)], key=lambda bs: -(bs[0][3] - bs[0][1])
-        )  # stable: a followed body wins a tie
+        )
         keep = ranked[: self.max_bodies]
         for _, s in ranked[self.max_bodies :]:
             if s is not None:
