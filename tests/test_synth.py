@@ -20,7 +20,7 @@ LENGTH_S = {"upper arm": synth.UPPER_ARM, "forearm": synth.FOREARM, "thigh": syn
 
 @pytest.mark.parametrize(
     "make",
-    [lambda: synth.gesture(g, 2) for g in synth.GESTURES]
+    [lambda g=g: synth.gesture(g, 2) for g in synth.GESTURES]
     + [lambda n=n: synth.scene(n, 20.0) for n in synth.NON_GESTURES],
     ids=[*synth.GESTURES, *synth.NON_GESTURES],
 )
