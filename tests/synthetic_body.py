@@ -107,6 +107,25 @@ def wave_right(start=1.0, swings=6, freq_hz=1.25, lower=True):
     return f
 
 
+def natural_wave_right(start=1.0, seconds=10.0, freq_hz=2.5, swing_bw=0.3, elbow_in_view=True):
+    """A wave as real footage shows it: the hand raised beside the head in 0.5 s (the wrist 0.1 widths
+    above the shoulder, the elbow low, 0.6 below it, or out of the image), swinging sideways
+    `swing_bw` peak to peak at `freq_hz` for `seconds`, then lowered."""
+    up_elbow, up_wrist = RS + (-0.45 * W, 0.6 * W), RS + (-0.45 * W, -0.1 * W)
+
+    def f(t):
+        s = t - start
+        w = _envelope(s, 0.5, seconds, 0.5)
+        dx = 0.5 * swing_bw * W * np.sin(2 * np.pi * freq_hz * (s - 0.5)) if 0.5 <= s < 0.5 + seconds else 0.0
+        j = pose(r_elbow=_lerp(HANG["r_elbow"], up_elbow, w), r_wrist=_lerp(HANG["r_wrist"], up_wrist, w) + (dx, 0))
+        if not elbow_in_view:
+            j[3] = 0
+        return j
+
+    f.end_s = start + 0.5 + seconds + 0.5
+    return f
+
+
 def handshake_right(start=1.0, hold_s=2.0):
     """Hold the right hand out in front (below the shoulder) for hold_s, then lower it."""
     out_elbow, out_wrist = RS + (-0.1 * W, 0.45 * W), RS + (0.15 * W, 0.2 * W)

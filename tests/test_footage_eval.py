@@ -4,6 +4,7 @@ astronaut: the manifest format, the matching of tracks to persons, the table."""
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -111,3 +112,71 @@ def test_evaluate_footage_mirrored_gives_the_same_summary(footage, tmp_path, cap
     assert "intent recall 2/2" in capsys.readouterr().out
     r = json.loads(out.read_text())
     assert r["summary"]["precision"] == 1.0 and all(p["on_time"] for it in r["items"] for p in it["persons"])
+
+
+def _gesture_run(events, frames=100):
+    from hri_intent.evaluation.footage import _Run
+
+    run = _Run(frames=frames, fps=10.0)
+    run.owners = [{0: 0} for _ in range(frames)]  # one track, on the one person throughout
+    run.events = [{"type": "gesture", "person": 0, "frame": int(t * 10), "t": t, "label": lab} for t, lab in events]
+    return run
+
+
+def test_gesture_spans_are_answered_by_the_first_event_with_an_accepted_label_and_the_rest_are_counted():
+    from hri_intent.evaluation.footage import FootageItem, GestureSpan, _score_gestures
+    from hri_intent.evaluation.tables import summarise_footage_gestures
+
+    wave = GestureSpan("wave", "right", 1.0, 4.0, ("wave_right",))
+    bow = GestureSpan("bow", "both", 6.0, 7.0, ("bow",), borderline=True)
+    item = FootageItem(Path("clip.mp4"), (FootagePerson("p", (), (), None, (wave, bow)),), False)
+    # a handshake at the wave's start (wrong label), the wave at 2.5 s, a second wave (inside: wrong), a
+    # bow 1 s after its span (answered within the grace), a wave at 9.5 s (false)
+    run = _gesture_run(
+        [(1.2, "handshake_right"), (2.5, "wave_right"), (3.0, "wave_right"), (8.0, "bow"), (9.5, "wave_right")]
+    )
+    spans, wrong, false = _score_gestures(item, run)
+    assert [s["answered"] for s in spans] == [True, True]
+    assert spans[0]["after_start_s"] == pytest.approx(1.5) and spans[0]["after_end_s"] == pytest.approx(-1.5)
+    assert [w["label"] for w in wrong] == ["handshake_right", "wave_right"] and [f["t"] for f in false] == [9.5]
+    summary = summarise_footage_gestures(
+        [
+            {
+                "gestures": [e["label"] for e in run.events],
+                "gesture_spans": spans,
+                "wrong_gestures": wrong,
+                "false_gestures": false,
+            }
+        ]
+    )
+    w = summary["classes"]["wave_right"]
+    assert (w["spans"], w["answered"], w["recall"], w["events"]) == (1, 1, 1.0, 3)
+    assert w["precision"] == pytest.approx(1 / 3)
+    assert summary["classes"]["bow"]["spans"] == 0 and summary["classes"]["bow"]["borderline_answered"] == 1
+    assert summary["classes"]["handshake_right"]["precision"] == 0.0
+
+
+def test_a_manifest_person_without_boxes_is_the_whole_frame_and_gestures_are_checked(tmp_path):
+    (tmp_path / "a.mp4").write_bytes(b"")
+    m = tmp_path / "m.json"
+    both = {"label": "wave", "arm": "both", "start_s": 0.5, "end_s": 2.0}
+    m.write_text(
+        json.dumps({"items": [{"source": "a.mp4", "persons": [{"name": "p", "facing": "all", "gestures": [both]}]}]})
+    )
+    (item,) = load_manifest(m)
+    p = item.persons[0]
+    assert p.box_at(123) == (-np.inf, -np.inf, np.inf, np.inf)
+    assert p.gestures[0].accepted == ("wave_right", "wave_left") and p.gestures[0].gesture_class == "wave_both"
+    mirrored = item.mirrored(640).persons[0].gestures[0]
+    assert mirrored.arm == "both" and set(mirrored.accepted) == {"wave_right", "wave_left"}
+    right = {"label": "wave", "arm": "right", "start_s": 0.5, "end_s": 2.0}
+    m.write_text(json.dumps({"items": [{"source": "a.mp4", "persons": [{"name": "p", "gestures": [right]}]}]}))
+    assert load_manifest(m)[0].mirrored(640).persons[0].gestures[0].accepted == ("wave_left",)
+    for bad in (
+        {"label": "wave", "arm": "up", "start_s": 0, "end_s": 1},
+        {"label": "wave", "start_s": 2, "end_s": 1},
+        {"arm": "right"},
+    ):
+        m.write_text(json.dumps({"items": [{"source": "a.mp4", "persons": [{"name": "p", "gestures": [bad]}]}]}))
+        with pytest.raises(RecordingError, match="gesture"):
+            load_manifest(m)

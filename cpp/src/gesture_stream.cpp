@@ -204,8 +204,8 @@ bool GestureStream::feed(const BodyFrame& fr, std::vector<GestureResult>& out) {
   }
   follow_body_scale(fr);
   if (clf_->config().thesis_compatible) return feed_thesis(fr, out);
+  if (cues_on()) cues_.update(fr.t, fr.joints);
   keep_filtered(fr);
-  if (cues_on()) cues_.update(cur_.t, cur_.joints);
   const Motion m = measure_motion();
   note_stillness(m);
   out.clear();
@@ -281,7 +281,8 @@ bool GestureStream::answer_with_cues(double t, std::vector<GestureResult>& out) 
     GestureResult r;
     r.model = model;
     r.cue = due;
-    r.start_s = cues_.start_of(due);
+    // from where the movement under way began (the raise before the swings), else the cue's own start
+    r.start_s = recording_ && !buf_.empty() ? std::min(buf_.front().t, cues_.start_of(due)) : cues_.start_of(due);
     r.end_s = t;
     r.margin = std::numeric_limits<double>::infinity();
     out.push_back(std::move(r));

@@ -94,6 +94,8 @@ void GreetingCues::reset() {
   swing_[0].reset();
   swing_[1].reset();
   hold_.reset();
+  for (auto& arm : recent_)
+    for (auto& q : arm) q = Sample{};
   wave_reported_ = pray_reported_ = false;
   wave_quiet_since_ = pray_quiet_since_ = -1;
 }
@@ -105,11 +107,21 @@ void GreetingCues::update(double t, const double* j) {
       shoulders ? std::hypot(j[3 * kRShoulder] - j[3 * kLShoulder], j[3 * kRShoulder + 1] - j[3 * kLShoulder + 1])
                 : 0.0;
   constexpr int kArm[2][2] = {{kRWrist, kRShoulder}, {kLWrist, kLShoulder}};
+  recent_head_ = (recent_head_ + 1) % kSamples;
   for (int arm = 0; arm < 2; ++arm) {
     const int wr = kArm[arm][0], sh = kArm[arm][1];
     const bool ok = w > 0 && seen(j, wr) && seen(j, sh);
-    const double dx = ok ? (j[3 * wr] - j[3 * sh]) / w : 0.0, dy = ok ? (j[3 * wr + 1] - j[3 * sh + 1]) / w : 0.0;
-    swing_[arm].update(t, dx, dy, ok && dy < p_.raised_below_shoulder_bw);  // image y points down
+    recent_[arm][recent_head_] = {t, ok ? (j[3 * wr] - j[3 * sh]) / w : 0.0,
+                                  ok ? (j[3 * wr + 1] - j[3 * sh + 1]) / w : 0.0, ok};
+    double sx = 0, sy = 0;
+    int n = 0;
+    for (int k = 0; k < kSamples; ++k) {
+      const Sample& q = recent_[arm][(recent_head_ - k + kSamples) % kSamples];
+      if (!q.ok || !(t - q.t < p_.smooth_s) || q.t > t) continue;
+      sx += q.dx, sy += q.dy, ++n;
+    }
+    const double dy = n ? sy / n : 0.0;
+    swing_[arm].update(t, n ? sx / n : 0.0, dy, ok && dy < p_.raised_below_shoulder_bw);  // image y points down
   }
   bool joined =
       w > 0 && seen(j, kRWrist) && seen(j, kLWrist) &&

@@ -34,14 +34,14 @@ void wave_swing_counts_turns_at_waving_rates() {
   CHECK(turns_of_sine(2.0, 0.5, 30, 2.0) >= 7);
   CHECK(turns_of_sine(1.0, 0.4, 15, 3.0) >= 5);
   CHECK(turns_of_sine(0.6, 0.8, 10, 4.0) >= 3);  // the thesis's slow waves at 10 FPS
-  CHECK(turns_of_sine(3.5, 0.5, 30, 2.0) >= 7);
+  CHECK(turns_of_sine(3.0, 0.5, 30, 2.0) >= 7);
 }
 
 void wave_swing_ignores_jitter_small_swings_and_slow_drifts() {
   CHECK(turns_of_sine(2.0, 0.0, 30, 20.0, 0.03) < 3);  // a still wrist with MediaPipe-like jitter
   CHECK(turns_of_sine(2.0, 0.08, 30, 5.0) == 0);       // a swing under the hysteresis
   CHECK(turns_of_sine(0.2, 1.0, 30, 15.0) < 2);        // an arm moving back and forth every 2.5 s
-  CHECK(turns_of_sine(8.0, 0.6, 60, 3.0) < 2);         // faster than people wave
+  CHECK(turns_of_sine(5.0, 0.6, 60, 3.0) < 2);         // faster than people wave (and jitter)
 }
 
 void wave_swing_restarts_after_a_gap_and_reports_its_start() {

@@ -7,6 +7,8 @@
 // testable alone.
 #pragma once
 
+#include <cmath>
+
 namespace hri_intent {
 
 /// Parameters of the wave swing (defaults: GestureConfig's wave_* fields).
@@ -16,18 +18,24 @@ struct WaveSwingParams {
   /// a still arm; a wave pivoting at the wrist moves it 0.13-0.3, one
   /// pivoting at the elbow 0.5-1.0.
   double min_swing_bw = 0.1;
-  /// People wave at 1-4 Hz (the thesis recordings' slow waves at 0.6 Hz): the
-  /// time between two turns of the wrist lies in this range (s).
-  double min_half_period_s = 0.1;
+  /// People wave at 0.5-3.3 Hz (natural waves 1.5-3, the thesis recordings' slow
+  /// ones 0.6): the time between two turns of the wrist lies in this range (s).
+  /// Turns of jitter come a frame or two apart (0.1 s at 10 FPS).
+  double min_half_period_s = 0.15;
   double max_half_period_s = 1.0;
   /// A wave: this many turns in a row, each within the half-period range.
-  int min_turns = 3;
+  int min_turns = 4;
   /// A wrist unseen (or not raised) for longer than this restarts the count (s).
   double max_gap_s = 0.4;
   /// A wave swings sideways at about one height: the wrist's vertical range
   /// over the counted turns is at most this fraction of their lateral swing
-  /// (signing and talking hands move up and down as much as sideways).
-  double max_rise_per_swing = 0.75;
+  /// (natural waves 0.2-0.5; signing and talking hands move up and down as much
+  /// as sideways, and so does a still wrist's jitter).
+  double max_rise_per_swing = 0.6;
+  /// A wave swings beside the head: the middle of the swing lies at most this far to the side of the
+  /// shoulder (shoulder widths; natural waves 0.3-0.6, the thesis's wide waves 0.8; an arm stretched
+  /// sideways to point, whose wrist only jitters, 1.3).
+  double max_swing_centre_bw = 0.9;
 };
 
 /// The lateral swing of one arm's wrist. Feed it, per frame, the wrist's
@@ -44,13 +52,20 @@ class WaveSwing {
   /// Turns in a row at a waving rate, the last of them within
   /// max_half_period_s of the last measured frame.
   int turns() const { return turns_; }
-  bool waving() const { return turns_ >= p_.min_turns && y_hi_ - y_lo_ <= p_.max_rise_per_swing * (hi_ - lo_); }
+  bool waving() const { return turns_ >= p_.min_turns && swings_like_a_wave(); }
+  /// The swing begun: two turns of at least twice min_swing_bw (no jitter) with a wave's shape; enough
+  /// to tell that a hand the HMMs take for a handshake is waving.
+  bool swinging() const { return turns_ >= 2 && hi_ - lo_ >= 2 * p_.min_swing_bw && swings_like_a_wave(); }
   /// Peak-to-peak swing of the turns counted (shoulder widths; 0 without turns).
   double swing_bw() const { return turns_ > 0 ? hi_ - lo_ : 0.0; }
   /// Time of the first of the turns counted (s; the wave's start), or NaN.
   double first_turn_t() const;
 
  private:
+  bool swings_like_a_wave() const {  // sideways at one height, beside the head
+    return y_hi_ - y_lo_ <= p_.max_rise_per_swing * (hi_ - lo_) &&
+           std::abs(0.5 * (lo_ + hi_)) <= p_.max_swing_centre_bw;
+  }
   WaveSwingParams p_;
   bool live_ = false;
   int dir_ = 0;                // +1 moving right, -1 moving left, 0 not yet known
@@ -117,6 +132,9 @@ struct GreetingCueParams {
   /// hands clasped at rest hang below them).
   double wrists_above_elbows_bw = 0.1;
   double episode_gap_s = 1.0;  ///< a greeting ends after this long without its cue (s)
+  /// The wrist's position is averaged over this span before the swing is counted (s): white jitter
+  /// shrinks by about the square root of the frames in it, a 3 Hz swing by less than a tenth.
+  double smooth_s = 0.1;
 };
 
 /// Both arms' swings and the joined hands of one person, with one report per
@@ -133,8 +151,8 @@ class GreetingCues {
   /// The greeting recognised now and not yet reported in its episode (marked
   /// reported), or None.
   GreetingCue take(double t);
-  /// An arm waving (WaveSwing::waving): no handshake.
-  bool swinging(int arm) const { return swing_[arm].waving(); }
+  /// An arm swinging like a wave (WaveSwing::swinging): no handshake.
+  bool swinging(int arm) const { return swing_[arm].swinging(); }
   /// The hands joined at the chest now.
   bool joined() const { return hold_.since() >= 0; }
   /// When the cue's greeting began (s): the first counted turn of the arm, or the start of the hold.
@@ -145,7 +163,14 @@ class GreetingCues {
   bool reported(GreetingCue c) const { return c == GreetingCue::Pray ? pray_reported_ : wave_reported_; }
 
  private:
+  struct Sample {
+    double t = 0, dx = 0, dy = 0;
+    bool ok = false;
+  };
+  static constexpr int kSamples = 8;  // recent wrist samples per arm (smooth_s at up to 60 FPS)
   GreetingCueParams p_;
+  Sample recent_[2][kSamples];
+  int recent_head_ = 0;
   WaveSwing swing_[2];
   JoinedHandsHold hold_;
   bool wave_reported_ = false, pray_reported_ = false;

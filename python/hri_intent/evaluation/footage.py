@@ -9,7 +9,10 @@ The manifest is a JSON file::
           "boxes": {"0": [x0, y0, x1, y1], "140": [...]},   # px, keyed by frame index
           "facing": [[190, 204]]}                  # frames (inclusive) facing AND looking at the camera
        ]},
-      {"source": "photo.jpg", "persons": [{"name": "man", "boxes": {"0": [30, 70, 300, 427]}, "facing": "all"}]}
+      {"source": "photo.jpg", "persons": [{"name": "man", "boxes": {"0": [30, 70, 300, 427]}, "facing": "all"}]},
+      {"source": "wave.mp4", "persons": [{"name": "woman", "facing": "all",  # no boxes: the whole frame
+         "gestures": [{"label": "wave", "arm": "right", "start_s": 1.4, "end_s": 17.3,
+                       "accepted": ["wave_right"], "borderline": false}]}]}
     ]}
 
 A still image is played as ``still_s`` seconds (default 3) at ``still_fps``
@@ -28,12 +31,23 @@ CLEAR MOT). An engagement of a track that belongs to no listed person
 is a false engagement of the item. Recall = persons that should be engaged
 and were, on time / persons that should; precision = persons rightly engaged /
 persons (and unlisted tracks) engaged at all.
+
+Gestures: a person's span (``label`` wave / handshake / bow / pray, ``arm``
+right / left / both (the person's own), ``start_s`` / ``end_s``, optional
+``accepted`` labels, default from label and arm: a wave of both arms accepts
+either arm's wave) is answered by the first gesture event of one of its tracks
+with an accepted label at t in [start_s, end_s + ANSWER_GRACE_S]; its delays
+after the span's start and end are reported. Other gesture events of the
+person inside a span's window have the wrong label; the rest, and every
+gesture of a track that belongs to nobody, are false gestures. A span marked
+``borderline`` (not a plain greeting: a sign-language HELLO) is counted apart.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import json
+import math
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -48,16 +62,59 @@ from .tables import summarise_footage
 __all__ = ["FootagePerson", "FootageItem", "MirroredFrontEnd", "load_manifest", "evaluate_item"]
 
 
+# A gesture is answered by an event at most this long after its span ends (s).
+ANSWER_GRACE_S = 1.5
+_WHOLE_FRAME = (-math.inf, -math.inf, math.inf, math.inf)
+
+
+@dataclass(frozen=True)
+class GestureSpan:
+    label: str  # wave, handshake, bow, pray
+    arm: str  # the person's own arm: right, left or both
+    start_s: float
+    end_s: float
+    accepted: tuple[str, ...]  # event labels that answer it
+    borderline: bool = False  # not a plain greeting (counted apart)
+
+    @property
+    def gesture_class(self) -> str:
+        """The class it is counted in: its one accepted label, else label and arm (wave_both)."""
+        return self.accepted[0] if len(self.accepted) == 1 else f"{self.label}_{self.arm}"
+
+
+_OTHER_SIDE = {"right": "left", "left": "right"}
+
+
+def _mirrored_span(g: GestureSpan) -> GestureSpan:
+    """The span as a mirrored image shows it: a right arm's gesture is seen as a left arm's."""
+
+    def other(label: str) -> str:
+        head, _, side = label.rpartition("_")
+        return f"{head}_{_OTHER_SIDE[side]}" if side in _OTHER_SIDE else label
+
+    return dataclasses.replace(g, arm=_OTHER_SIDE.get(g.arm, g.arm), accepted=tuple(other(a) for a in g.accepted))
+
+
+def accepted_labels(label: str, arm: str) -> tuple[str, ...]:
+    """The event labels that answer a span (wave / handshake by arm, both arms: either; bow, pray)."""
+    if label in ("wave", "handshake"):
+        return (f"{label}_right", f"{label}_left") if arm == "both" else (f"{label}_{arm}",)
+    return (label,)
+
+
 @dataclass(frozen=True)
 class FootagePerson:
     name: str
-    key_frames: tuple[int, ...]
+    key_frames: tuple[int, ...]  # empty: no boxes, the person is the whole frame throughout
     boxes: tuple[tuple[float, float, float, float], ...]  # px (x0, y0, x1, y1), one per key frame
     facing: tuple[tuple[int, int], ...] | None  # inclusive frame ranges; None = every frame
+    gestures: tuple[GestureSpan, ...] = ()
 
     def box_at(self, frame: int) -> tuple[float, float, float, float] | None:
         """The box at a frame; None outside the key frames' span (not in view) unless there is one key frame."""
         k = self.key_frames
+        if not k:
+            return _WHOLE_FRAME
         if len(k) == 1:
             return self.boxes[0]
         if frame < k[0] or frame > k[-1]:
@@ -88,6 +145,7 @@ class FootageItem:
                 p.key_frames,
                 tuple((width_px - x1, y0, width_px - x0, y1) for x0, y0, x1, y1 in p.boxes),
                 p.facing,
+                tuple(_mirrored_span(g) for g in p.gestures),
             )
             for p in self.persons
         )
@@ -118,6 +176,25 @@ def _box(v: Any, where: str) -> tuple[float, float, float, float]:
     return b
 
 
+def _gesture_spans(spans: Any, where: str) -> tuple[GestureSpan, ...]:
+    if not isinstance(spans, list):
+        raise RecordingError(f'{where}: "gestures" is a list of {{"label", "arm", "start_s", "end_s"}}')
+    out = []
+    for g in spans:
+        try:
+            label, arm = str(g["label"]), str(g.get("arm", "both"))
+            start, end = float(g["start_s"]), float(g["end_s"])
+            accepted = tuple(str(a) for a in g.get("accepted", accepted_labels(label, arm)))
+        except (TypeError, KeyError, ValueError):
+            raise RecordingError(f'{where}: a gesture is {{"label", "arm", "start_s", "end_s"}}, got {g!r}') from None
+        if arm not in ("right", "left", "both") or not (math.isfinite(start) and end >= start) or not accepted:
+            raise RecordingError(
+                f"{where}: a gesture needs arm right / left / both and 0 <= start_s <= end_s, got {g!r}"
+            )
+        out.append(GestureSpan(label, arm, start, end, accepted, bool(g.get("borderline", False))))
+    return tuple(out)
+
+
 def load_manifest(path: str | Path) -> list[FootageItem]:
     """The items of a manifest (see the module docstring); a malformed one raises :class:`RecordingError`."""
     p = Path(path)
@@ -141,13 +218,14 @@ def load_manifest(path: str | Path) -> list[FootageItem]:
         persons = []
         for m, pe in enumerate(it.get("persons", [])):
             w = f"{where} person {m}"
-            if not isinstance(pe, dict) or not isinstance(pe.get("boxes"), dict) or not pe["boxes"]:
-                raise RecordingError(f'{w}: needs "boxes" {{"frame": [x0, y0, x1, y1], ...}}')
+            boxes = pe.get("boxes", {}) if isinstance(pe, dict) else None
+            if not isinstance(boxes, dict):
+                raise RecordingError(f'{w}: "boxes" is {{"frame": [x0, y0, x1, y1], ...}} (none: the whole frame)')
             try:
-                frames = [int(k) for k in pe["boxes"]]
+                frames = [int(k) for k in boxes]
             except ValueError:
                 raise RecordingError(f"{w}: box keys are frame indices") from None
-            keyed = sorted((f, _box(v, w)) for f, v in zip(frames, pe["boxes"].values()))
+            keyed = sorted((f, _box(v, w)) for f, v in zip(frames, boxes.values()))
             fac = pe.get("facing", [])
             if fac == "all":
                 facing = None
@@ -158,7 +236,11 @@ def load_manifest(path: str | Path) -> list[FootageItem]:
                     raise RecordingError(f'{w}: "facing" is "all" or a list of [first_frame, last_frame]') from None
             persons.append(
                 FootagePerson(
-                    str(pe.get("name", f"person {m}")), tuple(k for k, _ in keyed), tuple(b for _, b in keyed), facing
+                    str(pe.get("name", f"person {m}")),
+                    tuple(k for k, _ in keyed),
+                    tuple(b for _, b in keyed),
+                    facing,
+                    _gesture_spans(pe.get("gestures", []), w),
                 )
             )
         items.append(
@@ -272,14 +354,76 @@ def evaluate_item(
         )
     unlisted = [e for e in engagements if id(e) not in claimed]
     gestures = [e["label"] for e in run.events if e["type"] == "gesture"]
+    spans, wrong, false = _score_gestures(item, run)
     return {
         "source": item.source.name,
         "frames": n,
         "persons": persons,
         "unlisted_engagements": len(unlisted),
         "gestures": gestures,
+        "gesture_spans": spans,
+        "wrong_gestures": wrong,
+        "false_gestures": false,
         "events": run.events,
     }
+
+
+def _track_owner(run: _Run, track: int, frame: int) -> int | None:
+    """The person a track belongs to at ``frame``, or where it was last seen before (an answer given
+    as the source ended, or on a frame the track was missed)."""
+    for f in range(min(frame, len(run.owners) - 1), -1, -1):
+        if track in run.owners[f]:
+            return run.owners[f][track]
+    return None
+
+
+def _score_gestures(item: FootageItem, run: _Run) -> tuple[list[dict[str, Any]], list[dict], list[dict]]:
+    """Per span: answered by which event and how late; the gesture events with a wrong label inside a
+    span's window, and the false ones (see the module docstring)."""
+    events = [e for e in run.events if e["type"] == "gesture"]
+    owner = [_track_owner(run, e["person"], e["frame"]) for e in events]
+    used: set[int] = set()
+    spans = []
+    for k, pe in enumerate(item.persons):
+        for g in pe.gestures:
+            hit = next(
+                (
+                    i
+                    for i, e in enumerate(events)
+                    if i not in used
+                    and owner[i] == k
+                    and e["label"] in g.accepted
+                    and g.start_s <= e["t"] <= g.end_s + ANSWER_GRACE_S
+                ),
+                None,
+            )
+            if hit is not None:
+                used.add(hit)
+            t = None if hit is None else events[hit]["t"]
+            spans.append(
+                {
+                    "person": pe.name,
+                    "class": g.gesture_class,
+                    "borderline": g.borderline,
+                    "start_s": g.start_s,
+                    "end_s": g.end_s,
+                    "answered": hit is not None,
+                    "label": None if hit is None else events[hit]["label"],
+                    "after_start_s": None if t is None else round(t - g.start_s, 3),
+                    "after_end_s": None if t is None else round(t - g.end_s, 3),
+                }
+            )
+
+    def in_window(i: int) -> bool:
+        k = owner[i]
+        return k is not None and any(
+            g.start_s <= events[i]["t"] <= g.end_s + ANSWER_GRACE_S for g in item.persons[k].gestures
+        )
+
+    brief = [{"t": e["t"], "label": e["label"], "track": e["person"]} for e in events]
+    wrong = [brief[i] for i in range(len(events)) if i not in used and in_window(i)]
+    false = [brief[i] for i in range(len(events)) if i not in used and not in_window(i)]
+    return spans, wrong, false
 
 
 def evaluate_manifest(

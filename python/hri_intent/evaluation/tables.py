@@ -162,7 +162,88 @@ def summarise_footage(results: list[dict[str, Any]]) -> dict[str, Any]:
         "wrong_engagements": sum(p["wrong_engagements"] for r in results for p in r["persons"]) + unlisted,
         "id_switches": sum(p["id_switches"] for r in results for p in r["persons"]),
         "gesture_events": sum(len(r["gestures"]) for r in results),
+        "gestures": summarise_footage_gestures(results),
     }
+
+
+def _median_max(values: list[float]) -> tuple[float | None, float | None]:
+    return (float(np.median(values)), float(max(values))) if values else (None, None)
+
+
+def summarise_footage_gestures(results: list[dict[str, Any]]) -> dict[str, Any]:
+    """Per gesture class: spans (clear, borderline), answered, recall; events of that label and the share
+    that answered a span (precision); delays after the span's start and end (median, max); false gestures
+    on items without any span, and in all."""
+    spans = [g for r in results for g in r.get("gesture_spans", [])]
+    events: dict[str, int] = {}
+    for r in results:
+        for label in r["gestures"]:
+            events[label] = events.get(label, 0) + 1
+    classes: dict[str, Any] = {}
+    for c in sorted({g["class"] for g in spans} | set(events)):
+        mine = [g for g in spans if g["class"] == c]
+        clear = [g for g in mine if not g["borderline"]]
+        border = [g for g in mine if g["borderline"]]
+        answered = [g for g in clear if g["answered"]]
+        right_events = sum(1 for g in spans if g["answered"] and g["label"] == c)
+        classes[c] = {
+            "spans": len(clear),
+            "answered": len(answered),
+            "recall": rate(len(answered), len(clear)),
+            "borderline_spans": len(border),
+            "borderline_answered": sum(g["answered"] for g in border),
+            "events": events.get(c, 0),
+            "precision": rate(right_events, events.get(c, 0)),
+            "after_start_s": _median_max([g["after_start_s"] for g in answered]),
+            "after_end_s": _median_max([g["after_end_s"] for g in answered]),
+        }
+    negative = [r for r in results if not r.get("gesture_spans")]
+    return {
+        "classes": classes,
+        "wrong_label": sum(len(r.get("wrong_gestures", [])) for r in results),
+        "false": sum(len(r.get("false_gestures", [])) for r in results),
+        "false_on_clips_without_gestures": sum(len(r.get("false_gestures", [])) for r in negative),
+        "clips_without_gestures": len(negative),
+    }
+
+
+def format_footage_gesture_table(summary: dict[str, Any]) -> list[str]:
+    """Lines: one row per gesture class (clear spans; borderline apart), then the wrong and false gestures."""
+    rows = []
+    for c, v in summary["classes"].items():
+        a_s, a_e = v["after_start_s"], v["after_end_s"]
+        rows.append(
+            (
+                c,
+                f"{v['answered']}/{v['spans']}",
+                format_number(v["recall"]),
+                f"{v['borderline_answered']}/{v['borderline_spans']}",
+                str(v["events"]),
+                format_number(v["precision"]),
+                f"{format_number(a_s[0])} / {format_number(a_s[1])}",
+                f"{format_number(a_e[0])} / {format_number(a_e[1])}",
+            )
+        )
+    lines = text_table(
+        (
+            "gesture",
+            "answered",
+            "recall",
+            "borderline",
+            "events",
+            "precision",
+            "after start s med/max",
+            "after end s med/max",
+        ),
+        rows,
+        markdown=False,
+    )
+    lines.append(
+        f"gestures with a wrong label inside a span: {summary['wrong_label']}; false gestures {summary['false']} "
+        f"({summary['false_on_clips_without_gestures']} on the {summary['clips_without_gestures']} items without "
+        "gestures)"
+    )
+    return lines
 
 
 def format_footage_table(results: list[dict[str, Any]], summary: dict[str, Any]) -> str:
@@ -191,6 +272,9 @@ def format_footage_table(results: list[dict[str, Any]], summary: dict[str, Any])
         markdown=False,
     )
     gest = {r["source"]: r["gestures"] for r in results if r["gestures"]}
+    if summary["gestures"]["classes"]:
+        lines.append("")
+        lines.extend(format_footage_gesture_table(summary["gestures"]))
     lines.append("")
     lines.append("gesture events: " + (", ".join(f"{s}: {', '.join(g)}" for s, g in gest.items()) if gest else "none"))
     s = summary
