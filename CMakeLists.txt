@@ -63,6 +63,7 @@ add_library(hri_intent_core STATIC
   cpp/src/gesture_classifier.cpp
   cpp/src/gesture_rules.cpp
   cpp/src/gesture_stream.cpp
+  cpp/src/gesture_stream_cues.cpp
   cpp/src/pipeline.cpp)
 target_include_directories(hri_intent_core PUBLIC cpp/include)
 target_link_libraries(hri_intent_core PUBLIC Eigen3::Eigen)
