@@ -38,13 +38,13 @@ class VisionConfig:
     eye_min_width_px: float = 8.0
     # a face gives a head pose only if its mesh spans at least this many px (the larger side;
     # about 2.6 m from a 640-px-wide 60-degree camera): smaller meshes regress toward a frontal
-    # face (a batter looking down under his helmet, meshes of 16-27 px, read 10 degrees off the camera)
+    # face (a face looking down reads 10 degrees off the camera at 16-27 px), so they count as no face
     face_min_size_px: float = 32.0
     # the face mesh also on each face's mirror image, the two averaged (MediaPipe's mesh is not
     # mirror-symmetric: a mirrored face reads up to 7 degrees off in head yaw); one more mesh per face
     mirror_mesh: bool = True
     # MediaPipe's pose detector keeps a person from this detection score on (between 0 and 1,
-    # both excluded); its own default 0.5 misses small or dim people that 0.3 finds (measured on real footage)
+    # both excluded); its own default 0.5 misses small or dim people that 0.3 finds (README: real footage)
     pose_min_confidence: float = 0.3
     # several faces: people found by their faces on tiles of the frame too, at the body detector's
     # frames (the face detector sees a whole 640x480 frame at 0.30 of its size, a tile at 0.52)

@@ -248,12 +248,12 @@ class MediaPipeFrontEnd:
             self._poses.append(self._new_pose())
 
     def _body_pose(self, g: int):
-        # without MediaPipe's landmark smoothing: a graph passes from body to body as slots free up, and
-        # its filter would carry the last body's joints and low visibilities onto the next one's first
-        # frames (the cameraman of the OpenPose video lost his arms and legs and then himself, at every
-        # detection); resetting the graph instead costs ~200 ms. The graph still starts the next body
-        # from the last one's region of its crop (a crop is placed around each body alike; where no pose
-        # is found there, its detector runs). The crop moves with the body too.
+        # without MediaPipe's landmark smoothing: a graph passes from body to body as slots free up,
+        # and its filter would carry the last body's joints and low visibilities onto the next one's
+        # first frames (the new body loses its limbs, then itself); resetting the graph instead costs
+        # ~200 ms. The graph still starts the next body from the last one's region of its crop (a crop
+        # is placed around each body alike; where no pose is found there, its detector runs). The crop
+        # moves with the body too.
         while len(self._body_poses) <= g:
             self._body_poses.append(self._new_pose(smooth=False))
         return self._body_poses[g]

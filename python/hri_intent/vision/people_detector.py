@@ -233,8 +233,8 @@ class _Slot:
 
 
 # BODY_25 segments and their longest length in widths of the full-range face
-# detector's box. Measured on real people (skimage's astronaut, COCO 241, 294,
-# 415; faces 33-104 px): nose to neck up to 1.2, shoulders 2.0, upper arm 2.2,
+# detector's box, the longest measured on real people (faces 33-104 px; README:
+# real footage): nose to neck up to 1.2, shoulders 2.0, upper arm 2.2,
 # forearm 2.1, shoulder to wrist 4.0, neck to mid-hip 3.0, hips 1.3, thigh 2.1,
 # shin 2.9, hip to ankle 4.6; the limits leave 1.6-2.4 times that (a view only
 # shortens a segment); the joint-skipping ones (the sums of their parts' limits)
