@@ -87,3 +87,10 @@ def test_a_still_photo_with_sensor_noise_makes_no_gesture():
         gestures += [e for e in system.finish() if e["type"] == "gesture"]
         assert gestures == [], (faces, gestures)
         assert any(st.engaged for st in system.people.values())  # seen and engaged: the gate was open to gestures
+
+
+def test_a_hand_raised_beside_the_head_and_held_without_a_swing_is_a_wave_not_a_handshake():
+    """The forearm upright, the elbow low: a "hi" (a wave whose fingers flap, which the pose model cannot
+    see); a handshake's forearm points forward at the camera."""
+    hello = sb.natural_wave_right(start=1.0, seconds=1.5, swing_bw=0.0)
+    assert [e.label for _, e in _events(hello, 5.0)] == ["wave_right"]

@@ -64,6 +64,25 @@ GestureKind gesture_kind(const std::string& name) {
   return GestureKind::Other;
 }
 
+namespace {
+// The hand-height rules' upright forearm: the wrist this far above its elbow (shoulder widths), the
+// elbow at least kUprightElbowBelowShoulderBw below its shoulder (the upper arm down), the hand at most
+// kUprightHandBelowShoulderBw below the shoulder. Natural waves beside the head: 0.5-0.9 above the
+// elbow; the thesis's handshakes lift the elbow to the shoulder, a handshake offered at the waist
+// holds the wrist level with it.
+constexpr double kUprightForearmBw = 0.45;
+constexpr double kUprightElbowBelowShoulderBw = 0.25;
+constexpr double kUprightHandBelowShoulderBw = 0.1;
+
+struct SecondHighest {  // the second-highest of the values added (one outlier frame does not count)
+  double top = -std::numeric_limits<double>::infinity(), second = -std::numeric_limits<double>::infinity();
+  void add(double v) {
+    if (v > top) second = top, top = v;
+    else if (v > second) second = v;
+  }
+};
+}  // namespace
+
 void GestureClassifier::apply_high_hand_rules(GestureResult& r, const std::vector<BodyFrame>& f, int first,
                                               int last) const {
   r.hmm_model = r.model;
@@ -72,26 +91,29 @@ void GestureClassifier::apply_high_hand_rules(GestureResult& r, const std::vecto
     if (h.from != r.model && h.to != r.model) continue;
     const int wrist = h.arm == 0 ? body25::kRWrist : body25::kLWrist;
     const int shoulder = h.arm == 0 ? body25::kRShoulder : body25::kLShoulder;
-    double top = -std::numeric_limits<double>::infinity(), second = top;  // the two highest hands (widths)
+    const int elbow = h.arm == 0 ? body25::kRElbow : body25::kLElbow;
+    // the second-highest of the hand over its shoulder, and of the wrist over a low elbow (widths)
+    SecondHighest hand, forearm;
     int seen = 0;
     for (int i = first; i <= last; ++i) {
-      const double w = body_scale_px(f[i].joints);
-      if (!(w > 0) || !present(f[i].joints, wrist) || !present(f[i].joints, shoulder)) continue;
+      const double* j = f[i].joints;
+      const double w = body_scale_px(j);
+      if (!(w > 0) || !present(j, wrist) || !present(j, shoulder)) continue;
       ++seen;
-      const double above = (f[i].joints[3 * shoulder + 1] - f[i].joints[3 * wrist + 1]) / w;  // image y points down
-      if (above > top) {
-        second = top;
-        top = above;
-      } else if (above > second) {
-        second = above;
-      }
+      hand.add((j[3 * shoulder + 1] - j[3 * wrist + 1]) / w);  // image y points down
+      if (present(j, elbow) && j[3 * elbow + 1] - j[3 * shoulder + 1] >= kUprightElbowBelowShoulderBw * w)
+        forearm.add((j[3 * elbow + 1] - j[3 * wrist + 1]) / w);
     }
+    const double second = hand.second;
     if (seen < 3) return;  // too little of the hand seen to overrule the bank
     if (second < -kRaisedBelowShoulderBw) {  // the hand never came up: an arm swinging, no greeting
       r.model = -1;
       return;
     }
-    const bool high = second > cfg_.wave_hand_above_shoulder_bw;
+    // A hand raised beside the head on an upright forearm (the elbow low, out of the way) is a wave
+    // however low the hand: a handshake's forearm points forward, at the camera.
+    const bool upright = forearm.second >= kUprightForearmBw && second >= -kUprightHandBelowShoulderBw;
+    const bool high = second > cfg_.wave_hand_above_shoulder_bw || upright;
     if (r.model == h.from && high) r.model = h.to;
     else if (r.model == h.to && !high) r.model = h.from;
     return;

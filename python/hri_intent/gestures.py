@@ -172,7 +172,8 @@ class GestureEvent:
     log_likelihoods: dict[str, float] = field(default_factory=dict)
     segment_labels: tuple[int, ...] = ()
     margin: float = float("inf")  # log-likelihood of the winner minus the runner-up
-    # "hand_above_shoulder": the bank said handshake, the hand height says wave;
+    # "hand_above_shoulder": the bank said handshake, the hand height (or an upright forearm beside the
+    # head, the elbow low) says wave;
     # "hand_below_shoulder": the bank said wave, the hand never rose above the shoulder;
     # "wave_swing": the arm swung sideways in rhythm (a wave, whatever the bank said, or before it decided);
     # "hands_joined": the hands were held joined at the chest (a prayer); None: the bank's own answer
