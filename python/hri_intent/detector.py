@@ -58,6 +58,13 @@ def _measured(bits: int) -> frozenset[str]:
 class PotentialIntentDetector:
     """Scores people from a model bundle and a configuration.
 
+    Parameters
+    ----------
+    bundle : path, dict or None
+        A model bundle (JSON file or its loaded dict); None: the shipped one.
+    config : IntentConfig or None
+        The ``[intent]`` section (validated here); None: the defaults.
+
     >>> det = PotentialIntentDetector()            # shipped bundle, default config
     >>> det = PotentialIntentDetector(config=IntentConfig.thesis())
     """

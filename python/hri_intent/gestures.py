@@ -195,7 +195,15 @@ class GestureEvent:
 
 
 class GestureDetector:
-    """One streaming detector per person id, sharing one classifier."""
+    """One streaming detector per person id, sharing one classifier.
+
+    Parameters
+    ----------
+    bundle : path, dict or None
+        A model bundle with gesture models; None: the shipped one.
+    settings : GestureConfig or None
+        The ``[gestures]`` section (validated here); None: the defaults.
+    """
 
     def __init__(self, bundle: str | Path | dict | None = None, settings: GestureConfig | None = None):
         b = bundle if isinstance(bundle, dict) else load_bundle(bundle)

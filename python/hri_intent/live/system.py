@@ -103,6 +103,15 @@ class InteractionSystem:
     The per-person work (potential intent, engagement, gesture streams) runs
     in the core (``hri_intent._core.Pipeline``); ids come from the tracker
     here and the behaviour runs here.
+
+    Parameters
+    ----------
+    bundle : path, dict or None
+        A model bundle; None: the shipped one.
+    config : SystemConfig or None
+        Every section of the configuration (validated here); None: the defaults.
+    robot : Robot or None
+        What carries out the behaviour's actions; None: the console robot (logs them).
     """
 
     def __init__(
