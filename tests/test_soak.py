@@ -26,7 +26,10 @@ def _core_run(frames, people):
     for T, pids, J in soak.chunks(frames, people, seed=1):
         for e in p.replay(T, pids, J, finish=False):
             kinds[e["type"]] = kinds.get(e["type"], 0) + 1
-            present.add(e["person"]) if e["type"] == "person_appeared" else present.discard(e["person"])
+            if e["type"] == "person_appeared":
+                present.add(e["person"])
+            elif e["type"] == "person_left":
+                present.discard(e["person"])
             if e["type"] == "gesture":
                 e = {**e, "gesture": {k: e["gesture"][k] for k in ("model", "start_s", "end_s", "log_likelihoods")}}
             h.update(json.dumps(e, sort_keys=True).encode())
