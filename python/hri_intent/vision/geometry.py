@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from ..body25 import Joint, present
+from ..body25 import Joint
 
 __all__ = ["to_body25", "head_pose_from_points", "eye_gaze", "FACE_MODEL_MM", "FACE_MESH_IDS", "EYE_IDS", "same_body"]
 
@@ -193,7 +193,8 @@ def same_body(a: np.ndarray, b: np.ndarray, within_bw: float = 0.35) -> bool:
     ``within_bw`` shoulder widths of the other's (a body found twice, e.g.
     from two face crops)."""
     rs, ls = Joint.R_SHOULDER, Joint.L_SHOULDER
-    if not all(present(s, j, min_confidence=0.0) for s in (a, b) for j in (rs, ls)):
+    # body25.present(s, j, min_confidence=0.0) written out: this runs for every pair of skeletons every frame
+    if not (a[rs, 2] > 0 and a[ls, 2] > 0 and b[rs, 2] > 0 and b[ls, 2] > 0):
         return False
     # math.hypot, not shoulder_width (np.hypot): the two round differently now and then
     width = max(
