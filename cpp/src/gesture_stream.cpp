@@ -33,6 +33,7 @@ const GestureClassifier* required(const GestureClassifier* c) {
 GestureStream::GestureStream(const GestureClassifier* c) : clf_(required(c)), filter_(clf_->config()) {
   buf_.reserve(c->config().max_frames);
   ring_.resize(kRing);
+  cues_on_ = !clf_->config().thesis_compatible && clf_->model_of(GestureKind::WaveRight) >= 0;
 }
 
 void GestureStream::reset() {

@@ -8,10 +8,6 @@
 
 namespace hri_intent {
 
-bool GestureStream::cues_on() const {
-  return !clf_->config().thesis_compatible && clf_->model_of(GestureKind::WaveRight) >= 0;
-}
-
 namespace {
 GreetingCue cue_of(GestureKind k) {
   switch (k) {

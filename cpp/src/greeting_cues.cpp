@@ -1,6 +1,7 @@
 #include "hri_intent/greeting_cues.hpp"
 
 #include "hri_intent/common.hpp"
+#include "hri_intent/posture.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -84,7 +85,8 @@ void JoinedHandsHold::update(double t, bool joined, double x, double y) {
 }
 
 namespace {
-bool seen(const double* j, int i) { return j[3 * i + 2] > 0 && std::isfinite(j[3 * i]) && std::isfinite(j[3 * i + 1]); }
+// The core's joint rule (posture.hpp), with a positive confidence: a joint guessed at 0 is no measurement.
+bool seen(const double* j, int i) { return joint_present(j + 3 * i, 0.0) && j[3 * i + 2] > 0; }
 }  // namespace
 
 GreetingCues::GreetingCues(GreetingCueParams p)

@@ -85,7 +85,7 @@ class GestureStream {
   void extend_movement(bool moving);
   void note_pose();  // confirmed_, seen_raised_, was_raised_, was_bent_
   bool end_or_cut(bool found, std::vector<GestureResult>& out);
-  bool cues_on() const;  // default mode with named models
+  bool cues_on() const { return cues_on_; }  // default mode with named models (fixed at construction)
   bool answer_with_cues(double t, std::vector<GestureResult>& out);  // the bank's answers against the cues, then theirs
   // the frames kept
   void bridge(const LandmarkFilter::Bridge& b);  // a gap the filter closed, in the ring and the buffer
@@ -118,6 +118,7 @@ class GestureStream {
   int ring_head_ = 0, ring_n_ = 0;
   LandmarkFilter filter_;
   GreetingCues cues_;
+  bool cues_on_ = false;
   bool answering_ = true;
   BodyFrame cur_{};
   bool has_prev_ = false;
