@@ -208,6 +208,12 @@ class SystemConfig:
     # small or blurred faces drop out for a frame or two); 0: a frame without a face has none
     face_hold_s: float = 0.3
     max_skeletons: int = 16  # skeletons beyond this many per frame are ignored (1..256)
+    # a source stops (one error line, exit 2) after this many frames in a row it could not use (bad images,
+    # undecodable messages, unreadable files, absurd stamps); single bad frames are skipped and counted
+    max_bad_frames: int = 30
+    # a frame stamp more than this after the previous one, or before it, is a cut in time (a camera restart,
+    # a clock jump): every person leaves and tracking starts again (s)
+    max_time_gap_s: float = 10.0
     max_people: InitVar[int | None] = None  # deprecated spelling of max_skeletons
 
     def __post_init__(self, max_people: int | None) -> None:
@@ -225,6 +231,8 @@ class SystemConfig:
         number("system.person_unseen_s", self.person_unseen_s, 0, lo_open=True, unit="seconds")
         number("system.face_hold_s", self.face_hold_s, 0, 10, unit="seconds")
         number("system.max_skeletons", self.max_skeletons, 1, 256, integer=True)
+        number("system.max_bad_frames", self.max_bad_frames, 1, 1_000_000, integer=True)
+        number("system.max_time_gap_s", self.max_time_gap_s, 0, 86_400, lo_open=True, unit="seconds")
         self.intent.validate()
         self.engagement.validate()
         self.gestures.validate()
@@ -254,7 +262,7 @@ SECTIONS: dict[str, tuple[str | None, type]] = {
     "system": (None, SystemConfig),
     "vision": ("vision", VisionConfig),
 }
-_SYSTEM_KEYS = ("gate", "person_unseen_s", "face_hold_s", "max_skeletons")
+_SYSTEM_KEYS = ("gate", "person_unseen_s", "face_hold_s", "max_skeletons", "max_bad_frames", "max_time_gap_s")
 # Old spellings: (section, old key) -> new key; read with a DeprecationWarning.
 _RENAMED = {("system", "max_people"): "max_skeletons", ("vision", "max_people"): "max_faces"}
 _INTENT_KEYS = {"mode", "head_pose", "gaze", "posture", "fusion"}

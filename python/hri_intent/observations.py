@@ -9,6 +9,7 @@ rotation in OpenFace 2's convention (frontal = identity).
 
 from __future__ import annotations
 
+import logging
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 from types import TracebackType
@@ -23,6 +24,7 @@ __all__ = [
     "Frame",
     "SourceStats",
     "RecordingError",
+    "TooManyBadFrames",
     "face_from_openface",
     "FrameSource",
     "IMAGE_SUFFIXES",
@@ -37,6 +39,13 @@ THESIS_IMAGE_SIZE = (640, 480)  # the thesis camera (px)
 
 class RecordingError(ValueError):
     """An input (a recording, a frame file, a video, a camera) is missing, empty or malformed."""
+
+
+class TooManyBadFrames(RecordingError):
+    """A source gave ``system.max_bad_frames`` unusable frames in a row: it is broken, not noisy."""
+
+
+_log = logging.getLogger("hri_intent")
 
 
 @dataclass(frozen=True)
@@ -96,13 +105,56 @@ class Frame:
 
 @dataclass
 class SourceStats:
-    """What a source skipped, counted (reported at the end of a run)."""
+    """What a source skipped, counted (reported at the end of a run).
+
+    Every source reports a frame it cannot use (an image it cannot decode, a
+    file it cannot parse, an absurd stamp) with :meth:`bad_frame` and goes on;
+    :meth:`good_frame` after each frame it could use. The first bad frame of
+    each kind is logged as a warning, the rest only counted; after
+    ``max_bad_in_row`` bad frames in a row the source is broken, not noisy:
+    :class:`TooManyBadFrames`.
+    """
 
     frames: int = 0
     total_frames: int | None = None  # frames the source holds, when known (files; not a camera)
-    skipped: list[str] = field(default_factory=list)  # one message per unreadable frame / file
+    skipped: list[str] = field(default_factory=list)  # a message per bad frame (the first MAX_MESSAGES)
     dropped: int = 0  # live sources: frames dropped because processing fell behind
     faces_failed: int = 0  # OpenFace rows with success = 0
+    bad: dict[str, int] = field(default_factory=dict)  # bad frames per kind
+    max_bad_in_row: int = 30
+    bad_in_row: int = 0
+
+    MAX_MESSAGES = 100  # a long run with a flaky camera keeps the first messages, counts the rest
+
+    def bad_frame(self, kind: str, detail: str) -> None:
+        """Count a frame the source could not use; ``kind`` groups them (e.g. "image encoding"),
+        ``detail`` says which and why (one line)."""
+        first = kind not in self.bad
+        self.bad[kind] = self.bad.get(kind, 0) + 1
+        self.bad_in_row += 1
+        if len(self.skipped) < self.MAX_MESSAGES:
+            self.skipped.append(detail)
+        if first:
+            _log.warning(f"skipped a bad frame: {detail} (further {kind} faults are counted, not logged)")
+        if self.bad_in_row >= self.max_bad_in_row:
+            raise TooManyBadFrames(
+                f"{self.bad_in_row} bad frames in a row, the last: {detail} (system.max_bad_frames = "
+                f"{self.max_bad_in_row})"
+            )
+
+    def good_frame(self) -> None:
+        self.bad_in_row = 0
+
+    @property
+    def bad_frames(self) -> int:
+        return sum(self.bad.values())
+
+    def bad_summary(self) -> str:
+        """"3 bad frames (2 image encoding, 1 undecodable JPEG)", or "" when there were none."""
+        if not self.bad:
+            return ""
+        kinds = ", ".join(f"{n} {k}" for k, n in sorted(self.bad.items(), key=lambda kv: -kv[1]))
+        return f"{self.bad_frames} bad frames ({kinds})"
 
 
 class FrameSource:

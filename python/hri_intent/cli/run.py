@@ -170,7 +170,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     cfg = system_config_from_args(args)
     robot = ConsoleRobot() if args.robot == "console" else RecordingRobot()
     system = InteractionSystem(args.model, cfg, robot)
-    stats = SourceStats()
+    stats = SourceStats(max_bad_in_row=cfg.max_bad_frames)
     out = args.events.open("w", encoding="utf-8") if args.events else sys.stdout
     try:
         if ros.is_source(source):
