@@ -91,11 +91,12 @@ def test_empty_people_lists():
     assert events == [] and s.frames == 50
 
 
-def test_repeating_and_backwards_timestamps():
+def test_repeated_and_non_finite_stamps_are_skipped_and_backward_ones_cut():
     s = InteractionSystem(robot=RecordingRobot())
-    for t in (0.0, 0.1, 0.1, 0.05, -3.0, 0.2, float("nan"), float("inf"), 0.3):
+    for t in (0.0, 0.1, 0.1, 0.05, -3.0, 0.2, float("nan"), float("inf"), 1e300, 0.3):
         s.step(Frame(t, (640, 480), (PersonObservation(joints=body()),)))
-    assert s.frames == 4 and s.skipped_frames == 5  # inf is finite-checked too
+    # 0.1 again, nan, inf and 1e300 are skipped; 0.05 and -3.0 go back in time: two cuts
+    assert (s.frames, s.skipped_frames, s.time_cuts) == (6, 4, 2)
 
 
 def test_a_face_with_broken_geometry():

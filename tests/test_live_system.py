@@ -240,9 +240,9 @@ def test_nobody_in_view_retires_the_id_and_the_robot_rests():
 def test_bad_timestamps_are_skipped_not_fatal():
     j = _skeleton(320, 240)
     s = InteractionSystem(robot=RecordingRobot())
-    for t in (0.0, 0.1, 0.1, 0.05, float("nan"), 0.2):
+    for t in (0.0, 0.1, 0.1, float("nan"), 0.2):
         s.step(Frame(t, (640, 480), (PersonObservation(joints=j),)))
-    assert s.skipped_frames == 3 and s.frames == 3
+    assert s.skipped_frames == 2 and s.frames == 3 and s.time_cuts == 0
 
 
 def test_demo_runs_the_whole_system(tmp_path, capsys):

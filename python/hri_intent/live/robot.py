@@ -15,18 +15,29 @@ The machine never blocks: :meth:`Behaviour.step` is called once per frame
 with the current time and acts when a deadline passes, so the perception
 loop keeps running while the robot waits for a touch. A person who leaves
 (or disengages) returns the robot to rest from any state.
+
+The robot itself runs beside perception (:class:`RobotThread`, as the live
+system uses it): its calls are queued to a thread of their own, so a robot
+that is slow or blocks delays only its own actions, and a call that raises is
+logged (with its traceback, once per action), counted, and sends the machine
+back to rest; perception, events and the next greetings go on.
 """
 
 from __future__ import annotations
 
+import collections
+import logging
 import sys
+import threading
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, Protocol, TextIO
 
 from ..config import BehaviourConfig
 
-__all__ = ["Robot", "ConsoleRobot", "CallbackRobot", "RecordingRobot", "BehaviourConfig", "Behaviour"]
+__all__ = ["Robot", "ConsoleRobot", "CallbackRobot", "RecordingRobot", "RobotThread", "BehaviourConfig", "Behaviour"]
+
+log = logging.getLogger("hri_intent")
 
 
 class Robot(Protocol):
@@ -143,6 +154,118 @@ class RecordingRobot:
         return self.touch
 
 
+class RobotThread:
+    """A robot whose calls run on a thread of their own (the :class:`Robot` interface, never blocking).
+
+    An action is queued and returns at once; at most ``max_queued`` wait (a robot that blocks falls behind:
+    the oldest waiting action is dropped, with a warning once per outage). A call that raises is logged with
+    its traceback (once per action name), counted in ``errors`` and reported by :meth:`take_failure`.
+    :meth:`touched` asks the sensor on the robot's thread after the actions queued before it, and waits at
+    most ``touch_wait_s`` for the answer; while an earlier question is still unanswered it does not wait
+    (the robot is busy: no touch yet).
+    """
+
+    def __init__(self, robot: Robot, max_queued: int = 16, touch_wait_s: float = 0.1):
+        self.robot, self.max_queued, self.touch_wait_s = robot, max_queued, touch_wait_s
+        self.errors = 0  # calls that raised
+        self.dropped = 0  # actions dropped because the robot fell behind
+        self._queue: collections.deque[tuple[str, tuple]] = collections.deque()
+        self._cond = threading.Condition()
+        self._busy = False  # a call is running
+        self._failed = False
+        self._logged: set[str] = set()
+        self._touch_asked = self._touch_answered = False
+        self._touch = False
+        self._closed = False
+        self._warned_full = False
+        self._thread = threading.Thread(target=self._serve, name="hri-intent robot", daemon=True)
+        self._thread.start()
+
+    def _submit(self, action: str, args: tuple) -> None:
+        with self._cond:
+            if len(self._queue) >= self.max_queued:
+                dropped = self._queue.popleft()
+                self.dropped += 1
+                if not self._warned_full:
+                    self._warned_full = True
+                    log.warning(f"the robot is {self.max_queued} actions behind: dropped {dropped[0]} (and later ones)")
+            else:
+                self._warned_full = False
+            self._queue.append((action, args))
+            self._cond.notify_all()
+
+    def _serve(self) -> None:
+        while True:
+            with self._cond:
+                while not self._queue and not self._closed:
+                    self._cond.wait()
+                if not self._queue:
+                    return
+                action, args = self._queue.popleft()
+                self._busy = True
+            try:
+                result = getattr(self.robot, action)(*args)
+            except Exception:
+                result = False
+                with self._cond:
+                    self.errors += 1
+                    self._failed = True
+                if action not in self._logged:
+                    self._logged.add(action)
+                    log.error(f"the robot's {action} raised (the behaviour returns to rest)", exc_info=True)
+            with self._cond:
+                self._busy = False
+                if action == "touched":
+                    self._touch, self._touch_answered = bool(result), True
+                self._cond.notify_all()
+
+    def take_failure(self) -> bool:
+        """Whether a call raised since the last time this was asked."""
+        with self._cond:
+            failed, self._failed = self._failed, False
+        return failed
+
+    def drain(self, timeout_s: float = 2.0) -> bool:
+        """Wait until every queued action ran (at most ``timeout_s``); False if the robot is still busy."""
+        with self._cond:
+            return self._cond.wait_for(lambda: not self._queue and not self._busy, timeout_s)
+
+    def close(self, timeout_s: float = 2.0) -> None:
+        """Run what is queued (at most ``timeout_s``), then end the thread; a robot still blocked is left to it."""
+        if not self.drain(timeout_s):
+            log.warning(f"the robot did not finish its actions in {timeout_s:.0f} s; left running")
+        with self._cond:
+            self._closed = True
+            self._cond.notify_all()
+
+    def raise_arm(self, side: str) -> None:
+        self._submit("raise_arm", (side,))
+
+    def lower_arms(self) -> None:
+        self._submit("lower_arms", ())
+
+    def shake(self, side: str) -> None:
+        self._submit("shake", (side,))
+
+    def say(self, text: str) -> None:
+        self._submit("say", (text,))
+
+    def show_image(self, name: str) -> None:
+        self._submit("show_image", (name,))
+
+    def touched(self) -> bool:
+        with self._cond:
+            if not self._touch_asked:
+                self._touch_asked, self._touch_answered = True, False
+                self._queue.append(("touched", ()))
+                self._cond.notify_all()
+                self._cond.wait_for(lambda: self._touch_answered, self.touch_wait_s)
+            if self._touch_answered:
+                self._touch_asked = False  # the next call asks again
+                return self._touch
+            return False
+
+
 ARMS = {"handshake_right": "right", "handshake_left": "left", "wave_right": "right", "wave_left": "left"}
 
 
@@ -175,6 +298,14 @@ class Behaviour:
         if self._arms_up:
             self._act(out, "lower_arms")
         self.state, self.gesture, self.phase = self.REST, None, None
+
+    def abort(self) -> list[tuple[str, tuple]]:
+        """Back to rest at once (the robot failed): arms down, the partner forgotten."""
+        out: list[tuple[str, tuple]] = []
+        if self.state != self.REST:
+            self._rest(out)
+        self.person = None
+        return out
 
     def step(self, t: float, engaged: int | None, gesture: str | None = None) -> list[tuple[str, tuple]]:
         out: list[tuple[str, tuple]] = []

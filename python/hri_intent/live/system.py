@@ -35,6 +35,7 @@ Events are the typed dataclasses of :mod:`.events` (``type``, ``t`` in s,
 from __future__ import annotations
 
 import dataclasses
+import logging
 import math
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass
@@ -63,10 +64,14 @@ from .events import (
     RobotAction,
     score_or_none,
 )
-from .robot import Behaviour, ConsoleRobot, Robot
+from .robot import Behaviour, ConsoleRobot, Robot, RobotThread
 from .tracker import PersonTracker, same_body
 
-__all__ = ["SystemConfig", "PersonState", "InteractionSystem"]
+__all__ = ["SystemConfig", "PersonState", "InteractionSystem", "MAX_STAMP_S"]
+
+log = logging.getLogger("hri_intent")
+
+MAX_STAMP_S = 1e9  # a source's time (s since its start) beyond about 30 years is no time
 
 
 @dataclass
@@ -123,15 +128,20 @@ class InteractionSystem:
         self.gestures = GestureDetector(b, self.config.gestures)
         self._use_intent(self.config.intent)
         self.robot = robot if robot is not None else ConsoleRobot()
-        self.behaviour = Behaviour(self.robot, self.config.behaviour)
+        self.robot_thread = RobotThread(self.robot)  # the robot runs beside perception, never inside step
+        self.behaviour = Behaviour(self.robot_thread, self.config.behaviour)
         self.tracker = PersonTracker(max_unseen_s=self.config.person_unseen_s)
         self.people: dict[int, PersonState] = {}
         self.t = 0.0
         self.frames = 0
-        self.skipped_frames = 0  # frames with a non-finite or backward timestamp
+        self.skipped_frames = 0  # frames whose stamp is no time (non-finite, absurd) or a repeat
+        self.time_cuts = 0  # stamps that went back or jumped ahead by more than max_time_gap_s
 
     def _use_intent(self, intent: IntentConfig) -> None:
         self.intent = PotentialIntentDetector(self._bundle, intent)
+        self._new_pipeline()
+
+    def _new_pipeline(self) -> None:
         self.pipeline = _core.Pipeline(self.intent.model, self.gestures.classifier, self.config.core())
 
     def _with_held_faces(self, t: float, ids: list[int], people: list[PersonObservation]) -> list[PersonObservation]:
@@ -215,19 +225,21 @@ class InteractionSystem:
     def step(self, frame: Frame) -> list[Event]:
         """One frame in; the events it caused out (in order)."""
         t = float(frame.t_s)
-        if not math.isfinite(t) or (self.frames > 0 and t <= self.t):
-            self.skipped_frames += 1
+        events: list[Event] = []
+        if not (abs(t) <= MAX_STAMP_S) or (self.frames > 0 and t == self.t):
+            self._skip(frame, t)
             return []
         if self.frames == 0:
             self._adapt_to_source(frame)
+        elif t < self.t or t - self.t > self.config.max_time_gap_s:
+            events = self._cut_in_time(t)
         self.t, self.frames = t, self.frames + 1
         people = _one_per_body([p for p in frame.people if p.joints is not None])[: self.config.max_skeletons]
         ids = self.tracker.update(t, [np.asarray(p.joints, float) for p in people], frame.image, frame.scene)
         scored = self._with_held_faces(t, ids, people)
         gestures: list[GestureEvent] = []
-        events: list[Event] = []
         if self.tracker.retired_at_cut:  # a scene cut retired every id: they leave now, not person_unseen_s later
-            events = self._core_events(
+            events += self._core_events(
                 self.pipeline.leave(t, np.asarray(self.tracker.retired_at_cut, np.int32)), gestures
             )
         scores, evs = self.pipeline.step(t, np.asarray(ids, np.int32), observation_arrays(scored))
@@ -247,15 +259,37 @@ class InteractionSystem:
         events.extend(self._drive(t, gestures))
         return events
 
+    def _skip(self, frame: Frame, t: float) -> None:
+        """A frame whose stamp is no time (non-finite, absurd) or the previous frame's again."""
+        self.skipped_frames += 1
+        if self.skipped_frames == 1:
+            why = "the previous frame's stamp again" if t == self.t else "not a time"
+            log.warning(f"frame {frame.index}: stamp {t!r} s is {why}; skipped (further such frames are counted)")
+
+    def _cut_in_time(self, t: float) -> list[Event]:
+        """The clock went back or jumped ahead (a camera restart, a clock set): what was seen before is no
+        guide to what comes after. Everybody leaves at the last time, the movements in progress are dropped,
+        and tracking starts again (ids stay unique: the tracker's counter goes on)."""
+        self.time_cuts += 1
+        log.info(f"time jumped from {self.t:.3f} s to {t:.3f} s: a cut in time, everybody in view leaves")
+        gestures: list[GestureEvent] = []
+        ids = sorted(set(self.tracker.cut()) | set(self.people))
+        events = self._core_events(self.pipeline.leave(self.t, np.asarray(ids, np.int32)), gestures) if ids else []
+        events.extend(self._drive(self.t, []))
+        self._new_pipeline()
+        return events
+
     def _drive(self, t: float, gestures: list[GestureEvent]) -> list[Event]:
+        if self.robot_thread.take_failure():  # a robot call raised: the answer in progress is void
+            return self._robot_events(t, self.behaviour.abort())
         partner = self.partner()
         mine = [g for g in gestures if g.person == partner]
         acts = self.behaviour.step(t, partner, mine[-1].label if mine else None)
         return self._robot_events(t, acts)
 
     def finish(self, settle_s: float | None = None) -> list[Event]:
-        """End of the source: classify the movements in progress, then let the
-        robot finish its behaviour (time advanced by at most ``settle_s``)."""
+        """End of the source: classify the movements in progress, let the robot finish its behaviour (time
+        advanced by at most ``settle_s``), then everybody still in view leaves (``person_left``)."""
         gestures: list[GestureEvent] = []
         events = self._core_events(self.pipeline.finish(), gestures)
         events.extend(self._gesture_event(g, self.t) for g in gestures)
@@ -265,10 +299,28 @@ class InteractionSystem:
         t = self.t
         while self.behaviour.state == Behaviour.DO_GESTURE and t < horizon:
             t = min(horizon, t + 0.1)
+            self.robot_thread.drain()  # the robot's time, not the source's: let it act before the next step
             events.extend(self._robot_events(t, self.behaviour.step(t, self.behaviour.person)))
+        # the source ended (or the run was stopped): whoever is still in view leaves with it
+        ids = sorted(set(self.tracker.cut()) | set(self.people))
+        if ids:
+            events.extend(self._core_events(self.pipeline.leave(t, np.asarray(ids, np.int32)), []))
+            events.extend(self._robot_events(t, self.behaviour.step(t, None)))
+        self.robot_thread.drain()
         return events
 
+    def close(self) -> None:
+        """Let the robot finish its queued actions (at most 2 s) and end its thread."""
+        self.robot_thread.close()
+
+    def __enter__(self) -> InteractionSystem:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
     def run(self, frames: Iterable[Frame]) -> Iterator[Event]:
+        """The events of every frame, then those of :meth:`finish`."""
         for f in frames:
             yield from self.step(f)
         yield from self.finish()

@@ -136,6 +136,13 @@ class PersonTracker:
         """Ids not yet retired (as of the last update)."""
         return {tr.pid for tr in self._tracks}
 
+    def cut(self) -> list[int]:
+        """A cut in time (the clock jumped): every id retires now; the ids given later stay new. Returns the
+        retired ids."""
+        retired = sorted(tr.pid for tr in self._tracks)
+        self._tracks, self._scene, self._last_t = [], None, None
+        return retired
+
     def update(
         self, t: float, people: list[np.ndarray], image: np.ndarray | None = None, scene: np.ndarray | None = None
     ) -> list[int]:
