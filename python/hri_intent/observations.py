@@ -25,6 +25,7 @@ __all__ = [
     "SourceStats",
     "RecordingError",
     "TooManyBadFrames",
+    "OutputError",
     "face_from_openface",
     "FrameSource",
     "IMAGE_SUFFIXES",
@@ -39,6 +40,11 @@ THESIS_IMAGE_SIZE = (640, 480)  # the thesis camera (px)
 
 class RecordingError(ValueError):
     """An input (a recording, a frame file, a video, a camera) is missing, empty or malformed."""
+
+
+class OutputError(OSError):
+    """An output (the events file, the annotated video, a bag) cannot be written or finished: the disk is
+    full, the folder read-only, the path a directory. The message names the file and the cause."""
 
 
 class TooManyBadFrames(RecordingError):
@@ -150,7 +156,7 @@ class SourceStats:
         return sum(self.bad.values())
 
     def bad_summary(self) -> str:
-        """"3 bad frames (2 image encoding, 1 undecodable JPEG)", or "" when there were none."""
+        """ "3 bad frames (2 image encoding, 1 undecodable JPEG)", or "" when there were none."""
         if not self.bad:
             return ""
         kinds = ", ".join(f"{n} {k}" for k, n in sorted(self.bad.items(), key=lambda kv: -kv[1]))

@@ -18,7 +18,7 @@ from .._version import __version__
 from ..bundle import BundleError
 from ..config import ConfigError
 from ..extras import ExtraUnavailable
-from ..observations import RecordingError
+from ..observations import OutputError, RecordingError
 from . import evaluate, evaluate_footage, gestures, info, intent_demo, run, train
 
 __all__ = ["main"]
@@ -97,7 +97,15 @@ def _run(args: argparse.Namespace) -> int:
     except BrokenPipeError:  # `hri-intent demo | head`: the reader left
         sys.stderr.close()
         return 0
-    except (BundleError, ConfigError, RecordingError, ExtraUnavailable, FileNotFoundError, ValueError) as e:
+    except (
+        BundleError,
+        ConfigError,
+        RecordingError,
+        OutputError,
+        ExtraUnavailable,
+        FileNotFoundError,
+        ValueError,
+    ) as e:
         log.error(str(e))
         return 2
     except KeyboardInterrupt:

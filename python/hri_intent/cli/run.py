@@ -150,11 +150,39 @@ def system_config_from_args(args: argparse.Namespace) -> SystemConfig:
     return dataclasses.replace(cfg, **top).validate()
 
 
+def _open_events(path: Path | None):
+    """The events' stream: the file (an OutputError naming it when it cannot be made) or stdout."""
+    from ..observations import OutputError
+
+    if path is None:
+        return sys.stdout
+    try:
+        return path.open("wb", buffering=0)  # each line straight to the file: whole, or taken back
+    except OSError as e:
+        raise OutputError(f"--events {path}: cannot write there: {e.strerror or e}") from None
+
+
+def _summary_line(summary: dict, stats, system) -> str:
+    line = (
+        f"{summary['frames']} frames in {summary['wall_s']:.2f} s ({summary['fps']:.1f} FPS); "
+        f"{summary['events']} events, {summary['gestures']} gestures, {summary['robot_actions']} robot actions; "
+        f"{stats.bad_frames} bad frames, {stats.dropped} dropped, {system.skipped_frames} frames with a bad stamp "
+        f"skipped, {system.time_cuts} cuts in time"
+    )
+    if stats.faces_failed:
+        line += f", {stats.faces_failed} failed OpenFace rows"
+    if system.robot_thread.errors or system.robot_thread.dropped:
+        line += f"; robot: {system.robot_thread.errors} failed calls, {system.robot_thread.dropped} dropped actions"
+    if summary.get("stopped"):
+        line += f"; stopped by {summary['stopped']}"
+    return line
+
+
 def _cmd_run(args: argparse.Namespace) -> int:
     from ..io.sources import open_source
     from ..live.annotate import check_video_outputs
     from ..live.robot import ConsoleRobot, RecordingRobot
-    from ..live.runner import run_system
+    from ..live.runner import JsonLinesWriter, StopSignals, run_system
     from ..live.system import InteractionSystem
     from ..observations import SourceStats
     from ..progress import ProgressBar
@@ -171,37 +199,47 @@ def _cmd_run(args: argparse.Namespace) -> int:
     robot = ConsoleRobot() if args.robot == "console" else RecordingRobot()
     system = InteractionSystem(args.model, cfg, robot)
     stats = SourceStats(max_bad_in_row=cfg.max_bad_frames)
-    out = args.events.open("w", encoding="utf-8") if args.events else sys.stdout
+    out = _open_events(args.events)
+    summary = None
     try:
-        if ros.is_source(source):
-            opened = ros.open_source(source, stats=stats, vision=cfg.vision)
-        else:
-            opened = open_source(
-                source,
-                fps=args.fps,
-                openface_csv=args.openface,
-                openface_match=args.openface_match,
-                stats=stats,
-                vision=cfg.vision,
-            )
-        with opened as frames:
-            sinks = ros.make_sinks(args, frames, live=source.isdigit() or source.startswith("ros:"))
-            progress = None if args.no_progress else ProgressBar(lambda: stats.total_frames, "frames")
-            summary = run_system(
-                system, frames, out, progress=progress, save_video=args.save_video, show=args.show, sinks=sinks
-            )
+        with StopSignals() as stop:
+            if ros.is_source(source):
+                opened = ros.open_source(source, stats=stats, vision=cfg.vision)
+            else:
+                opened = open_source(
+                    source,
+                    fps=args.fps,
+                    openface_csv=args.openface,
+                    openface_match=args.openface_match,
+                    stats=stats,
+                    vision=cfg.vision,
+                )
+            with opened as frames:
+                sinks = ros.make_sinks(args, frames, live=source.isdigit() or source.startswith("ros:"))
+                progress = None if args.no_progress else ProgressBar(lambda: stats.total_frames, "frames")
+                lines = JsonLinesWriter(out, str(args.events) if args.events else "stdout")
+                try:
+                    summary = run_system(
+                        system,
+                        frames,
+                        lines,
+                        progress=progress,
+                        save_video=args.save_video,
+                        show=args.show,
+                        sinks=sinks,
+                        stop=stop,
+                    )
+                except Exception as e:  # the run finished its outputs; its summary comes before the error
+                    summary = getattr(e, "summary", None)
+                    raise
     finally:
         if args.events:
             out.close()
-    skipped = len(stats.skipped)
-    log.info(
-        f"{summary['frames']} frames in {summary['wall_s']:.2f} s ({summary['fps']:.1f} FPS); "
-        f"{summary['events']} events, {summary['gestures']} gestures, {summary['robot_actions']} robot actions; "
-        f"{skipped} unreadable, {stats.dropped} dropped, {system.skipped_frames} out-of-order frames skipped"
-        + (f", {stats.faces_failed} failed OpenFace rows" if stats.faces_failed else "")
-    )
-    for e in stats.skipped[:20]:
-        log.warning(f"skipped {e}")
+        system.close()
+        if summary is not None:
+            log.info(_summary_line(summary, stats, system))
+            for e in stats.skipped[:20]:
+                log.debug(f"skipped {e}")
     return 0
 
 

@@ -12,7 +12,7 @@ import numpy as np
 
 from ..body25 import Joint, present
 from ..extras import require
-from ..observations import Frame
+from ..observations import Frame, OutputError
 
 __all__ = ["draw_frame", "FrameWriter", "check_video_outputs"]
 
@@ -136,6 +136,8 @@ class FrameWriter:
     def __init__(self, path: Path | None, show: bool, size: tuple[int, int], fps: float):
         cv2 = _cv2()
         self.writer = None
+        self.path = Path(path) if path is not None else None
+        self.frames = 0  # frames written
         if path is not None:
             self.writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"mp4v"), fps, tuple(int(v) for v in size))
             if not self.writer.isOpened():
@@ -152,9 +154,29 @@ class FrameWriter:
         if self.show:
             cv2.imshow("hri-intent", img)
             cv2.waitKey(1)
+        self.frames += 1
 
     def close(self) -> None:
+        """Finish the video; an OutputError when the file cannot be read back (OpenCV's writer reports no
+        write error: a full disk leaves a file without its index)."""
         if self.writer is not None:
             self.writer.release()
+            self.writer = None
+            self._check_readable()
         if self.show:
+            self.show = False
             _cv2().destroyAllWindows()
+
+    def _check_readable(self) -> None:
+        cv2 = _cv2()
+        cap = cv2.VideoCapture(str(self.path))
+        try:
+            n = int(cap.get(cv2.CAP_PROP_FRAME_COUNT)) if cap.isOpened() else 0
+        finally:
+            cap.release()
+        if self.frames and n <= 0:
+            size = self.path.stat().st_size if self.path.exists() else 0
+            raise OutputError(
+                f"--save-video {self.path}: the video could not be finished ({self.frames} frames written, "
+                f"the file of {size} bytes is unreadable: is the disk full?)"
+            )

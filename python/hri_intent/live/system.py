@@ -37,6 +37,7 @@ from __future__ import annotations
 import dataclasses
 import logging
 import math
+import time
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -72,6 +73,7 @@ __all__ = ["SystemConfig", "PersonState", "InteractionSystem", "MAX_STAMP_S"]
 log = logging.getLogger("hri_intent")
 
 MAX_STAMP_S = 1e9  # a source's time (s since its start) beyond about 30 years is no time
+FINISH_ROBOT_WAIT_S = 2.0  # at the end of a source the robot gets this long (wall clock) to finish its answer
 
 
 @dataclass
@@ -297,16 +299,18 @@ class InteractionSystem:
         c = self.config.behaviour
         horizon = self.t + (settle_s if settle_s is not None else c.touch_timeout_s + c.shake_s + c.hold_s)
         t = self.t
+        budget_end = time.monotonic() + FINISH_ROBOT_WAIT_S
         while self.behaviour.state == Behaviour.DO_GESTURE and t < horizon:
             t = min(horizon, t + 0.1)
-            self.robot_thread.drain()  # the robot's time, not the source's: let it act before the next step
+            # the source's time runs ahead of the robot's here: let the robot act before the next step
+            self.robot_thread.drain(max(0.0, budget_end - time.monotonic()))
             events.extend(self._robot_events(t, self.behaviour.step(t, self.behaviour.person)))
         # the source ended (or the run was stopped): whoever is still in view leaves with it
         ids = sorted(set(self.tracker.cut()) | set(self.people))
         if ids:
             events.extend(self._core_events(self.pipeline.leave(t, np.asarray(ids, np.int32)), []))
             events.extend(self._robot_events(t, self.behaviour.step(t, None)))
-        self.robot_thread.drain()
+        self.robot_thread.drain(max(0.0, budget_end - time.monotonic()))
         return events
 
     def close(self) -> None:
