@@ -305,3 +305,13 @@ def test_a_video_that_cannot_be_finished_is_reported(tmp_path):
     assert p.returncode == 2, err
     assert "could not be finished" in err and str(video) in err and "Traceback" not in err
     assert len(_events(events)) == 28  # the events are all there
+
+
+def test_max_seconds_ends_the_run_as_its_end_does(tmp_path):
+    events = tmp_path / "events.jsonl"
+    p = _cli("demo", "--max-seconds", "12", "--events", str(events), "--robot", "none", "--no-progress")
+    _, err = p.communicate(timeout=120)
+    assert p.returncode == 0, err
+    lines = _events(events)
+    assert lines[-1]["type"] == "person_left" and lines[-1]["t"] <= 12.5
+    assert [e["type"] for e in lines].count("person_appeared") == [e["type"] for e in lines].count("person_left")

@@ -14,6 +14,7 @@ import warnings
 from pathlib import Path
 
 from .. import ros
+from .._config_base import number
 from .._version import __version__
 from ..config import IntentConfig, SystemConfig, VisionConfig, load_system_config
 
@@ -78,6 +79,17 @@ def _add_run_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--save-video", type=Path, help="write the annotated frames to this video (needs the vision extra)")
     p.add_argument("--show", action="store_true", help="show the annotated frames in a window (needs a display)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr (drawn only on a terminal)")
+    p.add_argument(
+        "--max-seconds",
+        type=float,
+        help="stop after this many seconds of the source's time (a camera's: since its first frame), as at its end",
+    )
+    p.add_argument(
+        "--reconnect",
+        action="store_true",
+        help="a camera that stops delivering is reopened, a ROS image topic that falls silent is waited for "
+        "(with backoff, up to 30 s between tries), instead of ending the run",
+    )
     o = p.add_argument_group("overrides of the configuration file (default: its value, else the built-in default)")
     o.add_argument(
         "--gate", choices=("intent", "open"), help="open: analyse gestures of everybody seen, whatever their intent"
@@ -188,6 +200,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
     from ..progress import ProgressBar
 
     check_video_outputs(args.save_video, args.show)  # before the first frame, not after it
+    if args.max_seconds is not None:
+        number("--max-seconds", args.max_seconds, 0, lo_open=True, unit="seconds")
     source = args.source
     if source is None:  # demo
         source = str(Path(__file__).resolve().parents[1] / "data" / "demo_recording.csv")
@@ -228,6 +242,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
                         show=args.show,
                         sinks=sinks,
                         stop=stop,
+                        max_seconds=args.max_seconds,
                     )
                 except Exception as e:  # the run finished its outputs; its summary comes before the error
                     summary = getattr(e, "summary", None)

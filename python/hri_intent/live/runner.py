@@ -154,10 +154,12 @@ def run_system(
     show: bool = False,
     sinks: Sequence[Any] = (),
     stop: StopSignals | None = None,
+    max_seconds: float | None = None,
 ) -> dict[str, Any]:
     """``sinks`` (e.g. hri_intent.ros's publishers): ``on_frame(frame, system)``
     after each step, ``on_events(events)`` with each batch of events, ``close()`` at the end.
     ``stop``: the signals that end the run early (the CLI's); the summary's ``stopped`` names the signal.
+    ``max_seconds``: the run ends after the frame this many seconds of source time after the first.
     Every output is finished however the run ends; the first error (a failed write, a source that gave up)
     is raised after that."""
     writer = None
@@ -183,6 +185,7 @@ def run_system(
     stop = stop or StopSignals()  # never entered: nothing asks to stop
     it = iter(frames)
     failure: BaseException | None = None
+    t_first: float | None = None
     try:
         while not stop.requested:
             try:
@@ -208,6 +211,9 @@ def run_system(
                     writer.write(img)
             if progress is not None:
                 progress.update(n, f"source time {f.t_s:.1f} s")
+            t_first = f.t_s if t_first is None else t_first
+            if max_seconds is not None and f.t_s - t_first >= max_seconds:
+                break
     except Exception as e:  # the source gave up, or a write failed: finish what can be finished, then say why
         failure = e
     finally:
