@@ -73,7 +73,7 @@ import numpy as np
 
 from ..body25 import HEAD_JOINTS, Joint, present, shoulder_width
 from ..extras import ExtraUnavailable, require
-from ..observations import FaceObservation, Frame, PersonObservation
+from ..observations import FaceObservation, Frame, PersonObservation, RecordingError
 from .calibration import camera_matrix, load_camera_calib
 from .config import VisionConfig
 from .geometry import EYE_IDS, FACE_MESH_IDS, eye_gaze, head_pose_from_points, to_body25
@@ -112,6 +112,19 @@ def _mediapipe():
 
         absl_logging.set_verbosity(absl_logging.ERROR)
     return mp
+
+
+def image_fault(image) -> str:
+    """Why ``image`` is no BGR uint8 image (h, w, 3) the front end can use, or "" when it is one."""
+    if not isinstance(image, np.ndarray):
+        return "no image" if image is None else f"a {type(image).__name__}, not an image"
+    if image.ndim != 3 or image.shape[2] != 3:
+        return f"an array of shape {image.shape}, not (h, w, 3)"
+    if image.shape[0] == 0 or image.shape[1] == 0:
+        return f"an empty {image.shape[1]}x{image.shape[0]} image"
+    if image.dtype != np.uint8:
+        return f"a {image.dtype} image, not uint8"
+    return ""
 
 
 # ---------------------------------------------------------------- the front end
@@ -387,8 +400,9 @@ class MediaPipeFrontEnd:
     def process(self, image_bgr: np.ndarray, t_s: float, index: int = 0) -> Frame:
         import cv2
 
-        if image_bgr is None or image_bgr.ndim != 3 or image_bgr.shape[2] != 3 or image_bgr.size == 0:
-            raise ValueError("expected a BGR image (h, w, 3)")
+        fault = image_fault(image_bgr)
+        if fault:  # the sources skip such frames (SourceStats.bad_frame) before they get here
+            raise RecordingError(f"expected a BGR uint8 image (h, w, 3), got {fault}")
         h, w = image_bgr.shape[:2]
         size = (w, h)
         rgb = cv2.cvtColor(image_bgr, cv2.COLOR_BGR2RGB)

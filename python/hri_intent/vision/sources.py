@@ -5,10 +5,15 @@ attached (BGR uint8); time in seconds from the start of the source. Each runs
 the ``front_end`` given, or opens (and closes) its own from ``vision`` (a
 :class:`~hri_intent.vision.config.VisionConfig`; default ``VisionConfig()``;
 ``**options``: the front end's deprecated keywords).
+
+A frame a source cannot use (a video frame that does not decode, an image
+that is not BGR uint8 (h, w, 3), an unreadable image file) is skipped and
+counted with :meth:`~hri_intent.observations.SourceStats.bad_frame`.
 """
 
 from __future__ import annotations
 
+import logging
 import threading
 import time
 from collections.abc import Iterator
@@ -18,9 +23,14 @@ import numpy as np
 
 from ..observations import IMAGE_SUFFIXES, Frame, RecordingError, SourceStats
 from .config import VisionConfig
-from .front_end import MediaPipeFrontEnd, _mediapipe
+from .front_end import MediaPipeFrontEnd, _mediapipe, image_fault
 
 __all__ = ["video_frames", "still_frames", "image_folder_frames", "camera_frames", "video_fps"]
+
+_log = logging.getLogger("hri_intent")
+
+_MIN_FPS, _MAX_FPS = 1.0, 240.0  # a container's frame rate outside these is a broken header, not a video's rate
+_FPS_PROBE_FRAMES = 5  # frames read ahead to measure a video's rate from their timestamps
 
 
 def _run(fe, images: Iterator[tuple[np.ndarray, float, int]]) -> Iterator[Frame]:
@@ -37,7 +47,10 @@ def _close_own(fe, given) -> None:
 def video_frames(
     path: str | Path, stats: SourceStats | None = None, front_end=None, vision: VisionConfig | None = None, **options
 ) -> Iterator[Frame]:
-    """Every frame of a video file (or one image), time from the file's frame rate."""
+    """Every frame of a video file (or one image), ``index / fps`` seconds, ``fps`` as
+    :func:`video_fps` gives it (a container's rate outside 1-240 FPS replaced, with a
+    warning). A frame that does not decode or is unusable is a bad frame; a file that
+    ends well before its container's frame count is warned about (truncated or corrupt)."""
     _mediapipe()  # the vision extra, or a one-line VisionUnavailable
     import cv2
 
@@ -54,33 +67,89 @@ def video_frames(
         return
     cap = cv2.VideoCapture(str(p))
     if not cap.isOpened():
+        _close_own(fe, front_end)
         raise RecordingError(f"{p}: OpenCV cannot open this video")
-    if (
-        stats is not None and cap.get(cv2.CAP_PROP_FRAME_COUNT) > 0
-    ):  # the container's count (an estimate for some codecs)
-        stats.total_frames = int(cap.get(cv2.CAP_PROP_FRAME_COUNT))
-    fps = cap.get(cv2.CAP_PROP_FPS) or 30.0
-    if not (0 < fps < 1000):
-        fps = 30.0
-    read = [0]
+    stats = stats if stats is not None else SourceStats()
+    count = int(cap.get(cv2.CAP_PROP_FRAME_COUNT))  # the container's count (an estimate for some codecs); <= 0: unknown
+    if count > 0:
+        stats.total_frames = count
+    fps, container_fps, measured_fps, ahead = _frame_rate(cap)
+    if fps != container_fps:
+        _log.warning(f"{p}: {_rate_note(container_fps, fps, measured_fps)}")
+    last_read = [-1]  # the index of the last frame read
+
+    def reads():  # (ok, image) per read, the frames read ahead first
+        yield from ((ok, img) for ok, img, _ in ahead)
+        while True:
+            yield cap.read()
 
     def images():
-        while True:
-            ok, img = cap.read()
+        # A failed read with frames still to come (by the container's count) is an undecodable
+        # frame when a frame follows; failed reads up to the count, or max_bad_in_row of them
+        # in a row, are the file's end.
+        failed = 0
+        for i, (ok, img) in enumerate(reads()):
             if not ok:
-                return  # the end of the file (or a broken tail): stop cleanly
-            if stats is not None:
-                stats.frames += 1
-            yield img, read[0] / fps, read[0]
-            read[0] += 1
+                failed += 1
+                if i + 1 >= count or failed >= stats.max_bad_in_row:
+                    return
+                continue
+            for k in range(i - failed, i):
+                stats.bad_frame("undecodable video frame", f"{p}: frame {k} cannot be decoded")
+            failed = 0
+            last_read[0] = i
+            fault = image_fault(img)
+            if fault:
+                stats.bad_frame("unusable video frame", f"{p}: frame {i} is {fault}")
+                continue
+            stats.frames += 1
+            stats.good_frame()
+            yield img, i / fps, i
 
+    frames_before = stats.frames
     try:
         yield from _run(fe, images())
     finally:
         cap.release()
         _close_own(fe, front_end)
-    if read[0] == 0:
+    if stats.frames == frames_before:
         raise RecordingError(f"{p}: the video has no readable frame")
+    n = last_read[0] + 1
+    if count > 0 and n < count - max(2, count // 100):  # a count estimated from the duration is off by a frame or two
+        _log.warning(f"{p}: ended after {n} of {count} frames (truncated or corrupt?)")
+
+
+def _frame_rate(cap, default: float = 30.0) -> tuple[float, float, float | None, list]:
+    """(the rate to use, the container's, the one measured or None, the frames read to measure it).
+
+    A container's rate outside 1-240 FPS is replaced by the rate of the first
+    frames' timestamps (CAP_PROP_POS_MSEC) when that one is inside, else by ``default``;
+    the frames read for it, (ok, image, stamp ms) each, are the video's first."""
+    import cv2
+
+    container = cap.get(cv2.CAP_PROP_FPS)
+    if _MIN_FPS <= container <= _MAX_FPS:
+        return container, container, None, []
+    ahead = []
+    for _ in range(_FPS_PROBE_FRAMES):
+        ok, img = cap.read()
+        ahead.append((ok, img, cap.get(cv2.CAP_PROP_POS_MSEC)))
+    stamped = [(i, ms) for i, (ok, _, ms) in enumerate(ahead) if ok]
+    measured = None
+    if len(stamped) >= 2 and stamped[-1][1] > stamped[0][1]:
+        measured = (stamped[-1][0] - stamped[0][0]) * 1000.0 / (stamped[-1][1] - stamped[0][1])
+    fps = measured if measured is not None and _MIN_FPS <= measured <= _MAX_FPS else default
+    return fps, container, measured, ahead
+
+
+def _rate_note(container: float, fps: float, measured: float | None) -> str:
+    said = f"says {container:g} FPS" if container > 0 else "gives no frame rate"
+    if measured is not None and fps == measured:
+        return (
+            f"the container {said} (outside {_MIN_FPS:g}-{_MAX_FPS:g}); using {fps:.4g} FPS from the frames' timestamps"
+        )
+    stamps = f"; the frames' timestamps say {measured:.4g} FPS" if measured is not None else ""
+    return f"the container {said} (outside {_MIN_FPS:g}-{_MAX_FPS:g}){stamps}; using the default {fps:g} FPS"
 
 
 def still_frames(
@@ -111,13 +180,15 @@ def still_frames(
 
 
 def video_fps(path: str | Path, default: float = 30.0) -> float:
-    """A video file's frame rate (``default`` when the file does not say or says nonsense)."""
+    """A video file's frame rate: the container's, or when that is outside 1-240 FPS the
+    rate of its frames' timestamps, or ``default`` (the rule :func:`video_frames` times frames by)."""
     import cv2
 
     cap = cv2.VideoCapture(str(path))
-    fps = cap.get(cv2.CAP_PROP_FPS) if cap.isOpened() else 0.0
-    cap.release()
-    return fps if 0 < fps < 1000 else default
+    try:
+        return _frame_rate(cap, default)[0] if cap.isOpened() else default
+    finally:
+        cap.release()
 
 
 def frame_width(path: str | Path) -> int:
@@ -151,19 +222,18 @@ def image_folder_frames(
 
     fe = front_end or MediaPipeFrontEnd(vision, **options)  # closed below when made here
     files = sorted(f for f in Path(folder).iterdir() if f.suffix.lower() in IMAGE_SUFFIXES)
-    if stats is not None:
-        stats.total_frames = len(files)
+    stats = stats if stats is not None else SourceStats()
+    stats.total_frames = len(files)
     read = [0]
 
     def images():
         for i, f in enumerate(files):
             img = cv2.imread(str(f))
             if img is None:
-                if stats is not None:
-                    stats.skipped.append(f"{f}: not a readable image")
+                stats.bad_frame("unreadable image", f"{f}: not a readable image")
                 continue
-            if stats is not None:
-                stats.frames += 1
+            stats.frames += 1
+            stats.good_frame()
             read[0] += 1
             yield img, i / fps, i
 
