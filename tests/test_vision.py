@@ -324,16 +324,16 @@ def test_workers_run_one_frame_side_by_side_and_change_nothing(astronaut_videos)
 def test_live_source_drops_frames_instead_of_queueing(astronaut_videos):
     # A stream read by the grabber thread (a video file stands in for the
     # camera): when processing is slower than the stream, frames are dropped
-    # and counted, the source ends when the stream stops.
-    from hri_intent.observations import SourceStats
+    # and counted; a stream that stops is an error, after its frames.
+    from hri_intent.observations import RecordingError, SourceStats
     from hri_intent.vision import camera_frames
 
-    stats = SourceStats()
-    frames = list(
-        camera_frames(
+    stats, frames = SourceStats(), []
+    with pytest.raises(RecordingError, match="stopped delivering frames"):
+        for f in camera_frames(
             str(astronaut_videos["photo"]), stats=stats, front_end=MediaPipeFrontEnd(VisionConfig(max_faces=1))
-        )
-    )
+        ):
+            frames.append(f)
     assert 1 <= len(frames) == stats.frames <= 45
     assert stats.frames + stats.dropped <= 45 and stats.dropped >= 1
     assert all(np.diff([f.t_s for f in frames]) > 0)

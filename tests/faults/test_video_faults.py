@@ -6,6 +6,9 @@ The MediaPipe front end is stubbed (the sources' logic is per image, not per per
 from __future__ import annotations
 
 import logging
+import threading
+import time
+from contextlib import closing
 
 import numpy as np
 import pytest
@@ -193,3 +196,123 @@ def test_unreadable_images_of_a_folder_are_bad_frames(tmp_path, warnings_logged)
     assert sum("not a readable image" in m for m in warnings_logged) == 1  # logged once, the rest counted
     with pytest.raises(TooManyBadFrames, match="img_04.png"):  # two in a row: broken, not noisy
         list(sources.image_folder_frames(tmp_path, stats=SourceStats(max_bad_in_row=2), front_end=StubFrontEnd()))
+
+
+# ---------------------------------------------------------------- cameras
+
+
+class FakeDevice:
+    """A camera: a script of reads ("ok", "fail", or an image to deliver as it is) shared by
+    every capture opened on it; ``opens`` says which openings succeed (default: all)."""
+
+    def __init__(self, script, opens=None, read_s=0.005):
+        self.script, self.opens, self.read_s = list(script), list(opens or []), read_s
+        self.delivered = 0
+        self.opened_at: list[float] = []
+        self.captures: list[FakeCapture] = []
+
+    def open(self, index):
+        assert index == 0
+        self.opened_at.append(time.monotonic())
+        cap = FakeCapture(self, self.opens.pop(0) if self.opens else True)
+        self.captures.append(cap)
+        return cap
+
+
+class FakeCapture:
+    def __init__(self, device, opened):
+        self.device, self.opened = device, opened
+
+    def isOpened(self):
+        return self.opened
+
+    def read(self):
+        time.sleep(self.device.read_s)
+        if not self.opened or not self.device.script:
+            return False, None
+        step = self.device.script.pop(0)
+        if isinstance(step, np.ndarray):
+            return True, step
+        if step == "fail":
+            return False, None
+        self.device.delivered += 1
+        return True, numbered(self.device.delivered)
+
+    def release(self):
+        self.opened = False
+
+
+def camera(device, stats, **kw):
+    return sources.camera_frames(0, stats=stats, front_end=StubFrontEnd(), capture_factory=device.open, **kw)
+
+
+def test_a_camera_that_stops_delivering_ends_the_source_with_a_recording_error():
+    device = FakeDevice(["ok"] * 5 + ["fail"] * 20 + ["ok"] * 5)
+    stats, frames = SourceStats(), []
+    with pytest.raises(RecordingError, match="^camera 0 stopped delivering frames$"):
+        for f in camera(device, stats):
+            frames.append(f)
+    assert len(frames) == stats.frames and stats.frames + stats.dropped == 5  # the frames before, then the error
+    assert len(device.captures) == 1 and not device.captures[0].opened  # released
+
+
+def test_with_reconnect_a_lost_camera_is_reopened_and_logged_once_per_outage(monkeypatch, warnings_logged):
+    monkeypatch.setattr(sources, "_REOPEN_DELAYS_S", (0.001,))
+    device = FakeDevice(["ok"] * 5 + ["fail"] * 20 + ["ok"] * 5)
+    stats, frames = SourceStats(), []
+    with closing(camera(device, stats, reconnect=True, max_s=10.0)) as source:
+        for f in source:
+            frames.append(f)
+            if number_of(f.image) == 10:  # the newest image is never dropped: the last one comes
+                break
+    assert len(frames) == stats.frames and stats.frames + stats.dropped == 10
+    assert len(warnings_logged) == 2 and warnings_logged[0] == "camera 0 lost; reopening"
+    assert warnings_logged[1].startswith("camera 0 back after ")
+    assert len(device.captures) > 1 and not any(c.opened for c in device.captures[:-1])  # released before reopening
+    assert not stats.bad  # the failed reads of an outage are no bad frames
+
+
+def test_a_lost_camera_is_reopened_after_0_5_1_and_2_s():
+    device = FakeDevice(["ok"] * 3 + ["fail"] * 5 + ["ok"] * 3, opens=[True, False, False, True])
+    t_of = {}
+    with closing(camera(device, SourceStats(), reconnect=True, max_s=15.0)) as source:
+        for f in source:
+            t_of[number_of(f.image)] = f.t_s
+            if number_of(f.image) == 6:
+                break
+    waits = np.diff(device.opened_at[1:])  # from the first reopening to the next ones
+    assert len(device.opened_at) == 4 and waits == pytest.approx([1.0, 2.0], abs=0.3)
+    # the outage: 5 failed reads 0.05 s apart, then 0.5 + 1 + 2 s of waits; 3 and 6 are never dropped
+    assert t_of[6] - t_of[3] == pytest.approx(0.2 + 0.5 + 1 + 2, abs=0.4)
+
+
+def test_a_camera_s_failed_reads_and_unusable_frames_are_bad_frames():
+    empty = np.zeros((0, 0, 3), np.uint8)
+    device = FakeDevice(["ok"] * 3 + ["fail"] * 2 + ["ok", empty] + ["ok"] * 3, read_s=0.02)
+    stats, frames = SourceStats(), []
+    with pytest.raises(RecordingError, match="stopped delivering frames"):  # the script's end
+        for f in camera(device, stats):
+            frames.append(f)
+    assert stats.bad == {"failed camera read": 2, "unusable camera frame": 1}
+    assert stats.frames + stats.dropped == 7 == device.delivered
+
+
+def test_a_camera_whose_read_blocks_ends_the_source_after_2_s():
+    release = threading.Event()
+
+    class Blocking(FakeCapture):
+        def read(self):
+            if self.device.delivered == 3:
+                release.wait(10.0)  # a read that hangs (OpenCV's timeout is longer)
+            return super().read()
+
+    device = FakeDevice(["ok"] * 4)
+    cap = Blocking(device, True)
+    stats, frames, t0 = SourceStats(), [], time.monotonic()
+    try:
+        with pytest.raises(RecordingError, match="camera 0 stopped delivering frames"):
+            for f in sources.camera_frames(0, stats=stats, front_end=StubFrontEnd(), capture_factory=lambda i: cap):
+                frames.append(f)
+        assert 1.9 < time.monotonic() - t0 < 4.0 and stats.frames + stats.dropped == 3
+    finally:
+        release.set()

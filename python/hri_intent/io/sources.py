@@ -133,6 +133,7 @@ def open_source(
     openface_match: str = "frame",
     stats: SourceStats | None = None,
     vision: VisionConfig | None = None,
+    reconnect: bool = False,
     **vision_options,
 ) -> FrameSource:
     """Frames from whatever ``spec`` names: a camera index ("0"), a video
@@ -144,7 +145,7 @@ def open_source(
     if s.isdigit():
         from ..vision.sources import camera_frames
 
-        return FrameSource(camera_frames(int(s), stats=stats, vision=vision, **vision_options))
+        return FrameSource(camera_frames(int(s), stats=stats, vision=vision, reconnect=reconnect, **vision_options))
     p = Path(s)
     if p.is_dir():
         if any(p.glob("*.json")):

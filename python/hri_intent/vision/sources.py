@@ -245,64 +245,128 @@ def image_folder_frames(
         raise RecordingError(f"{folder}: none of its {len(files)} image files is a readable image")
 
 
+_LOST_AFTER_FAILS = 5  # failed reads in a row that make a camera lost (one or two are a glitch: bad frames)
+_LOST_AFTER_S = 2.0  # or failed reads this long after its last frame (a read that blocks until a timeout)
+_RETRY_S = 0.05  # the wait between failed reads before the camera counts as lost
+_FIRST_FRAME_S = 10.0  # how long a camera may take to its first frame (exposure, a stream's connection)
+_REOPEN_DELAYS_S = (0.5, 1.0, 2.0, 4.0, 8.0, 10.0)  # the waits before reopening a lost camera; the last repeats
+
+
 def camera_frames(
     index: int | str,
     stats: SourceStats | None = None,
     front_end=None,
     max_s: float | None = None,
     vision: VisionConfig | None = None,
+    reconnect: bool = False,
+    capture_factory=None,
     **options,
 ) -> Iterator[Frame]:
     """A live camera (device index) or stream (an OpenCV URL such as rtsp://...).
     A grabber thread keeps only the newest image: when the processing falls
     behind, older images are dropped (counted in ``stats.dropped``), never
-    queued. A camera that stops delivering for 2 s ends the source; time is
-    seconds since the source opened."""
+    queued. Time is seconds since the source opened.
+
+    A camera whose reads fail 5 times in a row (or for 2 s; no frame for 2 s, or
+    10 s before the first) is lost: it raises RecordingError ("camera 0 stopped
+    delivering frames") after the frames before, or with ``reconnect`` is
+    released and reopened after 0.5, 1, 2, 4, 8, then every 10 s until it
+    delivers again (logged once per outage). Fewer failed reads in a row are bad
+    frames. ``capture_factory(index)`` opens the capture (cv2.VideoCapture)."""
     _mediapipe()  # the vision extra, or a one-line VisionUnavailable
     import cv2
 
-    fe = front_end or MediaPipeFrontEnd(vision, **options)  # closed below when made here
-    cap = cv2.VideoCapture(index)
+    open_capture = capture_factory or cv2.VideoCapture
+    stats = stats if stats is not None else SourceStats()
+    cap = open_capture(index)
     if not cap.isOpened():
+        cap.release()
         raise RecordingError(f"camera {index}: cannot open it")
-    lock = threading.Condition()
-    slot: dict = {"img": None, "t": 0.0, "seq": 0, "alive": True}
+    try:
+        fe = front_end or MediaPipeFrontEnd(vision, **options)  # closed below when made here
+    except BaseException:
+        cap.release()
+        raise
+    cond = threading.Condition()
+    # the newest image, when it was grabbed, the failed reads before it, and whether the camera is lost
+    slot: dict = {"img": None, "t": 0.0, "failed": 0, "lost": False, "error": ""}
+    stop = threading.Event()
     t_start = time.monotonic()
 
     def grab() -> None:
-        while slot["alive"]:
-            ok, img = cap.read()
-            with lock:
-                if not ok:
-                    slot["alive"] = False
-                else:
-                    if slot["img"] is not None and stats is not None:
-                        stats.dropped += 1
-                    slot["img"], slot["t"], slot["seq"] = img, time.monotonic() - t_start, slot["seq"] + 1
-                lock.notify()
+        # The thread owns the capture (it releases it): a read may block past the source's close.
+        nonlocal cap
+        fails, last_ok, outage, reopened = 0, time.monotonic(), False, 0
+        try:
+            while not stop.is_set():
+                ok, img = cap.read()
+                now = time.monotonic()
+                if ok:
+                    if outage:
+                        _log.warning(f"camera {index} back after {now - last_ok:.1f} s")
+                    with cond:
+                        if slot["img"] is not None:
+                            stats.dropped += 1
+                        slot["img"], slot["t"] = img, now - t_start
+                        slot["failed"] += 0 if outage else fails
+                        cond.notify()
+                    fails, last_ok, outage, reopened = 0, now, False, 0
+                    continue
+                fails += 1
+                if not outage and fails < _LOST_AFTER_FAILS and now - last_ok < _LOST_AFTER_S:
+                    stop.wait(_RETRY_S)
+                    continue
+                if not reconnect:
+                    return
+                if not outage:
+                    _log.warning(f"camera {index} lost; reopening")
+                    outage = True
+                cap.release()
+                if stop.wait(_REOPEN_DELAYS_S[min(reopened, len(_REOPEN_DELAYS_S) - 1)]):
+                    return
+                reopened += 1
+                cap = open_capture(index)  # one that does not open fails its first read: the next wait
+        except Exception as e:  # an OpenCV error: the camera is lost, the source says why
+            slot["error"] = f" ({' '.join(str(e).split())})"
+        finally:
+            cap.release()
+            with cond:  # no frame comes after this one
+                slot["lost"] = True
+                cond.notify()
 
-    th = threading.Thread(target=grab, daemon=True)
+    th = threading.Thread(target=grab, name=f"camera {index}", daemon=True)
     th.start()
 
     def images():
         i = 0
         while max_s is None or time.monotonic() - t_start < max_s:
-            with lock:
-                if slot["img"] is None and slot["alive"]:
-                    lock.wait(timeout=2.0)
-                img, t = slot["img"], slot["t"]
-                slot["img"] = None
-                if img is None:
-                    return  # the camera disappeared or stalled
-            if stats is not None:
-                stats.frames += 1
+            with cond:
+                if slot["img"] is None and not slot["lost"]:
+                    # with reconnect the grabber decides when the camera is lost; the wait ends
+                    # in time for max_s
+                    patience = 0.5 if reconnect else (_LOST_AFTER_S if i else _FIRST_FRAME_S)
+                    if not cond.wait(timeout=patience) and not reconnect:
+                        slot["lost"] = True  # a read that blocks: no frame and no failure
+                img, t, failed, lost = slot["img"], slot["t"], slot["failed"], slot["lost"]
+                slot["img"], slot["failed"] = None, 0
+            for _ in range(failed):
+                stats.bad_frame("failed camera read", f"camera {index}: a read failed (its frame is lost)")
+            if img is None:
+                if lost:
+                    raise RecordingError(f"camera {index} stopped delivering frames{slot['error']}")
+                continue
+            fault = image_fault(img)
+            if fault:
+                stats.bad_frame("unusable camera frame", f"camera {index}: a frame is {fault}")
+                continue
+            stats.frames += 1
+            stats.good_frame()
             yield img, t, i
             i += 1
 
     try:
         yield from _run(fe, images())
     finally:
-        slot["alive"] = False
+        stop.set()
         th.join(timeout=1.0)
-        cap.release()
         _close_own(fe, front_end)
