@@ -315,3 +315,19 @@ def test_max_seconds_ends_the_run_as_its_end_does(tmp_path):
     lines = _events(events)
     assert lines[-1]["type"] == "person_left" and lines[-1]["t"] <= 12.5
     assert [e["type"] for e in lines].count("person_appeared") == [e["type"] for e in lines].count("person_left")
+
+
+def test_reconnect_reaches_the_camera(monkeypatch):
+    """--reconnect is the camera's reconnect (tests/faults/test_video_faults.py checks what the camera does)."""
+    import hri_intent.io.sources as sources
+    from hri_intent.cli import main
+
+    seen = {}
+
+    def fake_open_source(spec, **kw):
+        seen.update(kw)
+        return sources.FrameSource(iter(()))
+
+    monkeypatch.setattr(sources, "open_source", fake_open_source)
+    assert main(["run", "--source", "0", "--reconnect", "--robot", "none", "--no-progress"]) == 0
+    assert seen["reconnect"] is True

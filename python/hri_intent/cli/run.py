@@ -227,6 +227,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
                     openface_match=args.openface_match,
                     stats=stats,
                     vision=cfg.vision,
+                    reconnect=args.reconnect,
                 )
             with opened as frames:
                 sinks = ros.make_sinks(args, frames, live=source.isdigit() or source.startswith("ros:"))
