@@ -18,6 +18,8 @@ from ..observations import FrameSource, RecordingError
 from ..vision.config import VisionConfig
 
 __all__ = [
+    "BadImage",
+    "SUPPORTED_ENCODINGS",
     "camera_info_topic",
     "image_to_bgr",
     "camera_matrix_from_info",
@@ -40,6 +42,27 @@ _ENCODINGS = {
     "mono8": (1, [0, 0, 0]),
     "8UC1": (1, [0, 0, 0]),
 }
+# 16-bit camera images, cut to their 8 high bits (the encoding's full range). 16UC1 is not among
+# them: it is what depth cameras publish (mm), no picture of the people.
+_ENCODINGS_16 = {
+    "bgr16": (3, [0, 1, 2]),
+    "rgb16": (3, [2, 1, 0]),
+    "bgra16": (4, [0, 1, 2]),
+    "rgba16": (4, [2, 1, 0]),
+    "mono16": (1, [0, 0, 0]),
+}
+# YUV 4:2:2, 2 bytes a pixel: ROS's "yuv422" is UYVY order, "yuv422_yuy2" YUYV.
+_ENCODINGS_YUV = {"yuv422": "UYVY", "uyvy": "UYVY", "yuv422_yuy2": "YUY2", "yuyv": "YUY2"}
+SUPPORTED_ENCODINGS = (*_ENCODINGS, *_ENCODINGS_16, *_ENCODINGS_YUV)
+
+
+class BadImage(RecordingError):
+    """An image message no BGR image can be made of; ``kind`` groups such faults
+    for :meth:`SourceStats.bad_frame <hri_intent.observations.SourceStats.bad_frame>`."""
+
+    def __init__(self, kind: str, detail: str):
+        super().__init__(detail)
+        self.kind = kind
 
 
 def camera_info_topic(image_topic: str) -> str:
@@ -52,23 +75,54 @@ def camera_info_topic(image_topic: str) -> str:
 
 def image_to_bgr(msg: Any) -> np.ndarray:
     """A sensor_msgs Image (8-bit encodings: bgr8, rgb8, bgra8, rgba8, mono8,
-    8UC1/3/4) or CompressedImage (JPEG / PNG) as an (H, W, 3) BGR uint8 array."""
+    8UC1/3/4; 16-bit: bgr16, rgb16, bgra16, rgba16, mono16; YUV 4:2:2: yuv422 / uyvy,
+    yuv422_yuy2 / yuyv) or CompressedImage (JPEG / PNG) as an (H, W, 3) BGR uint8
+    array. :class:`BadImage` for an image it cannot be made of."""
     data = np.frombuffer(bytes(msg.data), np.uint8)
     if hasattr(msg, "format"):  # CompressedImage
         import cv2
 
-        img = cv2.imdecode(data, cv2.IMREAD_COLOR)
-        if img is None:
-            raise RecordingError(f"a CompressedImage ({msg.format!r}) that OpenCV cannot decode")
+        if data.size == 0:
+            raise BadImage("empty image", f"a CompressedImage ({msg.format!r}) without data")
+        try:
+            img = cv2.imdecode(data, cv2.IMREAD_COLOR)
+        except cv2.error:
+            img = None
+        if img is None or img.size == 0:
+            raise BadImage("undecodable image", f"a CompressedImage ({msg.format!r}) that OpenCV cannot decode")
         return img
-    if msg.encoding not in _ENCODINGS:
-        raise RecordingError(f"image encoding {msg.encoding!r} not supported (8-bit: {', '.join(_ENCODINGS)})")
-    channels, order = _ENCODINGS[msg.encoding]
-    h, w, step = int(msg.height), int(msg.width), int(msg.step)
-    if step < w * channels or data.size < h * step:
-        raise RecordingError(f"image {w}x{h} {msg.encoding}: {data.size} bytes with step {step} is too short")
-    rows = data[: h * step].reshape(h, step)[:, : w * channels].reshape(h, w, channels)
-    return np.ascontiguousarray(rows[:, :, order])
+    h, w, step, encoding = int(msg.height), int(msg.width), int(msg.step), msg.encoding
+    if h == 0 or w == 0:
+        raise BadImage("empty image", f"a {w}x{h} image ({encoding})")
+    if encoding in _ENCODINGS:
+        (channels, order), dtype = _ENCODINGS[encoding], np.dtype(np.uint8)
+    elif encoding in _ENCODINGS_16:
+        (channels, order), dtype = _ENCODINGS_16[encoding], np.dtype(">u2" if msg.is_bigendian else "<u2")
+    elif encoding in _ENCODINGS_YUV:
+        channels, dtype = 2, np.dtype(np.uint8)
+    else:
+        raise BadImage(
+            "image encoding", f"image encoding {encoding!r} not supported ({', '.join(SUPPORTED_ENCODINGS)})"
+        )
+    row_bytes = w * channels * dtype.itemsize
+    if step < row_bytes or data.size < h * step:
+        raise BadImage(
+            "short image data",
+            f"image {w}x{h} {encoding}: {data.size} bytes with step {step} is too short "
+            f"({h * max(step, row_bytes)} needed)",
+        )
+    rows = data[: h * step].reshape(h, step)[:, :row_bytes]
+    if encoding in _ENCODINGS_YUV:
+        import cv2
+
+        if w % 2:
+            raise BadImage("image encoding", f"a {encoding} image {w} pixels wide (4:2:2 needs an even width)")
+        code = cv2.COLOR_YUV2BGR_UYVY if _ENCODINGS_YUV[encoding] == "UYVY" else cv2.COLOR_YUV2BGR_YUY2
+        return cv2.cvtColor(np.ascontiguousarray(rows).reshape(h, w, 2), code)
+    pixels = np.ascontiguousarray(rows).view(dtype).reshape(h, w, channels)
+    if dtype.itemsize == 2:
+        pixels = (pixels >> 8).astype(np.uint8)
+    return np.ascontiguousarray(pixels[:, :, order])
 
 
 def camera_matrix_from_info(K: Sequence[float]) -> np.ndarray | None:
