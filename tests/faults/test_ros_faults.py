@@ -14,6 +14,11 @@ from __future__ import annotations
 
 import json
 import logging
+import os
+import shutil
+import signal
+import socket
+import subprocess
 import sys
 import time
 from pathlib import Path
@@ -301,3 +306,231 @@ def test_a_full_disk_under_an_mcap_recording_is_a_one_line_error(capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert err[-1] == "hri-intent: error: cannot write /dev/full: No space left on device"
     assert not any("Traceback" in line for line in err)
+
+
+# ------------------------------------------------------------------ against a roscore
+
+needs_ros = pytest.mark.skipif(
+    os.environ.get("HRI_INTENT_REQUIRE_ROS") != "1" and shutil.which("roscore") is None,
+    reason="ROS 1 (roscore, Debian's python3-rospy) is not installed",
+)
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+class Roscore:
+    """A roscore on a free loopback port, in a session of its own (it, rosmaster, rosout)."""
+
+    def __init__(self, home: Path):
+        port = _free_port()
+        self.home, self.port = home, port
+        self.env = {
+            **os.environ,
+            "ROS_MASTER_URI": f"http://127.0.0.1:{port}",
+            "ROS_IP": "127.0.0.1",
+            "ROS_HOME": str(home),
+            "ROS_LOG_DIR": str(home / "log"),
+            "PYTHONPATH": os.pathsep.join([str(HERE.parents[2] / "python"), os.environ.get("PYTHONPATH", "")]),
+        }
+        self.env.pop("ROS_HOSTNAME", None)
+        self.proc: subprocess.Popen | None = None
+
+    def start(self) -> None:
+        import xmlrpc.client
+
+        with (self.home / "roscore.log").open("a") as log:  # the child has its own descriptor
+            self.proc = subprocess.Popen(
+                ["roscore", "-p", str(self.port)],
+                env=self.env,
+                stdout=log,
+                stderr=subprocess.STDOUT,
+                start_new_session=True,
+            )
+        deadline = time.monotonic() + 60
+        while True:
+            try:
+                with xmlrpc.client.ServerProxy(self.env["ROS_MASTER_URI"]) as master:
+                    master.getPid("/test")
+                return
+            except OSError:
+                if self.proc.poll() is not None or time.monotonic() > deadline:
+                    pytest.fail(f"roscore did not start: {(self.home / 'roscore.log').read_text()[-2000:]}")
+                time.sleep(0.2)
+
+    def stop(self) -> None:
+        if self.proc is None:
+            return
+        os.killpg(self.proc.pid, signal.SIGINT)
+        try:
+            self.proc.wait(timeout=15)
+        except subprocess.TimeoutExpired:
+            os.killpg(self.proc.pid, signal.SIGKILL)
+            self.proc.wait()
+        self.proc = None
+
+
+@pytest.fixture
+def roscore(tmp_path):
+    if os.environ.get("HRI_INTENT_REQUIRE_ROS") != "1":
+        pytest.importorskip("rospy", reason="ROS 1 (Debian's python3-rospy) is not importable from this Python")
+    core = Roscore(tmp_path)
+    core.start()
+    yield core
+    core.stop()
+
+
+def _helper(core: Roscore, *args: str, **popen) -> subprocess.Popen:
+    return subprocess.Popen(
+        [sys.executable, str(HERE), *args],
+        env=core.env,
+        text=True,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        **popen,
+    )
+
+
+def _camera_and_consumer(core: Roscore, topic: str, kinds: list[str], *consumer_args: str) -> tuple[list, str, int]:
+    camera = _helper(core, "publish", topic, *kinds)
+    try:
+        assert camera.stdout.readline().strip() == "ready", camera.stderr.read()
+        consumer = _helper(core, "consume", topic, *consumer_args)
+        out, err = consumer.communicate(timeout=60)
+    finally:
+        camera.kill()
+        camera.communicate()
+    return [json.loads(x) for x in out.splitlines()], err, consumer.returncode
+
+
+@needs_ros
+def test_bad_images_on_a_ros_topic_are_skipped_and_counted(roscore):
+    kinds = ["good", "16UC1", "good", "empty", "short", "yuv422", "16UC1", "mono16", "good"]
+    lines, err, rc = _camera_and_consumer(roscore, "/cam/image_raw", kinds, "0", "30", "once")
+    assert rc == 0, err
+    *frames, counts = lines
+    assert counts["bad"] == {"image encoding": 2, "empty image": 1, "short image data": 1}
+    assert counts["frames"] + counts["dropped"] == 5 == len(frames) + counts["dropped"]
+    if not counts["dropped"]:  # rgb8 0, 2; a black yuv422; a mono16 of 7; rgb8 8
+        assert [f["red"] for f in frames] == [0, 2, 0, 7, 8]
+    assert err.count("skipped a bad frame") == 3 and "Traceback" not in err
+    # a CompressedImage topic: an undecodable JPEG between good ones
+    lines, err, rc = _camera_and_consumer(
+        roscore, "/cam/image_raw/compressed", ["jpeg", "badjpeg", "jpeg"], "0", "30", "once"
+    )
+    assert rc == 0, err
+    *frames, counts = lines
+    assert counts["bad"] == {"undecodable image": 1} and counts["frames"] + counts["dropped"] == 2
+
+
+@needs_ros
+def test_a_ros_topic_of_bad_images_stops_after_max_bad_in_row(roscore):
+    lines, err, rc = _camera_and_consumer(roscore, "/cam/image_raw", ["good"] + ["16UC1"] * 8, "0", "5", "once")
+    assert rc == 2
+    assert err.strip().splitlines()[-1].startswith("error: 5 bad frames in a row, the last: /cam/image_raw: image")
+    assert "Traceback" not in err
+
+
+@needs_ros
+def test_with_reconnect_a_silent_topic_is_waited_for(roscore):
+    kinds = ["good"] * 3 + ["pause"] + ["good"] * 3
+    lines, err, rc = _camera_and_consumer(roscore, "/cam/image_raw", kinds, "6", "30", "reconnect")
+    assert rc == 0, err
+    *frames, counts = lines
+    assert counts["frames"] + counts["dropped"] == 6 and frames[-1]["red"] == 6
+    assert "no images on /cam/image_raw for 1 s" in err and "no images on /cam/image_raw for 3 s" in err
+    # without it the source ends 1 s (idle_s) after the last image
+    lines, err, rc = _camera_and_consumer(roscore, "/cam/image_raw", kinds, "6", "30", "once")
+    assert rc == 0, err
+    *frames, counts = lines
+    assert counts["frames"] + counts["dropped"] == 3
+    assert "no images on /cam/image_raw for 1 s: the source ends" in err
+
+
+@needs_ros
+def test_a_sink_that_falls_behind_drops_the_oldest_and_never_blocks(roscore):
+    flooder = _helper(roscore, "flood", "500")
+    out, err = flooder.communicate(timeout=60)
+    assert flooder.returncode == 0, err
+    got = json.loads(out.strip().splitlines()[-1])
+    assert got["write_s"] < 0.5  # 500 messages at 10 ms each would take 5 s
+    assert 300 < got["dropped"] < 500 and got["close_s"] < 4.0  # 1 s for the queue, 2 s for rospy's shutdown
+    assert err.count("ROS publishing fell behind (50 messages queued): dropping the oldest") == 1
+
+
+def _demo_slice(tmp_path: Path) -> Path:
+    """The demo recording's frames 131-201 (t 12.9-21.5 s): person 0 leaves, person 1 comes and shakes hands."""
+    rows = DEMO.read_text().splitlines()
+    path = tmp_path / "slice.csv"
+    path.write_text("\n".join([rows[0], *rows[131:202]]) + "\n")
+    return path
+
+
+def _run_node(core: Roscore, recording: Path, events: Path) -> subprocess.Popen:
+    return subprocess.Popen(
+        [sys.executable, "-m", "hri_intent", "run", "--source", str(recording), "--ros"]
+        + ["--events", str(events), "--robot", "none", "--no-progress"],
+        env=core.env,
+        text=True,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+    )
+
+
+def _when_events_start(events: Path, timeout_s: float = 60) -> None:
+    deadline = time.monotonic() + timeout_s
+    while not (events.exists() and events.read_text()):
+        assert time.monotonic() < deadline, "no events"
+        time.sleep(0.05)
+
+
+@needs_ros
+def test_a_dead_master_neither_freezes_nor_ends_the_run(roscore, tmp_path):
+    recording = _demo_slice(tmp_path)
+    expected = tmp_path / "expected.jsonl"
+    assert main(["run", "--source", str(recording), "--events", str(expected), "--robot", "none", "--no-progress"]) == 0
+    events = tmp_path / "events.jsonl"
+    node = _run_node(roscore, recording, events)
+    _when_events_start(events)
+    t0 = time.monotonic()
+    roscore.stop()  # 1.8 s before person 1 comes: their topics cannot be registered
+    try:
+        _, err = node.communicate(timeout=60)
+    finally:
+        node.kill()
+    assert node.returncode == 0, err
+    assert time.monotonic() - t0 < 20  # the recording's 8.6 s at its own pace, and a bounded close
+    assert events.read_text() == expected.read_text()
+    assert err.count("ROS master at http://127.0.0.1:") == 1 and "lost; retrying" in err
+    assert "Traceback" not in err
+
+
+@needs_ros
+def test_a_restarted_master_learns_the_node_again(roscore, tmp_path):
+    recording = _demo_slice(tmp_path)
+    events = tmp_path / "events.jsonl"
+    node = _run_node(roscore, recording, events)
+    _when_events_start(events)
+    roscore.stop()
+    roscore.start()
+    listener = subprocess.Popen(
+        [sys.executable, str(HERE.parents[1] / "ros_helpers.py"), "listen", "/humans/persons/tracked"],
+        env=roscore.env,
+        text=True,
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+    )
+    try:
+        assert listener.stdout.readline().strip() == "ready"
+        _, err = node.communicate(timeout=60)
+        out, _ = listener.communicate("", timeout=60)
+    finally:
+        node.kill()
+        listener.kill()
+    assert node.returncode == 0, err
+    got = json.loads(out.strip().splitlines()[-1])["/humans/persons/tracked"]
+    assert got["count"] >= 10 and ["p1"] in [ids for _, ids in got["data"]]  # person 1 came after the restart
+    assert "lost; retrying" in err and "is back" in err and "Traceback" not in err

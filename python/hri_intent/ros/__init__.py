@@ -57,9 +57,12 @@ def is_source(spec: str) -> bool:
     return spec.startswith("ros:") or ".mcap:" in spec
 
 
-def open_source(spec: str, stats: Any = None, vision: VisionConfig | None = None, **vision_options) -> Iterable[Any]:
+def open_source(
+    spec: str, stats: Any = None, vision: VisionConfig | None = None, reconnect: bool = False, **vision_options
+) -> Iterable[Any]:
     """Frames from a ROS image topic or an MCAP bag's image topic, through the
-    MediaPipe front end with the settings ``vision`` (``vision_options``: its deprecated keywords)."""
+    MediaPipe front end with the settings ``vision`` (``vision_options``: its deprecated keywords).
+    ``reconnect``: a ROS topic that falls silent is waited for, not the end of the source."""
     from .images import make_front_end
 
     def front_end():
@@ -68,7 +71,7 @@ def open_source(spec: str, stats: Any = None, vision: VisionConfig | None = None
     if spec.startswith("ros:"):
         from .node import RosImageSource
 
-        return RosImageSource(spec[len("ros:") :], front_end, stats=stats)
+        return RosImageSource(spec[len("ros:") :], front_end, stats=stats, reconnect=reconnect)
     from .mcap_io import BagImageSource
 
     path, topic = spec.split(".mcap:", 1)
@@ -77,14 +80,23 @@ def open_source(spec: str, stats: Any = None, vision: VisionConfig | None = None
 
 def make_sinks(args: argparse.Namespace, frames: Any, live: bool) -> list[Any]:
     """The sinks ``--ros`` and ``--record-mcap`` ask for. A ROS node paces a
-    recording (not a ``live`` camera or topic) unless ``--fast``; stamps
-    follow the source's own clock when it has one (``frames.origin_s``)."""
+    recording (not a ``live`` camera or topic) unless ``--fast``, and a
+    recording's messages wait for the node's publisher when it falls behind
+    (a live source's oldest are dropped); stamps follow the source's own
+    clock when it has one (``frames.origin_s``)."""
     sinks: list[Any] = []
     clock = (lambda: frames.origin_s) if hasattr(frames, "origin_s") else None
     if args.ros:
         from .node import Ros1Sink
 
-        sinks.append(Ros1Sink(camera_frame=args.camera_frame, pace=not (args.fast or live), source_origin_s=clock))
+        sinks.append(
+            Ros1Sink(
+                camera_frame=args.camera_frame,
+                pace=not (args.fast or live),
+                source_origin_s=clock,
+                full_wait_s=0.0 if live else 1.0,
+            )
+        )
     if args.record_mcap is not None:
         from .mcap_io import McapSink
 

@@ -4,12 +4,21 @@ a ROS image topic as a source.
 rospy is Debian's (``apt-get install python3-rospy ...``), importable from
 ``/usr/bin/python3`` and from a venv made with ``--system-site-packages``.
 
-Publishing is synchronous (``queue_size=None``): a message is on its way to
-every connected subscriber when ``publish`` returns, so a fast replay loses
-nothing at the end. Before the first frame the node waits (up to
+The run loop never waits for ROS: the sink queues each message for a
+publisher thread of its own, which publishes synchronously (``queue_size=None``:
+a message is on its way to every connected subscriber when ``publish``
+returns) and, at ``close()``, empties the queue (a bounded wait), so a fast
+replay loses nothing at the end. Before the first frame the node waits (up to
 ``connect_timeout_s``) until the subscribers the master knows for its fixed
 topics are connected; per-person topics appear when their person does and
 end (unregistered) when the id retires.
+
+The master is asked every second whether it still answers: rospy would block
+on a registration with a dead master (holding its topic lock), so no
+publisher is made while it is gone (the topics already there still reach the
+subscribers connected to them), and a restarted master is told again of
+every publisher and subscriber of the node (rospy registers each only once,
+when it is made).
 """
 
 from __future__ import annotations
@@ -18,14 +27,23 @@ import logging
 import threading
 import time
 import warnings
+import xmlrpc.client
+from collections import deque
 from collections.abc import Callable, Iterator
 from typing import Any
 
 import numpy as np
 
-from ..observations import RecordingError
+from ..observations import RecordingError, SourceStats
 from . import RosUnavailable
-from .images import FrontEndImageSource, camera_info_topic, camera_matrix_from_info, image_to_bgr, set_intrinsics
+from .images import (
+    BadImage,
+    FrontEndImageSource,
+    camera_info_topic,
+    camera_matrix_from_info,
+    image_to_bgr,
+    set_intrinsics,
+)
 from .sink import MessageSink
 from .topics import EVENTS_TOPIC, INTENT_TOPIC, TF_TOPIC, TRACKED_TOPICS, Message, person_id
 
@@ -47,14 +65,103 @@ def _rospy():
     return rospy, rosgraph
 
 
-def init_node(name: str = "hri_intent") -> None:
-    """Join the ROS graph (once per process); a one-line error when no master answers."""
+_watch: MasterWatch | None = None
+
+
+def init_node(name: str = "hri_intent") -> MasterWatch:
+    """Join the ROS graph (once per process); a one-line error when no master
+    answers. The watch of the master (one per process) is returned."""
+    global _watch
     rospy, rosgraph = _rospy()
-    if rospy.core.is_initialized():
-        return
-    if not rosgraph.is_master_online():
-        raise RosUnavailable(f"no ROS master at {rosgraph.get_master_uri()} (start roscore, or set ROS_MASTER_URI)")
-    rospy.init_node(name, anonymous=False, disable_signals=True)
+    if not rospy.core.is_initialized():
+        if not rosgraph.is_master_online():
+            raise RosUnavailable(f"no ROS master at {rosgraph.get_master_uri()} (start roscore, or set ROS_MASTER_URI)")
+        rospy.init_node(name, anonymous=False, disable_signals=True)
+    if _watch is None:
+        _watch = MasterWatch()
+    return _watch
+
+
+class _TimeoutTransport(xmlrpc.client.Transport):
+    def __init__(self, timeout_s: float):
+        super().__init__()
+        self.timeout_s = timeout_s
+
+    def make_connection(self, host):
+        conn = super().make_connection(host)
+        conn.timeout = self.timeout_s
+        return conn
+
+
+class MasterWatch:
+    """Whether the ROS master answers, asked every ``period_s`` by a thread and
+    by :meth:`check` (each question waits at most ``timeout_s``). Its loss and
+    its return are logged once each; on its return every publisher and
+    subscriber of this node is registered with it again (a restarted roscore
+    knows none of them)."""
+
+    def __init__(self, period_s: float = 1.0, timeout_s: float = 1.0):
+        self._rospy, rosgraph = _rospy()
+        self.uri = rosgraph.get_master_uri()
+        self.period_s, self.timeout_s = period_s, timeout_s
+        self.up = threading.Event()
+        self.up.set()
+        self._lock = threading.Lock()
+        threading.Thread(target=self._run, name="ros-master-watch", daemon=True).start()
+
+    def answers(self) -> bool:
+        """Ask the master now."""
+        proxy = xmlrpc.client.ServerProxy(self.uri, transport=_TimeoutTransport(self.timeout_s))
+        try:
+            code, _, _ = proxy.getPid(self._rospy.get_name())
+        except (OSError, xmlrpc.client.Error):
+            return False
+        return code == 1
+
+    def check(self) -> bool:
+        """Ask the master now, and act on a change (log it; register again on its return)."""
+        with self._lock:  # one question at a time: a change is logged once
+            up = self.answers()
+            if up == self.up.is_set():
+                return up
+            if not up:
+                self.up.clear()
+                log.warning(f"ROS master at {self.uri} lost; retrying")
+            else:
+                n = self._register_again()
+                self.up.set()
+                log.warning(f"ROS master at {self.uri} is back; {n} topics of this node registered again")
+            return up
+
+    def _register_again(self) -> int:
+        """Tell the master of the node's publishers and subscribers (as rospy does
+        once, when it joins) and its subscribers of the publishers the master knows."""
+        import rosgraph
+        from rospy.impl.registration import get_topic_manager
+
+        tm = get_topic_manager()
+        with tm.lock:  # a snapshot; a registration waiting for the master holds the lock until it answers
+            pubs, subs = tm.get_publications(), tm.get_subscriptions()
+        master = rosgraph.Master(self._rospy.get_name())
+        node_uri = self._rospy.get_node_uri()
+        node = xmlrpc.client.ServerProxy(node_uri, transport=_TimeoutTransport(self.timeout_s))
+        n = 0
+        try:
+            for topic, msg_type in pubs:
+                master.registerPublisher(topic, msg_type, node_uri)
+                n += 1
+            for topic, msg_type in subs:
+                publishers = master.registerSubscriber(topic, msg_type, node_uri)
+                node.publisherUpdate("/master", topic, publishers)  # rospy connects to them
+                n += 1
+        except (OSError, xmlrpc.client.Error, rosgraph.MasterException) as e:
+            log.warning(f"ROS master at {self.uri}: registering this node again failed after {n} topics: {e}")
+        return n
+
+    def _run(self) -> None:
+        while not self._rospy.is_shutdown():
+            time.sleep(self.period_s)
+            self.check()
 
 
 def to_ros1(cls: type, value: dict[str, Any]) -> Any:
@@ -83,13 +190,28 @@ def to_ros1(cls: type, value: dict[str, Any]) -> Any:
 
 
 class Ros1Sink(MessageSink):
-    """Publishes every message on its ROS 1 topic."""
+    """Publishes every message on its ROS 1 topic, from a thread of its own.
 
-    def __init__(self, connect_timeout_s: float = 3.0, **options):
+    ``write`` only queues a message (at most ``queue_size``); when the queue is
+    full the oldest message is dropped (counted, one warning), after waiting
+    up to ``full_wait_s`` for room (a replay as fast as it runs waits for the
+    publisher; a live source does not). While the master is gone a message for
+    a topic without a publisher yet is not published (counted), except the
+    last of a latched topic, published when the master is back. ``close()``
+    waits up to ``close_timeout_s`` for the queue to empty."""
+
+    def __init__(
+        self,
+        connect_timeout_s: float = 3.0,
+        queue_size: int = 10_000,
+        full_wait_s: float = 0.0,
+        close_timeout_s: float = 5.0,
+        **options,
+    ):
         super().__init__(**options)
         from .messages import ros1_classes
 
-        init_node()
+        self._watch = init_node()
         self._rospy, _ = _rospy()
         self._classes = ros1_classes()
         self._pubs: dict[str, Any] = {}
@@ -101,16 +223,27 @@ class Ros1Sink(MessageSink):
         for topic, msg_type in fixed:
             self._publisher(topic, msg_type)
         self._wait_for_subscribers(connect_timeout_s)
+        self.queue_size, self.full_wait_s, self.close_timeout_s = queue_size, full_wait_s, close_timeout_s
+        self.dropped = 0  # messages dropped from a full queue
+        self.unpublished = 0  # messages for a new topic while the master was gone
+        # Items: ("message", Message) or ("left", person id); a person's topics end after its last messages.
+        self._queue: deque[tuple[str, Any]] = deque()
+        lock = threading.Lock()
+        self._queued, self._room = threading.Condition(lock), threading.Condition(lock)
+        self._closing = self._stalled = False
+        self._latched_pending: dict[str, Message] = {}  # the last message of a latched topic the master missed
+        self._retired: list[Any] = []  # publishers of people who left while the master was gone
+        self._failed_topics: set[str] = set()
+        self._thread = threading.Thread(target=self._publish_loop, name="ros-publisher", daemon=True)
+        self._thread.start()
 
     def _publisher(self, topic: str, msg_type: str) -> Any:
         pub = self._pubs.get(topic)
         if pub is None:
             with warnings.catch_warnings():  # rospy warns about queue_size=None, the synchronous mode chosen here
                 warnings.simplefilter("ignore", SyntaxWarning)
-                # a person's body_id / face_id are said once: latched for later subscribers (REP-155)
-                latch = topic.endswith(("/body_id", "/face_id"))
                 pub = self._pubs[topic] = self._rospy.Publisher(
-                    topic, self._classes[msg_type], queue_size=None, latch=latch
+                    topic, self._classes[msg_type], queue_size=None, latch=_latched(topic)
                 )
         return pub
 
@@ -133,22 +266,130 @@ class Ros1Sink(MessageSink):
         if missing:
             log.warning(f"ROS subscribers of {', '.join(missing)} did not connect in {timeout_s:.0f} s")
 
+    # ------------------------------------------------ the run loop's side: queue, never wait on ROS
     def write(self, message: Message, t_ns: int) -> None:
         if self._rospy.is_shutdown():
             return
-        self._publisher(message.topic, message.type).publish(to_ros1(self._classes[message.type], message.fields))
+        with self._room:
+            if len(self._queue) >= self.queue_size and self.full_wait_s > 0 and not self._stalled:
+                if not self._room.wait_for(lambda: len(self._queue) < self.queue_size, self.full_wait_s):
+                    self._stalled = True  # no more waiting until the publisher takes a message again
+            if len(self._queue) >= self.queue_size:
+                self._drop_oldest()
+            self._queue.append(("message", message))
+            self._queued.notify()
+
+    def _drop_oldest(self) -> None:
+        """The oldest message goes (a person's end stays: its topics must end)."""
+        i = next(k for k, (kind, _) in enumerate(self._queue) if kind == "message")
+        del self._queue[i]
+        self.dropped += 1
+        if self.dropped == 1:
+            log.warning(
+                f"ROS publishing fell behind ({self.queue_size} messages queued): dropping the oldest "
+                "(further drops are counted)"
+            )
 
     def person_left(self, pid: int) -> None:
-        for prefix in (f"/humans/persons/{person_id(pid)}/", f"/humans/bodies/b{pid}/"):
-            for topic in [t for t in self._pubs if t.startswith(prefix)]:
-                self._pubs.pop(topic).unregister()
+        with self._queued:
+            self._queue.append(("left", pid))
+            self._queued.notify()
 
     def close(self) -> None:
-        for pub in self._pubs.values():
+        with self._queued:
+            self._closing = True
+            self._queued.notify()
+        self._thread.join(self.close_timeout_s)
+        if self._thread.is_alive():
+            with self._queued:
+                left = sum(kind == "message" for kind, _ in self._queue)
+            log.warning(
+                f"ROS: {left} messages not published in {self.close_timeout_s:.0f} s "
+                f"(the master at {self._watch.uri} is {'up' if self._watch.up.is_set() else 'gone'})"
+            )
+        # rospy unregisters every topic at the master and closes them; with a dead master a
+        # registration may hold rospy's topic lock that this waits for: a bounded wait.
+        shutdown = threading.Thread(target=self._rospy.signal_shutdown, args=("hri-intent finished",), daemon=True)
+        shutdown.start()
+        shutdown.join(2.0)
+        lost = [
+            f"{n} {why}"
+            for n, why in ((self.dropped, "dropped (the queue full)"), (self.unpublished, "for lack of a master"))
+            if n
+        ]
+        log.info(
+            f"ROS node {self._rospy.get_name()}: "
+            + (f"{self.summary()}, not published: {', '.join(lost)}" if lost else f"published {self.summary()}")
+        )
+
+    # ------------------------------------------------ the publisher thread
+    def _publish_loop(self) -> None:
+        while True:
+            with self._queued:
+                if not self._queue and not self._closing:
+                    self._queued.wait(1.0)
+                if not self._queue:
+                    if self._closing:
+                        return
+                    item = None
+                else:
+                    item = self._queue.popleft()
+                    self._stalled = False
+                    self._room.notify()
+            if (self._latched_pending or self._retired) and self._watch.up.is_set():
+                self._catch_up()
+            if item is None:
+                continue
+            kind, x = item
+            if kind == "left":
+                self._retire(x)
+            else:
+                self._publish(x)
+
+    def _publish(self, message: Message) -> None:
+        topic = message.topic
+        try:
+            pub = self._pubs.get(topic)
+            if pub is None:
+                if not (self._watch.up.is_set() and self._watch.check()):
+                    if _latched(topic):
+                        self._latched_pending[topic] = message
+                    else:
+                        self.unpublished += 1
+                    return
+                pub = self._publisher(topic, message.type)
+            pub.publish(to_ros1(self._classes[message.type], message.fields))
+        except Exception as e:  # a topic that fails must not end the thread, and with it all the others
+            if self._rospy.is_shutdown():
+                return
+            if topic not in self._failed_topics:
+                self._failed_topics.add(topic)
+                log.warning(f"ROS: cannot publish on {topic}: {e}")
+
+    def _retire(self, pid: int) -> None:
+        for prefix in (f"/humans/persons/{person_id(pid)}/", f"/humans/bodies/b{pid}/"):
+            for topic in [t for t in self._latched_pending if t.startswith(prefix)]:
+                del self._latched_pending[topic]
+            for topic in [t for t in self._pubs if t.startswith(prefix)]:
+                pub = self._pubs.pop(topic)
+                if self._watch.up.is_set():
+                    pub.unregister()
+                else:
+                    self._retired.append(pub)  # the master cannot hear of it now
+
+    def _catch_up(self) -> None:
+        """The master is back: what it missed."""
+        retired, self._retired = self._retired, []
+        for pub in retired:
             pub.unregister()
-        self._pubs.clear()
-        self._rospy.signal_shutdown("hri-intent finished")
-        log.info(f"ROS node {self._rospy.get_name()}: published {self.summary()}")
+        pending, self._latched_pending = self._latched_pending, {}
+        for message in pending.values():
+            self._publish(message)
+
+
+def _latched(topic: str) -> bool:
+    """A person's body_id / face_id are said once: latched for later subscribers (REP-155)."""
+    return topic.endswith(("/body_id", "/face_id"))
 
 
 class RosImageSource(FrontEndImageSource):
@@ -156,20 +397,32 @@ class RosImageSource(FrontEndImageSource):
     master tells which) through a front end (made by ``make_front_end``) into frames.
 
     Only the newest image is kept (older ones are dropped and counted, as a
-    live camera is). The intrinsics come from the CameraInfo topic beside
-    the images once it has spoken; until then the front end's own. Time:
-    the images' header stamps, ``origin_s`` (s since the epoch) the first's.
-    The source ends when ROS shuts down or ``idle_s`` after the last image;
-    a context manager, as every source.
+    live camera is). An image no BGR image can be made of (an unsupported
+    encoding, 0 x 0, too little data, an undecodable JPEG) is skipped as a
+    bad frame (``stats.bad_frame``). The intrinsics come from the CameraInfo
+    topic beside the images once it has spoken; until then the front end's
+    own. Time: the images' header stamps, ``origin_s`` (s since the epoch)
+    the first usable image's. The source ends when ROS shuts down or
+    ``idle_s`` after the last image; with ``reconnect`` it waits for the
+    topic to speak again instead (saying so after 1, 3, 7, ... s of silence,
+    at most every 30 s). A context manager, as every source.
     """
 
-    def __init__(self, topic: str, make_front_end: Callable[[], Any], stats: Any = None, idle_s: float = 5.0):
-        init_node()
+    def __init__(
+        self,
+        topic: str,
+        make_front_end: Callable[[], Any],
+        stats: Any = None,
+        idle_s: float = 5.0,
+        reconnect: bool = False,
+    ):
+        self._watch = init_node()
         rospy, _ = _rospy()
         import rostopic
         from sensor_msgs.msg import CameraInfo, CompressedImage, Image
 
-        self.topic, self.stats, self.idle_s = topic, stats, idle_s
+        self.topic, self.idle_s, self.reconnect = topic, idle_s, reconnect
+        self.stats = stats if stats is not None else SourceStats()
         self.origin_s: float | None = None
         self.K: np.ndarray | None = None
         msg_type, _, _ = rostopic.get_topic_type(topic, blocking=False)
@@ -190,13 +443,15 @@ class RosImageSource(FrontEndImageSource):
 
     def _on_image(self, msg: Any) -> None:
         with self._cond:
-            if self._slot is not None and self.stats is not None:
+            if self._slot is not None:
                 self.stats.dropped += 1
             self._slot = msg
             self._cond.notify()
 
     def _images(self) -> Iterator[tuple[np.ndarray, float, int]]:
         i, last = 0, None
+        start = time.monotonic()
+        say_at_s, gap_s = 1.0, 2.0  # with reconnect: the silence (s) said next, and the gap after it
         log.info(f"waiting for images on {self.topic}")
         while not self._rospy.is_shutdown():
             with self._cond:
@@ -204,20 +459,33 @@ class RosImageSource(FrontEndImageSource):
                     self._cond.wait(timeout=0.2)
                 msg, self._slot = self._slot, None
             if msg is None:
-                if last is not None and time.monotonic() - last > self.idle_s:
+                silent_s = time.monotonic() - (start if last is None else last)
+                if self.reconnect:
+                    if silent_s >= say_at_s:
+                        log.warning(f"no images on {self.topic} for {silent_s:.0f} s")
+                        say_at_s, gap_s = say_at_s + gap_s, min(2 * gap_s, 30.0)
+                elif last is not None and silent_s > self.idle_s:
+                    log.info(f"no images on {self.topic} for {self.idle_s:g} s: the source ends")
                     return
                 continue
-            last = time.monotonic()
+            last, say_at_s, gap_s = time.monotonic(), 1.0, 2.0
+            try:
+                img = image_to_bgr(msg)
+            except BadImage as e:
+                self.stats.bad_frame(e.kind, f"{self.topic}: {e}")
+                continue
+            self.stats.good_frame()
             t_abs = msg.header.stamp.to_sec() or time.time()  # an unstamped image: its arrival
             if self.origin_s is None:
                 self.origin_s = t_abs
             if self.K is not None:
                 set_intrinsics(self.front_end, self.K)
-            if self.stats is not None:
-                self.stats.frames += 1
-            yield image_to_bgr(msg), t_abs - self.origin_s, i
+            self.stats.frames += 1
+            yield img, t_abs - self.origin_s, i
             i += 1
 
     def _release_source(self) -> None:
+        if not self._watch.up.is_set():
+            return  # the master cannot hear of it; rospy's shutdown closes them
         for s in self._subs:
             s.unregister()
