@@ -218,7 +218,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     try:
         with StopSignals() as stop:
             if ros.is_source(source):
-                opened = ros.open_source(source, stats=stats, vision=cfg.vision)
+                opened = ros.open_source(source, stats=stats, vision=cfg.vision, reconnect=args.reconnect)
             else:
                 opened = open_source(
                     source,
