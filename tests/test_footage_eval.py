@@ -180,3 +180,75 @@ def test_a_manifest_person_without_boxes_is_the_whole_frame_and_gestures_are_che
         m.write_text(json.dumps({"items": [{"source": "a.mp4", "persons": [{"name": "p", "gestures": [bad]}]}]}))
         with pytest.raises(RecordingError, match="gesture"):
             load_manifest(m)
+
+
+def _engagement_run(frames: int, tracks: dict[int, int], engaged_at: dict[int, int], fps: float = 30.0):
+    """A run in which each track lies on one person throughout and some tracks are engaged at a frame."""
+    from hri_intent.evaluation.footage import _Run
+
+    run = _Run(frames=frames, fps=fps)
+    run.owners = [dict(tracks) for _ in range(frames)]
+    run.events = [
+        {"type": "intent_changed", "person": pid, "intent": True, "t": fr / fps, "frame": fr}
+        for pid, fr in engaged_at.items()
+    ]
+    return run
+
+
+def test_results_by_category_count_recall_over_the_looking_and_false_engagements_over_the_others(tmp_path):
+    from hri_intent.evaluation.footage import evaluate_item
+    from hri_intent.evaluation.tables import format_footage_table, summarise_footage
+
+    (tmp_path / "a.png").write_bytes(b"")
+    persons = [
+        {"name": "engaged", "boxes": {"0": [0, 0, 100, 300]}, "facing": "all", "category": "look_frontal"},
+        {"name": "missed", "boxes": {"0": [100, 0, 200, 300]}, "facing": "all", "category": "look_frontal"},
+        {"name": "profile, engaged", "boxes": {"0": [200, 0, 300, 300]}, "facing": [], "category": "profile"},
+        {"name": "back, not engaged", "boxes": {"0": [300, 0, 400, 300]}, "facing": [], "category": "back"},
+        {"name": "uncategorised", "boxes": {"0": [400, 0, 500, 300]}, "facing": []},
+    ]
+    m = tmp_path / "m.json"
+    m.write_text(json.dumps({"items": [{"source": "a.png", "persons": persons}]}))
+    (item,) = load_manifest(m)
+    assert [p.category for p in item.persons] == ["look_frontal", "look_frontal", "profile", "back", None]
+    assert item.mirrored(640).persons[2].category == "profile"  # mirroring keeps the categories
+    run = _engagement_run(90, {1: 0, 2: 1, 3: 2, 4: 3, 5: 4}, {1: 30, 3: 40})
+    result = evaluate_item(item, run)
+    assert [p["category"] for p in result["persons"]] == ["look_frontal", "look_frontal", "profile", "back", None]
+    summary = summarise_footage([result])
+    cats = summary["categories"]
+    assert list(cats) == ["look_frontal", "profile", "back", "(none)"]  # the manifest's order, "(none)" last
+    front, profile, back, none = cats.values()
+    assert (front["persons"], front["looking"], front["engaged"], front["engaged_on_time"]) == (2, 2, 1, 1)
+    assert front["recall"] == 0.5 and front["precision"] == 1.0 and front["false_rate"] is None
+    assert (profile["false_engaged"], profile["not_looking"], profile["precision"]) == (1, 1, 0.0)
+    assert profile["recall"] is None and back["false_rate"] == 0.0 and back["precision"] is None
+    assert none["persons"] == 1 and none["false_engaged"] == 0
+    table = format_footage_table([result], summary)
+    overall = table.index("intent recall 1/2")
+    by_category = table.index("by category")
+    assert overall < by_category  # the table by category comes after the overall figures
+    rows = {line.split("  ")[0]: line.split() for line in table[by_category:].splitlines()[3:]}
+    assert rows["look_frontal"][1:] == ["2", "2", "1", "1/2", "0.50", "0/0", "-", "1.00"]
+    assert rows["profile"][1:] == ["1", "0", "1", "0/0", "-", "1/1", "1.00", "0.00"]
+    assert rows["(none)"][1:] == ["1", "0", "0", "0/0", "-", "0/1", "0.00", "-"]
+    assert rows["all listed persons"][3:] == ["5", "2", "2", "1/2", "0.50", "1/3", "0.33", "0.50"]
+
+
+def test_a_manifest_without_categories_gives_no_table_by_category(tmp_path):
+    from hri_intent.evaluation.footage import evaluate_item
+    from hri_intent.evaluation.tables import format_footage_table, summarise_footage
+
+    (tmp_path / "a.png").write_bytes(b"")
+    m = tmp_path / "m.json"
+    m.write_text(json.dumps({"items": [{"source": "a.png", "persons": [{"name": "p", "facing": "all"}]}]}))
+    (item,) = load_manifest(m)
+    result = evaluate_item(item, _engagement_run(60, {1: 0}, {1: 30}))
+    summary = summarise_footage([result])
+    assert list(summary["categories"]) == ["(none)"] and summary["categories"]["(none)"]["recall"] == 1.0
+    table = format_footage_table([result], summary)
+    assert "by category" not in table and table.rstrip().endswith("gesture events 0")
+    for bad in (3, "", ["back"]):
+        m.write_text(json.dumps({"items": [{"source": "a.png", "persons": [{"name": "p", "category": bad}]}]}))
+        with pytest.raises(RecordingError, match="category"):
+            load_manifest(m)

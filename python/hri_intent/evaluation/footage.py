@@ -7,7 +7,8 @@ The manifest is a JSON file::
        "persons": [
          {"name": "woman in denim",
           "boxes": {"0": [x0, y0, x1, y1], "140": [...]},   # px, keyed by frame index
-          "facing": [[190, 204]]}                  # frames (inclusive) facing AND looking at the camera
+          "facing": [[190, 204]],                  # frames (inclusive) facing AND looking at the camera
+          "category": "head_turned"}               # optional: the row of the table by category
        ]},
       {"source": "photo.jpg", "persons": [{"name": "man", "boxes": {"0": [30, 70, 300, 427]}, "facing": "all"}]},
       {"source": "wave.mp4", "persons": [{"name": "woman", "facing": "all",  # no boxes: the whole frame
@@ -30,7 +31,12 @@ frame to the next; a match is kept while its track stays on the person, as in
 CLEAR MOT). An engagement of a track that belongs to no listed person
 is a false engagement of the item. Recall = persons that should be engaged
 and were, on time / persons that should; precision = persons rightly engaged /
-persons (and unlisted tracks) engaged at all.
+persons (and unlisted tracks) engaged at all. A person's optional
+``category`` (any string: how the person is seen, e.g. ``look_frontal``,
+``eyes_aside``, ``profile``, ``back``) groups the persons in a second
+table (:func:`.tables.summarise_footage_categories`); persons without one
+are counted under "(none)", and a manifest without categories gives no such
+table.
 
 Gestures: a person's span (``label`` wave / handshake / bow / pray, ``arm``
 right / left / both (the person's own), ``start_s`` / ``end_s``, optional
@@ -109,6 +115,7 @@ class FootagePerson:
     boxes: tuple[tuple[float, float, float, float], ...]  # px (x0, y0, x1, y1), one per key frame
     facing: tuple[tuple[int, int], ...] | None  # inclusive frame ranges; None = every frame
     gestures: tuple[GestureSpan, ...] = ()
+    category: str | None = None  # the row of the table by category; None: "(none)"
 
     def box_at(self, frame: int) -> tuple[float, float, float, float] | None:
         """The box at a frame; None outside the key frames' span (not in view) unless there is one key frame."""
@@ -140,12 +147,10 @@ class FootageItem:
     def mirrored(self, width_px: int) -> FootageItem:
         """The ground truth of the footage mirrored left-right (frames ``width_px`` wide)."""
         flip = tuple(
-            FootagePerson(
-                p.name,
-                p.key_frames,
-                tuple((width_px - x1, y0, width_px - x0, y1) for x0, y0, x1, y1 in p.boxes),
-                p.facing,
-                tuple(_mirrored_span(g) for g in p.gestures),
+            dataclasses.replace(
+                p,
+                boxes=tuple((width_px - x1, y0, width_px - x0, y1) for x0, y0, x1, y1 in p.boxes),
+                gestures=tuple(_mirrored_span(g) for g in p.gestures),
             )
             for p in self.persons
         )
@@ -234,6 +239,9 @@ def load_manifest(path: str | Path) -> list[FootageItem]:
                     facing = tuple((int(a), int(b)) for a, b in fac)
                 except (TypeError, ValueError):
                     raise RecordingError(f'{w}: "facing" is "all" or a list of [first_frame, last_frame]') from None
+            category = pe.get("category")
+            if category is not None and (not isinstance(category, str) or not category.strip()):
+                raise RecordingError(f'{w}: "category" is a non-empty string, got {category!r}')
             persons.append(
                 FootagePerson(
                     str(pe.get("name", f"person {m}")),
@@ -241,6 +249,7 @@ def load_manifest(path: str | Path) -> list[FootageItem]:
                     tuple(b for _, b in keyed),
                     facing,
                     _gesture_spans(pe.get("gestures", []), w),
+                    None if category is None else category.strip(),
                 )
             )
         items.append(
@@ -342,6 +351,7 @@ def evaluate_item(
         persons.append(
             {
                 "name": pe.name,
+                "category": pe.category,
                 "facing_s": facing_s,
                 "should_engage": should,
                 "engaged_s": None if first is None else round(first / fps, 2),

@@ -7,7 +7,9 @@ are right), latencies, and the confusion matrix (rows: the true gesture or
 "none" for events matching no repetition; columns: the reported gesture or
 "missed"). Footage (:func:`summarise_footage` over the per-item results of
 :func:`.footage.evaluate_item`): intent recall and precision over persons,
-wrong engagements, id switches and gesture events.
+wrong engagements, id switches and gesture events; and, when the manifest
+gives persons a category, the same by category
+(:func:`summarise_footage_categories`).
 """
 
 from __future__ import annotations
@@ -27,6 +29,8 @@ __all__ = [
     "format_gesture_table",
     "format_latency",
     "summarise_footage",
+    "summarise_footage_categories",
+    "format_footage_category_table",
     "format_footage_table",
 ]
 
@@ -163,7 +167,80 @@ def summarise_footage(results: list[dict[str, Any]]) -> dict[str, Any]:
         "id_switches": sum(p["id_switches"] for r in results for p in r["persons"]),
         "gesture_events": sum(len(r["gestures"]) for r in results),
         "gestures": summarise_footage_gestures(results),
+        "categories": summarise_footage_categories(results),
     }
+
+
+NO_CATEGORY = "(none)"
+
+
+def summarise_footage_categories(results: list[dict[str, Any]]) -> dict[str, dict[str, Any]]:
+    """Per person category (in the manifest's order; persons without one under "(none)", last): persons;
+    looking (those who should be engaged: facing and looking for at least the minimum); engaged (at all);
+    recall = looking persons engaged on time / looking persons; false = persons not looking who were
+    engaged / persons not looking; precision = engaged persons engaged only while facing / engaged persons.
+    Engagements of tracks on no listed person belong to no category (only the overall precision counts
+    them). A figure without cases is None."""
+    groups: dict[str, list[dict[str, Any]]] = {}
+    for r in results:
+        for p in r["persons"]:
+            groups.setdefault(p.get("category") or NO_CATEGORY, []).append(p)
+    if NO_CATEGORY in groups:  # last, whatever the order of the manifest
+        groups[NO_CATEGORY] = groups.pop(NO_CATEGORY)
+    out = {}
+    for c, ps in groups.items():
+        looking = [p for p in ps if p["should_engage"]]
+        others = [p for p in ps if not p["should_engage"]]
+        engaged = [p for p in ps if p["engaged_s"] is not None]
+        on_time = sum(p["on_time"] for p in looking)
+        false = sum(p["engaged_s"] is not None for p in others)
+        right = sum(p["wrong_engagements"] == 0 for p in engaged)
+        out[c] = {
+            "persons": len(ps),
+            "looking": len(looking),
+            "engaged": len(engaged),
+            "engaged_on_time": on_time,
+            "recall": rate(on_time, len(looking)),
+            "not_looking": len(others),
+            "false_engaged": false,
+            "false_rate": rate(false, len(others)),
+            "engaged_right": right,
+            "precision": rate(right, len(engaged)),
+        }
+    return out
+
+
+def format_footage_category_table(categories: dict[str, dict[str, Any]]) -> list[str]:
+    """Lines: one row per category, then the whole (recall a/b and its rate, false engagements over the
+    persons not looking and its rate, precision)."""
+
+    def row(name: str, v: dict[str, Any]) -> tuple[str, ...]:
+        return (
+            name,
+            str(v["persons"]),
+            str(v["looking"]),
+            str(v["engaged"]),
+            f"{v['engaged_on_time']}/{v['looking']}",
+            format_number(v["recall"]),
+            f"{v['false_engaged']}/{v['not_looking']}",
+            format_number(v["false_rate"]),
+            format_number(v["precision"]),
+        )
+
+    total: dict[str, Any] = {
+        k: sum(v[k] for v in categories.values())
+        for k in ("persons", "looking", "engaged", "engaged_on_time", "not_looking", "false_engaged", "engaged_right")
+    }
+    total.update(
+        recall=rate(total["engaged_on_time"], total["looking"]),
+        false_rate=rate(total["false_engaged"], total["not_looking"]),
+        precision=rate(total["engaged_right"], total["engaged"]),
+    )
+    return text_table(
+        ("category", "persons", "looking", "engaged", "on time", "recall", "false", "false rate", "precision"),
+        [*(row(c, v) for c, v in categories.items()), row("all listed persons", total)],
+        markdown=False,
+    )
 
 
 def _median_max(values: list[float]) -> tuple[float | None, float | None]:
@@ -283,4 +360,9 @@ def format_footage_table(results: list[dict[str, Any]], summary: dict[str, Any])
         f"{s['precision']:.2f} ({s['engaged']} engaged, {s['wrong_engagements']} wrong engagements); "
         f"id switches {s['id_switches']}; gesture events {s['gesture_events']}"
     )
+    cats = s.get("categories", {})
+    if any(c != NO_CATEGORY for c in cats):  # a manifest without categories: no such table
+        lines.append("")
+        lines.append("by category (looking: should be engaged; false: engaged though not looking):")
+        lines.extend(format_footage_category_table(cats))
     return "\n".join(lines)
