@@ -14,7 +14,7 @@ pytest.importorskip("mediapipe")
 
 from hri_intent.cli import main  # noqa: E402
 from hri_intent.evaluation.footage import FootagePerson, _matched_ids, _owner, load_manifest  # noqa: E402
-from hri_intent.observations import RecordingError  # noqa: E402
+from hri_intent.observations import Frame, RecordingError  # noqa: E402
 
 
 @pytest.fixture(scope="module")
@@ -60,6 +60,79 @@ def test_manifest_boxes_interpolate_and_tracks_match_by_joints():
     j = np.zeros((25, 3))
     j[[0, 1, 2, 5], :2] = [[60, 20], [60, 40], [40, 40], [80, 40]]
     assert _owner(j, (p,), 0) == 0 and _owner(j, (p,), 10) is None  # the box moved away from the joints
+
+
+def _body_beside_its_head(head_x: float, body_x: float) -> np.ndarray:
+    """BODY_25 joints: nose, eyes and ears around ``head_x``, the rest of the body around ``body_x``."""
+    from hri_intent.body25 import HEAD_JOINTS
+
+    j = np.zeros((25, 3))
+    for i in range(25):
+        j[i] = (head_x + (i % 3 - 1) * 5, 40, 0.9) if i in HEAD_JOINTS else (body_x + (i % 5 - 2) * 8, 80 + 8 * i, 0.9)
+    return j
+
+
+def test_a_track_belongs_to_the_person_whose_box_holds_its_face():
+    from hri_intent.evaluation.footage import face_point
+
+    own = FootagePerson("own", (0,), ((0, 0, 100, 300),), None)
+    neighbour = FootagePerson("neighbour", (0,), ((100, 0, 200, 300),), None)
+    persons = (own, neighbour)
+    # the skeleton's body landed on the neighbour (20 of its 25 joints), its head on the own person
+    j = _body_beside_its_head(head_x=60, body_x=150)
+    assert _owner(j, persons, 0) == 1  # by the joints alone: the neighbour
+    head = face_point(j, None, None)
+    assert 55 <= head[0] <= 65 and _owner(j, persons, 0, head) == 0  # by the face: the own person
+    assert _owner(j, persons, 0, np.array([300.0, 40.0])) is None  # a face in nobody's box: nobody listed
+    # overlapping boxes that both hold the face: the one that holds most of the joints
+    wide = (FootagePerson("left", (0,), ((0, 0, 140, 300),), None), neighbour)  # 9 of the 25 joints
+    assert _owner(j, wide, 0, np.array([120.0, 40.0])) == 1 and _owner(j, wide, 0, np.array([60.0, 40.0])) == 0
+    # no head joints and no face: no face position, the joints decide
+    body_only = j.copy()
+    body_only[[0, 15, 16, 17, 18]] = 0
+    assert face_point(body_only, None, None) is None
+
+
+def test_a_face_observation_is_placed_in_the_image_through_the_intrinsics():
+    from hri_intent.evaluation.footage import FootageItem, face_point, run_item
+    from hri_intent.observations import FaceObservation
+    from hri_intent.vision.calibration import camera_matrix
+
+    K = camera_matrix((640, 480), 60.0)
+    f = K[0, 0]
+    # a face 2 m away that the camera sees at (60, 40) px, on a skeleton whose head joints are at x = 150:
+    # the face is placed where it projects
+    face = FaceObservation(np.array([(60 - 320) * 2.0 / f, (40 - 240) * 2.0 / f, 2.0]), np.eye(3))
+    j = _body_beside_its_head(head_x=150, body_x=150)
+    assert face_point(j, face, K) == pytest.approx([60, 40])
+    assert face_point(j, face, None)[0] == pytest.approx(150, abs=5)  # without intrinsics: the head joints
+
+    class System:  # the part of InteractionSystem that run_item reads
+        def __init__(self):
+            self.t, self.people = -1.0, {}
+
+        def step(self, frame):
+            from types import SimpleNamespace
+
+            self.t = frame.t_s
+            self.people = {
+                1: SimpleNamespace(last_t=frame.t_s, joints=_body_beside_its_head(60, 150), face=None),
+                2: SimpleNamespace(last_t=frame.t_s, joints=j, face=face),
+            }
+            return []
+
+        def finish(self):
+            return []
+
+    own = FootagePerson("own", (0,), ((0, 0, 100, 300),), None)
+    item = FootageItem(Path("clip.mp4"), (own, FootagePerson("neighbour", (0,), ((100, 0, 200, 300),), None)), False)
+    # track 1: no face this frame, its head joints on the own person and its body on the neighbour;
+    # track 2: all its joints on the neighbour, its face (measured) on the own person
+    frames = [Frame(k / 30, (640, 480), ()) for k in range(3)]
+    run = run_item(item, System(), frames, 30.0, intrinsics=lambda size: camera_matrix(size, 60.0))
+    assert run.owners == [{1: 0, 2: 0}] * 3
+    run = run_item(item, System(), frames, 30.0)  # without intrinsics track 2's head joints decide
+    assert run.owners == [{1: 0, 2: 1}] * 3
 
 
 def test_a_match_holds_while_its_track_stays_on_the_person():

@@ -17,6 +17,7 @@ def _cmd(args: argparse.Namespace) -> int:
     from ..evaluation.tables import format_footage_table
     from ..live.robot import RecordingRobot
     from ..live.system import InteractionSystem
+    from ..vision.calibration import camera_matrix, load_camera_calib
     from ..vision.front_end import MediaPipeFrontEnd
     from ..vision.sources import frame_width, still_frames, video_fps, video_frames
 
@@ -33,6 +34,13 @@ def _cmd(args: argparse.Namespace) -> int:
         body_every=args.body_every,
         face_tiles=args.face_tiles,
     ).validate()
+
+    # the intrinsics the front end measures faces with (MediaPipeFrontEnd.intrinsics: the calibration
+    # file's, else from the field of view), so that the evaluation places each face where it was seen
+    K_file = None if vision.camera_calib is None else load_camera_calib(vision.camera_calib)
+
+    def intrinsics(image_size):
+        return K_file if K_file is not None else camera_matrix(image_size, vision.fov_deg)
 
     def make_system():
         return InteractionSystem(args.model, cfg, RecordingRobot())
@@ -60,6 +68,7 @@ def _cmd(args: argparse.Namespace) -> int:
         min_facing_s=args.min_facing,
         within_s=args.within,
         mirror_width=(lambda item: frame_width(item.source)) if args.mirror else None,
+        intrinsics=intrinsics,
     )
     print(format_footage_table(results, summary))
     if args.json:

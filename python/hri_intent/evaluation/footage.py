@@ -21,7 +21,10 @@ A still image is played as ``still_s`` seconds (default 3) at ``still_fps``
 between two key frames is interpolated linearly; outside the span of its key
 frames the person is not in view (a person with one key frame is in view
 throughout). A track (a person id of the system) belongs in a frame to
-the person whose box holds most of its joints (at least half of them).
+the person whose box holds its face (the face observation placed in the
+image, else its head joints; of overlapping boxes the one holding most of
+its joints); a track without a face, to the person whose box holds most of
+its joints (at least half of them).
 
 Per person: should it be engaged (facing for at least ``min_facing_s``), the
 first ``intent_changed`` to true of any of its tracks, whether that came while
@@ -61,8 +64,8 @@ from typing import Any
 
 import numpy as np
 
-from ..body25 import present
-from ..observations import IMAGE_SUFFIXES, VIDEO_SUFFIXES, Frame, RecordingError
+from ..body25 import HEAD_JOINTS, present
+from ..observations import IMAGE_SUFFIXES, VIDEO_SUFFIXES, FaceObservation, Frame, RecordingError
 from .tables import summarise_footage
 
 __all__ = ["FootagePerson", "FootageItem", "MirroredFrontEnd", "load_manifest", "evaluate_item"]
@@ -264,18 +267,56 @@ def load_manifest(path: str | Path) -> list[FootageItem]:
     return items
 
 
-def _owner(joints: np.ndarray, persons: tuple[FootagePerson, ...], frame: int) -> int | None:
-    """The person whose box at ``frame`` holds most of the skeleton's joints (at least half), else None."""
+def _inside(pts: np.ndarray, box: tuple[float, float, float, float]) -> np.ndarray:
+    x0, y0, x1, y1 = box
+    return (pts[:, 0] >= x0) & (pts[:, 0] <= x1) & (pts[:, 1] >= y0) & (pts[:, 1] <= y1)
+
+
+def face_point(joints: np.ndarray, face: FaceObservation | None, K: np.ndarray | None) -> np.ndarray | None:
+    """Where a track's face is in the image (px): this frame's face observation projected through the
+    intrinsics ``K`` it was measured with (the head model's origin, between the eyes), else the mean of the
+    skeleton's head joints that are present (nose, eyes, ears; a face without a body carries the mesh's),
+    else None (no face: a body seen without its head)."""
+    if face is not None and K is not None:
+        x, y, z = (float(v) for v in face.head_position_m)
+        if z > 0 and math.isfinite(x) and math.isfinite(y):
+            return np.array([K[0, 0] * x / z + K[0, 2], K[1, 1] * y / z + K[1, 2]])
+    head = [joints[i, :2] for i in HEAD_JOINTS if present(joints, i)]
+    return np.mean(head, axis=0) if head else None
+
+
+def _owner(
+    joints: np.ndarray, persons: tuple[FootagePerson, ...], frame: int, face_at: np.ndarray | None = None
+) -> int | None:
+    """The person a track belongs to at ``frame``.
+
+    With a face position (``face_at``, px): the person whose box holds the face; of several overlapping
+    boxes that hold it, the one holding most of the skeleton's joints, then the one whose centre is
+    nearest the face across; a face in nobody's box is on nobody listed (None). The face decides because
+    a person's intent is read from the face, and a skeleton placed partly on a neighbour (a hug, a crowd)
+    would move the credit to the neighbour. Without one: the person whose box holds most of the
+    skeleton's joints (at least half), else None."""
     pts = joints[present(joints), :2]
+    in_view = [(k, box) for k, pe in enumerate(persons) if (box := pe.box_at(frame)) is not None]
+    if face_at is not None:
+        f = np.asarray(face_at, float).reshape(1, 2)
+        holding = [(k, box) for k, box in in_view if _inside(f, box)[0]]
+        if not holding:
+            return None
+
+        def rank(kb: tuple[int, tuple[float, float, float, float]]) -> tuple[float, float]:
+            box = kb[1]
+            frac = float(np.mean(_inside(pts, box))) if len(pts) else 0.0
+            width = box[2] - box[0]
+            across = abs(float(f[0, 0]) - (box[0] + box[2]) / 2) / width if math.isfinite(width) else 0.0
+            return frac, -across
+
+        return max(holding, key=rank)[0]
     if len(pts) == 0:
         return None
     best, best_frac = None, 0.5
-    for k, pe in enumerate(persons):
-        box = pe.box_at(frame)
-        if box is None:
-            continue
-        x0, y0, x1, y1 = box
-        frac = float(np.mean((pts[:, 0] >= x0) & (pts[:, 0] <= x1) & (pts[:, 1] >= y0) & (pts[:, 1] <= y1)))
+    for k, box in in_view:
+        frac = float(np.mean(_inside(pts, box)))
         if frac > best_frac or (frac == best_frac and best is not None and frac > 0.5):
             best, best_frac = k, frac
     return best
@@ -290,15 +331,26 @@ class _Run:
     frame_of_t: dict[float, int] = field(default_factory=dict)
 
 
-def run_item(item: FootageItem, system, frames: Iterable[Frame], fps: float) -> _Run:
-    """Feed the frames to the system, recording every event and which person each track is in each frame."""
+def run_item(
+    item: FootageItem,
+    system,
+    frames: Iterable[Frame],
+    fps: float,
+    intrinsics: Callable[[tuple[int, int]], np.ndarray] | None = None,
+) -> _Run:
+    """Feed the frames to the system, recording every event and which person each track is in each frame
+    (:func:`_owner`, by the track's face first: :func:`face_point`). ``intrinsics(image_size)``: the camera
+    matrix the front end measured the faces with, to place them in the image; None: faces are placed by
+    the skeleton's head joints."""
     run = _Run(fps=fps)
     for f in frames:
         evs = [dict(e) for e in system.step(f)]  # the events as plain dicts (their JSON lines), plus the frame
+        K = None if intrinsics is None else intrinsics(tuple(f.image_size))
         owners = {}
         for pid, st in system.people.items():
             if st.last_t == system.t and st.joints is not None:
-                owners[pid] = _owner(np.asarray(st.joints, float), item.persons, run.frames)
+                joints = np.asarray(st.joints, float)
+                owners[pid] = _owner(joints, item.persons, run.frames, face_point(joints, st.face, K))
         run.events.extend({**e, "frame": run.frames} for e in evs)
         run.owners.append(owners)
         run.frames += 1
@@ -441,16 +493,17 @@ def evaluate_manifest(
     make_system: Callable[[], Any],
     frames_of: Callable[[FootageItem], tuple[Iterable[Frame], float]],
     mirror_width: Callable[[FootageItem], int] | None = None,
+    intrinsics: Callable[[tuple[int, int]], np.ndarray] | None = None,
     **rules,
 ) -> tuple[list[dict[str, Any]], dict[str, Any]]:
     """Every item of a manifest through a fresh system; ``frames_of(item)`` gives (frames, fps).
     ``mirror_width(item)``: the footage is seen mirrored (frames_of mirrors the images), so its ground
-    truth is mirrored too, about that width (px)."""
+    truth is mirrored too, about that width (px). ``intrinsics``: see :func:`run_item`."""
     results = []
     for item in load_manifest(path):
         if not item.source.is_file():
             raise RecordingError(f"footage not found: {item.source}")
         frames, fps = frames_of(item)
         truth = item.mirrored(mirror_width(item)) if mirror_width is not None else item
-        results.append(evaluate_item(truth, run_item(truth, make_system(), frames, fps), **rules))
+        results.append(evaluate_item(truth, run_item(truth, make_system(), frames, fps, intrinsics), **rules))
     return results, summarise_footage(results)
