@@ -83,7 +83,8 @@ def test_a_track_belongs_to_the_person_whose_box_holds_its_face():
     assert _owner(j, persons, 0) == 1  # by the joints alone: the neighbour
     head = face_point(j, None, None)
     assert 55 <= head[0] <= 65 and _owner(j, persons, 0, head) == 0  # by the face: the own person
-    assert _owner(j, persons, 0, np.array([300.0, 40.0])) is None  # a face in nobody's box: nobody listed
+    # a face in nobody's box (a box drawn by eye that cuts the head): the joints decide
+    assert _owner(j, persons, 0, np.array([300.0, 40.0])) == 1
     # overlapping boxes that both hold the face: the one that holds most of the joints
     wide = (FootagePerson("left", (0,), ((0, 0, 140, 300),), None), neighbour)  # 9 of the 25 joints
     assert _owner(j, wide, 0, np.array([120.0, 40.0])) == 1 and _owner(j, wide, 0, np.array([60.0, 40.0])) == 0

@@ -23,8 +23,8 @@ frames the person is not in view (a person with one key frame is in view
 throughout). A track (a person id of the system) belongs in a frame to
 the person whose box holds its face (the face observation placed in the
 image, else its head joints; of overlapping boxes the one holding most of
-its joints); a track without a face, to the person whose box holds most of
-its joints (at least half of them).
+its joints); a track without a face, or with a face in nobody's box, to the
+person whose box holds most of its joints (at least half of them).
 
 Per person: should it be engaged (facing for at least ``min_facing_s``), the
 first ``intent_changed`` to true of any of its tracks, whether that came while
@@ -290,25 +290,25 @@ def _owner(
 ) -> int | None:
     """The person a track belongs to at ``frame``.
 
-    With a face position (``face_at``, px): the person whose box holds the face; of several overlapping
-    boxes that hold it, the one holding most of the skeleton's joints, then the one whose centre is
-    nearest the face across; a face in nobody's box is on nobody listed (None). The face decides because
-    a person's intent is read from the face, and a skeleton placed partly on a neighbour (a hug, a crowd)
-    would move the credit to the neighbour. Without one: the person whose box holds most of the
-    skeleton's joints (at least half), else None."""
+    With a face position (``face_at``, px) that lies in a person's box: that person; of several
+    overlapping boxes that hold it, the one holding most of the skeleton's joints, then the one whose
+    centre is nearest the face across. The face decides because a person's intent is read from the face,
+    and a skeleton placed partly on a neighbour (a hug, a crowd) would move the credit to the neighbour.
+    Without a face, or with one in nobody's box (boxes drawn by eye can cut a head at their edge, a side
+    view's nose most often): the person whose box holds most of the skeleton's joints (at least half),
+    else None."""
     pts = joints[present(joints), :2]
     in_view = [(k, box) for k, pe in enumerate(persons) if (box := pe.box_at(frame)) is not None]
-    if face_at is not None:
-        f = np.asarray(face_at, float).reshape(1, 2)
-        holding = [(k, box) for k, box in in_view if _inside(f, box)[0]]
-        if not holding:
-            return None
+    f = None if face_at is None else np.asarray(face_at, float).reshape(1, 2)
+    holding = [] if f is None else [(k, box) for k, box in in_view if _inside(f, box)[0]]
+    if holding:
+        fx = float(np.asarray(face_at, float).reshape(2)[0])
 
         def rank(kb: tuple[int, tuple[float, float, float, float]]) -> tuple[float, float]:
             box = kb[1]
             frac = float(np.mean(_inside(pts, box))) if len(pts) else 0.0
             width = box[2] - box[0]
-            across = abs(float(f[0, 0]) - (box[0] + box[2]) / 2) / width if math.isfinite(width) else 0.0
+            across = abs(fx - (box[0] + box[2]) / 2) / width if math.isfinite(width) else 0.0
             return frac, -across
 
         return max(holding, key=rank)[0]
@@ -345,7 +345,7 @@ def run_item(
     run = _Run(fps=fps)
     for f in frames:
         evs = [dict(e) for e in system.step(f)]  # the events as plain dicts (their JSON lines), plus the frame
-        K = None if intrinsics is None else intrinsics(tuple(f.image_size))
+        K = None if intrinsics is None else intrinsics(f.image_size)
         owners = {}
         for pid, st in system.people.items():
             if st.last_t == system.t and st.joints is not None:
