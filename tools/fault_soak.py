@@ -150,20 +150,27 @@ def main() -> int:
         if roscore is not None:
             if done.wait(0.4 * run_s):
                 return
-            log.info("fault soak: killing roscore")
+            log.warning("fault soak: killing roscore")
             os.killpg(roscore.pid, signal.SIGKILL)
             roscore.wait()
             if done.wait(0.1 * run_s):
                 return
-            log.info("fault soak: restarting roscore")
+            log.warning("fault soak: restarting roscore")
             roscore = start_roscore()
             if done.wait(0.5 * run_s):
                 return
         elif done.wait(run_s):
             return
-        log.info("fault soak: SIGTERM")
+        log.warning("fault soak: SIGTERM")
         os.kill(os.getpid(), signal.SIGTERM)
 
+    class Collect(logging.Handler):  # the run's warnings, for the report (rospy reconfigures the root logger)
+        def emit(self, record: logging.LogRecord) -> None:
+            notes.append([round(time.monotonic() - clock0), record.getMessage()[:160]])
+
+    notes: list[list] = []
+    collector = Collect(logging.WARNING)
+    log.addHandler(collector)
     threading.Thread(target=sample, daemon=True).start()
     threading.Thread(target=faults, daemon=True).start()
     system = InteractionSystem(None, SystemConfig(), RecordingRobot())
@@ -207,6 +214,7 @@ def main() -> int:
         "rss_mb": [[round(t), round(m, 1)] for t, m in rss],
         "rss_slope_mb_per_10_min_after_1_min": None if slope is None else round(slope, 2),
         "ros_sink": sinks[0].summary() if not args.no_ros else None,
+        "warnings": notes,
     }
     print(json.dumps(report, indent=1))
     ok = report["lines_whole"] and report["people_appeared"] == report["people_left"] and video_frames > 0
