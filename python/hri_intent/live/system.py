@@ -25,6 +25,14 @@ Eyes: on a source that gives eye vectors only for eyes it could measure
 unless ``gaze.eye_max_distance_m`` was set to other than its default;
 elsewhere (OpenFace) only nearer than ``gaze.eye_max_distance_m``.
 
+Time: frames come in time order. A stamp that goes back, or jumps ahead by
+more than ``max_time_gap_s``, is a cut in time (a camera restart, a clock
+set): everybody leaves and tracking starts again; a stamp that is no time
+(non-finite, beyond ``MAX_STAMP_S``) or repeats the last is skipped. The end
+of the source (:meth:`InteractionSystem.finish`) lets everybody still in view
+leave. The robot's calls run on a thread of their own (``RobotThread``):
+``close()`` (or a ``with`` block) lets it finish and ends it.
+
 Events are the typed dataclasses of :mod:`.events` (``type``, ``t`` in s,
 ``person``): ``person_appeared``, ``person_left``, ``intent_changed``
 (``intent``, ``score`` = fused score or None, ``state``), ``gesture``
