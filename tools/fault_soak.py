@@ -84,6 +84,17 @@ class SimulatedCamera:
         pass
 
 
+def kill_roscore(roscore: subprocess.Popen, sig: int) -> None:
+    """roscore, its rosmaster and rosout (roslaunch starts them in process groups of their own)."""
+    children = subprocess.run(["pgrep", "-P", str(roscore.pid)], capture_output=True, text=True).stdout.split()
+    for pid in [roscore.pid, *map(int, children)]:
+        try:
+            os.kill(pid, sig)
+        except ProcessLookupError:
+            pass
+    roscore.wait()
+
+
 def free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
@@ -151,8 +162,7 @@ def main() -> int:
             if done.wait(0.4 * run_s):
                 return
             log.warning("fault soak: killing roscore")
-            os.killpg(roscore.pid, signal.SIGKILL)
-            roscore.wait()
+            kill_roscore(roscore, signal.SIGKILL)
             if done.wait(0.1 * run_s):
                 return
             log.warning("fault soak: restarting roscore")
@@ -181,8 +191,7 @@ def main() -> int:
         )
     done.set()
     if roscore is not None:
-        os.killpg(roscore.pid, signal.SIGTERM)
-        roscore.wait()
+        kill_roscore(roscore, signal.SIGTERM)
 
     text = events_path.read_text()
     lines = [json.loads(x) for x in text.splitlines()]
