@@ -136,26 +136,36 @@ def test_bad_openpose_files_are_skipped_and_counted(tmp_path, text, match):
 
 
 @pytest.mark.parametrize(
-    "text,match",
+    "text,match,row_fault",
     [
-        ("", "empty file"),
-        ("time,x\n1,2\n", "missing column"),
-        (",".join(f"pose_keypoints_2d/{i}" for i in range(75)) + "\n" + ",".join(["1"] * 40) + "\n", r":2: 40 columns"),
+        ("", "empty file", False),
+        ("time,x\n1,2\n", "missing column", False),
+        (
+            ",".join(f"pose_keypoints_2d/{i}" for i in range(75)) + "\n" + ",".join(["1"] * 40) + "\n",
+            r":2: 40 columns",
+            True,
+        ),
         (
             ",".join(f"pose_keypoints_2d/{i}" for i in range(75)) + "\n" + ",".join(["x"] * 75) + "\n",
             r":2: not a number",
+            True,
         ),
-        (",".join(f"pose_keypoints_2d/{i}" for i in range(75)) + "\n", "no frames"),
+        (",".join(f"pose_keypoints_2d/{i}" for i in range(75)) + "\n", "no frames", False),
     ],
 )
-def test_bad_thesis_csv_is_an_error_naming_file_and_line(tmp_path, text, match):
+def test_bad_thesis_csv_is_an_error_naming_file_and_line(tmp_path, text, match, row_fault):
     p = tmp_path / "rec.csv"
     p.write_text(text)
     with pytest.raises(RecordingError, match=match) as e:
         read_thesis_recording(p)
     assert "rec.csv" in str(e.value)
-    with pytest.raises(RecordingError):
-        list(thesis_csv_frames(p))
+    if row_fault:  # the live source skips and counts a row it cannot read
+        stats = SourceStats()
+        assert list(thesis_csv_frames(p, stats=stats)) == [] and stats.bad == {"unreadable CSV row": 1}
+        assert "rec.csv:2" in stats.skipped[0]
+    else:
+        with pytest.raises(RecordingError):
+            list(thesis_csv_frames(p))
 
 
 def test_openface_failed_frames_are_counted(tmp_path):

@@ -16,7 +16,7 @@ import math
 
 import numpy as np
 
-__all__ = ["Joint", "HEAD_JOINTS", "LEFT_RIGHT", "present", "shoulder_width"]
+__all__ = ["Joint", "HEAD_JOINTS", "LEFT_RIGHT", "present", "sanitize_joints", "shoulder_width"]
 
 
 class Joint(enum.IntEnum):
@@ -87,6 +87,28 @@ def present(joints: np.ndarray, joint: int | None = None, min_confidence: float 
     if joint is not None:
         j = j[..., joint, :]
     return (j[..., 0] != 0) | (j[..., 1] != 0) if min_confidence is None else j[..., 2] > min_confidence
+
+
+# A reader's bounds on a measured joint: a coordinate farther than this from the origin is beyond any
+# image (px); a nonzero one nearer than MIN_COORDINATE_PX (4e-320: a subnormal number) is bit garbage, not a
+# position (the smallest real offset is a fraction of a pixel).
+MAX_COORDINATE_PX = 1e6
+MIN_COORDINATE_PX = 1e-30
+
+
+def sanitize_joints(joints: np.ndarray) -> np.ndarray:
+    """A float64 copy of ``joints`` (25, 3) or (n, 25, 3) in which every joint a reader cannot trust is
+    missing, (0, 0, 0): x or y not finite, beyond ``MAX_COORDINATE_PX`` or nonzero but within
+    ``MIN_COORDINATE_PX`` of 0; or a confidence not finite or outside [0, 1]. OpenPose writes its
+    confidences in [0, 1], so nothing is clipped: a confidence outside is not one, however near."""
+    j = np.array(joints, dtype=np.float64)
+    xy = np.abs(j[..., :2])
+    c = j[..., 2]
+    with np.errstate(invalid="ignore"):
+        bad = (~np.isfinite(xy) | (xy > MAX_COORDINATE_PX) | ((xy > 0) & (xy < MIN_COORDINATE_PX))).any(axis=-1)
+        bad |= ~((c >= 0) & (c <= 1))
+    j[bad] = 0.0
+    return j
 
 
 def shoulder_width(

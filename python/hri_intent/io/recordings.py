@@ -18,12 +18,14 @@ import csv
 import gzip
 import io
 import zlib
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TextIO
 
 import numpy as np
 
+from ..body25 import sanitize_joints
 from ..observations import RecordingError
 
 __all__ = ["RecordingError", "Recording", "read_thesis_recording", "THESIS_FPS", "open_text", "csv_files"]
@@ -73,12 +75,29 @@ class Recording:
         return int(self.joints.shape[0])
 
 
-def read_thesis_recording(path: str | Path) -> Recording:
+# A time (s) farther than this from 0 is not a recording's time (1e9 s is 31 years).
+MAX_TIME_S = 1e9
+
+
+@dataclass(frozen=True)
+class _Row:
+    line_no: int
+    joints: np.ndarray  # (25, 3) as written (not sanitized)
+    time_s: float | None  # None: the file has no time column
+    target: int | None  # None: the file has no target column
+
+
+def _thesis_rows(path: str | Path) -> Iterator[_Row | RecordingError]:
+    """Each data row of a thesis CSV in file order, or the error that keeps it from being read (wrong
+    column count, a value that is not a number, a time not within MAX_TIME_S, a target that is not an
+    integer). A file that is not such a CSV raises RecordingError naming it (at the first ``next``)."""
     p = Path(path)
     try:
         f = open_text(p)
     except FileNotFoundError:
         raise RecordingError(f"recording not found: {p}") from None
+    except OSError as e:
+        raise RecordingError(f"{p}: cannot read: {e.strerror or e}") from None
     with f:
         reader = csv.reader(f)
         try:
@@ -99,26 +118,52 @@ def read_thesis_recording(path: str | Path) -> Recording:
         t_col = index.get("time")
         y_col = index.get("target", index.get("classification"))
         need = max([*cols, t_col or 0, y_col or 0])
-        rows, times, targets = [], [], []
-        try:
-            for line_no, row in enumerate(reader, start=2):
-                if not row or all(not c.strip() for c in row):
-                    continue
-                if len(row) <= need:
-                    raise RecordingError(f"{p}:{line_no}: {len(row)} columns, header has {len(header)}")
-                try:
-                    rows.append([float(row[c]) for c in cols])
-                    if t_col is not None:
-                        times.append(float(row[t_col]))
-                    if y_col is not None:
-                        targets.append(int(float(row[y_col])))
-                except ValueError as e:
-                    raise RecordingError(f"{p}:{line_no}: not a number: {e}") from None
-        except csv.Error as e:
-            raise RecordingError(f"{p}: malformed CSV: {e}") from None
+        while True:
+            try:
+                row = next(reader)
+            except StopIteration:
+                return
+            except csv.Error as e:
+                yield RecordingError(f"{p}:{reader.line_num}: malformed CSV: {e}")
+                continue
+            except UnicodeDecodeError as e:
+                raise RecordingError(f"{p}: not a text file: {e}") from None
+            line_no = reader.line_num
+            if not row or all(not c.strip() for c in row):
+                continue
+            if len(row) <= need:
+                yield RecordingError(f"{p}:{line_no}: {len(row)} columns, header has {len(header)}")
+                continue
+            try:
+                joints = np.array([float(row[c]) for c in cols]).reshape(25, 3)
+                t = float(row[t_col]) if t_col is not None else None
+                y = float(row[y_col]) if y_col is not None else None
+            except ValueError as e:
+                yield RecordingError(f"{p}:{line_no}: not a number: {e}")
+                continue
+            if t is not None and not abs(t) <= MAX_TIME_S:  # NaN too
+                yield RecordingError(f"{p}:{line_no}: time {t!r} is not a time in seconds (|t| <= {MAX_TIME_S:g})")
+                continue
+            if y is not None and not (y.is_integer() and abs(y) < 2**31):
+                yield RecordingError(f"{p}:{line_no}: target {y!r} is not an integer label")
+                continue
+            yield _Row(line_no, joints, t, None if y is None else int(y))
+
+
+def read_thesis_recording(path: str | Path) -> Recording:
+    """A thesis CSV recording whole; RecordingError naming the file (and line) for anything malformed,
+    a row that cannot be read included (:func:`hri_intent.io.sources.thesis_csv_frames` skips those).
+    Untrustworthy joints are missing (:func:`~hri_intent.body25.sanitize_joints`)."""
+    p = Path(path)
+    rows = []
+    for r in _thesis_rows(p):
+        if isinstance(r, RecordingError):
+            raise r
+        rows.append(r)
     if not rows:
         raise RecordingError(f"{p}: recording has no frames")
-    joints = np.asarray(rows, dtype=np.float64).reshape(-1, 25, 3)
-    time_s = np.asarray(times, dtype=np.float64) if t_col is not None else np.arange(len(rows)) / THESIS_FPS
-    target = np.asarray(targets, dtype=np.int64) if y_col is not None else None
-    return Recording(str(p), joints, time_s, target, t_col is not None)
+    has_time = rows[0].time_s is not None
+    joints = sanitize_joints(np.stack([r.joints for r in rows]))
+    time_s = np.array([r.time_s for r in rows]) if has_time else np.arange(len(rows)) / THESIS_FPS
+    target = np.array([r.target for r in rows], dtype=np.int64) if rows[0].target is not None else None
+    return Recording(str(p), joints, time_s, target, has_time)

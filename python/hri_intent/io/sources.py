@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..body25 import HEAD_JOINTS, Joint, present
+from ..body25 import HEAD_JOINTS, Joint, present, sanitize_joints
 from ..observations import (
     IMAGE_SUFFIXES,
     THESIS_IMAGE_SIZE,
@@ -32,22 +32,31 @@ from ..observations import (
 )
 from ..vision.config import VisionConfig
 from .openface import OpenFaceRow, read_openface_csv
-from .openpose import read_openpose_folder
-from .recordings import read_thesis_recording
+from .openpose import openpose_files, read_openpose_file
+from .recordings import THESIS_FPS, _thesis_rows
 
 __all__ = ["thesis_csv_frames", "openpose_frames", "open_source"]
 
 
 def thesis_csv_frames(path: str | Path, stats: SourceStats | None = None) -> Iterator[Frame]:
-    """A thesis recording as frames; an all-zero row is a frame with nobody in it."""
-    rec = read_thesis_recording(path)
-    if stats is not None:
-        stats.total_frames = len(rec.time_s)
-    for i, (t, j) in enumerate(zip(rec.time_s, rec.joints)):
-        if stats is not None:
-            stats.frames += 1
-        people = (PersonObservation(joints=j.copy()),) if present(j).any() else ()
-        yield Frame(float(t), THESIS_IMAGE_SIZE, people, i)
+    """A thesis recording as frames; an all-zero row is a frame with nobody in it. A row that cannot be
+    read (see :func:`~hri_intent.io.recordings.read_thesis_recording`; a time not within 1e9 s among them)
+    is a bad frame of ``stats`` ("unreadable CSV row"): skipped, counted, and after ``stats.max_bad_in_row``
+    in a row the source stops (TooManyBadFrames). Without a time column the i-th row is at i / THESIS_FPS."""
+    rows = list(_thesis_rows(path))
+    if not rows:
+        raise RecordingError(f"{path}: recording has no frames")
+    stats = stats if stats is not None else SourceStats()
+    stats.total_frames = len(rows)
+    for i, r in enumerate(rows):
+        if isinstance(r, RecordingError):
+            stats.bad_frame("unreadable CSV row", str(r))
+            continue
+        stats.good_frame()
+        stats.frames += 1
+        j = sanitize_joints(r.joints)
+        people = (PersonObservation(joints=j),) if present(j).any() else ()
+        yield Frame(r.time_s if r.time_s is not None else i / THESIS_FPS, THESIS_IMAGE_SIZE, people, i)
 
 
 def _attach_face(
@@ -87,40 +96,51 @@ def openpose_frames(
     stats: SourceStats | None = None,
     match: str = "frame",
 ) -> Iterator[Frame]:
-    """An OpenPose folder as frames (unreadable files are skipped and counted in ``stats``).
+    """An OpenPose folder as frames, one per ``*.json`` file in name order (time: file index / fps).
 
-    ``match``: how OpenFace rows meet OpenPose frames: ``"frame"`` (OpenFace
-    frame number = file index + 1) or ``"timestamp"`` (the OpenFace row whose
-    ``timestamp`` is nearest the frame's time index / fps, within half a frame).
+    A file that cannot be read (:func:`~hri_intent.io.openpose.read_openpose_file`) is a bad frame of
+    ``stats`` ("unreadable OpenPose file"), an OpenFace row that cannot be read one of its own
+    ("unreadable OpenFace row"): skipped, counted, and after ``stats.max_bad_in_row`` in a row the source
+    stops (TooManyBadFrames). ``match``: how OpenFace rows meet OpenPose frames: ``"frame"`` (OpenFace
+    frame number = file index + 1) or ``"timestamp"`` (the OpenFace row whose ``timestamp`` is nearest the
+    frame's time index / fps, within half a frame).
     """
     if match not in ("frame", "timestamp"):
         raise ValueError(f"match must be 'frame' or 'timestamp', got {match!r}")
-    frames, errors = read_openpose_folder(folder, fps=fps, on_error="skip")
-    faces = read_openface_csv(openface_csv) if openface_csv is not None else {}
+    files = openpose_files(folder)
+    if not (fps > 0):
+        raise RecordingError("fps must be > 0")
+    stats = stats if stats is not None else SourceStats()
+    stats.total_frames = len(files)
+    faces = read_openface_csv(openface_csv, stats=stats) if openface_csv is not None else {}
+    stats.good_frame()  # a run of bad OpenFace rows ends with the file: the OpenPose files start their own
     if match == "timestamp" and faces:
         rows = sorted((r for r in faces.values() if np.isfinite(r.timestamp_s)), key=lambda r: r.timestamp_s)
         ts = np.array([r.timestamp_s for r in rows])
         by_index = {}
-        for f in frames:
-            k = int(np.searchsorted(ts, f.t))
+        for index in range(len(files)):
+            t = index / fps
+            k = int(np.searchsorted(ts, t))
             near = [i for i in (k - 1, k) if 0 <= i < len(ts)]  # the rows on either side of t
-            best = min(near, key=lambda i: abs(ts[i] - f.t)) if near else None
-            if best is not None and abs(ts[best] - f.t) <= 0.5 / fps:
-                by_index[f.index + 1] = rows[best]
+            best = min(near, key=lambda i: abs(ts[i] - t)) if near else None
+            if best is not None and abs(ts[best] - t) <= 0.5 / fps:
+                by_index[index + 1] = rows[best]
         faces = by_index
-    if stats is not None:
-        stats.total_frames = len(frames)
-        stats.skipped.extend(errors)
-        stats.faces_failed += sum(1 for r in faces.values() if r.face is None)
-    for f in frames:
-        if stats is not None:
-            stats.frames += 1
-        people = [j for j in f.people if present(j).any()]
+    stats.faces_failed += sum(1 for r in faces.values() if r.face is None)
+    for index, f in enumerate(files):
+        try:
+            found = read_openpose_file(f)
+        except RecordingError as e:
+            stats.bad_frame("unreadable OpenPose file", str(e))
+            continue
+        stats.good_frame()
+        stats.frames += 1
+        people = [j for j in found if present(j).any()]
         yield Frame(
-            f.t,
+            index / fps,
             image_size,
-            tuple(_attach_face(people, faces.get(f.index + 1), fx, image_size)),
-            f.index,
+            tuple(_attach_face(people, faces.get(index + 1), fx, image_size)),
+            index,
             face_channel=openface_csv is not None,
         )
 

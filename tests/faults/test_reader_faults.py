@@ -1,0 +1,222 @@
+"""Malformed files the readers meet in a deployment: an OpenPose frame file, an OpenFace row, a thesis CSV
+row, a camera calibration, a model bundle. A file the live source can do without is skipped and counted
+(SourceStats.bad_frame) and the source goes on; a file the run cannot start without is one error line
+(rc 2). Joints no reader can trust are missing joints."""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from hri_intent.cli import main
+from hri_intent.io.openface import read_openface_csv
+from hri_intent.io.openpose import read_openpose_folder
+from hri_intent.io.recordings import read_thesis_recording
+from hri_intent.io.sources import openpose_frames, thesis_csv_frames
+from hri_intent.observations import RecordingError, SourceStats, TooManyBadFrames
+
+DEMO = Path(__file__).resolve().parents[2] / "python" / "hri_intent" / "data" / "demo_recording.csv"
+POSE_HEADER = [f"people/pose_keypoints_2d/{i}" for i in range(75)]
+OPENFACE_HEADER = (
+    "frame, face_id, timestamp, confidence, success, gaze_0_x, gaze_0_y, gaze_0_z, gaze_1_x, gaze_1_y, "
+    "gaze_1_z, pose_Tx, pose_Ty, pose_Tz, pose_Rx, pose_Ry, pose_Rz"
+)
+
+
+def body(cx=320.0):
+    j = np.zeros((25, 3))
+    j[[0, 1, 2, 5, 8], :] = [[cx, 140, 0.9], [cx, 200, 0.9], [cx - 50, 200, 0.9], [cx + 50, 200, 0.9], [cx, 350, 0.9]]
+    return j
+
+
+def frame_json(*people):
+    return json.dumps({"version": 1.3, "people": [{"pose_keypoints_2d": p.ravel().tolist()} for p in people]})
+
+
+def openpose_folder(root, n=5, bad=None):
+    """``n`` frame files of one person; ``bad``: {index: file text} in place of those frames."""
+    root.mkdir()
+    for i in range(n):
+        (root / f"f_{i:012d}_keypoints.json").write_text((bad or {}).get(i, frame_json(body())))
+    return root
+
+
+# ------------------------------------------------------------ OpenPose frame files
+
+UNREADABLE = {
+    "nested 100000 deep": "[" * 100_000,
+    "a 5000-digit number": '{"people": [{"pose_keypoints_2d": [' + "1" * 5000 + ", 0" * 74 + "]}]}",
+    "a 400-digit number": '{"people": [{"pose_keypoints_2d": [' + "1" * 400 + ", 0" * 74 + "]}]}",
+}
+
+
+@pytest.mark.parametrize("text", UNREADABLE.values(), ids=UNREADABLE.keys())
+def test_an_unreadable_openpose_file_is_one_bad_frame_not_a_lost_folder(tmp_path, text):
+    folder = openpose_folder(tmp_path / "op", bad={2: text})
+    stats = SourceStats()
+    frames = list(openpose_frames(folder, fps=10, stats=stats))
+    assert [f.index for f in frames] == [0, 1, 3, 4] and all(len(f.people) == 1 for f in frames)
+    assert stats.bad == {"unreadable OpenPose file": 1} and "f_000000000002" in stats.skipped[0]
+    assert "\n" not in stats.skipped[0] and len(stats.skipped[0]) < 300
+    frames, errors = read_openpose_folder(folder, on_error="skip")
+    assert len(frames) == 4 and len(errors) == 1
+
+
+def test_a_huge_openpose_file_is_refused_by_its_size(tmp_path):
+    huge = '{"people": [], "pad": "' + "x" * (17 * 1024 * 1024) + '"}'
+    stats = SourceStats()
+    frames = list(openpose_frames(openpose_folder(tmp_path / "op", bad={0: huge}), fps=10, stats=stats))
+    assert len(frames) == 4 and stats.bad == {"unreadable OpenPose file": 1} and "bytes" in stats.skipped[0]
+
+
+def test_a_folder_of_bad_files_stops_after_max_bad_frames_in_a_row(tmp_path):
+    folder = openpose_folder(tmp_path / "op", n=12, bad={i: "{" for i in range(2, 12)})
+    got = []
+    with pytest.raises(TooManyBadFrames, match="5 bad frames in a row"):
+        for f in openpose_frames(folder, fps=10, stats=SourceStats(max_bad_in_row=5)):
+            got.append(f.index)
+    assert got == [0, 1]
+
+
+def test_the_run_command_goes_on_past_an_unreadable_openpose_file(tmp_path, capsys):
+    folder = openpose_folder(tmp_path / "op", n=30, bad={10: UNREADABLE["nested 100000 deep"]})
+    assert main(["run", "--source", str(folder), "--robot", "none", "--no-progress", "--fps", "10"]) == 0
+    out = capsys.readouterr()
+    assert json.loads(out.out.splitlines()[0])["type"] == "person_appeared"
+    assert "29 frames" in out.err and "1 unreadable" in out.err
+
+
+# ------------------------------------------------------------ joints no reader can trust
+
+
+def test_sanitize_joints_makes_untrustworthy_joints_missing():
+    from hri_intent.body25 import sanitize_joints
+
+    j = body()
+    j[10] = (4e-320, 4e-320, 4e-320)  # subnormal: bit garbage
+    j[11] = (1e300, 200, 0.9)  # beyond any image
+    j[12] = (300, np.nan, 0.9)
+    j[13] = (300, 200, 5.0)  # not a confidence
+    j[14] = (300, 200, -0.2)
+    j[15] = (300, 200, np.inf)
+    j[16] = (0, 7, 1.0)  # on the image's edge: kept
+    j[17] = (-3, 7, 0.0)  # found with no confidence: kept
+    out = sanitize_joints(j)
+    assert np.all(out[10:16] == 0) and np.array_equal(out[16:18], j[16:18])
+    assert np.array_equal(out[:10], j[:10]) and out is not j
+    assert np.array_equal(sanitize_joints(np.stack([j, j])), np.stack([out, out]))
+
+
+def test_denormal_and_absurd_skeletons_in_openpose_files_are_nobody(tmp_path):
+    ghost = np.full((25, 3), 4e-320)  # a row of subnormal numbers: no person
+    far = body()
+    far[:, :2] = 1e300
+    unsure = body()
+    unsure[:, 2] = 5.0
+    bad = {i: frame_json(body(), ghost, far, unsure) for i in range(5)}
+    frames = list(openpose_frames(openpose_folder(tmp_path / "op", bad=bad), fps=10))
+    assert [len(f.people) for f in frames] == [1] * 5
+
+
+def write_thesis_csv(path, rows):
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow([*POSE_HEADER, "time"])
+        w.writerows(rows)
+    return path
+
+
+def test_denormal_rows_of_a_thesis_csv_are_frames_with_nobody(tmp_path):
+    rows = [[*body().ravel(), i / 10] if i % 2 else [*(["4e-320"] * 75), i / 10] for i in range(10)]
+    p = write_thesis_csv(tmp_path / "rec.csv", rows)
+    assert [len(f.people) for f in thesis_csv_frames(p)] == [0, 1] * 5
+    assert np.all(read_thesis_recording(p).joints[::2] == 0)
+
+
+# ------------------------------------------------------------ thesis CSV rows
+
+BAD_CSV_ROWS = {
+    "not a number": lambda row: ["abc", *row[1:]],
+    "too few columns": lambda row: row[:10],
+    "time 1e300": lambda row: [*row[:-1], "1e300"],
+    "time nan": lambda row: [*row[:-1], "nan"],
+    "time -inf": lambda row: [*row[:-1], "-inf"],
+}
+
+
+@pytest.mark.parametrize("spoil", BAD_CSV_ROWS.values(), ids=BAD_CSV_ROWS.keys())
+def test_a_bad_thesis_csv_row_is_skipped_and_counted(tmp_path, spoil):
+    rows = [[*body().ravel(), f"{i / 10:.1f}"] for i in range(6)]
+    rows[3] = spoil(rows[3])
+    p = write_thesis_csv(tmp_path / "rec.csv", rows)
+    stats = SourceStats()
+    frames = list(thesis_csv_frames(p, stats=stats))
+    assert [f.t_s for f in frames] == [0.0, 0.1, 0.2, 0.4, 0.5]
+    assert stats.bad == {"unreadable CSV row": 1} and "rec.csv:5" in stats.skipped[0]
+    with pytest.raises(RecordingError, match="rec.csv:5"):
+        read_thesis_recording(p)
+
+
+def test_one_absurd_time_costs_the_demo_one_frame_not_the_recording(tmp_path):
+    from hri_intent.live.robot import RecordingRobot
+    from hri_intent.live.system import InteractionSystem
+
+    with DEMO.open(newline="") as f:
+        rows = list(csv.reader(f))
+    rows[5][rows[0].index("time")] = "1e300"
+    p = tmp_path / "demo.csv"
+    with open(p, "w", newline="") as f:
+        csv.writer(f).writerows(rows)
+
+    def gestures(path):
+        system = InteractionSystem(robot=RecordingRobot())
+        events = list(system.run(thesis_csv_frames(path)))
+        return [e["label"] for e in events if e["type"] == "gesture"], system.frames
+
+    (clean, n_clean), (spoiled, n_spoiled) = gestures(DEMO), gestures(p)
+    assert len(clean) == 4 and spoiled == clean and n_spoiled == n_clean - 1
+
+
+# ------------------------------------------------------------ OpenFace rows
+
+
+def openface_row(frame="2", timestamp="0.1", tz="900"):
+    return f"{frame}, 0, {timestamp}, 0.98, 1, 0, 0, -1, 0, 0, -1, 10, -50, {tz}, 0.05, 0.02, 0.0"
+
+
+BAD_OPENFACE_ROWS = {
+    "frame inf": openface_row(frame="inf"),
+    "frame nan": openface_row(frame="nan"),
+    "frame 1e300": openface_row(frame="1e300"),
+    "frame -1": openface_row(frame="-1"),
+    "timestamp 1e300": openface_row(timestamp="1e300"),
+    "timestamp nan": openface_row(timestamp="nan"),
+    "not a number": openface_row(tz="abc"),
+    "too few columns": "2, 0, 0.1",
+}
+
+
+@pytest.mark.parametrize("row", BAD_OPENFACE_ROWS.values(), ids=BAD_OPENFACE_ROWS.keys())
+def test_a_bad_openface_row_is_skipped_and_counted(tmp_path, row):
+    p = tmp_path / "of.csv"
+    p.write_text("\n".join([OPENFACE_HEADER, openface_row(frame="1"), row, openface_row(frame="3")]) + "\n")
+    stats = SourceStats()
+    rows = read_openface_csv(p, stats=stats)
+    assert sorted(rows) == [1, 3] and rows[3].face is not None
+    assert stats.bad == {"unreadable OpenFace row": 1} and "of.csv:3" in stats.skipped[0]
+    with pytest.raises(RecordingError, match="of.csv:3"):  # without stats: an error naming the line
+        read_openface_csv(p)
+
+
+def test_the_run_command_goes_on_past_an_openface_frame_inf(tmp_path, capsys):
+    folder = openpose_folder(tmp_path / "op", n=20)
+    of = tmp_path / "of.csv"
+    of.write_text("\n".join([OPENFACE_HEADER, openface_row(frame="inf"), openface_row(frame="2")]) + "\n")
+    args = ["run", "--source", str(folder), "--openface", str(of), "--robot", "none", "--no-progress", "--fps", "10"]
+    assert main(args) == 0
+    err = capsys.readouterr().err
+    assert "20 frames" in err and "1 unreadable" in err and "frame inf is not a frame number" in err
