@@ -220,3 +220,61 @@ def test_the_run_command_goes_on_past_an_openface_frame_inf(tmp_path, capsys):
     assert main(args) == 0
     err = capsys.readouterr().err
     assert "20 frames" in err and "1 unreadable" in err and "frame inf is not a frame number" in err
+
+
+# ------------------------------------------------------------ camera calibration
+
+# (a missing file, one without camera_matrix and NaN or zero focal lengths were one line already)
+CALIBRATIONS = {
+    "not YAML": ("c.yaml", "this is : not : yaml : [\n"),
+    "binary": ("c.yaml", bytes(range(256)) * 2),
+    "a scalar camera_matrix": ("c.yaml", "%YAML:1.0\n---\ncamera_matrix: 5\n"),
+    "a short OpenCV matrix": (
+        "c.yaml",
+        "%YAML:1.0\n---\ncamera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 500., 0. ]\n",
+    ),
+    "a subnormal focal length": ("c.json", '{"camera_matrix": [[4e-320, 0, 320], [0, 500, 240], [0, 0, 1]]}'),
+    "not a pinhole's last row": ("c.json", '{"camera_matrix": [[500, 0, 320], [0, 500, 240], [0, 0, 0]]}'),
+    "nested 5000 deep": ("c.json", '{"camera_matrix": ' + "[" * 5000 + "]" * 5000 + "}"),
+    "over 1 MB": (
+        "c.json",
+        '{"camera_matrix": [[500, 0, 320], [0, 500, 240], [0, 0, 1]], "pad": "' + "x" * 2**20 + '"}',
+    ),
+}
+
+
+@pytest.mark.parametrize("name,content", CALIBRATIONS.values(), ids=CALIBRATIONS.keys())
+def test_a_bad_camera_calibration_is_one_error_line(tmp_path, name, content):
+    from hri_intent.vision.calibration import load_camera_calib
+
+    p = tmp_path / name
+    p.write_bytes(content if isinstance(content, bytes) else content.encode())
+    with pytest.raises(RecordingError) as e:
+        load_camera_calib(p)
+    assert str(p) in str(e.value) and "\n" not in str(e.value)
+
+
+def test_a_camera_calibration_that_is_a_folder_is_one_error_line(tmp_path):
+    from hri_intent.vision.calibration import load_camera_calib
+
+    (tmp_path / "c.yaml").mkdir()
+    with pytest.raises(RecordingError, match="folder"):
+        load_camera_calib(tmp_path / "c.yaml")
+
+
+def test_the_run_command_refuses_an_unparsable_calibration_with_rc_2(tmp_path):
+    pytest.importorskip("mediapipe")
+    import subprocess
+    import sys
+
+    import cv2
+
+    images = tmp_path / "images"
+    images.mkdir()
+    cv2.imwrite(str(images / "a.png"), np.zeros((48, 64, 3), np.uint8))
+    calib = tmp_path / "c.yaml"
+    calib.write_text("this is : not : yaml : [\n")
+    args = ["run", "--source", str(images), "--camera-calib", str(calib), "--robot", "none", "--no-progress"]
+    r = subprocess.run([sys.executable, "-m", "hri_intent", *args], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2, r.stderr
+    assert r.stderr.strip().splitlines()[-1].startswith(f"hri-intent: error: {calib}: not an OpenCV YAML")
