@@ -229,23 +229,29 @@ def test_run_reads_the_file(tmp_path, capsys):
             "[intent.posture]\nmin_joint_confidence = 'high'\n",
             "intent.posture.min_joint_confidence must be a number in [0, 1]",
         ),
-        ("[intent.fusion]\nw_head = true\n", "intent.fusion.w_head must be a number >= 0, got True"),
+        ("[intent.fusion]\nw_head = true\n", "intent.fusion.w_head must be a number in [0, 1000000], got True"),
         ("[intent.fusion]\nthreshold = '0.5'\n", "intent.fusion.threshold must be a number in [0, 1]"),
         (
             "[engagement]\nmax_gap_s = 'half'\n",
             "engagement.max_gap_s must be a number of seconds in (0, 1000000), got 'half'",
         ),
-        ("[gestures]\nfilter_beta = -1\n", "gestures.filter_beta must be a number >= 0, got -1"),
-        ("[gestures]\nfilter_min_cutoff_hz = inf\n", "gestures.filter_min_cutoff_hz must be a number > 0, got inf"),
-        ("[gestures]\nspeed_span_s = 0\n", "gestures.speed_span_s must be a number > 0, got 0"),
-        ("[gestures]\nstill_end_s = '1'\n", "gestures.still_end_s must be a number > 0, got '1'"),
+        ("[gestures]\nfilter_beta = -1\n", "gestures.filter_beta must be a number in [0, 1000], got -1"),
+        (
+            "[gestures]\nfilter_min_cutoff_hz = inf\n",
+            "gestures.filter_min_cutoff_hz must be a number in (0, 1000], got inf",
+        ),
+        ("[gestures]\nspeed_span_s = 0\n", "gestures.speed_span_s must be a number in (0, 3600], got 0"),
+        ("[gestures]\nstill_end_s = '1'\n", "gestures.still_end_s must be a number in (0, 3600], got '1'"),
         ("[gestures]\nfilter_full_confidence = 1.5\n", "gestures.filter_full_confidence must be a number in (0, 1]"),
         ("[gestures]\ngate_close_fraction = 0\n", "gestures.gate_close_fraction must be a number in (0, 1]"),
-        ("[gestures]\nmax_gesture_s = 0.5\n", "gestures.max_gesture_s must be a number > 0.7 (more than still_end_s)"),
-        ("[gestures]\nwave_swings = 2.0\n", "gestures.wave_swings must be an integer in 1..2147483647, got 2.0"),
-        ("[gestures]\nmax_frames = 4\n", "gestures.max_frames must be an integer in 8..2147483647, got 4"),
-        ("[gestures]\nwindow_frames = true\n", "gestures.window_frames must be an integer in 1..2147483647, got True"),
-        ("[gestures]\nmax_frames = 99999999999\n", "gestures.max_frames must be an integer in 8..2147483647"),
+        (
+            "[gestures]\nmax_gesture_s = 0.5\n",
+            "gestures.max_gesture_s must be a number in (0.7, 3600] (more than still_end_s)",
+        ),
+        ("[gestures]\nwave_swings = 2.0\n", "gestures.wave_swings must be an integer in 1..1000, got 2.0"),
+        ("[gestures]\nmax_frames = 4\n", "gestures.max_frames must be an integer in 8..16384, got 4"),
+        ("[gestures]\nwindow_frames = true\n", "gestures.window_frames must be an integer in 1..1000, got True"),
+        ("[gestures]\nmax_frames = 99999999999\n", "gestures.max_frames must be an integer in 8..16384"),
         (
             "[gestures]\nwindow = 'gauss'\n",
             "gestures.window must be one of ('flat', 'hanning', 'hamming', 'bartlett', 'blackman'), got 'gauss'",
@@ -255,17 +261,20 @@ def test_run_reads_the_file(tmp_path, capsys):
         ("[gestures]\nignore_lowering = 'no'\n", "gestures.ignore_lowering must be true or false"),
         (
             "[gestures]\nmin_loglik_per_symbol = nan\n",
-            "gestures.min_loglik_per_symbol must be a finite number, got nan",
+            "gestures.min_loglik_per_symbol must be a number in [-1000000, 0], got nan",
         ),
-        ("[gestures]\nsplit_penalty = -1\n", "gestures.split_penalty must be a number >= 0 or inf, got -1"),
+        ("[gestures]\nsplit_penalty = -1\n", "gestures.split_penalty must be a number in [0, 1000000] or inf, got -1"),
         (
             "[gestures]\nwave_hand_above_shoulder_bw = nan\n",
-            "gestures.wave_hand_above_shoulder_bw must be a finite number or inf",
+            "gestures.wave_hand_above_shoulder_bw must be a number in [-100, 100] or inf",
         ),
-        ("[gestures]\nhold_s = -0.5\n", "gestures.hold_s must be a number >= 0, got -0.5"),
+        ("[gestures]\nhold_s = -0.5\n", "gestures.hold_s must be a number in [0, 3600], got -0.5"),
         ("[behaviour]\nshake_s = -1\n", "behaviour.shake_s must be a number of seconds in [0, 1000000), got -1"),
         ("[behaviour]\ngreeting = 5\n", "behaviour.greeting must be a string, got 5"),
-        ("[system]\nperson_unseen_s = inf\n", "system.person_unseen_s must be a number of seconds > 0, got inf"),
+        (
+            "[system]\nperson_unseen_s = inf\n",
+            "system.person_unseen_s must be a number of seconds in (0, 86400], got inf",
+        ),
         ("[system]\nmax_skeletons = true\n", "system.max_skeletons must be an integer in 1..256, got True"),
         ("[system]\ngate = 1\n", "system.gate must be one of ('intent', 'open'), got 1"),
         ("[vision]\npose_every = 9\n", "vision.pose_every must be an integer in 1..4, got 9"),
@@ -341,7 +350,9 @@ def test_the_demo_names_the_bad_gesture_key(tmp_path, capsys):
     f.write_text("[gestures]\nfilter_beta = -1\n")
     assert main(["-q", "demo", "--config", str(f), "--robot", "none"]) == 2
     err = capsys.readouterr().err.strip()
-    assert err.endswith(f"{f}: gestures.filter_beta must be a number >= 0, got -1") and len(err.splitlines()) == 1
+    assert (
+        err.endswith(f"{f}: gestures.filter_beta must be a number in [0, 1000], got -1") and len(err.splitlines()) == 1
+    )
 
 
 def test_the_number_check_words_its_bounds():

@@ -36,7 +36,8 @@ class ConfigError(ValueError):
 
 
 def _fmt(x: float) -> str:
-    return str(int(x)) if float(x).is_integer() else repr(x)
+    """A bound as written: 86400, 0.7, 1e+300 (not 300 digits)."""
+    return str(int(x)) if float(x).is_integer() and abs(x) < 1e16 else repr(float(x))
 
 
 def _range(lo: float | None, hi: float | None, lo_open: bool, hi_open: bool, integer: bool) -> str:
@@ -65,13 +66,16 @@ def number(
     note: str = "",
 ) -> None:
     """Refuse ``value`` unless it is a real number (never a bool, never NaN) within the bounds: ``lo`` /
-    ``hi`` included, or excluded with ``lo_open`` / ``hi_open``; finite, or also +inf with ``inf``; an
-    integer with ``integer``. ``unit`` and ``note`` only word the message."""
+    ``hi`` included, or excluded with ``lo_open`` / ``hi_open``; finite, or +inf with ``inf`` (whatever
+    ``hi``); an integer with ``integer``. ``unit`` and ``note`` only word the message."""
     ok = isinstance(value, numbers.Integral if integer else numbers.Real) and not isinstance(value, bool)
     if ok:
-        v = float(value)  # type: ignore[arg-type]
-        ok = (
-            (math.isfinite(v) or (inf and v == math.inf))
+        try:
+            v = float(value)  # type: ignore[arg-type]
+        except OverflowError:  # an integer past any float (TOML reads integers of any length)
+            v = math.nan
+        ok = (inf and v == math.inf) or (
+            math.isfinite(v)
             and (lo is None or (v > lo if lo_open else v >= lo))
             and (hi is None or (v < hi if hi_open else v <= hi))
         )
@@ -84,7 +88,8 @@ def number(
         what = ("a number" if bounds else "a finite number") + (f" of {unit}" if unit else "") + bounds
     what += " or inf" if inf else ""
     what += f" ({note})" if note else ""
-    raise ConfigError(f"{name} must be {what}, got {value!r}")
+    got = repr(value)
+    raise ConfigError(f"{name} must be {what}, got {got if len(got) <= 60 else got[:40] + '...'}")
 
 
 def choice(name: str, value: object, allowed: tuple[str, ...]) -> None:

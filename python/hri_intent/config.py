@@ -129,8 +129,8 @@ class IntentConfig:
         number("intent.posture.min_joint_confidence", self.posture.min_joint_confidence, 0, 1)
         choice("intent.fusion.missing", self.fusion.missing, ("renormalize", "zero", "face_required"))
         choice("intent.mode", self.mode, _MODES)
-        for name in ("w_gaze", "w_posture", "w_head"):
-            number(f"intent.fusion.{name}", getattr(self.fusion, name), 0)
+        for name in ("w_gaze", "w_posture", "w_head"):  # relative weights: bounded so that their sum is finite
+            number(f"intent.fusion.{name}", getattr(self.fusion, name), 0, 1e6)
         if self.fusion.w_gaze + self.fusion.w_posture + self.fusion.w_head <= 0:
             raise ConfigError("intent.fusion.w_gaze, w_posture and w_head must not all be 0")
         if self.fusion.threshold is not None:
@@ -228,7 +228,7 @@ class SystemConfig:
 
     def validate(self) -> SystemConfig:
         choice("system.gate", self.gate, ("intent", "open"))
-        number("system.person_unseen_s", self.person_unseen_s, 0, lo_open=True, unit="seconds")
+        number("system.person_unseen_s", self.person_unseen_s, 0, 86_400, lo_open=True, unit="seconds")
         number("system.face_hold_s", self.face_hold_s, 0, 10, unit="seconds")
         number("system.max_skeletons", self.max_skeletons, 1, 256, integer=True)
         number("system.max_bad_frames", self.max_bad_frames, 1, 1_000_000, integer=True)
@@ -350,6 +350,8 @@ def _read_toml(path: str | Path) -> dict[str, Any]:
         raise ConfigError(f"{p}: not valid TOML: {e}") from None
     except RecursionError:  # tomllib recurses per nested array / inline table
         raise ConfigError(f"{p}: not valid TOML: nested too deeply") from None
+    except ValueError:  # Python's int-string limit (an integer of over 4300 digits)
+        raise ConfigError(f"{p}: not valid TOML: a number too long to convert") from None
 
 
 def load_system_config(path: str | Path) -> SystemConfig:

@@ -30,6 +30,7 @@ import numpy as np
 
 from . import _core
 from ._config_base import choice, deprecated_aliases, flag, number
+from .body25 import MAX_COORDINATE_PX
 from .bundle import BundleError, load_bundle
 
 # The HMM alphabet: segment labels 0..10 (Table 5.1; 3 unused) and an end
@@ -46,7 +47,13 @@ __all__ = ["GestureEvent", "GestureConfig", "GestureDetector"]
 _CORE = _core.GestureConfig()
 WINDOWS = ("flat", "hanning", "hamming", "bartlett", "blackman")  # the core's smoothing windows
 ANGLES = ("geometric", "published")  # the core's segment-angle formulas
-INT_MAX = 2**31 - 1  # the core's int fields
+# Bounds of the [gestures] keys by unit (GestureConfig.validate)
+MAX_S = 3600.0  # durations (s)
+MAX_HZ = 1000.0  # filter cutoffs (Hz)
+MAX_BW = 100.0  # distances (shoulder widths)
+MAX_BW_PER_S = 1000.0  # speeds (shoulder widths / s)
+MAX_NATS = 1e6  # log-likelihood margins and penalties (nats)
+MAX_FRAMES = 16384  # frames buffered per person (10 MB; 9 minutes at 30 FPS)
 
 
 @dataclass(frozen=True)
@@ -104,41 +111,44 @@ class GestureConfig:
     wave_hand_above_shoulder_bw: float = _CORE.wave_hand_above_shoulder_bw
 
     def validate(self) -> GestureConfig:
-        """Every key (the core checks only part of them, with a message that names none)."""
+        """Every key (the core checks only part of them, with a message that names none). The upper bounds
+        lie orders of magnitude past the defaults, where a value stops meaning anything (a gesture an hour
+        long, a person a hundred shoulder widths wide) or exhausts memory (max_frames: 616 bytes a frame,
+        reserved per person)."""
         for name in ("thesis_compatible", "ignore_lowering"):
             flag(f"gestures.{name}", getattr(self, name))
-        for name in ("filter_min_cutoff_hz", "filter_d_cutoff_hz", "speed_span_s", "still_end_s"):
-            number(f"gestures.{name}", getattr(self, name), 0, lo_open=True)
-        for name in (
-            "filter_beta",
-            "jump_bw",
-            "jump_bw_per_s",
-            "max_gap_s",
-            "gate_bw_per_s",
-            "trunk_gate_bw_per_s",
-            "min_move_bw",
-            "hold_s",
-            "gate_px",
-            "trunk_gate_px",
-            "still_end_raised_s",
-            "window_s",
-            "min_segment_bw",
-            "reject_margin",
-        ):
-            number(f"gestures.{name}", getattr(self, name), 0)
+        for name in ("filter_min_cutoff_hz", "filter_d_cutoff_hz"):
+            number(f"gestures.{name}", getattr(self, name), 0, MAX_HZ, lo_open=True)
+        for name in ("speed_span_s", "still_end_s"):
+            number(f"gestures.{name}", getattr(self, name), 0, MAX_S, lo_open=True)
+        for name in ("max_gap_s", "hold_s", "still_end_raised_s", "window_s"):
+            number(f"gestures.{name}", getattr(self, name), 0, MAX_S)
+        for name in ("filter_beta", "jump_bw_per_s", "gate_bw_per_s", "trunk_gate_bw_per_s"):
+            number(f"gestures.{name}", getattr(self, name), 0, MAX_BW_PER_S)
+        for name in ("jump_bw", "min_move_bw", "min_segment_bw"):
+            number(f"gestures.{name}", getattr(self, name), 0, MAX_BW)
+        for name in ("gate_px", "trunk_gate_px"):
+            number(f"gestures.{name}", getattr(self, name), 0, MAX_COORDINATE_PX)
         for name in ("filter_full_confidence", "gate_close_fraction"):
             number(f"gestures.{name}", getattr(self, name), 0, 1, lo_open=True)
         number(
-            "gestures.max_gesture_s", self.max_gesture_s, self.still_end_s, lo_open=True, note="more than still_end_s"
+            "gestures.max_gesture_s",
+            self.max_gesture_s,
+            self.still_end_s,
+            MAX_S,
+            lo_open=True,
+            note="more than still_end_s",
         )
-        number("gestures.wave_swings", self.wave_swings, 1, INT_MAX, integer=True)
-        number("gestures.max_frames", self.max_frames, 8, INT_MAX, integer=True)
-        number("gestures.window_frames", self.window_frames, 1, INT_MAX, integer=True)
+        number("gestures.wave_swings", self.wave_swings, 1, 1000, integer=True)
+        number("gestures.max_frames", self.max_frames, 8, MAX_FRAMES, integer=True)
+        number("gestures.window_frames", self.window_frames, 1, 1000, integer=True)
         choice("gestures.window", self.window, WINDOWS)
         choice("gestures.angles", self.angles, ANGLES)
-        number("gestures.min_loglik_per_symbol", self.min_loglik_per_symbol)
-        number("gestures.split_penalty", self.split_penalty, 0, inf=True)
-        number("gestures.wave_hand_above_shoulder_bw", self.wave_hand_above_shoulder_bw, inf=True)
+        number("gestures.reject_margin", self.reject_margin, 0, MAX_NATS)
+        # a mean log-probability per symbol is at most 0: a floor above it rejects every gesture
+        number("gestures.min_loglik_per_symbol", self.min_loglik_per_symbol, -MAX_NATS, 0)
+        number("gestures.split_penalty", self.split_penalty, 0, MAX_NATS, inf=True)
+        number("gestures.wave_hand_above_shoulder_bw", self.wave_hand_above_shoulder_bw, -MAX_BW, MAX_BW, inf=True)
         return self
 
     def core(self) -> Any:
