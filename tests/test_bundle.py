@@ -24,6 +24,7 @@ def test_shipped_bundle_loads_and_is_versioned(raw):
     assert set(b["posture"]) == {"shoulder_width_px", "shoulder_width_ratio"}
     assert b["gaze_threshold_m"] == pytest.approx(0.37) and b["intent_threshold"] == pytest.approx(0.45)
     assert "fusion" in raw["config"]
+    assert b["raw"] == raw and b["raw"] is b["raw"]  # the file's JSON as Python objects, made once when asked for
 
 
 def test_round_trip_is_exact(raw, tmp_path):

@@ -3,11 +3,17 @@ classifier and threshold plus the configuration used to train them.
 
 Loading never runs code (no pickle): the JSON is parsed, checked field by
 field (version, schema, shapes, sizes, finite numbers) and turned into core
-objects, which check their own invariants again.
+objects, which check their own invariants again. A file is refused by its
+size (``MAX_BUNDLE_BYTES``), its nesting and its counts (values in the file,
+rows and values per matrix, HMM states and symbols) before anything large is
+built; its lists of numbers are read straight into float64 arrays, so the
+peak memory of a load stays within a few times the file's size.
 """
 
 from __future__ import annotations
 
+import array
+import io
 import json
 import math
 import re
@@ -36,8 +42,22 @@ MAX_TRAINING_POINTS = 200_000  # bound on KNN points / support vectors read from
 MAX_FEATURES = 64
 MAX_BUNDLE_BYTES = 64 * 1024 * 1024
 MAX_JSON_DEPTH = 32  # nesting of objects / lists; a bundle has 7 ({models{gestures{hmm{<name>{transmat[[row]]
-_JSON_STRING = re.compile(r'"(?:[^"\\]|\\.)*"')
+# Numbers in a whole bundle (the shipped one holds 26 thousand), and in one matrix (rows x columns: 200 000
+# support vectors of 10 features)
+MAX_BUNDLE_VALUES = 4_000_000
+MAX_MATRIX_VALUES = 2_000_000
+# Lists and objects other than lists of numbers (the shipped bundle has 150; each is a Python object of 60+ bytes
+# from as few as 3 bytes of text)
+MAX_JSON_CONTAINERS = 100_000
+_JSON_STRING = re.compile(r'"[^"\\]*(?:\\.[^"\\]*)*"')
 _INNER_LIST = re.compile(r"\[([^\[\]{}\"]*)\]")
+# What the reader scans for: a string (skipped whole), an innermost list, a bare Infinity (the mark
+# _read_json puts in place of a list it takes out; not -Infinity, which CPython 3.11's scanner leaks 4 bytes
+# of per token)
+_TOKEN = re.compile(_JSON_STRING.pattern + r'|\[([^\[\]{}"]*)\]|((?<!-)Infinity)')
+_MARK = "Infinity"
+_BARE_MARK = re.compile(r"(?<!-)Infinity")
+_BRACKET_OR_STRING = re.compile(_JSON_STRING.pattern + r"|[\[\]{}]")
 
 
 class BundleError(ValueError):
@@ -49,11 +69,16 @@ class BundleError(ValueError):
 
 def _matrix(obj: dict, key: str, where: str, cols: int | None = None) -> np.ndarray:
     v = obj.get(key)
-    if not isinstance(v, list) or not v or not all(isinstance(r, list) for r in v):
+    if isinstance(v, np.ndarray) and v.ndim == 2:  # a load_bundle matrix: its rows read as one array
+        n, widths = v.shape[0], {v.shape[1]}
+    elif isinstance(v, list) and all(isinstance(r, list) or (isinstance(r, np.ndarray) and r.ndim == 1) for r in v):
+        n, widths = len(v), {len(r) for r in v}
+    else:
+        n, widths = 0, set()
+    if n == 0:
         raise BundleError(f"{where}.{key}: expected a non-empty list of rows")
-    if len(v) > MAX_TRAINING_POINTS:
-        raise BundleError(f"{where}.{key}: {len(v)} rows exceeds the limit of {MAX_TRAINING_POINTS}")
-    widths = {len(r) for r in v}
+    if n > MAX_TRAINING_POINTS:
+        raise BundleError(f"{where}.{key}: {n} rows exceeds the limit of {MAX_TRAINING_POINTS}")
     if len(widths) != 1:
         raise BundleError(f"{where}.{key}: rows of different lengths {sorted(widths)}")
     (w,) = widths
@@ -61,8 +86,10 @@ def _matrix(obj: dict, key: str, where: str, cols: int | None = None) -> np.ndar
         raise BundleError(f"{where}.{key}: rows have {w} values, expected {cols}")
     if cols is None and not 1 <= w <= MAX_FEATURES:
         raise BundleError(f"{where}.{key}: rows have {w} values, expected 1..{MAX_FEATURES} features")
+    if n * w > MAX_MATRIX_VALUES:
+        raise BundleError(f"{where}.{key}: {n} x {w} values exceeds a matrix's limit of {MAX_MATRIX_VALUES}")
     a = _numbers(v, f"{where}.{key}")
-    return a.reshape(len(v), w)
+    return a.reshape(n, w)
 
 
 def _numbers(v: Any, where: str) -> np.ndarray:
@@ -88,7 +115,7 @@ def _int_list(obj: dict, key: str, where: str, length: int | None = None) -> lis
 
 def _float_list(obj: dict, key: str, where: str, length: int) -> list[float]:
     v = obj.get(key)
-    if not isinstance(v, list) or len(v) != length:
+    if not isinstance(v, (list, np.ndarray)) or len(v) != length:
         raise BundleError(f"{where}.{key}: expected a list of {length} numbers")
     a = _numbers(v, f"{where}.{key}")
     if a.shape != (length,):
@@ -228,7 +255,7 @@ def hmm_from_json(obj: Any, where: str) -> Any:
     if not isinstance(obj, dict) or obj.get("type") != "categorical_hmm":
         raise BundleError(f"{where}: expected an object with type 'categorical_hmm'")
     start = obj.get("startprob")
-    if not isinstance(start, list) or not 1 <= len(start) <= MAX_HMM_STATES:
+    if not isinstance(start, (list, np.ndarray)) or not 1 <= len(start) <= MAX_HMM_STATES:
         raise BundleError(f"{where}.startprob: expected 1..{MAX_HMM_STATES} numbers")
     n = len(start)
     start_a = _numbers(start, f"{where}.startprob")
@@ -286,8 +313,37 @@ def _validate_gestures(g: Any) -> dict[str, Any]:
     return {"segment_classifier": segs, "hmm": hmms, "labels": labels, "no_gesture": none, "collapse_repeats": collapse}
 
 
+class _Bundle(dict):
+    """What :func:`load_bundle` returns. Its ``"raw"`` (the file's JSON as Python lists and numbers) is made
+    when first asked for: a bundle's numbers as Python floats take about four times the file's size, and
+    the live system never reads them."""
+
+    def __init__(self, lean: Any, **items: Any):
+        super().__init__(**items)
+        self._lean = lean
+
+    def __missing__(self, key: str) -> Any:
+        if key != "raw":
+            raise KeyError(key)
+        raw = self["raw"] = _as_python(self._lean)
+        return raw
+
+
+def _as_python(node: Any) -> Any:
+    if isinstance(node, dict):
+        return {k: _as_python(v) for k, v in node.items()}
+    if isinstance(node, list):
+        return [_as_python(v) for v in node]
+    return node.tolist() if isinstance(node, np.ndarray) else node
+
+
 def load_bundle(path: str | Path | None = None) -> dict[str, Any]:
-    """Read and validate a bundle file (default: the one shipped with the package)."""
+    """Read and validate a bundle file (default: the one shipped with the package).
+
+    Refused with a BundleError naming the file and the cause, before anything large is built: over
+    ``MAX_BUNDLE_BYTES``, more than ``MAX_BUNDLE_VALUES`` numbers (or lists), nested deeper than
+    ``MAX_JSON_DEPTH``, not JSON, NaN / Infinity, or any field :func:`validate_bundle` refuses. The
+    result also holds ``"raw"``, the file's JSON as Python objects, made on first use."""
     p = Path(path) if path is not None else default_bundle_path()
     try:
         size = p.stat().st_size
@@ -299,28 +355,177 @@ def load_bundle(path: str | Path | None = None) -> dict[str, Any]:
         text = p.read_text(encoding="utf-8")
     except UnicodeDecodeError as e:
         raise BundleError(f"{p}: not valid JSON: {e}") from None
-    depth = json_depth(text)
-    if depth > MAX_JSON_DEPTH:
-        raise BundleError(f"{p}: JSON nested {depth} levels deep, more than a bundle's limit of {MAX_JSON_DEPTH}")
+    except OSError as e:
+        raise BundleError(f"{p}: cannot read: {e.strerror or e}") from None
     try:
-        data = json.loads(text)
-    except json.JSONDecodeError as e:
-        raise BundleError(f"{p}: not valid JSON: {e}") from None
-    try:
+        data = _read_json(text)
+        del text
         result = validate_bundle(data)
     except BundleError as e:
         raise BundleError(f"{p}: {e}") from None
-    result["raw"] = data
-    result["path"] = str(p)
-    return result
+    return _Bundle(data, **result, path=str(p))
+
+
+_PACKED = object()  # where _read_json took an innermost list of numbers out of the text
+
+
+def _read_json(text: str) -> Any:
+    """The JSON ``text`` with every innermost list of numbers (a matrix row, a vector) read straight into
+    float64: 8 bytes a number, where Python's floats in lists take 32 and a list per row 60 more. A list
+    of such rows is one 2-D array (a view of one buffer). Lists of integers only (labels, classes) stay
+    Python lists, so their integer checks hold."""
+    commas, lists = text.count(","), text.count("[")
+    if max(commas, lists) > MAX_BUNDLE_VALUES:
+        raise BundleError(f"about {max(commas, lists)} values, more than a bundle's limit of {MAX_BUNDLE_VALUES}")
+    values = np.empty(commas + lists)  # room for every number (a list holds its commas + 1); pages used as filled
+    n_values = 0
+    lengths = array.array("q")
+    out = io.StringIO()
+    done = 0
+    for m in _TOKEN.finditer(text):
+        if m.group(2) is not None:
+            raise BundleError(f"values must be finite numbers, got Infinity at {_where(text, m)}")
+        numbers = _packable_numbers(m.group(1))
+        if numbers is None:
+            if m.group(1) is not None and _BARE_MARK.search(m.group(1)):  # a list json.loads reads: no mark in it
+                raise BundleError(f"values must be finite numbers, got Infinity at {_where(text, m)}")
+            continue
+        out.write(text[done : m.start()])
+        out.write(_MARK)  # the one JSON token that is now certain to be ours: parse_constant knows it
+        done = m.end()
+        try:
+            values[n_values : n_values + len(numbers)] = numbers
+        except OverflowError:  # an integer past any float
+            raise BundleError(f"values must be finite numbers, got one too large at {_where(text, m)}") from None
+        n_values += len(numbers)
+        lengths.append(len(numbers))
+    out.write(text[done:])
+    packed = out.getvalue()
+    del out
+    containers = packed.count("[") + packed.count("{")
+    if containers > MAX_JSON_CONTAINERS:
+        raise BundleError(
+            f"{containers} lists and objects besides the lists of numbers, more than a bundle's limit of "
+            f"{MAX_JSON_CONTAINERS}"
+        )
+    depth = json_depth(packed)
+    if depth > MAX_JSON_DEPTH:
+        raise BundleError(f"JSON nested {depth} levels deep, more than a bundle's limit of {MAX_JSON_DEPTH}")
+    try:
+        data = json.loads(packed, parse_constant=_constant, object_pairs_hook=_no_duplicate_keys)
+    except json.JSONDecodeError as e:
+        pos = _original_position(text, e.pos)
+        line, column = text.count("\n", 0, pos) + 1, pos - text.rfind("\n", 0, pos)
+        raise BundleError(f"not valid JSON: {e.msg}: line {line} column {column} (char {pos})") from None
+    except RecursionError:
+        raise BundleError("not valid JSON: nested too deeply") from None
+    except BundleError:  # a duplicate key
+        raise
+    except ValueError:  # Python's int-string limit (an integer of over 4300 digits)
+        raise BundleError("not valid JSON: a number too long to convert") from None
+    rows = _Rows(values[:n_values], lengths)
+    data = rows.unpack(data)
+    if rows.next != len(lengths):  # every list taken out is back in its place
+        raise BundleError("not valid JSON: malformed lists of numbers")
+    return data
+
+
+def _packable_numbers(content: str | None) -> list[float] | None:
+    """The numbers of an innermost list's text when it is a JSON list of numbers with one at least not an
+    integer (lists of integers stay Python lists); else None (json.loads then reads, or refuses, it)."""
+    if content is None or not ("." in content or "e" in content or "E" in content):
+        return None
+    try:
+        numbers, _ = _DECODER.raw_decode(f"[{content}]")
+    except ValueError:  # not JSON (json.loads of the whole text says where), or a number too long
+        return None
+    return numbers if set(map(type, numbers)) <= _NUMBER_TYPES else None
+
+
+_DECODER = json.JSONDecoder()
+_NUMBER_TYPES = {int, float}  # not bool
+
+
+def _constant(name: str) -> Any:
+    """NaN and -Infinity as the floats they name (the checks of each field refuse them by name); Infinity,
+    the mark of a list taken out."""
+    return _PACKED if name == _MARK else float(name)
+
+
+def _where(text: str, m: re.Match) -> str:
+    line = text.count("\n", 0, m.start()) + 1
+    return f"line {line}"
+
+
+def _original_position(text: str, pos: int) -> int:
+    """The place in ``text`` of character ``pos`` of _read_json's packed text."""
+    shift = 0  # characters the replacements before ``pos`` removed
+    for m in _TOKEN.finditer(text):
+        if _packable_numbers(m.group(1)) is None:
+            continue
+        start = m.start() - shift
+        if start > pos:
+            break
+        if pos < start + len(_MARK):
+            return m.start()
+        shift += m.end() - m.start() - len(_MARK)
+    return pos + shift
+
+
+def _no_duplicate_keys(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+    d = dict(pairs)
+    if len(d) != len(pairs):  # a later value would replace an earlier one unseen (and its numbers)
+        keys = [k for k, _ in pairs]
+        raise BundleError(f"duplicate key {next(k for k in keys if keys.count(k) > 1)!r}")
+    return d
+
+
+class _Rows:
+    """The lists _read_json took out, in file order: ``lengths[i]`` numbers each, one after another in
+    ``flat``; ``unpack`` puts each back where its mark is."""
+
+    def __init__(self, flat: np.ndarray, lengths: array.array):
+        self.flat, self.lengths = flat, lengths
+        self.next = 0  # the next list to put back
+        self.offset = 0  # its first number in flat
+
+    def take(self, count: int) -> np.ndarray | list[np.ndarray]:
+        """The next ``count`` lists: one 2-D array when they are equally long, else each its own."""
+        lens = self.lengths[self.next : self.next + count]
+        if len(lens) < count:
+            raise BundleError("not valid JSON: malformed lists of numbers")
+        self.next += count
+        start, self.offset = self.offset, self.offset + sum(lens)
+        block = self.flat[start : self.offset]
+        if min(lens) == max(lens):
+            return block.reshape(count, lens[0])
+        return np.split(block, np.cumsum(lens[:-1]))
+
+    def unpack(self, node: Any) -> Any:
+        if isinstance(node, dict):
+            return {k: self.unpack(v) for k, v in node.items()}
+        if node is _PACKED:
+            return self.take(1)[0]
+        if isinstance(node, list):
+            if node and all(x is _PACKED for x in node):  # a matrix: rows of numbers
+                return self.take(len(node))
+            return [self.unpack(x) for x in node]
+        return node
 
 
 def json_depth(text: str) -> int:
     """Deepest nesting of [ ] / { } in a JSON text, brackets inside strings not
-    counted; checked before parsing (the parser recurses per level)."""
-    b = np.frombuffer(_JSON_STRING.sub('""', text).encode("utf-8"), dtype=np.uint8)
-    step = np.isin(b, (ord("["), ord("{"))).astype(np.int32) - np.isin(b, (ord("]"), ord("}")))
-    return int(np.cumsum(step).max(initial=0))
+    counted; checked before parsing (the parser recurses per level). Memory:
+    one match at a time."""
+    depth = deepest = 0
+    for m in _BRACKET_OR_STRING.finditer(text):
+        c = m.group()
+        if c == "[" or c == "{":
+            depth += 1
+            deepest = max(deepest, depth)
+        elif c == "]" or c == "}":
+            depth -= 1
+    return deepest
 
 
 def save_bundle(data: dict[str, Any], path: str | Path) -> None:

@@ -278,3 +278,92 @@ def test_the_run_command_refuses_an_unparsable_calibration_with_rc_2(tmp_path):
     r = subprocess.run([sys.executable, "-m", "hri_intent", *args], capture_output=True, text=True, timeout=120)
     assert r.returncode == 2, r.stderr
     assert r.stderr.strip().splitlines()[-1].startswith(f"hri-intent: error: {calib}: not an OpenCV YAML")
+
+
+# ------------------------------------------------------------ model bundles
+
+# The peak is the process's own VmHWM: getrusage's ru_maxrss would start from the forking parent's (pytest's)
+# resident size, which Linux carries over exec.
+RSS_SCRIPT = """
+import os, sys
+from hri_intent.bundle import BundleError, load_bundle
+def status_kb(key):
+    with open("/proc/self/status") as f:
+        return next(int(line.split()[1]) for line in f if line.startswith(key + ":"))
+try:
+    with open("/proc/self/clear_refs", "w") as f:
+        f.write("5")  # the peak restarts here: what the import freed again does not count
+except OSError:
+    pass
+before = status_kb("VmRSS")
+try:
+    load_bundle(sys.argv[1])
+    print("loaded", file=sys.stderr)
+except BundleError as e:
+    print(e, file=sys.stderr)
+print((status_kb("VmHWM") - before) * 1024 / os.path.getsize(sys.argv[1]))
+"""
+
+
+def load_peak_rss(path):
+    """Peak resident memory of load_bundle(path) in a fresh interpreter, over the resident memory after the
+    import, in file sizes; and what the load said (stderr)."""
+    import subprocess
+    import sys
+
+    if not Path("/proc/self/status").is_file():
+        pytest.skip("needs /proc (Linux) to read the resident set size")
+    r = subprocess.run(
+        [sys.executable, "-c", RSS_SCRIPT, str(path)], capture_output=True, text=True, timeout=120, check=True
+    )
+    return float(r.stdout), r.stderr.strip()
+
+
+def test_loading_the_shipped_bundle_takes_under_4x_its_size():
+    from hri_intent.bundle import default_bundle_path
+
+    ratio, said = load_peak_rss(default_bundle_path())
+    assert said == "loaded" and ratio < 4, ratio
+
+
+def test_a_bloated_bundle_is_refused_by_its_counts_within_4x_its_size(tmp_path):
+    from hri_intent.bundle import MAX_TRAINING_POINTS, default_bundle_path
+
+    raw = json.loads(default_bundle_path().read_text())
+    svc = raw["models"]["head_pose"]["face_direction"]["classifier"]
+    n = MAX_TRAINING_POINTS + 10_000
+    svc["support_vectors"] = (svc["support_vectors"] * (n // len(svc["support_vectors"]) + 1))[:n]
+    svc["dual_coef"] = [(svc["dual_coef"][0] * (n // len(svc["dual_coef"][0]) + 1))[:n]]
+    svc["n_support"] = [n // 2, n - n // 2]
+    p = tmp_path / "bloated.json"
+    p.write_text(json.dumps(raw))
+    assert p.stat().st_size > 10 * 2**20
+    ratio, said = load_peak_rss(p)
+    assert "support_vectors: 210000 rows exceeds the limit" in said and "\n" not in said
+    assert ratio < 4, ratio
+
+
+@pytest.mark.parametrize(
+    ("limit", "value", "message"),
+    [
+        ("MAX_MATRIX_VALUES", 5000, r"support_vectors: 2330 x 3 values exceeds a matrix's limit of 5000"),
+        ("MAX_BUNDLE_VALUES", 10_000, "about 25925 values, more than a bundle's limit of 10000"),
+        ("MAX_JSON_CONTAINERS", 50, "lists and objects besides the lists of numbers, more than a bundle's limit of 50"),
+    ],
+)
+def test_a_bundle_over_its_budget_is_refused_by_its_counts(monkeypatch, limit, value, message):
+    import hri_intent.bundle as bundle
+
+    monkeypatch.setattr(bundle, limit, value)
+    with pytest.raises(bundle.BundleError, match=message):
+        bundle.load_bundle()
+
+
+def test_a_bundle_with_a_key_twice_is_refused(tmp_path):
+    from hri_intent.bundle import BundleError, default_bundle_path, load_bundle
+
+    text = default_bundle_path().read_text()
+    p = tmp_path / "twice.json"
+    p.write_text(text.replace('"version": 1,', '"version": 1, "version": 1,', 1))
+    with pytest.raises(BundleError, match="twice.json: duplicate key 'version'"):
+        load_bundle(p)
