@@ -81,7 +81,6 @@ MAX_TIME_S = 1e9
 
 @dataclass(frozen=True)
 class _Row:
-    line_no: int
     joints: np.ndarray  # (25, 3) as written (not sanitized)
     time_s: float | None  # None: the file has no time column
     target: int | None  # None: the file has no target column
@@ -147,7 +146,7 @@ def _thesis_rows(path: str | Path) -> Iterator[_Row | RecordingError]:
             if y is not None and not (y.is_integer() and abs(y) < 2**31):
                 yield RecordingError(f"{p}:{line_no}: target {y!r} is not an integer label")
                 continue
-            yield _Row(line_no, joints, t, None if y is None else int(y))
+            yield _Row(joints, t, None if y is None else int(y))
 
 
 def read_thesis_recording(path: str | Path) -> Recording:
@@ -155,11 +154,10 @@ def read_thesis_recording(path: str | Path) -> Recording:
     a row that cannot be read included (:func:`hri_intent.io.sources.thesis_csv_frames` skips those).
     Untrustworthy joints are missing (:func:`~hri_intent.body25.sanitize_joints`)."""
     p = Path(path)
-    rows = []
-    for r in _thesis_rows(p):
-        if isinstance(r, RecordingError):
-            raise r
-        rows.append(r)
+    rows = list(_thesis_rows(p))
+    bad = next((r for r in rows if isinstance(r, RecordingError)), None)
+    if bad is not None:
+        raise bad
     if not rows:
         raise RecordingError(f"{p}: recording has no frames")
     has_time = rows[0].time_s is not None
