@@ -328,6 +328,12 @@ class _Bundle(dict):
         raw = self["raw"] = _as_python(self._lean)
         return raw
 
+    def get(self, key: str, default: Any = None) -> Any:
+        return self[key] if key in self or key == "raw" else default
+
+    def __contains__(self, key: object) -> bool:
+        return key == "raw" or super().__contains__(key)
+
 
 def _as_python(node: Any) -> Any:
     if isinstance(node, dict):
