@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The ROS 1 tests (tests/test_ros.py) against a real roscore, with Debian's
+# The ROS 1 tests (tests/test_ros.py, tests/faults/test_ros_faults.py) against a real roscore, with Debian's
 # ROS 1 (rospy 1.15, packaged for /usr/bin/python3 only): installs it with
 # apt-get when missing (as root), makes a venv that sees Debian's packages
 # (--system-site-packages), installs the project there and runs the tests.
@@ -21,4 +21,4 @@ fi
 .venv-ros/bin/python -m pip install --quiet . pytest
 export HRI_INTENT_REQUIRE_ROS=1
 # The installed package is what is tested (the source sits under python/, off the path).
-.venv-ros/bin/python -m pytest "$PWD/tests/test_ros.py" -p no:cacheprovider "$@"
+.venv-ros/bin/python -m pytest "$PWD/tests/test_ros.py" "$PWD/tests/faults/test_ros_faults.py" -p no:cacheprovider "$@"

@@ -155,13 +155,6 @@ class SourceStats:
     def bad_frames(self) -> int:
         return sum(self.bad.values())
 
-    def bad_summary(self) -> str:
-        """ "3 bad frames (2 image encoding, 1 undecodable JPEG)", or "" when there were none."""
-        if not self.bad:
-            return ""
-        kinds = ", ".join(f"{n} {k}" for k, n in sorted(self.bad.items(), key=lambda kv: -kv[1]))
-        return f"{self.bad_frames} bad frames ({kinds})"
-
 
 class FrameSource:
     """The frames of one source, and a context manager that closes what the

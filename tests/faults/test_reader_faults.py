@@ -87,7 +87,7 @@ def test_the_run_command_goes_on_past_an_unreadable_openpose_file(tmp_path, caps
     assert main(["run", "--source", str(folder), "--robot", "none", "--no-progress", "--fps", "10"]) == 0
     out = capsys.readouterr()
     assert json.loads(out.out.splitlines()[0])["type"] == "person_appeared"
-    assert "29 frames" in out.err and "1 unreadable" in out.err
+    assert "29 frames" in out.err and "1 bad frame (1 unreadable OpenPose file)" in out.err
 
 
 # ------------------------------------------------------------ joints no reader can trust
@@ -219,7 +219,11 @@ def test_the_run_command_goes_on_past_an_openface_frame_inf(tmp_path, capsys):
     args = ["run", "--source", str(folder), "--openface", str(of), "--robot", "none", "--no-progress", "--fps", "10"]
     assert main(args) == 0
     err = capsys.readouterr().err
-    assert "20 frames" in err and "1 unreadable" in err and "frame inf is not a frame number" in err
+    assert (
+        "20 frames" in err
+        and "1 bad frame (1 unreadable OpenFace row)" in err
+        and "frame inf is not a frame number" in err
+    )
 
 
 # ------------------------------------------------------------ camera calibration

@@ -174,17 +174,25 @@ def _open_events(path: Path | None):
         raise OutputError(f"--events {path}: cannot write there: {e.strerror or e}") from None
 
 
+def _n(count: int, thing: str) -> str:
+    """'1 bad frame', '2 bad frames'."""
+    return f"{count} {thing}" + ("" if count == 1 else "s")
+
+
 def _summary_line(summary: dict, stats, system) -> str:
+    kinds = ", ".join(f"{n} {kind}" for kind, n in sorted(stats.bad.items(), key=lambda kv: -kv[1]))
     line = (
         f"{summary['frames']} frames in {summary['wall_s']:.2f} s ({summary['fps']:.1f} FPS); "
         f"{summary['events']} events, {summary['gestures']} gestures, {summary['robot_actions']} robot actions; "
-        f"{stats.bad_frames} bad frames, {stats.dropped} dropped, {system.skipped_frames} frames with a bad stamp "
-        f"skipped, {system.time_cuts} cuts in time"
+        f"{_n(stats.bad_frames, 'bad frame')}{f' ({kinds})' if kinds else ''}, {stats.dropped} dropped, "
+        f"{_n(system.skipped_frames, 'bad stamp')} skipped, {_n(system.time_cuts, 'cut')} in time"
     )
     if stats.faces_failed:
         line += f", {stats.faces_failed} failed OpenFace rows"
     if system.robot_thread.errors or system.robot_thread.dropped:
-        line += f"; robot: {system.robot_thread.errors} failed calls, {system.robot_thread.dropped} dropped actions"
+        line += (
+            f"; robot: {_n(system.robot_thread.errors, 'failed call')}, {system.robot_thread.dropped} dropped actions"
+        )
     if summary.get("stopped"):
         line += f"; stopped by {summary['stopped']}"
     return line

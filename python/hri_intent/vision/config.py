@@ -18,9 +18,10 @@ __all__ = ["VisionConfig"]
 class VisionConfig:
     """The MediaPipe front end (camera, video and image sources; :class:`~hri_intent.vision.MediaPipeFrontEnd`)."""
 
-    # faces (people) looked for per frame, 1..8: each face costs a face mesh, its mirror's and a pose every
-    # frame, 40-50 ms of CPU at 640x480 (README: Live rate), so 8 already take ~0.4 s a frame
-    max_faces: int = 2
+    # faces (people) looked for per frame, 1..8: a group of six at 640x480. Each face found costs a face mesh,
+    # its mirror's and a pose every frame, 40-50 ms of CPU at 640x480 (README: Live rate); a face not there
+    # costs nothing, so one person runs as fast at 6 as at 2
+    max_faces: int = 6
     # threads of the front end, 1..8: a frame's graphs run side by side on them, with the same results whatever
     # the number (beyond the machine's cores they only wait)
     workers: int = 2
