@@ -25,7 +25,7 @@ import sys
 import time
 from pathlib import Path
 
-# VisionConfig values per setting; the rest are the defaults (max_faces 2, workers 2). The default
+# VisionConfig values per setting; the rest are the defaults (max_faces 6, workers 2). The default
 # first (the others' reference), then lighter and lighter; last the heavier pose on every frame
 SETTINGS = {
     "default": {},
@@ -121,7 +121,7 @@ def run(quick: bool) -> list[dict]:
         cpu_us = statistics.median(r["cpu_ms"] for r in runs[s]) * 1e3
         fps = [r["fps"] for r in runs[s]]
         base = base or cpu_us
-        what = ", ".join(f"{k} {v}" for k, v in SETTINGS[s].items()) or "VisionConfig defaults (max_faces 2, workers 2)"
+        what = ", ".join(f"{k} {v}" for k, v in SETTINGS[s].items()) or "VisionConfig defaults (max_faces 6, workers 2)"
         rows.append(
             {
                 "name": f"live_one_core_{s}",

@@ -190,7 +190,7 @@ def _live(quick: bool) -> list[dict]:
         for _ in range(n):
             w.write(img)
         w.release()
-        for workers in (1, 2):  # the [vision] defaults (max_faces 2: face search, body detector, face tiles)
+        for workers in (1, 2):  # the [vision] defaults (max_faces 6: face search, body detector, face tiles)
             fe = MediaPipeFrontEnd(VisionConfig(workers=workers))
             s = InteractionSystem(robot=RecordingRobot())
             sys_us = []
