@@ -1,0 +1,13 @@
+# ROS 2 sensor_msgs/CameraInfo (lower-case matrix names, unlike ROS 1's D, K, R, P);
+# k is the 3 x 3 camera matrix, row-major.
+std_msgs/Header header
+uint32 height
+uint32 width
+string distortion_model
+float64[] d
+float64[9] k
+float64[9] r
+float64[12] p
+uint32 binning_x
+uint32 binning_y
+RegionOfInterest roi
