@@ -55,7 +55,10 @@ _NO_DEFAULTS = argparse.Namespace(refine_landmarks=None, pose_every=None, body_e
 def _add_run_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--events", type=Path, help="write the JSON-lines events here instead of stdout")
     p.add_argument(
-        "--robot", choices=("console", "none"), default="console", help="robot backend (console logs to stderr)"
+        "--robot",
+        choices=("console", "none", "ros"),
+        default="console",
+        help="robot backend (console logs to stderr; ros: actions and touch on ROS topics, with --ros or --ros2)",
     )
     p.add_argument("--model", type=Path, help="bundle JSON (default: shipped)")
     p.add_argument(
@@ -190,6 +193,12 @@ def _summary_line(summary: dict, stats, system) -> str:
     return line
 
 
+def _close_robot(robot) -> None:
+    close = getattr(robot, "close", None)  # a ROS robot leaves its topics
+    if close is not None:
+        close()
+
+
 def _cmd_run(args: argparse.Namespace) -> int:
     from ..io.sources import open_source
     from ..live.annotate import check_video_outputs
@@ -210,15 +219,23 @@ def _cmd_run(args: argparse.Namespace) -> int:
             "after another: a right wave, a right handshake, a left wave, bows); events on stdout, robot on stderr"
         )
     cfg = system_config_from_args(args)
-    robot = ConsoleRobot() if args.robot == "console" else RecordingRobot()
-    system = InteractionSystem(args.model, cfg, robot)
+    robot = (
+        ConsoleRobot() if args.robot == "console" else ros.make_robot(args) if args.robot == "ros" else RecordingRobot()
+    )
+    try:
+        system = InteractionSystem(args.model, cfg, robot)
+    except BaseException:
+        _close_robot(robot)
+        raise
     stats = SourceStats(max_bad_in_row=cfg.max_bad_frames)
     out = _open_events(args.events)
     summary = None
     try:
         with StopSignals() as stop:
             if ros.is_source(source):
-                opened = ros.open_source(source, stats=stats, vision=cfg.vision, reconnect=args.reconnect)
+                opened = ros.open_source(
+                    source, stats=stats, vision=cfg.vision, reconnect=args.reconnect, distro=args.ros2_distro
+                )
             else:
                 opened = open_source(
                     source,
@@ -230,7 +247,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
                     reconnect=args.reconnect,
                 )
             with opened as frames:
-                sinks = ros.make_sinks(args, frames, live=source.isdigit() or source.startswith("ros:"))
+                sinks = ros.make_sinks(args, frames, live=source.isdigit() or ros.is_live(source))
                 progress = None if args.no_progress else ProgressBar(lambda: stats.total_frames, "frames")
                 lines = JsonLinesWriter(out, str(args.events) if args.events else "stdout")
                 try:
@@ -252,6 +269,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
         if args.events:
             out.close()
         system.close()
+        _close_robot(robot)
         if summary is not None:
             log.info(_summary_line(summary, stats, system))
             for e in stats.skipped[:20]:

@@ -45,7 +45,7 @@ from .images import (
     set_intrinsics,
 )
 from .sink import MessageSink
-from .topics import EVENTS_TOPIC, INTENT_TOPIC, TF_TOPIC, TRACKED_TOPICS, Message, person_id
+from .topics import EVENTS_TOPIC, INTENT_TOPIC, TF_TOPIC, TRACKED_TOPICS, Message, latched, person_id
 
 log = logging.getLogger("hri_intent")
 
@@ -389,7 +389,7 @@ class Ros1Sink(MessageSink):
 
 def _latched(topic: str) -> bool:
     """A person's body_id / face_id are said once: latched for later subscribers (REP-155)."""
-    return topic.endswith(("/body_id", "/face_id"))
+    return latched(topic)
 
 
 class RosImageSource(FrontEndImageSource):

@@ -32,6 +32,9 @@ __all__ = [
     "INTENT_TOPIC",
     "TF_TOPIC",
     "TRACKED_TOPICS",
+    "KNOWN_TOPIC",
+    "latched",
+    "known_message",
     "COCO18_FROM_BODY25",
     "ENGAGEMENT_LEVEL",
     "person_id",
@@ -49,6 +52,8 @@ EVENTS_TOPIC = "/hri_intent/events"
 INTENT_TOPIC = "/hri_intent/potential_intent"
 TF_TOPIC = "/tf"
 TRACKED_TOPICS = ("/humans/bodies/tracked", "/humans/faces/tracked", "/humans/persons/tracked")
+# Every person id seen since the start (the ROS 2 node's; ids are never reused, REP-155's "known").
+KNOWN_TOPIC = "/humans/persons/known"
 
 # hri_msgs/Skeleton2D keypoint k is BODY_25 joint COCO18_FROM_BODY25[k] (note
 # hri_msgs numbers LEFT_EYE 14 and RIGHT_EYE 15, LEFT_EAR 16 and RIGHT_EAR 17).
@@ -94,6 +99,17 @@ def body_id(pid: int) -> str:
 
 def face_id(pid: int) -> str:
     return f"f{pid}"
+
+
+def latched(topic: str) -> bool:
+    """A topic whose last message a later subscriber gets (ROS 1 latched, ROS 2 transient local): a
+    person's body_id and face_id are said once (REP-155), the known persons when they change."""
+    return topic.endswith(("/body_id", "/face_id")) or topic == KNOWN_TOPIC
+
+
+def known_message(header: dict[str, Any], ids: list[str]) -> Message:
+    """The persons known so far (``ids``, in the order first seen) on /humans/persons/known."""
+    return Message(KNOWN_TOPIC, "hri_msgs/IdsList", {"header": header, "ids": list(ids)})
 
 
 def stamp(t_ns: int) -> dict[str, int]:
