@@ -10,6 +10,10 @@ with ROS_MASTER_URI pointing at the test's roscore.
   (pixel value = image index), once a subscriber is connected.
 * ``consume-images TOPIC``: hri_intent.ros.node.RosImageSource with a front
   end that echoes what it is given; one JSON line per frame.
+* ``touch-hand``: the robot's hand. Subscribes to /hri_intent/robot/actions,
+  answers the first ``raise_arm`` with a touch (std_msgs/Bool true on
+  /hri_intent/robot/touch), prints ``ready`` once the master lists both
+  topics of it, and after its stdin closes one JSON line: the actions received.
 """
 
 from __future__ import annotations
@@ -120,11 +124,43 @@ def consume_images(topic: str) -> None:
     rospy.signal_shutdown("done")
 
 
+def touch_hand() -> None:
+    import rosgraph
+    from std_msgs.msg import Bool, String
+
+    rospy.init_node("hand", anonymous=True, disable_signals=True)
+    touch = rospy.Publisher("/hri_intent/robot/touch", Bool, queue_size=10)
+    got: list[dict] = []
+
+    def on_action(msg):
+        action = json.loads(msg.data)
+        got.append(action)
+        if action["action"] == "raise_arm" and sum(a["action"] == "raise_arm" for a in got) == 1:
+            touch.publish(Bool(data=True))
+
+    sub = rospy.Subscriber("/hri_intent/robot/actions", String, on_action)
+    master = rosgraph.Master(rospy.get_name())
+    while True:
+        pubs, subs, _ = master.getSystemState()
+        mine = {t for t, nodes in pubs + subs if rospy.get_name() in nodes}
+        if {"/hri_intent/robot/actions", "/hri_intent/robot/touch"} <= mine:
+            break
+        time.sleep(0.05)
+    print("ready", flush=True)
+    sys.stdin.read()
+    time.sleep(0.5)
+    sub.unregister()
+    print(json.dumps(got), flush=True)
+    rospy.signal_shutdown("done")
+
+
 if __name__ == "__main__":
     role, *rest = sys.argv[1:]
     if role == "listen":
         listen(rest)
     elif role == "publish-images":
         publish_images(rest[0], int(rest[1]))
+    elif role == "touch-hand":
+        touch_hand()
     else:
         consume_images(rest[0])

@@ -1,7 +1,8 @@
 """The ROS 1 node against a real roscore (started here on a free loopback
 port): the demo's events and ROS4HRI topics reach a subscriber started
 before it, at the recording's pace or fast; hri_msgs md5sums equal
-upstream's; a ROS image topic as a source.
+upstream's; a ROS image topic as a source; a touch on the robot's topic
+closes a handshake (``--robot ros``).
 
 Needs Debian's rospy (``apt-get install ros-core python3-rospy ...``) and a
 Python that sees it (tools/run_ros_tests.sh). Skipped without it, except
@@ -189,10 +190,10 @@ HRI_TOPICS = [
 PERSON0 = ["/humans/persons/p0/engagement_status", "/humans/bodies/b0/skeleton2d", "/humans/persons/p0/body_id"]
 
 
-def _hri_intent(env, *args) -> subprocess.CompletedProcess:
+def _hri_intent(env, *args, robot="none") -> subprocess.CompletedProcess:
     exe = Path(sys.executable).with_name("hri-intent")
     return subprocess.run(
-        [str(exe), *args, "--robot", "none", "--no-progress"], env=env, capture_output=True, text=True, timeout=300
+        [str(exe), *args, "--robot", robot, "--no-progress"], env=env, capture_output=True, text=True, timeout=300
     )
 
 
@@ -270,6 +271,34 @@ def test_a_ros_image_topic_is_a_source(ros_env):
         assert f["t"] == pytest.approx(0.1 * i - 0.1 * frames[0]["bgr"][2], abs=1e-6)  # header stamps
         assert f["origin_s"] == pytest.approx(1_700_000_000 + 0.1 * frames[0]["bgr"][2])
     assert frames[-1]["K"] == [[400.0, 0, 16], [0, 410.0, 12], [0, 0, 1]]  # from CameraInfo
+
+
+def test_a_touch_closes_a_handshake(ros_env, tmp_path):
+    rows = DEMO.read_text().splitlines()
+    # person 1 of the demo: engaged at 18.8 s, the right handshake at 21.4 s (time is the last column)
+    clip = tmp_path / "handshake.csv"
+    clip.write_text("\n".join([rows[0], *(r for r in rows[1:] if 15.5 <= float(r.rsplit(",", 1)[1]) < 24)]) + "\n")
+    hand = subprocess.Popen(
+        [sys.executable, str(HELPERS), "touch-hand"],
+        env=ros_env,
+        text=True,
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+    )
+    assert hand.stdout.readline().strip() == "ready"
+    events = tmp_path / "events.jsonl"
+    run = _hri_intent(ros_env, "run", "--source", str(clip), "--ros", "--events", str(events), robot="ros")
+    out, _ = hand.communicate("", timeout=60)
+    assert run.returncode == 0, run.stderr
+    actions = json.loads(out.strip().splitlines()[-1])
+    assert actions[:3] == [
+        {"action": "raise_arm", "args": ["right"]},
+        {"action": "shake", "args": ["right"]},
+        {"action": "lower_arms", "args": []},
+    ]
+    logged = [(e["action"], e["t"]) for e in map(json.loads, events.read_text().splitlines()) if "action" in e]
+    assert [a for a, _ in logged[:2]] == ["raise_arm", "shake"]
+    assert logged[1][1] - logged[0][1] < 2.0  # shaken at the touch, long before the 5 s timeout
 
 
 def test_no_master_is_a_one_line_error(tmp_path):
