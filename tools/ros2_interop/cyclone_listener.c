@@ -25,10 +25,11 @@ int main(void) {
     fprintf(stderr, "cyclone_listener: %s\n", dds_strretcode(-participant));
     return 1;
   }
-  dds_entity_t events = dds_create_topic(participant, &std_msgs_msg_dds__String__desc, "rt/hri_intent/events", NULL, NULL);
+  dds_entity_t events =
+      dds_create_topic(participant, &std_msgs_msg_dds__String__desc, "rt/hri_intent/events", NULL, NULL);
   dds_entity_t tracked =
       dds_create_topic(participant, &hri_msgs_msg_dds__IdsList__desc, "rt/humans/persons/tracked", NULL, NULL);
-  dds_qos_t *qos = dds_create_qos();
+  dds_qos_t* qos = dds_create_qos();
   dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
   dds_qset_durability(qos, DDS_DURABILITY_VOLATILE);
   dds_qset_history(qos, DDS_HISTORY_KEEP_ALL, 0);
@@ -50,15 +51,15 @@ int main(void) {
   for (;;) {
     dds_waitset_wait(waitset, NULL, 0, DDS_MSECS(100));
     for (int k = 0; k < 2; k++) {
-      void *samples[MAX_SAMPLES] = {NULL};
+      void* samples[MAX_SAMPLES] = {NULL};
       dds_sample_info_t infos[MAX_SAMPLES];
       int n = dds_take(readers[k], samples, infos, MAX_SAMPLES, MAX_SAMPLES);
       for (int i = 0; i < n; i++) {
         if (!infos[i].valid_data) continue;
         if (k == 0) {
-          printf("events %s\n", ((std_msgs_msg_dds__String_ *)samples[i])->data);
+          printf("events %s\n", ((std_msgs_msg_dds__String_*)samples[i])->data);
         } else {
-          const hri_msgs_msg_dds__IdsList_ *m = samples[i];
+          const hri_msgs_msg_dds__IdsList_* m = samples[i];
           printf("tracked ");
           for (uint32_t j = 0; j < m->ids._length; j++) printf("%s%s", j ? "," : "", m->ids._buffer[j]);
           printf("\n");

@@ -81,8 +81,7 @@ int main() {
   string_type.register_type(participant);
   ids_type.register_type(participant);
   Topic* events = participant->create_topic("rt/hri_intent/events", string_type.get_type_name(), TOPIC_QOS_DEFAULT);
-  Topic* tracked =
-      participant->create_topic("rt/humans/persons/tracked", ids_type.get_type_name(), TOPIC_QOS_DEFAULT);
+  Topic* tracked = participant->create_topic("rt/humans/persons/tracked", ids_type.get_type_name(), TOPIC_QOS_DEFAULT);
   Subscriber* subscriber = participant->create_subscriber(SUBSCRIBER_QOS_DEFAULT);
   DataReaderQos rq = DATAREADER_QOS_DEFAULT;
   rq.reliability().kind = RELIABLE_RELIABILITY_QOS;
