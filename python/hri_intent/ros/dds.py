@@ -217,7 +217,10 @@ def _octets_as_bytes(cls: type, names: list[str]) -> None:
     a sequence of uint8, so its codec for the field is swapped for the binding's bytes codec, which
     puts the same CDR on the wire (length, then the octets); where the binding is laid out otherwise
     the list stays (slower, the same bytes)."""
-    from cyclonedds.idl._machinery import BytesMachine, PlainCdrV2SequenceOfPrimitiveMachine
+    try:
+        from cyclonedds.idl._machinery import BytesMachine, PlainCdrV2SequenceOfPrimitiveMachine
+    except ImportError:  # another release of the binding: lists of ints
+        return
 
     idl = cls.__idl__
     idl.populate()
