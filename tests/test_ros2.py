@@ -585,6 +585,7 @@ def test_a_ros2_image_topic_is_a_source(domain, encoding):
             info.write(dds.to_dds(info_type, K))  # a camera driver's CameraInfo comes with each image
             pub.write(dds.to_dds(img_type, value))
             time.sleep(0.1)
+        dds._delete(pub)  # the camera goes: its readers see the writer's end, a sample without data
 
     threading.Thread(target=camera, daemon=True).start()
     with src:

@@ -9,7 +9,10 @@
 # keeps to the loopback interface: Cyclone DDS through CYCLONEDDS_URI (lo,
 # multicast off, the peer 127.0.0.1), Fast DDS through
 # tools/ros2_interop/fastdds_loopback.xml (UDPv4 on 127.0.0.1 only, the initial
-# peer 127.0.0.1), in a ROS_DOMAIN_ID of the run's own.
+# peer 127.0.0.1), in a ROS_DOMAIN_ID of the run's own. Then a Fast DDS camera
+# (sensor_msgs/Image, rgb8) publishes skimage's astronaut for `run --source
+# ros2:/camera/image_raw`, which must engage her (needs the vision extra: skipped,
+# and said, without it).
 #
 # Installs the Debian packages with apt-get when missing (as root). The project's
 # Python: HRI_INTENT_PYTHON, else .venv/bin/python (what tools/run_tests.sh made;
@@ -47,7 +50,7 @@ MSG=$ROOT/python/hri_intent/ros/msg/ros2
 cd "$WORK"
 
 # IDL from the .msg files by rosidl; the DDS IDL (pkg::msg::dds_::Name_) for idlc
-TYPES=(builtin_interfaces/msg/Time std_msgs/msg/Header std_msgs/msg/String hri_msgs/msg/IdsList)
+TYPES=(builtin_interfaces/msg/Time std_msgs/msg/Header std_msgs/msg/String hri_msgs/msg/IdsList sensor_msgs/msg/Image)
 for f in "${TYPES[@]}"; do
   pkg=${f%%/*} name=${f##*/}
   mkdir -p "msg/$pkg/msg" "fastdds/$pkg/msg" "cyclone/$pkg/msg"
@@ -60,13 +63,17 @@ for f in "${TYPES[@]}"; do
   python3 "$T/dds_idl.py" "idl/$f.idl" "dds_idl/$f.idl"
   idlc -x final -I dds_idl -o "cyclone/$pkg/msg" "dds_idl/$f.idl"
 done
-fast_src=() cyc_src=()
-for f in "${TYPES[@]}"; do
-  fast_src+=("fastdds/$f.cxx" "fastdds/${f}PubSubTypes.cxx")
-  cyc_src+=("cyclone/$f.c")
-done
-g++ -std=c++17 -O1 -I fastdds -o fastdds_listener "$T/fastdds_listener.cpp" "${fast_src[@]}" -lfastrtps -lfastcdr
-gcc -O1 -I cyclone -o cyclone_listener "$T/cyclone_listener.c" "${cyc_src[@]}" -lddsc
+fastdds_types() { for f in "$@"; do echo "fastdds/$f.cxx" "fastdds/${f}PubSubTypes.cxx"; done; }
+base=(builtin_interfaces/msg/Time std_msgs/msg/Header)
+# shellcheck disable=SC2046
+g++ -std=c++17 -O1 -I fastdds -o fastdds_listener "$T/fastdds_listener.cpp" \
+  $(fastdds_types "${base[@]}" std_msgs/msg/String hri_msgs/msg/IdsList) -lfastrtps -lfastcdr &
+# shellcheck disable=SC2046
+g++ -std=c++17 -O1 -I fastdds -o fastdds_camera "$T/fastdds_camera.cpp" \
+  $(fastdds_types "${base[@]}" sensor_msgs/msg/Image) -lfastrtps -lfastcdr &
+gcc -O1 -I cyclone -o cyclone_listener "$T/cyclone_listener.c" cyclone/builtin_interfaces/msg/Time.c \
+  cyclone/std_msgs/msg/Header.c cyclone/std_msgs/msg/String.c cyclone/hri_msgs/msg/IdsList.c -lddsc
+wait %1 %2
 
 export ROS_DOMAIN_ID=$((100 + RANDOM % 100)) IDLE_S=3
 export CYCLONEDDS_URI="<CycloneDDS><Domain Id='any'><General><Interfaces><NetworkInterface name='lo'/></Interfaces><AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>20</MaxAutoParticipantIndex><Peers><Peer Address='127.0.0.1'/></Peers></Discovery></Domain></CycloneDDS>"
@@ -89,5 +96,29 @@ for i in 0 1; do
   if python3 "$T/check.py" "$name" "$out" events.jsonl "$frames"; then passed=$((passed + 1)); else failed=$((failed + 1)); fi
 done
 LISTENERS=()
+
+# a Fast DDS camera's images as a source: the astronaut, frontal at about an arm's length, is engaged
+if "$PY" -c "import mediapipe, cv2, skimage" 2>/dev/null; then
+  "$PY" -c "import sys; from skimage import data; sys.stdout.buffer.write(data.astronaut().tobytes())" >astronaut.rgb
+  "$PY" -m hri_intent run --source ros2:/camera/image_raw --robot none --no-progress --events camera.jsonl \
+    2>camera.err &
+  run_pid=$!
+  ./fastdds_camera astronaut.rgb 512 512 40
+  if wait "$run_pid" && "$PY" - camera.jsonl <<'PY'; then
+import json, sys
+events = [json.loads(x) for x in open(sys.argv[1])]
+engaged = [e for e in events if e["type"] == "intent_changed" and e["intent"]]
+print(f"Fast DDS 2.9 camera -> ros2: source: {len(events)} events, engaged at t = {engaged[0]['t'] if engaged else None}")
+sys.exit(0 if engaged else 1)
+PY
+    passed=$((passed + 1))
+  else
+    tail -5 camera.err
+    echo "Fast DDS 2.9 camera -> ros2: source: FAILED (not engaged)"
+    failed=$((failed + 1))
+  fi
+else
+  echo "Fast DDS 2.9 camera -> ros2: source: skipped (the vision extra is not installed in $PY)"
+fi
 echo "ros2-interop: $passed passed, $failed failed"
 [ "$failed" = 0 ]

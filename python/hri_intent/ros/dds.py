@@ -432,7 +432,8 @@ class Ros2Node:
         on_sample: Callable[[Any], None] | None = None,
     ) -> Any:
         """A reader of ``msg_type`` on ``ros_topic``, announced; ``on_sample(sample)`` is called (on Cyclone's
-        thread) for each sample as it arrives, which it takes."""
+        thread) for each sample as it arrives, which it takes (a writer's end, a sample without data, is not
+        passed on)."""
         from cyclonedds.core import Listener
         from cyclonedds.sub import DataReader
 
@@ -440,10 +441,12 @@ class Ros2Node:
             name = dds_topic(ros_topic)
             listener = None
             if on_sample is not None:
+                from cyclonedds.internal import InvalidSample
 
                 def on_data_available(reader: Any) -> None:
                     for s in reader.take(N=64):
-                        on_sample(s)
+                        if not isinstance(s, InvalidSample):  # a writer gone: no data
+                            on_sample(s)
 
                 listener = Listener(on_data_available=on_data_available)
             r = DataReader(self.participant, self._topic(name, dds_type(msg_type)), profile.qos(), listener=listener)
