@@ -118,7 +118,10 @@ def main() -> int:
 
         def start_roscore():
             return subprocess.Popen(
-                ["roscore", "-p", str(port)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True
+                ["roscore", "-p", str(port)],
+                stdout=subprocess.DEVNULL,
+                stderr=subprocess.DEVNULL,
+                start_new_session=True,
             )
 
         roscore = start_roscore()
