@@ -284,7 +284,7 @@ def add_parser(sub: argparse._SubParsersAction) -> dict[str, argparse.ArgumentPa
         "--source",
         required=True,
         help="camera index, video file, image folder, OpenPose JSON folder, thesis CSV, "
-        "ros:/image_topic or bag.mcap:/image_topic",
+        "ros:/image_topic, ros2:/image_topic or bag.mcap:/image_topic",
     )
     r.set_defaults(fn=_cmd_run)
     dm = sub.add_parser("demo", help="the whole system on the bundled recording (offline, no arguments)")

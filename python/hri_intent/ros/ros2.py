@@ -239,10 +239,13 @@ class Ros2ImageSource(FrontEndImageSource):
                 self.node.reader(topic, self.msg_type, SENSOR_QOS, self._on_image),
                 self.node.reader(camera_info_topic(topic), "sensor_msgs/CameraInfo", SENSOR_QOS, self._on_info),
             ]
+            front_end = make_front_end()  # no vision extra: a one-line error, the readers let go
         except BaseException:
+            for r in getattr(self, "_readers", []):
+                self.node.delete(r)
             release_node()
             raise
-        super().__init__(make_front_end())
+        super().__init__(front_end)
 
     def _discover_type(self, topic: str, discover_s: float) -> str:
         from cyclonedds.builtin import BuiltinDataReader, BuiltinTopicDcpsPublication
