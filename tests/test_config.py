@@ -316,12 +316,12 @@ def test_the_system_section_reaches_the_core_pipeline():
     assert (cp.gate_open, cp.person_unseen_s, cp.max_people, cp.engagement.engage_after_s) == (True, 2.5, 5, 0.4)
 
 
-def test_readme_reference_table_is_generated_from_the_code():
-    readme = (ROOT / "README.md").read_text(encoding="utf-8")
-    m = re.search(r"<!-- config-reference:start -->\n(.*?)<!-- config-reference:end -->", readme, re.S)
+def test_the_docs_reference_table_is_generated_from_the_code():
+    page = (ROOT / "docs" / "configuration.md").read_text(encoding="utf-8")
+    m = re.search(r"<!-- config-reference:start -->\n(.*?)<!-- config-reference:end -->", page, re.S)
     assert m is not None
     assert m.group(1) == reference_table(), (
-        "README's configuration table is stale: python -m hri_intent.config_reference"
+        "docs/configuration.md's table is stale: python -m hri_intent.config_reference"
     )
 
 

@@ -2,7 +2,7 @@
 layer's :class:`~hri_intent.vision.config.VisionConfig` too): :class:`ConfigError`,
 the value checks that give a bad key one message (``section.key must be ...,
 got ...``), and the comments beside the fields, where each key's meaning is
-written once (:mod:`hri_intent.config_reference` makes README's table of them).
+written once (:mod:`hri_intent.config_reference` makes docs/configuration.md's table of them).
 """
 
 from __future__ import annotations

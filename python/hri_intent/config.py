@@ -1,7 +1,7 @@
 """The configuration: one typed dataclass per stage, one TOML file for all.
 
-Every field carries its unit and default beside it (README's reference table
-is generated from these comments by :mod:`hri_intent.config_reference`, and
+Every field carries its unit and default beside it (the reference table of
+docs/configuration.md is generated from these comments by :mod:`hri_intent.config_reference`, and
 tests/test_config.py keeps the two equal). A TOML file
 has the sections ``[intent]`` (with sub-tables ``head_pose``, ``gaze``,
 ``posture``, ``fusion``), ``[engagement]``, ``[gestures]``, ``[behaviour]``,

@@ -3,8 +3,8 @@ read from the dataclasses of :mod:`hri_intent.config` (the sections of
 :class:`~hri_intent.config.SystemConfig`) and the comments beside their fields
 (so the code is the one place they are written).
 
-``python -m hri_intent.config_reference`` prints the Markdown table the README
-holds; a test keeps the two equal.
+``python -m hri_intent.config_reference`` prints the Markdown table
+docs/configuration.md holds; a test keeps the two equal.
 """
 
 from __future__ import annotations
