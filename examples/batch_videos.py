@@ -42,7 +42,9 @@ def main() -> None:
     for video in videos:
         row = summarise(video)
         rows.append(row)
-        print(f"{row['video']}: {row['people']} people, {row['engaged']} engaged, gestures: {row['gestures'] or 'none'}")
+        print(
+            f"{row['video']}: {row['people']} people, {row['engaged']} engaged, gestures: {row['gestures'] or 'none'}"
+        )
     if args.json:
         args.json.write_text(json.dumps(rows, indent=2) + "\n")
 

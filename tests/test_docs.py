@@ -93,7 +93,9 @@ def test_the_event_schema_page_s_example_validates_a_file_of_events(tmp_path):
     (tmp_path / "events.jsonl").write_text("\n".join(demo_lines()) + "\n")
     subprocess.run([sys.executable, "-c", code], check=True, timeout=60, cwd=tmp_path, env=ENV)
     (tmp_path / "events.jsonl").write_text('{"type": "gesture", "t": 1.0, "person": 0, "label": "jump"}\n')
-    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60, cwd=tmp_path, env=ENV)
+    proc = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, timeout=60, cwd=tmp_path, env=ENV
+    )
     assert proc.returncode != 0 and "ValidationError" in proc.stderr
 
 
@@ -105,7 +107,9 @@ def test_every_page_of_docs_is_in_the_site_s_nav():
 def test_the_event_schema_is_a_valid_schema_with_one_entry_per_event_class():
     jsonschema.Draft202012Validator.check_schema(SCHEMA)
     in_schema = {entry["properties"]["type"]["const"] for entry in SCHEMA["oneOf"]}
-    kinds = {cls.type for cls in vars(events).values() if isinstance(cls, type) and cls in events.Event.__subclasses__()}
+    kinds = {
+        cls.type for cls in vars(events).values() if isinstance(cls, type) and cls in events.Event.__subclasses__()
+    }
     assert in_schema == kinds
 
 
@@ -126,7 +130,16 @@ def test_the_demo_s_events_follow_the_schema():
 @pytest.mark.parametrize(
     "event",
     [
-        {"type": "gesture", "t": 1.0, "person": 0, "label": "jump", "score": 0.9, "start_s": 0, "end_s": 1, "rule": None},
+        {
+            "type": "gesture",
+            "t": 1.0,
+            "person": 0,
+            "label": "jump",
+            "score": 0.9,
+            "start_s": 0,
+            "end_s": 1,
+            "rule": None,
+        },
         {"type": "person_appeared", "t": 1.0, "person": 0, "extra": 1},
         {"type": "intent_changed", "t": 1.0, "person": 0, "intent": True, "score": 0.8},
         {"type": "robot_action", "t": 1.0, "person": None, "action": "say", "args": "Hi"},
