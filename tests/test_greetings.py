@@ -81,12 +81,14 @@ def test_a_still_photo_with_sensor_noise_makes_no_gesture():
         system = InteractionSystem(robot=RecordingRobot())
         gestures = []
         with MediaPipeFrontEnd(VisionConfig(max_faces=faces)) as fe:
+            engaged = False
             for i in range(600):
                 noisy = np.clip(image.astype(np.int16) + rng.integers(-3, 4, image.shape), 0, 255).astype(np.uint8)
                 gestures += [e for e in system.step(fe.process(noisy, i / 30.0, i)) if e["type"] == "gesture"]
+                engaged = engaged or any(st.engaged for st in system.people.values())
         gestures += [e for e in system.finish() if e["type"] == "gesture"]
         assert gestures == [], (faces, gestures)
-        assert any(st.engaged for st in system.people.values())  # seen and engaged: the gate was open to gestures
+        assert engaged  # seen and engaged: the gate was open to gestures
 
 
 def test_a_hand_raised_beside_the_head_and_held_without_a_swing_is_a_wave_not_a_handshake():
