@@ -302,7 +302,10 @@ def test_missing_file(tmp_path):
 def test_python_and_core_defaults_are_one_set():
     """The core's structs have the same defaults as the Python dataclasses that fill them."""
     f, cf = IntentConfig().fusion, _core.FusionConfig()
-    assert (cf.w_gaze, cf.w_posture, cf.w_head, cf.missing.name) == (f.w_gaze, f.w_posture, f.w_head, f.missing)
+    assert (cf.w_gaze, cf.w_posture, cf.w_head) == (f.w_gaze, f.w_posture, f.w_head)
+    # the one deliberate difference: the core's struct keeps the thesis's "renormalize"; the Python API,
+    # which every caller goes through, defaults to the safe rule (posture alone gives no intent)
+    assert (cf.missing.name, f.missing) == ("renormalize", "face_required")
     e, ce = EngagementConfig(), _core.EngagementParams()
     assert dataclasses.astuple(e) == (ce.engage_after_s, ce.disengage_after_s, ce.max_gap_s)
     s, cp = SystemConfig(), _core.PipelineConfig()

@@ -50,8 +50,9 @@ def test_several_people_are_scored_independently(det):
     np.testing.assert_allclose([r.fused for r in res], batch_one)
 
 
-def test_missing_face_is_scored_from_the_body(det):
-    (r,) = det.score([PersonObservation(None, skeleton())])
+def test_missing_face_is_scored_from_the_body():
+    renormalize = PotentialIntentDetector(config=IntentConfig.from_dict({"fusion": {"missing": "renormalize"}}))
+    (r,) = renormalize.score([PersonObservation(None, skeleton())])
     assert r.measured == {"posture"} and np.isnan(r.gaze) and np.isnan(r.head)
     assert r.fused == pytest.approx(r.posture)  # renormalised
     zero = PotentialIntentDetector(config=IntentConfig.from_dict({"fusion": {"missing": "zero"}}))

@@ -69,7 +69,8 @@ def _face_required() -> PotentialIntentDetector:
 
 def test_a_body_without_a_face_is_no_intent_where_faces_are_seen():
     body = PersonObservation(joints=skeleton())
-    assert PotentialIntentDetector().score([body])[0].potential_intent  # body-only fallback (no face channel)
+    renormalize = IntentConfig(fusion=FusionConfig(missing="renormalize"))  # stated: no face channel
+    assert PotentialIntentDetector(config=renormalize).score([body])[0].potential_intent  # body-only fallback
     r = _face_required().score([body])[0]
     assert not r.potential_intent and r.gaze == 0 or np.isnan(r.gaze)
     assert not r.potential_intent and r.fused < 0.45

@@ -89,12 +89,13 @@ class FusionConfig:
     w_head: float = 0.15  # weight of the head-pose score (thesis survey)
     # Fused threshold; None = the value learned in the bundle (thesis: 0.45).
     threshold: float | None = None
-    # A modality that could not be measured: "renormalize" drops it from the
-    # weighted mean; "zero" scores it 0 (conservative); "face_required": gaze and
-    # head score 0 without a face, posture is dropped, and the face's own score
-    # must reach the threshold too. The live system uses "face_required" in place
-    # of "renormalize" on sources that look for faces (Frame.face_channel).
-    missing: str = "renormalize"
+    # A modality that could not be measured: "face_required" (safe): gaze and head
+    # score 0 without a face, posture is dropped, and the face's own score must reach
+    # the threshold too, so posture alone never gives potential intent; "renormalize"
+    # drops it from the weighted mean (posture alone can give intent: for a source
+    # with no face channel); "zero" scores it 0. The live system uses "renormalize"
+    # in place of the default on sources without a face channel (Frame.face_channel).
+    missing: str = "face_required"
 
 
 @dataclass(frozen=True)

@@ -4,9 +4,14 @@ into one (thesis Sec. 3.3), computed in the C++ core.
 Missing data (documented fallback): a modality that cannot be measured (no
 face, a shoulder not found, head behind the camera, NaN) is reported as NaN
 with its bit cleared in ``measured``; the fusion then follows
-``config.fusion.missing``: ``"renormalize"`` (default) takes the weighted mean
-of the measured modalities, ``"zero"`` scores the missing ones 0. A person
-with nothing measured gets ``fused = NaN`` and ``potential_intent = False``.
+``config.fusion.missing``: ``"face_required"`` (default, safe) scores gaze
+and head 0 without a face and needs the face's own score to reach the
+threshold, so a person without a face (posture alone) never has potential
+intent; ``"renormalize"`` takes the weighted mean of the measured modalities
+(posture alone can give intent: state it for a source with no face channel,
+``IntentConfig(fusion=FusionConfig(missing="renormalize"))``); ``"zero"``
+scores the missing ones 0. A person with nothing measured gets
+``fused = NaN`` and ``potential_intent = False``.
 """
 
 from __future__ import annotations

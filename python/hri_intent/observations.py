@@ -96,10 +96,11 @@ class Frame:
     people: tuple[PersonObservation, ...]  # in no particular order: ids come from the tracker
     index: int = 0
     image: np.ndarray | None = None  # BGR uint8 (camera / video / images only)
-    # The source looks for faces (camera, video, images, OpenPose with OpenFace): a
-    # person without a face was not seen facing the camera. False: no face channel
-    # at all (thesis CSV, OpenPose alone), the body-only fallback applies.
-    face_channel: bool = False
+    # The source looks for faces (camera, video, images, OpenPose with OpenFace, your
+    # own frames unless you say otherwise): a person without a face was not seen facing
+    # the camera. False: no face channel at all (thesis CSV, OpenPose alone), the
+    # body-only fallback applies.
+    face_channel: bool = True
     # The source gives eye vectors only for eyes it could measure (the camera front
     # end: open eyes at least vision.eye_min_width_px wide), so the intent step uses
     # them at any distance; False (OpenFace, thesis CSV): gaze.eye_max_distance_m applies.

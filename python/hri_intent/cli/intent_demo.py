@@ -10,7 +10,7 @@ import numpy as np
 
 from .. import _core
 from .._version import __version__
-from ..config import IntentConfig, load_config
+from ..config import FusionConfig, IntentConfig, load_config
 
 
 def _demo_scene(tables: dict[str, np.ndarray], rng: np.random.Generator, frames: int):
@@ -43,9 +43,10 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     from ..io.feature_tables import bundled_feature_tables_path, load_feature_tables
 
     cfg = load_config(args.config) if args.config else IntentConfig.for_mode(args.mode)
-    if cfg.mode == "default" and cfg.fusion.missing == "renormalize":
-        # the scene's faces are OpenFace measurements: a source with a face channel (as the live system treats it)
-        cfg = dataclasses.replace(cfg, fusion=dataclasses.replace(cfg.fusion, missing="face_required"))
+    if cfg.mode == "thesis" and cfg.fusion.missing == FusionConfig().missing:
+        # the thesis's published computation: the weighted mean of what was measured, no face rule (the
+        # default mode keeps the default rule: the scene's faces are OpenFace measurements, a face channel)
+        cfg = dataclasses.replace(cfg, fusion=dataclasses.replace(cfg.fusion, missing="renormalize"))
     det = PotentialIntentDetector(args.model, cfg)
     tables = load_feature_tables(bundled_feature_tables_path())
     rng = np.random.default_rng(args.seed)

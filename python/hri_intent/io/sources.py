@@ -56,7 +56,10 @@ def thesis_csv_frames(path: str | Path, stats: SourceStats | None = None) -> Ite
         stats.frames += 1
         j = sanitize_joints(r.joints)
         people = (PersonObservation(joints=j),) if present(j).any() else ()
-        yield Frame(r.time_s if r.time_s is not None else i / THESIS_FPS, THESIS_IMAGE_SIZE, people, i)
+        # the thesis recordings hold skeletons only: no face channel (the body-only fallback)
+        yield Frame(
+            r.time_s if r.time_s is not None else i / THESIS_FPS, THESIS_IMAGE_SIZE, people, i, face_channel=False
+        )
 
 
 def _attach_face(

@@ -10,13 +10,15 @@ forces it open for everybody seen); the behaviour serves one partner, the
 engaged person with the highest fused score, until that person leaves or
 disengages.
 
-Faces (documented rule): on a source that looks for faces
-(``Frame.face_channel``: a camera, a video, images, OpenPose with OpenFace)
-the fusion's ``renormalize`` becomes ``face_required`` from the first frame
-on: a person without a face scores gaze and head 0, and potential intent
+Faces (documented rule): the fusion's default ``face_required`` holds on a
+source that looks for faces (``Frame.face_channel``, True unless the source
+says otherwise: a camera, a video, images, OpenPose with OpenFace, your own
+frames): a person without a face scores gaze and head 0, and potential intent
 needs the face's own score (gaze and head) to reach the threshold, so posture
-alone (which cannot see where a person looks) never gives it. Sources without
-a face channel (thesis CSV, OpenPose alone) keep the body-only fallback.
+alone (which cannot see where a person looks) never gives it. A source without
+a face channel (``face_channel=False``: the thesis CSV, OpenPose alone) turns
+the default into ``renormalize`` from its first frame on: the body-only
+fallback. A rule the configuration sets other than the default stays.
 A face the front end misses for at most ``face_hold_s`` (0.3 s) is held at
 its last measurement: a small or blurred face that drops out every other
 frame would otherwise count against intent half the time.
@@ -54,7 +56,7 @@ import numpy as np
 
 from .. import _core
 from ..bundle import load_bundle
-from ..config import GazeConfig, IntentConfig, SystemConfig
+from ..config import FusionConfig, GazeConfig, IntentConfig, SystemConfig
 from ..detector import (
     IntentResult,
     PotentialIntentDetector,
@@ -172,9 +174,9 @@ class InteractionSystem:
 
     def _adapt_to_source(self, frame: Frame) -> None:
         c = self.config.intent
-        if frame.face_channel and c.fusion.missing == "renormalize":
-            # the source looks for faces: a person without one is not facing the camera
-            c = dataclasses.replace(c, fusion=dataclasses.replace(c.fusion, missing="face_required"))
+        if not frame.face_channel and c.fusion.missing == FusionConfig().missing:
+            # the source has no face channel: posture is all there is (the body-only fallback)
+            c = dataclasses.replace(c, fusion=dataclasses.replace(c.fusion, missing="renormalize"))
         if frame.eyes_checked and c.gaze.eye_max_distance_m == GazeConfig().eye_max_distance_m:
             # the source gives eye vectors only for eyes it could measure: no distance limit (a limit
             # the user set other than the default stays)
