@@ -18,6 +18,7 @@ bundle.
 from __future__ import annotations
 
 import dataclasses
+import math
 import sys
 import warnings
 from dataclasses import InitVar, dataclass, field
@@ -178,20 +179,119 @@ class EngagementConfig:
         )
 
 
+# The robot's answers by default: the thesis's Fig. 4.6 (``engaged``: none).
+DEFAULT_ANSWERS: dict[str, tuple[str, ...]] = {
+    "engaged": (),
+    "handshake_right": ("raise_arm right", "wait_touch", "shake right", "wait shake_s", "lower_arms"),
+    "handshake_left": ("raise_arm left", "wait_touch", "shake left", "wait shake_s", "lower_arms"),
+    "wave_right": ("raise_arm right", "say {greeting}", "wait hold_s", "lower_arms"),
+    "wave_left": ("raise_arm left", "say {greeting}", "wait hold_s", "lower_arms"),
+    "bow": ("raise_arm both", "say {greeting}", "wait hold_s", "lower_arms"),
+    "pray": ("show_image {image}", "wait hold_s"),
+}
+ANSWER_ACTIONS = ("raise_arm", "lower_arms", "shake", "say", "show_image", "wait", "wait_touch")
+_SIDES = ("right", "left", "both")
+_WAIT_KEYS = ("hold_s", "shake_s", "touch_timeout_s")
+
+
+def parse_action(where: str, action: object) -> tuple[str, str]:
+    """One action string of ``behaviour.answers`` as (verb, argument); a bad one is a ConfigError naming
+    ``where`` (e.g. ``behaviour.answers.wave_right[1]``)."""
+    if not isinstance(action, str) or not action.strip():
+        raise ConfigError(f"{where} must be an action string such as \"say Hi\", got {action!r}")
+    verb, _, arg = action.strip().partition(" ")
+    arg = arg.strip()
+    if verb not in ANSWER_ACTIONS:
+        raise ConfigError(f"{where}: unknown action {verb!r} in {action!r} (actions: {', '.join(ANSWER_ACTIONS)})")
+    if verb in ("raise_arm", "shake") and arg not in _SIDES:
+        raise ConfigError(f"{where}: {verb} takes a side, one of {_SIDES}, got {action!r}")
+    if verb in ("lower_arms", "wait_touch") and arg:
+        raise ConfigError(f"{where}: {verb} takes no argument, got {action!r}")
+    if verb in ("say", "show_image") and not arg:
+        raise ConfigError(f"{where}: {verb} needs its text, got {action!r}")
+    if verb == "wait" and arg not in _WAIT_KEYS:
+        try:
+            seconds = float(arg)
+        except ValueError:
+            seconds = math.nan
+        if not 0 <= seconds < 1e6:
+            raise ConfigError(
+                f"{where}: wait takes seconds in [0, 1e6) or one of {_WAIT_KEYS}, got {action!r}"
+            )
+    return verb, arg
+
+
 @dataclass(frozen=True)
 class BehaviourConfig:
+    """The robot's answers (``[behaviour]``).
+
+    ``[behaviour.answers]`` maps a gesture label (``handshake_right``,
+    ``handshake_left``, ``wave_right``, ``wave_left``, ``bow``, ``pray``) or
+    ``engaged`` (a person has just engaged) to the list of actions the robot
+    carries out, in order; keys not given keep their default (Fig. 4.6)::
+
+        [behaviour.answers]
+        engaged = ["say Hello"]                         # a reception robot
+        wave_right = ["raise_arm right", "say Hi there", "wait 1.5", "lower_arms"]
+
+    An action is one string, a verb and its argument:
+
+    * ``raise_arm right|left|both``, ``shake right|left|both``, ``lower_arms``,
+      ``say TEXT``, ``show_image NAME``: the :class:`~hri_intent.live.robot.Robot`
+      call (in TEXT and NAME, ``{greeting}`` and ``{image}`` stand for
+      ``greeting`` and ``image``);
+    * ``wait SECONDS`` or ``wait hold_s|shake_s|touch_timeout_s`` (that key's
+      value): the next action comes after that long, the perception loop going on;
+    * ``wait_touch``: the next action comes when the touch sensor reports a touch;
+      none within ``touch_timeout_s``: the answer stops there.
+
+    An answer that ends, stops or is cut short (the partner leaves or
+    disengages) leaves the arms down. A gesture made while an answer runs is
+    not answered. A bad action is one ConfigError line naming its key.
+    """
+
     touch_timeout_s: float = 5.0  # a raised hand waits this long for the touch sensor (s)
     shake_s: float = 1.5  # the shake lasts this long before the arms go down (s)
     hold_s: float = 2.0  # a wave / bow / pray answer is held this long (s)
     image: str = "namaste.png"  # what the tablet shows for pray
     greeting: str = "Hi"  # what the robot says to a wave or a bow
+    # the robot's answer to each gesture label and to "engaged": a list of actions (the grammar: the
+    # BehaviourConfig docstring); keys not given keep their default (the thesis's Fig. 4.6; engaged: none)
+    answers: dict[str, tuple[str, ...]] = field(default_factory=lambda: dict(DEFAULT_ANSWERS))
+
+    def __post_init__(self) -> None:
+        # the answers given are laid over the defaults (a file that sets one key keeps the others)
+        if isinstance(self.answers, dict):
+            given = {k: tuple(v) if isinstance(v, (list, tuple)) else v for k, v in self.answers.items()}
+            object.__setattr__(self, "answers", {**DEFAULT_ANSWERS, **given})
 
     def validate(self) -> BehaviourConfig:
         for name in ("touch_timeout_s", "shake_s", "hold_s"):
             number(f"behaviour.{name}", getattr(self, name), 0, 1e6, hi_open=True, unit="seconds")
         text("behaviour.image", self.image)
         text("behaviour.greeting", self.greeting)
+        if not isinstance(self.answers, dict):
+            raise ConfigError(f"behaviour.answers must be a table of action lists, got {self.answers!r}")
+        unknown = sorted(set(self.answers) - set(DEFAULT_ANSWERS))
+        if unknown:
+            raise ConfigError(f"behaviour.answers: unknown key {unknown[0]!r} (known: {', '.join(DEFAULT_ANSWERS)})")
+        for key, actions in self.answers.items():
+            if not isinstance(actions, tuple):
+                raise ConfigError(f"behaviour.answers.{key} must be a list of action strings, got {actions!r}")
+            for i, action in enumerate(actions):
+                parse_action(f"behaviour.answers.{key}[{i}]", action)
         return self
+
+    def answer(self, key: str) -> list[tuple[str, str]]:
+        """The answer to a gesture label or ``engaged`` as (verb, argument) pairs, ``{greeting}`` and
+        ``{image}`` filled in."""
+        if key not in self.answers:
+            raise ValueError(f"unknown gesture {key!r}")
+        out = []
+        for i, action in enumerate(self.answers[key]):
+            verb, arg = parse_action(f"behaviour.answers.{key}[{i}]", action)
+            out.append((verb, arg.replace("{greeting}", self.greeting).replace("{image}", self.image)))
+        return out
 
 
 @dataclass(frozen=True)

@@ -2,14 +2,18 @@
 the ``Robot`` interface it drives.
 
 States: ``rest`` -> ``intent`` (a person is engaged) -> ``do_gesture`` (the
-engaged person made a greeting) -> back to ``rest``. The answer per gesture:
+engaged person made a greeting, or has just engaged and ``engaged`` has an
+answer) -> back to ``rest``. The answers are ``behaviour.answers`` (see
+:class:`~hri_intent.config.BehaviourConfig` for their grammar); by default
+(the thesis's Fig. 4.6):
 
 * handshake_right / handshake_left: raise the robot's arm on the same side
   (right-to-right handshake), wait for the touch sensor (``touch_timeout_s``;
   no touch: lower the arms and go back to rest), shake, lower the arms;
 * wave_right / wave_left: raise that arm, say "Hi", lower after ``hold_s``;
 * bow: raise both arms, say "Hi", lower after ``hold_s``;
-* pray: show the image on the tablet for ``hold_s``.
+* pray: show the image on the tablet for ``hold_s``;
+* engaged: nothing (a reception robot sets ``engaged = ["say Hello"]``).
 
 The machine never blocks: :meth:`Behaviour.step` is called once per frame
 with the current time and acts when a deadline passes, so the perception
@@ -62,7 +66,7 @@ class ConsoleRobot:
         print(f"[robot] {text}", file=self.stream)
 
     def raise_arm(self, side: str) -> None:
-        self._log(f"raise {side} arm")
+        self._log("raise both arms" if side == "both" else f"raise {side} arm")
 
     def lower_arms(self) -> None:
         self._log("lower arms")
@@ -154,6 +158,17 @@ class RecordingRobot:
         return self.touch
 
 
+@dataclass(frozen=True)
+class _Call:
+    """A plain call queued on the robot's thread (equal by name: logged once per name)."""
+
+    name: str
+    fn: Callable[..., Any] = field(compare=False)
+
+    def __str__(self) -> str:
+        return self.name
+
+
 class RobotThread:
     """A robot whose calls run on a thread of their own (the :class:`Robot` interface, never blocking).
 
@@ -169,11 +184,11 @@ class RobotThread:
         self.robot, self.max_queued, self.touch_wait_s = robot, max_queued, touch_wait_s
         self.errors = 0  # calls that raised
         self.dropped = 0  # actions dropped because the robot fell behind
-        self._queue: collections.deque[tuple[str, tuple]] = collections.deque()
+        self._queue: collections.deque[tuple[str | _Call, tuple]] = collections.deque()
         self._cond = threading.Condition()
         self._busy = False  # a call is running
         self._failed = False
-        self._logged: set[str] = set()
+        self._logged: set[str | _Call] = set()
         self._touch_asked = self._touch_answered = False
         self._touch = False
         self._closed = False
@@ -181,7 +196,7 @@ class RobotThread:
         self._thread = threading.Thread(target=self._serve, name="hri-intent robot", daemon=True)
         self._thread.start()
 
-    def _submit(self, action: str, args: tuple) -> None:
+    def _submit(self, action: str | _Call, args: tuple) -> None:
         with self._cond:
             if len(self._queue) >= self.max_queued:
                 dropped = self._queue.popleft()
@@ -194,6 +209,12 @@ class RobotThread:
             self._queue.append((action, args))
             self._cond.notify_all()
 
+    def call(self, name: str, fn: Callable[..., Any], *args: Any) -> None:
+        """Queue a plain call ``fn(*args)`` (a user's hook) after the actions queued before it, on the
+        robot's thread. One that raises is logged with its traceback (once per ``name``) and counted in
+        ``errors``; it does not void the behaviour's answer (:meth:`take_failure` stays False)."""
+        self._submit(_Call(name, fn), args)
+
     def _serve(self) -> None:
         while True:
             with self._cond:
@@ -203,16 +224,18 @@ class RobotThread:
                     return
                 action, args = self._queue.popleft()
                 self._busy = True
+            hook = isinstance(action, _Call)
             try:
-                result = getattr(self.robot, action)(*args)
+                result = action.fn(*args) if hook else getattr(self.robot, action)(*args)
             except Exception:
                 result = False
                 with self._cond:
                     self.errors += 1
-                    self._failed = True
+                    self._failed = self._failed or not hook
                 if action not in self._logged:
                     self._logged.add(action)
-                    log.error(f"the robot's {action} raised (the behaviour returns to rest)", exc_info=True)
+                    what = f"the hook {action}" if hook else f"the robot's {action} (the behaviour returns to rest)"
+                    log.error(f"{what} raised", exc_info=True)
             with self._cond:
                 self._busy = False
                 if action == "touched":
@@ -266,11 +289,8 @@ class RobotThread:
             return False
 
 
-ARMS = {"handshake_right": "right", "handshake_left": "left", "wave_right": "right", "wave_left": "left"}
-
-
 class Behaviour:
-    """Fig. 4.6 as a non-blocking state machine.
+    """Fig. 4.6 as a non-blocking state machine, its answers ``config.answers``.
 
     Call :meth:`step` every frame with the engaged person (or None) and the
     gesture that person just made (or None). Every robot action is also
@@ -284,10 +304,12 @@ class Behaviour:
         self.config = (config or BehaviourConfig()).validate()
         self.state = self.REST
         self.person: int | None = None
-        self.gesture: str | None = None
-        self.phase: str | None = None  # within do_gesture: "await_touch", "shaking", "holding"
+        self.gesture: str | None = None  # the answer running: a gesture label or "engaged"
+        self.phase: str | None = None  # within do_gesture: "await_touch" or "holding" (a wait), None: acting
         self._deadline = 0.0
         self._arms_up = False
+        self._todo: list[tuple[str, str]] = []  # the answer's actions still to come
+        self._greeted: int | None = None  # the partner the engaged answer was given to
 
     def _act(self, out: list, action: str, *args: Any) -> None:
         getattr(self.robot, action)(*args)
@@ -297,7 +319,7 @@ class Behaviour:
     def _rest(self, out: list) -> None:
         if self._arms_up:
             self._act(out, "lower_arms")
-        self.state, self.gesture, self.phase = self.REST, None, None
+        self.state, self.gesture, self.phase, self._todo = self.REST, None, None, []
 
     def abort(self) -> list[tuple[str, tuple]]:
         """Back to rest at once (the robot failed): arms down, the partner forgotten."""
@@ -307,40 +329,48 @@ class Behaviour:
         self.person = None
         return out
 
+    def _start(self, t: float, key: str, out: list) -> None:
+        self.state, self.gesture, self._todo = self.DO_GESTURE, key, self.config.answer(key)
+        self._run(t, out)
+
+    def _run(self, t: float, out: list) -> None:
+        """The answer's actions up to its next wait; at its end, back to rest."""
+        self.phase = None
+        while self._todo:
+            verb, arg = self._todo.pop(0)
+            if verb == "wait_touch":
+                self.phase, self._deadline = "await_touch", t + self.config.touch_timeout_s
+                return
+            if verb == "wait":
+                seconds = getattr(self.config, arg) if arg.endswith("_s") else float(arg)
+                self.phase, self._deadline = "holding", t + seconds
+                return
+            self._act(out, verb, *((arg,) if arg else ()))
+        self._rest(out)  # still engaged: the next step goes to intent and waits for a greeting
+
     def step(self, t: float, engaged: int | None, gesture: str | None = None) -> list[tuple[str, tuple]]:
         out: list[tuple[str, tuple]] = []
-        c = self.config
         if self.state != self.REST and engaged != self.person:  # the partner left or disengaged
             self._rest(out)
             self.person = None
+        if engaged is None:
+            self._greeted = None
         if self.state == self.REST and engaged is not None:
             self.state, self.person = self.INTENT, engaged
+            if self._greeted != engaged:
+                self._greeted = engaged
+                if self.config.answers["engaged"]:
+                    self._start(t, "engaged", out)
+                    return out
         if self.state == self.INTENT and gesture is not None:
-            self.state, self.gesture = self.DO_GESTURE, gesture
-            if gesture in ("handshake_right", "handshake_left"):
-                self._act(out, "raise_arm", ARMS[gesture])
-                self.phase, self._deadline = "await_touch", t + c.touch_timeout_s
-            elif gesture in ("wave_right", "wave_left"):
-                self._act(out, "raise_arm", ARMS[gesture])
-                self._act(out, "say", c.greeting)
-                self.phase, self._deadline = "holding", t + c.hold_s
-            elif gesture == "bow":
-                self._act(out, "raise_arm", "both")
-                self._act(out, "say", c.greeting)
-                self.phase, self._deadline = "holding", t + c.hold_s
-            elif gesture == "pray":
-                self._act(out, "show_image", c.image)
-                self.phase, self._deadline = "holding", t + c.hold_s
-            else:
-                raise ValueError(f"unknown gesture {gesture!r}")
+            self._start(t, gesture, out)
             return out
         if self.state == self.DO_GESTURE:
             if self.phase == "await_touch":
                 if self.robot.touched():
-                    self._act(out, "shake", ARMS[self.gesture])
-                    self.phase, self._deadline = "shaking", t + c.shake_s
-                elif t >= self._deadline:  # nobody took the hand
+                    self._run(t, out)
+                elif t >= self._deadline:  # nobody took the hand: the answer stops there
                     self._rest(out)
             elif t >= self._deadline:
-                self._rest(out)  # still engaged: the next step goes to intent and waits for a greeting
+                self._run(t, out)
         return out
