@@ -79,6 +79,12 @@ def _add_run_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--fps", type=float, default=30.0, help="frame rate of an OpenPose or image folder (no timestamps there)"
     )
+    p.add_argument(
+        "--still-s",
+        type=float,
+        default=3.0,
+        help="a still image source plays this many seconds at 30 FPS, as a person standing there (default 3)",
+    )
     p.add_argument("--save-video", type=Path, help="write the annotated frames to this video (needs the vision extra)")
     p.add_argument("--show", action="store_true", help="show the annotated frames in a window (needs a display)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr (drawn only on a terminal)")
@@ -219,6 +225,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     check_video_outputs(args.save_video, args.show)  # before the first frame, not after it
     if args.max_seconds is not None:
         number("--max-seconds", args.max_seconds, 0, lo_open=True, unit="seconds")
+    number("--still-s", args.still_s, 0, 3600, lo_open=True, unit="seconds")
     source = args.source
     if source is None:  # demo
         source = str(Path(__file__).resolve().parents[1] / "data" / "demo_recording.csv")
@@ -253,6 +260,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
                     stats=stats,
                     vision=cfg.vision,
                     reconnect=args.reconnect,
+                    still_s=args.still_s,
                 )
             with opened as frames:
                 sinks = ros.make_sinks(args, frames, live=source.isdigit() or ros.is_live(source))

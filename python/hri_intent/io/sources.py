@@ -157,13 +157,18 @@ def open_source(
     stats: SourceStats | None = None,
     vision: VisionConfig | None = None,
     reconnect: bool = False,
+    still_s: float = 3.0,
     **vision_options,
 ) -> FrameSource:
     """Frames from whatever ``spec`` names: a camera index ("0"), a video
-    file, a folder of images, an OpenPose JSON folder or a thesis CSV; use it
-    in a ``with`` block to close what it opens (see :class:`FrameSource`).
-    Cameras, videos and images go through the MediaPipe front end with the
-    settings ``vision`` (``vision_options``: its deprecated keywords)."""
+    file, a still image, a folder of images, an OpenPose JSON folder or a
+    thesis CSV; use it in a ``with`` block to close what it opens (see
+    :class:`FrameSource`). Cameras, videos and images go through the MediaPipe
+    front end with the settings ``vision`` (``vision_options``: its deprecated
+    keywords). A still image plays ``still_s`` seconds at 30 FPS
+    (:func:`~hri_intent.vision.sources.still_frames`), so a person in a photo is
+    judged like a person standing there (engagement needs
+    ``engagement.engage_after_s`` of evidence)."""
     s = str(spec)
     if s.isdigit():
         from ..vision.sources import camera_frames
@@ -184,7 +189,13 @@ def open_source(
         raise RecordingError(f"source not found: {p}")
     if p.name.lower().endswith((".csv", ".csv.gz")):
         return FrameSource(thesis_csv_frames(p, stats=stats))
-    if p.suffix.lower() in VIDEO_SUFFIXES or p.suffix.lower() in IMAGE_SUFFIXES:
+    if p.suffix.lower() in IMAGE_SUFFIXES:
+        from ..vision.sources import STILL_FPS, still_frames
+
+        return FrameSource(
+            still_frames(p, duration_s=still_s, fps=STILL_FPS, stats=stats, vision=vision, **vision_options)
+        )
+    if p.suffix.lower() in VIDEO_SUFFIXES:
         from ..vision.sources import video_frames
 
         return FrameSource(video_frames(p, stats=stats, vision=vision, **vision_options))

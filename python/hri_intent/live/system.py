@@ -48,9 +48,10 @@ import dataclasses
 import logging
 import math
 import time
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -129,10 +130,32 @@ class InteractionSystem:
         Every section of the configuration (validated here); None: the defaults.
     robot : Robot or None
         What carries out the behaviour's actions; None: the console robot (logs them).
+    on_engaged : callable or None
+        ``on_engaged(person, t_s)``: a person became engaged (their ``intent_changed`` to True).
+    on_disengaged : callable or None
+        ``on_disengaged(person, t_s)``: an engaged person disengaged or left.
+    on_gesture : callable or None
+        ``on_gesture(person, label, event)``: a gesture was recognised (``event``: the
+        :class:`~hri_intent.live.events.GestureDetected`), whether or not the person is the
+        robot's partner.
+
+    The hooks run on the robot's thread, in order with the robot's actions, never
+    inside :meth:`step`: a slow hook delays only the robot. A hook that raises is logged
+    with its traceback (once per hook) and counted in ``robot_thread.errors``; the run
+    and the robot's answer go on.
+
+    >>> system = InteractionSystem(on_engaged=lambda person, t_s: print("hello", person))
     """
 
     def __init__(
-        self, bundle: str | Path | dict | None = None, config: SystemConfig | None = None, robot: Robot | None = None
+        self,
+        bundle: str | Path | dict | None = None,
+        config: SystemConfig | None = None,
+        robot: Robot | None = None,
+        *,
+        on_engaged: Callable[[int, float], Any] | None = None,
+        on_disengaged: Callable[[int, float], Any] | None = None,
+        on_gesture: Callable[[int, str, GestureDetected], Any] | None = None,
     ):
         self.config = (config or SystemConfig()).validate()
         b = bundle if isinstance(bundle, dict) else load_bundle(bundle)
@@ -148,6 +171,8 @@ class InteractionSystem:
         self.frames = 0
         self.skipped_frames = 0  # frames whose stamp is no time (non-finite, absurd) or a repeat
         self.time_cuts = 0  # stamps that went back or jumped ahead by more than max_time_gap_s
+        self.on_engaged, self.on_disengaged, self.on_gesture = on_engaged, on_disengaged, on_gesture
+        self._hook_engaged: set[int] = set()  # the people on_engaged was called for, not yet on_disengaged
 
     def _use_intent(self, intent: IntentConfig) -> None:
         self.intent = PotentialIntentDetector(self._bundle, intent)
@@ -269,7 +294,24 @@ class InteractionSystem:
                 st.engaged, st.state = eng[0], state_from_core(eng[1])
         events.extend(self._gesture_event(g, t) for g in gestures)
         events.extend(self._drive(t, gestures))
+        self._call_hooks(events)
         return events
+
+    def _call_hooks(self, events: list[Event]) -> None:
+        """Queue the users' hooks for these events on the robot's thread."""
+        q = self.robot_thread
+        for e in events:
+            if isinstance(e, IntentChanged) and e.intent and e.person not in self._hook_engaged:
+                self._hook_engaged.add(e.person)
+                if self.on_engaged is not None:
+                    q.call("on_engaged", self.on_engaged, e.person, e.t)
+            elif isinstance(e, (IntentChanged, PersonLeft)) and e.person in self._hook_engaged:
+                if isinstance(e, PersonLeft) or not e.intent:
+                    self._hook_engaged.discard(e.person)
+                    if self.on_disengaged is not None:
+                        q.call("on_disengaged", self.on_disengaged, e.person, e.t)
+            elif isinstance(e, GestureDetected) and self.on_gesture is not None:
+                q.call("on_gesture", self.on_gesture, e.person, e.label, e)
 
     def _skip(self, frame: Frame, t: float) -> None:
         """A frame whose stamp is no time (non-finite, absurd) or the previous frame's again."""
@@ -320,6 +362,7 @@ class InteractionSystem:
         if ids:
             events.extend(self._core_events(self.pipeline.leave(t, np.asarray(ids, np.int32)), []))
             events.extend(self._robot_events(t, self.behaviour.step(t, None)))
+        self._call_hooks(events)
         self.robot_thread.drain(max(0.0, budget_end - time.monotonic()))
         return events
 

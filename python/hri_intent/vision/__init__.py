@@ -6,7 +6,9 @@
 ``calibration``: camera intrinsics; ``sources``: camera, video and image folders as frames;
 ``people_detector``: people found by their bodies (OpenCV's HOG) and by their faces on tiles of the frame,
 followed between detections.
-Importing this package does not import MediaPipe or OpenCV; opening a front end does.
+Importing this package does not import MediaPipe or OpenCV; opening a front end does, and first keeps
+MediaPipe's and TensorFlow Lite's native log lines (``W0000 ...``, ``INFO: Created TensorFlow Lite ...``)
+off stderr (:mod:`._native_logs`); ``HRI_INTENT_NATIVE_LOGS=1`` (or ``hri-intent -v``) lets them through.
 """
 
 from __future__ import annotations

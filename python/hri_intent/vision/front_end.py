@@ -103,6 +103,10 @@ def _mediapipe():
         # user set wins.
         os.environ.setdefault("GLOG_minloglevel", "2")
         os.environ.setdefault("TF_CPP_MIN_LOG_LEVEL", "3")
+        # mediapipe 0.10.21 reads neither: its lines are filtered off file descriptor 2 instead
+        from ._native_logs import filter_native_logs
+
+        filter_native_logs()
     try:
         _, mp = require("vision", "cv2", "mediapipe", what="the camera / video / image front end")
     except ExtraUnavailable as e:

@@ -14,6 +14,7 @@ counted with :meth:`~hri_intent.observations.SourceStats.bad_frame`.
 from __future__ import annotations
 
 import logging
+import math
 import threading
 import time
 from collections.abc import Iterator
@@ -25,12 +26,13 @@ from ..observations import IMAGE_SUFFIXES, Frame, RecordingError, SourceStats
 from .config import VisionConfig
 from .front_end import MediaPipeFrontEnd, _mediapipe, image_fault
 
-__all__ = ["video_frames", "still_frames", "image_folder_frames", "camera_frames", "video_fps"]
+__all__ = ["STILL_FPS", "video_frames", "still_frames", "image_folder_frames", "camera_frames", "video_fps"]
 
 _log = logging.getLogger("hri_intent")
 
 _MIN_FPS, _MAX_FPS = 1.0, 240.0  # a container's frame rate outside these is a broken header, not a video's rate
 _FPS_PROBE_FRAMES = 5  # frames read ahead to measure a video's rate from their timestamps
+STILL_FPS = 30.0  # the rate a still image plays at (open_source, ``run --still-s``)
 
 
 def _run(fe, images: Iterator[tuple[np.ndarray, float, int]]) -> Iterator[Frame]:
@@ -161,20 +163,35 @@ def still_frames(
     vision: VisionConfig | None = None,
     **options,
 ) -> Iterator[Frame]:
-    """One image played as a video: the same image ``duration_s`` seconds long at ``fps``."""
+    """One image played as a video: the same image ``duration_s`` seconds long at ``fps`` (at least one
+    frame), each frame through the front end, so a person in a photo can engage (engagement needs
+    ``engagement.engage_after_s`` of evidence) like a person standing still. An image that is not
+    BGR uint8 (h, w, 3) raises RecordingError."""
     _mediapipe()  # the vision extra, or a one-line VisionUnavailable
     import cv2
 
+    if not (0 < duration_s < math.inf and 0 < fps <= _MAX_FPS):
+        raise ValueError(f"a still plays for a duration > 0 s at 0-{_MAX_FPS:g} FPS, got {duration_s} s, {fps} FPS")
     p = Path(path)
     img = cv2.imread(str(p))
     if img is None:
         raise RecordingError(f"{p}: not a readable image")
-    fe = front_end or MediaPipeFrontEnd(vision, **options)  # closed below when made here
+    fault = image_fault(img)
+    if fault:
+        raise RecordingError(f"{p}: the image is {fault}")
+    stats = stats if stats is not None else SourceStats()
     n = max(1, int(round(duration_s * fps)))
-    if stats is not None:
-        stats.frames += n
+    stats.total_frames = n
+    fe = front_end or MediaPipeFrontEnd(vision, **options)  # closed below when made here
+
+    def images():
+        for i in range(n):
+            stats.frames += 1
+            stats.good_frame()
+            yield img, i / fps, i
+
     try:
-        yield from _run(fe, ((img, i / fps, i) for i in range(n)))
+        yield from _run(fe, images())
     finally:
         _close_own(fe, front_end)
 
