@@ -1,4 +1,5 @@
-"""Command line: ``hri-intent train | intent-demo | run | demo | gestures | info | evaluate | evaluate-footage``.
+"""Command line: ``hri-intent train | intent-demo | run | demo | gestures | info | evaluate | evaluate-footage |
+config``.
 
 One module per command, each with ``add_parser(subparsers)``; ``main`` turns
 the errors a user can cause (bad files, bad options, a missing extra) into one
@@ -19,11 +20,11 @@ from ..bundle import BundleError
 from ..config import ConfigError
 from ..extras import ExtraUnavailable
 from ..observations import OutputError, RecordingError
-from . import evaluate, evaluate_footage, gestures, info, intent_demo, run, train
+from . import config_cmd, evaluate, evaluate_footage, gestures, info, intent_demo, run, train
 
 __all__ = ["main"]
 
-COMMANDS = (train, intent_demo, run, gestures, info, evaluate, evaluate_footage)
+COMMANDS = (train, intent_demo, run, gestures, info, evaluate, evaluate_footage, config_cmd)
 log = logging.getLogger("hri_intent")
 
 
