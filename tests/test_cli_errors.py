@@ -261,6 +261,7 @@ def test_mediapipe_log_lines_only_with_verbose(tmp_path):
         return r.stderr.splitlines()
 
     quiet = stderr()
-    assert len(quiet) == 1 and quiet[0].startswith("1 frames in"), quiet  # our summary, nothing of MediaPipe's
+    # our summary (the still plays 3 s at 30 FPS), nothing of MediaPipe's
+    assert len(quiet) == 1 and quiet[0].startswith("90 frames in"), quiet
     verbose = stderr("-v")
     assert any("inference_feedback_manager" in line or "TensorFlow Lite" in line for line in verbose), verbose
