@@ -66,6 +66,34 @@ class FaceObservation:
 
 @dataclass(frozen=True)
 class PersonObservation:
+    """One person in one frame: a face, a BODY_25 skeleton, or both.
+
+    Parameters
+    ----------
+    face : FaceObservation or None
+        The face in the camera frame (x right, y down, z forward, metres; head
+        rotation in OpenFace 2's convention, frontal = identity; eye vectors
+        optional); :func:`face_from_openface` makes one from an OpenFace row.
+        None: no face was found for this person.
+    joints : numpy.ndarray, shape (25, 3), or None
+        OpenPose BODY_25 (x_px, y_px, confidence), a missing joint (0, 0, 0);
+        :func:`hri_intent.vision.to_body25` converts MediaPipe's 33 landmarks.
+        The live system tracks and scores only people with joints.
+
+    Notes
+    -----
+    Without a face, potential intent is never given by default (posture alone
+    cannot see where a person looks): the fusion's ``missing = "face_required"``.
+    Where the source has no face channel at all, say so (``Frame(face_channel=False)``
+    to the live system, or ``FusionConfig(missing="renormalize")`` to
+    :class:`~hri_intent.detector.PotentialIntentDetector`) and posture alone counts.
+
+    Examples
+    --------
+    >>> PotentialIntentDetector().score([PersonObservation(face=None, joints=j)])[0].potential_intent
+    False
+    """
+
     face: FaceObservation | None = None
     joints: np.ndarray | None = None  # (25, 3) BODY_25 x_px, y_px, confidence; missing joint = (0, 0, 0)
 
@@ -91,6 +119,42 @@ def face_from_openface(
 
 @dataclass(frozen=True)
 class Frame:
+    """One frame of a source: when it was taken and the people in it, what
+    :meth:`~hri_intent.live.system.InteractionSystem.step` takes.
+
+    Parameters
+    ----------
+    t_s : float
+        Seconds since the start of the source; frames come in time order.
+    image_size : tuple of int
+        (width, height) of the image, px.
+    people : tuple of PersonObservation
+        Everybody seen, in no particular order (ids come from the tracker).
+    index : int, optional
+        The frame's number in its source (messages name it).
+    image : numpy.ndarray or None, optional
+        The BGR uint8 image (h, w, 3), when there is one: the tracker uses its
+        appearance, the annotated video draws on it.
+    face_channel : bool, optional
+        True (default): the source looks for faces, so a person without one was
+        not seen facing the camera and gets no potential intent. False: the source
+        has no face channel at all (the thesis CSV, OpenPose without OpenFace, a
+        body-only pose estimator of your own); the fusion's default rule becomes
+        ``renormalize`` and posture alone can give potential intent.
+    eyes_checked : bool, optional
+        The source gives eye vectors only for eyes it could measure (the camera
+        front end), so they are used at any distance; False:
+        ``gaze.eye_max_distance_m`` applies.
+    scene : numpy.ndarray or None, optional
+        The image's scene signature, when the source computed it.
+
+    Examples
+    --------
+    Your own pose estimator, no face detector::
+
+        frame = Frame(t_s, (640, 480), (PersonObservation(joints=j),), i, face_channel=False)
+    """
+
     t_s: float  # seconds since the start of the source
     image_size: tuple[int, int]  # (width, height) px
     people: tuple[PersonObservation, ...]  # in no particular order: ids come from the tracker

@@ -377,7 +377,26 @@ class InteractionSystem:
         self.close()
 
     def run(self, frames: Iterable[Frame]) -> Iterator[Event]:
-        """The events of every frame, then those of :meth:`finish`."""
+        """Every frame of a source through the system, lazily: the events of each frame as it is stepped,
+        then those of :meth:`finish` (the robot's answer settled, everybody still in view leaving).
+
+        Parameters
+        ----------
+        frames : iterable of Frame
+            In time order: a source of :func:`~hri_intent.io.sources.open_source`, or frames of your own.
+
+        Yields
+        ------
+        Event
+            ``person_appeared``, ``intent_changed``, ``gesture``, ``robot_action``, ``person_left``
+            (see :mod:`hri_intent.live.events`); ``event.to_dict()`` is its JSON line.
+
+        Examples
+        --------
+        >>> with InteractionSystem(on_engaged=greet) as system, open_source("0") as frames:
+        ...     for event in system.run(frames):
+        ...         print(event.to_dict())
+        """
         for f in frames:
             yield from self.step(f)
         yield from self.finish()

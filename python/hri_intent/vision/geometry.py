@@ -48,11 +48,36 @@ _MP_MIDPOINTS = {Joint.NECK: (11, 12), Joint.MID_HIP: (23, 24)}
 def to_body25(
     landmarks_px: np.ndarray, visibility: np.ndarray, image_size: tuple[int, int], min_visibility: float = 0.5
 ) -> np.ndarray:
-    """MediaPipe's 33 pose landmarks (pixels, (33, 2)) and visibilities -> BODY_25 (25, 3).
+    """MediaPipe's 33 pose landmarks as an OpenPose BODY_25 skeleton, the joints every layer reads.
 
-    A landmark below ``min_visibility`` or outside the image is missing
-    (0, 0, 0); Neck is the shoulders' midpoint, MidHip the hips', each
-    present only when both ends are. Confidence = visibility.
+    Use it to feed your own MediaPipe pose results to
+    :class:`~hri_intent.observations.PersonObservation` (``joints=``).
+
+    Parameters
+    ----------
+    landmarks_px : array_like, shape (33, 2)
+        MediaPipe pose landmarks in pixels (x right, y down), i.e. its normalised
+        coordinates times the image width and height.
+    visibility : array_like, shape (33,)
+        Each landmark's visibility in [0, 1].
+    image_size : tuple of int
+        (width, height) of the image, px.
+    min_visibility : float, optional
+        A landmark less visible than this is missing (default 0.5).
+
+    Returns
+    -------
+    numpy.ndarray, shape (25, 3)
+        BODY_25 (x_px, y_px, confidence), confidence = the landmark's
+        visibility; a missing joint is (0, 0, 0): one below ``min_visibility``,
+        not finite or outside the image, and the small toes (MediaPipe has
+        none). Neck is the shoulders' midpoint and MidHip the hips' (confidence:
+        the lower of the two), each present only when both ends are.
+
+    Examples
+    --------
+    >>> joints = to_body25(lm_px, vis, (640, 480))
+    >>> PersonObservation(joints=joints)
     """
     lm = np.asarray(landmarks_px, float).reshape(33, 2)
     vis = np.asarray(visibility, float).reshape(33)
