@@ -13,7 +13,6 @@ import sys
 import threading
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 from hri_intent import PotentialIntentDetector
@@ -164,7 +163,12 @@ def test_hooks_run_on_the_robots_thread_in_order():
         (e["person"], e["t"]) for e in events if e["type"] == "person_left"
     ]
     gestures = [c for c in calls if c[0] == "gesture"]
-    assert [(p, label) for _, p, label, _ in gestures] == [(0, "wave_right"), (1, "handshake_right"), (2, "wave_left"), (3, "bow")]
+    assert [(p, label) for _, p, label, _ in gestures] == [
+        (0, "wave_right"),
+        (1, "handshake_right"),
+        (2, "wave_left"),
+        (3, "bow"),
+    ]
     assert all(ev["type"] == "gesture" and ev["label"] == label for _, _, label, ev in gestures)
 
 
@@ -207,7 +211,12 @@ def test_an_engaged_answer_greets_each_engaged_person(tmp_path):
     engaged = [(e["person"], e["t"]) for e in events if e["type"] == "intent_changed" and e["intent"]]
     assert [(e["person"], e["t"]) for e in says if list(e["args"]) == ["Hello"]] == engaged
     assert robot.actions.count(("say", ("Hello",))) == 4
-    assert [e["label"] for e in events if e["type"] == "gesture"] == ["wave_right", "handshake_right", "wave_left", "bow"]
+    assert [e["label"] for e in events if e["type"] == "gesture"] == [
+        "wave_right",
+        "handshake_right",
+        "wave_left",
+        "bow",
+    ]
 
 
 def test_a_configured_gesture_answer_is_carried_out():
@@ -275,7 +284,7 @@ def test_print_gives_the_effective_configuration(tmp_path, capsys):
     f = tmp_path / "mine.toml"
     f.write_text(
         '[intent]\nmode = "thesis"\n[intent.fusion]\nthreshold = 0.5\n[behaviour.answers]\nengaged = ["say Hello"]\n'
-        "[system]\ngate = \"open\"\n[vision]\nmax_faces = 2\ncamera_calib = \"calib.yaml\"\n"
+        '[system]\ngate = "open"\n[vision]\nmax_faces = 2\ncamera_calib = "calib.yaml"\n'
     )
     assert main(["config", "--config", str(f), "--print"]) == 0
     g = tmp_path / "effective.toml"
@@ -317,7 +326,6 @@ def test_still_s_is_checked(tmp_path, capsys):
 
 
 _FRONT_END_ON_ONE_IMAGE = """
-import numpy as np
 from skimage.data import astronaut
 from hri_intent.vision import MediaPipeFrontEnd
 fe = MediaPipeFrontEnd()

@@ -44,6 +44,9 @@ __all__ = [
     "IntentConfig",
     "EngagementConfig",
     "BehaviourConfig",
+    "DEFAULT_ANSWERS",
+    "ANSWER_ACTIONS",
+    "parse_action",
     "GestureConfig",
     "VisionConfig",
     "SystemConfig",
@@ -198,7 +201,7 @@ def parse_action(where: str, action: object) -> tuple[str, str]:
     """One action string of ``behaviour.answers`` as (verb, argument); a bad one is a ConfigError naming
     ``where`` (e.g. ``behaviour.answers.wave_right[1]``)."""
     if not isinstance(action, str) or not action.strip():
-        raise ConfigError(f"{where} must be an action string such as \"say Hi\", got {action!r}")
+        raise ConfigError(f'{where} must be an action string such as "say Hi", got {action!r}')
     verb, _, arg = action.strip().partition(" ")
     arg = arg.strip()
     if verb not in ANSWER_ACTIONS:
@@ -215,9 +218,7 @@ def parse_action(where: str, action: object) -> tuple[str, str]:
         except ValueError:
             seconds = math.nan
         if not 0 <= seconds < 1e6:
-            raise ConfigError(
-                f"{where}: wait takes seconds in [0, 1e6) or one of {_WAIT_KEYS}, got {action!r}"
-            )
+            raise ConfigError(f"{where}: wait takes seconds in [0, 1e6) or one of {_WAIT_KEYS}, got {action!r}")
     return verb, arg
 
 

@@ -234,7 +234,9 @@ class RobotThread:
                     self._failed = self._failed or not hook
                 if action not in self._logged:
                     self._logged.add(action)
-                    who, why = ("the hook", "the run goes on") if hook else ("the robot's", "the behaviour returns to rest")
+                    who, why = (
+                        ("the hook", "the run goes on") if hook else ("the robot's", "the behaviour returns to rest")
+                    )
                     log.error(f"{who} {action} raised ({why})", exc_info=True)
             with self._cond:
                 self._busy = False
