@@ -45,15 +45,13 @@ def _table(name: str, obj: Any, comments: bool, skip: tuple[str, ...] = ()) -> l
     """``[name]`` with the dataclass fields of ``obj`` (sub-tables after the keys); an absent value (None)
     is a comment: TOML has no null."""
     doc = field_comments(type(obj)) if comments else {}
-    lines, subs = [f"[{name}]"], []
+    lines: list[str] = [f"[{name}]"]
+    subs: list[tuple[str, Any]] = []
     for f in dataclasses.fields(obj):
         v = getattr(obj, f.name)
         if f.name in skip:
             continue
-        if dataclasses.is_dataclass(v):
-            subs.append((f.name, v))
-            continue
-        if isinstance(v, dict):
+        if dataclasses.is_dataclass(v) or isinstance(v, dict):
             subs.append((f.name, v))
             continue
         lines += _comment(doc.get(f.name, ""))

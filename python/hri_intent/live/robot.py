@@ -226,7 +226,7 @@ class RobotThread:
                 self._busy = True
             hook = isinstance(action, _Call)
             try:
-                result = action.fn(*args) if hook else getattr(self.robot, action)(*args)
+                result = action.fn(*args) if isinstance(action, _Call) else getattr(self.robot, action)(*args)
             except Exception:
                 result = False
                 with self._cond:

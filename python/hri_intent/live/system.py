@@ -301,6 +301,8 @@ class InteractionSystem:
         """Queue the users' hooks for these events on the robot's thread."""
         q = self.robot_thread
         for e in events:
+            if e.person is None:  # a robot action at rest
+                continue
             if isinstance(e, IntentChanged) and e.intent and e.person not in self._hook_engaged:
                 self._hook_engaged.add(e.person)
                 if self.on_engaged is not None:
