@@ -326,6 +326,7 @@ def test_still_s_is_checked(tmp_path, capsys):
 
 
 _FRONT_END_ON_ONE_IMAGE = """
+import numpy as np
 from skimage.data import astronaut
 from hri_intent.vision import MediaPipeFrontEnd
 fe = MediaPipeFrontEnd()
