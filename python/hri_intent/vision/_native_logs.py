@@ -7,8 +7,9 @@ mediapipe is first imported (:func:`filter_native_logs`, called by the front end
 becomes a pipe whose reader thread passes every line on to the real stderr except those native log
 lines (errors, ``E``/``F`` lines, still pass). Python's ``sys.stderr``, when it is file descriptor 2,
 moves to a duplicate of the real stderr first, so Python's messages, tracebacks and progress bars are
-never delayed or filtered. At exit the real stderr is put back. ``HRI_INTENT_NATIVE_LOGS=1`` (or
-``hri-intent -v``) lets everything through.
+never delayed or filtered. At exit the real stderr is put back (so a fatal error's message is never
+lost): a front end left open until then may print its lines as it closes, so close it (a ``with``
+block). ``HRI_INTENT_NATIVE_LOGS=1`` (or ``hri-intent -v``) lets everything through.
 """
 
 from __future__ import annotations
