@@ -10,13 +10,15 @@ forces it open for everybody seen); the behaviour serves one partner, the
 engaged person with the highest fused score, until that person leaves or
 disengages.
 
-Faces (documented rule): on a source that looks for faces
-(``Frame.face_channel``: a camera, a video, images, OpenPose with OpenFace)
-the fusion's ``renormalize`` becomes ``face_required`` from the first frame
-on: a person without a face scores gaze and head 0, and potential intent
+Faces (documented rule): the fusion's default ``face_required`` holds on a
+source that looks for faces (``Frame.face_channel``, True unless the source
+says otherwise: a camera, a video, images, OpenPose with OpenFace, your own
+frames): a person without a face scores gaze and head 0, and potential intent
 needs the face's own score (gaze and head) to reach the threshold, so posture
-alone (which cannot see where a person looks) never gives it. Sources without
-a face channel (thesis CSV, OpenPose alone) keep the body-only fallback.
+alone (which cannot see where a person looks) never gives it. A source without
+a face channel (``face_channel=False``: the thesis CSV, OpenPose alone) turns
+the default into ``renormalize`` from its first frame on: the body-only
+fallback. A rule the configuration sets other than the default stays.
 A face the front end misses for at most ``face_hold_s`` (0.3 s) is held at
 its last measurement: a small or blurred face that drops out every other
 frame would otherwise count against intent half the time.
@@ -46,15 +48,16 @@ import dataclasses
 import logging
 import math
 import time
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from .. import _core
 from ..bundle import load_bundle
-from ..config import GazeConfig, IntentConfig, SystemConfig
+from ..config import FusionConfig, GazeConfig, IntentConfig, SystemConfig
 from ..detector import (
     IntentResult,
     PotentialIntentDetector,
@@ -127,10 +130,32 @@ class InteractionSystem:
         Every section of the configuration (validated here); None: the defaults.
     robot : Robot or None
         What carries out the behaviour's actions; None: the console robot (logs them).
+    on_engaged : callable or None
+        ``on_engaged(person, t_s)``: a person became engaged (their ``intent_changed`` to True).
+    on_disengaged : callable or None
+        ``on_disengaged(person, t_s)``: an engaged person disengaged or left.
+    on_gesture : callable or None
+        ``on_gesture(person, label, event)``: a gesture was recognised (``event``: the
+        :class:`~hri_intent.live.events.GestureDetected`), whether or not the person is the
+        robot's partner.
+
+    The hooks run on the robot's thread, in order with the robot's actions, never
+    inside :meth:`step`: a slow hook delays only the robot. A hook that raises is logged
+    with its traceback (once per hook) and counted in ``robot_thread.errors``; the run
+    and the robot's answer go on.
+
+    >>> system = InteractionSystem(on_engaged=lambda person, t_s: print("hello", person))
     """
 
     def __init__(
-        self, bundle: str | Path | dict | None = None, config: SystemConfig | None = None, robot: Robot | None = None
+        self,
+        bundle: str | Path | dict | None = None,
+        config: SystemConfig | None = None,
+        robot: Robot | None = None,
+        *,
+        on_engaged: Callable[[int, float], Any] | None = None,
+        on_disengaged: Callable[[int, float], Any] | None = None,
+        on_gesture: Callable[[int, str, GestureDetected], Any] | None = None,
     ):
         self.config = (config or SystemConfig()).validate()
         b = bundle if isinstance(bundle, dict) else load_bundle(bundle)
@@ -146,6 +171,8 @@ class InteractionSystem:
         self.frames = 0
         self.skipped_frames = 0  # frames whose stamp is no time (non-finite, absurd) or a repeat
         self.time_cuts = 0  # stamps that went back or jumped ahead by more than max_time_gap_s
+        self.on_engaged, self.on_disengaged, self.on_gesture = on_engaged, on_disengaged, on_gesture
+        self._hook_engaged: set[int] = set()  # the people on_engaged was called for, not yet on_disengaged
 
     def _use_intent(self, intent: IntentConfig) -> None:
         self.intent = PotentialIntentDetector(self._bundle, intent)
@@ -172,9 +199,9 @@ class InteractionSystem:
 
     def _adapt_to_source(self, frame: Frame) -> None:
         c = self.config.intent
-        if frame.face_channel and c.fusion.missing == "renormalize":
-            # the source looks for faces: a person without one is not facing the camera
-            c = dataclasses.replace(c, fusion=dataclasses.replace(c.fusion, missing="face_required"))
+        if not frame.face_channel and c.fusion.missing == FusionConfig().missing:
+            # the source has no face channel: posture is all there is (the body-only fallback)
+            c = dataclasses.replace(c, fusion=dataclasses.replace(c.fusion, missing="renormalize"))
         if frame.eyes_checked and c.gaze.eye_max_distance_m == GazeConfig().eye_max_distance_m:
             # the source gives eye vectors only for eyes it could measure: no distance limit (a limit
             # the user set other than the default stays)
@@ -267,7 +294,26 @@ class InteractionSystem:
                 st.engaged, st.state = eng[0], state_from_core(eng[1])
         events.extend(self._gesture_event(g, t) for g in gestures)
         events.extend(self._drive(t, gestures))
+        self._call_hooks(events)
         return events
+
+    def _call_hooks(self, events: list[Event]) -> None:
+        """Queue the users' hooks for these events on the robot's thread."""
+        q = self.robot_thread
+        for e in events:
+            if e.person is None:  # a robot action at rest
+                continue
+            if isinstance(e, IntentChanged) and e.intent and e.person not in self._hook_engaged:
+                self._hook_engaged.add(e.person)
+                if self.on_engaged is not None:
+                    q.call("on_engaged", self.on_engaged, e.person, e.t)
+            elif isinstance(e, (IntentChanged, PersonLeft)) and e.person in self._hook_engaged:
+                if isinstance(e, PersonLeft) or not e.intent:
+                    self._hook_engaged.discard(e.person)
+                    if self.on_disengaged is not None:
+                        q.call("on_disengaged", self.on_disengaged, e.person, e.t)
+            elif isinstance(e, GestureDetected) and self.on_gesture is not None:
+                q.call("on_gesture", self.on_gesture, e.person, e.label, e)
 
     def _skip(self, frame: Frame, t: float) -> None:
         """A frame whose stamp is no time (non-finite, absurd) or the previous frame's again."""
@@ -318,6 +364,7 @@ class InteractionSystem:
         if ids:
             events.extend(self._core_events(self.pipeline.leave(t, np.asarray(ids, np.int32)), []))
             events.extend(self._robot_events(t, self.behaviour.step(t, None)))
+        self._call_hooks(events)
         self.robot_thread.drain(max(0.0, budget_end - time.monotonic()))
         return events
 
@@ -332,7 +379,26 @@ class InteractionSystem:
         self.close()
 
     def run(self, frames: Iterable[Frame]) -> Iterator[Event]:
-        """The events of every frame, then those of :meth:`finish`."""
+        """Every frame of a source through the system, lazily: the events of each frame as it is stepped,
+        then those of :meth:`finish` (the robot's answer settled, everybody still in view leaving).
+
+        Parameters
+        ----------
+        frames : iterable of Frame
+            In time order: a source of :func:`~hri_intent.io.sources.open_source`, or frames of your own.
+
+        Yields
+        ------
+        Event
+            ``person_appeared``, ``intent_changed``, ``gesture``, ``robot_action``, ``person_left``
+            (see :mod:`hri_intent.live.events`); ``event.to_dict()`` is its JSON line.
+
+        Examples
+        --------
+        >>> with InteractionSystem(on_engaged=greet) as system, open_source("0") as frames:
+        ...     for event in system.run(frames):
+        ...         print(event.to_dict())
+        """
         for f in frames:
             yield from self.step(f)
         yield from self.finish()
