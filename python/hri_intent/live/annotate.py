@@ -66,69 +66,372 @@ def check_video_outputs(save_video: Path | None, show: bool) -> None:
             raise ValueError(f"--save-video {save_video}: the folder {folder} is not writable")
 
 
-def _fmt(x: float) -> str:
-    return "  - " if not math.isfinite(x) else f"{x:4.2f}"
+LOG_WINDOW_S = 4.0  # the event log shows the events of the last seconds of source time
+LOG_LINES = 4
+FACE_SIZE_M = 0.18  # a face's height, for its box from the head position
+GAZE_RAY_M = 0.5  # the gaze ray's length in the scene
+BASE_HEIGHT = 480  # the frame height the sizes below are for; they scale with the height
+FONT_SCALE, PAD = 0.5, 3
+# per-person colours (BGR, bright on the dark backing), chosen by id
+PALETTE = [
+    (255, 170, 60),
+    (60, 190, 255),
+    (120, 230, 80),
+    (230, 110, 230),
+    (60, 230, 240),
+    (250, 230, 120),
+    (110, 120, 255),
+    (190, 190, 190),
+]
+STATE_COLOURS = {
+    "engaged": (90, 220, 90),
+    "engaging": (60, 220, 240),
+    "disengaging": (40, 150, 255),
+    "disengaged": (170, 170, 170),
+    "unknown": (170, 170, 170),
+}
+_WHITE, _GREY = (255, 255, 255), (170, 170, 170)
+_HEAD = (Joint.NOSE, Joint.R_EYE, Joint.L_EYE, Joint.R_EAR, Joint.L_EAR)
 
 
-def draw_frame(frame: Frame, system, recent_events: list[dict]) -> np.ndarray:
+def person_colour(pid: int) -> tuple[int, int, int]:
+    return PALETTE[pid % len(PALETTE)]
+
+
+class _Style:
+    """Font and line sizes for one frame height: readable at 640x480 and at 1080p alike."""
+
+    def __init__(self, cv2, h: int):
+        k = (h / BASE_HEIGHT) ** 0.75  # a 1080p frame is shown larger than a 480p one: its text grows less
+        self.font, self.scale = cv2.FONT_HERSHEY_SIMPLEX, FONT_SCALE * k
+        self.thick = max(1, round(k))
+        self.line = max(1, round(2 * k))
+        (_, th), base = cv2.getTextSize("Ag", self.font, self.scale, self.thick)
+        self.pad = max(2, round(PAD * k))
+        self.row = th + base + 2 * self.pad  # one text line's height, backing included
+        self.ascent = th
+        self.char_w = cv2.getTextSize("0", self.font, self.scale, self.thick)[0][0]
+
+    def width(self, cv2, text: str) -> int:
+        return cv2.getTextSize(text, self.font, self.scale, self.thick)[0][0] + 2 * self.pad
+
+
+_styles: dict[int, _Style] = {}
+
+
+def _style(cv2, h: int) -> _Style:
+    st = _styles.get(h)
+    if st is None:
+        st = _styles[h] = _Style(cv2, h)
+    return st
+
+
+def _darken(img: np.ndarray, x0: int, y0: int, x1: int, y1: int) -> None:
+    """The backing: the box at a quarter of its brightness (the scene stays visible)."""
+    roi = img[max(y0, 0) : y1, max(x0, 0) : x1]
+    np.right_shift(roi, 2, out=roi)
+
+
+def _clamp(x: int, y: int, bw: int, bh: int, w: int, h: int) -> tuple[int, int]:
+    return max(0, min(x, w - bw)), max(0, min(y, h - bh))
+
+
+def _overlap(a, b) -> int:
+    return max(0, min(a[2], b[2]) - max(a[0], b[0])) * max(0, min(a[3], b[3]) - max(a[1], b[1]))
+
+
+def _fit(cv2, sty: _Style, text: str, width: int) -> str:
+    """``text`` cut to ``width`` px (backing included), ".." marking the cut."""
+    if sty.width(cv2, text) <= width:
+        return text
+    n = max(0, (width - 2 * sty.pad) // max(sty.char_w, 1) - 2)
+    while n > 0 and sty.width(cv2, text[:n] + "..") > width:
+        n -= 1
+    return text[:n] + ".."
+
+
+class _Canvas:
+    """Draws labels on the dark backing and records their boxes (x0, y0, x1, y1)."""
+
+    def __init__(self, cv2, img: np.ndarray, texts: list | None):
+        self.cv2, self.img, self.texts = cv2, img, texts
+        self.h, self.w = img.shape[:2]
+        self.sty = _style(cv2, self.h)
+
+    def text(self, text: str, x: int, y: int, colour, backing: bool = True) -> tuple[int, int, int, int]:
+        """``text`` with its box's top left at (x, y), moved inside the frame."""
+        sty, cv2 = self.sty, self.cv2
+        text = _fit(cv2, sty, text, self.w)
+        bw = sty.width(cv2, text)
+        x, y = _clamp(x, y, bw, sty.row, self.w, self.h)
+        box = (x, y, x + bw, y + sty.row)
+        if backing:
+            _darken(self.img, *box)
+        cv2.putText(
+            self.img, text, (x + sty.pad, y + sty.pad + sty.ascent), sty.font, sty.scale, colour, sty.thick, cv2.LINE_AA
+        )
+        if self.texts is not None:
+            self.texts.append((text, box))
+        return box
+
+
+def _project(K: np.ndarray, p: np.ndarray) -> tuple[int, int] | None:
+    if not p[2] > 1e-3:
+        return None
+    q = K @ p
+    return int(q[0] / q[2]), int(q[1] / q[2])
+
+
+_K_cache: dict = {}
+
+
+def _intrinsics(system, size: tuple[int, int]) -> np.ndarray:
+    """The front end's camera matrix: the calibration file's, or the one the field of view gives."""
+    from ..vision.calibration import camera_matrix, load_camera_calib
+
+    v = system.config.vision
+    key = (v.camera_calib, v.fov_deg, tuple(size))
+    K = _K_cache.get(key)
+    if K is None:
+        K = _K_cache[key] = load_camera_calib(v.camera_calib) if v.camera_calib else camera_matrix(size, v.fov_deg)
+    return K
+
+
+def _head_span_px(j: np.ndarray, ok: np.ndarray) -> float | None:
+    """A face's size in px from its head joints: the ears apart, or the eyes apart (about 0.45 of the face)."""
+    if ok[Joint.R_EAR] and ok[Joint.L_EAR]:
+        return float(np.hypot(*(j[Joint.R_EAR, :2] - j[Joint.L_EAR, :2])))
+    if ok[Joint.R_EYE] and ok[Joint.L_EYE]:
+        return float(np.hypot(*(j[Joint.R_EYE, :2] - j[Joint.L_EYE, :2]))) / 0.45
+    return None
+
+
+def face_missing_reason(frame: Frame, joints: np.ndarray | None, face_min_size_px: float) -> str:
+    """Why a person has no face in ``frame``: what the frame's skeleton says."""
+    if not frame.face_channel:
+        return "source: no faces"
+    if joints is None:
+        return "no face"
+    ok = present(joints)
+    if not ok[list(_HEAD)].any():
+        return "no head seen"
+    if not ok[Joint.NOSE] and not (ok[Joint.R_EYE] and ok[Joint.L_EYE]):
+        return "back turned"
+    span = _head_span_px(joints, ok)
+    if span is not None and span < face_min_size_px:
+        return "face too small"
+    return "no face found"
+
+
+def modality_reasons(frame: Frame, st, face_min_size_px: float) -> dict[str, str]:
+    """Per missing score (gaze, head, posture) why it is missing."""
+    r = st.intent
+    measured = r.measured if r is not None else frozenset()
+    out: dict[str, str] = {}
+    face_reason = None if st.face is not None else face_missing_reason(frame, st.joints, face_min_size_px)
+    if "gaze" not in measured:
+        if face_reason is not None:
+            out["gaze"] = face_reason
+        elif st.face.gaze_left is None:
+            out["gaze"] = "eyes not measured"
+        else:
+            out["gaze"] = "eyes too far"
+    if "head" not in measured:
+        out["head"] = face_reason or "not measured"
+    if "posture" not in measured:
+        # the posture score is the shoulders' width over the torso's length
+        ok = present(st.joints) if st.joints is not None else None
+        if ok is None or not ok.any():
+            out["posture"] = "no body"
+        elif not (ok[Joint.R_SHOULDER] and ok[Joint.L_SHOULDER]):
+            out["posture"] = "no shoulders seen"
+        elif not (ok[Joint.MID_HIP] or (ok[Joint.R_HIP] and ok[Joint.L_HIP])):
+            out["posture"] = "no hips seen"
+        else:
+            out["posture"] = "not measured"
+    return out
+
+
+def _head_centre(st) -> np.ndarray | None:
+    """The face's centre in the image from the head joints: the nose, else the eyes' or ears' midpoint."""
+    if st.joints is None:
+        return None
+    j, ok = st.joints, present(st.joints)
+    if ok[Joint.NOSE]:
+        return j[Joint.NOSE, :2]
+    for a, b in ((Joint.R_EYE, Joint.L_EYE), (Joint.R_EAR, Joint.L_EAR)):
+        if ok[a] and ok[b]:
+            return (j[a, :2] + j[b, :2]) / 2
+    return None
+
+
+def _face_box(K, st) -> tuple[int, int, int, int] | None:
+    """The face's box: sized from the face observation's depth, centred on the head joints (the
+    head position is the face model's origin, not the face's centre); else around the head joints."""
+    c = _head_centre(st)
+    if st.face is not None:
+        p = np.asarray(st.face.head_position_m, float)
+        c = c if c is not None else _project(K, p)
+        if c is not None and p[2] > 1e-3:
+            half = int(K[0, 0] * FACE_SIZE_M / 2 / p[2])
+            return int(c[0]) - half, int(c[1]) - half, int(c[0]) + half, int(c[1]) + half
+    if c is None:
+        return None
+    j, ok = st.joints, present(st.joints)
+    span = _head_span_px(j, ok)
+    if span is None and ok[Joint.NECK] and ok[Joint.NOSE]:
+        span = 0.8 * float(np.hypot(*(j[Joint.NOSE, :2] - j[Joint.NECK, :2])))
+    half = 0.6 * (span if span is not None else 20.0)
+    return int(c[0] - half), int(c[1] - half), int(c[0] + half), int(c[1] + half)
+
+
+def _gaze_ray(cv2, img, K, st, colour, sty: _Style) -> None:
+    """Where the person looks: the eyes' mean direction from the head, else the head's forward
+    direction (thinner); without a face, the ears-to-nose direction of the head joints (thinnest)."""
+    f = st.face
+    if f is not None:
+        a = np.asarray(f.head_position_m, float)
+        eyes = f.gaze_left is not None and f.gaze_right is not None
+        d = (np.asarray(f.gaze_left) + np.asarray(f.gaze_right)) / 2 if eyes else -np.asarray(f.head_rotation)[:, 2]
+        n = float(np.linalg.norm(d))
+        c = _head_centre(st)
+        pa = (int(c[0]), int(c[1])) if c is not None else _project(K, a)
+        if n > 0 and pa is not None and a[2] > 1e-3:
+            # the direction's image-plane part at the head's depth: a person looking into the
+            # camera gets a short ray, one looking aside a long one
+            scale = K[0, 0] * GAZE_RAY_M / n / a[2]
+            pb = (int(pa[0] + scale * d[0]), int(pa[1] + scale * d[1]))
+            cv2.circle(img, pa, sty.line + 2, colour, -1, cv2.LINE_AA)
+            cv2.arrowedLine(img, pa, pb, colour, sty.line + (1 if eyes else 0), cv2.LINE_AA, tipLength=0.2)
+        return
+    if st.joints is None:
+        return
+    j, ok = st.joints, present(st.joints)
+    back = [k for k in (Joint.R_EAR, Joint.L_EAR) if ok[k]] or [k for k in (Joint.R_EYE, Joint.L_EYE) if ok[k]]
+    if not ok[Joint.NOSE] or len(back) < 2:
+        return
+    a = j[back, :2].mean(axis=0)
+    nose = j[Joint.NOSE, :2]
+    b = nose + 2.0 * (nose - a)
+    cv2.arrowedLine(
+        img, (int(a[0]), int(a[1])), (int(b[0]), int(b[1])), colour, max(1, sty.line - 1), cv2.LINE_AA, tipLength=0.3
+    )
+
+
+_SCORES = (("gaze", "gaze"), ("head", "head"), ("posture", "post"), ("fused", "fused"))
+
+
+def _panel(cv2, cv: _Canvas, frame: Frame, system, pid: int, st, colour, anchor, taken: list) -> None:
+    """The person's label: id and engagement state, the last gesture, the three scores and the fused one
+    as bars (or why a score is missing); beside the face box, inside the frame, off the other labels."""
+    sty = cv.sty
+    reasons = modality_reasons(frame, st, system.config.vision.face_min_size_px)
+    r = st.intent
+    header = f"id {pid} {st.state.value}"
+    gesture = f"gesture {st.last_gesture.label}" if st.last_gesture is not None else None
+    label_w = sty.width(cv2, "fused ")
+    bar_w = 5 * sty.char_w
+    value_w = sty.width(cv2, "0.00")
+    rows_w = max([label_w + bar_w + value_w] + [label_w + sty.width(cv2, t) for t in reasons.values()])
+    pw = max(rows_w, sty.width(cv2, header), sty.width(cv2, gesture) if gesture else 0)
+    pw = min(pw, cv.w)
+    n = 1 + (gesture is not None) + len(_SCORES)
+    ph = n * sty.row
+    x0, y0, x1, y1 = anchor
+    gap = sty.pad * 2
+    sides = [x1 + gap, x0 - gap - pw, (x0 + x1 - pw) // 2]  # right of the face, left of it, over it
+    candidates = [(sides[0], y0 - sty.row), (sides[1], y0 - sty.row), (sides[2], y0 - gap - ph), (sides[2], y1 + gap)]
+    # then beside the face, just below or above each label already placed
+    candidates += [(x, y) for t in taken for x in sides[:2] for y in (t[3] + 1, t[1] - ph - 1)]
+    best = None
+    for cx, cy in candidates:
+        px, py = _clamp(cx, cy, pw, ph, cv.w, cv.h)
+        box = (px, py, px + pw, py + ph)
+        cost = sum(_overlap(box, t) for t in taken) + _overlap(box, anchor) // 4
+        if best is None or cost < best[0]:
+            best = (cost, box)
+        if cost == 0:
+            break
+    box = best[1]
+    taken.append(box)
+    _darken(cv.img, *box)
+    px, py = box[0], box[1]
+    cv2.rectangle(cv.img, (box[0], box[1]), (box[2] - 1, box[3] - 1), colour, 1)
+    cv.text(header, px, py, STATE_COLOURS.get(st.state.value, _WHITE), backing=False)
+    y = py + sty.row
+    if gesture:
+        cv.text(gesture, px, y, colour, backing=False)
+        y += sty.row
+    for key, name in _SCORES:
+        cv.text(name, px, y, _GREY, backing=False)
+        v = getattr(r, key) if r is not None else float("nan")
+        if key in reasons or not math.isfinite(v):
+            cv.text(reasons.get(key, "none"), px + label_w, y, _GREY, backing=False)
+        else:
+            bx, by = px + label_w + sty.pad, y + sty.pad
+            fill = STATE_COLOURS["engaged"] if key == "fused" and r.potential_intent else colour
+            cv2.rectangle(cv.img, (bx, by), (bx + bar_w, y + sty.row - sty.pad), (80, 80, 80), -1)
+            cv2.rectangle(cv.img, (bx, by), (bx + int(bar_w * min(max(v, 0.0), 1.0)), y + sty.row - sty.pad), fill, -1)
+            cv.text(f"{v:4.2f}", px + label_w + bar_w + sty.pad, y, _WHITE, backing=False)
+        y += sty.row
+
+
+def _event_text(d) -> str:
+    return f"{d['t']:6.2f}s {d['type']} " + " ".join(
+        f"{k}={d[k]}" for k in ("person", "label", "action", "intent") if d.get(k) is not None
+    )
+
+
+def recent_log(recent_events: list, t_s: float, window_s: float = LOG_WINDOW_S) -> list[str]:
+    """The event log's lines, oldest first: the last LOG_LINES events of the last ``window_s`` seconds."""
+    out = []
+    for e in recent_events:
+        d = e.to_dict() if hasattr(e, "to_dict") else e
+        if t_s - float(d["t"]) <= window_s:
+            out.append(_event_text(d))
+    return out[-LOG_LINES:]
+
+
+def draw_frame(frame: Frame, system, recent_events: list, texts: list | None = None) -> np.ndarray:
+    """The frame annotated: per person (a colour per id) the skeleton, the face box, the gaze ray and a
+    label with the engagement state and the scores; the robot's state; the events of the last
+    LOG_WINDOW_S seconds. ``texts``, when given, receives (text, (x0, y0, x1, y1)) for every label."""
     cv2 = _cv2()
     w, h = frame.image_size
     img = frame.image.copy() if frame.image is not None else np.zeros((h, w, 3), np.uint8)
-    K = np.array(
-        [[(w / 2) / math.tan(math.radians(30)), 0, w / 2], [0, (w / 2) / math.tan(math.radians(30)), h / 2], [0, 0, 1]]
-    )
-    for pid, st in sorted(system.people.items()):
-        if st.last_t != frame.t_s or st.joints is None:
-            continue
-        j = st.joints
-        ok = present(j)
-        colour = (0, 200, 0) if st.engaged or system.config.gate == "open" else (0, 160, 255)
-        for a, b in _BONES:
-            if ok[a] and ok[b]:
-                cv2.line(img, (int(j[a, 0]), int(j[a, 1])), (int(j[b, 0]), int(j[b, 1])), colour, 2)
-        anchor = j[Joint.NECK] if ok[Joint.NECK] else j[ok][0] if ok.any() else np.array([10, 20])
-        r = st.intent
-        lines = [f"id {pid} {st.state.value}"]
-        if r is not None:
-            lines.append(f"gaze {_fmt(r.gaze)} head {_fmt(r.head)} post {_fmt(r.posture)} fused {_fmt(r.fused)}")
-        if st.last_gesture is not None:
-            lines.append(f"gesture {st.last_gesture.label}")
-        for k, text in enumerate(lines):
-            cv2.putText(
-                img,
-                text,
-                (int(anchor[0]) - 80, int(anchor[1]) - 90 + 16 * k),
-                cv2.FONT_HERSHEY_SIMPLEX,
-                0.45,
-                colour,
-                1,
-            )
-    # the gaze of each face: from the eyes' midpoint, 0.3 m along the mean eye direction
-    for p in frame.people:
-        f = p.face
-        if f is None or f.gaze_left is None:
-            continue
-        g = (np.asarray(f.gaze_left) + np.asarray(f.gaze_right)) / 2
-        a, b = f.head_position_m, f.head_position_m + 0.3 * g
-        if a[2] > 0 and b[2] > 0:
-            pa, pb = (K @ a)[:2] / a[2], (K @ b)[:2] / b[2]
-            cv2.arrowedLine(img, tuple(int(v) for v in pa), tuple(int(v) for v in pb), (255, 0, 255), 2)
-    for k, e in enumerate(recent_events[-4:]):
-        text = (
-            e["type"]
-            + " "
-            + " ".join(f"{key}={e[key]}" for key in ("person", "label", "action", "intent") if e.get(key) is not None)
-        )
-        cv2.putText(img, text, (8, h - 10 - 16 * k), cv2.FONT_HERSHEY_SIMPLEX, 0.45, (255, 255, 255), 1)
-    cv2.putText(
-        img,
-        f"t {frame.t_s:6.2f} s  robot {system.behaviour.state}",
-        (8, 18),
-        cv2.FONT_HERSHEY_SIMPLEX,
-        0.5,
-        (255, 255, 255),
-        1,
-    )
+    cv = _Canvas(cv2, img, texts)
+    sty = cv.sty
+    K = _intrinsics(system, (w, h))
+    top = cv.text(f"t {frame.t_s:6.2f} s   robot: {system.behaviour.state}", 0, 0, _WHITE)
+    log = recent_log(recent_events, frame.t_s)
+    log_box = (0, h - len(log) * sty.row, w, h)
+    taken: list = [top, log_box] if log else [top]
+    people = [(pid, st) for pid, st in sorted(system.people.items()) if st.last_t == frame.t_s]
+    boxes = {}
+    for pid, st in people:
+        colour = person_colour(pid)
+        if st.joints is not None:
+            j, ok = st.joints, present(st.joints)
+            for a, b in _BONES:
+                if ok[a] and ok[b]:
+                    cv2.line(
+                        img, (int(j[a, 0]), int(j[a, 1])), (int(j[b, 0]), int(j[b, 1])), colour, sty.line, cv2.LINE_AA
+                    )
+        box = _face_box(K, st)
+        if box is not None:
+            cv2.rectangle(img, box[:2], box[2:], colour, sty.line, cv2.LINE_AA)
+            boxes[pid] = box
+        _gaze_ray(cv2, img, K, st, colour, sty)
+    taken += list(boxes.values())
+    for pid, st in people:
+        anchor = boxes.get(pid)
+        if anchor is None:  # neither face nor head joints: beside the skeleton's first joint
+            ok = present(st.joints) if st.joints is not None else np.zeros(25, bool)
+            p = st.joints[ok][0, :2] if ok.any() else np.array([w / 2, h / 2])
+            anchor = (int(p[0]), int(p[1]), int(p[0]) + 1, int(p[1]) + 1)
+        _panel(cv2, cv, frame, system, pid, st, person_colour(pid), anchor, taken)
+    for k, line in enumerate(log):
+        cv.text(line, 0, h - (len(log) - k) * sty.row, _WHITE)
     return img
 
 
