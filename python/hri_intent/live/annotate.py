@@ -106,6 +106,8 @@ class _Style:
         self.font, self.scale = cv2.FONT_HERSHEY_SIMPLEX, FONT_SCALE * k
         self.thick = max(1, round(k))
         self.line = max(1, round(2 * k))
+        # anti-aliased text costs four times as much from a stroke of 2 px on; at that size it needs it less
+        self.text_line = cv2.LINE_AA if self.thick == 1 else cv2.LINE_8
         (_, th), base = cv2.getTextSize("Ag", self.font, self.scale, self.thick)
         self.pad = max(2, round(PAD * k))
         self.row = th + base + 2 * self.pad  # one text line's height, backing included
@@ -136,8 +138,11 @@ def _clamp(x: int, y: int, bw: int, bh: int, w: int, h: int) -> tuple[int, int]:
     return max(0, min(x, w - bw)), max(0, min(y, h - bh))
 
 
-def _overlap(a, b) -> int:
-    return max(0, min(a[2], b[2]) - max(a[0], b[0])) * max(0, min(a[3], b[3]) - max(a[1], b[1]))
+def _overlaps(boxes: np.ndarray, taken: np.ndarray) -> np.ndarray:
+    """Per box (n, 4: x0, y0, x1, y1) its area overlapping the boxes ``taken`` (m, 4), summed."""
+    dx = np.minimum(boxes[:, None, 2], taken[None, :, 2]) - np.maximum(boxes[:, None, 0], taken[None, :, 0])
+    dy = np.minimum(boxes[:, None, 3], taken[None, :, 3]) - np.maximum(boxes[:, None, 1], taken[None, :, 1])
+    return (np.clip(dx, 0, None) * np.clip(dy, 0, None)).sum(axis=1)
 
 
 def _fit(cv2, sty: _Style, text: str, width: int) -> str:
@@ -168,7 +173,14 @@ class _Canvas:
         if backing:
             _darken(self.img, *box)
         cv2.putText(
-            self.img, text, (x + sty.pad, y + sty.pad + sty.ascent), sty.font, sty.scale, colour, sty.thick, cv2.LINE_AA
+            self.img,
+            text,
+            (x + sty.pad, y + sty.pad + sty.ascent),
+            sty.font,
+            sty.scale,
+            colour,
+            sty.thick,
+            sty.text_line,
         )
         if self.texts is not None:
             self.texts.append((text, box))
@@ -343,16 +355,13 @@ def _panel(cv2, cv: _Canvas, frame: Frame, system, pid: int, st, colour, anchor,
     candidates = [(sides[0], y0 - sty.row), (sides[1], y0 - sty.row), (sides[2], y0 - gap - ph), (sides[2], y1 + gap)]
     # then beside the face, just below or above each label already placed
     candidates += [(x, y) for t in taken for x in sides[:2] for y in (t[3] + 1, t[1] - ph - 1)]
-    best = None
-    for cx, cy in candidates:
-        px, py = _clamp(cx, cy, pw, ph, cv.w, cv.h)
-        box = (px, py, px + pw, py + ph)
-        cost = sum(_overlap(box, t) for t in taken) + _overlap(box, anchor) // 4
-        if best is None or cost < best[0]:
-            best = (cost, box)
-        if cost == 0:
-            break
-    box = best[1]
+    xy = np.array(candidates)
+    xy[:, 0] = np.clip(xy[:, 0], 0, max(cv.w - pw, 0))
+    xy[:, 1] = np.clip(xy[:, 1], 0, max(cv.h - ph, 0))
+    boxes = np.hstack([xy, xy + (pw, ph)])
+    # the first candidate (in the order above) with the least overlap; the own face counts less than labels
+    cost = _overlaps(boxes, np.array(taken)) + _overlaps(boxes, np.array([anchor])) // 4
+    box = tuple(int(v) for v in boxes[int(np.argmin(cost))])
     taken.append(box)
     _darken(cv.img, *box)
     px, py = box[0], box[1]
@@ -411,15 +420,13 @@ def draw_frame(frame: Frame, system, recent_events: list, texts: list | None = N
     for pid, st in people:
         colour = person_colour(pid)
         if st.joints is not None:
-            j, ok = st.joints, present(st.joints)
+            pts, ok = st.joints[:, :2].astype(int).tolist(), present(st.joints).tolist()
             for a, b in _BONES:
                 if ok[a] and ok[b]:
-                    cv2.line(
-                        img, (int(j[a, 0]), int(j[a, 1])), (int(j[b, 0]), int(j[b, 1])), colour, sty.line, cv2.LINE_AA
-                    )
+                    cv2.line(img, pts[a], pts[b], colour, sty.line)
         box = _face_box(K, st)
         if box is not None:
-            cv2.rectangle(img, box[:2], box[2:], colour, sty.line, cv2.LINE_AA)
+            cv2.rectangle(img, box[:2], box[2:], colour, sty.line, cv2.LINE_8)
             boxes[pid] = box
         _gaze_ray(cv2, img, K, st, colour, sty)
     taken += list(boxes.values())
