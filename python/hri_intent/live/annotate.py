@@ -69,7 +69,7 @@ def check_video_outputs(save_video: Path | None, show: bool) -> None:
 LOG_WINDOW_S = 4.0  # the event log shows the events of the last seconds of source time
 LOG_LINES = 4
 FACE_SIZE_M = 0.18  # a face's height, for its box from the head position
-GAZE_RAY_M = 0.5  # the gaze ray's length in the scene
+GAZE_RAY_M = 0.25  # the gaze ray's length in the scene (m): 10 degrees off the camera axis shows as half a face
 BASE_HEIGHT = 480  # the frame height the sizes below are for; they scale with the height
 FONT_SCALE, PAD = 0.5, 3
 # per-person colours (BGR, bright on the dark backing), chosen by id
@@ -413,7 +413,7 @@ def draw_frame(frame: Frame, system, recent_events: list, texts: list | None = N
     K = _intrinsics(system, (w, h))
     top = cv.text(f"t {frame.t_s:6.2f} s   robot: {system.behaviour.state}", 0, 0, _WHITE)
     log = recent_log(recent_events, frame.t_s)
-    log_box = (0, h - len(log) * sty.row, w, h)
+    log_box = (0, h - len(log) * sty.row, min(w, max((sty.width(cv2, t) for t in log), default=0)), h)
     taken: list = [top, log_box] if log else [top]
     people = [(pid, st) for pid, st in sorted(system.people.items()) if st.last_t == frame.t_s]
     boxes = {}
