@@ -57,7 +57,7 @@ def group_scene(size: tuple[int, int]) -> np.ndarray:
     img[h - h // 3 :] = coffee  # a colourful, busy lower third
     a = _bgr(data.astronaut())[:, 110:400]  # a portrait: her head and shoulders, less of the background
     # (x centre, height) as fractions of the frame; the last one's face is too small to measure at 640x480
-    for cx, fh in ((0.15, 0.70), (0.45, 0.85), (0.72, 0.55), (0.91, 0.26)):
+    for cx, fh in ((0.15, 0.70), (0.45, 0.85), (0.72, 0.55), (0.91, 0.31)):
         s = int(fh * h)
         sw = int(s * a.shape[1] / a.shape[0])
         p = cv2.resize(a, (sw, s), interpolation=cv2.INTER_AREA)
@@ -112,6 +112,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--prefix", default="overlay_", help="file name prefix (overlay_before_ for the old drawing)")
     ap.add_argument("--out", type=Path, default=Path(__file__).resolve().parents[1] / "docs" / "figures")
+    ap.add_argument("--only", choices=["astronaut", "demo", "group", "1080p"], action="append", help="only these")
     args = ap.parse_args()
     jobs = {
         "astronaut": lambda: run_still(astronaut_scene(), 3.0),
@@ -120,6 +121,8 @@ def main() -> None:
         "1080p": lambda: run_still(group_scene((1920, 1080)), 2.0),
     }
     for name, job in jobs.items():
+        if args.only and name not in args.only:
+            continue
         img, ms = job()
         path = args.out / f"{args.prefix}{name}.png"
         cv2.imwrite(str(path), img, [cv2.IMWRITE_PNG_COMPRESSION, 9])

@@ -353,17 +353,26 @@ def _panel(cv2, cv: _Canvas, frame: Frame, system, pid: int, st, colour, anchor,
     gap = sty.pad * 2
     sides = [x1 + gap, x0 - gap - pw, (x0 + x1 - pw) // 2]  # right of the face, left of it, over it
     candidates = [(sides[0], y0 - sty.row), (sides[1], y0 - sty.row), (sides[2], y0 - gap - ph), (sides[2], y1 + gap)]
-    # then beside the face, just below or above each label already placed
+    # then beside the face a few rows higher or lower, and just below or above each label already placed
+    candidates += [(x, y0 - sty.row + k * sty.row) for k in (-4, -2, 2, 4) for x in sides[:2]]
     candidates += [(x, y) for t in taken for x in sides[:2] for y in (t[3] + 1, t[1] - ph - 1)]
     xy = np.array(candidates)
     xy[:, 0] = np.clip(xy[:, 0], 0, max(cv.w - pw, 0))
     xy[:, 1] = np.clip(xy[:, 1], 0, max(cv.h - ph, 0))
     boxes = np.hstack([xy, xy + (pw, ph)])
     # the first candidate (in the order above) with the least overlap; the own face counts less than labels
-    cost = _overlaps(boxes, np.array(taken)) + _overlaps(boxes, np.array([anchor])) // 4
-    box = tuple(int(v) for v in boxes[int(np.argmin(cost))])
+    # overlapping labels cost their area, the own face a quarter of it, and the distance from the face
+    # a row's height per pixel (a label far from its person is hard to read too)
+    cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
+    near = np.hypot(np.clip(cx, boxes[:, 0], boxes[:, 2]) - cx, np.clip(cy, boxes[:, 1], boxes[:, 3]) - cy)
+    cost = _overlaps(boxes, np.array(taken)) + _overlaps(boxes, np.array([anchor])) // 4 + near * sty.row
+    k = int(np.argmin(cost))
+    box = tuple(int(v) for v in boxes[k])
     taken.append(box)
     _darken(cv.img, *box)
+    if near[k] > max(x1 - x0, y1 - y0):  # away from its face: a line to it
+        px, py = int(np.clip(cx, box[0], box[2] - 1)), int(np.clip(cy, box[1], box[3] - 1))
+        cv2.line(cv.img, (px, py), (int(cx), int(cy)), colour, 1)
     px, py = box[0], box[1]
     cv2.rectangle(cv.img, (box[0], box[1]), (box[2] - 1, box[3] - 1), colour, 1)
     cv.text(header, px, py, STATE_COLOURS.get(st.state.value, _WHITE), backing=False)
@@ -375,7 +384,7 @@ def _panel(cv2, cv: _Canvas, frame: Frame, system, pid: int, st, colour, anchor,
         cv.text(name, px, y, _GREY, backing=False)
         v = getattr(r, key) if r is not None else float("nan")
         if key in reasons or not math.isfinite(v):
-            cv.text(reasons.get(key, "none"), px + label_w, y, _GREY, backing=False)
+            cv.text(reasons.get(key, "no scores"), px + label_w, y, _GREY, backing=False)
         else:
             bx, by = px + label_w + sty.pad, y + sty.pad
             fill = STATE_COLOURS["engaged"] if key == "fused" and r.potential_intent else colour
