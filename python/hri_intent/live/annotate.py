@@ -1,6 +1,13 @@
-"""Annotated frames for ``--save-video`` / ``--show`` (OpenCV, vision extra):
-skeleton, gaze direction, the three scores and the fused one, engagement
-state and the last gesture per person, and the latest events."""
+"""Annotated frames for ``--save-video`` / ``--show`` (OpenCV, vision extra).
+
+Per person, in a colour of its own (by id): the skeleton, the face box, the
+gaze ray (the eyes' direction, else the head's, else the head joints'), and a
+label with the id, the engagement state, the last gesture and the three
+scores and the fused one as bars, or why a score is missing ("no face
+found", "face too small", "back turned", "no hips seen"...). Above: the
+source time and the robot's state; below: the events of the last
+``LOG_WINDOW_S`` seconds. Every label has a dark backing and stays inside
+the frame; the text scales with the frame's height."""
 
 from __future__ import annotations
 
@@ -245,7 +252,8 @@ def modality_reasons(frame: Frame, st, face_min_size_px: float) -> dict[str, str
         if face_reason is not None:
             out["gaze"] = face_reason
         elif st.face.gaze_left is None:
-            out["gaze"] = "eyes not measured"
+            # the camera front end measures only open eyes of vision.eye_min_width_px
+            out["gaze"] = "eyes small or shut" if frame.eyes_checked else "eyes not measured"
         else:
             out["gaze"] = "eyes too far"
     if "head" not in measured:
