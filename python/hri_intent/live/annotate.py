@@ -370,9 +370,11 @@ def _panel(cv2, cv: _Canvas, frame: Frame, system, pid: int, st, colour, anchor,
     boxes = np.hstack([xy, xy + (pw, ph)])
     # the first candidate (in the order above) with the least overlap; the own face counts less than labels
     # overlapping labels cost their area, the own face a quarter of it, and the distance from the face
-    # a row's height per pixel (a label far from its person is hard to read too)
+    # a row's height per pixel beyond touching it (a label far from its person is hard to read too);
+    # of equal costs the first candidate wins
     cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
     near = np.hypot(np.clip(cx, boxes[:, 0], boxes[:, 2]) - cx, np.clip(cy, boxes[:, 1], boxes[:, 3]) - cy)
+    near = np.maximum(near - max(x1 - x0, y1 - y0) / 2 - 2 * gap, 0)
     cost = _overlaps(boxes, np.array(taken)) + _overlaps(boxes, np.array([anchor])) // 4 + near * sty.row
     k = int(np.argmin(cost))
     box = tuple(int(v) for v in boxes[k])
