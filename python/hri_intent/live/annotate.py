@@ -121,8 +121,16 @@ class _Style:
         self.ascent = th
         self.char_w = cv2.getTextSize("0", self.font, self.scale, self.thick)[0][0]
 
+        self._widths: dict[str, int] = {}
+
     def width(self, cv2, text: str) -> int:
-        return cv2.getTextSize(text, self.font, self.scale, self.thick)[0][0] + 2 * self.pad
+        """The text's box width (px, backing included); the labels repeat from frame to frame, so remembered."""
+        w = self._widths.get(text)
+        if w is None:
+            if len(self._widths) > 4096:  # changing texts (times, event lines) do not pile up
+                self._widths.clear()
+            w = self._widths[text] = cv2.getTextSize(text, self.font, self.scale, self.thick)[0][0] + 2 * self.pad
+        return w
 
 
 _styles: dict[int, _Style] = {}
