@@ -3,7 +3,6 @@ site's nav, and the JSON event schema against the demo's events."""
 
 from __future__ import annotations
 
-import inspect
 import json
 import os
 import re
@@ -16,7 +15,6 @@ import jsonschema
 import pytest
 
 import hri_intent
-from hri_intent import InteractionSystem
 from hri_intent.live import events
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -72,16 +70,13 @@ def test_the_readme_s_relative_links_exist():
     links = re.findall(r"\]\(([^)#\s]+)(?:#[^)]*)?\)", README)
     local = [link for link in links if not re.match(r"[a-z]+:", link)]
     assert "docs/index.md" in local
-    # The overlay frame is made by tools of the overlay, not by hand; every other target is a file here.
-    missing = [link for link in local if not (ROOT / link).exists() and link != "docs/figures/overlay_astronaut.png"]
+    missing = [link for link in local if not (ROOT / link).exists()]
     assert missing == []
 
 
 @pytest.mark.parametrize("index", range(len(python_blocks(README))))
 def test_the_readme_s_python_examples_run(index):
     code = python_blocks(README)[index]
-    if "on_engaged" in code and "on_engaged" not in inspect.signature(InteractionSystem).parameters:
-        pytest.skip("InteractionSystem has no on_engaged hook in this build (the hooks are not merged yet)")
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, cwd=ROOT, env=ENV)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.strip()

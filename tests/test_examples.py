@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 import hri_intent
-from hri_intent import Frame, InteractionSystem
+from hri_intent import Frame
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "examples"
@@ -52,10 +52,6 @@ def test_own_landmarks_scores_a_face_and_a_body_and_says_when_posture_alone_coun
         assert "body only, default: potential_intent=False" in out
 
 
-@pytest.mark.skipif(
-    "on_engaged" not in inspect.signature(InteractionSystem).parameters,
-    reason="InteractionSystem has no on_engaged hook in this build (the hooks are not merged yet)",
-)
 def test_greet_on_engagement_greets_each_engaged_person_and_hears_the_demo_gestures():
     out = run_example("greet_on_engagement.py").stdout.splitlines()
     greetings = [line for line in out if "engaged: say 'Hello" in line]

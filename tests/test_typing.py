@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import ast
-import inspect
 import re
 import subprocess
 import sys
@@ -12,7 +11,7 @@ from pathlib import Path
 import pytest
 
 import hri_intent
-from hri_intent import InteractionSystem, _core
+from hri_intent import _core
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = Path(hri_intent.__file__).resolve().parent
@@ -41,8 +40,6 @@ def test_readme_python_examples_pass_mypy_strict(tmp_path):
     pytest.importorskip("mypy")
     blocks = re.findall(r"```python\n(.*?)```", (ROOT / "README.md").read_text(encoding="utf-8"), re.S)
     assert len(blocks) >= 2
-    if "on_engaged" not in inspect.signature(InteractionSystem).parameters:  # the hooks are not in this build
-        blocks = [b for b in blocks if "on_engaged" not in b]
     files = []
     for i, code in enumerate(blocks):
         f = tmp_path / f"readme_example_{i}.py"
