@@ -8,7 +8,7 @@ sample images, and the bundled demo recording (thesis CSV, no image).
   (she is engaged by then);
 * overlay_demo.png: the demo recording just after its first gesture (a blank canvas);
 * overlay_group.png: several astronauts at different sizes on a textured
-  background, 640x480; overlay_1080p.png: the same scene at 1920x1080.
+  background, 640x480; overlay_1080p.jpg: the same scene at 1920x1080.
 
 Needs the vision extra and scikit-image.
 """
@@ -124,8 +124,12 @@ def main() -> None:
         if args.only and name not in args.only:
             continue
         img, ms = job()
-        path = args.out / f"{args.prefix}{name}.png"
-        cv2.imwrite(str(path), img, [cv2.IMWRITE_PNG_COMPRESSION, 9])
+        if name == "1080p":  # a photo-like frame of this size is ~2 MB as PNG, ~0.5 MB as JPEG
+            path = args.out / f"{args.prefix}{name}.jpg"
+            cv2.imwrite(str(path), img, [cv2.IMWRITE_JPEG_QUALITY, 88])
+        else:
+            path = args.out / f"{args.prefix}{name}.png"
+            cv2.imwrite(str(path), img, [cv2.IMWRITE_PNG_COMPRESSION, 9])
         print(f"{path}: {img.shape[1]}x{img.shape[0]}, draw_frame {ms:.2f} ms per frame")
 
 
