@@ -6,12 +6,14 @@ from __future__ import annotations
 import json
 import os
 import re
+import shlex
 import shutil
 import subprocess
 import sys
 from pathlib import Path
 
 import jsonschema
+import numpy as np
 import pytest
 
 import hri_intent
@@ -144,3 +146,63 @@ def test_the_demo_s_events_follow_the_schema():
 def test_the_schema_refuses_events_that_are_not_of_it(event):
     with pytest.raises(jsonschema.ValidationError):
         jsonschema.validate(event, SCHEMA)
+
+
+def readme_commands() -> list[str]:
+    """The README's ``hri-intent`` command lines (comments cut), but those that need a display or ROS 2's
+    robot side (tests/test_ros2.py runs those)."""
+    lines = []
+    for block in re.findall(r"```bash\n(.*?)```", README, re.S):
+        for line in block.splitlines():
+            line = line.split("  #")[0].split(" # ")[0].strip()
+            if re.match(r"^(\.venv/bin/)?hri-intent ", line) and "--show" not in line and "ros2" not in line:
+                lines.append(line)
+    return lines
+
+
+@pytest.fixture(scope="module")
+def readme_inputs(tmp_path_factory):
+    """What the README's commands read: a short video for the webcam and the clip, a photo, a folder of
+    images (skimage's astronaut)."""
+    cv2 = pytest.importorskip("cv2")
+    pytest.importorskip("mediapipe")
+    from skimage import data
+
+    d = tmp_path_factory.mktemp("readme")
+    frame = cv2.resize(cv2.cvtColor(data.astronaut(), cv2.COLOR_RGB2BGR), (480, 480))
+    canvas = np.full((480, 640, 3), 90, np.uint8)
+    canvas[:, 80:560] = frame
+    video = cv2.VideoWriter(str(d / "clip.avi"), cv2.VideoWriter_fourcc(*"MJPG"), 10, (640, 480))
+    for _ in range(15):
+        video.write(canvas)
+    video.release()
+    cv2.imwrite(str(d / "photo.jpg"), canvas)
+    (d / "frames").mkdir()
+    for i in range(3):
+        cv2.imwrite(str(d / "frames" / f"{i:03d}.png"), canvas)
+    return d
+
+
+def test_the_readme_s_commands_run(readme_inputs, tmp_path):
+    """Each command as written, one after another in one folder (the configuration file one writes, the next
+    reads), on stand-in inputs: the webcam and clip.mp4 are a 1.5 s video, photo.jpg and frames/ the
+    astronaut; the robot is quiet."""
+    commands = readme_commands()
+    assert len(commands) >= 5
+    stand_in = {"0": "clip.avi", "clip.mp4": "clip.avi", "photo.jpg": "photo.jpg", "frames/": "frames"}
+    for command in commands:
+        args = shlex.split(command.split(" > ")[0])[1:]
+        args = [str(readme_inputs / stand_in[a]) if i and args[i - 1] == "--source" else a for i, a in enumerate(args)]
+        if args[0] == "run":
+            args += ["--robot", "none", "--no-progress"]
+        proc = subprocess.run(
+            [sys.executable, "-m", "hri_intent", *args],
+            capture_output=True,
+            text=True,
+            timeout=300,
+            cwd=tmp_path,
+            env=ENV,
+        )
+        assert proc.returncode == 0, (command, proc.stderr)
+        if " > " in command:  # the shell's redirection
+            (tmp_path / command.split(" > ")[1].strip()).write_text(proc.stdout, encoding="utf-8")
