@@ -142,3 +142,42 @@ def test_a_person_hidden_for_half_a_second_keeps_the_id_while_a_jump_between_fra
     tr = PersonTracker()
     assert tr.update(0.0, [body(300)]) == [0]
     assert tr.update(1 / 30, [body(550)]) == [1]
+
+
+def _absent_and_back(colour_back, away_s, cut=False):
+    """A red-shirted person for 2 s, nobody for ``away_s``, then someone in ``colour_back`` at the same place
+    for 2 s (10 FPS): the ids each time."""
+    tr = PersonTracker()
+    first = [tr.update(i / 10, [body(300)], scene([(body(300), RED)]))[0] for i in range(20)]
+    t = 2.0
+    while t < 2.0 + away_s:
+        tr.update(t, [], scene([], background=(200, 200, 200) if cut else (90, 90, 90)))
+        t += 0.1
+    back = [tr.update(t + i / 10, [body(310)], scene([(body(310), colour_back)])) for i in range(20)]
+    return first, [b[0] for b in back], tr
+
+
+def test_a_person_who_comes_back_within_the_window_gets_their_id_back():
+    first, back, tr = _absent_and_back(RED, away_s=4.0)
+    assert set(first) == set(back) == {first[0]} and tr.reidentified == 1
+
+
+@pytest.mark.parametrize(
+    "colour,away_s,cut", [(BLUE, 4.0, False), (RED, 12.0, False), (RED, 4.0, True)], ids=["other", "late", "cut"]
+)
+def test_someone_else_or_too_late_or_after_a_cut_is_a_new_id(colour, away_s, cut):
+    first, back, tr = _absent_and_back(colour, away_s, cut)
+    assert set(back) == {back[0]} and back[0] != first[0] and tr.reidentified == 0
+
+
+def test_the_returning_person_leaves_and_appears_again_under_the_same_id():
+    s = InteractionSystem(config=SystemConfig(gate="open"))
+    events = []
+    for i in range(60):
+        t = i / 10
+        present = not 20 <= i < 45
+        people = (PersonObservation(joints=body(300)),) if present else ()
+        img = scene([(body(300), RED)] if present else [])
+        events += s.step(Frame(t, (640, 480), people, i, image=img))
+    kinds = [(e["type"], e["person"]) for e in events if e["type"].startswith("person")]
+    assert kinds == [("person_appeared", 0), ("person_left", 0), ("person_appeared", 0)]

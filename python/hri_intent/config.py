@@ -316,6 +316,9 @@ class SystemConfig:
     # a frame stamp more than this after the previous one, or before it, is a cut in time (a camera restart,
     # a clock jump): every person leaves and tracking starts again (s)
     max_time_gap_s: float = 10.0
+    # a person unseen for up to this long who comes back with the torso colours of an id that retired gets that
+    # id back (s; 0: never): the robot does not meet a returning person as a stranger
+    reid_window_s: float = 10.0
     max_people: InitVar[int | None] = None  # deprecated spelling of max_skeletons
 
     def __post_init__(self, max_people: int | None) -> None:
@@ -335,6 +338,7 @@ class SystemConfig:
         number("system.max_skeletons", self.max_skeletons, 1, 256, integer=True)
         number("system.max_bad_frames", self.max_bad_frames, 1, 1_000_000, integer=True)
         number("system.max_time_gap_s", self.max_time_gap_s, 0, 86_400, lo_open=True, unit="seconds")
+        number("system.reid_window_s", self.reid_window_s, 0, 3600, unit="seconds")
         self.intent.validate()
         self.engagement.validate()
         self.gestures.validate()
@@ -364,7 +368,15 @@ SECTIONS: dict[str, tuple[str | None, type]] = {
     "system": (None, SystemConfig),
     "vision": ("vision", VisionConfig),
 }
-_SYSTEM_KEYS = ("gate", "person_unseen_s", "face_hold_s", "max_skeletons", "max_bad_frames", "max_time_gap_s")
+_SYSTEM_KEYS = (
+    "gate",
+    "person_unseen_s",
+    "face_hold_s",
+    "max_skeletons",
+    "max_bad_frames",
+    "max_time_gap_s",
+    "reid_window_s",
+)
 # Old spellings: (section, old key) -> new key; read with a DeprecationWarning.
 _RENAMED = {("system", "max_people"): "max_skeletons", ("vision", "max_people"): "max_faces"}
 _INTENT_KEYS = {"mode", "head_pose", "gaze", "posture", "fusion"}

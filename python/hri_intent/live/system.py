@@ -165,7 +165,7 @@ class InteractionSystem:
         self.robot = robot if robot is not None else ConsoleRobot()
         self.robot_thread = RobotThread(self.robot)  # the robot runs beside perception, never inside step
         self.behaviour = Behaviour(self.robot_thread, self.config.behaviour)
-        self.tracker = PersonTracker(max_unseen_s=self.config.person_unseen_s)
+        self.tracker = PersonTracker(max_unseen_s=self.config.person_unseen_s, reid_window_s=self.config.reid_window_s)
         self.people: dict[int, PersonState] = {}
         self.t = 0.0
         self.frames = 0

@@ -8,7 +8,8 @@ shoulder widths (a move of at most ``max_jump_bw``, more for a track unseen for
 a while: it may have walked on behind someone) plus ``appearance_weight`` times
 the Bhattacharyya distance of the histograms (a cost, not a gate: an occluded
 torso shows the colours of whoever is in front). Pairs are taken greedily, cheapest first; an id retires
-after ``max_unseen_s`` without a match. A scene cut (the frame's thumbnail
+after ``max_unseen_s`` without a match, and for ``reid_window_s`` after that a new
+skeleton with its torso's colours and size gets it back (the person returned). A scene cut (the frame's thumbnail
 changes its grey-level histogram at once) retires every id: nobody walks
 through a cut.
 """
@@ -21,6 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..body25 import Joint, present
+from ..config import SystemConfig
 from ..io.openpose import OpenPoseFrame
 from ..vision.geometry import same_body  # noqa: F401 (re-exported: one body found twice)
 from ..vision.scene import SCENE_CUT_DISTANCE, bhattacharyya_distance, is_scene_cut, scene_signature
@@ -69,6 +71,11 @@ class _Track:
         """Where the velocity puts the track at t, extrapolated at most horizon_s (a stale velocity misleads)."""
         dt = min(t - self.last_t, horizon_s)
         return self.centre[0] + self.velocity[0] * dt, self.centre[1] + self.velocity[1] * dt
+
+
+def _similar_size(a: float, b: float) -> bool:
+    """Body sizes (px) within a factor 1.5 of each other (a person who returns stands about where they were)."""
+    return math.isnan(a) or math.isnan(b) or (a > 0 and b > 0 and max(a, b) <= 1.5 * min(a, b))
 
 
 def torso_box(joints: np.ndarray) -> tuple[float, float, float, float] | None:
@@ -125,9 +132,13 @@ class PersonTracker:
     unknown_appearance: float = 0.5  # the colour distance counted when either torso's colour is unknown
     predict_horizon_s: float = 0.2  # the velocity extrapolates at most this far (s)
     scene_cut_distance: float = SCENE_CUT_DISTANCE  # thumbnail histograms further apart = a cut (vision.scene)
+    reid_window_s: float = field(default_factory=lambda: SystemConfig().reid_window_s)  # system.reid_window_s
+    reid_max_colour_distance: float = 0.25  # Bhattacharyya distance of the torso histograms for a re-found id
     scene_cuts: int = 0  # cuts seen
+    reidentified: int = 0  # ids given back to a person who returned
     retired_at_cut: list[int] = field(default_factory=list)  # ids the last update retired because of a cut
     _tracks: list[_Track] = field(default_factory=list)
+    _retired: list[_Track] = field(default_factory=list)  # retired tracks with a known colour, for re-finding
     _next: int = 0
     _scene: np.ndarray | None = None
     _last_t: float | None = None  # the previous update's time (s)
@@ -140,8 +151,22 @@ class PersonTracker:
         """A cut in time (the clock jumped): every id retires now; the ids given later stay new. Returns the
         retired ids."""
         retired = sorted(tr.pid for tr in self._tracks)
-        self._tracks, self._scene, self._last_t = [], None, None
+        self._tracks, self._retired, self._scene, self._last_t = [], [], None, None
         return retired
+
+    def _refound(self, centre: tuple[float, float], width: float, colour: np.ndarray | None) -> _Track | None:
+        """The retired track a new skeleton is, if any: its torso colours within ``reid_max_colour_distance``
+        and its size within a factor 1.5; of several, the nearest in colour. Taken out of the retired ones."""
+        if colour is None or not self._retired:
+            return None
+        best, best_d = None, self.reid_max_colour_distance
+        for tr in self._retired:
+            d = bhattacharyya_distance(colour, tr.colour)
+            if d <= best_d and _similar_size(width, tr.width) and tr.pid not in {x.pid for x in self._tracks}:
+                best, best_d = tr, d
+        if best is not None:
+            self._retired.remove(best)
+        return best
 
     def update(
         self, t: float, people: list[np.ndarray], image: np.ndarray | None = None, scene: np.ndarray | None = None
@@ -149,14 +174,17 @@ class PersonTracker:
         """Ids for this frame's people (same order); -1 for a skeleton with no usable joint.
         ``image`` (BGR, the frame the skeletons come from) adds torso colour and scene cuts;
         ``scene``: its ``scene_signature`` when the source computed it already (else computed here)."""
-        self._tracks = [tr for tr in self._tracks if t - tr.last_t <= self.max_unseen_s]
+        kept = [tr for tr in self._tracks if t - tr.last_t <= self.max_unseen_s]
+        self._retired = [tr for tr in self._retired if t - tr.last_t <= self.reid_window_s]
+        self._retired += [tr for tr in self._tracks if t - tr.last_t > self.max_unseen_s and tr.colour is not None]
+        self._tracks = kept
         self.retired_at_cut = []
         colours: list[np.ndarray | None] = [None] * len(people)
         if image is not None:
             scene = scene_signature(image) if scene is None else scene
             if is_scene_cut(self._scene, scene, self.scene_cut_distance):
                 self.retired_at_cut = sorted(tr.pid for tr in self._tracks)
-                self._tracks = []  # a cut: everybody before it has left
+                self._tracks, self._retired = [], []  # a cut: everybody before it has left, nobody returns
                 self.scene_cuts += 1
             self._scene = scene
             # a torso that overlaps another one shows both: its colour says nothing
@@ -199,6 +227,12 @@ class PersonTracker:
             if c is None:
                 continue
             if ids[i] < 0:
+                back = self._refound(c, w, colours[i])
+                if back is not None:
+                    ids[i] = back.pid
+                    self.reidentified += 1
+                    self._tracks.append(_Track(back.pid, c, w, t, colours[i]))
+                    continue
                 ids[i] = self._next
                 self._next += 1
                 self._tracks.append(_Track(ids[i], c, w, t, colours[i]))
