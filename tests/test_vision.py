@@ -247,13 +247,21 @@ def test_astronaut_face_cropped_away_uses_the_fallback(astronaut_videos):
     assert [e for f in frames for e in s.step(f)] == [] and s.finish() == []
 
 
-def test_a_body_without_a_face_scores_posture_only():
+def test_a_body_without_a_face_scores_posture_only_where_the_source_has_no_faces():
+    import dataclasses
+
+    from hri_intent.config import IntentConfig
     from hri_intent.detector import PotentialIntentDetector
     from hri_intent.observations import PersonObservation
 
     j = np.zeros((25, 3))
     j[[1, 2, 5, 8], :] = [[320, 200, 0.9], [270, 200, 0.9], [370, 200, 0.9], [320, 350, 0.9]]
-    r = PotentialIntentDetector().score([PersonObservation(joints=j)])[0]
+    person = [PersonObservation(joints=j)]
+    r = PotentialIntentDetector().score(person)[0]  # by default a face is required: posture alone is not intent
+    assert r.measured == frozenset({"posture"}) and not r.potential_intent and r.fused < r.posture
+    c = IntentConfig()
+    faceless = dataclasses.replace(c, fusion=dataclasses.replace(c.fusion, missing="renormalize"))
+    r = PotentialIntentDetector(config=faceless).score(person)[0]
     assert r.measured == frozenset({"posture"}) and r.fused == pytest.approx(r.posture)
 
 
