@@ -15,6 +15,7 @@ from pathlib import Path
 
 import pytest
 
+import hri_intent
 from hri_intent import PotentialIntentDetector
 from hri_intent.cli import main
 from hri_intent.cli.config_cmd import config_toml
@@ -342,7 +343,8 @@ print(len(frame.people))
 @pytest.mark.parametrize("native_logs", [False, True])
 def test_mediapipe_native_logs_off_stderr_unless_asked(native_logs):
     env = {k: v for k, v in os.environ.items() if k not in ("HRI_INTENT_NATIVE_LOGS", "GLOG_minloglevel")}
-    env["PYTHONPATH"] = os.pathsep.join([str(ROOT / "python"), env.get("PYTHONPATH", "")])
+    package_parent = str(Path(hri_intent.__file__).resolve().parents[1])  # the hri_intent under test
+    env["PYTHONPATH"] = os.pathsep.join([package_parent, env.get("PYTHONPATH", "")])
     if native_logs:
         env["HRI_INTENT_NATIVE_LOGS"] = "1"
     r = subprocess.run(

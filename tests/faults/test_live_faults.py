@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import hri_intent
 from hri_intent.config import SystemConfig
 from hri_intent.io.sources import thesis_csv_frames
 from hri_intent.live.robot import CallbackRobot, RecordingRobot
@@ -29,7 +30,8 @@ from hri_intent.observations import Frame, PersonObservation
 
 ROOT = Path(__file__).resolve().parents[2]
 DEMO = ROOT / "python" / "hri_intent" / "data" / "demo_recording.csv"
-PYTHON_PATH = str(ROOT / "python")
+# the hri_intent this test imports (installed, or the source tree with its built core), for the subprocesses
+PYTHON_PATH = str(Path(hri_intent.__file__).resolve().parents[1])
 
 
 def _cli(*args: str, timeout: float = 120, preexec=None, **kw) -> subprocess.Popen:

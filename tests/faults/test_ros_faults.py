@@ -25,6 +25,10 @@ from pathlib import Path
 
 import numpy as np
 
+import hri_intent
+
+# the hri_intent this test imports (installed, or the source tree with its built core), for the subprocesses
+PACKAGE_PARENT = str(Path(hri_intent.__file__).resolve().parents[1])
 HERE = Path(__file__).resolve()
 STAMP0_S = 1_700_000_000
 
@@ -334,7 +338,7 @@ class Roscore:
             "ROS_IP": "127.0.0.1",
             "ROS_HOME": str(home),
             "ROS_LOG_DIR": str(home / "log"),
-            "PYTHONPATH": os.pathsep.join([str(HERE.parents[2] / "python"), os.environ.get("PYTHONPATH", "")]),
+            "PYTHONPATH": os.pathsep.join([PACKAGE_PARENT, os.environ.get("PYTHONPATH", "")]),
         }
         self.env.pop("ROS_HOSTNAME", None)
         self.proc: subprocess.Popen | None = None
