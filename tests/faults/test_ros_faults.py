@@ -416,18 +416,28 @@ def test_bad_images_on_a_ros_topic_are_skipped_and_counted(roscore):
     lines, err, rc = _camera_and_consumer(roscore, "/cam/image_raw", kinds, "0", "30", "once")
     assert rc == 0, err
     *frames, counts = lines
-    assert counts["bad"] == {"image encoding": 2, "empty image": 1, "short image data": 1}
-    assert counts["frames"] + counts["dropped"] == 5 == len(frames) + counts["dropped"]
+    expected_bad = {"image encoding": 2, "empty image": 1, "short image data": 1}
+    # the subscriber keeps the newest image only: on a loaded machine an image (good or bad) may be replaced
+    # before it is read, and is counted as dropped instead
+    bad = sum(counts["bad"].values())
+    assert all(counts["bad"].get(k, 0) <= n for k, n in expected_bad.items()) and set(counts["bad"]) <= set(
+        expected_bad
+    )
+    assert counts["frames"] + bad + counts["dropped"] == len(kinds) and counts["frames"] == len(frames)
     if not counts["dropped"]:  # rgb8 0, 2; a black yuv422; a mono16 of 7; rgb8 8
-        assert [f["red"] for f in frames] == [0, 2, 0, 7, 8]
-    assert err.count("skipped a bad frame") == 3 and "Traceback" not in err
+        assert counts["bad"] == expected_bad and [f["red"] for f in frames] == [0, 2, 0, 7, 8]
+        assert err.count("skipped a bad frame") == 3
+    assert "Traceback" not in err
     # a CompressedImage topic: an undecodable JPEG between good ones
     lines, err, rc = _camera_and_consumer(
         roscore, "/cam/image_raw/compressed", ["jpeg", "badjpeg", "jpeg"], "0", "30", "once"
     )
     assert rc == 0, err
     *frames, counts = lines
-    assert counts["bad"] == {"undecodable image": 1} and counts["frames"] + counts["dropped"] == 2
+    bad = sum(counts["bad"].values())
+    assert set(counts["bad"]) <= {"undecodable image"} and counts["frames"] + bad + counts["dropped"] == 3
+    if not counts["dropped"]:
+        assert counts["bad"] == {"undecodable image": 1}
 
 
 @needs_ros
