@@ -29,11 +29,12 @@ if ! dpkg -s "${PKGS[@]}" >/dev/null 2>&1; then
   apt-get update -qq
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${PKGS[@]}" >/dev/null
 fi
-PY=${HRI_INTENT_PYTHON:-.venv/bin/python}
+# absolute: the interop steps run in a work folder of their own
+PY=${HRI_INTENT_PYTHON:-$ROOT/.venv/bin/python}
 if ! "$PY" -c "import hri_intent" 2>/dev/null; then
   python3 -m venv .venv
   .venv/bin/python -m pip install --quiet ".[ros2]"
-  PY=.venv/bin/python
+  PY=$ROOT/.venv/bin/python
 elif ! "$PY" -c "import cyclonedds" 2>/dev/null; then
   "$PY" -m pip install --quiet "cyclonedds==11.0.1"
 fi
