@@ -18,7 +18,7 @@ if ! command -v roscore >/dev/null || ! /usr/bin/python3 -c "import rospy, genpy
 fi
 /usr/bin/python3 -m venv --system-site-packages .venv-ros
 .venv-ros/bin/python -m pip install --quiet --upgrade pip
-.venv-ros/bin/python -m pip install --quiet ".[mcap]" pytest  # mcap: the bag faults beside the topic ones
+.venv-ros/bin/python -m pip install --quiet ".[mcap,vision]" pytest  # the bag faults and the image topics beside the rest
 export HRI_INTENT_REQUIRE_ROS=1
 # The installed package is what is tested (the source sits under python/, off the path).
 .venv-ros/bin/python -m pytest "$PWD/tests/test_ros.py" "$PWD/tests/faults/test_ros_faults.py" -p no:cacheprovider "$@"
