@@ -9,12 +9,15 @@ CameraInfo: K in ROS 1, k in ROS 2, row-major 3 x 3).
 
 from __future__ import annotations
 
+import logging
+import threading
+import time
 from collections.abc import Iterator, Sequence
 from typing import Any
 
 import numpy as np
 
-from ..observations import FrameSource, RecordingError
+from ..observations import FrameSource, RecordingError, SourceStats
 from ..vision.config import VisionConfig
 
 __all__ = [
@@ -28,6 +31,7 @@ __all__ = [
     "front_end_frames",
     "close_front_end",
     "FrontEndImageSource",
+    "TopicImageSource",
 ]
 
 # sensor_msgs/image_encodings with 8-bit channels: channels and the order that
@@ -54,6 +58,9 @@ _ENCODINGS_16 = {
 # YUV 4:2:2, 2 bytes a pixel: ROS's "yuv422" is UYVY order, "yuv422_yuy2" YUYV.
 _ENCODINGS_YUV = {"yuv422": "UYVY", "uyvy": "UYVY", "yuv422_yuy2": "YUY2", "yuyv": "YUY2"}
 SUPPORTED_ENCODINGS = (*_ENCODINGS, *_ENCODINGS_16, *_ENCODINGS_YUV)
+
+
+log = logging.getLogger("hri_intent")
 
 
 class BadImage(RecordingError):
@@ -191,3 +198,76 @@ class FrontEndImageSource(FrameSource):
     def close(self) -> None:
         super().close()
         self._release()
+
+
+class TopicImageSource(FrontEndImageSource):
+    """A live image topic (ROS 1 or ROS 2) through a front end: what the two share. A subclass subscribes
+    :meth:`_on_image` to the images (and sets ``K`` from the CameraInfo beside them), and says what an image's
+    stamp is (``_stamp_s``, s since the epoch; 0 for an unstamped image) and whether its middleware still
+    runs (``_running``).
+
+    Only the newest image is kept (older ones are dropped and counted, as a live camera's are); a bad image
+    is a bad frame. Time: the images' stamps (an unstamped image: its arrival), ``origin_s`` the first
+    usable image's. The source ends ``idle_s`` after the last image; with ``reconnect`` it waits for the
+    topic to speak again instead, saying so after 1, 3, 7, ... s of silence, at most every 30 s."""
+
+    def __init__(self, topic: str, front_end: Any, stats: Any, idle_s: float, reconnect: bool):
+        self.topic, self.idle_s, self.reconnect = topic, idle_s, reconnect
+        self.stats = stats if stats is not None else SourceStats()
+        self.origin_s: float | None = None
+        self.K: np.ndarray | None = None
+        self._cond = threading.Condition()
+        self._slot: Any = None
+        super().__init__(front_end)
+
+    def _on_image(self, msg: Any) -> None:
+        with self._cond:
+            if self._slot is not None:
+                self.stats.dropped += 1
+            self._slot = msg
+            self._cond.notify()
+
+    def _stamp_s(self, msg: Any) -> float:
+        raise NotImplementedError
+
+    def _running(self) -> bool:
+        return True
+
+    def _waiting_note(self) -> str:
+        return f"waiting for images on {self.topic}"
+
+    def _images(self) -> Iterator[tuple[np.ndarray, float, int]]:
+        i, last = 0, None
+        start = time.monotonic()
+        say_at_s, gap_s = 1.0, 2.0  # with reconnect: the silence (s) said next, and the gap after it
+        log.info(self._waiting_note())
+        while self._running():
+            with self._cond:
+                if self._slot is None:
+                    self._cond.wait(timeout=0.2)
+                msg, self._slot = self._slot, None
+            if msg is None:
+                silent_s = time.monotonic() - (start if last is None else last)
+                if self.reconnect:
+                    if silent_s >= say_at_s:
+                        log.warning(f"no images on {self.topic} for {silent_s:.0f} s")
+                        say_at_s, gap_s = say_at_s + gap_s, min(2 * gap_s, 30.0)
+                elif last is not None and silent_s > self.idle_s:
+                    log.info(f"no images on {self.topic} for {self.idle_s:g} s: the source ends")
+                    return
+                continue
+            last, say_at_s, gap_s = time.monotonic(), 1.0, 2.0
+            try:
+                img = image_to_bgr(msg)
+            except BadImage as e:
+                self.stats.bad_frame(e.kind, f"{self.topic}: {e}")
+                continue
+            self.stats.good_frame()
+            t_abs = self._stamp_s(msg) or time.time()  # an unstamped image: its arrival
+            if self.origin_s is None:
+                self.origin_s = t_abs
+            if self.K is not None:
+                set_intrinsics(self.front_end, self.K)
+            self.stats.frames += 1
+            yield img, t_abs - self.origin_s, i
+            i += 1

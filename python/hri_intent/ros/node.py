@@ -29,21 +29,12 @@ import time
 import warnings
 import xmlrpc.client
 from collections import deque
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from typing import Any
 
-import numpy as np
-
-from ..observations import RecordingError, SourceStats
+from ..observations import RecordingError
 from . import RosUnavailable
-from .images import (
-    BadImage,
-    FrontEndImageSource,
-    camera_info_topic,
-    camera_matrix_from_info,
-    image_to_bgr,
-    set_intrinsics,
-)
+from .images import TopicImageSource, camera_info_topic, camera_matrix_from_info
 from .sink import MessageSink
 from .topics import EVENTS_TOPIC, INTENT_TOPIC, TF_TOPIC, TRACKED_TOPICS, Message, latched, person_id
 
@@ -392,7 +383,7 @@ def _latched(topic: str) -> bool:
     return latched(topic)
 
 
-class RosImageSource(FrontEndImageSource):
+class RosImageSource(TopicImageSource):
     """Images of a ROS 1 topic (sensor_msgs/Image or CompressedImage, the
     master tells which) through a front end (made by ``make_front_end``) into frames.
 
@@ -421,68 +412,25 @@ class RosImageSource(FrontEndImageSource):
         import rostopic
         from sensor_msgs.msg import CameraInfo, CompressedImage, Image
 
-        self.topic, self.idle_s, self.reconnect = topic, idle_s, reconnect
-        self.stats = stats if stats is not None else SourceStats()
-        self.origin_s: float | None = None
-        self.K: np.ndarray | None = None
         msg_type, _, _ = rostopic.get_topic_type(topic, blocking=False)
         cls = CompressedImage if msg_type == "sensor_msgs/CompressedImage" else Image
         if msg_type not in (None, "sensor_msgs/Image", "sensor_msgs/CompressedImage"):
             raise RecordingError(f"{topic} carries {msg_type}, not sensor_msgs/Image or CompressedImage")
-        self._cond = threading.Condition()
-        self._slot: Any = None
+        self._rospy = rospy
+        super().__init__(topic, make_front_end(), stats, idle_s, reconnect)
         self._subs = [
             rospy.Subscriber(topic, cls, self._on_image, queue_size=1),
             rospy.Subscriber(camera_info_topic(topic), CameraInfo, self._on_info, queue_size=1),
         ]
-        self._rospy = rospy
-        super().__init__(make_front_end())
 
     def _on_info(self, msg: Any) -> None:
         self.K = camera_matrix_from_info(msg.K)
 
-    def _on_image(self, msg: Any) -> None:
-        with self._cond:
-            if self._slot is not None:
-                self.stats.dropped += 1
-            self._slot = msg
-            self._cond.notify()
+    def _stamp_s(self, msg: Any) -> float:
+        return msg.header.stamp.to_sec()
 
-    def _images(self) -> Iterator[tuple[np.ndarray, float, int]]:
-        i, last = 0, None
-        start = time.monotonic()
-        say_at_s, gap_s = 1.0, 2.0  # with reconnect: the silence (s) said next, and the gap after it
-        log.info(f"waiting for images on {self.topic}")
-        while not self._rospy.is_shutdown():
-            with self._cond:
-                if self._slot is None:
-                    self._cond.wait(timeout=0.2)
-                msg, self._slot = self._slot, None
-            if msg is None:
-                silent_s = time.monotonic() - (start if last is None else last)
-                if self.reconnect:
-                    if silent_s >= say_at_s:
-                        log.warning(f"no images on {self.topic} for {silent_s:.0f} s")
-                        say_at_s, gap_s = say_at_s + gap_s, min(2 * gap_s, 30.0)
-                elif last is not None and silent_s > self.idle_s:
-                    log.info(f"no images on {self.topic} for {self.idle_s:g} s: the source ends")
-                    return
-                continue
-            last, say_at_s, gap_s = time.monotonic(), 1.0, 2.0
-            try:
-                img = image_to_bgr(msg)
-            except BadImage as e:
-                self.stats.bad_frame(e.kind, f"{self.topic}: {e}")
-                continue
-            self.stats.good_frame()
-            t_abs = msg.header.stamp.to_sec() or time.time()  # an unstamped image: its arrival
-            if self.origin_s is None:
-                self.origin_s = t_abs
-            if self.K is not None:
-                set_intrinsics(self.front_end, self.K)
-            self.stats.frames += 1
-            yield img, t_abs - self.origin_s, i
-            i += 1
+    def _running(self) -> bool:
+        return not self._rospy.is_shutdown()
 
     def _release_source(self) -> None:
         if not self._watch.up.is_set():

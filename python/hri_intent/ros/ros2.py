@@ -24,14 +24,11 @@ from __future__ import annotations
 
 import dataclasses
 import logging
-import threading
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from typing import Any
 
-import numpy as np
-
-from ..observations import RecordingError, SourceStats
+from ..observations import RecordingError
 from .dds import (
     DEFAULT_QOS,
     LATCHED_QOS,
@@ -44,14 +41,7 @@ from .dds import (
     to_dds,
     wait_for_readers,
 )
-from .images import (
-    BadImage,
-    FrontEndImageSource,
-    camera_info_topic,
-    camera_matrix_from_info,
-    image_to_bgr,
-    set_intrinsics,
-)
+from .images import TopicImageSource, camera_info_topic, camera_matrix_from_info
 from .sink import MessageSink
 from .topics import (
     EVENTS_TOPIC,
@@ -199,7 +189,7 @@ class Ros2Sink(MessageSink):
 IMAGE_TYPES = ("sensor_msgs/Image", "sensor_msgs/CompressedImage")
 
 
-class Ros2ImageSource(FrontEndImageSource):
+class Ros2ImageSource(TopicImageSource):
     """Images of a ROS 2 topic (sensor_msgs/Image or CompressedImage) through a
     front end (made by ``make_front_end``) into frames.
 
@@ -228,24 +218,17 @@ class Ros2ImageSource(FrontEndImageSource):
     ):
         self.node = acquire_node(distro)
         try:
-            self.topic, self.idle_s, self.reconnect = topic, idle_s, reconnect
-            self.stats = stats if stats is not None else SourceStats()
-            self.origin_s: float | None = None
-            self.K: np.ndarray | None = None
             self.msg_type = self._discover_type(topic, discover_s)
-            self._cond = threading.Condition()
-            self._slot: Any = None
-            self._readers = [
-                self.node.reader(topic, self.msg_type, SENSOR_QOS, self._on_image),
-                self.node.reader(camera_info_topic(topic), "sensor_msgs/CameraInfo", SENSOR_QOS, self._on_info),
-            ]
-            front_end = make_front_end()  # no vision extra: a one-line error, the readers let go
+            front_end = make_front_end()  # no vision extra: a one-line error, the node let go
         except BaseException:
-            for r in getattr(self, "_readers", []):
-                self.node.delete(r)
             release_node()
             raise
-        super().__init__(front_end)
+        self._readers: list[Any] = []
+        super().__init__(topic, front_end, stats, idle_s, reconnect)
+        self._readers = [
+            self.node.reader(topic, self.msg_type, SENSOR_QOS, self._on_image),
+            self.node.reader(camera_info_topic(topic), "sensor_msgs/CameraInfo", SENSOR_QOS, self._on_info),
+        ]
 
     def _discover_type(self, topic: str, discover_s: float) -> str:
         from cyclonedds.builtin import BuiltinDataReader, BuiltinTopicDcpsPublication
@@ -273,49 +256,11 @@ class Ros2ImageSource(FrontEndImageSource):
     def _on_info(self, msg: Any) -> None:
         self.K = camera_matrix_from_info(msg.k)
 
-    def _on_image(self, msg: Any) -> None:
-        with self._cond:
-            if self._slot is not None:
-                self.stats.dropped += 1
-            self._slot = msg
-            self._cond.notify()
+    def _stamp_s(self, msg: Any) -> float:
+        return msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
 
-    def _images(self) -> Iterator[tuple[np.ndarray, float, int]]:
-        i, last = 0, None
-        start = time.monotonic()
-        say_at_s, gap_s = 1.0, 2.0
-        log.info(f"waiting for images on {self.topic} ({self.msg_type}, ROS 2 domain {self.node.domain_id})")
-        while True:
-            with self._cond:
-                if self._slot is None:
-                    self._cond.wait(timeout=0.2)
-                msg, self._slot = self._slot, None
-            if msg is None:
-                silent_s = time.monotonic() - (start if last is None else last)
-                if self.reconnect:
-                    if silent_s >= say_at_s:
-                        log.warning(f"no images on {self.topic} for {silent_s:.0f} s")
-                        say_at_s, gap_s = say_at_s + gap_s, min(2 * gap_s, 30.0)
-                elif last is not None and silent_s > self.idle_s:
-                    log.info(f"no images on {self.topic} for {self.idle_s:g} s: the source ends")
-                    return
-                continue
-            last, say_at_s, gap_s = time.monotonic(), 1.0, 2.0
-            try:
-                img = image_to_bgr(msg)
-            except BadImage as e:
-                self.stats.bad_frame(e.kind, f"{self.topic}: {e}")
-                continue
-            self.stats.good_frame()
-            stamp = msg.header.stamp
-            t_abs = (stamp.sec + 1e-9 * stamp.nanosec) or time.time()  # an unstamped image: its arrival
-            if self.origin_s is None:
-                self.origin_s = t_abs
-            if self.K is not None:
-                set_intrinsics(self.front_end, self.K)
-            self.stats.frames += 1
-            yield img, t_abs - self.origin_s, i
-            i += 1
+    def _waiting_note(self) -> str:
+        return f"waiting for images on {self.topic} ({self.msg_type}, ROS 2 domain {self.node.domain_id})"
 
     def _release_source(self) -> None:
         for r in self._readers:
