@@ -526,17 +526,20 @@ def matched_subscriptions(writer: Any) -> set[Any]:
 
 
 def wait_for_readers(node: Ros2Node, writers: list[Any], timeout_s: float, settle_s: float = 0.5) -> list[str]:
-    """Wait until every reader on the network for the writers' topics is matched (discovery is
-    asynchronous: a reader is seen a moment after our participant appears, ``settle_s`` at least),
-    at most ``timeout_s``; the ROS topics of the readers still unmatched, said in one warning
+    """Wait until every reader on the network for the writers' topics has been matched for ``settle_s``
+    (discovery is asynchronous: a reader is seen a moment after our participant appears, and the reader's
+    side learns of our writer a moment after ours matched it; a volatile reader drops what a writer wrote
+    before that), at most ``timeout_s``; the ROS topics of the readers still unmatched, said in one warning
     (a QoS or type they ask for that is not offered)."""
     by_name = {w._dds_topic: w for w in writers}
     t0 = time.monotonic()
+    matched_since: float | None = None
     while True:
         remote = node.remote_subscriptions(set(by_name))
         missing = [name for name, readers in remote.items() if readers - matched_subscriptions(by_name[name])]
-        elapsed = time.monotonic() - t0
-        if (not missing and elapsed >= settle_s) or elapsed >= timeout_s:
+        now = time.monotonic()
+        matched_since = None if missing else (now if matched_since is None else matched_since)
+        if (matched_since is not None and now - matched_since >= settle_s) or now - t0 >= timeout_s:
             break
         time.sleep(0.05)
     topics = [by_name[n]._ros_topic for n in missing]
