@@ -330,9 +330,12 @@ def test_the_docs_reference_table_is_generated_from_the_code():
 
 def test_the_gesture_section_has_the_core_fields():
     """[gestures] is the core's GestureConfig, field for field (its defaults are read from the core), but the
-    thesis frame period, fixed by the thesis's 10 FPS; core() reads back what was set."""
+    thesis frame period, fixed by the thesis's 10 FPS, and the keys the live system applies to the core's
+    answers (the hand shape); core() reads back what was set."""
     core = {name for name, v in vars(_core.GestureConfig).items() if isinstance(v, property)}
-    assert {f.name for f in dataclasses.fields(GestureConfig)} == core - {"thesis_dt_s"}
+    assert {f.name for f in dataclasses.fields(GestureConfig)} == (core - {"thesis_dt_s"}) | {
+        "wave_min_open_hand_fraction"
+    }
     c = GestureConfig.thesis().core()
     assert (c.angles, c.window, c.still_end_s, c.thesis_compatible) == ("published", "bartlett", 2.0, True)
 

@@ -96,3 +96,18 @@ def test_a_hand_raised_beside_the_head_and_held_without_a_swing_is_a_wave_not_a_
     see); a handshake's forearm points forward at the camera."""
     hello = sb.natural_wave_right(start=1.0, seconds=1.5, swing_bw=0.0)
     assert [e.label for _, e in _events(hello, 5.0)] == ["wave_right"]
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_a_handshake_made_while_the_other_hand_is_up_at_the_chest_is_no_handshake(seed):
+    """Both hands up in front of the chest is a two-handed movement (signing, talking with the hands): the
+    same right-arm movement that is a handshake with the left arm hanging is none with the left hand held up."""
+    shake = sb.handshake_right(start=1.0, hold_s=2.0)
+    l_elbow, l_wrist = sb.LS + (-0.05 * sb.W, 0.8 * sb.W), sb.LS + (-0.35 * sb.W, 0.5 * sb.W)
+
+    def with_left_hand_up(t):
+        j = shake(t)
+        j[6, :2], j[7, :2] = l_elbow, l_wrist
+        return j
+
+    assert [e.label for _, e in _events(with_left_hand_up, 6.0, jitter_px=1.0, seed=seed)] == []

@@ -75,8 +75,14 @@ def test_layers_point_one_way():
         "hri_intent.observations": set(),
         "hri_intent.extras": set(),
         "hri_intent.body25": set(),
+        "hri_intent.hand_shape": set(),  # the hand keypoints' layout and shape, like body25 for the body
         "hri_intent.io": {"hri_intent.observations", "hri_intent.vision", "hri_intent.body25"},
-        "hri_intent.vision": {"hri_intent.observations", "hri_intent.extras", "hri_intent.body25"},
+        "hri_intent.vision": {
+            "hri_intent.observations",
+            "hri_intent.extras",
+            "hri_intent.body25",
+            "hri_intent.hand_shape",
+        },
     }
     for mod, deps in graph.items():
         for layer, allowed in below.items():

@@ -29,8 +29,10 @@ GestureKind kind_of_cue(GreetingCue c) {
 
 // The bank's answers meet the cues: a handshake of an arm that swings sideways
 // is that arm's wave, a handshake with the hands joined at the chest a prayer
-// (the bank's commonest confusions on real footage), and a greeting the cues
-// already answered is not answered again. Then the cues' own answer, if due.
+// (the bank's commonest confusions on real footage), one while the other hand
+// is up in front of the chest no handshake (a two-handed movement: signing,
+// talking with the hands), and a greeting the cues already answered is not
+// answered again. Then the cues' own answer, if due.
 bool GestureStream::answer_with_cues(double t, std::vector<GestureResult>& out) {
   if (!cues_on() || !answering_) return !out.empty();
   auto relabel = [&](GestureResult& r, GreetingCue c) {
@@ -45,6 +47,7 @@ bool GestureStream::answer_with_cues(double t, std::vector<GestureResult>& out) 
       const int arm = k == GestureKind::HandshakeRight ? 0 : 1;
       if (cues_.swinging(arm)) relabel(r, arm == 0 ? GreetingCue::WaveRight : GreetingCue::WaveLeft);
       else if (cues_.joined()) relabel(r, GreetingCue::Pray);
+      else if (cues_.other_hand_up(arm, r.start_s, r.end_s)) continue;
     }
     const GreetingCue c = cue_of(clf_->kind_of(r.model));
     if (c != GreetingCue::None) {

@@ -98,6 +98,7 @@ void GreetingCues::reset() {
   hold_.reset();
   for (auto& arm : recent_)
     for (auto& q : arm) q = Sample{};
+  for (auto& h : heights_) h = Heights{};
   wave_reported_ = pray_reported_ = false;
   wave_quiet_since_ = pray_quiet_since_ = -1;
 }
@@ -110,9 +111,14 @@ void GreetingCues::update(double t, const double* j) {
                 : 0.0;
   constexpr int kArm[2][2] = {{kRWrist, kRShoulder}, {kLWrist, kLShoulder}};
   recent_head_ = (recent_head_ + 1) % kSamples;
+  heights_head_ = (heights_head_ + 1) % kHeights;
+  Heights& height = heights_[heights_head_];
+  height.t = t;
   for (int arm = 0; arm < 2; ++arm) {
     const int wr = kArm[arm][0], sh = kArm[arm][1];
     const bool ok = w > 0 && seen(j, wr) && seen(j, sh);
+    height.seen[arm] = ok;
+    height.up[arm] = ok && (j[3 * wr + 1] - j[3 * sh + 1]) / w < p_.other_hand_up_below_shoulder_bw;
     recent_[arm][recent_head_] = {t, ok ? (j[3 * wr] - j[3 * sh]) / w : 0.0,
                                   ok ? (j[3 * wr + 1] - j[3 * sh + 1]) / w : 0.0, ok};
     double sx = 0, sy = 0;
@@ -164,6 +170,17 @@ double GreetingCues::start_of(GreetingCue c) const {
     case GreetingCue::Pray: return hold_.since();
     default: return std::numeric_limits<double>::quiet_NaN();
   }
+}
+
+bool GreetingCues::other_hand_up(int arm, double t0, double t1) const {
+  const int other = 1 - arm;
+  int seen = 0, up = 0;
+  for (const Heights& h : heights_) {
+    if (!(h.t >= t0 && h.t <= t1) || !h.seen[other]) continue;
+    ++seen;
+    up += h.up[other];
+  }
+  return seen >= 3 && 2 * up > seen;
 }
 
 void GreetingCues::mark_reported(GreetingCue c) {

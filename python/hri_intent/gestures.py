@@ -56,6 +56,10 @@ MAX_NATS = 1e6  # log-likelihood margins and penalties (nats)
 MAX_FRAMES = 16384  # frames buffered per person (10 MB; 9 minutes at 30 FPS)
 
 
+# [gestures] keys the live system applies to the core's answers (it has the front end's hands)
+_LIVE_ONLY = frozenset({"wave_min_open_hand_fraction"})
+
+
 @dataclass(frozen=True)
 class GestureConfig:
     """The ``[gestures]`` section: the core's GestureConfig (``core()``), each field checked by ``validate()``."""
@@ -109,6 +113,12 @@ class GestureConfig:
     # handshake (the shaking segments like a forearm swing). Waves in the
     # thesis recordings reach 0.8-1.0, handshakes at most 0.25. inf disables (thesis mode).
     wave_hand_above_shoulder_bw: float = _CORE.wave_hand_above_shoulder_bw
+    # A wave is made with an open hand: a wave whose hand was seen (vision.hand_every) but open in
+    # less than this fraction of its frames is dropped (signing and talking hands swing fists and
+    # pointing fingers; a waving hand is open in 0.5-1 of its frames, one flapping its fingers in about
+    # half, a blurred one in a third); 0: the hand's shape is not used. Read by the live system, which
+    # has the hands (hri_intent.hand_shape), not by the core.
+    wave_min_open_hand_fraction: float = 0.34
 
     def validate(self) -> GestureConfig:
         """Every key (the core checks only part of them, with a message that names none). The upper bounds
@@ -149,12 +159,14 @@ class GestureConfig:
         number("gestures.min_loglik_per_symbol", self.min_loglik_per_symbol, -MAX_NATS, 0)
         number("gestures.split_penalty", self.split_penalty, 0, MAX_NATS, inf=True)
         number("gestures.wave_hand_above_shoulder_bw", self.wave_hand_above_shoulder_bw, -MAX_BW, MAX_BW, inf=True)
+        number("gestures.wave_min_open_hand_fraction", self.wave_min_open_hand_fraction, 0, 1)
         return self
 
     def core(self) -> Any:
         c = _core.GestureConfig()
         for name, value in self.__dict__.items():
-            setattr(c, name, value)
+            if name not in _LIVE_ONLY:
+                setattr(c, name, value)
         return c
 
     @staticmethod

@@ -79,6 +79,10 @@ class PersonObservation:
         OpenPose BODY_25 (x_px, y_px, confidence), a missing joint (0, 0, 0);
         :func:`hri_intent.vision.to_body25` converts MediaPipe's 33 landmarks.
         The live system tracks and scores only people with joints.
+    hands : numpy.ndarray, shape (2, 21, 3), or None
+        The right and left hand's keypoints (OpenPose's hand layout; zeros: not
+        found); the live system reads their shape (:mod:`hri_intent.hand_shape`).
+        None: not looked at.
 
     Notes
     -----
@@ -96,6 +100,9 @@ class PersonObservation:
 
     face: FaceObservation | None = None
     joints: np.ndarray | None = None  # (25, 3) BODY_25 x_px, y_px, confidence; missing joint = (0, 0, 0)
+    # (2, 21, 3) the person's right and left hand keypoints (OpenPose's hand layout, x_px, y_px, confidence;
+    # a hand not found all zeros); None: the hands were not looked at (hri_intent.hand_shape)
+    hands: np.ndarray | None = None
 
 
 def face_from_openface(

@@ -135,6 +135,10 @@ struct GreetingCueParams {
   /// The wrist's position is averaged over this span before the swing is counted (s): white jitter
   /// shrinks by about the square root of the frames in it, a 3 Hz swing by less than a tenth.
   double smooth_s = 0.1;
+  /// A handshake is made with one hand: the other wrist held higher than this below its shoulder (shoulder
+  /// widths: in front of the chest) in most of the movement's frames makes it a two-handed movement
+  /// (signing, talking with the hands, clapping), not a handshake. An arm at rest hangs 1.2-1.5 below.
+  double other_hand_up_below_shoulder_bw = 0.8;
 };
 
 /// Both arms' swings and the joined hands of one person, with one report per
@@ -161,6 +165,10 @@ class GreetingCues {
   void mark_reported(GreetingCue c);
   /// Whether a greeting of this kind was reported in the current episode.
   bool reported(GreetingCue c) const { return c == GreetingCue::Pray ? pray_reported_ : wave_reported_; }
+  /// Whether the hand of the arm other than `arm` was up in front of the chest
+  /// (other_hand_up_below_shoulder_bw) in more than half of the frames between t0 and t1 (s) where it was seen,
+  /// at least three of them; the last kHeights frames are kept.
+  bool other_hand_up(int arm, double t0, double t1) const;
 
  private:
   struct Sample {
@@ -168,6 +176,13 @@ class GreetingCues {
     bool ok = false;
   };
   static constexpr int kSamples = 8;  // recent wrist samples per arm (smooth_s at up to 60 FPS)
+  struct Heights {  // per frame and arm: the wrist seen, and up in front of the chest
+    double t = -1;
+    bool seen[2] = {false, false}, up[2] = {false, false};
+  };
+  static constexpr int kHeights = 256;  // 8.5 s at 30 FPS: a handshake's movement, with room
+  Heights heights_[kHeights];
+  int heights_head_ = 0;
   GreetingCueParams p_;
   Sample recent_[2][kSamples];
   int recent_head_ = 0;

@@ -49,7 +49,7 @@ import logging
 import math
 import time
 from collections.abc import Callable, Iterable, Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -65,6 +65,7 @@ from ..detector import (
     results_from_arrays,
 )
 from ..gestures import GestureDetector, GestureEvent
+from ..hand_shape import HandShapeLog, wave_made_with_open_hand
 from ..observations import FaceObservation, Frame, PersonObservation
 from .engagement import EngagementState, state_from_core
 from .events import (
@@ -100,6 +101,7 @@ class PersonState:
     last_face: FaceObservation | None = None  # the face last measured, and when (s)
     last_face_t: float = -math.inf
     last_gesture: GestureEvent | None = None
+    hands: HandShapeLog = field(default_factory=HandShapeLog)  # the shape of the raised hands seen
 
 
 def _one_per_body(people: list[PersonObservation]) -> list[PersonObservation]:
@@ -171,6 +173,7 @@ class InteractionSystem:
         self.frames = 0
         self.skipped_frames = 0  # frames whose stamp is no time (non-finite, absurd) or a repeat
         self.time_cuts = 0  # stamps that went back or jumped ahead by more than max_time_gap_s
+        self.waves_without_open_hand = 0  # waves dropped because their hand was seen closed (hand_shape)
         self.on_engaged, self.on_disengaged, self.on_gesture = on_engaged, on_disengaged, on_gesture
         self._hook_engaged: set[int] = set()  # the people on_engaged was called for, not yet on_disengaged
 
@@ -253,10 +256,22 @@ class InteractionSystem:
                 )
             else:  # the core reports recognised gestures only (never the no-gesture model)
                 g = self.gestures.event_from_result(pid, e["gesture"])
+                if not self._made_with_open_hand(g):
+                    self.waves_without_open_hand += 1
+                    log.debug(f"person {pid}: {g.label} at {t:.2f} s dropped: the hand was not open")
+                    continue
                 gestures.append(g)
                 if pid in self.people:
                     self.people[pid].last_gesture = g
         return out
+
+    def _made_with_open_hand(self, g: GestureEvent) -> bool:
+        """A wave passes unless its hand was seen and not open (gestures.wave_min_open_hand_fraction)."""
+        fraction = self.config.gestures.wave_min_open_hand_fraction
+        st = self.people.get(g.person)
+        if fraction <= 0 or st is None or g.label not in ("wave_right", "wave_left"):
+            return True
+        return wave_made_with_open_hand(st.hands, 0 if g.label == "wave_right" else 1, g.start_s, g.end_s, fraction)
 
     # ------------------------------------------------------------ the loop
     def step(self, frame: Frame) -> list[Event]:
@@ -279,6 +294,10 @@ class InteractionSystem:
             events += self._core_events(
                 self.pipeline.leave(t, np.asarray(self.tracker.retired_at_cut, np.int32)), gestures
             )
+        for pid, obs in zip(ids, people):
+            st = self.people.get(pid)
+            if st is not None:
+                st.hands.update(t, obs.hands)
         scores, evs = self.pipeline.step(t, np.asarray(ids, np.int32), observation_arrays(scored))
         events += self._core_events(evs, gestures)
         results = results_from_arrays(scores, len(people))

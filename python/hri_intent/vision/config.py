@@ -50,6 +50,10 @@ class VisionConfig:
     # several faces: people found by their faces on tiles of the frame too, at the body detector's
     # frames (the face detector sees a whole 640x480 frame at 0.30 of its size, a tile at 0.52)
     face_tiles: bool = True
+    # the hand model on each raised hand (wrist above shoulder height) every n-th frame, for its shape
+    # (an open hand waves; a fist or a sign does not: gestures.wave_min_open_hand_fraction); 0: off.
+    # Costs one hand model run (palm detector and landmarks, ~10 ms) per raised hand on those frames
+    hand_every: int = 2
 
     def validate(self) -> VisionConfig:
         number("vision.max_faces", self.max_faces, 1, 8, integer=True)
@@ -64,6 +68,7 @@ class VisionConfig:
         flag("vision.mirror_mesh", self.mirror_mesh)
         number("vision.pose_min_confidence", self.pose_min_confidence, 0, 1, lo_open=True, hi_open=True)
         flag("vision.face_tiles", self.face_tiles)
+        number("vision.hand_every", self.hand_every, 0, 300, integer=True, unit="frames", note="0: no hand model")
         return self
 
     def front_end_options(self) -> dict[str, Any]:

@@ -77,6 +77,7 @@ from ..observations import FaceObservation, Frame, PersonObservation, RecordingE
 from .calibration import camera_matrix, load_camera_calib
 from .config import VisionConfig
 from .geometry import EYE_IDS, FACE_MESH_IDS, eye_gaze, head_pose_from_points, to_body25
+from .hands import HandReader, raised_wrists
 from .people_detector import BodySlots, FaceTilesDetector, HogPeopleDetector, body_box_of_face, pose_crop, skeleton_box
 from .scene import is_scene_cut, scene_signature
 
@@ -141,10 +142,15 @@ class StageTimes:
     frames: int = 0
     graphs_s: float = 0.0  # face detector, face meshes and poses (side by side with workers > 1)
     geometry_s: float = 0.0
+    hands_s: float = 0.0  # the hand model on raised hands (hand_every)
 
     def per_frame_ms(self) -> dict[str, float]:
         n = max(self.frames, 1)
-        return {"graphs": 1e3 * self.graphs_s / n, "geometry": 1e3 * self.geometry_s / n}
+        return {
+            "graphs": 1e3 * self.graphs_s / n,
+            "geometry": 1e3 * self.geometry_s / n,
+            "hands": 1e3 * self.hands_s / n,
+        }
 
 
 _FACE_SEARCH_EVERY = 3  # frames between the face detector's runs while one face (or none) is seen
@@ -204,6 +210,8 @@ class MediaPipeFrontEnd:
         self._mirror_meshes = [self._new_mesh()] if self.mirror_mesh else []  # and one for its mirror image
         self._poses = [self._new_pose()]
         self._static_mesh = None  # the face mesh on head crops of bodies without a face (made when first needed)
+        self.hand_every = config.hand_every
+        self._hands = HandReader(mp) if config.hand_every > 0 else None  # raised hands' shape
         # several people: the full-range face detector (faces up to ~5 m, any
         # image shape) finds them; mesh and pose then run on a crop per face
         self._detector = self._new_face_detector() if max_faces > 1 else None
@@ -287,6 +295,8 @@ class MediaPipeFrontEnd:
             *(g for g in (self._detector, self._tile_face_graph, self._static_mesh) if g is not None),
         ):
             m.close()
+        if self._hands is not None:
+            self._hands.close()
 
     def __enter__(self) -> MediaPipeFrontEnd:
         return self
@@ -504,9 +514,14 @@ class MediaPipeFrontEnd:
         K = self.intrinsics(size)
         people = pair_faces_and_bodies(meshes, bodies, lambda pts: self._face_obs(pts, K))
         t2 = time.perf_counter()
+        if self._hands is not None and self._n % self.hand_every == 0:
+            people = [
+                p if p.joints is None else dataclasses.replace(p, hands=self._hands.read(rgb, p.joints)) for p in people
+            ]
         self.times.frames += 1
         self.times.graphs_s += t1 - t0
         self.times.geometry_s += t2 - t1
+        self.times.hands_s += time.perf_counter() - t2
         self._n += 1
         return Frame(
             float(t_s), size, tuple(people), index, image_bgr, face_channel=True, eyes_checked=True, scene=scene
@@ -548,20 +563,9 @@ class MediaPipeFrontEnd:
             )
 
 
-# A hand is raised when its wrist is less than this far below its shoulder (shoulder widths): the
-# gesture core's raised arm (kRaisedBelowShoulderBw), where greetings happen.
-_RAISED_BELOW_SHOULDER_BW = 0.5
-
-
 def _hand_raised(body: np.ndarray) -> bool:
-    """Is either wrist of a BODY_25 body raised (see _RAISED_BELOW_SHOULDER_BW)?"""
-    w = shoulder_width(body, missing=0.0)
-    return w > 0 and any(
-        present(body, wrist)
-        and present(body, shoulder)
-        and body[wrist, 1] - body[shoulder, 1] < _RAISED_BELOW_SHOULDER_BW * w
-        for wrist, shoulder in ((Joint.R_WRIST, Joint.R_SHOULDER), (Joint.L_WRIST, Joint.L_SHOULDER))
-    )
+    """Is either wrist of a BODY_25 body raised (hands.RAISED_BELOW_SHOULDER_BW)?"""
+    return any(raised_wrists(body))
 
 
 def _same_slots(before: list | None, now: list | None) -> bool:
