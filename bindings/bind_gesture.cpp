@@ -172,6 +172,12 @@ void bind_gesture(py::module_& m) {
       .def_readwrite("still_end_raised_s", &GestureConfig::still_end_raised_s)
       .def_readwrite("ignore_lowering", &GestureConfig::ignore_lowering)
       .def_readwrite("wave_hand_above_shoulder_bw", &GestureConfig::wave_hand_above_shoulder_bw)
+      .def_readwrite("wave_min_swing_bw", &GestureConfig::wave_min_swing_bw)
+      .def_readwrite("wave_min_turns", &GestureConfig::wave_min_turns)
+      .def_readwrite("wave_min_half_period_s", &GestureConfig::wave_min_half_period_s)
+      .def_readwrite("wave_max_half_period_s", &GestureConfig::wave_max_half_period_s)
+      .def_readwrite("pray_hold_s", &GestureConfig::pray_hold_s)
+      .def_readwrite("handshake_other_hand_below_shoulder_bw", &GestureConfig::handshake_other_hand_below_shoulder_bw)
       .def_readwrite("max_gesture_s", &GestureConfig::max_gesture_s)
       .def_readwrite("max_frames", &GestureConfig::max_frames)
       .def_property(

@@ -106,6 +106,12 @@ GestureClassifier::GestureClassifier(Classifier seg, std::vector<DiscreteHmm> mo
     throw InvalidArgument(
         "gesture config: filter cutoffs, confidence, span > 0; jump, gap, move, hold >= 0; "
         "0 < gate_close_fraction <= 1; wave_swings >= 1");
+  if (!(cfg_.wave_min_swing_bw > 0) || cfg_.wave_min_turns < 2 || !(cfg_.wave_min_half_period_s >= 0) ||
+      !(cfg_.wave_max_half_period_s > cfg_.wave_min_half_period_s) || !(cfg_.pray_hold_s >= 0) ||
+      std::isnan(cfg_.handshake_other_hand_below_shoulder_bw))
+    throw InvalidArgument(
+        "gesture config: wave_min_swing_bw > 0, wave_min_turns >= 2, 0 <= wave_min_half_period_s < "
+        "wave_max_half_period_s, pray_hold_s >= 0, handshake_other_hand_below_shoulder_bw a number");
   for (const auto& h : rules_)
     if (h.from < 0 || h.from >= n_models() || h.to < 0 || h.to >= n_models() || h.arm < 0 || h.arm > 1)
       throw InvalidArgument("high-hand rule: model index or arm out of range");

@@ -30,7 +30,21 @@ const GestureClassifier* required(const GestureClassifier* c) {
 }
 }  // namespace
 
-GestureStream::GestureStream(const GestureClassifier* c) : clf_(required(c)), filter_(clf_->config()) {
+namespace {
+GreetingCueParams cue_params(const GestureConfig& c) {
+  GreetingCueParams p;
+  p.swing.min_swing_bw = c.wave_min_swing_bw;
+  p.swing.min_turns = c.wave_min_turns;
+  p.swing.min_half_period_s = c.wave_min_half_period_s;
+  p.swing.max_half_period_s = c.wave_max_half_period_s;
+  p.joined.hold_s = c.pray_hold_s;
+  p.other_hand_up_below_shoulder_bw = c.handshake_other_hand_below_shoulder_bw;
+  return p;
+}
+}  // namespace
+
+GestureStream::GestureStream(const GestureClassifier* c)
+    : clf_(required(c)), filter_(clf_->config()), cues_(cue_params(clf_->config())) {
   buf_.reserve(c->config().max_frames);
   ring_.resize(kRing);
   cues_on_ = !clf_->config().thesis_compatible && clf_->model_of(GestureKind::WaveRight) >= 0;

@@ -113,6 +113,17 @@ class GestureConfig:
     # handshake (the shaking segments like a forearm swing). Waves in the
     # thesis recordings reach 0.8-1.0, handshakes at most 0.25. inf disables (thesis mode).
     wave_hand_above_shoulder_bw: float = _CORE.wave_hand_above_shoulder_bw
+    # The greeting cues (docs: Gestures, the greeting cues). A wave: the raised wrist turns back sideways
+    # by at least wave_min_swing_bw (shoulder widths; a still wrist jitters 0.02-0.05), wave_min_turns
+    # times in a row, each wave_min_half_period_s..wave_max_half_period_s after the last (0.5-3.3 Hz)
+    wave_min_swing_bw: float = _CORE.wave_min_swing_bw
+    wave_min_turns: int = _CORE.wave_min_turns
+    wave_min_half_period_s: float = _CORE.wave_min_half_period_s
+    wave_max_half_period_s: float = _CORE.wave_max_half_period_s
+    pray_hold_s: float = _CORE.pray_hold_s  # a prayer once the hands are held joined at the chest this long (s)
+    # no handshake while the other wrist is up less than this far below its shoulder (shoulder widths:
+    # both hands up in front of the chest is signing or talking with the hands); inf: never
+    handshake_other_hand_below_shoulder_bw: float = _CORE.handshake_other_hand_below_shoulder_bw
     # A wave is made with an open hand: a wave whose hand was seen (vision.hand_every) but open in
     # less than this fraction of its frames is dropped (signing and talking hands swing fists and
     # pointing fingers; a waving hand is open in 0.5-1 of its frames, one flapping its fingers in about
@@ -160,6 +171,25 @@ class GestureConfig:
         number("gestures.split_penalty", self.split_penalty, 0, MAX_NATS, inf=True)
         number("gestures.wave_hand_above_shoulder_bw", self.wave_hand_above_shoulder_bw, -MAX_BW, MAX_BW, inf=True)
         number("gestures.wave_min_open_hand_fraction", self.wave_min_open_hand_fraction, 0, 1)
+        number("gestures.wave_min_swing_bw", self.wave_min_swing_bw, 0, MAX_BW, lo_open=True)
+        number("gestures.wave_min_turns", self.wave_min_turns, 2, 1000, integer=True)
+        number("gestures.wave_min_half_period_s", self.wave_min_half_period_s, 0, MAX_S)
+        number(
+            "gestures.wave_max_half_period_s",
+            self.wave_max_half_period_s,
+            self.wave_min_half_period_s,
+            MAX_S,
+            lo_open=True,
+            note="more than wave_min_half_period_s",
+        )
+        number("gestures.pray_hold_s", self.pray_hold_s, 0, MAX_S)
+        number(
+            "gestures.handshake_other_hand_below_shoulder_bw",
+            self.handshake_other_hand_below_shoulder_bw,
+            -MAX_BW,
+            MAX_BW,
+            inf=True,
+        )
         return self
 
     def core(self) -> Any:

@@ -78,6 +78,17 @@ struct GestureConfig {
   /// walking). +inf disables all three (thesis mode).
   // These defaults are also the package's: python/hri_intent/gestures.py's GestureConfig reads them.
   double wave_hand_above_shoulder_bw = 0.5;
+  /// The greeting cues (greeting_cues.hpp; default mode): a wave swing's turns of at least
+  /// wave_min_swing_bw (shoulder widths), wave_min_turns of them in a row, each
+  /// wave_min_half_period_s..wave_max_half_period_s after the last; a prayer once the hands are held joined
+  /// pray_hold_s; no handshake while the other wrist is up less than
+  /// handshake_other_hand_below_shoulder_bw below its shoulder.
+  double wave_min_swing_bw = 0.1;
+  int wave_min_turns = 4;
+  double wave_min_half_period_s = 0.15;
+  double wave_max_half_period_s = 1.0;
+  double pray_hold_s = 0.5;
+  double handshake_other_hand_below_shoulder_bw = 0.8;
 };
 
 }  // namespace hri_intent
