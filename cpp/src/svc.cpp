@@ -10,7 +10,6 @@
 
 namespace hri_intent {
 
-using detail::box_distance2;
 using detail::widest_axis;
 
 SvcClassifier::SvcClassifier(SvcParams p, VectorIsa max_isa) : p_(std::move(p)) {
@@ -83,13 +82,13 @@ void SvcClassifier::build_blocks() {
   for (Eigen::Index k = 0; k < padded; ++k)
     sv_t_.col(k) = p_.support_vectors.row(idx[std::min(k, nsv - 1)]).transpose();
   for (Eigen::Index k = 0; k < nsv; ++k) coef_t_.col(k) = p_.dual_coef.col(idx[k]);
-  box_lo_.resize(nb, d);
-  box_hi_.resize(nb, d);
+  box_lo_.resize(d, nb);
+  box_hi_.resize(d, nb);
   skip_dist2_.assign(nb, 0.0);
   for (Eigen::Index b = 0; b < nb; ++b) {
     const Eigen::Index s0 = b * kSvBlock;
-    box_lo_.row(b) = sv_t_.middleCols(s0, kSvBlock).rowwise().minCoeff().transpose();
-    box_hi_.row(b) = sv_t_.middleCols(s0, kSvBlock).rowwise().maxCoeff().transpose();
+    box_lo_.col(b) = sv_t_.middleCols(s0, kSvBlock).rowwise().minCoeff();
+    box_hi_.col(b) = sv_t_.middleCols(s0, kSvBlock).rowwise().maxCoeff();
     // All terms of the block together stay below kSkipTerm (absolute, on the
     // decision values) when exp(-gamma d_min^2) sum|coef| < kSkipTerm, i.e.
     // d_min^2 > log(sum|coef| / kSkipTerm) / gamma.
@@ -157,6 +156,23 @@ void SvcClassifier::block_kernel_values(Eigen::Index s0, const double* x, double
   k = (k * -p_.gamma).exp();
 }
 
+// far[i] for blocks b0 + i, i < n <= kFarChunk: the squared distance from x
+// to the block's box beyond skip_dist2_, feature by feature over the blocks
+// (a loop the compiler vectorises; a NaN feature skips nothing).
+void SvcClassifier::far_blocks(const double* x, Eigen::Index b0, int n, bool* far) const {
+  std::array<double, kFarChunk> d2{};
+  for (Eigen::Index c = 0; c < box_lo_.rows(); ++c) {
+    const double xc = x[c];
+    const double* lo = box_lo_.row(c).data() + b0;
+    const double* hi = box_hi_.row(c).data() + b0;
+    for (int i = 0; i < n; ++i) {
+      const double gap = std::max(std::max(lo[i] - xc, xc - hi[i]), 0.0);
+      d2[i] += gap * gap;
+    }
+  }
+  for (int i = 0; i < n; ++i) far[i] = d2[i] > skip_dist2_[b0 + i];
+}
+
 void SvcClassifier::decision_values(const double* x, double* dec) const {
   if (!taylor_.empty()) {  // see build_expansion
     const double t = x[0] - taylor_centre_;
@@ -174,43 +190,49 @@ void SvcClassifier::decision_values(const double* x, double* dec) const {
   for (int q = 0; q < npair; ++q) dec[q] = 0.0;
   const Eigen::Index nsv = sv_t_.cols(), d = sv_t_.rows();
   // Blocks whose bounding box is too far from x to matter are skipped (see
-  // build_blocks).
-  auto far = [&](Eigen::Index b) { return box_distance2(&box_lo_(b, 0), &box_hi_(b, 0), x, d) > skip_dist2_[b]; };
+  // build_blocks); their flags come kFarChunk blocks at a time.
   const Eigen::Index nb = nsv / kSvBlock;
+  std::array<bool, kFarChunk> far;
   if (nc == 2 && kernels_.available()) {  // runs of kept blocks in one call
     const RbfSupport sv{sv_t_.data(), nsv, static_cast<int>(d)};
-    for (Eigen::Index b = 0; b < nb;) {
-      if (far(b)) {
-        ++b;
-        continue;
+    Eigen::Index start = 0;  // first kept block not summed yet
+    for (Eigen::Index b0 = 0; b0 < nb; b0 += kFarChunk) {
+      const int n = static_cast<int>(std::min<Eigen::Index>(kFarChunk, nb - b0));
+      far_blocks(x, b0, n, far.data());
+      for (int i = 0; i < n; ++i) {
+        if (!far[i]) continue;
+        if (start < b0 + i)
+          dec[0] += kernels_.weighted_sum(sv, start * kSvBlock, (b0 + i) * kSvBlock, x, -p_.gamma, coef_t_.data());
+        start = b0 + i + 1;
       }
-      Eigen::Index e = b + 1;
-      while (e < nb && !far(e)) ++e;
-      dec[0] += kernels_.weighted_sum(sv, b * kSvBlock, e * kSvBlock, x, -p_.gamma, coef_t_.data());
-      b = e;
     }
+    if (start < nb) dec[0] += kernels_.weighted_sum(sv, start * kSvBlock, nsv, x, -p_.gamma, coef_t_.data());
     dec[0] += p_.intercept[0];
     return;
   }
   alignas(64) std::array<double, kSvBlock> kv;
-  for (Eigen::Index b = 0; b < nb; ++b) {
-    if (far(b)) continue;
-    const Eigen::Index s0 = b * kSvBlock;
-    block_kernel_values(s0, x, kv.data());
-    if (nc == 2) {
-      dec[0] += coef_t_.row(0).segment(s0, kSvBlock).dot(Eigen::Map<const Eigen::RowVectorXd>(kv.data(), kSvBlock));
-      continue;
-    }
-    const Eigen::Index n = std::min<Eigen::Index>(kSvBlock, static_cast<Eigen::Index>(sv_class_.size()) - s0);
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const Eigen::Index s = s0 + i;
-      const int ci = sv_class_[s];
-      // libsvm layout: an SV of class i holds the coefficient of pair (i, j) in
-      // row j - 1 when j > i and in row j when j < i.
-      for (int j = 0; j < nc; ++j) {
-        if (j == ci) continue;
-        const double coef = j > ci ? coef_t_(j - 1, s) : coef_t_(j, s);
-        dec[j > ci ? pair_index(ci, j, nc) : pair_index(j, ci, nc)] += coef * kv[i];
+  for (Eigen::Index b0 = 0; b0 < nb; b0 += kFarChunk) {
+    const int nf = static_cast<int>(std::min<Eigen::Index>(kFarChunk, nb - b0));
+    far_blocks(x, b0, nf, far.data());
+    for (int f = 0; f < nf; ++f) {
+      if (far[f]) continue;
+      const Eigen::Index s0 = (b0 + f) * kSvBlock;
+      block_kernel_values(s0, x, kv.data());
+      if (nc == 2) {
+        dec[0] += coef_t_.row(0).segment(s0, kSvBlock).dot(Eigen::Map<const Eigen::RowVectorXd>(kv.data(), kSvBlock));
+        continue;
+      }
+      const Eigen::Index n = std::min<Eigen::Index>(kSvBlock, static_cast<Eigen::Index>(sv_class_.size()) - s0);
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const Eigen::Index s = s0 + i;
+        const int ci = sv_class_[s];
+        // libsvm layout: an SV of class i holds the coefficient of pair (i, j) in
+        // row j - 1 when j > i and in row j when j < i.
+        for (int j = 0; j < nc; ++j) {
+          if (j == ci) continue;
+          const double coef = j > ci ? coef_t_(j - 1, s) : coef_t_(j, s);
+          dec[j > ci ? pair_index(ci, j, nc) : pair_index(j, ci, nc)] += coef * kv[i];
+        }
       }
     }
   }

@@ -180,25 +180,31 @@ HmmBankForward hmm_bank_forward(VectorIsa isa) {
 #if defined(HRI_INTENT_X86_KERNELS) || defined(HRI_INTENT_NEON_KERNELS)
 namespace {
 
-// exp(t) for t <= 0: t = k ln2 + r with |r| <= ln2 / 2, exp(r) by its Taylor
-// polynomial of degree 12 (truncation < 2e-16 relative), times 2^k.
+// exp(t) for t <= 0: t = k ln2 + r with |r| <= ln2 / 2, exp(r) by the
+// degree-10 polynomial with p(0) = 1 closest to it in relative error on that
+// interval (minimax by Remez exchange; truncation below 3e-16 relative),
+// times 2^k.
 constexpr double kLog2e = 1.4426950408889634074;
 constexpr double kLn2Hi = 6.93147180369123816490e-01;  // ln 2 split in two (fdlibm's)
 constexpr double kLn2Lo = 1.90821492927058770002e-10;
 constexpr double kMinArg = -708.0;  // 2^k stays a normal number above it
-constexpr double kTaylor[13] = {1.0 / 479001600.0,
-                                1.0 / 39916800.0,
-                                1.0 / 3628800.0,
-                                1.0 / 362880.0,
-                                1.0 / 40320.0,
-                                1.0 / 5040.0,
-                                1.0 / 720.0,
-                                1.0 / 120.0,
-                                1.0 / 24.0,
-                                1.0 / 6.0,
-                                0.5,
-                                1.0,
-                                1.0};  // highest degree first
+constexpr int kExpTerms = 11;
+constexpr double kExpPoly[kExpTerms] = {2.777936716452809e-07,
+                                        2.7645097698333887e-06,
+                                        2.4801115966657225e-05,
+                                        0.00019841157897245611,
+                                        0.001388888925625238,
+                                        0.008333333395864088,
+                                        0.04166666666559336,
+                                        0.16666666666524038,
+                                        0.5000000000000083,
+                                        1.000000000000009,
+                                        1.0};  // highest degree first
+
+// The sums take kRbfLanes = 16 support vectors per step, as four (AVX2),
+// two (AVX-512) or eight (NEON) registers: one broadcast of x[c] per feature
+// serves them all, and their four-to-eight exp chains are independent, so
+// the polynomial's dependent multiply-adds of one overlap those of the others.
 
 #ifdef HRI_INTENT_X86_KERNELS
 
@@ -208,45 +214,52 @@ __attribute__((target("avx512f"))) inline __m512d exp_avx512(__m512d t) {
   const __m512d k = _mm512_roundscale_pd(_mm512_mul_pd(t, _mm512_set1_pd(kLog2e)), _MM_FROUND_TO_NEAREST_INT);
   __m512d r = _mm512_fnmadd_pd(k, _mm512_set1_pd(kLn2Hi), t);
   r = _mm512_fnmadd_pd(k, _mm512_set1_pd(kLn2Lo), r);
-  __m512d p = _mm512_set1_pd(kTaylor[0]);
-  for (int i = 1; i < 13; ++i) p = _mm512_fmadd_pd(p, r, _mm512_set1_pd(kTaylor[i]));
+  __m512d p = _mm512_set1_pd(kExpPoly[0]);
+  for (int i = 1; i < kExpTerms; ++i) p = _mm512_fmadd_pd(p, r, _mm512_set1_pd(kExpPoly[i]));
   return _mm512_scalef_pd(p, k);
 }
 
-__attribute__((target("avx512f"))) inline __m512d dist2_avx512(const RbfSupport& sv, std::ptrdiff_t i,
-                                                               const double* x) {
-  __m512d d2 = _mm512_setzero_pd();
+__attribute__((target("avx512f"))) inline void dist2_avx512(const RbfSupport& sv, std::ptrdiff_t i, const double* x,
+                                                            __m512d d2[2]) {
+  d2[0] = d2[1] = _mm512_setzero_pd();
   for (int c = 0; c < sv.n_features; ++c) {
-    const __m512d diff = _mm512_sub_pd(_mm512_loadu_pd(sv.sv_t + c * sv.stride + i), _mm512_set1_pd(x[c]));
-    d2 = _mm512_fmadd_pd(diff, diff, d2);
+    const __m512d xc = _mm512_set1_pd(x[c]);
+    const double* s = sv.sv_t + c * sv.stride + i;
+    for (int l = 0; l < 2; ++l) {
+      const __m512d diff = _mm512_sub_pd(_mm512_loadu_pd(s + 8 * l), xc);
+      d2[l] = _mm512_fmadd_pd(diff, diff, d2[l]);
+    }
   }
-  return d2;
 }
 
 __attribute__((target("avx512f"))) double weighted_sum_avx512(const RbfSupport& sv, std::ptrdiff_t begin,
                                                               std::ptrdiff_t end, const double* x, double neg_gamma,
                                                               const double* coef) {
   const __m512d ng = _mm512_set1_pd(neg_gamma);
-  __m512d acc = _mm512_setzero_pd();
-  for (std::ptrdiff_t i = begin; i < end; i += 8) {
-    const __m512d k = exp_avx512(_mm512_mul_pd(dist2_avx512(sv, i, x), ng));
-    acc = _mm512_fmadd_pd(_mm512_loadu_pd(coef + i), k, acc);
+  __m512d acc[2] = {_mm512_setzero_pd(), _mm512_setzero_pd()}, d2[2];
+  for (std::ptrdiff_t i = begin; i < end; i += kRbfLanes) {
+    dist2_avx512(sv, i, x, d2);
+    for (int l = 0; l < 2; ++l)
+      acc[l] = _mm512_fmadd_pd(_mm512_loadu_pd(coef + i + 8 * l), exp_avx512(_mm512_mul_pd(d2[l], ng)), acc[l]);
   }
-  return _mm512_reduce_add_pd(acc);
+  return _mm512_reduce_add_pd(_mm512_add_pd(acc[0], acc[1]));
 }
 
 __attribute__((target("avx512f"))) void values_avx512(const RbfSupport& sv, std::ptrdiff_t begin, std::ptrdiff_t end,
                                                       const double* x, double neg_gamma, double* kv) {
   const __m512d ng = _mm512_set1_pd(neg_gamma);
-  for (std::ptrdiff_t i = begin; i < end; i += 8)
-    _mm512_storeu_pd(kv + (i - begin), exp_avx512(_mm512_mul_pd(dist2_avx512(sv, i, x), ng)));
+  __m512d d2[2];
+  for (std::ptrdiff_t i = begin; i < end; i += kRbfLanes) {
+    dist2_avx512(sv, i, x, d2);
+    for (int l = 0; l < 2; ++l) _mm512_storeu_pd(kv + (i - begin) + 8 * l, exp_avx512(_mm512_mul_pd(d2[l], ng)));
+  }
 }
 
 __attribute__((target("avx512f"))) double exp1_avx512(double t) {
   return _mm512_cvtsd_f64(exp_avx512(_mm512_set1_pd(t)));
 }
 
-// ---- AVX2 + FMA: 4 lanes; 2^k built in the exponent bits.
+// ---- AVX2 + FMA: 4 lanes; 2^k added to the exponent bits.
 __attribute__((target("avx2,fma"))) inline __m256d exp_avx2(__m256d t) {
   const __m256d shifter = _mm256_set1_pd(6755399441055744.0);  // 1.5 * 2^52: adding it rounds to an integer
   t = _mm256_max_pd(_mm256_set1_pd(kMinArg), t);
@@ -254,40 +267,51 @@ __attribute__((target("avx2,fma"))) inline __m256d exp_avx2(__m256d t) {
   const __m256d k = _mm256_sub_pd(kd, shifter);
   __m256d r = _mm256_fnmadd_pd(k, _mm256_set1_pd(kLn2Hi), t);
   r = _mm256_fnmadd_pd(k, _mm256_set1_pd(kLn2Lo), r);
-  __m256d p = _mm256_set1_pd(kTaylor[0]);
-  for (int i = 1; i < 13; ++i) p = _mm256_fmadd_pd(p, r, _mm256_set1_pd(kTaylor[i]));
-  // the low bits of kd hold k in two's complement: k + 1023 into the exponent field
-  const __m256i bits = _mm256_slli_epi64(_mm256_add_epi64(_mm256_castpd_si256(kd), _mm256_set1_epi64x(1023)), 52);
-  return _mm256_mul_pd(p, _mm256_castsi256_pd(bits));
+  __m256d p = _mm256_set1_pd(kExpPoly[0]);
+  for (int i = 1; i < kExpTerms; ++i) p = _mm256_fmadd_pd(p, r, _mm256_set1_pd(kExpPoly[i]));
+  // The low bits of kd hold k in two's complement: k << 52 added to p's bits
+  // adds k to its exponent (p in [0.7, 1.5], t >= kMinArg: the result stays
+  // normal; a NaN's kd adds 0).
+  return _mm256_castsi256_pd(_mm256_add_epi64(_mm256_castpd_si256(p), _mm256_slli_epi64(_mm256_castpd_si256(kd), 52)));
 }
 
-__attribute__((target("avx2,fma"))) inline __m256d dist2_avx2(const RbfSupport& sv, std::ptrdiff_t i, const double* x) {
-  __m256d d2 = _mm256_setzero_pd();
+__attribute__((target("avx2,fma"))) inline void dist2_avx2(const RbfSupport& sv, std::ptrdiff_t i, const double* x,
+                                                           __m256d d2[4]) {
+  for (int l = 0; l < 4; ++l) d2[l] = _mm256_setzero_pd();
   for (int c = 0; c < sv.n_features; ++c) {
-    const __m256d diff = _mm256_sub_pd(_mm256_loadu_pd(sv.sv_t + c * sv.stride + i), _mm256_set1_pd(x[c]));
-    d2 = _mm256_fmadd_pd(diff, diff, d2);
+    const __m256d xc = _mm256_set1_pd(x[c]);
+    const double* s = sv.sv_t + c * sv.stride + i;
+    for (int l = 0; l < 4; ++l) {
+      const __m256d diff = _mm256_sub_pd(_mm256_loadu_pd(s + 4 * l), xc);
+      d2[l] = _mm256_fmadd_pd(diff, diff, d2[l]);
+    }
   }
-  return d2;
 }
 
 __attribute__((target("avx2,fma"))) double weighted_sum_avx2(const RbfSupport& sv, std::ptrdiff_t begin,
                                                              std::ptrdiff_t end, const double* x, double neg_gamma,
                                                              const double* coef) {
   const __m256d ng = _mm256_set1_pd(neg_gamma);
-  __m256d acc = _mm256_setzero_pd();
-  for (std::ptrdiff_t i = begin; i < end; i += 4) {
-    const __m256d k = exp_avx2(_mm256_mul_pd(dist2_avx2(sv, i, x), ng));
-    acc = _mm256_fmadd_pd(_mm256_loadu_pd(coef + i), k, acc);
+  __m256d acc[4], d2[4];
+  for (int l = 0; l < 4; ++l) acc[l] = _mm256_setzero_pd();
+  for (std::ptrdiff_t i = begin; i < end; i += kRbfLanes) {
+    dist2_avx2(sv, i, x, d2);
+    for (int l = 0; l < 4; ++l)
+      acc[l] = _mm256_fmadd_pd(_mm256_loadu_pd(coef + i + 4 * l), exp_avx2(_mm256_mul_pd(d2[l], ng)), acc[l]);
   }
-  const __m128d half = _mm_add_pd(_mm256_castpd256_pd128(acc), _mm256_extractf128_pd(acc, 1));
+  const __m256d sum = _mm256_add_pd(_mm256_add_pd(acc[0], acc[1]), _mm256_add_pd(acc[2], acc[3]));
+  const __m128d half = _mm_add_pd(_mm256_castpd256_pd128(sum), _mm256_extractf128_pd(sum, 1));
   return _mm_cvtsd_f64(_mm_add_sd(half, _mm_unpackhi_pd(half, half)));
 }
 
 __attribute__((target("avx2,fma"))) void values_avx2(const RbfSupport& sv, std::ptrdiff_t begin, std::ptrdiff_t end,
                                                      const double* x, double neg_gamma, double* kv) {
   const __m256d ng = _mm256_set1_pd(neg_gamma);
-  for (std::ptrdiff_t i = begin; i < end; i += 4)
-    _mm256_storeu_pd(kv + (i - begin), exp_avx2(_mm256_mul_pd(dist2_avx2(sv, i, x), ng)));
+  __m256d d2[4];
+  for (std::ptrdiff_t i = begin; i < end; i += kRbfLanes) {
+    dist2_avx2(sv, i, x, d2);
+    for (int l = 0; l < 4; ++l) _mm256_storeu_pd(kv + (i - begin) + 4 * l, exp_avx2(_mm256_mul_pd(d2[l], ng)));
+  }
 }
 
 __attribute__((target("avx2,fma"))) double exp1_avx2(double t) { return _mm256_cvtsd_f64(exp_avx2(_mm256_set1_pd(t))); }
@@ -295,28 +319,25 @@ __attribute__((target("avx2,fma"))) double exp1_avx2(double t) { return _mm256_c
 #endif  // HRI_INTENT_X86_KERNELS
 
 #ifdef HRI_INTENT_NEON_KERNELS
-// ---- NEON: 2 lanes per register; 2^k built in the exponent bits, as AVX2.
+// ---- NEON: 2 lanes per register; 2^k added to the exponent bits, as AVX2.
 inline float64x2_t exp_neon(float64x2_t t) {
   t = vmaxq_f64(vdupq_n_f64(kMinArg), t);  // NaN in t stays NaN
   const float64x2_t k = vrndnq_f64(vmulq_f64(t, vdupq_n_f64(kLog2e)));  // to nearest, ties to even
   float64x2_t r = vfmsq_f64(t, k, vdupq_n_f64(kLn2Hi));
   r = vfmsq_f64(r, k, vdupq_n_f64(kLn2Lo));
-  float64x2_t p = vdupq_n_f64(kTaylor[0]);
-  for (int i = 1; i < 13; ++i) p = vfmaq_f64(vdupq_n_f64(kTaylor[i]), p, r);
-  // k + 1023 into the exponent field (k is NaN's 0 for a NaN t: p carries the NaN)
-  const int64x2_t bits = vshlq_n_s64(vaddq_s64(vcvtq_s64_f64(k), vdupq_n_s64(1023)), 52);
-  return vmulq_f64(p, vreinterpretq_f64_s64(bits));
+  float64x2_t p = vdupq_n_f64(kExpPoly[0]);
+  for (int i = 1; i < kExpTerms; ++i) p = vfmaq_f64(vdupq_n_f64(kExpPoly[i]), p, r);
+  // k << 52 added to p's bits adds k to its exponent (k is NaN's 0 for a NaN t: p carries the NaN)
+  return vreinterpretq_f64_s64(vaddq_s64(vreinterpretq_s64_f64(p), vshlq_n_s64(vcvtq_s64_f64(k), 52)));
 }
 
-// Squared distances of the kRbfLanes = 8 support vectors from i on, in four
-// registers: one step of the feature loop (and its broadcast of x[c]) serves
-// all four, where the 4- and 8-lane sets need one register.
-inline void dist2_neon(const RbfSupport& sv, std::ptrdiff_t i, const double* x, float64x2_t d2[4]) {
-  for (int l = 0; l < 4; ++l) d2[l] = vdupq_n_f64(0.0);
+// Squared distances of the kRbfLanes = 16 support vectors from i on, in eight registers.
+inline void dist2_neon(const RbfSupport& sv, std::ptrdiff_t i, const double* x, float64x2_t d2[8]) {
+  for (int l = 0; l < 8; ++l) d2[l] = vdupq_n_f64(0.0);
   for (int c = 0; c < sv.n_features; ++c) {
     const float64x2_t xc = vdupq_n_f64(x[c]);
     const double* s = sv.sv_t + c * sv.stride + i;
-    for (int l = 0; l < 4; ++l) {
+    for (int l = 0; l < 8; ++l) {
       const float64x2_t diff = vsubq_f64(vld1q_f64(s + 2 * l), xc);
       d2[l] = vfmaq_f64(d2[l], diff, diff);
     }
@@ -326,21 +347,23 @@ inline void dist2_neon(const RbfSupport& sv, std::ptrdiff_t i, const double* x, 
 double weighted_sum_neon(const RbfSupport& sv, std::ptrdiff_t begin, std::ptrdiff_t end, const double* x,
                          double neg_gamma, const double* coef) {
   const float64x2_t ng = vdupq_n_f64(neg_gamma);
-  float64x2_t acc = vdupq_n_f64(0.0), d2[4];
+  float64x2_t acc[4], d2[8];
+  for (int l = 0; l < 4; ++l) acc[l] = vdupq_n_f64(0.0);
   for (std::ptrdiff_t i = begin; i < end; i += kRbfLanes) {
     dist2_neon(sv, i, x, d2);
-    for (int l = 0; l < 4; ++l) acc = vfmaq_f64(acc, vld1q_f64(coef + i + 2 * l), exp_neon(vmulq_f64(d2[l], ng)));
+    for (int l = 0; l < 8; ++l)
+      acc[l % 4] = vfmaq_f64(acc[l % 4], vld1q_f64(coef + i + 2 * l), exp_neon(vmulq_f64(d2[l], ng)));
   }
-  return vaddvq_f64(acc);
+  return vaddvq_f64(vaddq_f64(vaddq_f64(acc[0], acc[1]), vaddq_f64(acc[2], acc[3])));
 }
 
 void values_neon(const RbfSupport& sv, std::ptrdiff_t begin, std::ptrdiff_t end, const double* x, double neg_gamma,
                  double* kv) {
   const float64x2_t ng = vdupq_n_f64(neg_gamma);
-  float64x2_t d2[4];
+  float64x2_t d2[8];
   for (std::ptrdiff_t i = begin; i < end; i += kRbfLanes) {
     dist2_neon(sv, i, x, d2);
-    for (int l = 0; l < 4; ++l) vst1q_f64(kv + (i - begin) + 2 * l, exp_neon(vmulq_f64(d2[l], ng)));
+    for (int l = 0; l < 8; ++l) vst1q_f64(kv + (i - begin) + 2 * l, exp_neon(vmulq_f64(d2[l], ng)));
   }
 }
 

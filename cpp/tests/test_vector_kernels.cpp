@@ -26,7 +26,7 @@ static void test_rbf_kernels() {
       if (t >= -708) worst = std::max(worst, std::abs(k.exp(t) - ref) / ref);
       else CHECK(k.exp(t) >= 0 && k.exp(t) <= 3.4e-308);
     }
-    CHECK(worst < 4.5e-16);  // about 2 ulp
+    CHECK(worst < 6e-16);  // about 3 ulp
     std::printf("%s exp: worst relative error %.2g against std::exp on [-708, 0]\n", isa_name(isa), worst);
     CHECK(k.exp(0.0) == 1.0);
     CHECK(std::isnan(k.exp(std::nan(""))));

@@ -70,15 +70,17 @@ class SvcClassifier {
  private:
   static constexpr int kSvBlock = 32;     // a multiple of kRbfLanes
   static constexpr double kSkipTerm = 1e-15;
+  static constexpr int kFarChunk = 64;  // blocks whose skip test is done at once
   void build_blocks();
+  void far_blocks(const double* x, Eigen::Index b0, int n, bool* far) const;
   void build_expansion();
   void block_kernel_values(Eigen::Index s0, const double* x, double* kv) const;
   SvcParams p_;
   // Evaluation layout: support vectors in k-d leaf order, transposed (d x n_sv
   // padded to whole blocks, one contiguous row per feature), their
   // coefficients and classes likewise, and per block of kSvBlock the bounding
-  // box (n_blocks x d) and the squared distance beyond which the whole block
-  // is negligible.
+  // box (d x n_blocks, feature-major like the support vectors) and the squared
+  // distance beyond which the whole block is negligible.
   std::vector<int> sv_class_;  // class index of each support vector, evaluation order
   RowMatrixXd sv_t_, coef_t_, box_lo_, box_hi_;
   std::vector<double> skip_dist2_;

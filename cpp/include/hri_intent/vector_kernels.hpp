@@ -4,8 +4,8 @@
 // keeps the chosen function pointers; nothing global):
 // - Gaussian (RBF) kernel sums over support vectors, the inner loop of every
 //   SVC prediction, with an exp of our own (polynomial, no division) that
-//   agrees with std::exp to within 2 ulp (test_vector_kernels bounds the
-//   relative error by 4.5e-16). Without AVX2 or NEON SvcClassifier keeps
+//   agrees with std::exp to within 3 ulp (test_vector_kernels bounds the
+//   relative error by 6e-16). Without AVX2 or NEON SvcClassifier keeps
 //   its portable Eigen loop.
 // - The forward algorithm of a whole bank of HMMs at once (one gesture
 //   scored against every model), models interleaved so that their independent
@@ -24,7 +24,7 @@ struct RbfSupport {
   std::ptrdiff_t stride;
   int n_features;
 };
-constexpr std::ptrdiff_t kRbfLanes = 8;
+constexpr std::ptrdiff_t kRbfLanes = 16;
 
 /// In order of width: NEON's 2 doubles per register, AVX2's 4, AVX-512's 8.
 /// NEON exists only on aarch64, AVX2 / AVX-512 only on x86-64.
