@@ -45,14 +45,19 @@ static std::vector<double> normalised_window(Window w, int n) {
 // numpy.convolve(w, s, 'valid')[k] = sum_j w[j] * s[k + n - 1 - j] for k in
 // [k0, k1), s being x with n - 1 samples reflected at each end (the SciPy
 // cookbook's padding): s[p] = x[n - 1 - p] before x, x[2 N + n - 3 - p] after.
+// s is laid out once (N + 2 n - 2 samples) so that the taps read it without a
+// branch; the sums run over j in the same order as numpy's.
 static std::vector<double> convolve_reflected(const std::vector<double>& x, int n, Window w, int k0, int k1) {
   const int N = static_cast<int>(x.size());
   const std::vector<double> wts = normalised_window(w, n);
-  auto s = [&](int p) { return p < n - 1 ? x[n - 1 - p] : p < N + n - 1 ? x[p - (n - 1)] : x[2 * N + n - 3 - p]; };
+  std::vector<double> s(static_cast<size_t>(N) + 2 * (n - 1));
+  for (int p = 0; p < static_cast<int>(s.size()); ++p)
+    s[p] = p < n - 1 ? x[n - 1 - p] : p < N + n - 1 ? x[p - (n - 1)] : x[2 * N + n - 3 - p];
   std::vector<double> y(k1 - k0);
   for (int k = k0; k < k1; ++k) {
+    const double* sk = s.data() + k + n - 1;
     double acc = 0;
-    for (int j = 0; j < n; ++j) acc += wts[j] * s(k + n - 1 - j);
+    for (int j = 0; j < n; ++j) acc += wts[j] * sk[-j];
     y[k - k0] = acc;
   }
   return y;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <utility>
 
@@ -95,6 +96,26 @@ void SvcClassifier::build_blocks() {
     const double l1 = coef_t_.middleCols(s0, kSvBlock).cwiseAbs().sum();
     skip_dist2_[b] = l1 > kSkipTerm ? std::log(l1 / kSkipTerm) / p_.gamma : -1.0;
   }
+  // No block is far from x when |x - m| + d_min(m, box_b) <= sqrt(skip_b) for
+  // every b (triangle inequality), m the support vectors' mean: inside that
+  // ball (shrunk by 1e-9 against rounding) the skip tests are not needed.
+  centre_ = p_.support_vectors.colwise().mean().transpose();
+  double radius = std::numeric_limits<double>::infinity();
+  for (Eigen::Index b = 0; b < nb; ++b) {
+    double d2 = 0.0;
+    for (Eigen::Index c = 0; c < d; ++c) {
+      const double gap = std::max(std::max(box_lo_(c, b) - centre_[c], centre_[c] - box_hi_(c, b)), 0.0);
+      d2 += gap * gap;
+    }
+    radius = std::min(radius, skip_dist2_[b] >= 0 ? std::sqrt(skip_dist2_[b]) - std::sqrt(d2) : -1.0);
+  }
+  near_radius2_ = radius > 0 ? radius * radius * (1 - 1e-9) : -1.0;
+}
+
+bool SvcClassifier::near_every_block(const double* x) const {
+  double d2 = 0.0;
+  for (Eigen::Index c = 0; c < centre_.size(); ++c) d2 += (x[c] - centre_[c]) * (x[c] - centre_[c]);
+  return d2 < near_radius2_;
 }
 
 // One feature, two classes (the posture model): the decision function is a
@@ -196,7 +217,7 @@ void SvcClassifier::decision_values(const double* x, double* dec) const {
   if (nc == 2 && kernels_.available()) {  // runs of kept blocks in one call
     const RbfSupport sv{sv_t_.data(), nsv, static_cast<int>(d)};
     Eigen::Index start = 0;  // first kept block not summed yet
-    for (Eigen::Index b0 = 0; b0 < nb; b0 += kFarChunk) {
+    for (Eigen::Index b0 = near_every_block(x) ? nb : 0; b0 < nb; b0 += kFarChunk) {
       const int n = static_cast<int>(std::min<Eigen::Index>(kFarChunk, nb - b0));
       far_blocks(x, b0, n, far.data());
       for (int i = 0; i < n; ++i) {
@@ -211,9 +232,11 @@ void SvcClassifier::decision_values(const double* x, double* dec) const {
     return;
   }
   alignas(64) std::array<double, kSvBlock> kv;
+  const bool near_all = near_every_block(x);
   for (Eigen::Index b0 = 0; b0 < nb; b0 += kFarChunk) {
     const int nf = static_cast<int>(std::min<Eigen::Index>(kFarChunk, nb - b0));
-    far_blocks(x, b0, nf, far.data());
+    if (near_all) far.fill(false);
+    else far_blocks(x, b0, nf, far.data());
     for (int f = 0; f < nf; ++f) {
       if (far[f]) continue;
       const Eigen::Index s0 = (b0 + f) * kSvBlock;

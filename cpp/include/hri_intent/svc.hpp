@@ -73,6 +73,7 @@ class SvcClassifier {
   static constexpr int kFarChunk = 64;  // blocks whose skip test is done at once
   void build_blocks();
   void far_blocks(const double* x, Eigen::Index b0, int n, bool* far) const;
+  bool near_every_block(const double* x) const;
   void build_expansion();
   void block_kernel_values(Eigen::Index s0, const double* x, double* kv) const;
   SvcParams p_;
@@ -84,6 +85,10 @@ class SvcClassifier {
   std::vector<int> sv_class_;  // class index of each support vector, evaluation order
   RowMatrixXd sv_t_, coef_t_, box_lo_, box_hi_;
   std::vector<double> skip_dist2_;
+  // The support vectors' mean and the squared radius around it within which
+  // no block is far (-1: none).
+  Eigen::VectorXd centre_;
+  double near_radius2_ = -1.0;
   RbfKernels kernels_;
   // 1-D two-class models: the decision function's series around a centre
   // (build_expansion; empty when it does not apply), highest power first.
