@@ -70,18 +70,25 @@ class SvcClassifier {
  private:
   static constexpr int kSvBlock = 32;     // a multiple of kRbfLanes
   static constexpr double kSkipTerm = 1e-15;
+  static constexpr int kFarChunk = 64;  // blocks whose skip test is done at once
   void build_blocks();
+  void far_blocks(const double* x, Eigen::Index b0, int n, bool* far) const;
+  bool near_every_block(const double* x) const;
   void build_expansion();
   void block_kernel_values(Eigen::Index s0, const double* x, double* kv) const;
   SvcParams p_;
   // Evaluation layout: support vectors in k-d leaf order, transposed (d x n_sv
   // padded to whole blocks, one contiguous row per feature), their
   // coefficients and classes likewise, and per block of kSvBlock the bounding
-  // box (n_blocks x d) and the squared distance beyond which the whole block
-  // is negligible.
+  // box (d x n_blocks, feature-major like the support vectors) and the squared
+  // distance beyond which the whole block is negligible.
   std::vector<int> sv_class_;  // class index of each support vector, evaluation order
   RowMatrixXd sv_t_, coef_t_, box_lo_, box_hi_;
   std::vector<double> skip_dist2_;
+  // The support vectors' mean and the squared radius around it within which
+  // no block is far (-1: none).
+  Eigen::VectorXd centre_;
+  double near_radius2_ = -1.0;
   RbfKernels kernels_;
   // 1-D two-class models: the decision function's series around a centre
   // (build_expansion; empty when it does not apply), highest power first.
