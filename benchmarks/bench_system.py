@@ -217,7 +217,43 @@ def _live(quick: bool) -> list[dict]:
             )
             fe.close()
     rows.extend(_live_people(img, n))
+    rows.append(_hand_model(img, n))
     return rows
+
+
+def _hand_model(img, n: int) -> dict:
+    """One run of the hand model on a raised hand's crop (vision.hand_every; the astronaut's frame, a body
+    placed with its right wrist raised over her shoulder) against one run of the pose graph on the whole
+    frame, in the same run: the fraction of a pose pass that a raised hand adds on the frames it is looked at."""
+    import cv2
+    import mediapipe as mp
+
+    from hri_intent.vision.hands import HandReader
+
+    rgb = np.ascontiguousarray(cv2.cvtColor(img, cv2.COLOR_BGR2RGB))
+    body = np.zeros((25, 3))
+    for j, xy in {2: (250, 300), 5: (390, 300), 3: (220, 250), 4: (230, 170), 1: (320, 300)}.items():
+        body[j] = (*xy, 0.9)
+    hands, pose = HandReader(mp), mp.solutions.pose.Pose(model_complexity=1)
+    hand_us, pose_us = [], []
+    for _ in range(n):
+        t0 = time.perf_counter()
+        hands.read(rgb, body)
+        t1 = time.perf_counter()
+        pose.process(rgb)
+        hand_us.append((t1 - t0) * 1e6)
+        pose_us.append((time.perf_counter() - t1) * 1e6)
+    hands.close()
+    pose.close()
+    ours, ref = statistics.median(hand_us), statistics.median(pose_us)
+    return {
+        "name": "hand_model_per_raised_hand",
+        "ours_us": ours,
+        "reference_us": ref,
+        "ratio": ref / ours,
+        "reference": "one pose-graph run on the 640x480 frame (the hand model runs on a raised hand's crop "
+        "every vision.hand_every-th frame)",
+    }
 
 
 def _live_people(img, n: int) -> list[dict]:
