@@ -62,6 +62,9 @@ class FaceObservation:
     head_rotation: np.ndarray  # (3, 3), OpenFace convention: frontal = identity, forward = -R[:, 2]
     gaze_left: np.ndarray | None = None  # unit eye vectors, camera frame; (0, 0, -1) looks at the camera
     gaze_right: np.ndarray | None = None
+    # a far face's coarse direction (the face detector's keypoints, no eyes; its turn from the camera
+    # line counted vision.far_face_angle_gain times), not the face mesh's head pose
+    coarse: bool = False
 
 
 @dataclass(frozen=True)

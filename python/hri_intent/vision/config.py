@@ -41,6 +41,14 @@ class VisionConfig:
     # about 2.6 m from a 640-px-wide 60-degree camera): smaller meshes regress toward a frontal
     # face (a face looking down reads 10 degrees off the camera at 16-27 px), so they count as no face
     face_min_size_px: float = 32.0
+    # a smaller face down to this size (mesh span, px; about 6 m from a 640-px-wide 60-degree camera)
+    # gives a coarse face direction from the face detector's six keypoints instead (docs: Far faces),
+    # the face marked coarse; below it, or at face_min_size_px or more, no far faces: no face, as before
+    far_face_min_size_px: float = 12.0
+    # a coarse face's measured turn away from the camera counts this many times (>= 1): the keypoints
+    # read 0.54-0.71 of the mesh's yaw on the development sets' faces scaled to 15-30 px, and their
+    # scatter is wider (docs: Far faces)
+    far_face_angle_gain: float = 1.5
     # the face mesh also on each face's mirror image, the two averaged (MediaPipe's mesh is not
     # mirror-symmetric: a mirrored face reads up to 7 degrees off in head yaw); one more mesh per face
     mirror_mesh: bool = True
@@ -59,8 +67,9 @@ class VisionConfig:
         flag("vision.refine_landmarks", self.refine_landmarks)
         number("vision.pose_every", self.pose_every, 1, 4, integer=True)
         number("vision.body_every", self.body_every, 0, 300, integer=True, unit="frames", note="0: no body detector")
-        for name in ("eye_min_width_px", "face_min_size_px"):
+        for name in ("eye_min_width_px", "face_min_size_px", "far_face_min_size_px"):
             number(f"vision.{name}", getattr(self, name), 0, 1000, hi_open=True, unit="pixels")
+        number("vision.far_face_angle_gain", self.far_face_angle_gain, 1, 10)
         flag("vision.mirror_mesh", self.mirror_mesh)
         number("vision.pose_min_confidence", self.pose_min_confidence, 0, 1, lo_open=True, hi_open=True)
         flag("vision.face_tiles", self.face_tiles)

@@ -76,6 +76,7 @@ from ..extras import ExtraUnavailable, require
 from ..observations import FaceObservation, Frame, PersonObservation, RecordingError
 from .calibration import camera_matrix, load_camera_calib
 from .config import VisionConfig
+from .far_face import FarFaceKeypoints, keypoint_head_pose, widened_turn
 from .geometry import EYE_IDS, FACE_MESH_IDS, eye_gaze, head_pose_from_points, to_body25
 from .people_detector import BodySlots, FaceTilesDetector, HogPeopleDetector, body_box_of_face, pose_crop, skeleton_box
 from .scene import is_scene_cut, scene_signature
@@ -191,6 +192,14 @@ class MediaPipeFrontEnd:
         self.pose_min_confidence = float(config.pose_min_confidence)
         self.eye_min_width_px = float(config.eye_min_width_px)
         self.face_min_size_px = float(config.face_min_size_px)
+        self.far_face_min_size_px, self.far_face_angle_gain = config.far_face_min_size_px, config.far_face_angle_gain
+        # far faces (between far_face_min_size_px and face_min_size_px): the short-range face detector on
+        # the face's region enlarged to its input gives the keypoints of a coarse face direction
+        self._far_faces = (
+            FarFaceKeypoints(mp.solutions.face_detection.FaceDetection(model_selection=0, min_detection_confidence=0.5))
+            if config.far_face_min_size_px < config.face_min_size_px
+            else None
+        )
         self._held_bodies: list | None = None  # per slot, the bodies of the last frame the pose graph ran
         self._held_boxes: list | None = None  # and that frame's face boxes (None: the one-person path)
         self._pose_age = 0  # frames since then
@@ -285,6 +294,7 @@ class MediaPipeFrontEnd:
             *self._poses,
             *self._body_poses,
             *(g for g in (self._detector, self._tile_face_graph, self._static_mesh) if g is not None),
+            *((self._far_faces.graph,) if self._far_faces is not None else ()),
         ):
             m.close()
 
@@ -385,9 +395,10 @@ class MediaPipeFrontEnd:
         seen = _landmarks(mirror_graph.process(np.ascontiguousarray(image[:, ::-1])), w, h, x0, y0, mirrored=True)
         return symmetrized(pts, seen) if _same_face(pts, seen) else pts
 
-    def _face_obs(self, pts: np.ndarray, K: np.ndarray) -> FaceObservation | None:
-        if max(np.ptp(pts[:, 0]), np.ptp(pts[:, 1])) < self.face_min_size_px:
-            return None  # too small to give its direction: the mesh regresses toward a frontal face
+    def _face_obs(self, pts: np.ndarray, K: np.ndarray, rgb: np.ndarray) -> FaceObservation | None:
+        size = max(np.ptp(pts[:, 0]), np.ptp(pts[:, 1]))
+        if size < self.face_min_size_px:  # the mesh regresses toward a frontal face: its head pose is no use
+            return self._far_face_obs(pts, size, K, rgb)
         try:
             R, t = head_pose_from_points(pts[list(FACE_MESH_IDS)], K)
         except ValueError:
@@ -400,6 +411,41 @@ class MediaPipeFrontEnd:
         g = {side: eye_gaze(*(pts[i] for i in ids), R, K, side, self.eye_min_width_px) for side, ids in EYE_IDS.items()}
         ok = all(np.all(np.isfinite(v)) for v in g.values())
         return FaceObservation(t, R, g["left"] if ok else None, g["right"] if ok else None)
+
+    def _far_face_obs(self, pts: np.ndarray, size: float, K: np.ndarray, rgb: np.ndarray) -> FaceObservation | None:
+        """A face too small for the mesh's head pose: the coarse direction of the face detector's keypoints
+        (far_face.py), its turn from the camera line widened by far_face_angle_gain; no eye vectors (the
+        face direction stands for the eyes). None below far_face_min_size_px or without a detection there."""
+        if self._far_faces is None or size < self.far_face_min_size_px:
+            return None
+        found = self._far_faces.keypoints(rgb, pts[:, :2].min(axis=0) / 2 + pts[:, :2].max(axis=0) / 2, size)
+        return self._coarse_face(found[0], K) if found is not None else None
+
+    def _far_face_of_body(self, body: np.ndarray, K: np.ndarray, rgb: np.ndarray) -> FaceObservation | None:
+        """A body without a face mesh (a face too small for it): the coarse face the face detector finds
+        on its head, when its box spans far_face_min_size_px up to face_min_size_px. Never a body seen
+        from the back (what the detector finds there is not its face)."""
+        from .. import _core
+
+        head = np.array([body[i, :2] for i in HEAD_JOINTS if present(body, i)])
+        if self._far_faces is None or len(head) < 2 or _core.seen_from_back(np.ascontiguousarray(body, dtype=float)):
+            return None
+        # the face about as wide as the head joints' spread (ear to ear) or half the shoulders
+        size = max(float(np.ptp(head[:, 0])), 0.5 * shoulder_width(body, min_confidence=0.0, missing=0.0), 8.0)
+        found = self._far_faces.keypoints(rgb, head.mean(axis=0), size)
+        if found is None or not (self.far_face_min_size_px <= found[1] < self.face_min_size_px):
+            return None
+        return self._coarse_face(found[0], K)
+
+    def _coarse_face(self, kp: np.ndarray, K: np.ndarray) -> FaceObservation | None:
+        """The coarse face of the detector's keypoints: its pose by solvePnP, its turn widened."""
+        try:
+            R, t = keypoint_head_pose(kp, K)
+        except ValueError:
+            return None
+        if not (t[2] > 0):
+            return None
+        return FaceObservation(t, widened_turn(R, t, self.far_face_angle_gain), coarse=True)
 
     def process(self, image_bgr: np.ndarray, t_s: float, index: int = 0) -> Frame:
         import cv2
@@ -502,7 +548,12 @@ class MediaPipeFrontEnd:
                 meshes[k] = self._head_mesh(rgb, body)
         t1 = time.perf_counter()
         K = self.intrinsics(size)
-        people = pair_faces_and_bodies(meshes, bodies, lambda pts: self._face_obs(pts, K))
+        people = pair_faces_and_bodies(
+            meshes,
+            bodies,
+            lambda pts: self._face_obs(pts, K, rgb),
+            body_face=lambda body: self._far_face_of_body(body, K, rgb),
+        )
         t2 = time.perf_counter()
         self.times.frames += 1
         self.times.graphs_s += t1 - t0
@@ -645,11 +696,12 @@ def face_in_head_region(mesh_pts: np.ndarray, body: np.ndarray) -> bool:
     return present(body, Joint.NECK) and float(np.hypot(*(nose - body[Joint.NECK, :2]))) <= reach
 
 
-def pair_faces_and_bodies(meshes: list, bodies: list, face_obs) -> list[PersonObservation]:
+def pair_faces_and_bodies(meshes: list, bodies: list, face_obs, body_face=None) -> list[PersonObservation]:
     """People from the face meshes and bodies found per slot: a face goes with a
     body only when it lies in that body's head region; a face without a body is
     a person with a face (head joints from the mesh); a body without a face is a
-    person without one."""
+    person with the face ``body_face(body)`` gives (a far face found on its
+    head; default none), else without one."""
     people: list[PersonObservation] = []
     for pts, body in zip(meshes, bodies):
         face = face_obs(pts) if pts is not None else None
@@ -659,7 +711,7 @@ def pair_faces_and_bodies(meshes: list, bodies: list, face_obs) -> list[PersonOb
         if pts is not None:
             people.append(PersonObservation(face=face, joints=head_joints_from_mesh(pts)))
         if body is not None:
-            people.append(PersonObservation(face=None, joints=body))
+            people.append(PersonObservation(face=body_face(body) if body_face is not None else None, joints=body))
     return people
 
 
