@@ -451,12 +451,13 @@ def test_eye_vectors_only_for_eyes_wide_enough_and_they_look_at_the_camera():
 
 
 def test_faces_too_small_to_measure_give_no_head_pose_and_count_against_intent():
-    # the astronaut's face mesh spans ~170 px: measured by default; with face_min_size_px above that she
-    # is still a person (her body), without a face: no potential intent on a source that sees faces
+    # the astronaut's face mesh spans ~170 px: measured by default; with face_min_size_px and
+    # far_face_min_size_px above that she is still a person (her body), without a face: no potential
+    # intent on a source that sees faces
     img = _astronaut_bgr()
     with MediaPipeFrontEnd(VisionConfig(max_faces=1)) as fe:
         assert fe.process(img, 0.0, 0).people[0].face is not None
-    with MediaPipeFrontEnd(VisionConfig(max_faces=1, face_min_size_px=999)) as fe:
+    with MediaPipeFrontEnd(VisionConfig(max_faces=1, face_min_size_px=999, far_face_min_size_px=999)) as fe:
         frames = [fe.process(img, i / 15, i) for i in range(30)]
     assert all(len(f.people) == 1 and f.people[0].face is None and f.people[0].joints is not None for f in frames)
     s = InteractionSystem(robot=RecordingRobot())
