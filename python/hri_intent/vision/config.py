@@ -41,9 +41,10 @@ class VisionConfig:
     # about 2.6 m from a 640-px-wide 60-degree camera): smaller meshes regress toward a frontal
     # face (a face looking down reads 10 degrees off the camera at 16-27 px), so they count as no face
     face_min_size_px: float = 32.0
-    # a smaller face down to this size (mesh span, px; about 6 m from a 640-px-wide 60-degree camera)
-    # gives a coarse face direction from the face detector's six keypoints instead (docs: Far faces),
-    # the face marked coarse; below it, or at face_min_size_px or more, no far faces: no face, as before
+    # a smaller face down to this size (the mesh's or the detector box's larger side, px; about 7 m
+    # from a 640-px-wide 60-degree camera) gives a coarse face direction from the face detector's six
+    # keypoints instead (docs: Far faces), the face marked coarse; below it no face, as before (at
+    # face_min_size_px or more: no far faces at all)
     far_face_min_size_px: float = 12.0
     # a coarse face's measured turn away from the camera counts this many times (>= 1): the keypoints
     # read 0.54-0.71 of the mesh's yaw on the development sets' faces scaled to 15-30 px, and their
