@@ -26,8 +26,11 @@ body without a face is a person without one. Then, per person:
 * body: the 33 pose landmarks mapped to BODY_25 in pixels (``to_body25``);
 * the mesh points used below are averaged with those of the same face's
   mirror image (``mirror_mesh``, one more mesh per face: ``symmetrized``);
-* head pose: only for faces whose mesh spans at least ``face_min_size_px`` (a
-  smaller one reads as frontal whatever its direction); ``solvePnP`` of eight face-mesh points against a generic 3D
+* head pose: for faces whose mesh spans at least ``face_min_size_px`` (a
+  smaller one reads as frontal whatever its direction; down to
+  ``far_face_min_size_px`` it gets a coarse face direction from the face
+  detector's keypoints instead, ``far_face``, as does a body whose face no
+  mesh found); ``solvePnP`` of eight face-mesh points against a generic 3D
   face (``FACE_MODEL_MM``), giving R, t in the camera frame (x right, y down,
   z forward; OpenFace's convention: a frontal head has R = I);
 * eye gaze: an eyeball placed by the eye's corners and R (``eye_gaze``): the
