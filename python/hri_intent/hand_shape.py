@@ -40,8 +40,10 @@ __all__ = [
 
 HAND_KEYPOINTS = 21
 WRIST = 0
-# (middle joint, tip) of the index, middle, ring and little fingers
-FINGERS = ((6, 8), (10, 12), (14, 16), (18, 20))
+# The first keypoint (the knuckle, MCP) of the index, middle, ring and little fingers; each finger's
+# middle joint (PIP) follows it, then its last joint and its tip.
+FINGER_KNUCKLES = (5, 9, 13, 17)
+PIP_AFTER_KNUCKLE, TIP_AFTER_KNUCKLE = 1, 3
 EXTENDED_TIP_RATIO = 1.15
 OPEN_MIN_FINGERS = 3
 # A wave's hand must be seen in at least this many frames of the wave before its shape can overrule the
@@ -55,12 +57,13 @@ def fingers_extended(hand: np.ndarray) -> int | None:
     h = np.asarray(hand, float)
     if h.shape != (HAND_KEYPOINTS, 3):
         raise ValueError(f"hand keypoints must have shape ({HAND_KEYPOINTS}, 3), got {h.shape}")
-    used = [WRIST, *(i for f in FINGERS for i in f)]
+    fingers = [(k + PIP_AFTER_KNUCKLE, k + TIP_AFTER_KNUCKLE) for k in FINGER_KNUCKLES]
+    used = [WRIST, *(i for f in fingers for i in f)]
     if not (np.all(np.isfinite(h[used])) and np.all(h[used, 2] > 0)):
         return None
     wrist = h[WRIST, :2]
     n = 0
-    for pip, tip in FINGERS:
+    for pip, tip in fingers:
         d_pip = np.linalg.norm(h[pip, :2] - wrist)
         if d_pip > 0 and np.linalg.norm(h[tip, :2] - wrist) > EXTENDED_TIP_RATIO * d_pip:
             n += 1
