@@ -55,21 +55,26 @@ void bind_config(py::module_& m) {
       .def("validate", &EngagementParams::validate);
 
   py::class_<PipelineConfig>(m, "PipelineConfig", "The per-person streaming pipeline's settings")
-      .def(py::init([](const EngagementParams& engagement, bool gate_open, double person_unseen_s, int max_people) {
+      .def(py::init([](const EngagementParams& engagement, bool gate_open, double person_unseen_s, int max_people,
+                       bool restart_without_face) {
              PipelineConfig c;
              c.engagement = engagement;
              c.gate_open = gate_open;
              c.person_unseen_s = person_unseen_s;
              c.max_people = max_people;
+             c.restart_without_face = restart_without_face;
              return c;
            }),
            py::kw_only(), py::arg("engagement") = EngagementParams{}, py::arg("gate_open") = PipelineConfig{}.gate_open,
            py::arg("person_unseen_s") = PipelineConfig{}.person_unseen_s,
-           py::arg("max_people") = PipelineConfig{}.max_people)
+           py::arg("max_people") = PipelineConfig{}.max_people,
+           py::arg("restart_without_face") = PipelineConfig{}.restart_without_face)
       .def_readwrite("engagement", &PipelineConfig::engagement)
       .def_readwrite("gate_open", &PipelineConfig::gate_open, "analyse gestures whatever the intent")
       .def_readwrite("person_unseen_s", &PipelineConfig::person_unseen_s, "a person unseen this long has left (s)")
       .def_readwrite("max_people", &PipelineConfig::max_people, "skeletons per frame beyond this are ignored")
+      .def_readwrite("restart_without_face", &PipelineConfig::restart_without_face,
+                     "a frame without a face restarts the engagement of a person not yet engaged")
       .def("validate", &PipelineConfig::validate);
 }
 

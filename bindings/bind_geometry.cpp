@@ -132,6 +132,15 @@ void bind_geometry(py::module_& m) {
       },
       py::arg("distance_m"), py::arg("threshold_m"), "Thesis score mapping around the gaze threshold.");
   m.def(
+      "eye_off_camera_rad",
+      [](const DArray& p, const DArray& l, const DArray& r) {
+        return eye_off_camera_rad(vec3(p, "head_position_m"), vec3(l, "gaze_left"), vec3(r, "gaze_right"));
+      },
+      py::arg("head_position_m"), py::arg("gaze_left"), py::arg("gaze_right"),
+      "Angle (rad) between the mean eye vector and the line to the camera; NaN if undefined.");
+  m.def("eye_contact_score", &eye_contact_score, py::arg("angle_rad"), py::arg("aside_rad"), py::arg("width_rad"),
+        "1 / (1 + exp((angle - aside) / width)): 0.5 at aside_rad, 1 for an infinite aside_rad.");
+  m.def(
       "shoulder_width_px", [](const DArray& j, double c) { return posture_rows(j, c, shoulder_width_px); },
       py::arg("joints"), py::arg("min_confidence") = 0.0,
       "|x_RShoulder - x_LShoulder| (px), NaN if missing; (25,3) or (n,25,3).");

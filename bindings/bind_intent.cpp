@@ -67,7 +67,8 @@ void bind_intent(py::module_& m) {
   py::class_<IntentModel>(m, "IntentModel", "Everything the potential-intent detector needs at inference")
       .def(py::init([](const py::object& head, HeadRepresentation head_rep, Alignment alignment,
                        const py::object& posture, PostureFeature posture_feature, double gaze_threshold_m,
-                       bool use_eye_gaze, double eye_max_m, double min_conf, const FusionConfig& fusion) {
+                       bool use_eye_gaze, double eye_max_m, double min_conf, const FusionConfig& fusion,
+                       double eye_aside_rad, double eye_contact_width_rad) {
              IntentModel im{to_classifier(head, "head_classifier"),
                             head_rep,
                             alignment,
@@ -78,14 +79,17 @@ void bind_intent(py::module_& m) {
                             eye_max_m,
                             min_conf,
                             fusion,
-                            1};
+                            1,
+                            eye_aside_rad,
+                            eye_contact_width_rad};
              im.validate();  // the one check of the configuration: not per person and frame
              return im;
            }),
            py::kw_only(), py::arg("head_classifier"), py::arg("head_representation"), py::arg("alignment"),
            py::arg("posture_classifier"), py::arg("posture_feature"), py::arg("gaze_threshold_m"),
            py::arg("use_eye_gaze"), py::arg("eye_gaze_max_distance_m"), py::arg("min_joint_confidence"),
-           py::arg("fusion") = FusionConfig{})
+           py::arg("fusion") = FusionConfig{}, py::arg("eye_aside_rad") = std::numeric_limits<double>::infinity(),
+           py::arg("eye_contact_width_rad") = kEyeContactWidthRad)
       .def_readonly("head_representation", &IntentModel::head_representation)
       .def_readonly("alignment", &IntentModel::alignment)
       .def_readonly("posture_feature", &IntentModel::posture_feature)
@@ -93,6 +97,8 @@ void bind_intent(py::module_& m) {
       .def_readonly("use_eye_gaze", &IntentModel::use_eye_gaze)
       .def_readonly("eye_gaze_max_distance_m", &IntentModel::eye_gaze_max_distance_m)
       .def_readonly("min_joint_confidence", &IntentModel::min_joint_confidence)
+      .def_readonly("eye_aside_rad", &IntentModel::eye_aside_rad)
+      .def_readonly("eye_contact_width_rad", &IntentModel::eye_contact_width_rad)
       .def_readonly("fusion", &IntentModel::fusion)
       .def(
           "score_features",

@@ -43,6 +43,7 @@ void bind_pipeline(py::module_& m) {
           },
           py::arg("params"), py::arg("t"), py::arg("potential_intent"),
           "Advance to t (s); True when `engaged` changed.")
+      .def("restart", &Engagement::restart, "The evidence of a person not yet engaged starts again from 0.")
       .def_readonly("level", &Engagement::level)
       .def_readonly("engaged", &Engagement::engaged)
       .def_readonly("state", &Engagement::state);

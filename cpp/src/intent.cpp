@@ -70,11 +70,13 @@ void IntentModel::validate() const {
   }
   if (!(gaze_threshold_m > 0 && gaze_threshold_m < 1)) throw InvalidArgument("gaze threshold must be in (0, 1) m");
   if (!(eye_gaze_max_distance_m >= 0)) throw InvalidArgument("eye_gaze_max_distance_m must be >= 0");
+  if (!(eye_aside_rad > 0) || !(eye_contact_width_rad > 0) || !std::isfinite(eye_contact_width_rad))
+    throw InvalidArgument("eye_aside_rad must be > 0 (inf: no veto) and eye_contact_width_rad finite and > 0");
   fusion.validate();
 }
 
 PersonFeatures extract_features(const IntentModel& m, const FaceObservation* face, const double* joints) {
-  PersonFeatures f{{kNaN, kNaN, kNaN}, kNaN, kNaN};
+  PersonFeatures f{{kNaN, kNaN, kNaN}, kNaN, kNaN, kNaN};
   if (face != nullptr) {
     const Vec3& p = face->head_position_m;
     const bool geometry_ok = p.allFinite() && p.z() > 0 && is_rotation(face->head_rotation, 1e-5);
@@ -94,6 +96,9 @@ PersonFeatures extract_features(const IntentModel& m, const FaceObservation* fac
       const Vec3 sight = line_of_sight(p, forward, face->gaze_left, face->gaze_right, face->eyes_valid, m.use_eye_gaze,
                                        m.eye_gaze_max_distance_m);
       f.gaze_distance_m = gaze_point(p, sight).distance_m;
+      if (eyes_read(p, face->gaze_left, face->gaze_right, face->eyes_valid, m.use_eye_gaze,
+                    m.eye_gaze_max_distance_m))
+        f.eye_off_camera_rad = eye_off_camera_rad(p, face->gaze_left, face->gaze_right);
     }
   }
   if (joints != nullptr) {
@@ -109,7 +114,17 @@ IntentScores score_features(const IntentModel& m, const PersonFeatures& f) {
   const double head = classifier_positive_score(m.head, f.head, m.positive_label);
   // a negative shoulder-width ratio is a body seen from the back: not facing, whatever the classifier's tail says
   const double posture = f.posture < 0 ? 0.0 : classifier_positive_score(m.posture, &f.posture, m.positive_label);
-  return fuse_scores(m.fusion, gaze, head, posture);
+  IntentScores out = fuse_scores(m.fusion, gaze, head, posture);
+  // The eyes decide when they are read: eyes looking aside outweigh a frontal head and posture (a
+  // person turned to the robot who looks past it is not asking for it); continuous in the angle.
+  if (std::isfinite(f.eye_off_camera_rad) && std::isfinite(out.fused)) {
+    const double eye = eye_contact_score(f.eye_off_camera_rad, m.eye_aside_rad, m.eye_contact_width_rad);
+    if (eye < 0.5) {
+      out.fused = std::min(out.fused, m.fusion.threshold * eye / 0.5);
+      out.potential_intent = false;
+    }
+  }
+  return out;
 }
 
 }  // namespace hri_intent

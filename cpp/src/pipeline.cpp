@@ -19,6 +19,10 @@ bool Engagement::update(const EngagementParams& p, double t, bool potential_inte
   return engaged != was;
 }
 
+void Engagement::restart() {
+  if (!engaged) level = 0.0;
+}
+
 void EngagementParams::validate() const {
   for (double v : {engage_after_s, disengage_after_s, max_gap_s})
     if (!(v > 0) || !(v < 1e6)) throw InvalidArgument("engagement times must be positive seconds");
@@ -104,6 +108,7 @@ void Pipeline::step(double t, const PersonInput* people, int n, std::vector<Inte
         extract_features(*intent_, p.has_face ? &p.face : nullptr, p.has_body ? p.joints : nullptr);
     const IntentScores sc = score_features(*intent_, f);
     scores[k] = sc;
+    if (cfg_.restart_without_face && !p.has_face) s->engagement.restart();
     if (s->engagement.update(cfg_.engagement, t, sc.potential_intent) && !cfg_.gate_open) {
       PipelineEvent e{PipelineEvent::kIntentChanged, t, p.id};
       e.intent = s->engagement.engaged;

@@ -75,6 +75,12 @@ class GazeConfig:
     # and its frames lift the default distance limit (one set here stays).
     use_eye_gaze: bool = True
     eye_max_distance_m: float = 1.0  # eye vectors are used nearer than this (m; inf: no limit)
+    # The eyes decide when they are read: eyes whose eye-contact score (a logistic in their angle from
+    # the line to the camera, 0.5 at eye_aside_deg) is below 0.5 cap the fused score below the
+    # threshold, whatever the head and the posture. Calibrated on eyes of known gaze with the face
+    # mesh's noise (experiments/eye_gaze_calibration.py; docs/evaluation.md).
+    eye_aside_deg: float = 10.0  # eyes further than this from the line to the camera look aside (deg; inf: no veto)
+    eye_contact_width_deg: float = 3.4  # the eye-contact score's logistic scale (deg)
 
 
 @dataclass(frozen=True)
@@ -130,6 +136,10 @@ class IntentConfig:
         choice("intent.head_pose.alignment", self.head_pose.alignment, ("look_at", "published"))
         flag("intent.gaze.use_eye_gaze", self.gaze.use_eye_gaze)
         number("intent.gaze.eye_max_distance_m", self.gaze.eye_max_distance_m, 0, inf=True, unit="metres")
+        number("intent.gaze.eye_aside_deg", self.gaze.eye_aside_deg, 0, lo_open=True, inf=True, unit="degrees")
+        number(
+            "intent.gaze.eye_contact_width_deg", self.gaze.eye_contact_width_deg, 0, 90, lo_open=True, unit="degrees"
+        )
         choice("intent.posture.feature", self.posture.feature, ("shoulder_width_ratio", "shoulder_width_px"))
         number("intent.posture.min_joint_confidence", self.posture.min_joint_confidence, 0, 1)
         choice("intent.fusion.missing", self.fusion.missing, ("renormalize", "zero", "face_required"))

@@ -16,6 +16,7 @@ scores the missing ones 0. A person with nothing measured gets
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -99,6 +100,8 @@ class PotentialIntentDetector:
             use_eye_gaze=self.config.gaze.use_eye_gaze,
             eye_gaze_max_distance_m=self.config.gaze.eye_max_distance_m,
             min_joint_confidence=self.config.posture.min_joint_confidence,
+            eye_aside_rad=math.radians(self.config.gaze.eye_aside_deg),
+            eye_contact_width_rad=math.radians(self.config.gaze.eye_contact_width_deg),
             fusion=_core.FusionConfig(
                 w_gaze=f.w_gaze,
                 w_posture=f.w_posture,

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 
 #include "hri_intent/classifiers.hpp"
@@ -57,6 +58,9 @@ struct IntentScores {
 /// checks it once when the model is built, not per person and frame).
 IntentScores fuse_scores(const FusionConfig& cfg, double gaze, double head, double posture);
 
+/// The eye-contact score's logistic scale when none is given (rad; the calibrated value is the configuration's).
+constexpr double kEyeContactWidthRad = 0.05;
+
 /// Everything inference needs; built from a model bundle.
 struct IntentModel {
   Classifier head;
@@ -70,6 +74,12 @@ struct IntentModel {
   double min_joint_confidence = 0.0;
   FusionConfig fusion;
   int positive_label = 1;
+  /// The eyes' veto: when the eye vectors are read (line_of_sight's rule) and their eye-contact score
+  /// (eye_contact_score of eye_off_camera_rad) is below 0.5, i.e. they look more than eye_aside_rad off
+  /// the camera, the fused score is capped at threshold * score / 0.5 and there is no potential intent,
+  /// whatever the head and the posture say. +inf: no veto (the published computation).
+  double eye_aside_rad = std::numeric_limits<double>::infinity();
+  double eye_contact_width_rad = kEyeContactWidthRad;  ///< the eye-contact score's logistic scale (rad)
 
   /// @throws InvalidArgument if the classifiers do not fit the representations.
   void validate() const;
@@ -89,6 +99,8 @@ struct PersonFeatures {
   double head[kHeadFeatures];  ///< rad, in the model's head representation
   double gaze_distance_m;
   double posture;
+  /// rad, eye_off_camera_rad when the eye vectors are read, else NaN (the eyes' veto does not apply)
+  double eye_off_camera_rad = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Features from raw observations. `face` may be null (not seen); `joints`

@@ -35,6 +35,8 @@ struct Engagement {
   bool started = false;
   /// Advance to t (s); returns true when `engaged` changed.
   bool update(const EngagementParams& p, double t, bool potential_intent);
+  /// The evidence of a person not yet engaged starts again from 0 (an engaged one keeps its hysteresis).
+  void restart();
 };
 
 struct PipelineConfig {
@@ -42,6 +44,9 @@ struct PipelineConfig {
   bool gate_open = false;      ///< analyse gestures whatever the intent
   double person_unseen_s = 1.0;  ///< a person not seen for this long has left (s)
   int max_people = 16;         ///< people per frame beyond this are ignored
+  /// A frame without a face restarts the engagement of a person not yet engaged (Engagement::restart):
+  /// the second of looking that engages must be one unbroken look. For sources that look for faces.
+  bool restart_without_face = false;
 
   /// @throws InvalidArgument on bad engagement times, person_unseen_s <= 0 or max_people outside 1..256.
   void validate() const;

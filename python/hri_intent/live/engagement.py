@@ -9,7 +9,11 @@ falls by ``dt / disengage_after_s`` on one without. A person becomes
 ``ENGAGED`` when ``e`` reaches 1 and ``DISENGAGED`` when it reaches 0; in
 between the state is ``ENGAGING`` (rising, not yet engaged) or
 ``DISENGAGING`` (engaged, evidence falling). A frame gap longer than
-``max_gap_s`` counts only ``max_gap_s``.
+``max_gap_s`` counts only ``max_gap_s``. :meth:`Engagement.restart` sets the
+evidence of a person not yet engaged back to 0: the live system calls it (in
+the core's pipeline) on a frame where that person's face is lost, and a scene
+cut gives everybody a new id with a fresh engagement, so the second of
+potential intent that engages is one unbroken look at the camera.
 """
 
 from __future__ import annotations
@@ -53,6 +57,10 @@ class Engagement:
     @property
     def state(self) -> EngagementState:
         return state_from_core(self._core.state)
+
+    def restart(self) -> None:
+        """The evidence starts again from 0 unless the person is engaged (its hysteresis holds)."""
+        self._core.restart()
 
     def update(self, t: float, potential_intent: bool) -> bool:
         """Advance to time ``t`` (s); returns True when ``engaged`` changed."""

@@ -21,7 +21,12 @@ the default into ``renormalize`` from its first frame on: the body-only
 fallback. A rule the configuration sets other than the default stays.
 A face the front end misses for at most ``face_hold_s`` (0.3 s) is held at
 its last measurement: a small or blurred face that drops out every other
-frame would otherwise count against intent half the time.
+frame would otherwise count against intent half the time. A face lost for
+longer restarts the engagement of a person not yet engaged (where intent
+needs a face: ``face_required``): the second of looking that engages is one unbroken look,
+not glances added up. A scene cut (the tracker's, ``vision.scene``) retires
+every id: nobody's evidence, held face or scores cross it, and the people
+after it start from nothing under new ids.
 Eyes: on a source that gives eye vectors only for eyes it could measure
 (``Frame.eyes_checked``: the camera front end) they are used at any distance
 unless ``gaze.eye_max_distance_m`` was set to other than its default;
@@ -179,7 +184,12 @@ class InteractionSystem:
         self._new_pipeline()
 
     def _new_pipeline(self) -> None:
-        self.pipeline = _core.Pipeline(self.intent.model, self.gestures.classifier, self.config.core())
+        core = self.config.core()
+        # where potential intent needs a face (face_required: a source that looks for faces), the second
+        # of looking that engages is one unbroken look: a frame whose face is lost (beyond face_hold_s)
+        # restarts the engagement of a person not yet engaged
+        core.restart_without_face = self.intent.config.fusion.missing == "face_required"
+        self.pipeline = _core.Pipeline(self.intent.model, self.gestures.classifier, core)
 
     def _with_held_faces(self, t: float, ids: list[int], people: list[PersonObservation]) -> list[PersonObservation]:
         """The people as scored: one whose face was missed this frame but measured within

@@ -180,13 +180,14 @@ class PersonTracker:
         self._tracks = kept
         self.retired_at_cut = []
         colours: list[np.ndarray | None] = [None] * len(people)
-        if image is not None:
+        if image is not None or scene is not None:  # a source's own signature cuts without an image too
             scene = scene_signature(image) if scene is None else scene
             if is_scene_cut(self._scene, scene, self.scene_cut_distance):
                 self.retired_at_cut = sorted(tr.pid for tr in self._tracks)
                 self._tracks, self._retired = [], []  # a cut: everybody before it has left, nobody returns
                 self.scene_cuts += 1
             self._scene = scene
+        if image is not None:
             # a torso that overlaps another one shows both: its colour says nothing
             boxes = [torso_box(np.asarray(p, float)) for p in people]
             colours = [
