@@ -79,9 +79,8 @@ def off_camera_deg(head_m: np.ndarray, gaze_left: np.ndarray, gaze_right: np.nda
 
 def measured_angle_deg(eyes: dict, R: np.ndarray, t_m: np.ndarray, K: np.ndarray) -> float:
     """``off_camera_deg`` of the eye vectors ``eye_gaze`` reads from the landmarks; NaN without eyes."""
-    from hri_intent.vision.geometry import eye_gaze
-
     from hri_intent.vision.config import VisionConfig
+    from hri_intent.vision.geometry import eye_gaze
 
     g = {side: eye_gaze(*pts, R, K, side, VisionConfig().eye_min_width_px) for side, pts in eyes.items()}
     if not all(np.all(np.isfinite(v)) for v in g.values()):
@@ -198,9 +197,8 @@ def main() -> int:
     print("true angle  measured (median, 90th pct)  mean score  (check half)")
     for a in ANGLES_DEG:
         m = meas_chk[true_chk == a]
-        print(
-            f"  {a:4.0f} deg   {np.median(m):5.1f} {np.percentile(m, 90):5.1f} deg          {score(m, aside, width).mean():.2f}"
-        )
+        mean_score = score(m, aside, width).mean()
+        print(f"  {a:4.0f} deg   {np.median(m):5.1f} {np.percentile(m, 90):5.1f} deg          {mean_score:.2f}")
     rel = reliability(s, looks_chk)
     print("reliability (check half): score bin mean -> fraction looking (n)")
     for ms, fl, n in rel:

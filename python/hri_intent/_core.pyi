@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Alignment', 'BayesThreshold', 'CoreValueError', 'DiscreteHmm', 'Engagement', 'EngagementParams', 'EngagementState', 'FusionConfig', 'GestureClassifier', 'GestureConfig', 'GestureStream', 'HeadRepresentation', 'IntentModel', 'KnnClassifier', 'MEASURED_GAZE', 'MEASURED_HEAD', 'MEASURED_POSTURE', 'MissingPolicy', 'PART_LEFT_ARM', 'PART_RIGHT_ARM', 'PART_TRUNK', 'PeopleBatch', 'Pipeline', 'PipelineConfig', 'PostureFeature', 'SvcClassifier', 'axis_angle_to_matrix', 'euler_from_matrix_thesis', 'face_direction_angles', 'face_direction_angles_from_thesis', 'face_forward', 'fuse_scores', 'gaze_point', 'gaze_score', 'local_maxima', 'local_minima', 'look_at_alignment', 'matrix_to_axis_angle', 'openface_angles_from_rotation', 'openface_rotation', 'openface_to_thesis_orientation', 'quaternion_to_matrix', 'rot_x', 'rot_y', 'rot_z', 'seen_from_back', 'segment_angles', 'segments_from_extrema', 'shoulder_width_px', 'shoulder_width_ratio', 'smooth_centered', 'smooth_cookbook', 'thesis_alignment', 'thesis_head_angles', 'thesis_head_angles_openface', 'vector_isa', 'window_weights']
+__all__: list[str] = ['Alignment', 'BayesThreshold', 'CoreValueError', 'DiscreteHmm', 'Engagement', 'EngagementParams', 'EngagementState', 'FusionConfig', 'GestureClassifier', 'GestureConfig', 'GestureStream', 'HeadRepresentation', 'IntentModel', 'KnnClassifier', 'MEASURED_GAZE', 'MEASURED_HEAD', 'MEASURED_POSTURE', 'MissingPolicy', 'PART_LEFT_ARM', 'PART_RIGHT_ARM', 'PART_TRUNK', 'PeopleBatch', 'Pipeline', 'PipelineConfig', 'PostureFeature', 'SvcClassifier', 'axis_angle_to_matrix', 'euler_from_matrix_thesis', 'eye_contact_score', 'eye_off_camera_rad', 'face_direction_angles', 'face_direction_angles_from_thesis', 'face_forward', 'fuse_scores', 'gaze_point', 'gaze_score', 'local_maxima', 'local_minima', 'look_at_alignment', 'matrix_to_axis_angle', 'openface_angles_from_rotation', 'openface_rotation', 'openface_to_thesis_orientation', 'quaternion_to_matrix', 'rot_x', 'rot_y', 'rot_z', 'seen_from_back', 'segment_angles', 'segments_from_extrema', 'shoulder_width_px', 'shoulder_width_ratio', 'smooth_centered', 'smooth_cookbook', 'thesis_alignment', 'thesis_head_angles', 'thesis_head_angles_openface', 'vector_isa', 'window_weights']
 class CoreValueError(ValueError):
     pass
 class Alignment:
@@ -330,7 +330,7 @@ class PipelineConfig:
     The per-person streaming pipeline's settings
     """
     engagement: EngagementParams
-    def __init__(self, *, engagement: EngagementParams = ..., gate_open: bool = False, person_unseen_s: typing.SupportsFloat | typing.SupportsIndex = 1.0, max_people: typing.SupportsInt | typing.SupportsIndex = 16) -> None:
+    def __init__(self, *, engagement: EngagementParams = ..., gate_open: bool = False, person_unseen_s: typing.SupportsFloat | typing.SupportsIndex = 1.0, max_people: typing.SupportsInt | typing.SupportsIndex = 16, restart_without_face: bool = False) -> None:
         ...
     def validate(self) -> None:
         ...
@@ -441,7 +441,7 @@ class IntentModel:
     """
     Everything the potential-intent detector needs at inference
     """
-    def __init__(self, *, head_classifier: typing.Any, head_representation: HeadRepresentation, alignment: Alignment, posture_classifier: typing.Any, posture_feature: PostureFeature, gaze_threshold_m: typing.SupportsFloat | typing.SupportsIndex, use_eye_gaze: bool, eye_gaze_max_distance_m: typing.SupportsFloat | typing.SupportsIndex, min_joint_confidence: typing.SupportsFloat | typing.SupportsIndex, fusion: FusionConfig = ...) -> None:
+    def __init__(self, *, head_classifier: typing.Any, head_representation: HeadRepresentation, alignment: Alignment, posture_classifier: typing.Any, posture_feature: PostureFeature, gaze_threshold_m: typing.SupportsFloat | typing.SupportsIndex, use_eye_gaze: bool, eye_gaze_max_distance_m: typing.SupportsFloat | typing.SupportsIndex, min_joint_confidence: typing.SupportsFloat | typing.SupportsIndex, fusion: FusionConfig = ..., eye_aside_rad: typing.SupportsFloat | typing.SupportsIndex = float('inf'), eye_contact_width_rad: typing.SupportsFloat | typing.SupportsIndex = 0.05) -> None:
         ...
     def score_features(self, head_features: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], gaze_distance_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], posture_feature: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> dict:
         """
@@ -453,6 +453,12 @@ class IntentModel:
         """
     @property
     def alignment(self) -> Alignment:
+        ...
+    @property
+    def eye_aside_rad(self) -> float:
+        ...
+    @property
+    def eye_contact_width_rad(self) -> float:
         ...
     @property
     def eye_gaze_max_distance_m(self) -> float:
@@ -731,6 +737,10 @@ class Engagement:
     """
     def __init__(self) -> None:
         ...
+    def restart(self) -> None:
+        """
+        The evidence of a person not yet engaged starts again from 0.
+        """
     def update(self, params: EngagementParams, t: typing.SupportsFloat | typing.SupportsIndex, potential_intent: bool) -> bool:
         """
         Advance to t (s); True when `engaged` changed.
@@ -792,6 +802,14 @@ def face_direction_angles_from_thesis(thesis_angles: typing.Annotated[numpy.typi
     """
 def face_forward(head_rotation: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
     ...
+def eye_contact_score(angle_rad: typing.SupportsFloat | typing.SupportsIndex, aside_rad: typing.SupportsFloat | typing.SupportsIndex, width_rad: typing.SupportsFloat | typing.SupportsIndex) -> float:
+    """
+    1 / (1 + exp((angle - aside) / width)): 0.5 at aside_rad, 1 for an infinite aside_rad.
+    """
+def eye_off_camera_rad(head_position_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], gaze_left: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], gaze_right: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> float:
+    """
+    Angle (rad) between the mean eye vector and the line to the camera; NaN if undefined.
+    """
 def fuse_scores(gaze: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], head: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], posture: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], fusion: FusionConfig = ...) -> dict:
     """
     Score-level fusion of (n,) arrays; NaN = modality not measured.

@@ -79,7 +79,7 @@ class GazeConfig:
     # the line to the camera, 0.5 at eye_aside_deg) is below 0.5 cap the fused score below the
     # threshold, whatever the head and the posture. Calibrated on eyes of known gaze with the face
     # mesh's noise (experiments/eye_gaze_calibration.py; docs/evaluation.md).
-    eye_aside_deg: float = 10.0  # eyes further than this from the line to the camera look aside (deg; inf: no veto)
+    eye_aside_deg: float = 10.0  # read eyes further than this off the camera veto intent (deg; inf: no veto)
     eye_contact_width_deg: float = 3.4  # the eye-contact score's logistic scale (deg)
 
 
