@@ -73,6 +73,13 @@ def test_eyes_on_the_camera_give_intent(gaze_deg):
     assert _score(seen_face(gaze_deg)).potential_intent
 
 
+@pytest.mark.parametrize("head_yaw_deg", [-15.0, 15.0])
+def test_eyes_turned_back_from_a_turned_head_onto_the_camera_give_intent(head_yaw_deg):
+    # the angle is the eyes' own from the line to the camera, not their turn in the head
+    assert _score(seen_face(0.0, head_yaw_deg=head_yaw_deg)).potential_intent
+    assert not _score(seen_face(15.0, head_yaw_deg=head_yaw_deg)).potential_intent
+
+
 def test_the_veto_grows_with_the_angle():
     fused = [_score(seen_face(a)).fused for a in (12.0, 20.0, 30.0, 45.0)]
     assert fused == sorted(fused, reverse=True) and fused[0] > fused[-1]
