@@ -28,6 +28,7 @@ import math
 import numpy as np
 
 CONTACT_CONE_DEG = 5.0
+KEEP_LOOKERS = 0.95
 ANGLES_DEG = (0.0, 5.0, 10.0, 15.0, 20.0, 30.0)
 HEAD_YAWS_DEG = (-15.0, 0.0, 15.0)
 NOISE_OF_WIDTH = 0.04
@@ -205,6 +206,15 @@ def main() -> int:
         print(f"  {ms:.2f} -> {fl:.2f} ({n})")
     brier = float(np.mean((s - looks_chk) ** 2))
     print(f"Brier score {brier:.3f}; decisions at 0.5: accuracy {np.mean((s >= 0.5) == looks_chk):.3f}")
+    # the veto (intent.gaze.eye_aside_deg): the angle that KEEP_LOOKERS of the calibration half's lookers
+    # stay below, so that the eyes veto only eyes clearly aside; checked on the other half
+    veto = float(np.percentile(meas_fit[looks_fit], 100 * KEEP_LOOKERS))
+    print(
+        f"veto angle keeping {KEEP_LOOKERS:.0%} of the lookers: {veto:.1f} deg "
+        f"(eye-contact score there {score(veto, aside, width):.2f}); vetoed on the check half:"
+    )
+    for a in ANGLES_DEG:
+        print(f"  true {a:4.0f} deg: {np.mean(meas_chk[true_chk == a] > veto):.2f}")
 
     if args.manifest:
         rows = development_angles(args.manifest)

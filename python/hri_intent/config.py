@@ -75,12 +75,14 @@ class GazeConfig:
     # and its frames lift the default distance limit (one set here stays).
     use_eye_gaze: bool = True
     eye_max_distance_m: float = 1.0  # eye vectors are used nearer than this (m; inf: no limit)
-    # The eyes decide when they are read: eyes whose eye-contact score (a logistic in their angle from
-    # the line to the camera, 0.5 at eye_aside_deg) is below 0.5 cap the fused score below the
-    # threshold, whatever the head and the posture. Calibrated on eyes of known gaze with the face
-    # mesh's noise (experiments/eye_gaze_calibration.py; docs/evaluation.md).
-    eye_aside_deg: float = 10.0  # read eyes further than this off the camera veto intent (deg; inf: no veto)
-    eye_contact_width_deg: float = 3.4  # the eye-contact score's logistic scale (deg)
+    # The eyes decide when they are read: eyes more than eye_aside_deg off the line to the camera cap
+    # the fused score below the threshold, whatever the head and the posture (continuously: the cap
+    # falls as a logistic of the angle of scale eye_contact_width_deg, at the threshold at eye_aside_deg).
+    # Calibrated on eyes of known gaze with the face mesh's noise (experiments/eye_gaze_calibration.py):
+    # the eye-contact score crosses 0.5 at 10.0 degrees; 95 % of the eyes that look into the camera
+    # (within 5 degrees) measure less than 15.4 degrees, so only eyes clearly aside veto.
+    eye_aside_deg: float = 15.4  # read eyes further than this off the camera veto intent (deg; inf: no veto)
+    eye_contact_width_deg: float = 3.4  # the veto's logistic scale: the calibrated eye-contact score's (deg)
 
 
 @dataclass(frozen=True)

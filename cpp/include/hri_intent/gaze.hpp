@@ -39,8 +39,8 @@ Vec3 line_of_sight(const Vec3& head_position_m, const Vec3& face_forward_dir, co
 /// `head_position_m` to the camera: 0 = eye contact. NaN for non-finite input or a zero mean.
 double eye_off_camera_rad(const Vec3& head_position_m, const Vec3& gaze_left, const Vec3& gaze_right);
 
-/// Eye-contact score, the probability that eyes measured `angle_rad` off the camera look into it:
-/// 1 / (1 + exp((angle - aside) / width)), 0.5 at `aside_rad` (calibrated on eyes of known gaze:
+/// Eye-contact score of eyes measured `angle_rad` off the camera: 1 / (1 + exp((angle - aside) / width)),
+/// 0.5 at `aside_rad` (the fusion's veto, IntentModel::eye_aside_rad; calibrated on eyes of known gaze:
 /// experiments/eye_gaze_calibration.py). An infinite `aside_rad` gives 1; NaN angle gives NaN.
 /// @throws InvalidArgument unless aside_rad > 0 and width_rad > 0.
 double eye_contact_score(double angle_rad, double aside_rad, double width_rad);

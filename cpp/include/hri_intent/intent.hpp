@@ -74,10 +74,10 @@ struct IntentModel {
   double min_joint_confidence = 0.0;
   FusionConfig fusion;
   int positive_label = 1;
-  /// The eyes' veto: when the eye vectors are read (line_of_sight's rule) and their eye-contact score
-  /// (eye_contact_score of eye_off_camera_rad) is below 0.5, i.e. they look more than eye_aside_rad off
-  /// the camera, the fused score is capped at threshold * score / 0.5 and there is no potential intent,
-  /// whatever the head and the posture say. +inf: no veto (the published computation).
+  /// The eyes' veto: when the eye vectors are read (line_of_sight's rule) and look more than
+  /// eye_aside_rad off the camera (eye_off_camera_rad), i.e. s = eye_contact_score(angle, eye_aside_rad,
+  /// eye_contact_width_rad) is below 0.5, the fused score is capped at threshold * s / 0.5 and there is
+  /// no potential intent, whatever the head and the posture say. +inf: no veto (the published computation).
   double eye_aside_rad = std::numeric_limits<double>::infinity();
   double eye_contact_width_rad = kEyeContactWidthRad;  ///< the eye-contact score's logistic scale (rad)
 
