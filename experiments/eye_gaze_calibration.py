@@ -5,14 +5,18 @@
 Synthetic eyes (the model of ``eye_gaze`` itself: both eyeballs placed by the face model's
 corners, turned by a known angle) under the conventions of the Columbia Gaze data set (Smith et
 al., UIST 2013): the gaze turned horizontally by 0, 5, 10, 15, 20 or 30 degrees to either side of
-the line to the camera, the head turned by 0 or +-15 degrees, 1-3 m from a 640x480 60-degree
-camera, with the face mesh's landmark noise (Gaussian, ``NOISE_PX`` px plus ``NOISE_OF_WIDTH``
-of the eye's width on every point: the jitter of the mesh on a still face). A person "looks into
-the camera" within ``CONTACT_CONE_DEG`` of it (people judge eye contact within a cone of about
-+-5 degrees; Columbia's 0 and 5 degrees). Half the synthetic faces are the calibration half
-(odd seeds), half the check: the score ``1 / (1 + exp((angle - eye_aside_deg) / eye_contact_width_deg))``
-of the measured angle is fitted by logistic regression on the first half and its reliability
-(binned score vs the fraction that truly look) shown on the second half.
+the line to the camera, the head turned by 0 or +-15 degrees, ``DISTANCES_M`` from a 640x480
+60-degree camera, the eyes gated as the front end gates them (vision.eye_min_width_px), with the
+face mesh's landmark noise: Gaussian, ``NOISE_OF_WIDTH`` of the eye's width on every point, the
+level at which eyes looking into the camera measure as the development set's frontal lookers do
+(median about 7 degrees off). A person "looks into the camera" within ``CONTACT_CONE_DEG`` of it
+(people judge eye contact within a cone of about +-5 degrees; Columbia's 0 and 5 degrees). Half
+the synthetic faces are the calibration half (odd seeds), half the check: the eye-contact score
+``1 / (1 + exp((angle - a) / w))`` of the measured angle is fitted by logistic regression on the
+first half and its reliability (binned score vs the fraction that truly look) shown on the second
+half. The fusion's veto angle (intent.gaze.eye_aside_deg) is the angle ``KEEP_LOOKERS`` of the
+calibration half's lookers stay below (only eyes clearly aside veto), its scale w
+(intent.gaze.eye_contact_width_deg).
 
 With ``--manifest``, the same angle measured by the MediaPipe front end on the stills of an
 ``evaluate-footage`` manifest whose persons carry a ``category`` (the development set's:
@@ -233,12 +237,13 @@ def main() -> int:
         angles = np.array(ANGLES_DEG)
         per_angle = [score(meas_chk[true_chk == a], aside, width) for a in ANGLES_DEG]
         ax1.boxplot(per_angle, positions=angles, widths=2.0, showfliers=False, whis=(5, 95))
-        ax1.plot(angles, [np.mean(v < 0.5) for v in per_angle], "rs-", label="fraction below 0.5 (vetoed)")
+        vetoed = [np.mean(meas_chk[true_chk == a] > veto) for a in ANGLES_DEG]
+        ax1.plot(angles, vetoed, "rs-", label=f"fraction vetoed (measured beyond {veto:.1f} deg)")
         ax1.axhline(0.5, color="grey", ls=":")
         ax1.set_xticks(angles, [f"{a:.0f}" for a in angles])
         ax1.set_xlabel("true angle of the eyes from the line to the camera (deg)")
         ax1.set_ylabel("eye-contact score (boxes: quartiles, 5-95 %)")
-        ax1.set_title(f"score 1/(1+exp((angle-{aside:.1f})/{width:.2f})) of the measured angle", fontsize=9)
+        ax1.set_title(f"eye-contact score 1/(1+exp((angle-{aside:.1f})/{width:.2f})) of the measured angle", fontsize=9)
         ax1.legend(fontsize=8)
         ax1.grid(alpha=0.3)
         ms, fl, n = (np.array(v) for v in zip(*rel))
