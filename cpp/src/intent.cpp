@@ -96,8 +96,7 @@ PersonFeatures extract_features(const IntentModel& m, const FaceObservation* fac
       const Vec3 sight = line_of_sight(p, forward, face->gaze_left, face->gaze_right, face->eyes_valid, m.use_eye_gaze,
                                        m.eye_gaze_max_distance_m);
       f.gaze_distance_m = gaze_point(p, sight).distance_m;
-      if (eyes_read(p, face->gaze_left, face->gaze_right, face->eyes_valid, m.use_eye_gaze,
-                    m.eye_gaze_max_distance_m))
+      if (eyes_read(p, face->gaze_left, face->gaze_right, face->eyes_valid, m.use_eye_gaze, m.eye_gaze_max_distance_m))
         f.eye_off_camera_rad = eye_off_camera_rad(p, face->gaze_left, face->gaze_right);
     }
   }
