@@ -75,6 +75,14 @@ class GazeConfig:
     # and its frames lift the default distance limit (one set here stays).
     use_eye_gaze: bool = True
     eye_max_distance_m: float = 1.0  # eye vectors are used nearer than this (m; inf: no limit)
+    # The eyes decide when they are read: eyes more than eye_aside_deg off the line to the camera cap
+    # the fused score below the threshold, whatever the head and the posture (continuously: the cap
+    # falls as a logistic of the angle of scale eye_contact_width_deg, at the threshold at eye_aside_deg).
+    # Calibrated on eyes of known gaze with the face mesh's noise (experiments/eye_gaze_calibration.py):
+    # the eye-contact score crosses 0.5 at 10.0 degrees; 95 % of the eyes that look into the camera
+    # (within 5 degrees) measure less than 15.4 degrees, so only eyes clearly aside veto.
+    eye_aside_deg: float = 15.4  # read eyes further than this off the camera veto intent (deg; inf: no veto)
+    eye_contact_width_deg: float = 3.4  # the veto's logistic scale: the calibrated eye-contact score's (deg)
 
 
 @dataclass(frozen=True)
@@ -130,6 +138,10 @@ class IntentConfig:
         choice("intent.head_pose.alignment", self.head_pose.alignment, ("look_at", "published"))
         flag("intent.gaze.use_eye_gaze", self.gaze.use_eye_gaze)
         number("intent.gaze.eye_max_distance_m", self.gaze.eye_max_distance_m, 0, inf=True, unit="metres")
+        number("intent.gaze.eye_aside_deg", self.gaze.eye_aside_deg, 0, lo_open=True, inf=True, unit="degrees")
+        number(
+            "intent.gaze.eye_contact_width_deg", self.gaze.eye_contact_width_deg, 0, 90, lo_open=True, unit="degrees"
+        )
         choice("intent.posture.feature", self.posture.feature, ("shoulder_width_ratio", "shoulder_width_px"))
         number("intent.posture.min_joint_confidence", self.posture.min_joint_confidence, 0, 1)
         choice("intent.fusion.missing", self.fusion.missing, ("renormalize", "zero", "face_required"))
