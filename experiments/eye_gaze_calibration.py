@@ -14,9 +14,10 @@ level at which eyes looking into the camera measure as the development set's fro
 the synthetic faces are the calibration half (odd seeds), half the check: the eye-contact score
 ``1 / (1 + exp((angle - a) / w))`` of the measured angle is fitted by logistic regression on the
 first half and its reliability (binned score vs the fraction that truly look) shown on the second
-half. The fusion's veto angle (intent.gaze.eye_aside_deg) is the angle ``KEEP_LOOKERS`` of the
-calibration half's lookers stay below (only eyes clearly aside veto), its scale w
-(intent.gaze.eye_contact_width_deg).
+half. The angle ``KEEP_LOOKERS`` of the calibration half's lookers stay below is printed beside
+the fusion's veto angle (intent.gaze.eye_aside_deg, the shipped default: chosen on the development
+sets, at or beyond that angle so that only eyes clearly aside veto), and the fraction of each true
+angle the veto catches; the score's scale w is intent.gaze.eye_contact_width_deg.
 
 With ``--manifest``, the same angle measured by the MediaPipe front end on the stills of an
 ``evaluate-footage`` manifest whose persons carry a ``category`` (the development set's:
@@ -210,11 +211,14 @@ def main() -> int:
         print(f"  {ms:.2f} -> {fl:.2f} ({n})")
     brier = float(np.mean((s - looks_chk) ** 2))
     print(f"Brier score {brier:.3f}; decisions at 0.5: accuracy {np.mean((s >= 0.5) == looks_chk):.3f}")
-    # the veto (intent.gaze.eye_aside_deg): the angle that KEEP_LOOKERS of the calibration half's lookers
-    # stay below, so that the eyes veto only eyes clearly aside; checked on the other half
-    veto = float(np.percentile(meas_fit[looks_fit], 100 * KEEP_LOOKERS))
+    # the veto (intent.gaze.eye_aside_deg, the shipped default) against the angle that KEEP_LOOKERS of the
+    # calibration half's lookers stay below; what it catches is counted on the other half
+    keep = float(np.percentile(meas_fit[looks_fit], 100 * KEEP_LOOKERS))
+    from hri_intent.config import GazeConfig
+
+    veto = float(GazeConfig().eye_aside_deg)
     print(
-        f"veto angle keeping {KEEP_LOOKERS:.0%} of the lookers: {veto:.1f} deg "
+        f"{KEEP_LOOKERS:.0%} of the lookers measure below {keep:.1f} deg; the veto angle {veto:.1f} deg "
         f"(eye-contact score there {score(veto, aside, width):.2f}); vetoed on the check half:"
     )
     for a in ANGLES_DEG:

@@ -61,7 +61,7 @@ def test_the_synthetic_eyes_read_their_angle():
     assert _core.eye_off_camera_rad(np.array([0, 0, 1.0]), np.array([0, 0, -1.0]), np.array([0, 0, -1.0])) == 0.0
 
 
-@pytest.mark.parametrize("gaze_deg", [-30.0, -20.0, 17.0, 20.0, 30.0])
+@pytest.mark.parametrize("gaze_deg", [-30.0, -24.0, 23.0, 25.0, 30.0])
 def test_eyes_aside_outweigh_a_frontal_head_and_posture(gaze_deg):
     r = _score(seen_face(gaze_deg))
     assert r.head > 0.8 and r.posture > 0.8  # the head and the body face the camera
@@ -77,11 +77,11 @@ def test_eyes_on_the_camera_give_intent(gaze_deg):
 def test_eyes_turned_back_from_a_turned_head_onto_the_camera_give_intent(head_yaw_deg):
     # the angle is the eyes' own from the line to the camera, not their turn in the head
     assert _score(seen_face(0.0, head_yaw_deg=head_yaw_deg)).potential_intent
-    assert not _score(seen_face(20.0, head_yaw_deg=head_yaw_deg)).potential_intent
+    assert not _score(seen_face(25.0, head_yaw_deg=head_yaw_deg)).potential_intent
 
 
 def test_the_veto_grows_with_the_angle():
-    fused = [_score(seen_face(a)).fused for a in (16.0, 20.0, 30.0, 45.0)]
+    fused = [_score(seen_face(a)).fused for a in (21.0, 25.0, 30.0, 45.0)]
     assert fused == sorted(fused, reverse=True) and fused[0] > fused[-1]
 
 
@@ -100,11 +100,11 @@ def test_thesis_mode_and_an_infinite_angle_have_no_veto():
         _score(FaceObservation(aside.head_position_m, aside.head_rotation), IntentConfig.thesis()).fused
     )
     no_veto = IntentConfig(gaze=GazeConfig(eye_max_distance_m=math.inf, eye_aside_deg=math.inf))
-    assert _score(seen_face(17.0), no_veto).potential_intent and not _score(seen_face(17.0)).potential_intent
+    assert _score(seen_face(23.0), no_veto).potential_intent and not _score(seen_face(23.0)).potential_intent
 
 
 def test_eye_contact_score():
-    aside, width = math.radians(15.4), math.radians(3.4)
+    aside, width = math.radians(20.0), math.radians(3.4)
     assert _core.eye_contact_score(aside, aside, width) == pytest.approx(0.5)
     assert _core.eye_contact_score(0.0, aside, width) > 0.9 > 0.1 > _core.eye_contact_score(2 * aside, aside, width)
     assert _core.eye_contact_score(1.0, math.inf, width) == 1.0

@@ -80,8 +80,11 @@ class GazeConfig:
     # falls as a logistic of the angle of scale eye_contact_width_deg, at the threshold at eye_aside_deg).
     # Calibrated on eyes of known gaze with the face mesh's noise (experiments/eye_gaze_calibration.py):
     # the eye-contact score crosses 0.5 at 10.0 degrees; 95 % of the eyes that look into the camera
-    # (within 5 degrees) measure less than 15.4 degrees, so only eyes clearly aside veto.
-    eye_aside_deg: float = 15.4  # read eyes further than this off the camera veto intent (deg; inf: no veto)
+    # (within 5 degrees) measure less than 15.4 degrees. Real greeters read further off while their
+    # hands move by the face (at 15.4, 4 of the greetings set's 23 lookers lost their engagement; at 20
+    # none, and 55 % of synthetic eyes 20 degrees aside and 96 % at 30 still veto; at 25 the intent set's
+    # man with the eyes down is engaged): so only eyes clearly aside veto.
+    eye_aside_deg: float = 20.0  # read eyes further than this off the camera veto intent (deg; inf: no veto)
     eye_contact_width_deg: float = 3.4  # the veto's logistic scale: the calibrated eye-contact score's (deg)
 
 
