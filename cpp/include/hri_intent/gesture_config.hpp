@@ -3,6 +3,7 @@
 
 #include <limits>
 
+#include "hri_intent/greeting_cues.hpp"
 #include "hri_intent/segment_angles.hpp"
 #include "hri_intent/signal.hpp"
 
@@ -82,13 +83,13 @@ struct GestureConfig {
   /// wave_min_swing_bw (shoulder widths), wave_min_turns of them in a row, each
   /// wave_min_half_period_s..wave_max_half_period_s after the last; a prayer once the hands are held joined
   /// pray_hold_s; no handshake while the other wrist is up less than
-  /// handshake_other_hand_below_shoulder_bw below its shoulder.
-  double wave_min_swing_bw = 0.1;
-  int wave_min_turns = 4;
-  double wave_min_half_period_s = 0.15;
-  double wave_max_half_period_s = 1.0;
-  double pray_hold_s = 0.5;
-  double handshake_other_hand_below_shoulder_bw = 0.8;
+  /// handshake_other_hand_below_shoulder_bw below its shoulder. The defaults (and their reasons) are the cues'.
+  double wave_min_swing_bw = WaveSwingParams{}.min_swing_bw;
+  int wave_min_turns = WaveSwingParams{}.min_turns;
+  double wave_min_half_period_s = WaveSwingParams{}.min_half_period_s;
+  double wave_max_half_period_s = WaveSwingParams{}.max_half_period_s;
+  double pray_hold_s = JoinedHandsParams{}.hold_s;
+  double handshake_other_hand_below_shoulder_bw = GreetingCueParams{}.other_hand_up_below_shoulder_bw;
 };
 
 }  // namespace hri_intent

@@ -11,7 +11,7 @@
 
 namespace hri_intent {
 
-/// Parameters of the wave swing (defaults: GestureConfig's wave_* fields).
+/// Parameters of the wave swing (GestureConfig's wave_* keys take their defaults from here).
 struct WaveSwingParams {
   /// A swing counts once the wrist turned back by at least this much
   /// (hysteresis, shoulder widths): MediaPipe's wrist jitters by 0.02-0.05 on
@@ -79,7 +79,7 @@ class WaveSwing {
   double y_lo_ = 0, y_hi_ = 0;  // the wrist's height range since the first counted turn
 };
 
-/// Parameters of joined hands (defaults: GestureConfig's pray_* fields).
+/// Parameters of joined hands (GestureConfig's pray_hold_s takes its default from here).
 struct JoinedHandsParams {
   /// The wrists at most this far apart (shoulder widths); hands pressed
   /// together put MediaPipe's wrists 0.1-0.3 apart, clapping opens them wider
