@@ -4,7 +4,6 @@ site's nav, and the JSON event schema against the demo's events."""
 from __future__ import annotations
 
 import json
-import os
 import re
 import shlex
 import shutil
@@ -16,29 +15,17 @@ import jsonschema
 import numpy as np
 import pytest
 
-import hri_intent
 from hri_intent.live import events
+
+from .package_run import ENV, demo_lines
 
 ROOT = Path(__file__).resolve().parents[1]
 README = (ROOT / "README.md").read_text(encoding="utf-8")
 SCHEMA = json.loads((ROOT / "docs" / "schema" / "events.schema.json").read_text(encoding="utf-8"))
-ENV = {**os.environ, "PYTHONPATH": str(Path(hri_intent.__file__).parents[1])}
 
 
 def python_blocks(text: str) -> list[str]:
     return re.findall(r"```python\n(.*?)```", text, re.S)
-
-
-def demo_lines() -> list[str]:
-    proc = subprocess.run(
-        [sys.executable, "-m", "hri_intent", "demo", "--robot", "none"],
-        capture_output=True,
-        text=True,
-        timeout=120,
-        check=True,
-        env=ENV,
-    )
-    return proc.stdout.splitlines()
 
 
 def test_the_readme_is_short_and_has_no_history_of_the_work():

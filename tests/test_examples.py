@@ -4,15 +4,15 @@ from __future__ import annotations
 
 import inspect
 import json
-import os
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
 
-import hri_intent
 from hri_intent import Frame
+
+from .package_run import ENV, demo_lines
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "examples"
@@ -26,20 +26,8 @@ def run_example(name: str, *args: str, timeout: float = 120, check: bool = True)
         timeout=timeout,
         check=check,
         cwd=ROOT,
-        env={**os.environ, "PYTHONPATH": str(Path(hri_intent.__file__).parents[1])},
+        env=ENV,
     )
-
-
-def demo_events() -> list[str]:
-    out = subprocess.run(
-        [sys.executable, "-m", "hri_intent", "demo", "--robot", "none"],
-        capture_output=True,
-        text=True,
-        timeout=120,
-        check=True,
-        env={**os.environ, "PYTHONPATH": str(Path(hri_intent.__file__).parents[1])},
-    ).stdout
-    return out.splitlines()
 
 
 def test_own_landmarks_scores_a_face_and_a_body_and_says_when_posture_alone_counts():
@@ -55,7 +43,7 @@ def test_own_landmarks_scores_a_face_and_a_body_and_says_when_posture_alone_coun
 def test_greet_on_engagement_greets_each_engaged_person_and_hears_the_demo_gestures():
     out = run_example("greet_on_engagement.py").stdout.splitlines()
     greetings = [line for line in out if "engaged: say 'Hello" in line]
-    engaged_events = [e for e in map(json.loads, demo_events()) if e["type"] == "intent_changed" and e["intent"]]
+    engaged_events = [e for e in map(json.loads, demo_lines()) if e["type"] == "intent_changed" and e["intent"]]
     assert len(greetings) == len(engaged_events) > 0
     labels = [line.rsplit(" ", 1)[1] for line in out if "greeted with" in line]
     assert labels == ["wave_right", "handshake_right", "wave_left", "bow"]
@@ -63,7 +51,7 @@ def test_greet_on_engagement_greets_each_engaged_person_and_hears_the_demo_gestu
 
 def test_replay_recording_prints_the_demo_s_events():
     proc = run_example("replay_recording.py")
-    assert proc.stdout.splitlines() == demo_events()
+    assert proc.stdout.splitlines() == demo_lines()
     assert "4 gesture" in proc.stderr
 
 
