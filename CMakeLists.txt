@@ -51,6 +51,7 @@ add_library(hri_intent_core STATIC
   cpp/src/posture.cpp
   cpp/src/knn.cpp
   cpp/src/svc.cpp
+  cpp/src/svc_grid.cpp
   cpp/src/coupling.cpp
   cpp/src/classifiers.cpp
   cpp/src/vector_kernels.cpp

@@ -14,12 +14,15 @@ import argparse
 import json
 import math
 import platform
+import statistics
+import time
 import warnings
 
 import numpy as np
 from _timing import median_us, require_bench_hooks
 
-from hri_intent import PotentialIntentDetector, _core, load_bundle
+from hri_intent import IntentConfig, PotentialIntentDetector, _core, load_bundle
+from hri_intent.config import HeadPoseConfig
 from hri_intent.io.feature_tables import (
     bundled_feature_tables_path,
     load_feature_tables,
@@ -122,7 +125,7 @@ def run(quick: bool) -> list[dict]:
             per=1000,
         )
 
-        det = PotentialIntentDetector(config=__import__("hri_intent").IntentConfig.thesis())
+        det = PotentialIntentDetector(config=IntentConfig.thesis())
         T, R = np.array([40.0, -80.0, 1000.0]), np.array([0.05, -0.1, 0.02])
         face_rot = _core.openface_rotation(*R)[None]
         joints = np.zeros((1, 25, 3))
@@ -138,7 +141,8 @@ def run(quick: bool) -> list[dict]:
             np.ones(1, bool),
         )
         ref_frame = median_us(lambda: thesis_python_frame(svc, knn, T, R, 170.0), number, repeat)
-        for mode, d in (("", PotentialIntentDetector()), ("_thesis_mode", det)):
+        exact_head = PotentialIntentDetector(config=IntentConfig(head_pose=HeadPoseConfig(grid_step_rad=0.0)))
+        for mode, d in (("", PotentialIntentDetector()), ("_exact_head", exact_head), ("_thesis_mode", det)):
             core = _core._bench_intent_person(
                 d.model, T / 1000, face_rot[0], joints[0], 2000 if quick else 20000, repeat
             )
@@ -147,8 +151,28 @@ def run(quick: bool) -> list[dict]:
                 core,
                 ref_frame,
                 f"thesis-style Python frame (scipy rotations + sklearn predict_proba), 1 person; ours timed in C++ "
-                f"({'default' if not mode else 'thesis'} mode: features, SVM/KNN scores, fusion)",
+                f"({'thesis' if mode == '_thesis_mode' else 'default'} mode"
+                f"{', head model summed exactly' if mode == '_exact_head' else ''}: features, SVM/KNN scores, fusion)",
             )
+        # The head model's table fills as faces visit it: a recording's head angles in their order,
+        # through a fresh detector (every table node computed on the way), against the exact sum.
+        seq = np.asarray(_core.face_direction_angles_from_thesis(tables["head_angles"][:2000]))
+        nan = np.full(len(seq), np.nan)
+
+        def first_pass_us():
+            fresh = PotentialIntentDetector()  # built outside the timing (loading the bundle is not scoring)
+            t0 = time.perf_counter()
+            fresh.score_features(seq, nan, nan)
+            return (time.perf_counter() - t0) * 1e6
+
+        add(
+            "head_grid_first_pass_per_frame",
+            statistics.median(first_pass_us() for _ in range(repeat)),
+            median_us(lambda: exact_head.score_features(seq, nan, nan), 1, 3),
+            "the head model summed exactly; ours: a fresh detector's table filled on the way (2000 frames of "
+            "the thesis recordings in order, one Python call)",
+            per=len(seq),
+        )
         # one frame's arrays into a PeopleBatch (checked once) and scored: the per-frame work of a Python caller
         fields = (
             "face_present",

@@ -35,6 +35,8 @@ void bind_intent(py::module_& m) {
       py::arg("number") = 10000, py::arg("repeat") = 7,
       "Benchmark: median microseconds of one person's potential intent (features + scores) timed in C++.");
 #endif
+  m.attr("HEAD_GRID_STEP_RAD") = kHeadGridStepRad;
+  m.attr("HEAD_GRID_MAX_ERROR") = kHeadGridMaxError;
   m.attr("MEASURED_GAZE") = int(kGaze);
   m.attr("MEASURED_HEAD") = int(kHead);
   m.attr("MEASURED_POSTURE") = int(kPosture);
@@ -68,7 +70,7 @@ void bind_intent(py::module_& m) {
       .def(py::init([](const py::object& head, HeadRepresentation head_rep, Alignment alignment,
                        const py::object& posture, PostureFeature posture_feature, double gaze_threshold_m,
                        bool use_eye_gaze, double eye_max_m, double min_conf, const FusionConfig& fusion,
-                       double eye_aside_rad, double eye_contact_width_rad) {
+                       double eye_aside_rad, double eye_contact_width_rad, double head_grid_step_rad) {
              IntentModel im{to_classifier(head, "head_classifier"),
                             head_rep,
                             alignment,
@@ -83,13 +85,14 @@ void bind_intent(py::module_& m) {
                             eye_aside_rad,
                             eye_contact_width_rad};
              im.validate();  // the one check of the configuration: not per person and frame
+             tabulate_head_model(im, head_grid_step_rad);
              return im;
            }),
            py::kw_only(), py::arg("head_classifier"), py::arg("head_representation"), py::arg("alignment"),
            py::arg("posture_classifier"), py::arg("posture_feature"), py::arg("gaze_threshold_m"),
            py::arg("use_eye_gaze"), py::arg("eye_gaze_max_distance_m"), py::arg("min_joint_confidence"),
            py::arg("fusion") = FusionConfig{}, py::arg("eye_aside_rad") = std::numeric_limits<double>::infinity(),
-           py::arg("eye_contact_width_rad") = kEyeContactWidthRad)
+           py::arg("eye_contact_width_rad") = kEyeContactWidthRad, py::arg("head_grid_step_rad") = 0.0)
       .def_readonly("head_representation", &IntentModel::head_representation)
       .def_readonly("alignment", &IntentModel::alignment)
       .def_readonly("posture_feature", &IntentModel::posture_feature)
@@ -100,6 +103,16 @@ void bind_intent(py::module_& m) {
       .def_readonly("eye_aside_rad", &IntentModel::eye_aside_rad)
       .def_readonly("eye_contact_width_rad", &IntentModel::eye_contact_width_rad)
       .def_readonly("fusion", &IntentModel::fusion)
+      .def_property_readonly(
+          "head_grid_step_rad", [](const IntentModel& im) { return im.head_grid ? im.head_grid->step() : 0.0; },
+          "the head classifier's table spacing (rad; 0: the exact kernel sum)")
+      .def_property_readonly(
+          "head_grid_nodes",
+          [](const IntentModel& im) {
+            return im.head_grid ? py::make_tuple(im.head_grid->nodes_computed(), im.head_grid->nodes_total())
+                                : py::make_tuple(0L, 0L);
+          },
+          "(nodes computed so far, nodes of the whole table) of the head classifier's table")
       .def(
           "score_features",
           [](const IntentModel& im, const DArray& head, const DArray& gaze_d, const DArray& posture) {

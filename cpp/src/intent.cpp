@@ -75,6 +75,28 @@ void IntentModel::validate() const {
   fusion.validate();
 }
 
+void tabulate_head_model(IntentModel& m, double step_rad) {
+  if (!(step_rad >= 0) || !std::isfinite(step_rad)) throw InvalidArgument("head grid step must be finite and >= 0");
+  m.head_grid.reset();
+  const auto* svc = std::get_if<SvcClassifier>(&m.head);
+  if (step_rad == 0 || svc == nullptr || svc->n_classes() != 2 || svc->n_features() != kHeadFeatures ||
+      !svc->has_probability())
+    return;
+  m.head_grid = std::make_shared<const SvcGrid>(*svc, step_rad);
+}
+
+namespace {
+double head_score(const IntentModel& m, const double* head) {
+  if (!m.head_grid) return classifier_positive_score(m.head, head, m.positive_label);
+  for (int i = 0; i < kHeadFeatures; ++i)
+    if (!std::isfinite(head[i])) return kNaN;
+  double probs[2];
+  m.head_grid->predict_proba(head, probs);
+  const auto& cls = classifier_classes(m.head);
+  return probs[cls[0] == m.positive_label ? 0 : 1];
+}
+}  // namespace
+
 PersonFeatures extract_features(const IntentModel& m, const FaceObservation* face, const double* joints) {
   PersonFeatures f{{kNaN, kNaN, kNaN}, kNaN, kNaN, kNaN};
   if (face != nullptr) {
@@ -110,7 +132,7 @@ PersonFeatures extract_features(const IntentModel& m, const FaceObservation* fac
 
 IntentScores score_features(const IntentModel& m, const PersonFeatures& f) {
   const double gaze = std::isnan(f.gaze_distance_m) ? kNaN : gaze_score(f.gaze_distance_m, m.gaze_threshold_m);
-  const double head = classifier_positive_score(m.head, f.head, m.positive_label);
+  const double head = head_score(m, f.head);
   // a negative shoulder-width ratio is a body seen from the back: not facing, whatever the classifier's tail says
   const double posture = f.posture < 0 ? 0.0 : classifier_positive_score(m.posture, &f.posture, m.positive_label);
   IntentScores out = fuse_scores(m.fusion, gaze, head, posture);

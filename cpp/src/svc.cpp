@@ -301,11 +301,16 @@ int SvcClassifier::predict(const double* x) const {
 
 void SvcClassifier::predict_proba(const double* x, double* probs) const {
   if (!has_probability()) throw InvalidArgument("SVC: model was trained without probability estimates");
+  std::array<double, kMaxClasses*(kMaxClasses - 1) / 2> dec;
+  decision_values(x, dec.data());
+  proba_from_decision_values(dec.data(), probs);
+}
+
+void SvcClassifier::proba_from_decision_values(const double* dec, double* probs) const {
+  if (!has_probability()) throw InvalidArgument("SVC: model was trained without probability estimates");
   const int nc = n_classes();
   constexpr double kMinProb = 1e-7;
-  std::array<double, kMaxClasses*(kMaxClasses - 1) / 2> dec;
   double r[kMaxClasses][kMaxClasses];
-  decision_values(x, dec.data());
   int q = 0;
   for (int i = 0; i < nc; ++i)
     for (int j = i + 1; j < nc; ++j, ++q) {

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Alignment', 'BayesThreshold', 'CoreValueError', 'DiscreteHmm', 'Engagement', 'EngagementParams', 'EngagementState', 'FusionConfig', 'GestureClassifier', 'GestureConfig', 'GestureStream', 'HeadRepresentation', 'IntentModel', 'KnnClassifier', 'MEASURED_GAZE', 'MEASURED_HEAD', 'MEASURED_POSTURE', 'MissingPolicy', 'PART_LEFT_ARM', 'PART_RIGHT_ARM', 'PART_TRUNK', 'PeopleBatch', 'Pipeline', 'PipelineConfig', 'PostureFeature', 'SvcClassifier', 'axis_angle_to_matrix', 'euler_from_matrix_thesis', 'eye_contact_score', 'eye_off_camera_rad', 'face_direction_angles', 'face_direction_angles_from_thesis', 'face_forward', 'fuse_scores', 'gaze_point', 'gaze_score', 'local_maxima', 'local_minima', 'look_at_alignment', 'matrix_to_axis_angle', 'openface_angles_from_rotation', 'openface_rotation', 'openface_to_thesis_orientation', 'quaternion_to_matrix', 'rot_x', 'rot_y', 'rot_z', 'seen_from_back', 'segment_angles', 'segments_from_extrema', 'shoulder_width_px', 'shoulder_width_ratio', 'smooth_centered', 'smooth_cookbook', 'thesis_alignment', 'thesis_head_angles', 'thesis_head_angles_openface', 'vector_isa', 'window_weights']
+__all__: list[str] = ['Alignment', 'BayesThreshold', 'CoreValueError', 'DiscreteHmm', 'Engagement', 'EngagementParams', 'EngagementState', 'FusionConfig', 'GestureClassifier', 'HEAD_GRID_MAX_ERROR', 'HEAD_GRID_STEP_RAD', 'GestureConfig', 'GestureStream', 'HeadRepresentation', 'IntentModel', 'KnnClassifier', 'MEASURED_GAZE', 'MEASURED_HEAD', 'MEASURED_POSTURE', 'MissingPolicy', 'PART_LEFT_ARM', 'PART_RIGHT_ARM', 'PART_TRUNK', 'PeopleBatch', 'Pipeline', 'PipelineConfig', 'PostureFeature', 'SvcClassifier', 'axis_angle_to_matrix', 'euler_from_matrix_thesis', 'eye_contact_score', 'eye_off_camera_rad', 'face_direction_angles', 'face_direction_angles_from_thesis', 'face_forward', 'fuse_scores', 'gaze_point', 'gaze_score', 'local_maxima', 'local_minima', 'look_at_alignment', 'matrix_to_axis_angle', 'openface_angles_from_rotation', 'openface_rotation', 'openface_to_thesis_orientation', 'quaternion_to_matrix', 'rot_x', 'rot_y', 'rot_z', 'seen_from_back', 'segment_angles', 'segments_from_extrema', 'shoulder_width_px', 'shoulder_width_ratio', 'smooth_centered', 'smooth_cookbook', 'thesis_alignment', 'thesis_head_angles', 'thesis_head_angles_openface', 'vector_isa', 'window_weights']
 class CoreValueError(ValueError):
     pass
 class Alignment:
@@ -441,7 +441,7 @@ class IntentModel:
     """
     Everything the potential-intent detector needs at inference
     """
-    def __init__(self, *, head_classifier: typing.Any, head_representation: HeadRepresentation, alignment: Alignment, posture_classifier: typing.Any, posture_feature: PostureFeature, gaze_threshold_m: typing.SupportsFloat | typing.SupportsIndex, use_eye_gaze: bool, eye_gaze_max_distance_m: typing.SupportsFloat | typing.SupportsIndex, min_joint_confidence: typing.SupportsFloat | typing.SupportsIndex, fusion: FusionConfig = ..., eye_aside_rad: typing.SupportsFloat | typing.SupportsIndex = float('inf'), eye_contact_width_rad: typing.SupportsFloat | typing.SupportsIndex = 0.05) -> None:
+    def __init__(self, *, head_classifier: typing.Any, head_representation: HeadRepresentation, alignment: Alignment, posture_classifier: typing.Any, posture_feature: PostureFeature, gaze_threshold_m: typing.SupportsFloat | typing.SupportsIndex, use_eye_gaze: bool, eye_gaze_max_distance_m: typing.SupportsFloat | typing.SupportsIndex, min_joint_confidence: typing.SupportsFloat | typing.SupportsIndex, fusion: FusionConfig = ..., eye_aside_rad: typing.SupportsFloat | typing.SupportsIndex = float('inf'), eye_contact_width_rad: typing.SupportsFloat | typing.SupportsIndex = 0.05, head_grid_step_rad: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
         ...
     def score_features(self, head_features: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], gaze_distance_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], posture_feature: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> dict:
         """
@@ -469,6 +469,16 @@ class IntentModel:
     @property
     def gaze_threshold_m(self) -> float:
         ...
+    @property
+    def head_grid_nodes(self) -> tuple:
+        """
+        (nodes computed so far, nodes of the whole table) of the head classifier's table
+        """
+    @property
+    def head_grid_step_rad(self) -> float:
+        """
+        the head classifier's table spacing (rad; 0: the exact kernel sum)
+        """
     @property
     def head_representation(self) -> HeadRepresentation:
         ...
@@ -940,6 +950,8 @@ def vector_isa() -> str:
     """
 def window_weights(window: str, n: typing.SupportsInt | typing.SupportsIndex) -> list[float]:
     ...
+HEAD_GRID_MAX_ERROR: float = 0.0001
+HEAD_GRID_STEP_RAD: float = 0.05
 MEASURED_GAZE: int = 1
 MEASURED_HEAD: int = 2
 MEASURED_POSTURE: int = 4

@@ -64,6 +64,11 @@ class HeadPoseConfig:
     representation: str = "face_direction"
     # "published": R = Rp Rt Rh as the thesis code; "look_at": the thesis's intent.
     alignment: str = "look_at"
+    # The head-pose classifier read from a table of its decision function every grid_step_rad on each
+    # angle, interpolated (tricubic Hermite): 64 table values instead of a few thousand kernel terms per
+    # face, within 1e-4 of the exact head score at this step (tested; no decision on the thesis data
+    # changes). The table fills where faces go (about 14 us per new node). 0: the exact sum.
+    grid_step_rad: float = _core.HEAD_GRID_STEP_RAD
 
 
 @dataclass(frozen=True)
@@ -126,7 +131,7 @@ class IntentConfig:
         """The thesis-compatible mode: reproduces the published computation."""
         return IntentConfig(
             mode="thesis",
-            head_pose=HeadPoseConfig(representation="thesis_euler", alignment="published"),
+            head_pose=HeadPoseConfig(representation="thesis_euler", alignment="published", grid_step_rad=0.0),
             gaze=GazeConfig(use_eye_gaze=False),
             posture=PostureConfig(feature="shoulder_width_px"),
         )
@@ -139,6 +144,15 @@ class IntentConfig:
     def validate(self) -> IntentConfig:
         choice("intent.head_pose.representation", self.head_pose.representation, ("face_direction", "thesis_euler"))
         choice("intent.head_pose.alignment", self.head_pose.alignment, ("look_at", "published"))
+        if self.head_pose.grid_step_rad != 0:  # 0: exact; a table finer than 0.025 rad would not fit in memory
+            number(
+                "intent.head_pose.grid_step_rad",
+                self.head_pose.grid_step_rad,
+                0.025,
+                0.5,
+                unit="radians",
+                note="or 0: exact",
+            )
         flag("intent.gaze.use_eye_gaze", self.gaze.use_eye_gaze)
         number("intent.gaze.eye_max_distance_m", self.gaze.eye_max_distance_m, 0, inf=True, unit="metres")
         number("intent.gaze.eye_aside_deg", self.gaze.eye_aside_deg, 0, lo_open=True, inf=True, unit="degrees")

@@ -102,6 +102,7 @@ class PotentialIntentDetector:
             min_joint_confidence=self.config.posture.min_joint_confidence,
             eye_aside_rad=math.radians(self.config.gaze.eye_aside_deg),
             eye_contact_width_rad=math.radians(self.config.gaze.eye_contact_width_deg),
+            head_grid_step_rad=self.config.head_pose.grid_step_rad,
             fusion=_core.FusionConfig(
                 w_gaze=f.w_gaze,
                 w_posture=f.w_posture,

@@ -4,10 +4,12 @@
 
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <optional>
 
 #include "hri_intent/classifiers.hpp"
 #include "hri_intent/head_pose.hpp"
+#include "hri_intent/svc_grid.hpp"
 
 namespace hri_intent {
 
@@ -80,10 +82,19 @@ struct IntentModel {
   /// no potential intent, whatever the head and the posture say. +inf: no veto (the published computation).
   double eye_aside_rad = std::numeric_limits<double>::infinity();
   double eye_contact_width_rad = kEyeContactWidthRad;  ///< the eye-contact score's logistic scale (rad)
+  /// The head classifier read from a table (tabulate_head_model); null: the exact kernel sum.
+  std::shared_ptr<const SvcGrid> head_grid;
 
   /// @throws InvalidArgument if the classifiers do not fit the representations.
   void validate() const;
 };
+
+/// Score the head with the head classifier's table of node spacing `step_rad` (SvcGrid) when the
+/// classifier is a two-class RBF SVC with probabilities; step_rad = 0, or another classifier: exact.
+/// The interpolated score is within kHeadGridMaxError of the exact one at the default step (tested).
+void tabulate_head_model(IntentModel& model, double step_rad);
+constexpr double kHeadGridStepRad = 0.05;
+constexpr double kHeadGridMaxError = 1e-4;
 
 /// One person's face as a front end sees it (camera frame, metres).
 struct FaceObservation {

@@ -66,6 +66,10 @@ class SvcClassifier {
   /// sklearn's predict_proba (libsvm pairwise coupling).
   /// @throws InvalidArgument if the model was trained without probability=True
   void predict_proba(const double* x, double* probs) const;
+  /// predict_proba from libsvm's pair decision values `dec` (as decision_values gives them).
+  void proba_from_decision_values(const double* dec, double* probs) const;
+  /// The parameters as given (support vectors in their original order).
+  const SvcParams& params() const { return p_; }
 
  private:
   static constexpr int kSvBlock = 32;     // a multiple of kRbfLanes
