@@ -212,19 +212,18 @@ def histogram_table(persons: list[Person]) -> list[dict]:
 
 
 class Images:
-    """The frames' images, decoded again when a composed sequence needs them (one item at a time)."""
+    """The images of the persons' frames, decoded again (no front end) once per item and kept."""
 
-    def __init__(self, items, args):
-        self.items, self.args, self.item, self.images = items, args, None, {}
+    def __init__(self, items, persons, args):
+        self.images = {}
+        wanted = {(p.item, f[0]) for p in persons for f in p.frames}
+        for n in sorted({p.item for p in persons}):
+            for i, _, img in sampled_images(items[n], args.fps, args.max_frames, args.still_frames):
+                if (n, i) in wanted:
+                    self.images[n, i] = img
 
     def get(self, item: int, index: int):
-        if item != self.item:
-            a = self.args
-            self.images = {
-                i: img for i, _, img in sampled_images(self.items[item], a.fps, a.max_frames, a.still_frames)
-            }
-            self.item = item
-        return self.images[index]
+        return self.images[item, index]
 
 
 def play(tracker, t, person: Person, frames, images: Images, scene) -> tuple[float, list[int]]:
@@ -344,10 +343,10 @@ def main(argv=None) -> int:
     from hri_intent.vision.scene import scene_signature
 
     scene = scene_signature(np.full((48, 64, 3), 90, np.uint8))  # one scene throughout: no cut retires anybody
-    images = Images(items, args)
+    images = Images(items, persons, args)
     runs, queues = [], []
     print("\ntracker, reid_window_s 60 | returns found (gap 5 / 30 / 60 / 61 s) | false merges of stranger pairs")
-    for tau in (0.15, 0.20, 0.25):
+    for tau in (0.15, 0.175, 0.20, 0.25):
         r = tracker_runs(persons, images, tau, scene)
         runs.append(r)
         print(
@@ -355,7 +354,7 @@ def main(argv=None) -> int:
             f" / {r['returns_found_gap_61s']} of {r['persons']} | {r['false_merges']} of {r['stranger_pairs']}"
         )
     print("\nqueue | returns in the window found | after it, new ids | appearances given a stranger's id")
-    for tau in (0.15, 0.20, 0.25):
+    for tau in (0.15, 0.175, 0.20, 0.25):
         for seed in range(args.seeds):
             q = queue_run(persons, images, tau, scene, seed)
             queues.append(q)

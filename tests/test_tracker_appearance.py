@@ -163,7 +163,9 @@ def test_a_person_who_comes_back_within_the_window_gets_their_id_back():
 
 
 @pytest.mark.parametrize(
-    "colour,away_s,cut", [(BLUE, 4.0, False), (RED, 12.0, False), (RED, 4.0, True)], ids=["other", "late", "cut"]
+    "colour,away_s,cut",
+    [(BLUE, 4.0, False), (RED, SystemConfig().reid_window_s + 5.0, False), (RED, 4.0, True)],
+    ids=["other", "late", "cut"],
 )
 def test_someone_else_or_too_late_or_after_a_cut_is_a_new_id(colour, away_s, cut):
     first, back, tr = _absent_and_back(colour, away_s, cut)
@@ -181,3 +183,79 @@ def test_the_returning_person_leaves_and_appears_again_under_the_same_id():
         events += s.step(Frame(t, (640, 480), people, i, image=img))
     kinds = [(e["type"], e["person"]) for e in events if e["type"].startswith("person")]
     assert kinds == [("person_appeared", 0), ("person_left", 0), ("person_appeared", 0)]
+
+
+NAVY, WHITE, GREEN = (90, 30, 20), (230, 230, 230), (40, 120, 40)
+
+
+def striped(stripes, cx=300.0, gain=1.0, seed=0):
+    """A grey frame with one person whose shirt has horizontal stripes 12 px high in ``stripes`` (BGR),
+    under a light of ``gain``, with sensor noise (6 grey levels): the person and the frame."""
+    rng = np.random.default_rng(seed)
+    img = np.full((480, 640, 3), 90, np.uint8)
+    j = body(cx)
+    x0, y0, x1, y1 = int(j[2, 0]), int(j[2, 1]), int(j[5, 0]), int(j[8, 1])
+    rows = np.arange(y1 - y0)
+    shirt = np.asarray(stripes, float)[(rows // 12) % len(stripes)][:, None, :].repeat(x1 - x0, axis=1)
+    img[y0:y1, x0:x1] = np.clip(shirt * gain + rng.normal(0.0, 6.0, shirt.shape), 0, 255).astype(np.uint8)
+    return j, img
+
+
+def _away_and_back(stripes_back, away_s, gain_back=0.8):
+    """A person in a navy and white striped shirt for 2 s (10 FPS), nobody for ``away_s`` (1 FPS: the
+    tracker retires by time, not by frames), then a person in ``stripes_back`` a little to the side under a
+    dimmer light for 2 s, with the tracker at the defaults: the ids before and after."""
+    tr = PersonTracker()
+    empty = np.full((480, 640, 3), 90, np.uint8)
+    first = []
+    for i in range(20):
+        j, img = striped([NAVY, WHITE], seed=i)
+        first += tr.update(i / 10, [j], img)
+    t = 1.9
+    while t + 1.0 < 1.9 + away_s:
+        t += 1.0
+        assert tr.update(t, [], empty) == []
+    t = 1.9 + away_s
+    back = []
+    for i in range(20):
+        j, img = striped(stripes_back, cx=330.0, gain=gain_back, seed=100 + i)
+        back += tr.update(t + i / 10, [j], img)
+    return first, back, tr
+
+
+def test_the_default_window_is_a_minute():
+    assert SystemConfig().reid_window_s == PersonTracker().reid_window_s == 60.0
+
+
+def test_a_person_back_after_45_s_gets_their_old_id_at_the_defaults():
+    first, back, tr = _away_and_back([NAVY, WHITE], away_s=45.0)
+    assert set(first) == set(back) == {0} and tr.reidentified == 1
+
+
+@pytest.mark.parametrize(
+    "stripes", [[NAVY], [GREEN, WHITE], [NAVY, RED]], ids=["plain", "other-colour", "other-stripe"]
+)
+def test_someone_dressed_otherwise_in_the_same_spot_after_45_s_is_a_new_id(stripes):
+    first, back, tr = _away_and_back(stripes, away_s=45.0)
+    assert set(first) == {0} and set(back) == {1} and tr.reidentified == 0
+
+
+def test_the_same_person_back_after_the_window_is_a_new_id():
+    first, back, tr = _away_and_back([NAVY, WHITE], away_s=SystemConfig().reid_window_s + 1.0)
+    assert set(first) == {0} and set(back) == {1} and tr.reidentified == 0
+
+
+def test_a_returning_person_gets_their_own_id_when_others_left_too():
+    # three people leave one after the other; within the window every retired id competes for the one who
+    # comes back: the nearest in colour (and no stranger's) is theirs
+    tr = PersonTracker()
+    shirts = {0: [NAVY, WHITE], 1: [GREEN, WHITE], 2: [RED]}
+    t = 0.0
+    for pid, stripes in shirts.items():
+        for i in range(10):
+            j, img = striped(stripes, seed=10 * pid + i)
+            assert tr.update(t, [j], img) == [pid]
+            t += 0.1
+        t += 5.0  # nobody for 5 s: the id retires
+    j, img = striped([GREEN, WHITE], cx=330.0, gain=0.8, seed=99)
+    assert tr.update(t + 20.0, [j], img) == [1] and tr.reidentified == 1

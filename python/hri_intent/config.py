@@ -345,9 +345,10 @@ class SystemConfig:
     # a frame stamp more than this after the previous one, or before it, is a cut in time (a camera restart,
     # a clock jump): every person leaves and tracking starts again (s)
     max_time_gap_s: float = 10.0
-    # a person unseen for up to this long who comes back with the torso colours of an id that retired gets that
-    # id back (s; 0: never): the robot does not meet a returning person as a stranger
-    reid_window_s: float = 10.0
+    # a person unseen for up to this long who comes back with the torso colours (and size) of an id that retired
+    # gets that id back (s; 0: never): the robot does not meet a returning person as a stranger; with a minute
+    # of retired ids competing no two persons of the development footage were merged (docs/live.md)
+    reid_window_s: float = 60.0
     max_people: InitVar[int | None] = None  # deprecated spelling of max_skeletons
 
     def __post_init__(self, max_people: int | None) -> None:

@@ -133,7 +133,10 @@ class PersonTracker:
     predict_horizon_s: float = 0.2  # the velocity extrapolates at most this far (s)
     scene_cut_distance: float = SCENE_CUT_DISTANCE  # thumbnail histograms further apart = a cut (vision.scene)
     reid_window_s: float = field(default_factory=lambda: SystemConfig().reid_window_s)  # system.reid_window_s
-    reid_max_colour_distance: float = 0.25  # Bhattacharyya distance of the torso histograms for a re-found id
+    # Bhattacharyya distance of the torso histograms for a re-found id: on the development footage the
+    # largest that merged no two persons (the closest strangers of similar size lie at 0.20,
+    # experiments/reid_footage.py); 0.25 found more returns and merged strangers
+    reid_max_colour_distance: float = 0.175
     scene_cuts: int = 0  # cuts seen
     reidentified: int = 0  # ids given back to a person who returned
     retired_at_cut: list[int] = field(default_factory=list)  # ids the last update retired because of a cut
