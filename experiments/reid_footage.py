@@ -20,9 +20,9 @@ person in two clips of one source is never counted a stranger.
 Tables printed:
 
 1. Per threshold, on the histograms: returns (a video person's colour model after the first half of
-   its frames, the tracker's running average, against each frame of the second half, as if that frame
-   were the first one back) and false merges (each person's model against every frame of every stranger),
-   with and without the size rule.
+   its frames against each frame of the second half, as if that frame were the first one back) and false
+   merges (each person's model against every frame of every stranger), with and without the size rule;
+   the model the tracker's last views (the nearest counts) and, for comparison, their running average.
 2. The tracker (``reid_window_s`` 60 s, scene cuts off: every sequence plays in one scene) on
    "A, nobody for G s, A again" for G = 5, 30, 60, 61 s, and on "A, nobody for 5 s, stranger B" for every
    pair: returns found, false merges.
@@ -49,7 +49,8 @@ from hri_intent.evaluation.footage import FootageItem, FootagePerson, _owner, fa
 from hri_intent.live.tracker import PersonTracker, _anchor, _overlap, _similar_size, torso_box, torso_histogram
 from hri_intent.vision.scene import bhattacharyya_distance
 
-THRESHOLDS = (0.10, 0.15, 0.175, 0.20, 0.225, 0.25, 0.30, 0.35)
+THRESHOLDS = (0.10, 0.125, 0.15, 0.175, 0.20, 0.225, 0.25, 0.30)
+TRACKER_THRESHOLDS = (0.125, 0.15, 0.175, 0.20, 0.25)
 UNRELATED_PHOTOS = ("coco", "dlib", "mmpose")  # sources whose items are photos of unrelated people
 FRAME_S = 0.25  # the composed sequences' frame time (s): exact in binary, so a gap of 60 s is exactly 60 s
 
@@ -156,44 +157,50 @@ class Person:
         return not self.still and any(f[2] is not None for f in a) and any(f[2] is not None for f in b)
 
 
-def model(frames) -> tuple[np.ndarray | None, float]:
-    """The tracker's colour and size model after these frames (its running averages)."""
-    colour, width = None, float("nan")
-    for _, _, h, w in frames:
-        if h is not None:
-            colour = h if colour is None else 0.9 * colour + 0.1 * h
+def model(frames, views: bool) -> tuple[list[np.ndarray], float]:
+    """The tracker's colour and size model after these frames: its last ``reid_views`` torso histograms
+    (the frames are further apart than ``reid_view_interval_s``), or with ``views`` False its running
+    average of them (the rule before the views); the size's running average."""
+    colours, width = [h for _, _, h, _ in frames if h is not None], float("nan")
+    for _, _, _, w in frames:
         if not math.isnan(w):
             width = w if math.isnan(width) else 0.8 * width + 0.2 * w
-    return colour, width
+    if views:
+        return colours[-PersonTracker().reid_views :], width
+    average = None
+    for h in colours:
+        average = h if average is None else 0.9 * average + 0.1 * h
+    return ([] if average is None else [average]), width
+
+
+def distance(h: np.ndarray, colours: list[np.ndarray]) -> float:
+    return min(bhattacharyya_distance(h, c) for c in colours)
 
 
 def strangers(a: Person, b: Person) -> bool:
     return (a.item == b.item and a.name != b.name) or a.source != b.source
 
 
-def histogram_table(persons: list[Person]) -> list[dict]:
+def histogram_table(persons: list[Person], views: bool) -> list[dict]:
     returns, merges = [], []
     for p in persons:
         if p.usable():
             before, after = p.halves()
-            colour, width = model(before)
-            returns += [
-                (bhattacharyya_distance(h, colour), _similar_size(w, width)) for _, _, h, w in after if h is not None
-            ]
+            colour, width = model(before, views)
+            returns += [(distance(h, colour), _similar_size(w, width)) for _, _, h, w in after if h is not None]
     pair_count = 0
     for a in persons:
-        colour, width = model(a.halves()[0] if a.usable() else a.frames)
-        if colour is None:
+        colour, width = model(a.halves()[0] if a.usable() else a.frames, views)
+        if not colour:
             continue
         for b in persons:
             if b is a or not strangers(a, b):
                 continue
             pair_count += 1
             merges += [
-                (bhattacharyya_distance(h, colour), _similar_size(w, width), id(b))
-                for _, _, h, w in b.frames
-                if h is not None
+                (distance(h, colour), _similar_size(w, width), id(b)) for _, _, h, w in b.frames if h is not None
             ]
+    closest = min((d for d, same_size, _ in merges if same_size), default=math.nan)
     rows = []
     for tau in THRESHOLDS:
         rows.append(
@@ -206,6 +213,7 @@ def histogram_table(persons: list[Person]) -> list[dict]:
                 "pairs": pair_count,
                 "merged_frames": sum(d <= tau for d, _, _ in merges),
                 "merged_frames_size": sum(d <= tau and s for d, s, _ in merges),
+                "closest_stranger_of_similar_size": closest,
             }
         )
     return rows
@@ -333,20 +341,24 @@ def main(argv=None) -> int:
             if frames:
                 persons.append(Person(f"{item.source.name}: {pe.name}", source_of(item), n, item.still, frames))
     print(f"{len(persons)} persons ({sum(p.usable() for p in persons)} videos with a colour in both halves)")
-    hist = histogram_table(persons)
-    print("\nthreshold | returns found (colour / +size) | false-merge frames (colour / +size) of stranger frames")
-    for r in hist:
-        print(
-            f"{r['threshold']:.3f} | {r['found']}/{r['returns']} / {r['found_size']} | "
-            f"{r['merged_frames']} / {r['merged_frames_size']} of {r['stranger_frames']} ({r['pairs']} pairs)"
-        )
+    hist = {}
+    for views, label in ((False, "running average"), (True, f"last {PersonTracker().reid_views} views")):
+        hist[label] = histogram_table(persons, views)
+        print(f"\nhistograms, the model {label}: closest stranger of similar size at", end=" ")
+        print(f"{hist[label][0]['closest_stranger_of_similar_size']:.3f}")
+        print("threshold | returns found (colour / +size) | false-merge frames (colour / +size) of stranger frames")
+        for r in hist[label]:
+            print(
+                f"{r['threshold']:.3f} | {r['found']}/{r['returns']} / {r['found_size']} | "
+                f"{r['merged_frames']} / {r['merged_frames_size']} of {r['stranger_frames']} ({r['pairs']} pairs)"
+            )
     from hri_intent.vision.scene import scene_signature
 
     scene = scene_signature(np.full((48, 64, 3), 90, np.uint8))  # one scene throughout: no cut retires anybody
     images = Images(items, persons, args)
     runs, queues = [], []
     print("\ntracker, reid_window_s 60 | returns found (gap 5 / 30 / 60 / 61 s) | false merges of stranger pairs")
-    for tau in (0.15, 0.175, 0.20, 0.25):
+    for tau in TRACKER_THRESHOLDS:
         r = tracker_runs(persons, images, tau, scene)
         runs.append(r)
         print(
@@ -354,7 +366,7 @@ def main(argv=None) -> int:
             f" / {r['returns_found_gap_61s']} of {r['persons']} | {r['false_merges']} of {r['stranger_pairs']}"
         )
     print("\nqueue | returns in the window found | after it, new ids | appearances given a stranger's id")
-    for tau in (0.15, 0.175, 0.20, 0.25):
+    for tau in TRACKER_THRESHOLDS:
         for seed in range(args.seeds):
             q = queue_run(persons, images, tau, scene, seed)
             queues.append(q)

@@ -259,3 +259,16 @@ def test_a_returning_person_gets_their_own_id_when_others_left_too():
         t += 5.0  # nobody for 5 s: the id retires
     j, img = striped([GREEN, WHITE], cx=330.0, gain=0.8, seed=99)
     assert tr.update(t + 20.0, [j], img) == [1] and tr.reidentified == 1
+
+
+def test_a_person_who_turned_round_is_known_again_by_the_side_they_show():
+    # seen 1 s from the front (navy and white stripes), then 1 s from the back (plain navy), away 30 s, back
+    # facing the camera: one of the id's last views is the front (its running average is mostly the back)
+    tr = PersonTracker()
+    for i in range(20):
+        j, img = striped([NAVY, WHITE] if i < 10 else [NAVY], seed=i)
+        assert tr.update(i / 10, [j], img) == [0]
+    j, img = striped([NAVY, WHITE], cx=330.0, gain=0.8, seed=50)
+    average = tr._tracks[0].colour
+    assert bhattacharyya_distance(torso_histogram(img, j), average) > tr.reid_max_colour_distance
+    assert tr.update(31.9, [j], img) == [0] and tr.reidentified == 1

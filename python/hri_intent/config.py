@@ -347,7 +347,7 @@ class SystemConfig:
     max_time_gap_s: float = 10.0
     # a person unseen for up to this long who comes back with the torso colours (and size) of an id that retired
     # gets that id back (s; 0: never): the robot does not meet a returning person as a stranger; with a minute
-    # of retired ids competing no two persons of the development footage were merged (docs/live.md)
+    # of retired ids competing no two persons of the development sets were merged (docs/live.md)
     reid_window_s: float = 60.0
     max_people: InitVar[int | None] = None  # deprecated spelling of max_skeletons
 

@@ -9,7 +9,8 @@ a while: it may have walked on behind someone) plus ``appearance_weight`` times
 the Bhattacharyya distance of the histograms (a cost, not a gate: an occluded
 torso shows the colours of whoever is in front). Pairs are taken greedily, cheapest first; an id retires
 after ``max_unseen_s`` without a match, and for ``reid_window_s`` after that a new
-skeleton with its torso's colours and size gets it back (the person returned). A scene cut (the frame's thumbnail
+skeleton whose torso's colours are those of one of the id's last views (``reid_views``, ``reid_view_interval_s``
+apart) and whose size is the id's gets it back (the person returned). A scene cut (the frame's thumbnail
 changes its grey-level histogram at once) retires every id: nobody walks
 through a cut.
 """
@@ -66,6 +67,15 @@ class _Track:
     last_t: float
     colour: np.ndarray | None = None  # torso hue-saturation histogram (sums to 1), None unknown
     velocity: tuple[float, float] = (0.0, 0.0)  # px/s, smoothed
+    # the torso histograms of its last views, at least reid_view_interval_s apart (re-identification: one
+    # of them is the light and pose the person comes back in more often than their running average)
+    views: list[np.ndarray] = field(default_factory=list)
+    view_t: float = -math.inf  # when the last view was kept (s)
+
+    def add_view(self, colour: np.ndarray, t: float, keep: int, interval_s: float) -> None:
+        if t - self.view_t >= interval_s:
+            self.views = [*self.views[-(keep - 1) :], colour] if keep > 1 else [colour]
+            self.view_t = t
 
     def predicted(self, t: float, horizon_s: float) -> tuple[float, float]:
         """Where the velocity puts the track at t, extrapolated at most horizon_s (a stale velocity misleads)."""
@@ -133,10 +143,12 @@ class PersonTracker:
     predict_horizon_s: float = 0.2  # the velocity extrapolates at most this far (s)
     scene_cut_distance: float = SCENE_CUT_DISTANCE  # thumbnail histograms further apart = a cut (vision.scene)
     reid_window_s: float = field(default_factory=lambda: SystemConfig().reid_window_s)  # system.reid_window_s
-    # Bhattacharyya distance of the torso histograms for a re-found id: on the development footage the
-    # largest that merged no two persons (the closest strangers of similar size lie at 0.20,
-    # experiments/reid_footage.py); 0.25 found more returns and merged strangers
-    reid_max_colour_distance: float = 0.175
+    # Bhattacharyya distance of a new torso's histogram to one of a retired id's views for a re-found id: on the
+    # development footage no two persons merged up to 0.175 (the closest strangers of similar size at 0.18,
+    # experiments/reid_footage.py); 0.15 keeps a margin and found as many returns
+    reid_max_colour_distance: float = 0.15
+    reid_views: int = 8  # torso histograms kept per id for re-identification (its last views)
+    reid_view_interval_s: float = 0.2  # ... at least this far apart (s): 8 views span 1.4 s or more
     scene_cuts: int = 0  # cuts seen
     reidentified: int = 0  # ids given back to a person who returned
     retired_at_cut: list[int] = field(default_factory=list)  # ids the last update retired because of a cut
@@ -159,12 +171,13 @@ class PersonTracker:
 
     def _refound(self, centre: tuple[float, float], width: float, colour: np.ndarray | None) -> _Track | None:
         """The retired track a new skeleton is, if any: its torso colours within ``reid_max_colour_distance``
-        and its size within a factor 1.5; of several, the nearest in colour. Taken out of the retired ones."""
+        of one of the track's views and its size within a factor 1.5; of several, the nearest in colour.
+        Taken out of the retired ones."""
         if colour is None or not self._retired:
             return None
         best, best_d = None, self.reid_max_colour_distance
         for tr in self._retired:
-            d = bhattacharyya_distance(colour, tr.colour)
+            d = min(bhattacharyya_distance(colour, v) for v in tr.views)
             if d <= best_d and _similar_size(width, tr.width) and tr.pid not in {x.pid for x in self._tracks}:
                 best, best_d = tr, d
         if best is not None:
@@ -179,7 +192,7 @@ class PersonTracker:
         ``scene``: its ``scene_signature`` when the source computed it already (else computed here)."""
         kept = [tr for tr in self._tracks if t - tr.last_t <= self.max_unseen_s]
         self._retired = [tr for tr in self._retired if t - tr.last_t <= self.reid_window_s]
-        self._retired += [tr for tr in self._tracks if t - tr.last_t > self.max_unseen_s and tr.colour is not None]
+        self._retired += [tr for tr in self._tracks if t - tr.last_t > self.max_unseen_s and tr.views]
         self._tracks = kept
         self.retired_at_cut = []
         colours: list[np.ndarray | None] = [None] * len(people)
@@ -232,14 +245,17 @@ class PersonTracker:
                 continue
             if ids[i] < 0:
                 back = self._refound(c, w, colours[i])
-                if back is not None:
+                if back is not None:  # the person returned: their views from before stay theirs
                     ids[i] = back.pid
                     self.reidentified += 1
-                    self._tracks.append(_Track(back.pid, c, w, t, colours[i]))
-                    continue
-                ids[i] = self._next
-                self._next += 1
-                self._tracks.append(_Track(ids[i], c, w, t, colours[i]))
+                    tr = _Track(back.pid, c, w, t, colours[i], views=back.views)
+                else:
+                    ids[i] = self._next
+                    self._next += 1
+                    tr = _Track(ids[i], c, w, t, colours[i])
+                if colours[i] is not None:
+                    tr.add_view(colours[i], t, self.reid_views, self.reid_view_interval_s)
+                self._tracks.append(tr)
             else:
                 tr = next(tr for tr in self._tracks if tr.pid == ids[i])
                 dt = t - tr.last_t
@@ -252,6 +268,7 @@ class PersonTracker:
                     tr.width = w if math.isnan(tr.width) else 0.8 * tr.width + 0.2 * w
                 if colours[i] is not None:  # a slowly updated model of the torso's colour
                     tr.colour = colours[i] if tr.colour is None else 0.9 * tr.colour + 0.1 * colours[i]
+                    tr.add_view(colours[i], t, self.reid_views, self.reid_view_interval_s)
         return ids
 
 
