@@ -70,7 +70,8 @@ void bind_intent(py::module_& m) {
       .def(py::init([](const py::object& head, HeadRepresentation head_rep, Alignment alignment,
                        const py::object& posture, PostureFeature posture_feature, double gaze_threshold_m,
                        bool use_eye_gaze, double eye_max_m, double min_conf, const FusionConfig& fusion,
-                       double eye_aside_rad, double eye_contact_width_rad, double head_grid_step_rad) {
+                       double eye_aside_rad, double eye_contact_width_rad, double head_grid_step_rad,
+                       double gaze_plane_max_distance_m) {
              IntentModel im{to_classifier(head, "head_classifier"),
                             head_rep,
                             alignment,
@@ -84,6 +85,7 @@ void bind_intent(py::module_& m) {
                             1,
                             eye_aside_rad,
                             eye_contact_width_rad};
+             im.gaze_plane_max_distance_m = gaze_plane_max_distance_m;
              im.validate();  // the one check of the configuration: not per person and frame
              tabulate_head_model(im, head_grid_step_rad);
              return im;
@@ -92,13 +94,15 @@ void bind_intent(py::module_& m) {
            py::arg("posture_classifier"), py::arg("posture_feature"), py::arg("gaze_threshold_m"),
            py::arg("use_eye_gaze"), py::arg("eye_gaze_max_distance_m"), py::arg("min_joint_confidence"),
            py::arg("fusion") = FusionConfig{}, py::arg("eye_aside_rad") = std::numeric_limits<double>::infinity(),
-           py::arg("eye_contact_width_rad") = kEyeContactWidthRad, py::arg("head_grid_step_rad") = 0.0)
+           py::arg("eye_contact_width_rad") = kEyeContactWidthRad, py::arg("head_grid_step_rad") = 0.0,
+           py::arg("gaze_plane_max_distance_m") = std::numeric_limits<double>::infinity())
       .def_readonly("head_representation", &IntentModel::head_representation)
       .def_readonly("alignment", &IntentModel::alignment)
       .def_readonly("posture_feature", &IntentModel::posture_feature)
       .def_readonly("gaze_threshold_m", &IntentModel::gaze_threshold_m)
       .def_readonly("use_eye_gaze", &IntentModel::use_eye_gaze)
       .def_readonly("eye_gaze_max_distance_m", &IntentModel::eye_gaze_max_distance_m)
+      .def_readonly("gaze_plane_max_distance_m", &IntentModel::gaze_plane_max_distance_m)
       .def_readonly("min_joint_confidence", &IntentModel::min_joint_confidence)
       .def_readonly("eye_aside_rad", &IntentModel::eye_aside_rad)
       .def_readonly("eye_contact_width_rad", &IntentModel::eye_contact_width_rad)

@@ -151,23 +151,22 @@ def test_the_people_finding_options_from_the_file_and_the_flags(tmp_path):
     assert system_config_from_args(p.parse_args(["--no-face-tiles"])).vision.face_tiles is False
 
 
-def test_evaluate_footage_flags_default_to_the_sections():
+def test_evaluate_footage_reads_every_section_of_its_config_and_flags_override(tmp_path):
     import argparse
 
     from hri_intent.cli import evaluate_footage
+    from hri_intent.cli.run import system_config_from_args
 
     p = evaluate_footage.add_parser(argparse.ArgumentParser().add_subparsers())["evaluate-footage"]
-    a, v, e = p.parse_args(["m.json"]), VisionConfig(), EngagementConfig()
-    assert (a.max_faces, a.workers, a.fov_deg, a.refine_landmarks, a.pose_every, a.body_every, a.face_tiles) == (
-        v.max_faces,
-        v.workers,
-        v.fov_deg,
-        v.refine_landmarks,
-        v.pose_every,
-        v.body_every,
-        v.face_tiles,
+    assert system_config_from_args(p.parse_args(["m.json"])) == SystemConfig()  # no file, no flag: the defaults
+    f = tmp_path / "c.toml"
+    f.write_text("[gestures]\nwave_min_swing_bw = 0.07\n[vision]\nmax_faces = 3\n[engagement]\nengage_after_s = 0.5\n")
+    cfg = system_config_from_args(p.parse_args(["m.json", "--config", str(f)]))
+    assert (cfg.gestures.wave_min_swing_bw, cfg.vision.max_faces, cfg.engagement.engage_after_s) == (0.07, 3, 0.5)
+    cfg = system_config_from_args(
+        p.parse_args(["m.json", "--config", str(f), "--max-faces", "2", "--engage-after", "1"])
     )
-    assert (a.engage_after, a.disengage_after, a.mode) == (e.engage_after_s, e.disengage_after_s, IntentConfig().mode)
+    assert (cfg.vision.max_faces, cfg.engagement.engage_after_s, cfg.gestures.wave_min_swing_bw) == (2, 1.0, 0.07)
 
 
 def test_bad_light_flags_are_one_line_errors(tmp_path, capsys):

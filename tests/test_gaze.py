@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
@@ -84,3 +86,28 @@ def test_bad_gaze_input():
         _core.gaze_point(np.array([0, 0, 0.0]), np.array([0, 0, -1.0]))
     with pytest.raises(ValueError, match="finite"):
         _core.gaze_point(np.array([0, 0, 1.0]), np.array([np.nan, 0, -1.0]))
+
+
+@pytest.mark.parametrize("cap_m", [math.inf, 1.5])
+def test_a_far_head_is_measured_as_if_at_the_plane_distance_limit(cap_m):
+    from hri_intent import FaceObservation, IntentConfig, PersonObservation, PotentialIntentDetector
+    from hri_intent.config import GazeConfig
+
+    det = PotentialIntentDetector(config=IntentConfig(gaze=GazeConfig(plane_max_distance_m=cap_m)))
+    turn = math.radians(8)  # the face turned 8 degrees off the line to the camera, seen head-on and off-axis
+    for p in ([0, 0, 1.0], [0, 0, 3.0], [0.9, -0.3, 5.5]):
+        p = np.array(p)
+        # the head rotated so that its forward axis (-R[:, 2], OpenFace) makes `turn` with the line to the camera
+        rot = _core.look_at_alignment(p) @ _core.rot_y(turn)
+        face = FaceObservation(head_position_m=p, head_rotation=rot)
+        r = det.score([PersonObservation(face=face)])[0]
+        assert r.gaze_distance_m == pytest.approx(min(np.linalg.norm(p), cap_m) * math.tan(turn), rel=1e-9)
+
+
+def test_the_plane_distance_limit_is_positive():
+    from hri_intent import ConfigError, IntentConfig
+    from hri_intent.config import GazeConfig
+
+    for bad in (0.0, -1.0, math.nan):
+        with pytest.raises(ConfigError, match="intent.gaze.plane_max_distance_m"):
+            IntentConfig(gaze=GazeConfig(plane_max_distance_m=bad)).validate()

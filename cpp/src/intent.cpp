@@ -70,6 +70,7 @@ void IntentModel::validate() const {
   }
   if (!(gaze_threshold_m > 0 && gaze_threshold_m < 1)) throw InvalidArgument("gaze threshold must be in (0, 1) m");
   if (!(eye_gaze_max_distance_m >= 0)) throw InvalidArgument("eye_gaze_max_distance_m must be >= 0");
+  if (!(gaze_plane_max_distance_m > 0)) throw InvalidArgument("gaze_plane_max_distance_m must be > 0");
   if (!(eye_aside_rad > 0) || !(eye_contact_width_rad > 0) || !std::isfinite(eye_contact_width_rad))
     throw InvalidArgument("eye_aside_rad must be > 0 (inf: no veto) and eye_contact_width_rad finite and > 0");
   fusion.validate();
@@ -117,7 +118,10 @@ PersonFeatures extract_features(const IntentModel& m, const FaceObservation* fac
       }
       const Vec3 sight = line_of_sight(p, forward, face->gaze_left, face->gaze_right, face->eyes_valid, m.use_eye_gaze,
                                        m.eye_gaze_max_distance_m);
-      f.gaze_distance_m = gaze_point(p, sight).distance_m;
+      const double r = p.norm();
+      f.gaze_distance_m = gaze_point(r > m.gaze_plane_max_distance_m ? Vec3(p * (m.gaze_plane_max_distance_m / r)) : p,
+                                     sight)
+                              .distance_m;
       if (eyes_read(p, face->gaze_left, face->gaze_right, face->eyes_valid, m.use_eye_gaze, m.eye_gaze_max_distance_m))
         f.eye_off_camera_rad = eye_off_camera_rad(p, face->gaze_left, face->gaze_right);
     }

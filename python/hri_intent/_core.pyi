@@ -441,7 +441,7 @@ class IntentModel:
     """
     Everything the potential-intent detector needs at inference
     """
-    def __init__(self, *, head_classifier: typing.Any, head_representation: HeadRepresentation, alignment: Alignment, posture_classifier: typing.Any, posture_feature: PostureFeature, gaze_threshold_m: typing.SupportsFloat | typing.SupportsIndex, use_eye_gaze: bool, eye_gaze_max_distance_m: typing.SupportsFloat | typing.SupportsIndex, min_joint_confidence: typing.SupportsFloat | typing.SupportsIndex, fusion: FusionConfig = ..., eye_aside_rad: typing.SupportsFloat | typing.SupportsIndex = float('inf'), eye_contact_width_rad: typing.SupportsFloat | typing.SupportsIndex = 0.05, head_grid_step_rad: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+    def __init__(self, *, head_classifier: typing.Any, head_representation: HeadRepresentation, alignment: Alignment, posture_classifier: typing.Any, posture_feature: PostureFeature, gaze_threshold_m: typing.SupportsFloat | typing.SupportsIndex, use_eye_gaze: bool, eye_gaze_max_distance_m: typing.SupportsFloat | typing.SupportsIndex, min_joint_confidence: typing.SupportsFloat | typing.SupportsIndex, fusion: FusionConfig = ..., eye_aside_rad: typing.SupportsFloat | typing.SupportsIndex = float('inf'), eye_contact_width_rad: typing.SupportsFloat | typing.SupportsIndex = 0.05, head_grid_step_rad: typing.SupportsFloat | typing.SupportsIndex = 0.0, gaze_plane_max_distance_m: typing.SupportsFloat | typing.SupportsIndex = float('inf')) -> None:
         ...
     def score_features(self, head_features: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], gaze_distance_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], posture_feature: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> dict:
         """
@@ -465,6 +465,9 @@ class IntentModel:
         ...
     @property
     def fusion(self) -> FusionConfig:
+        ...
+    @property
+    def gaze_plane_max_distance_m(self) -> float:
         ...
     @property
     def gaze_threshold_m(self) -> float:

@@ -80,6 +80,13 @@ class GazeConfig:
     # and its frames lift the default distance limit (one set here stays).
     use_eye_gaze: bool = True
     eye_max_distance_m: float = 1.0  # eye vectors are used nearer than this (m; inf: no limit)
+    # The gaze point is found on the camera plane for a head at most this far: a farther head counts as
+    # if at this distance, its direction kept. The direction's error is an angle (7-10 degrees for a
+    # face of 15-40 px), so a tolerance in metres (the bundle's gaze threshold, 0.37 m) would tighten
+    # with distance until no far looker passes it (6 degrees at 3.5 m); from 1.5 m on it stays 13.9
+    # degrees, within which 90 % of lookers read (docs/concepts.md, "The gaze point at distance").
+    # inf: the plane at any distance (the published computation).
+    plane_max_distance_m: float = 1.5
     # The eyes decide when they are read: eyes more than eye_aside_deg off the line to the camera cap
     # the fused score below the threshold, whatever the head and the posture (continuously: the cap
     # falls as a logistic of the angle of scale eye_contact_width_deg, at the threshold at eye_aside_deg).
@@ -132,7 +139,7 @@ class IntentConfig:
         return IntentConfig(
             mode="thesis",
             head_pose=HeadPoseConfig(representation="thesis_euler", alignment="published", grid_step_rad=0.0),
-            gaze=GazeConfig(use_eye_gaze=False),
+            gaze=GazeConfig(use_eye_gaze=False, plane_max_distance_m=math.inf),
             posture=PostureConfig(feature="shoulder_width_px"),
         )
 
@@ -155,6 +162,9 @@ class IntentConfig:
             )
         flag("intent.gaze.use_eye_gaze", self.gaze.use_eye_gaze)
         number("intent.gaze.eye_max_distance_m", self.gaze.eye_max_distance_m, 0, inf=True, unit="metres")
+        number(
+            "intent.gaze.plane_max_distance_m", self.gaze.plane_max_distance_m, 0, lo_open=True, inf=True, unit="metres"
+        )
         number("intent.gaze.eye_aside_deg", self.gaze.eye_aside_deg, 0, lo_open=True, inf=True, unit="degrees")
         number(
             "intent.gaze.eye_contact_width_deg", self.gaze.eye_contact_width_deg, 0, 90, lo_open=True, unit="degrees"

@@ -103,6 +103,7 @@ class PotentialIntentDetector:
             eye_aside_rad=math.radians(self.config.gaze.eye_aside_deg),
             eye_contact_width_rad=math.radians(self.config.gaze.eye_contact_width_deg),
             head_grid_step_rad=self.config.head_pose.grid_step_rad,
+            gaze_plane_max_distance_m=self.config.gaze.plane_max_distance_m,
             fusion=_core.FusionConfig(
                 w_gaze=f.w_gaze,
                 w_posture=f.w_posture,

@@ -84,6 +84,11 @@ struct IntentModel {
   double eye_contact_width_rad = kEyeContactWidthRad;  ///< the eye-contact score's logistic scale (rad)
   /// The head classifier read from a table (tabulate_head_model); null: the exact kernel sum.
   std::shared_ptr<const SvcGrid> head_grid;
+  /// The gaze point is found on the camera plane for a head at most this far (m): a farther head is moved
+  /// along its line to the camera to this distance, its direction kept. The direction's error is an angle,
+  /// so a tolerance in metres on the plane (gaze_threshold_m) tightens with distance until no far looker
+  /// passes it; beyond this distance it stays an angle. +inf: the plane at any distance (the thesis).
+  double gaze_plane_max_distance_m = std::numeric_limits<double>::infinity();
 
   /// @throws InvalidArgument if the classifiers do not fit the representations.
   void validate() const;

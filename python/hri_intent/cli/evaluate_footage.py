@@ -8,8 +8,8 @@ import json
 import math
 from pathlib import Path
 
-from ..config import EngagementConfig, IntentConfig, SystemConfig, VisionConfig, load_config
-from .run import _DeprecatedAlias, add_light_arguments
+from ..config import IntentConfig
+from .run import _DeprecatedAlias, add_light_arguments, system_config_from_args
 
 
 def _cmd(args: argparse.Namespace) -> int:
@@ -21,19 +21,10 @@ def _cmd(args: argparse.Namespace) -> int:
     from ..vision.front_end import MediaPipeFrontEnd
     from ..vision.sources import frame_width, still_frames, video_fps, video_frames
 
-    intent_cfg = load_config(args.config) if args.config else IntentConfig.for_mode(args.mode)
-    cfg = SystemConfig(intent=intent_cfg, engagement=EngagementConfig(args.engage_after, args.disengage_after))
-    # checked before the first item, not at the first video
-    vision = VisionConfig(
-        max_faces=args.max_faces,
-        workers=args.workers,
-        fov_deg=args.fov_deg,
-        camera_calib=None if args.camera_calib is None else str(args.camera_calib),
-        refine_landmarks=args.refine_landmarks,
-        pose_every=args.pose_every,
-        body_every=args.body_every,
-        face_tiles=args.face_tiles,
-    ).validate()
+    # the TOML file's every section (or the defaults, in --mode), then every flag given; checked before the
+    # first item, not at the first video
+    cfg = system_config_from_args(args)
+    vision = cfg.vision
 
     # the intrinsics the front end measures faces with (MediaPipeFrontEnd.intrinsics: the calibration
     # file's, else from the field of view), so that the evaluation places each face where it was seen
@@ -88,12 +79,11 @@ def add_parser(sub: argparse._SubParsersAction) -> dict[str, argparse.ArgumentPa
     p.add_argument(
         "--mode", choices=("default", "thesis"), default=IntentConfig().mode, help="potential-intent configuration"
     )
-    p.add_argument("--config", type=Path, help="TOML potential-intent configuration (overrides --mode)")
+    p.add_argument("--config", type=Path, help="TOML configuration of every stage, as for run (overrides --mode)")
     p.add_argument(
         "--max-faces",
         type=int,
-        default=VisionConfig().max_faces,
-        help="MediaPipe front end: faces (people) looked for per frame",
+        help="MediaPipe front end: faces (people) looked for per frame (default: the configuration's)",
     )
     p.add_argument(
         "--max-people",
@@ -103,15 +93,14 @@ def add_parser(sub: argparse._SubParsersAction) -> dict[str, argparse.ArgumentPa
         new_flag="--max-faces",
         help=argparse.SUPPRESS,
     )
-    p.add_argument("--workers", type=int, default=VisionConfig().workers, help="MediaPipe front end: threads")
+    p.add_argument("--workers", type=int, help="MediaPipe front end: threads")
     p.add_argument("--camera-calib", type=Path, help="camera intrinsics: OpenCV YAML/JSON with camera_matrix")
     p.add_argument(
         "--fov-deg",
         type=float,
-        default=VisionConfig().fov_deg,
         help="assumed horizontal field of view without --camera-calib",
     )
-    add_light_arguments(p, VisionConfig())
+    add_light_arguments(p, None)
     p.add_argument(
         "--mirror",
         action="store_true",
@@ -120,13 +109,11 @@ def add_parser(sub: argparse._SubParsersAction) -> dict[str, argparse.ArgumentPa
     p.add_argument(
         "--engage-after",
         type=float,
-        default=EngagementConfig().engage_after_s,
         help="seconds of potential intent before a person is engaged",
     )
     p.add_argument(
         "--disengage-after",
         type=float,
-        default=EngagementConfig().disengage_after_s,
         help="seconds without it before a person disengages",
     )
     p.add_argument(

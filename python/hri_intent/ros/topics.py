@@ -52,7 +52,8 @@ EVENTS_TOPIC = "/hri_intent/events"
 INTENT_TOPIC = "/hri_intent/potential_intent"
 TF_TOPIC = "/tf"
 TRACKED_TOPICS = ("/humans/bodies/tracked", "/humans/faces/tracked", "/humans/persons/tracked")
-# Every person id seen since the start (the ROS 2 node's; ids are never reused, REP-155's "known").
+# Every person id seen since the start (the ROS 2 node's; REP-155's "known"): a new id is never another
+# person's, and a person who returns within system.reid_window_s is known under their old id.
 KNOWN_TOPIC = "/humans/persons/known"
 
 # hri_msgs/Skeleton2D keypoint k is BODY_25 joint COCO18_FROM_BODY25[k] (note
