@@ -67,13 +67,15 @@ def test_line_of_sight_uses_eyes_only_near():
     )
 
     det = PotentialIntentDetector(config=IntentConfig())  # use_eye_gaze within 1 m
+    assert det.config.gaze.plane_max_distance_m == 1.5
     eyes_at_cam = np.array([0.0, 0.0, -1.0])
     turned = _core.rot_y(0.6)  # face turned away, eyes looking at the camera
     near = FaceObservation(np.array([0, 0, 0.8]), turned, eyes_at_cam, eyes_at_cam)
     far = FaceObservation(np.array([0, 0, 2.0]), turned, eyes_at_cam, eyes_at_cam)
     r_near, r_far = det.score([PersonObservation(face=near), PersonObservation(face=far)])
     assert r_near.gaze_distance_m == pytest.approx(0, abs=1e-12)
-    assert r_far.gaze_distance_m == pytest.approx(2.0 * np.tan(0.6), rel=1e-9)
+    # the face direction from 2 m, measured as from the plane distance limit (1.5 m)
+    assert r_far.gaze_distance_m == pytest.approx(1.5 * np.tan(0.6), rel=1e-9)
     thesis = PotentialIntentDetector(config=IntentConfig.thesis())  # face direction only
     (r,) = thesis.score([PersonObservation(face=near)])
     assert r.gaze_distance_m == pytest.approx(0.8 * np.tan(0.6), rel=1e-9)
