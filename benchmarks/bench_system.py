@@ -257,7 +257,7 @@ def _hand_model(img, n: int) -> dict:
 
 
 def _live_people(img, n: int) -> list[dict]:
-    """CPU time per frame with 1, 2 and 4 people (the astronaut tiled), 2 workers: the cost of an extra person;
+    """CPU time per frame with 1, 2, 4 and 8 people (the astronaut tiled), 2 workers: the cost of an extra person;
     the same without the body detector (its cost where it finds nobody new); and a person found only by
     the body detector (the small astronaut with her face blurred, her box given: HOG finds no portrait);
     and the cost of one run of each people detector (``_people_detectors``)."""
@@ -302,7 +302,7 @@ def _live_people(img, n: int) -> list[dict]:
         fe.close()
         return cpu, wall, found / n, bodies / n
 
-    scenes = {1: img, 2: tiled(2, 320), 4: tiled(4, 240)}
+    scenes = {1: img, 2: tiled(2, 320), 4: tiled(4, 240), 8: tiled(8, 160)}
     rows, base = [], None
     for people, scene in scenes.items():
         cpu, wall, found, _ = measure(scene, max(people, 2))

@@ -61,7 +61,8 @@ def test_hands_joined_at_the_chest_from_the_first_frame_are_a_prayer():
 
 def test_a_still_photo_with_sensor_noise_makes_no_gesture():
     """20 s at 30 FPS of skimage's astronaut in a 640x480 frame with +-3 grey levels of noise, alone and four
-    times side by side: MediaPipe's guessed arms jitter, and the jitter is no greeting."""
+    times side by side: MediaPipe's guessed arms jitter, and the jitter is no greeting; still people keep
+    their ids (one each for the 20 s) and are engaged once."""
     cv2 = pytest.importorskip("cv2")
     pytest.importorskip("mediapipe")
     from skimage import data
@@ -79,16 +80,18 @@ def test_a_still_photo_with_sensor_noise_makes_no_gesture():
     rng = np.random.default_rng(0)
     for image, faces in ((one, 2), (four, 4)):
         system = InteractionSystem(robot=RecordingRobot())
-        gestures = []
+        events = []
         with MediaPipeFrontEnd(VisionConfig(max_faces=faces)) as fe:
-            engaged = False
             for i in range(600):
                 noisy = np.clip(image.astype(np.int16) + rng.integers(-3, 4, image.shape), 0, 255).astype(np.uint8)
-                gestures += [e for e in system.step(fe.process(noisy, i / 30.0, i)) if e["type"] == "gesture"]
-                engaged = engaged or any(st.engaged for st in system.people.values())
-        gestures += [e for e in system.finish() if e["type"] == "gesture"]
+                events += system.step(fe.process(noisy, i / 30.0, i))
+        events += system.finish()
+        gestures = [e for e in events if e["type"] == "gesture"]
         assert gestures == [], (faces, gestures)
-        assert engaged  # seen and engaged: the gate was open to gestures
+        ids = [e["person"] for e in events if e["type"] == "person_appeared"]
+        engagements = [e["person"] for e in events if e["type"] == "intent_changed" and e["intent"]]
+        assert len(ids) == len(set(ids)) == (1 if image is one else 4), ids
+        assert engagements and len(engagements) == len(set(engagements)), engagements  # the gate opened, once each
 
 
 def test_a_hand_raised_beside_the_head_and_held_without_a_swing_is_a_wave_not_a_handshake():
