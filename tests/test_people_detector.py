@@ -329,12 +329,15 @@ def test_body_slot_pose_graphs_run_without_landmark_smoothing(monkeypatch):
             pass
 
     monkeypatch.setattr(mp.solutions.pose, "Pose", RecordingPose)
-    with MediaPipeFrontEnd(VisionConfig(max_faces=2)) as fe:
-        fe._slot(0)
-        fe._body_pose(0)
-        fe._body_pose(1)
-    assert [m["smooth_landmarks"] for m in made] == [True, False, False]
-    assert all(m["min_detection_confidence"] == 0.3 and not m["static_image_mode"] for m in made)
+    for smoothing in (True, False):  # vision.pose_smoothing: the face slots' graphs only (off by default)
+        made.clear()
+        with MediaPipeFrontEnd(VisionConfig(max_faces=2, pose_smoothing=smoothing)) as fe:
+            fe._slot(0)
+            fe._body_pose(0)
+            fe._body_pose(1)
+        assert [m["smooth_landmarks"] for m in made] == [smoothing, False, False]
+        assert all(m["min_detection_confidence"] == 0.3 and not m["static_image_mode"] for m in made)
+    assert VisionConfig().pose_smoothing is False
 
 
 @pytest.mark.parametrize(

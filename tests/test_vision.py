@@ -544,7 +544,8 @@ def _panning(n: int, step_px: float = 3.0):
 
 def test_pose_every_second_frame_holds_the_body_between():
     frames = _panning(16)
-    with MediaPipeFrontEnd(VisionConfig(max_faces=1, pose_every=2)) as fe:
+    # MediaPipe's smoothing keeps the photo's guessed arms down: a raised hand would run the pose every frame
+    with MediaPipeFrontEnd(VisionConfig(max_faces=1, pose_every=2, pose_smoothing=True)) as fe:
         pose = fe._poses[0]
         calls = [0]
         run = pose.process

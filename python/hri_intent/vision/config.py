@@ -56,6 +56,11 @@ class VisionConfig:
     # MediaPipe's pose detector keeps a person from this detection score on (between 0 and 1,
     # both excluded); its own default 0.5 misses small or dim people that 0.3 finds (README: real footage)
     pose_min_confidence: float = 0.3
+    # MediaPipe's own smoothing of the tracked pose's landmarks (its one-euro filter): it damps a fast wave's
+    # swing by a third to a half (a webcam wave's wrist 0.22 -> 0.17 shoulder widths a swing) and freezes a
+    # wrist that pivots; the gesture stream filters the joints itself (its landmark filter). Off on the
+    # greetings set: clear greetings 5/7 -> 6/7 (the close-up bow), wave_right precision 0.86 -> 1.00
+    pose_smoothing: bool = False
     # several faces: people found by their faces on tiles of the frame too, at the body detector's
     # frames (the face detector sees a whole 640x480 frame at 0.30 of its size, a tile at 0.52)
     face_tiles: bool = True
@@ -78,6 +83,7 @@ class VisionConfig:
         flag("vision.mirror_mesh", self.mirror_mesh)
         number("vision.pose_min_confidence", self.pose_min_confidence, 0, 1, lo_open=True, hi_open=True)
         flag("vision.face_tiles", self.face_tiles)
+        flag("vision.pose_smoothing", self.pose_smoothing)
         number("vision.hand_every", self.hand_every, 0, 300, integer=True, unit="frames", note="0: no hand model")
         return self
 

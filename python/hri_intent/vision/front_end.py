@@ -199,6 +199,7 @@ class MediaPipeFrontEnd:
         max_faces, workers, body_every = config.max_faces, config.workers, config.body_every
         self.refine_landmarks, self.pose_every = config.refine_landmarks, config.pose_every
         self.pose_min_confidence = float(config.pose_min_confidence)
+        self.pose_smoothing = config.pose_smoothing
         self.eye_min_width_px = float(config.eye_min_width_px)
         self.face_min_size_px = float(config.face_min_size_px)
         self.far_face_min_size_px, self.far_face_angle_gain = config.far_face_min_size_px, config.far_face_angle_gain
@@ -260,11 +261,11 @@ class MediaPipeFrontEnd:
     def _new_face_detector(self):  # the full-range model: faces up to ~5 m, any image shape
         return self._mp.solutions.face_detection.FaceDetection(model_selection=1, min_detection_confidence=0.5)
 
-    def _new_pose(self, smooth: bool = True):
+    def _new_pose(self, smooth: bool = True):  # smooth: a tracked person's graph (vision.pose_smoothing applies)
         return self._mp.solutions.pose.Pose(
             static_image_mode=False,
             model_complexity=1,
-            smooth_landmarks=smooth,
+            smooth_landmarks=smooth and self.pose_smoothing,
             min_detection_confidence=self.pose_min_confidence,
         )
 
