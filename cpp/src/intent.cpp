@@ -118,10 +118,10 @@ PersonFeatures extract_features(const IntentModel& m, const FaceObservation* fac
       }
       const Vec3 sight = line_of_sight(p, forward, face->gaze_left, face->gaze_right, face->eyes_valid, m.use_eye_gaze,
                                        m.eye_gaze_max_distance_m);
+      // a head farther than gaze_plane_max_distance_m is measured as if at that distance, its direction kept
       const double r = p.norm();
-      f.gaze_distance_m = gaze_point(r > m.gaze_plane_max_distance_m ? Vec3(p * (m.gaze_plane_max_distance_m / r)) : p,
-                                     sight)
-                              .distance_m;
+      const Vec3 p_plane = r > m.gaze_plane_max_distance_m ? Vec3(p * (m.gaze_plane_max_distance_m / r)) : p;
+      f.gaze_distance_m = gaze_point(p_plane, sight).distance_m;
       if (eyes_read(p, face->gaze_left, face->gaze_right, face->eyes_valid, m.use_eye_gaze, m.eye_gaze_max_distance_m))
         f.eye_off_camera_rad = eye_off_camera_rad(p, face->gaze_left, face->gaze_right);
     }
