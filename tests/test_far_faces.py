@@ -137,3 +137,15 @@ def test_far_face_settings_are_checked():
             VisionConfig(far_face_angle_gain=bad).validate()
     with pytest.raises(ValueError, match="far_face_min_size_px"):
         VisionConfig(far_face_min_size_px=-1).validate()
+
+
+def test_the_far_face_graph_is_made_at_the_first_far_face_only():
+    # a graph is memory (docs: Memory): a near face never makes the far faces' detector, a far one does
+    near, far = _small_in_frame(_astronaut(), 400), _small_in_frame(_astronaut(), 80)
+    with MediaPipeFrontEnd(VisionConfig(max_faces=1, workers=1)) as fe:
+        for i in range(3):
+            assert fe.process(near, i / FPS, i).people
+        assert fe._far_faces is None
+        for i in range(3, 6):
+            fe.process(far, i / FPS, i)
+        assert fe._far_faces is not None

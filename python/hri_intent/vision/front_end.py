@@ -66,6 +66,7 @@ from __future__ import annotations
 import dataclasses
 import logging
 import os
+import threading
 import time
 import warnings
 from concurrent.futures import Future, ThreadPoolExecutor
@@ -203,12 +204,10 @@ class MediaPipeFrontEnd:
         self.face_min_size_px = float(config.face_min_size_px)
         self.far_face_min_size_px, self.far_face_angle_gain = config.far_face_min_size_px, config.far_face_angle_gain
         # far faces (between far_face_min_size_px and face_min_size_px): the short-range face detector on
-        # the face's region enlarged to its input gives the keypoints of a coarse face direction
-        self._far_faces = (
-            FarFaceKeypoints(mp.solutions.face_detection.FaceDetection(model_selection=0, min_detection_confidence=0.5))
-            if config.far_face_min_size_px < config.face_min_size_px
-            else None
-        )
+        # the face's region enlarged to its input gives the keypoints of a coarse face direction; its graph
+        # is made at the first far face (_far_face_finder), so a scene without one does not hold it
+        self._far_faces_on = config.far_face_min_size_px < config.face_min_size_px
+        self._far_faces: FarFaceKeypoints | None = None
         self._held_bodies: list | None = None  # per slot, the bodies of the last frame the pose graph ran
         self._held_boxes: list | None = None  # and that frame's face boxes (None: the one-person path)
         self._pose_age = 0  # frames since then
@@ -260,9 +259,9 @@ class MediaPipeFrontEnd:
     def _new_face_detector(self):  # the full-range model: faces up to ~5 m, any image shape
         return self._mp.solutions.face_detection.FaceDetection(model_selection=1, min_detection_confidence=0.5)
 
-    def _new_pose(self, smooth: bool = True):
+    def _new_pose(self, smooth: bool = True, static: bool = False):
         return self._mp.solutions.pose.Pose(
-            static_image_mode=False,
+            static_image_mode=static,
             model_complexity=1,
             smooth_landmarks=smooth,
             min_detection_confidence=self.pose_min_confidence,
@@ -284,7 +283,20 @@ class MediaPipeFrontEnd:
         while len(self._poses) <= k:
             self._poses.append(self._new_pose())
 
+    def _far_face_finder(self) -> FarFaceKeypoints | None:
+        """The far faces' keypoint finder, made when first needed (on the calling thread: the geometry
+        step after the frame's graphs); None when far faces are off."""
+        if self._far_faces is None and self._far_faces_on:
+            self._far_faces = FarFaceKeypoints(
+                self._mp.solutions.face_detection.FaceDetection(model_selection=0, min_detection_confidence=0.5)
+            )
+        return self._far_faces
+
     def _body_pose(self, g: int):
+        if self.config.low_memory:  # one graph for every followed body, in static mode: nothing carries over
+            if not self._body_poses:
+                self._body_poses.append(_Serialized(self._new_pose(smooth=False, static=True)))
+            return self._body_poses[0]
         # without MediaPipe's landmark smoothing: a graph passes from body to body as slots free up,
         # and its filter would carry the last body's joints and low visibilities onto the next one's
         # first frames (the new body loses its limbs, then itself); resetting the graph instead costs
@@ -429,9 +441,9 @@ class MediaPipeFrontEnd:
         """A face too small for the mesh's head pose: the coarse direction of the face detector's keypoints
         (far_face.py), its turn from the camera line widened by far_face_angle_gain; no eye vectors (the
         face direction stands for the eyes). None below far_face_min_size_px or without a detection there."""
-        if self._far_faces is None or size < self.far_face_min_size_px:
+        if not self._far_faces_on or size < self.far_face_min_size_px:
             return None
-        found = self._far_faces.keypoints(rgb, pts[:, :2].min(axis=0) / 2 + pts[:, :2].max(axis=0) / 2, size)
+        found = self._far_face_finder().keypoints(rgb, pts[:, :2].min(axis=0) / 2 + pts[:, :2].max(axis=0) / 2, size)
         return self._coarse_face(found[0], K) if found is not None else None
 
     def _far_face_of_body(self, body: np.ndarray, K: np.ndarray, rgb: np.ndarray) -> FaceObservation | None:
@@ -441,11 +453,11 @@ class MediaPipeFrontEnd:
         from .. import _core
 
         head = np.array([body[i, :2] for i in HEAD_JOINTS if present(body, i)])
-        if self._far_faces is None or len(head) < 2 or _core.seen_from_back(np.ascontiguousarray(body, dtype=float)):
+        if not self._far_faces_on or len(head) < 2 or _core.seen_from_back(np.ascontiguousarray(body, dtype=float)):
             return None
         # the face about as wide as the head joints' spread (ear to ear) or half the shoulders
         size = max(float(np.ptp(head[:, 0])), 0.5 * shoulder_width(body, min_confidence=0.0, missing=0.0), 8.0)
-        found = self._far_faces.keypoints(rgb, head.mean(axis=0), size)
+        found = self._far_face_finder().keypoints(rgb, head.mean(axis=0), size)
         if found is None or not (self.far_face_min_size_px <= found[1] < self.face_min_size_px):
             return None
         return self._coarse_face(found[0], K)
@@ -615,6 +627,21 @@ class MediaPipeFrontEnd:
                     -1, np.ascontiguousarray(rgb[c[1] : c[3], c[0] : c[2]]), c[0], c[1], size, graph=g
                 )
             )
+
+
+class _Serialized:
+    """A static-mode graph shared by jobs that run side by side: one ``process`` at a time (a MediaPipe
+    graph takes one input at a time; static mode keeps no state, so the order changes nothing)."""
+
+    def __init__(self, graph):
+        self.graph, self._lock = graph, threading.Lock()
+
+    def process(self, image: np.ndarray):
+        with self._lock:
+            return self.graph.process(image)
+
+    def close(self) -> None:
+        self.graph.close()
 
 
 def _hand_raised(body: np.ndarray) -> bool:
