@@ -33,6 +33,7 @@ _OVERRIDES = {
     "pose_every": ("vision", "pose_every"),
     "body_every": ("vision", "body_every"),
     "face_tiles": ("vision", "face_tiles"),
+    "low_memory": ("vision", "low_memory"),
 }
 
 
@@ -119,6 +120,12 @@ def _add_run_arguments(p: argparse.ArgumentParser) -> None:
     o.add_argument("--workers", type=int, help="MediaPipe front end: threads")
     o.add_argument("--camera-calib", type=Path, help="camera intrinsics: OpenCV YAML/JSON with camera_matrix")
     o.add_argument("--fov-deg", type=float, help="assumed horizontal field of view without --camera-calib (degrees)")
+    o.add_argument(
+        "--low-memory",
+        action="store_const",
+        const=True,
+        help="MediaPipe front end: vision.low_memory (the bodies followed share one pose graph; docs: Memory)",
+    )
     add_light_arguments(o, defaults=None)
     ros.add_arguments(p)
 

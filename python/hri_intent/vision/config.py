@@ -63,6 +63,10 @@ class VisionConfig:
     # (an open hand waves; a fist or a sign does not: gestures.wave_min_open_hand_fraction); 0: off.
     # Costs one hand model run (palm detector and landmarks, ~10 ms) per raised hand on those frames
     hand_every: int = 2
+    # a smaller memory (a 2 GB board; `run --low-memory`): the bodies followed from the body detector share
+    # one pose graph in static mode instead of one tracking graph each (a pose graph holds ~110 MB once
+    # it ran), so each of their poses runs MediaPipe's pose detector too (no tracking between frames)
+    low_memory: bool = False
 
     def validate(self) -> VisionConfig:
         number("vision.max_faces", self.max_faces, 1, 8, integer=True)
@@ -79,6 +83,7 @@ class VisionConfig:
         number("vision.pose_min_confidence", self.pose_min_confidence, 0, 1, lo_open=True, hi_open=True)
         flag("vision.face_tiles", self.face_tiles)
         number("vision.hand_every", self.hand_every, 0, 300, integer=True, unit="frames", note="0: no hand model")
+        flag("vision.low_memory", self.low_memory)
         return self
 
     def front_end_options(self) -> dict[str, Any]:
