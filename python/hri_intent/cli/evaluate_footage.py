@@ -33,6 +33,7 @@ def _cmd(args: argparse.Namespace) -> int:
         pose_every=args.pose_every,
         body_every=args.body_every,
         face_tiles=args.face_tiles,
+        low_memory=bool(args.low_memory),
     ).validate()
 
     # the intrinsics the front end measures faces with (MediaPipeFrontEnd.intrinsics: the calibration

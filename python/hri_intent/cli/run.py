@@ -50,7 +50,9 @@ class _DeprecatedAlias(argparse.Action):
 
 
 log = logging.getLogger("hri_intent")
-_NO_DEFAULTS = argparse.Namespace(refine_landmarks=None, pose_every=None, body_every=None, face_tiles=None)
+_NO_DEFAULTS = argparse.Namespace(
+    refine_landmarks=None, pose_every=None, body_every=None, face_tiles=None, low_memory=None
+)
 
 
 def _add_run_arguments(p: argparse.ArgumentParser) -> None:
@@ -120,19 +122,13 @@ def _add_run_arguments(p: argparse.ArgumentParser) -> None:
     o.add_argument("--workers", type=int, help="MediaPipe front end: threads")
     o.add_argument("--camera-calib", type=Path, help="camera intrinsics: OpenCV YAML/JSON with camera_matrix")
     o.add_argument("--fov-deg", type=float, help="assumed horizontal field of view without --camera-calib (degrees)")
-    o.add_argument(
-        "--low-memory",
-        action="store_const",
-        const=True,
-        help="MediaPipe front end: vision.low_memory (the bodies followed share one pose graph; docs: Memory)",
-    )
     add_light_arguments(o, defaults=None)
     ros.add_arguments(p)
 
 
 def add_light_arguments(g, defaults: VisionConfig | None) -> None:
-    """The front end's cost flags (VisionConfig: refine_landmarks, pose_every, body_every, face_tiles), defaulting to
-    ``defaults``' values, or to None (a flag not given leaves the configuration file's value)."""
+    """The front end's cost flags (VisionConfig: refine_landmarks, pose_every, body_every, face_tiles, low_memory),
+    defaulting to ``defaults``' values, or to None (a flag not given leaves the configuration file's value)."""
     d = defaults or _NO_DEFAULTS
     g.add_argument(
         "--refine-landmarks",
@@ -159,6 +155,14 @@ def add_light_arguments(g, defaults: VisionConfig | None) -> None:
         default=d.face_tiles,
         help="MediaPipe front end, several faces: with the body detector, people found by their faces on "
         "tiles of the frame too (small faces)",
+    )
+    g.add_argument(
+        "--low-memory",
+        action="store_const",
+        const=True,
+        default=d.low_memory,
+        help="MediaPipe front end, a smaller memory (a 2 GB board): the bodies followed from the body detector "
+        "share one pose graph (vision.low_memory; docs: Memory)",
     )
 
 
@@ -220,6 +224,26 @@ def _close_robot(robot) -> None:
         close()
 
 
+_MALLOC_ARENAS = 2  # glibc heap arenas of a run (mallopt M_ARENA_MAX)
+
+
+def _cap_malloc_arenas() -> None:
+    """Caps glibc's heap arenas at _MALLOC_ARENAS for this process, before its threads start: MediaPipe's
+    graph threads (a pool per graph) each keep an arena of freed buffers otherwise, ~40 MB at four
+    people at 640x480 (docs: Memory), at the same frame rate. Not on other C libraries; a
+    MALLOC_ARENA_MAX in the environment wins."""
+    import ctypes
+    import os
+
+    if "MALLOC_ARENA_MAX" in os.environ or not sys.platform.startswith("linux"):
+        return
+    try:
+        libc = ctypes.CDLL("libc.so.6")
+    except OSError:  # musl: no glibc arenas
+        return
+    libc.mallopt(-8, _MALLOC_ARENAS)  # M_ARENA_MAX
+
+
 def _cmd_run(args: argparse.Namespace) -> int:
     from ..io.sources import open_source
     from ..live.annotate import check_video_outputs
@@ -229,6 +253,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     from ..observations import SourceStats
     from ..progress import ProgressBar
 
+    _cap_malloc_arenas()
     check_video_outputs(args.save_video, args.show)  # before the first frame, not after it
     if args.max_seconds is not None:
         number("--max-seconds", args.max_seconds, 0, lo_open=True, unit="seconds")
