@@ -737,3 +737,34 @@ def test_the_front_end_s_old_keywords_keep_working_with_a_deprecation_warning(as
     with pytest.deprecated_call(), closing(video_frames(astronaut_videos["photo"], max_people=1)) as source:
         frames = list(itertools.islice(source, 3))  # the sources pass the old keywords on to the front end
     assert len(frames) == 3 and all(len(f.people) == 1 for f in frames)
+
+
+def _four_astronauts() -> np.ndarray:
+    from skimage import data
+
+    frame = np.full((480, 640, 3), 90, np.uint8)
+    small = cv2.resize(cv2.cvtColor(data.astronaut(), cv2.COLOR_RGB2BGR), (160, 160))
+    for k in range(4):
+        frame[160:320, 160 * k : 160 * (k + 1)] = small
+    return frame
+
+
+def test_low_memory_poses_the_followed_bodies_on_one_graph_and_finds_them_all():
+    # four small astronauts side by side: faces too small for the whole-frame face detector, the body
+    # detector finds them; vision.low_memory follows them all on one static-mode pose graph
+    import argparse
+
+    from hri_intent.cli import run
+    from hri_intent.cli.run import system_config_from_args
+
+    p = argparse.ArgumentParser()
+    run._add_run_arguments(p)
+    assert system_config_from_args(p.parse_args(["--low-memory"])).vision.low_memory
+    assert not system_config_from_args(p.parse_args([])).vision.low_memory
+    frame = _four_astronauts()
+    with MediaPipeFrontEnd(VisionConfig(low_memory=True)) as fe:
+        people = [fe.process(frame, i / 30, i).people for i in range(12)]
+        assert len(fe._body_poses) == 1 and fe._body_pose(5) is fe._body_poses[0]
+    assert len([q for q in people[-1] if q.joints is not None]) == 4
+    with MediaPipeFrontEnd(VisionConfig(workers=1)) as fe:
+        assert fe._body_pose(1) is not fe._body_pose(0)  # the defaults: a tracking graph per followed body
