@@ -225,7 +225,7 @@ class MediaPipeFrontEnd:
         self._hands = HandReader(mp) if config.hand_every > 0 else None  # raised hands' shape
         # several people: the full-range face detector (faces up to ~5 m, any
         # image shape) finds them; mesh and pose then run on a crop per face
-        self._detector = self._new_face_detector() if max_faces > 1 else None
+        self._detector = _Serialized(self._new_face_detector()) if max_faces > 1 else None
         self._next_boxes: list | None = None  # its boxes on the last frame, this frame's person slots
         self.times = StageTimes()
         # several people: bodies found by a people detector too (people whose face the face detector
@@ -235,9 +235,14 @@ class MediaPipeFrontEnd:
         self._bodies = BodySlots(max_faces, body_every) if max_faces > 1 and body_every > 0 else None
         self._people_detector = (body_detector or HogPeopleDetector()) if self._bodies is not None else None
         # and, with face_tiles, by their faces on tiles of the frame (faces too small for the whole-frame
-        # detector), at the same frames; these take only the body slots the people detector leaves free
-        self._tile_face_graph = self._new_face_detector() if self._bodies is not None and config.face_tiles else None
-        self._face_finder = FaceTilesDetector(self._tile_face_graph) if self._tile_face_graph is not None else None
+        # detector), at the same frames; these take only the body slots the people detector leaves free.
+        # The tiles go through the frames' face detector graph, one image at a time (it keeps nothing from
+        # one image to the next, so the same boxes come out; one graph less, ~20 MB)
+        self._face_finder = (
+            FaceTilesDetector(_Serialized(self._detector.graph, self._detector.lock))
+            if self._bodies is not None and config.face_tiles
+            else None
+        )
         self._body_pool = (
             ThreadPoolExecutor(1, thread_name_prefix="hri-intent-bodies")
             if self._bodies is not None and workers > 1
@@ -316,7 +321,7 @@ class MediaPipeFrontEnd:
             *self._mirror_meshes,
             *self._poses,
             *self._body_poses,
-            *(g for g in (self._detector, self._tile_face_graph, self._static_mesh) if g is not None),
+            *(g for g in (self._detector, self._static_mesh) if g is not None),
             *((self._far_faces.graph,) if self._far_faces is not None else ()),
         ):
             m.close()
@@ -630,14 +635,16 @@ class MediaPipeFrontEnd:
 
 
 class _Serialized:
-    """A static-mode graph shared by jobs that run side by side: one ``process`` at a time (a MediaPipe
-    graph takes one input at a time; static mode keeps no state, so the order changes nothing)."""
+    """A graph that keeps no state between images (a static-mode graph, the face detector), shared by
+    jobs that run side by side: one ``process`` at a time under ``lock`` (a MediaPipe graph takes one
+    input at a time; without state, the order of the images changes nothing). Several wrappers of one
+    graph share its lock."""
 
-    def __init__(self, graph):
-        self.graph, self._lock = graph, threading.Lock()
+    def __init__(self, graph, lock: threading.Lock | None = None):
+        self.graph, self.lock = graph, lock or threading.Lock()
 
     def process(self, image: np.ndarray):
-        with self._lock:
+        with self.lock:
             return self.graph.process(image)
 
     def close(self) -> None:
