@@ -63,9 +63,10 @@ class VisionConfig:
     # (an open hand waves; a fist or a sign does not: gestures.wave_min_open_hand_fraction); 0: off.
     # Costs one hand model run (palm detector and landmarks, ~10 ms) per raised hand on those frames
     hand_every: int = 2
-    # a smaller memory (a 2 GB board; `run --low-memory`): the bodies followed from the body detector share
-    # one pose graph in static mode instead of one tracking graph each (a pose graph holds ~110 MB once
-    # it ran), so each of their poses runs MediaPipe's pose detector too (no tracking between frames)
+    # a smaller memory (a 2 GB board; `run --low-memory`; docs: Memory): the bodies followed from the body
+    # detector share one pose graph in static mode instead of one tracking graph each (a pose graph holds
+    # ~110 MB once it ran), so each of their poses runs MediaPipe's pose detector too (no tracking between
+    # frames). The faces' own poses keep their tracking graphs (smoothed: the gestures need them)
     low_memory: bool = False
 
     def validate(self) -> VisionConfig:
