@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import collections
+import itertools
 import json
 import os
 import re
@@ -118,11 +119,11 @@ def graphs_made(people: int, frames: int, options: dict) -> dict:
 
         graph_class.__init__ = init
     images = noisy_frames(people, frames)
-    first = next(images)
+    first = next(images)  # scikit-image loaded before the baseline; one frame in memory at a time
     system = InteractionSystem(robot=RecordingRobot())
     baseline = rss_mb()
     with MediaPipeFrontEnd(VisionConfig(**options)) as front_end:
-        for i, image in enumerate([first, *images]):
+        for i, image in enumerate(itertools.chain([first], images)):
             system.step(front_end.process(image, i / 30, i))
         after = rss_mb()
     system.close()
