@@ -768,3 +768,4 @@ def test_low_memory_poses_the_followed_bodies_on_one_graph_and_finds_them_all():
     assert len([q for q in people[-1] if q.joints is not None]) == 4
     with MediaPipeFrontEnd(VisionConfig(workers=1)) as fe:
         assert fe._body_pose(1) is not fe._body_pose(0)  # the defaults: a tracking graph per followed body
+        assert fe._face_finder._graph.graph is fe._detector.graph  # tiles and frames: one face detector graph
