@@ -55,7 +55,10 @@ The settings are a :class:`~hri_intent.vision.config.VisionConfig` (the
 ``refine_landmarks=False`` runs the face mesh without its iris model, so
 there is no eye gaze and the potential-intent step looks along the head's
 direction instead (its fallback for a face without usable eyes);
-``pose_every=3`` (a body up to two frames old).
+``pose_every=3`` (a body up to two frames old). For a small memory,
+``low_memory=True`` poses the bodies followed from the body detector on one
+static-mode pose graph instead of a tracking graph each (docs/reliability.md:
+Memory).
 
 Camera intrinsics come from ``--camera-calib`` (OpenCV YAML / JSON holding
 ``camera_matrix``) or from an assumed horizontal field of view.
