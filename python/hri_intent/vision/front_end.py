@@ -55,7 +55,10 @@ The settings are a :class:`~hri_intent.vision.config.VisionConfig` (the
 ``refine_landmarks=False`` runs the face mesh without its iris model, so
 there is no eye gaze and the potential-intent step looks along the head's
 direction instead (its fallback for a face without usable eyes);
-``pose_every=3`` (a body up to two frames old).
+``pose_every=3`` (a body up to two frames old). For a small memory,
+``low_memory=True`` poses the bodies followed from the body detector on one
+static-mode pose graph instead of a tracking graph each (docs/reliability.md:
+Memory).
 
 Camera intrinsics come from ``--camera-calib`` (OpenCV YAML / JSON holding
 ``camera_matrix``) or from an assumed horizontal field of view.
@@ -66,6 +69,7 @@ from __future__ import annotations
 import dataclasses
 import logging
 import os
+import threading
 import time
 import warnings
 from concurrent.futures import Future, ThreadPoolExecutor
@@ -204,12 +208,10 @@ class MediaPipeFrontEnd:
         self.face_min_size_px = float(config.face_min_size_px)
         self.far_face_min_size_px, self.far_face_angle_gain = config.far_face_min_size_px, config.far_face_angle_gain
         # far faces (between far_face_min_size_px and face_min_size_px): the short-range face detector on
-        # the face's region enlarged to its input gives the keypoints of a coarse face direction
-        self._far_faces = (
-            FarFaceKeypoints(mp.solutions.face_detection.FaceDetection(model_selection=0, min_detection_confidence=0.5))
-            if config.far_face_min_size_px < config.face_min_size_px
-            else None
-        )
+        # the face's region enlarged to its input gives the keypoints of a coarse face direction; its graph
+        # is made at the first far face (_far_face_finder), so a scene without one does not hold it
+        self._far_faces_on = config.far_face_min_size_px < config.face_min_size_px
+        self._far_faces: FarFaceKeypoints | None = None
         self._held_bodies: list | None = None  # per slot, the bodies of the last frame the pose graph ran
         self._held_boxes: list | None = None  # and that frame's face boxes (None: the one-person path)
         self._pose_age = 0  # frames since then
@@ -227,7 +229,7 @@ class MediaPipeFrontEnd:
         self._hands = HandReader(mp) if config.hand_every > 0 else None  # raised hands' shape
         # several people: the full-range face detector (faces up to ~5 m, any
         # image shape) finds them; mesh and pose then run on a crop per face
-        self._detector = self._new_face_detector() if max_faces > 1 else None
+        self._detector = _Serialized(self._new_face_detector()) if max_faces > 1 else None
         self._next_boxes: list | None = None  # its boxes on the last frame, this frame's person slots
         self.times = StageTimes()
         # several people: bodies found by a people detector too (people whose face the face detector
@@ -237,9 +239,14 @@ class MediaPipeFrontEnd:
         self._bodies = BodySlots(max_faces, body_every) if max_faces > 1 and body_every > 0 else None
         self._people_detector = (body_detector or HogPeopleDetector()) if self._bodies is not None else None
         # and, with face_tiles, by their faces on tiles of the frame (faces too small for the whole-frame
-        # detector), at the same frames; these take only the body slots the people detector leaves free
-        self._tile_face_graph = self._new_face_detector() if self._bodies is not None and config.face_tiles else None
-        self._face_finder = FaceTilesDetector(self._tile_face_graph) if self._tile_face_graph is not None else None
+        # detector), at the same frames; these take only the body slots the people detector leaves free.
+        # The tiles go through the frames' face detector graph, one image at a time (it keeps nothing from
+        # one image to the next, so the same boxes come out; one graph less, ~20 MB)
+        self._face_finder = (
+            FaceTilesDetector(_Serialized(self._detector.graph, self._detector.lock))
+            if self._bodies is not None and config.face_tiles
+            else None
+        )
         self._body_pool = (
             ThreadPoolExecutor(1, thread_name_prefix="hri-intent-bodies")
             if self._bodies is not None and workers > 1
@@ -261,9 +268,9 @@ class MediaPipeFrontEnd:
     def _new_face_detector(self):  # the full-range model: faces up to ~5 m, any image shape
         return self._mp.solutions.face_detection.FaceDetection(model_selection=1, min_detection_confidence=0.5)
 
-    def _new_pose(self, smooth: bool = True):  # smooth: a tracked person's graph (vision.pose_smoothing applies)
+    def _new_pose(self, smooth: bool = True, static: bool = False):  # smooth: vision.pose_smoothing applies
         return self._mp.solutions.pose.Pose(
-            static_image_mode=False,
+            static_image_mode=static,
             model_complexity=1,
             smooth_landmarks=smooth and self.pose_smoothing,
             min_detection_confidence=self.pose_min_confidence,
@@ -285,7 +292,20 @@ class MediaPipeFrontEnd:
         while len(self._poses) <= k:
             self._poses.append(self._new_pose())
 
+    def _far_face_finder(self) -> FarFaceKeypoints | None:
+        """The far faces' keypoint finder, made when first needed (on the calling thread: the geometry
+        step after the frame's graphs); None when far faces are off."""
+        if self._far_faces is None and self._far_faces_on:
+            self._far_faces = FarFaceKeypoints(
+                self._mp.solutions.face_detection.FaceDetection(model_selection=0, min_detection_confidence=0.5)
+            )
+        return self._far_faces
+
     def _body_pose(self, g: int):
+        if self.config.low_memory:  # one graph for every followed body, in static mode: nothing carries over
+            if not self._body_poses:
+                self._body_poses.append(_Serialized(self._new_pose(smooth=False, static=True)))
+            return self._body_poses[0]
         # without MediaPipe's landmark smoothing: a graph passes from body to body as slots free up,
         # and its filter would carry the last body's joints and low visibilities onto the next one's
         # first frames (the new body loses its limbs, then itself); resetting the graph instead costs
@@ -305,7 +325,7 @@ class MediaPipeFrontEnd:
             *self._mirror_meshes,
             *self._poses,
             *self._body_poses,
-            *(g for g in (self._detector, self._tile_face_graph, self._static_mesh) if g is not None),
+            *(g for g in (self._detector, self._static_mesh) if g is not None),
             *((self._far_faces.graph,) if self._far_faces is not None else ()),
         ):
             m.close()
@@ -430,9 +450,9 @@ class MediaPipeFrontEnd:
         """A face too small for the mesh's head pose: the coarse direction of the face detector's keypoints
         (far_face.py), its turn from the camera line widened by far_face_angle_gain; no eye vectors (the
         face direction stands for the eyes). None below far_face_min_size_px or without a detection there."""
-        if self._far_faces is None or size < self.far_face_min_size_px:
+        if not self._far_faces_on or size < self.far_face_min_size_px:
             return None
-        found = self._far_faces.keypoints(rgb, pts[:, :2].min(axis=0) / 2 + pts[:, :2].max(axis=0) / 2, size)
+        found = self._far_face_finder().keypoints(rgb, pts[:, :2].min(axis=0) / 2 + pts[:, :2].max(axis=0) / 2, size)
         return self._coarse_face(found[0], K) if found is not None else None
 
     def _far_face_of_body(self, body: np.ndarray, K: np.ndarray, rgb: np.ndarray) -> FaceObservation | None:
@@ -442,11 +462,11 @@ class MediaPipeFrontEnd:
         from .. import _core
 
         head = np.array([body[i, :2] for i in HEAD_JOINTS if present(body, i)])
-        if self._far_faces is None or len(head) < 2 or _core.seen_from_back(np.ascontiguousarray(body, dtype=float)):
+        if not self._far_faces_on or len(head) < 2 or _core.seen_from_back(np.ascontiguousarray(body, dtype=float)):
             return None
         # the face about as wide as the head joints' spread (ear to ear) or half the shoulders
         size = max(float(np.ptp(head[:, 0])), 0.5 * shoulder_width(body, min_confidence=0.0, missing=0.0), 8.0)
-        found = self._far_faces.keypoints(rgb, head.mean(axis=0), size)
+        found = self._far_face_finder().keypoints(rgb, head.mean(axis=0), size)
         if found is None or not (self.far_face_min_size_px <= found[1] < self.face_min_size_px):
             return None
         return self._coarse_face(found[0], K)
@@ -616,6 +636,23 @@ class MediaPipeFrontEnd:
                     -1, np.ascontiguousarray(rgb[c[1] : c[3], c[0] : c[2]]), c[0], c[1], size, graph=g
                 )
             )
+
+
+class _Serialized:
+    """A graph that keeps no state between images (a static-mode graph, the face detector), shared by
+    jobs that run side by side: one ``process`` at a time under ``lock`` (a MediaPipe graph takes one
+    input at a time; without state, the order of the images changes nothing). Several wrappers of one
+    graph share its lock."""
+
+    def __init__(self, graph, lock: threading.Lock | None = None):
+        self.graph, self.lock = graph, lock or threading.Lock()
+
+    def process(self, image: np.ndarray):
+        with self.lock:
+            return self.graph.process(image)
+
+    def close(self) -> None:
+        self.graph.close()
 
 
 def _hand_raised(body: np.ndarray) -> bool:
