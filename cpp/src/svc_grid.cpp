@@ -20,6 +20,7 @@ SvcGrid::SvcGrid(const SvcClassifier& svc, double step) : svc_(svc), step_(step)
   coef_.head(nsv) = p.dual_coef.row(0).transpose().array();
   for (auto* a : {&kv_, &w_, &w0_, &w1_, &w01_}) a->resize(padded);
   gamma_ = p.gamma;
+  intercept_ = p.intercept[0];
   kernels_ = rbf_kernels(best_isa(svc.kernel_isa()));
   // Beyond `margin` from every support vector along one feature, |sum coef K| <= sum|coef| exp(-gamma margin^2).
   const double l1 = p.dual_coef.row(0).cwiseAbs().sum();
@@ -73,14 +74,13 @@ void SvcGrid::compute_node(long node) const {
 }
 
 double SvcGrid::decision_value(const double* x) const {
-  const double intercept = svc_.params().intercept[0];
   long cell[kFeatures];
   // Per feature the cubic Hermite basis at t in [0, 1): w[k][c][0] weighs the value at corner c (0: the
   // cell's low node, 1: its high node), w[k][c][1] the derivative (times step) there.
   double w[kFeatures][2][2];
   for (int k = 0; k < kFeatures; ++k) {
     const double u = (x[k] - lo_[k]) / step_;
-    if (!(u >= 0 && u < static_cast<double>(n_[k] - 1))) return intercept;  // far from every support vector
+    if (!(u >= 0 && u < static_cast<double>(n_[k] - 1))) return intercept_;  // far from every support vector
     cell[k] = static_cast<long>(u);
     const double t = u - static_cast<double>(cell[k]), t2 = t * t, t3 = t2 * t;
     w[k][0][0] = 2 * t3 - 3 * t2 + 1;
@@ -88,17 +88,17 @@ double SvcGrid::decision_value(const double* x) const {
     w[k][0][1] = t3 - 2 * t2 + t;
     w[k][1][1] = t3 - t2;
   }
-  const long stride[kFeatures] = {n_[1] * n_[2], n_[2], 1};
-  const long base = cell[0] * stride[0] + cell[1] * stride[1] + cell[2];
+  // the cell's 8 corner nodes: bit k of c set = the high node along feature k
+  const long base = (cell[0] * n_[1] + cell[1]) * n_[2] + cell[2];
+  long corner[8];
   bool filled = true;
   for (int c = 0; c < 8; ++c) {
-    const long node = base + (c & 1) * stride[0] + ((c >> 1) & 1) * stride[1] + ((c >> 2) & 1);
-    filled = filled && ready_[node].load(std::memory_order_acquire) != 0;
+    corner[c] = base + (c & 1) * n_[1] * n_[2] + ((c >> 1) & 1) * n_[2] + ((c >> 2) & 1);
+    filled = filled && ready_[corner[c]].load(std::memory_order_acquire) != 0;
   }
   if (!filled) {
     const std::lock_guard<std::mutex> lock(fill_);
-    for (int c = 0; c < 8; ++c) {
-      const long node = base + (c & 1) * stride[0] + ((c >> 1) & 1) * stride[1] + ((c >> 2) & 1);
+    for (const long node : corner) {
       if (ready_[node].load(std::memory_order_relaxed) != 0) continue;
       compute_node(node);
       ready_[node].store(1, std::memory_order_release);
@@ -108,11 +108,11 @@ double SvcGrid::decision_value(const double* x) const {
   double dec = 0.0;
   for (int c = 0; c < 8; ++c) {
     const int c0 = c & 1, c1 = (c >> 1) & 1, c2 = (c >> 2) & 1;
-    const float* v = values_.get() + (base + c0 * stride[0] + c1 * stride[1] + c2) * kValuesPerNode;
+    const float* v = values_.get() + corner[c] * kValuesPerNode;
     for (int s = 0; s < kValuesPerNode; ++s)
       dec += w[0][c0][s & 1] * w[1][c1][(s >> 1) & 1] * w[2][c2][(s >> 2) & 1] * static_cast<double>(v[s]);
   }
-  return dec + intercept;
+  return dec + intercept_;
 }
 
 void SvcGrid::predict_proba(const double* x, double* probs) const {

@@ -45,7 +45,7 @@ class SvcGrid {
   double step_;
   RowMatrixXd sv_t_;     // support vectors feature-major (kFeatures x padded to kRbfLanes)
   Eigen::ArrayXd coef_;  // their coefficients (libsvm's; 0 on the padding)
-  double gamma_;
+  double gamma_, intercept_;
   RbfKernels kernels_;
   mutable Eigen::ArrayXd kv_, w_, w0_, w1_, w01_;  // compute_node's work arrays (under fill_)
   double lo_[kFeatures];
